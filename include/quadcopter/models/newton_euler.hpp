@@ -1,0 +1,91 @@
+#pragma once
+// Newton-Euler quadrotor model, Luukkonen (2011) section 2.1 with the drag of section 2.3.
+//   xi_dot  = v_W
+//   v_W_dot = -g e3 + (T/m) R_WB e3 - (1/m) diag(Ax, Ay, Az) v_W          eq. (10), (21)
+//   eta_dot = W_eta^{-1} w_B                                              eq. (4)
+//   I w_B_dot = tau_B - w_B x (I w_B) - w_B x h_B,  h_B = I_M sum_i s_i w_i e3   eq. (11)
+// with h_B the rotors' angular momentum in the body frame (spins s_i from rotors.hpp). The sign of
+// the gyroscopic term follows from that spin convention and differs from the printed eq. (11);
+// see docs/errata.md (E2).
+#include <sstream>
+#include <stdexcept>
+
+#include "../params.hpp"
+#include "../rotation.hpp"
+#include "../rotors.hpp"
+#include "../state.hpp"
+
+namespace quadcopter {
+
+template <class Scalar_>
+class NewtonEuler {
+ public:
+  using Scalar = Scalar_;
+  using State = StateVector<Scalar>;
+  using Input = RotorSpeeds<Scalar>;  // rotor speeds w_1..w_4 [rad/s]
+  static constexpr int kStates = kStateSize;
+  static constexpr int kInputs = kInputSize;
+
+  /// Validates the parameters (std::invalid_argument on a non-physical value).
+  explicit NewtonEuler(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
+
+  const Params<Scalar>& params() const noexcept { return p_; }
+
+  /// State derivative x_dot = f(x, omega). Branch-free and allocation-free; singular where
+  /// cos(theta) = 0, which callers check at the API boundary (is_euler_singular).
+  template <class DX, class DU>
+  State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
+    const Wrench<Scalar> u = rotor_wrench(p_, omega);
+    return derivative_from_wrench(x, u, rotor_spin_sum(omega));
+  }
+
+  /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
+  /// sum_i s_i w_i [rad/s] for the gyroscopic term (0 when the rotor speeds are unknown).
+  template <class DX>
+  State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
+                               const Scalar& spin_sum) const noexcept {
+    const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
+    const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
+    const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
+    State xd;
+
+    // Position rates: world-frame velocity.
+    xd[idx::x] = vx;
+    xd[idx::y] = vy;
+    xd[idx::z] = vz;
+
+    // eq. (10) + (21): thrust along z_B, rotated into W by the third column of R_WB.
+    const Scalar Tm = u.thrust / p_.m;
+    xd[idx::vx] = Tm * (c.cpsi * c.sth * c.cphi + c.spsi * c.sphi) - p_.Ax * vx / p_.m;
+    xd[idx::vy] = Tm * (c.spsi * c.sth * c.cphi - c.cpsi * c.sphi) - p_.Ay * vy / p_.m;
+    xd[idx::vz] = Tm * (c.cth * c.cphi) - p_.g - p_.Az * vz / p_.m;
+
+    // eq. (4): eta_dot = W_eta^{-1} w_B.
+    const Scalar s = c.sphi * q + c.cphi * r;  // shared by the first and last rows
+    xd[idx::phi] = p + s * c.sth / c.cth;
+    xd[idx::theta] = c.cphi * q - c.sphi * r;
+    xd[idx::psi] = s / c.cth;
+
+    // eq. (11), body frame: w_B x h_B = h (q, -p, 0) with h = I_M * spin_sum.
+    const Scalar h = p_.I_M * spin_sum;
+    xd[idx::p] = ((p_.Iyy - p_.Izz) * q * r - h * q + u.tau_B[0]) / p_.Ixx;
+    xd[idx::q] = ((p_.Izz - p_.Ixx) * p * r + h * p + u.tau_B[1]) / p_.Iyy;
+    xd[idx::r] = ((p_.Ixx - p_.Iyy) * p * q + u.tau_B[2]) / p_.Izz;
+    return xd;
+  }
+
+  /// Hover equilibrium at position xi: every rate zero, attitude level, yaw psi.
+  State hover_state(const Vector3<Scalar>& xi = Vector3<Scalar>::Zero(), const Scalar& psi = Scalar(0)) const {
+    State x = State::Zero();
+    x.template segment<3>(idx::position) = xi;
+    x[idx::psi] = psi;
+    return x;
+  }
+  /// Rotor speeds that hold hover: all equal to sqrt(m g / 4 k).
+  Input hover_input() const { return Input::Constant(hover_speed(p_)); }
+
+ private:
+  Params<Scalar> p_;
+};
+
+}  // namespace quadcopter

@@ -1,0 +1,15 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_executable(quadcopter_tests
+  main.cpp
+  test_params.cpp
+  test_rotation.cpp
+  test_rotors.cpp
+  test_newton_euler.cpp
+  test_integrate.cpp
+  test_simulate.cpp
+  test_instantiation.cpp
+  test_alloc.cpp)
+target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
+catch_discover_tests(quadcopter_tests)

@@ -1,0 +1,66 @@
+// Explicit instantiation for every scalar the engine supports: double, float and forward-mode
+// AutoDiff. A template that does not compile for one of them fails the build here.
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "test_support.hpp"
+
+using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 16, 1>>;
+
+template struct quadcopter::Params<double>;
+template struct quadcopter::Params<float>;
+template struct quadcopter::Params<AD>;
+template class quadcopter::NewtonEuler<double>;
+template class quadcopter::NewtonEuler<float>;
+template class quadcopter::NewtonEuler<AD>;
+
+#define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
+  template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::StateVector<S> quadcopter::rk4_step(const NewtonEuler<S>&,                    \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept; \
+  template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);
+using quadcopter::NewtonEuler;
+QUADCOPTER_INSTANTIATE_STEPS(double)
+QUADCOPTER_INSTANTIATE_STEPS(float)
+QUADCOPTER_INSTANTIATE_STEPS(AD)
+
+using namespace qct;
+
+TEST_CASE("float model agrees with double to single precision", "[instantiation]") {
+  const NewtonEuler<double> md;
+  const NewtonEuler<float> mf(Params<double>{}.cast<float>());
+  const State x = generic_state();
+  const Input u(630, 605, 612, 640);
+  const State d = md.derivative(x, u);
+  const State f = mf.derivative(x.cast<float>(), u.cast<float>()).cast<double>();
+  CHECK(rel_err(f, d) < 1e-5);
+  const State sd = quadcopter::rk4_step(md, x, u, 1e-3);
+  const State sf = quadcopter::rk4_step(mf, quadcopter::StateVector<float>(x.cast<float>()),
+                                        quadcopter::RotorSpeeds<float>(u.cast<float>()), 1e-3f).cast<double>();
+  CHECK(rel_err(sf, sd) < 1e-5);
+}
+
+TEST_CASE("AutoDiff through the model gives the Jacobian of central differences", "[instantiation]") {
+  const NewtonEuler<AD> mad(Params<double>{}.cast<AD>());
+  const NewtonEuler<double> md;
+  const State x = generic_state();
+  const Input u(630, 605, 612, 640);
+  quadcopter::StateVector<AD> xa;
+  quadcopter::RotorSpeeds<AD> ua;
+  for (int i = 0; i < 12; ++i) xa[i] = AD(x[i], 16, i);
+  for (int j = 0; j < 4; ++j) ua[j] = AD(u[j], 16, 12 + j);
+  const auto fa = mad.derivative(xa, ua);
+  Eigen::Matrix<double, 12, 16> J_ad, J_fd;
+  for (int i = 0; i < 12; ++i) J_ad.row(i) = fa[i].derivatives().transpose();
+  for (int j = 0; j < 16; ++j) {
+    const double h = j < 12 ? 1e-6 : 1e-3;
+    State xp = x, xm = x;
+    Input up = u, um = u;
+    if (j < 12) { xp[j] += h; xm[j] -= h; } else { up[j - 12] += h; um[j - 12] -= h; }
+    J_fd.col(j) = (md.derivative(xp, up) - md.derivative(xm, um)) / (2 * h);
+  }
+  for (int i = 0; i < 12; ++i) CHECK(fa[i].value() == Approx(md.derivative(x, u)[i]).margin(1e-15));
+  CHECK((J_ad - J_fd).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, J_fd.cwiseAbs().maxCoeff()));
+}

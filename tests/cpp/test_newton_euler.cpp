@@ -1,0 +1,145 @@
+#include "test_support.hpp"
+
+using namespace qct;
+using quadcopter::idx::phi;
+using quadcopter::idx::psi;
+using quadcopter::idx::theta;
+
+TEST_CASE("Hover at omega_h = sqrt(m g / 4 k) is an equilibrium", "[newton_euler]") {
+  const NewtonEuler<double> model;
+  for (double yaw : {0.0, 0.8, -2.5}) {
+    const State x = model.hover_state(Eigen::Vector3d(1.0, -2.0, 3.0), yaw);
+    CHECK(model.derivative(x, model.hover_input()).lpNorm<Eigen::Infinity>() < 1e-14);
+  }
+}
+
+TEST_CASE("Free fall with the rotors off: g less linear drag, exact solution", "[newton_euler]") {
+  const NewtonEuler<double> model;
+  const auto& p = model.params();
+  State x = State::Zero();
+  x[quadcopter::idx::vz] = -3.0;
+  const State xd = model.derivative(x, Input::Zero());
+  CHECK(xd[quadcopter::idx::vz] == Approx(-p.g + p.Az * 3.0 / p.m).epsilon(1e-15));
+  // Integrated for 2 s, v_z(t) = -(m g / Az)(1 - e^{-Az t / m}) + v0 e^{-Az t / m}.
+  x.setZero();
+  const double h = 1e-3;
+  for (int i = 0; i < 2000; ++i) x = quadcopter::rk4_step(model, x, Input::Zero(), h);
+  const double tau = p.m / p.Az, t = 2.0;
+  const double vz = -(p.g * tau) * (1 - std::exp(-t / tau));
+  const double z = -(p.g * tau) * (t - tau * (1 - std::exp(-t / tau)));
+  CHECK(x[quadcopter::idx::vz] == Approx(vz).epsilon(1e-11));
+  CHECK(x[quadcopter::idx::z] == Approx(z).epsilon(1e-11));
+  CHECK(x.head<2>().norm() == 0.0);
+  CHECK(x.tail<6>().norm() == 0.0);
+}
+
+TEST_CASE("Single-rotor changes move the vehicle as Luukkonen section 3 describes", "[newton_euler]") {
+  const NewtonEuler<double> model;
+  const double wh = quadcopter::hover_speed(model.params()), d = 20.0;
+  auto fly = [&](const Input& u, double seconds) {
+    State x = model.hover_state();
+    for (int i = 0; i < static_cast<int>(seconds / 1e-3); ++i) x = quadcopter::rk4_step(model, x, u, 1e-3);
+    return x;
+  };
+  SECTION("all rotors up: climb") {
+    const State x = fly(Input::Constant(wh + d), 0.3);
+    CHECK(x[quadcopter::idx::z] > 0.01);
+    CHECK(x.segment<3>(phi).norm() < 1e-12);
+  }
+  SECTION("rotor 4 up, rotor 2 down: positive roll, accelerating towards -y") {
+    const State x = fly(Input(wh, wh - d, wh, wh + d), 0.3);
+    CHECK(x[phi] > 0.05);
+    CHECK(x[quadcopter::idx::vy] < 0);
+    // Only a faint pitch: (w_h +- d)^2 leaves a small yaw torque 2 b d^2 whose r couples through p r.
+    CHECK(std::abs(x[theta]) < 1e-2 * x[phi]);
+    CHECK(std::abs(x[quadcopter::idx::vx]) < 1e-2 * std::abs(x[quadcopter::idx::vy]));
+  }
+  SECTION("rotor 3 up, rotor 1 down: positive pitch, accelerating towards +x") {
+    const State x = fly(Input(wh - d, wh, wh + d, wh), 0.3);
+    CHECK(x[theta] > 0.05);
+    CHECK(x[quadcopter::idx::vx] > 0);
+    CHECK(std::abs(x[phi]) < 1e-2 * x[theta]);
+  }
+  SECTION("rotors 1 and 3 up, 2 and 4 down: positive yaw, no tilt") {
+    const State x = fly(Input(wh + d, wh - d, wh + d, wh - d), 0.3);
+    CHECK(x[psi] > 0.01);
+    CHECK(x.segment<2>(phi).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("Torque-free spin conserves rotational energy and |I w_B| (gyroscopic term off)", "[newton_euler]") {
+  Params<double> p = free_body_params();
+  p.Ixx = 4.0e-3;  // an asymmetric body, so the motion is not trivial
+  p.Iyy = 6.0e-3;
+  const NewtonEuler<double> model(p);
+  const Eigen::Vector3d I(p.Ixx, p.Iyy, p.Izz);
+  State x = State::Zero();
+  x.segment<3>(quadcopter::idx::body_rates) << 0.3, 4.0, 0.2;  // near the unstable intermediate axis
+  const Input u = Input::Constant(300.0);                       // equal speeds: thrust but no torque
+  auto energy = [&](const State& s) { return 0.5 * s.tail<3>().cwiseProduct(I).dot(s.tail<3>()); };
+  auto momentum = [&](const State& s) { return s.tail<3>().cwiseProduct(I).norm(); };
+  const double E0 = energy(x), L0 = momentum(x);
+  double max_dE = 0, max_dL = 0;
+  for (int i = 0; i < 5000; ++i) {  // 5 s at h = 1 ms; the intermediate-axis flip happens inside
+    x = quadcopter::rk4_step(model, x, u, 1e-3);
+    max_dE = std::max(max_dE, std::abs(energy(x) - E0) / E0);
+    max_dL = std::max(max_dL, std::abs(momentum(x) - L0) / L0);
+  }
+  CHECK(max_dE < 1e-9);
+  CHECK(max_dL < 1e-9);
+}
+
+TEST_CASE("With rotor momentum h_B the total |I w_B + h_B| is conserved only with the corrected gyroscopic sign (erratum E2)",
+          "[newton_euler][errata]") {
+  Params<double> p = free_body_params();
+  p.I_M = 3.357e-5;
+  p.Ixx = 4.0e-3;
+  p.Iyy = 6.0e-3;
+  const NewtonEuler<double> model(p);
+  const Eigen::Vector3d I(p.Ixx, p.Iyy, p.Izz);
+  const double spin_sum = 400.0;  // net rotor speed about +z_B [rad/s], torque-free
+  const quadcopter::Wrench<double> zero{0.0, Eigen::Vector3d::Zero()};
+  const Eigen::Vector3d h_B(0, 0, p.I_M * spin_sum);
+
+  // Right-hand side with the printed eq. (11) sign: I w_dot = tau - w x I w + w x h_B.
+  auto printed_rates = [&](const Eigen::Vector3d& w) -> Eigen::Vector3d {
+    return (-w.cross(I.cwiseProduct(w)) + w.cross(h_B)).cwiseQuotient(I);
+  };
+  Eigen::Vector3d w_printed(1.0, -0.6, 0.8);
+  State x = State::Zero();
+  x.tail<3>() = w_printed;
+  auto H = [&](const Eigen::Vector3d& w) { return (I.cwiseProduct(w) + h_B).norm(); };
+  auto E = [&](const Eigen::Vector3d& w) { return 0.5 * w.dot(I.cwiseProduct(w)); };
+  const double H0 = H(w_printed), E0 = E(w_printed);
+  const double h = 1e-3;
+  double drift_ours = 0, drift_printed = 0, drift_E = 0;
+  for (int i = 0; i < 3000; ++i) {
+    // RK4 of our model through the wrench entry point.
+    auto f = [&](const State& s) { return model.derivative_from_wrench(s, zero, spin_sum); };
+    const State k1 = f(x), k2 = f(x + h / 2 * k1), k3 = f(x + h / 2 * k2), k4 = f(x + h * k3);
+    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    const Eigen::Vector3d a1 = printed_rates(w_printed), a2 = printed_rates(w_printed + h / 2 * a1),
+                          a3 = printed_rates(w_printed + h / 2 * a2), a4 = printed_rates(w_printed + h * a3);
+    w_printed += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+    drift_ours = std::max(drift_ours, std::abs(H(x.tail<3>()) - H0) / H0);
+    drift_E = std::max(drift_E, std::abs(E(x.tail<3>()) - E0) / E0);
+    drift_printed = std::max(drift_printed, std::abs(H(w_printed) - H0) / H0);
+  }
+  CHECK(drift_ours < 1e-9);
+  CHECK(drift_E < 1e-9);  // the gyroscopic torque does no work
+  CHECK(drift_printed > 1e-3);
+}
+
+TEST_CASE("derivative_from_wrench equals derivative for the rotor-speed wrench", "[newton_euler]") {
+  const NewtonEuler<double> model;
+  const State x = generic_state();
+  const Input u(610, 590, 640, 625);
+  const State a = model.derivative(x, u);
+  const State b = model.derivative_from_wrench(x, quadcopter::rotor_wrench(model.params(), u),
+                                               quadcopter::rotor_spin_sum(u));
+  CHECK(rel_err(a, b) == 0.0);
+  // Euler-angle rates are W_eta^-1 w_B.
+  CHECK(rel_err(Eigen::Vector3d(a.segment<3>(phi)),
+                Eigen::Vector3d(quadcopter::body_to_euler_rates(Eigen::Vector3d(x.segment<3>(phi))) * x.tail<3>())) <
+        1e-15);
+}

@@ -10,3 +10,4 @@
 #include "integrate/fixed_step.hpp"
 #include "sim/schedule.hpp"
 #include "sim/simulate.hpp"
+#include "sim/scenarios.hpp"

@@ -10,6 +10,7 @@ add_executable(quadcopter_tests
   test_integrate.cpp
   test_simulate.cpp
   test_instantiation.cpp
-  test_alloc.cpp)
+  test_alloc.cpp
+  test_scenarios.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)

@@ -1,0 +1,14 @@
+# Microbenchmarks (Catch2 v2 BENCHMARK). Configure a Release build for meaningful numbers:
+#   cmake -S . -B build-release -G Ninja -DCMAKE_BUILD_TYPE=Release \
+#         -DQUADCOPTER_BUILD_BENCHMARKS=ON -DQUADCOPTER_BUILD_TESTS=OFF
+# or simply run benchmarks/run.sh. No -march=native / -Ofast: the numbers are for the portable
+# x86-64 baseline code generation the library ships with.
+find_package(Catch2 2.13 REQUIRED)
+
+add_executable(quadcopter_bench bench_main.cpp bench_core.cpp)
+target_link_libraries(quadcopter_bench PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
+
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+  message(STATUS "quadcopter_bench: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; "
+                 "benchmark figures will not be representative")
+endif()

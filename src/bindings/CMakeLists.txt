@@ -1,0 +1,14 @@
+# The compiled module quadcopter._core. pybind11 must be >= 2.12 (NumPy 2 support); it comes from
+# PyPI through scikit-build-core's build requirements, never from Debian's 2.10.
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.12 CONFIG REQUIRED)
+
+pybind11_add_module(_core
+  module.cpp
+  bind_params.cpp
+  bind_models.cpp
+  bind_integrate.cpp
+  bind_sim.cpp)
+target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
+target_compile_definitions(_core PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERSION}")
+install(TARGETS _core LIBRARY DESTINATION quadcopter)

@@ -1,0 +1,125 @@
+#include "common.hpp"
+
+namespace qcb {
+
+void bind_models(py::module_& m) {
+  py::list names;
+  for (const char* n : quadcopter::kStateNames) names.append(n);
+  m.attr("STATE_NAMES") = py::tuple(names);
+  m.attr("ROTOR_SPIN") = py::make_tuple(quadcopter::kRotorSpin[0], quadcopter::kRotorSpin[1],
+                                        quadcopter::kRotorSpin[2], quadcopter::kRotorSpin[3]);
+
+  py::class_<Model>(m, "NewtonEuler", R"doc(
+Newton-Euler quadrotor model (Luukkonen 2011, eq. 4, 10, 11, 21).
+
+State ``x`` (12,): position (x, y, z) and velocity (vx, vy, vz) in the world frame (z up) [m, m/s],
+ZYX Euler angles (phi, theta, psi) [rad], body rates (p, q, r) [rad/s]. Input ``omega`` (4,): rotor
+speeds [rad/s]. See ``STATE_NAMES`` and the README for the rotor layout and spin directions.
+
+Parameters
+----------
+params : Params, optional
+    Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
+)doc")
+      .def(py::init<const Params&>(), py::arg("params") = Params{})
+      .def_property_readonly("params", &Model::params, "The model's parameters (a copy).")
+      .def(
+          "derivative",
+          [](const Model& self, const py::object& x, const py::object& omega) {
+            return State(self.derivative(to_state(x), to_rotor_speeds(omega, self.params())));
+          },
+          py::arg("x"), py::arg("omega"), R"doc(
+State derivative ``x_dot = f(x, omega)``.
+
+Parameters
+----------
+x : array_like, shape (12,)
+    State (see ``STATE_NAMES``).
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s], each within [0, params.omega_max].
+
+Returns
+-------
+numpy.ndarray, shape (12,)
+
+Raises
+------
+ValueError
+    On a wrong shape, a non-finite value, a rotor speed out of range or pitch at +-90 deg.
+)doc")
+      .def(
+          "derivative_from_wrench",
+          [](const Model& self, const py::object& x, double thrust, const py::object& tau_B, double spin_sum) {
+            const Vec3 tau = to_vector<3>(tau_B, "tau_B");
+            if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
+            if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
+            return State(self.derivative_from_wrench(to_state(x), quadcopter::Wrench<double>{thrust, tau}, spin_sum));
+          },
+          py::arg("x"), py::arg("thrust"), py::arg("tau_B"), py::arg("spin_sum") = 0.0, R"doc(
+State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
+``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
+)doc")
+      .def(
+          "hover_state",
+          [](const Model& self, const py::object& position, double psi) {
+            return State(self.hover_state(to_vector<3>(position, "position"), psi));
+          },
+          py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
+          "Hover equilibrium state at ``position`` with yaw ``psi``.")
+      .def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
+           "Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].")
+      .def("__repr__", [](const Model& self) {
+        return "NewtonEuler(" + std::string(py::repr(py::cast(self.params()))) + ")";
+      });
+
+  m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
+        py::arg("params") = Params{}, "Rotor speed of hover, sqrt(m g / 4 k) [rad/s].");
+  m.def("mixer_matrix", [](const Params& p) { return Eigen::Matrix4d(quadcopter::mixer_matrix(p)); },
+        py::arg("params") = Params{},
+        "Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).");
+  m.def(
+      "rotor_wrench",
+      [](const Params& p, const py::object& omega) {
+        const auto w = quadcopter::rotor_wrench(p, to_rotor_speeds(omega, p));
+        return py::make_tuple(w.thrust, Vec3(w.tau_B));
+      },
+      py::arg("params"), py::arg("omega"),
+      "Thrust T [N] and body torques tau_B (3,) [N m] from rotor speeds omega (4,) [rad/s], eq. (6)-(8).");
+  m.def(
+      "squared_rotor_speeds",
+      [](const Params& p, double thrust, const py::object& tau_B) {
+        return Input(quadcopter::squared_rotor_speeds(p, thrust, to_vector<3>(tau_B, "tau_B")));
+      },
+      py::arg("params"), py::arg("thrust"), py::arg("tau_B"),
+      "Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.");
+  m.def(
+      "rotor_speeds",
+      [](const Params& p, double thrust, const py::object& tau_B) {
+        if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
+        return Input(quadcopter::rotor_speeds(p, thrust, to_vector<3>(tau_B, "tau_B")));
+      },
+      py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
+Rotor speeds [rad/s] realising thrust [N] and body torques tau_B (3,) [N m], eq. (24) corrected.
+
+Raises
+------
+ValueError
+    If the request is infeasible (a squared speed < 0 or a speed above omega_max); the message
+    names the rotor.
+)doc");
+
+  m.def("rotation_WB", [](const py::object& eta) { return Eigen::Matrix3d(quadcopter::rotation_WB(to_vector<3>(eta, "eta"))); },
+        py::arg("eta"), "R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (3): maps body vectors to the world frame.");
+  m.def("euler_rates_to_body",
+        [](const py::object& eta) { return Eigen::Matrix3d(quadcopter::euler_rates_to_body(to_vector<3>(eta, "eta"))); },
+        py::arg("eta"), "W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.");
+  m.def("body_to_euler_rates",
+        [](const py::object& eta) {
+          const Vec3 e = to_vector<3>(eta, "eta");
+          if (quadcopter::is_euler_singular(e[1])) throw py::value_error("eta: theta at the ZYX singularity");
+          return Eigen::Matrix3d(quadcopter::body_to_euler_rates(e));
+        },
+        py::arg("eta"), "W_eta^-1 of eq. (4): Euler-angle rates = W_eta^-1 @ body rates.");
+}
+
+}  // namespace qcb

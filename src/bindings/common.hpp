@@ -1,0 +1,124 @@
+#pragma once
+// Conversions shared by every bind_<area>.cpp: NumPy in with shape and finiteness checks that raise
+// ValueError with a clear message, NumPy out without copies.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <quadcopter/quadcopter.hpp>
+
+namespace qcb {
+namespace py = pybind11;
+
+using Params = quadcopter::Params<double>;
+using Model = quadcopter::NewtonEuler<double>;
+using State = quadcopter::StateVector<double>;
+using Input = quadcopter::RotorSpeeds<double>;
+using Vec3 = quadcopter::Vector3<double>;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+inline std::string shape_of(const py::array& a) {
+  std::ostringstream os;
+  os << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) os << a.shape(i) << (a.ndim() == 1 ? "," : (i + 1 < a.ndim() ? ", " : ""));
+  os << ")";
+  return os.str();
+}
+
+/// Any array-like of floats as a double array; ValueError when it is not numeric.
+inline DoubleArray as_double_array(const py::handle& obj, const char* name) {
+  DoubleArray a = DoubleArray::ensure(obj);
+  if (!a) {
+    PyErr_Clear();
+    throw py::value_error(std::string(name) + " must be an array of numbers, got " +
+                          std::string(py::str(py::type::of(obj).attr("__name__"))));
+  }
+  return a;
+}
+
+inline void require_finite(const double* data, py::ssize_t n, const char* name) {
+  for (py::ssize_t i = 0; i < n; ++i)
+    if (!std::isfinite(data[i])) {
+      std::ostringstream os;
+      os << name << " must be finite, but entry " << i << " is " << data[i];
+      throw py::value_error(os.str());
+    }
+}
+
+/// A fixed-size vector of length N from any array-like of shape (N,), finite.
+template <int N>
+Eigen::Matrix<double, N, 1> to_vector(const py::handle& obj, const char* name) {
+  const DoubleArray a = as_double_array(obj, name);
+  if (a.ndim() != 1 || a.shape(0) != N) {
+    std::ostringstream os;
+    os << name << " must have shape (" << N << ",), got " << shape_of(a);
+    throw py::value_error(os.str());
+  }
+  require_finite(a.data(), N, name);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
+}
+
+/// A state vector, finite and away from the ZYX singularity.
+inline State to_state(const py::handle& obj, const char* name = "x") {
+  State x = to_vector<12>(obj, name);
+  if (quadcopter::is_euler_singular(x[quadcopter::idx::theta])) {
+    std::ostringstream os;
+    os << name << ": pitch theta = " << x[quadcopter::idx::theta]
+       << " rad is at the ZYX Euler-angle singularity (cos(theta) = 0); the model is undefined there";
+    throw py::value_error(os.str());
+  }
+  return x;
+}
+
+/// Rotor speeds, finite and within [0, omega_max].
+inline Input to_rotor_speeds(const py::handle& obj, const Params& p, const char* name = "omega") {
+  const Input w = to_vector<4>(obj, name);
+  for (int i = 0; i < 4; ++i)
+    if (!(w[i] >= 0.0 && w[i] <= p.omega_max)) {
+      std::ostringstream os;
+      os << name << ": rotor " << (i + 1) << " speed " << w[i] << " rad/s is outside [0, " << p.omega_max
+         << "] (Params.omega_max)";
+      throw py::value_error(os.str());
+    }
+  return w;
+}
+
+inline double to_positive(double h, const char* name) {
+  if (!(std::isfinite(h) && h > 0.0)) {
+    std::ostringstream os;
+    os << name << " = " << h << " must be finite and > 0";
+    throw py::value_error(os.str());
+  }
+  return h;
+}
+
+/// Moves an Eigen matrix to the heap and hands it to NumPy without a copy.
+template <class Matrix>
+py::array to_numpy(Matrix&& m) {
+  using M = std::decay_t<Matrix>;
+  auto* heap = new M(std::forward<Matrix>(m));
+  py::capsule owner(heap, [](void* p) { delete static_cast<M*>(p); });
+  using Scalar = typename M::Scalar;
+  if constexpr (M::ColsAtCompileTime == 1) {
+    return py::array_t<Scalar>({heap->rows()}, {static_cast<py::ssize_t>(sizeof(Scalar))}, heap->data(), owner);
+  } else {
+    static_assert(M::IsRowMajor, "to_numpy expects row-major matrices");
+    return py::array_t<Scalar>({heap->rows(), heap->cols()},
+                               {static_cast<py::ssize_t>(sizeof(Scalar) * heap->cols()),
+                                static_cast<py::ssize_t>(sizeof(Scalar))},
+                               heap->data(), owner);
+  }
+}
+
+void bind_params(py::module_& m);
+void bind_models(py::module_& m);
+void bind_integrate(py::module_& m);
+void bind_sim(py::module_& m);
+
+}  // namespace qcb

@@ -1,0 +1,11 @@
+// quadcopter._core: the compiled half of the Python package. One bind_<area>.cpp per area.
+#include "common.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "Compiled core of the quadcopter dynamics engine (C++ / Eigen, bound with pybind11).";
+  m.attr("__version__") = QUADCOPTER_VERSION_INFO;
+  qcb::bind_params(m);
+  qcb::bind_models(m);
+  qcb::bind_integrate(m);
+  qcb::bind_sim(m);
+}

@@ -6,7 +6,9 @@
 // is the next input, so nothing can be hoisted or dead-code-eliminated and the figure is the
 // latency of one evaluation (sample time / 1000). Each sample restarts from the same state x0, so
 // every sample follows the same 1 s trajectory (h = 1 ms) and the templated code and the baseline
-// do bit-for-bit the same arithmetic (checked by the TEST_CASEs below).
+// do bit-for-bit the same arithmetic (checked by the TEST_CASEs below). Each lambda returns the sum
+// of ALL final state components: (phi, theta, p, q, r) is a closed subsystem, so returning a single
+// angle would let the optimiser drop the psi/velocity/position arithmetic (and one sincos per call).
 //
 //   derivative chains: x_{n+1} = x0 + eps f(x_n, u)   (one 12-wide axpy on top of f)
 //   integrator chains: x_{n+1} = step(x_n, u, h)
@@ -15,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <quadcopter/quadcopter.hpp>
 
@@ -192,12 +195,12 @@ TEST_CASE("Newton-Euler hot path", "[benchmark]") {
   BENCHMARK("NewtonEuler<double>::derivative x1000") {
     StateD x = x0d;
     for (int n = 0; n < kChain; ++n) x = x0d + epsd * model_d.derivative(x, ud);
-    return x[quadcopter::idx::phi];
+    return x.sum();
   };
   BENCHMARK("NewtonEuler<float>::derivative x1000") {
     StateF x = x0f;
     for (int n = 0; n < kChain; ++n) x = x0f + epsf * model_f.derivative(x, uf);
-    return x[quadcopter::idx::phi];
+    return x.sum();
   };
   BENCHMARK("baseline_derivative x1000") {
     double x[12], xd[12];
@@ -206,29 +209,29 @@ TEST_CASE("Newton-Euler hot path", "[benchmark]") {
       baseline_derivative(x, bu, xd);
       for (int i = 0; i < 12; ++i) x[i] = b0[i] + epsd * xd[i];
     }
-    return x[6];
+    return std::accumulate(x, x + 12, 0.0);
   };
 
   // ---- integrators: x_{n+1} = step(x_n, u, h) ----
   BENCHMARK("rk4_step<double> x1000") {
     StateD x = x0d;
     for (int n = 0; n < kChain; ++n) x = quadcopter::rk4_step(model_d, x, ud, hd);
-    return x[quadcopter::idx::phi];
+    return x.sum();
   };
   BENCHMARK("rk4_step<float> x1000") {
     StateF x = x0f;
     for (int n = 0; n < kChain; ++n) x = quadcopter::rk4_step(model_f, x, uf, hf);
-    return x[quadcopter::idx::phi];
+    return x.sum();
   };
   BENCHMARK("baseline_rk4_step x1000") {
     double x[12];
     std::copy(b0, b0 + 12, x);
     for (int n = 0; n < kChain; ++n) baseline_rk4_step(x, bu, hd, x);
-    return x[6];
+    return std::accumulate(x, x + 12, 0.0);
   };
   BENCHMARK("euler_step<double> x1000") {
     StateD x = x0d;
     for (int n = 0; n < kChain; ++n) x = quadcopter::euler_step(model_d, x, ud, hd);
-    return x[quadcopter::idx::phi];
+    return x.sum();
   };
 }

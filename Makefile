@@ -1,0 +1,66 @@
+# quadcopter: the two commands a newcomer needs are `make demo` and `make test`.
+# Every target installs what is missing first (Debian packages, a local .venv) and is incremental.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+BUILD := build
+OUT ?= out
+JOBS ?= 2
+CMAKE_FLAGS ?=
+
+.PHONY: all demo test test-cpp test-python test-install python bench stubs deps system-deps clean
+
+all: test
+
+## demo: run the papers' scenarios, write CSVs and figures under $(OUT)/, print the claims table
+demo: python
+	$(PY) -m quadcopter demo --out $(OUT)
+
+## test: every C++ test (ctest), the install test (examples/ against the installed package), every Python test
+test: test-cpp test-install test-python
+
+deps: system-deps $(VENV)/.deps-stamp
+
+system-deps:
+	@tools/install-system-deps.sh
+
+$(VENV)/.deps-stamp: requirements-dev.txt | system-deps
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -r requirements-dev.txt
+	@touch $@
+
+$(BUILD)/build.ninja: CMakeLists.txt | system-deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+
+test-cpp: $(BUILD)/build.ninja
+	cmake --build $(BUILD) -j$(JOBS)
+	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+## test-install: install the headers and CMake package, then build and run examples/cpp against it
+test-install: $(BUILD)/build.ninja
+	cmake --install $(BUILD) --prefix $(BUILD)/install > /dev/null
+	cmake -S examples/cpp -B $(BUILD)/example -G Ninja -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_PREFIX_PATH=$(abspath $(BUILD)/install) > /dev/null
+	cmake --build $(BUILD)/example -j$(JOBS)
+	$(BUILD)/example/hover_example
+
+## python: build the extension and install the package into .venv (incremental)
+python: deps
+	$(PY) -m pip install -q --no-build-isolation --no-deps .
+
+test-python: python
+	$(PY) -m pytest -q tests/python
+
+## bench: Release microbenchmarks (C++); see benchmarks/README.md
+bench: deps
+	benchmarks/run.sh
+
+## stubs: regenerate python/quadcopter/_core.pyi from the compiled module
+stubs: python
+	$(VENV)/bin/pybind11-stubgen quadcopter._core -o $(BUILD)/stubs
+	cp $(BUILD)/stubs/quadcopter/_core.pyi python/quadcopter/_core.pyi
+
+clean:
+	rm -rf $(BUILD) build-release $(OUT)

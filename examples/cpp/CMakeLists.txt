@@ -1,0 +1,8 @@
+# A consumer of the installed package: find_package + the exported target, nothing else.
+cmake_minimum_required(VERSION 3.16)
+project(quadcopter_example LANGUAGES CXX)
+
+find_package(quadcopter 0.1 REQUIRED)
+
+add_executable(hover_example hover_example.cpp)
+target_link_libraries(hover_example PRIVATE quadcopter::quadcopter)

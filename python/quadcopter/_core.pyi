@@ -1,0 +1,311 @@
+"""
+Compiled core of the quadcopter dynamics engine (C++ / Eigen, bound with pybind11).
+"""
+from __future__ import annotations
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'body_to_euler_rates', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'luukkonen_open_loop_schedule', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds']
+class Params:
+    """
+    Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
+    
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    g : float
+        Gravitational acceleration [m/s^2]; 0 turns gravity off.
+    l : float
+        Arm length, rotor hub to centre of mass [m].
+    k : float
+        Lift constant, f_i = k w_i^2 [N s^2/rad^2].
+    b : float
+        Rotor drag-torque constant, tau_i = b w_i^2 [N m s^2/rad^2].
+    I_M : float
+        Rotor moment of inertia about its axis [kg m^2]; 0 turns the gyroscopic term off.
+    Ixx, Iyy, Izz : float
+        Principal moments of inertia of the body [kg m^2].
+    Ax, Ay, Az : float
+        Linear drag coefficients along the world axes [kg/s], eq. (21).
+    omega_max : float
+        Rotor speed limit [rad/s]; +inf (the default) means unbounded.
+    
+    Raises
+    ------
+    ValueError
+        If a value is not physical (checked on construction and by ``validate()``).
+    """
+    __hash__: typing.ClassVar[None] = None
+    def __copy__(self) -> Params:
+        ...
+    def __deepcopy__(self, memo: dict) -> Params:
+        ...
+    def __eq__(self, other: Params) -> bool:
+        ...
+    def __getstate__(self) -> tuple[float, float, float, float, float, float, float, float, float, float, float, float, float]:
+        ...
+    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def to_dict(self) -> dict:
+        """
+        All fields as a dict (name -> value in SI units).
+        """
+    def validate(self) -> None:
+        """
+        Raise ValueError naming the first non-physical field.
+        """
+    @property
+    def Ax(self) -> float:
+        """
+        Linear drag coefficient along x_W [kg/s].
+        """
+    @Ax.setter
+    def Ax(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ay(self) -> float:
+        """
+        Linear drag coefficient along y_W [kg/s].
+        """
+    @Ay.setter
+    def Ay(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Az(self) -> float:
+        """
+        Linear drag coefficient along z_W [kg/s].
+        """
+    @Az.setter
+    def Az(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def I_M(self) -> float:
+        """
+        Rotor moment of inertia [kg m^2].
+        """
+    @I_M.setter
+    def I_M(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ixx(self) -> float:
+        """
+        Body inertia about x_B [kg m^2].
+        """
+    @Ixx.setter
+    def Ixx(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Iyy(self) -> float:
+        """
+        Body inertia about y_B [kg m^2].
+        """
+    @Iyy.setter
+    def Iyy(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Izz(self) -> float:
+        """
+        Body inertia about z_B [kg m^2].
+        """
+    @Izz.setter
+    def Izz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def b(self) -> float:
+        """
+        Rotor drag-torque constant [N m s^2/rad^2].
+        """
+    @b.setter
+    def b(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def g(self) -> float:
+        """
+        Gravitational acceleration [m/s^2].
+        """
+    @g.setter
+    def g(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k(self) -> float:
+        """
+        Lift constant [N s^2/rad^2].
+        """
+    @k.setter
+    def k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def l(self) -> float:
+        """
+        Arm length [m].
+        """
+    @l.setter
+    def l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def m(self) -> float:
+        """
+        Mass [kg].
+        """
+    @m.setter
+    def m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def omega_max(self) -> float:
+        """
+        Rotor speed limit [rad/s].
+        """
+    @omega_max.setter
+    def omega_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class NewtonEuler:
+    """
+    Newton-Euler quadrotor model (Luukkonen 2011, eq. 4, 10, 11, 21).
+    
+    State ``x`` (12,): position (x, y, z) and velocity (vx, vy, vz) in the world frame (z up) [m, m/s],
+    ZYX Euler angles (phi, theta, psi) [rad], body rates (p, q, r) [rad/s]. Input ``omega`` (4,): rotor
+    speeds [rad/s]. See ``STATE_NAMES`` and the README for the rotor layout and spin directions.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
+    """
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range or pitch at +-90 deg.
+        """
+    def derivative_from_wrench(self, x: typing.Any, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
+        ``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        Hover equilibrium state at ``position`` with yaw ``psi``.
+        """
+    @property
+    def params(self) -> Params:
+        """
+        The model's parameters (a copy).
+        """
+class Schedule:
+    """
+    Piecewise-constant rotor speeds: ``speeds[i]`` applies on ``[times[i], times[i+1])`` and the last
+    row from ``times[-1]`` on (the first row also before ``times[0]``).
+    
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        Breakpoints [s], strictly increasing.
+    speeds : array_like, shape (n, 4)
+        Rotor speeds [rad/s], finite and >= 0.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds in force at time t.
+        """
+    def __init__(self, times: typing.Any, speeds: typing.Any) -> None:
+        ...
+    @property
+    def speeds(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        Rotor speeds (n, 4) [rad/s].
+        """
+    @property
+    def times(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Breakpoints [s].
+        """
+def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple:
+    """
+    Low-level fixed-step simulation; use quadcopter.simulate, which wraps the result.
+    """
+def body_to_euler_rates(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    W_eta^-1 of eq. (4): Euler-angle rates = W_eta^-1 @ body rates.
+    """
+def euler_rates_to_body(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.
+    """
+def euler_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+def hover_speed(params: Params = ...) -> float:
+    """
+    Rotor speed of hover, sqrt(m g / 4 k) [rad/s].
+    """
+def luukkonen_open_loop_schedule(params: Params = ..., *, climb: typing.SupportsFloat | typing.SupportsIndex = 53.0, roll: typing.SupportsFloat | typing.SupportsIndex = 20.5, pitch: typing.SupportsFloat | typing.SupportsIndex = 20.0, yaw: typing.SupportsFloat | typing.SupportsIndex = 47.0) -> Schedule:
+    """
+    Rotor-speed schedule of Luukkonen (2011) section 3: eight 0.25 s phases around hover (climb and stop,
+    roll and stop, pitch and stop, yaw and stop), then hover. The steps [rad/s] are this engine's choice
+    (the paper prints none), tuned to its reported outcomes.
+    """
+def mixer_matrix(params: Params = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+    """
+    Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).
+    """
+def rk4_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (12,)
+    """
+def rotation_WB(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (3): maps body vectors to the world frame.
+    """
+def rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    Rotor speeds [rad/s] realising thrust [N] and body torques tau_B (3,) [N m], eq. (24) corrected.
+    
+    Raises
+    ------
+    ValueError
+        If the request is infeasible (a squared speed < 0 or a speed above omega_max); the message
+        names the rotor.
+    """
+def rotor_wrench(params: Params, omega: typing.Any) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+    """
+    Thrust T [N] and body torques tau_B (3,) [N m] from rotor speeds omega (4,) [rad/s], eq. (6)-(8).
+    """
+def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    """
+    Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.
+    """
+ROTOR_SPIN: tuple = (-1, 1, -1, 1)
+STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+__version__: str = '0.1.0'

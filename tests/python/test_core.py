@@ -1,0 +1,147 @@
+"""Params, the Newton-Euler derivative, rotor maps and single steps, against an independent NumPy model."""
+import copy
+import pickle
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import quadcopter as qc
+
+
+def reference_derivative(p, x, w):
+    """Luukkonen eq. (4), (10), (11), (21) written independently with SciPy's rotations."""
+    eta, nu = x[6:9], x[9:12]
+    R = Rotation.from_euler("ZYX", eta[::-1]).as_matrix()  # intrinsic yaw-pitch-roll = R_WB
+    w2 = w**2
+    T = p.k * w2.sum()
+    tau = np.array([p.l * p.k * (w2[3] - w2[1]), p.l * p.k * (w2[2] - w2[0]), p.b * (w2[0] - w2[1] + w2[2] - w2[3])])
+    acc = -np.array([0, 0, p.g]) + R @ np.array([0, 0, T]) / p.m - np.array([p.Ax, p.Ay, p.Az]) * x[3:6] / p.m
+    phi, th = eta[0], eta[1]
+    Winv = np.array([[1, np.sin(phi) * np.tan(th), np.cos(phi) * np.tan(th)],
+                     [0, np.cos(phi), -np.sin(phi)],
+                     [0, np.sin(phi) / np.cos(th), np.cos(phi) / np.cos(th)]])
+    I = np.array([p.Ixx, p.Iyy, p.Izz])
+    h_B = np.array([0, 0, p.I_M * np.dot(qc.ROTOR_SPIN, w)])  # rotor angular momentum, body frame
+    nudot = (tau - np.cross(nu, I * nu) - np.cross(nu, h_B)) / I
+    return np.concatenate([x[3:6], acc, Winv @ nu, nudot])
+
+
+def test_state_names_and_spins():
+    assert qc.STATE_NAMES == ("x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "p", "q", "r")
+    assert qc.ROTOR_SPIN == (-1, 1, -1, 1)
+
+
+def test_params_defaults_kwargs_and_validation():
+    p = qc.Params()
+    assert (p.m, p.g, p.l, p.k, p.b, p.I_M) == (0.468, 9.81, 0.225, 2.980e-6, 1.140e-7, 3.357e-5)
+    assert (p.Ixx, p.Iyy, p.Izz, p.Ax, p.Ay, p.Az) == (4.856e-3, 4.856e-3, 8.801e-3, 0.25, 0.25, 0.25)
+    assert np.isinf(p.omega_max)
+    q = qc.Params(m=0.5, omega_max=900.0)
+    assert q.m == 0.5 and q.omega_max == 900.0 and q.k == p.k
+    with pytest.raises(ValueError, match=r"m \[kg\]"):
+        qc.Params(m=-1.0)
+    with pytest.raises(ValueError, match="triangle"):
+        qc.Params(Izz=1.0)
+    with pytest.raises(TypeError):
+        qc.Params(0.5)  # keyword-only, so a positional value cannot land in the wrong field
+    p.Ixx = float("nan")
+    with pytest.raises(ValueError, match="Ixx"):
+        p.validate()
+    with pytest.raises(ValueError, match="Ixx"):
+        qc.NewtonEuler(p)
+    r = qc.Params(b=2e-7)
+    assert pickle.loads(pickle.dumps(r)) == r
+    assert copy.deepcopy(r) == r and copy.deepcopy(r) is not r
+    assert r.to_dict()["b"] == 2e-7
+    assert "Params(m=0.468" in repr(qc.Params())
+
+
+def test_derivative_matches_independent_numpy_model(model, generic_state):
+    p = model.params
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        x = generic_state + rng.normal(scale=0.5, size=12)
+        w = rng.uniform(400, 800, size=4)
+        np.testing.assert_allclose(model.derivative(x, w), reference_derivative(p, x, w), rtol=1e-12, atol=1e-12)
+
+
+def test_derivative_accepts_lists_and_returns_arrays(model):
+    xd = model.derivative([0.0] * 12, [620.0] * 4)
+    assert isinstance(xd, np.ndarray) and xd.shape == (12,) and xd.dtype == np.float64
+
+
+def test_hover_is_equilibrium_and_free_fall(model):
+    for psi in (0.0, 1.0):
+        x = model.hover_state([1.0, 2.0, 3.0], psi)
+        np.testing.assert_allclose(model.derivative(x, model.hover_input()), 0.0, atol=1e-13)
+    assert model.hover_input()[0] == pytest.approx(np.sqrt(0.468 * 9.81 / (4 * 2.98e-6)))
+    x = np.zeros(12)
+    x[5] = -2.0
+    assert model.derivative(x, np.zeros(4))[5] == pytest.approx(-9.81 + 0.25 * 2.0 / 0.468)
+
+
+def test_rotor_maps_are_inverse():
+    p = qc.Params()
+    w = np.array([600.0, 640.0, 585.0, 655.0])
+    T, tau = qc.rotor_wrench(p, w)
+    np.testing.assert_allclose(qc.rotor_speeds(p, T, tau), w, rtol=1e-13)
+    np.testing.assert_allclose(qc.mixer_matrix(p) @ w**2, np.concatenate([[T], tau]), rtol=1e-13)
+    np.testing.assert_allclose(qc.squared_rotor_speeds(p, T, tau), w**2, rtol=1e-13)
+    with pytest.raises(ValueError, match="rotor 2"):
+        qc.rotor_speeds(p, 1.0, [0.5, 0.0, 0.0])
+    assert qc.hover_speed(p) == pytest.approx(620.6, abs=0.1)
+
+
+def test_rotation_helpers(generic_state):
+    eta = generic_state[6:9]
+    R = qc.rotation_WB(eta)
+    np.testing.assert_allclose(R, Rotation.from_euler("ZYX", eta[::-1]).as_matrix(), atol=1e-14)
+    np.testing.assert_allclose(qc.euler_rates_to_body(eta) @ qc.body_to_euler_rates(eta), np.eye(3), atol=1e-14)
+
+
+def test_steps_and_convergence_order(model, generic_state):
+    w = np.array([630.0, 605.0, 612.0, 640.0])
+
+    def fly(step, h):
+        x = generic_state.copy()
+        for _ in range(int(round(0.5 / h))):
+            x = step(model, x, w, h)
+        return x
+
+    ref = fly(qc.rk4_step, 0.5 / 1024)
+    e = [np.linalg.norm(fly(qc.rk4_step, h) - ref) for h in (0.02, 0.01, 0.005)]
+    orders = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    np.testing.assert_allclose(orders, 4.0, atol=0.15)
+    e = [np.linalg.norm(fly(qc.euler_step, h) - ref) for h in (0.002, 0.001, 0.0005)]
+    orders = np.log2(np.array(e[:-1]) / np.array(e[1:]))
+    np.testing.assert_allclose(orders, 1.0, atol=0.05)
+
+
+@pytest.mark.parametrize(
+    "x, omega, match",
+    [
+        (np.zeros(11), np.zeros(4), r"x must have shape \(12,\), got \(11,\)"),
+        (np.zeros((12, 1)), np.zeros(4), r"x must have shape \(12,\), got \(12, 1\)"),
+        (np.zeros(12), np.zeros(3), r"omega must have shape \(4,\)"),
+        (np.full(12, np.nan), np.zeros(4), "x must be finite"),
+        (np.zeros(12), [np.inf, 0, 0, 0], "omega must be finite"),
+        (np.zeros(12), [-1.0, 0, 0, 0], "rotor 1 speed -1"),
+        ("abc", np.zeros(4), "x must be an array of numbers"),
+        (np.array([0, 0, 0, 0, 0, 0, 0, np.pi / 2, 0, 0, 0, 0]), np.zeros(4), "singularity"),
+    ],
+)
+def test_bad_inputs_raise_value_error(model, x, omega, match):
+    with pytest.raises(ValueError, match=match):
+        model.derivative(x, omega)
+
+
+def test_bad_steps_raise(model):
+    for h in (0.0, -1e-3, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="h = "):
+            qc.rk4_step(model, np.zeros(12), np.zeros(4), h)
+    with pytest.raises(ValueError):
+        qc.euler_step(model, np.zeros(5), np.zeros(4), 1e-3)
+    limited = qc.NewtonEuler(qc.Params(omega_max=700.0))
+    with pytest.raises(ValueError, match="omega_max"):
+        limited.derivative(np.zeros(12), [710.0, 0, 0, 0])

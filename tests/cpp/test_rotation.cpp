@@ -83,3 +83,36 @@ TEST_CASE("W_eta is singular exactly at theta = +-90 deg (erratum E5)", "[rotati
           Approx(std::cos(0.7)));
   }
 }
+
+TEST_CASE("J = W^T I W matches the printed eq. (16); the energy of eq. (17) needs eta_dot, not eta_ddot (erratum E6)",
+          "[rotation][errata]") {
+  const double Ixx = 4.0e-3, Iyy = 6.0e-3, Izz = 8.8e-3;
+  const Vector3<double> eta(0.4, -0.3, 1.0), eta_dot(0.7, -1.1, 0.5), eta_ddot(3.0, 2.0, -4.0);
+  const Matrix3<double> W = quadcopter::euler_rates_to_body(eta);
+  const Matrix3<double> J = W.transpose() * Eigen::Vector3d(Ixx, Iyy, Izz).asDiagonal() * W;
+  const double sp = std::sin(eta[0]), cp = std::cos(eta[0]), st = std::sin(eta[1]), ct = std::cos(eta[1]);
+  Matrix3<double> printed;
+  printed << Ixx, 0, -Ixx * st,
+      0, Iyy * cp * cp + Izz * sp * sp, (Iyy - Izz) * cp * sp * ct,
+      -Ixx * st, (Iyy - Izz) * cp * sp * ct, Ixx * st * st + Iyy * sp * sp * ct * ct + Izz * cp * cp * ct * ct;
+  CHECK((J - printed).norm() < 1e-15);
+  const Vector3<double> w_B = W * eta_dot;
+  const double E_rot = 0.5 * w_B.dot(Eigen::Vector3d(Ixx, Iyy, Izz).cwiseProduct(w_B));
+  CHECK(0.5 * eta_dot.dot(J * eta_dot) == Approx(E_rot).epsilon(1e-14));
+  CHECK(std::abs(0.5 * eta_ddot.dot(J * eta_ddot) - E_rot) > 0.1 * E_rot);
+}
+
+TEST_CASE("The roll command of eq. (26) needs the norm of d, not its square (erratum E7)", "[rotation][errata]") {
+  // Thrust must point along d = (dx, dy, dz + g): R_WB(phi, theta, psi) e3 = d / |d|.
+  const double g = 9.81, psi = 0.6;
+  const Vector3<double> d(1.3, -2.1, 0.8 + g);
+  auto thrust_dir = [&](double phi) {
+    const double theta = std::atan((d[0] * std::cos(psi) + d[1] * std::sin(psi)) / d[2]);
+    return Vector3<double>(quadcopter::rotation_WB(Vector3<double>(phi, theta, psi)).col(2));
+  };
+  const double num = d[0] * std::sin(psi) - d[1] * std::cos(psi);
+  const double phi_fixed = std::asin(num / d.norm());
+  const double phi_printed = std::asin(num / d.squaredNorm());
+  CHECK((thrust_dir(phi_fixed) - d.normalized()).norm() < 1e-14);
+  CHECK((thrust_dir(phi_printed) - d.normalized()).norm() > 0.1);
+}

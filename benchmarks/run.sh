@@ -3,12 +3,13 @@
 # run them and print ns per derivative / per integrator step with the templated/baseline ratios.
 #
 #   benchmarks/run.sh                 # from anywhere; builds into <repo>/build-release
+#   RUNS=1 benchmarks/run.sh          # one pass instead of three
 #   benchmarks/run.sh --benchmark-samples 100   # extra arguments go to quadcopter_bench
 #
 # Each Catch2 benchmark times a dependent chain of 1000 evaluations per sample; the per-step figure
-# is the sample mean / 1000. The raw Catch2 XML report is kept in build-release/bench.xml.
-# The figures are latencies on a shared machine: run it with nothing else busy (see the load
-# average printed first) and expect a few per cent of run-to-run noise.
+# is the sample mean / 1000. The binary is run RUNS times (default 3, ~6 s each) and the table
+# shows, per benchmark, the lowest of the RUNS means (other processes only ever add time; the
+# spread across runs is printed too). Raw Catch2 XML reports: build-release/bench-<i>.xml.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,29 +24,39 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DQUADCOPTER_BUILD_BENCHMARKS=ON -DQUADCOPTER_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" --target quadcopter_bench -j "$jobs"
 
-xml="$build/bench.xml"
-echo "== run quadcopter_bench (50 samples per benchmark)"
+runs="${RUNS:-3}"
 status=0
-"$build/benchmarks/quadcopter_bench" --benchmark-samples 50 --benchmark-resamples 10000 \
-  -r xml -o "$xml" "$@" || status=$?
+xmls=()
+for ((i = 1; i <= runs; ++i)); do
+  xml="$build/bench-$i.xml"
+  echo "== run $i/$runs: quadcopter_bench --benchmark-samples 50"
+  "$build/benchmarks/quadcopter_bench" --benchmark-samples 50 --benchmark-resamples 10000 \
+    -r xml -o "$xml" "$@" || status=$?
+  xmls+=("$xml")
+done
 
-python3 - "$xml" <<'PY'
+python3 - "${xmls[@]}" <<'PY'
 import sys
 import xml.etree.ElementTree as ET
 
 CHAIN = 1000  # evaluations per benchmark sample (kChain in bench_core.cpp)
-root = ET.parse(sys.argv[1]).getroot()
 
-res = {}
-for b in root.iter("BenchmarkResults"):
-    mean = float(b.find("mean").get("value")) / CHAIN  # Catch2 reports nanoseconds per sample
-    sd = float(b.find("standardDeviation").get("value")) / CHAIN
-    res[b.get("name")] = (mean, sd)
-
-failed = [tc.get("name") for tc in root.iter("TestCase")
-          if tc.find("OverallResult") is not None and tc.find("OverallResult").get("success") != "true"]
+runs = {}  # name -> list of (mean, sd) per run, ns per evaluation
+failed = set()
+for path in sys.argv[1:]:
+    root = ET.parse(path).getroot()
+    for b in root.iter("BenchmarkResults"):
+        mean = float(b.find("mean").get("value")) / CHAIN  # Catch2 reports nanoseconds per sample
+        sd = float(b.find("standardDeviation").get("value")) / CHAIN
+        runs.setdefault(b.get("name"), []).append((mean, sd))
+    for tc in root.iter("TestCase"):
+        r = tc.find("OverallResult")
+        if r is not None and r.get("success") != "true":
+            failed.add(tc.get("name"))
 if failed:
-    print("FAILED test cases:", ", ".join(failed))
+    print("FAILED test cases:", ", ".join(sorted(failed)))
+
+res = {name: min(v) for name, v in runs.items()}  # the run with the lowest mean
 
 def cell(name):
     if name not in res:
@@ -60,7 +71,8 @@ rows = [
     ("euler_step", "euler_step<double> x1000", None, None),
 ]
 print()
-print(f"ns per evaluation (mean ± sd over samples of {CHAIN})")
+print(f"ns per evaluation: lowest of {len(sys.argv) - 1} run means, ± sd of that run's samples "
+      f"(each sample = {CHAIN} chained evaluations)")
 print(f"{'':12s} {'double':>14s} {'float':>14s} {'baseline':>14s}")
 for label, d, f, b in rows:
     print(f"{label:12s} {cell(d):>14s} {cell(f) if f else '':>14s} {cell(b) if b else '':>14s}")
@@ -79,6 +91,12 @@ print(f"rk4_step<double> / derivative<double>     = "
       f"{ratio('rk4_step<double> x1000', 'NewtonEuler<double>::derivative x1000'):.2f}  (4 stages)")
 print(f"rk4_step<float> / rk4_step<double>        = "
       f"{ratio('rk4_step<float> x1000', 'rk4_step<double> x1000'):.3f}")
+if len(sys.argv) > 2:
+    print()
+    print("run-to-run spread of the means (max/min - 1):")
+    for name, v in runs.items():
+        ms = [m for m, _ in v]
+        print(f"  {name:40s} {100 * (max(ms) / min(ms) - 1):5.1f} %")
 PY
 
 exit "$status"

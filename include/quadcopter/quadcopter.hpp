@@ -11,3 +11,4 @@
 #include "sim/schedule.hpp"
 #include "sim/simulate.hpp"
 #include "sim/scenarios.hpp"
+#include "analysis/linearize.hpp"

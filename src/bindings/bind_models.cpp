@@ -1,4 +1,4 @@
-#include "common.hpp"
+#include "bind_model.hpp"
 
 namespace qcb {
 
@@ -9,7 +9,7 @@ void bind_models(py::module_& m) {
   m.attr("ROTOR_SPIN") = py::make_tuple(quadcopter::kRotorSpin[0], quadcopter::kRotorSpin[1],
                                         quadcopter::kRotorSpin[2], quadcopter::kRotorSpin[3]);
 
-  py::class_<Model>(m, "NewtonEuler", R"doc(
+  py::class_<Model> ne(m, "NewtonEuler", R"doc(
 Newton-Euler quadrotor model (Luukkonen 2011, eq. 4, 10, 11, 21).
 
 State ``x`` (12,): position (x, y, z) and velocity (vx, vy, vz) in the world frame (z up) [m, m/s],
@@ -20,42 +20,17 @@ Parameters
 ----------
 params : Params, optional
     Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
-)doc")
-      .def(py::init<const Params&>(), py::arg("params") = Params{})
-      .def_property_readonly("params", &Model::params, "The model's parameters (a copy).")
-      .def(
-          "derivative",
-          [](const Model& self, const py::object& x, const py::object& omega) {
-            return State(self.derivative(to_state(x), to_rotor_speeds(omega, self.params())));
-          },
-          py::arg("x"), py::arg("omega"), R"doc(
-State derivative ``x_dot = f(x, omega)``.
-
-Parameters
-----------
-x : array_like, shape (12,)
-    State (see ``STATE_NAMES``).
-omega : array_like, shape (4,)
-    Rotor speeds [rad/s], each within [0, params.omega_max].
-
-Returns
--------
-numpy.ndarray, shape (12,)
-
-Raises
-------
-ValueError
-    On a wrong shape, a non-finite value, a rotor speed out of range or pitch at +-90 deg.
-)doc")
-      .def(
-          "derivative_from_wrench",
-          [](const Model& self, const py::object& x, double thrust, const py::object& tau_B, double spin_sum) {
-            const Vec3 tau = to_vector<3>(tau_B, "tau_B");
-            if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
-            if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
-            return State(self.derivative_from_wrench(to_state(x), quadcopter::Wrench<double>{thrust, tau}, spin_sum));
-          },
-          py::arg("x"), py::arg("thrust"), py::arg("tau_B"), py::arg("spin_sum") = 0.0, R"doc(
+)doc");
+  def_model_api(ne);
+  ne.def(
+        "derivative_from_wrench",
+        [](const Model& self, const py::object& x, double thrust, const py::object& tau_B, double spin_sum) {
+          const Vec3 tau = to_vector<3>(tau_B, "tau_B");
+          if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
+          if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
+          return State(self.derivative_from_wrench(to_state(x), quadcopter::Wrench<double>{thrust, tau}, spin_sum));
+        },
+        py::arg("x"), py::arg("thrust"), py::arg("tau_B"), py::arg("spin_sum") = 0.0, R"doc(
 State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
 ``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
 )doc")
@@ -65,12 +40,7 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
             return State(self.hover_state(to_vector<3>(position, "position"), psi));
           },
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
-          "Hover equilibrium state at ``position`` with yaw ``psi``.")
-      .def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
-           "Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].")
-      .def("__repr__", [](const Model& self) {
-        return "NewtonEuler(" + std::string(py::repr(py::cast(self.params()))) + ")";
-      });
+          "Hover equilibrium state at ``position`` with yaw ``psi``.");
 
   m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
         py::arg("params") = Params{}, "Rotor speed of hover, sqrt(m g / 4 k) [rad/s].");

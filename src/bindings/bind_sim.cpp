@@ -10,7 +10,8 @@ template <class Fn>
 struct Interruptible {
   Fn fn;
   long calls = 0;
-  Input operator()(double t, const State& x) {
+  template <class S>
+  Input operator()(double t, const S& x) {
     if ((++calls & 0xFFFF) == 0) {
       py::gil_scoped_acquire gil;
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -23,6 +24,55 @@ py::tuple pack(quadcopter::Trajectory<double>&& tr) {
   const std::string status = quadcopter::to_string(tr.status);
   return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
                         status, tr.message, tr.steps);
+}
+
+/// quadcopter._core._simulate for one model type (overloaded on the model's class).
+template <class M>
+void def_simulate(py::module_& m) {
+  using MState = typename M::State;
+  m.def(
+      "_simulate",
+      [](const M& model, const py::object& x0_obj, const py::object& omega, double t_final, double dt,
+         const std::string& method, int record_every) {
+        quadcopter::SimulateOptions opt;
+        opt.t_final = t_final;
+        opt.dt = dt;
+        opt.method = quadcopter::method_from_string(method);
+        opt.record_every = record_every;
+        const MState x0 = to_state<M>(x0_obj, "x0");
+        quadcopter::validate_options(opt);
+        quadcopter::validate_initial_state(model, x0);
+
+        if (py::isinstance<Schedule>(omega)) {
+          const Schedule& sched = omega.cast<const Schedule&>();
+          quadcopter::Trajectory<double> tr;
+          {
+            py::gil_scoped_release nogil;
+            tr = quadcopter::simulate(model, x0, Interruptible<const Schedule&>{sched}, opt);
+          }
+          return pack(std::move(tr));
+        }
+        if (PyCallable_Check(omega.ptr())) {
+          // The callable runs with the GIL held; its exceptions propagate unchanged.
+          auto fn = [&](double t, const MState& x) -> Input {
+            py::object r = omega(t, to_numpy(MState(x)));
+            return to_vector<4>(r, "omega(t, x) return value");
+          };
+          return pack(quadcopter::simulate(model, x0, fn, opt));
+        }
+        const Input w = to_rotor_speeds(omega, model.params());
+        auto constant = [w](double, const MState&) { return w; };
+        quadcopter::Trajectory<double> tr;
+        {
+          py::gil_scoped_release nogil;
+          tr = quadcopter::simulate(model, x0, Interruptible<decltype(constant)>{constant}, opt);
+        }
+        return pack(std::move(tr));
+      },
+      py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("t_final"), py::arg("dt"),
+      py::arg("method") = "rk4", py::arg("record_every") = 1,
+      "Low-level fixed-step simulation; use quadcopter.simulate, which wraps the result.");
+
 }
 
 }  // namespace
@@ -58,47 +108,7 @@ speeds : array_like, shape (n, 4)
       .def("__call__", [](const Schedule& s, double t) { return Input(s(t)); }, py::arg("t"),
            "Rotor speeds in force at time t.");
 
-  m.def(
-      "_simulate",
-      [](const Model& model, const py::object& x0_obj, const py::object& omega, double t_final, double dt,
-         const std::string& method, int record_every) {
-        quadcopter::SimulateOptions opt;
-        opt.t_final = t_final;
-        opt.dt = dt;
-        opt.method = quadcopter::method_from_string(method);
-        opt.record_every = record_every;
-        const State x0 = to_state(x0_obj, "x0");
-        quadcopter::validate_simulation(x0, opt);
-
-        if (py::isinstance<Schedule>(omega)) {
-          const Schedule& sched = omega.cast<const Schedule&>();
-          quadcopter::Trajectory<double> tr;
-          {
-            py::gil_scoped_release nogil;
-            tr = quadcopter::simulate(model, x0, Interruptible<const Schedule&>{sched}, opt);
-          }
-          return pack(std::move(tr));
-        }
-        if (PyCallable_Check(omega.ptr())) {
-          // The callable runs with the GIL held; its exceptions propagate unchanged.
-          auto fn = [&](double t, const State& x) -> Input {
-            py::object r = omega(t, to_numpy(State(x)));
-            return to_vector<4>(r, "omega(t, x) return value");
-          };
-          return pack(quadcopter::simulate(model, x0, fn, opt));
-        }
-        const Input w = to_rotor_speeds(omega, model.params());
-        auto constant = [w](double, const State&) { return w; };
-        quadcopter::Trajectory<double> tr;
-        {
-          py::gil_scoped_release nogil;
-          tr = quadcopter::simulate(model, x0, Interruptible<decltype(constant)>{constant}, opt);
-        }
-        return pack(std::move(tr));
-      },
-      py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("t_final"), py::arg("dt"),
-      py::arg("method") = "rk4", py::arg("record_every") = 1,
-      "Low-level fixed-step simulation; use quadcopter.simulate, which wraps the result.");
+  def_simulate<Model>(m);
 
   const quadcopter::OpenLoopSteps d;
   m.def(

@@ -64,13 +64,14 @@ Eigen::Matrix<double, N, 1> to_vector(const py::handle& obj, const char* name) {
   return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
 }
 
-/// A state vector, finite and away from the ZYX singularity.
-inline State to_state(const py::handle& obj, const char* name = "x") {
-  State x = to_vector<12>(obj, name);
-  if (quadcopter::is_euler_singular(x[quadcopter::idx::theta])) {
+/// A state vector of `Model`, finite and away from the model's attitude singularity.
+template <class Model = quadcopter::NewtonEuler<double>>
+typename Model::State to_state(const py::handle& obj, const char* name = "x") {
+  typename Model::State x = to_vector<Model::kStates>(obj, name);
+  if (!(std::abs(Model::singularity_measure(x)) > quadcopter::kEulerSingularityCos)) {
     std::ostringstream os;
-    os << name << ": pitch theta = " << x[quadcopter::idx::theta]
-       << " rad is at the ZYX Euler-angle singularity (cos(theta) = 0); the model is undefined there";
+    os << name << " is at a singularity of the Euler angles: " << Model::kSingularityName
+       << "; the model is undefined there";
     throw py::value_error(os.str());
   }
   return x;

@@ -11,6 +11,7 @@ add_executable(quadcopter_tests
   test_simulate.cpp
   test_instantiation.cpp
   test_alloc.cpp
-  test_scenarios.cpp)
+  test_scenarios.cpp
+  test_linearize.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)

@@ -145,3 +145,23 @@ def test_bad_steps_raise(model):
     limited = qc.NewtonEuler(qc.Params(omega_max=700.0))
     with pytest.raises(ValueError, match="omega_max"):
         limited.derivative(np.zeros(12), [710.0, 0, 0, 0])
+
+
+def test_linearize_matches_central_differences(model, generic_state):
+    w = np.array([630.0, 605.0, 612.0, 640.0])
+    A, B = model.linearize(generic_state, w)
+    assert A.shape == (12, 12) and B.shape == (12, 4)
+    for j in range(12):
+        e = np.zeros(12)
+        e[j] = 1e-6
+        col = (model.derivative(generic_state + e, w) - model.derivative(generic_state - e, w)) / 2e-6
+        np.testing.assert_allclose(A[:, j], col, atol=1e-7)
+    for j in range(4):
+        e = np.zeros(4)
+        e[j] = 1e-3
+        col = (model.derivative(generic_state, w + e) - model.derivative(generic_state, w - e)) / 2e-3
+        np.testing.assert_allclose(B[:, j], col, atol=1e-9)
+    _, Bu = model.linearize(generic_state, w, squared_inputs=True)
+    np.testing.assert_allclose(Bu, B / (2 * w), rtol=1e-14)
+    with pytest.raises(ValueError, match="must be > 0"):
+        model.linearize(generic_state, [0.0, 600, 600, 600], squared_inputs=True)

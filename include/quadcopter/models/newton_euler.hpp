@@ -31,6 +31,12 @@ class NewtonEuler {
 
   const Params<Scalar>& params() const noexcept { return p_; }
 
+  /// The same model in another scalar type (for AutoDiff Jacobians, float, batched lanes).
+  template <class T>
+  NewtonEuler<T> cast() const {
+    return NewtonEuler<T>(p_.template cast<T>());
+  }
+
   /// State derivative x_dot = f(x, omega). Branch-free and allocation-free; singular where
   /// cos(theta) = 0, which callers check at the API boundary (is_euler_singular).
   template <class DX, class DU>
@@ -73,6 +79,14 @@ class NewtonEuler {
     xd[idx::r] = ((p_.Ixx - p_.Iyy) * p * q + u.tau_B[2]) / p_.Izz;
     return xd;
   }
+
+  /// Signed distance from the ZYX singularity, cos(theta): the attitude is undefined where it is 0,
+  /// and a sign change between two states means a step went across it.
+  static double singularity_measure(const State& x) noexcept {
+    using std::cos;
+    return cos(value_of(x[idx::theta]));
+  }
+  static constexpr const char* kSingularityName = "pitch reached the ZYX Euler singularity (theta = +-90 deg)";
 
   /// Hover equilibrium at position xi: every rate zero, attitude level, yaw psi.
   State hover_state(const Vector3<Scalar>& xi = Vector3<Scalar>::Zero(), const Scalar& psi = Scalar(0)) const {

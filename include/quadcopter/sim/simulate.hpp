@@ -66,9 +66,8 @@ struct Trajectory {
   bool ok() const noexcept { return status == Status::success; }
 };
 
-/// Throws std::invalid_argument with a clear message when options or x0 are unusable.
-template <class State>
-void validate_simulation(const State& x0, const SimulateOptions& opt) {
+/// Throws std::invalid_argument with a clear message when options are unusable.
+inline void validate_options(const SimulateOptions& opt) {
   if (!(std::isfinite(opt.dt) && opt.dt > 0.0)) {
     std::ostringstream os;
     os << "simulate: step dt = " << opt.dt << " must be finite and > 0";
@@ -81,21 +80,26 @@ void validate_simulation(const State& x0, const SimulateOptions& opt) {
   }
   if (opt.record_every < 1) throw std::invalid_argument("simulate: record_every must be >= 1");
   if (opt.t_final / opt.dt > 1e10) throw std::invalid_argument("simulate: t_final / dt exceeds 1e10 steps");
+}
+
+/// Throws std::invalid_argument when x0 is not finite or sits on the model's attitude singularity.
+template <class Model>
+void validate_initial_state(const Model&, const typename Model::State& x0) {
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(value_of(x0[i])))
       throw std::invalid_argument(std::string("simulate: initial state component ") + kStateNames[i] +
                                   " is not finite");
-  if (is_euler_singular(value_of(x0[idx::theta])))
-    throw std::invalid_argument("simulate: initial pitch theta is at the ZYX Euler singularity (cos(theta) = 0)");
+  if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
+    throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
 }
 
-/// Why a new state stops the run (Status::success when it does not). A step can jump over
-/// theta = +-90 deg, so a sign change of cos(theta) since the previous state also counts.
-template <class State>
-Status check_state(const State& x, double cos_theta_before) noexcept {
+/// Why a new state stops the run (Status::success when it does not). A step can jump over the
+/// singularity, so a sign change of the model's singularity measure also counts.
+template <class Model>
+Status check_state(const typename Model::State& x, double measure_before) noexcept {
   if (!x.allFinite()) return Status::non_finite_state;
-  const double theta = value_of(x[idx::theta]);
-  if (is_euler_singular(theta) || std::cos(theta) * cos_theta_before < 0.0) return Status::euler_singularity;
+  const double m = Model::singularity_measure(x);
+  if (!(std::abs(m) > kEulerSingularityCos) || m * measure_before < 0.0) return Status::euler_singularity;
   return Status::success;
 }
 
@@ -105,7 +109,8 @@ Trajectory<typename Model::Scalar> simulate(const Model& model, const typename M
   using Scalar = typename Model::Scalar;
   using State = typename Model::State;
   using Input = typename Model::Input;
-  validate_simulation(x0, opt);
+  validate_options(opt);
+  validate_initial_state(model, x0);
 
   // Step count: the last step is shortened so the run ends exactly at t_final.
   const double ratio = opt.t_final / opt.dt;
@@ -153,15 +158,14 @@ Trajectory<typename Model::Scalar> simulate(const Model& model, const typename M
     if (k % opt.record_every == 0) record(t, x, u);
     const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
     const Scalar h = Scalar(t_next - t);
-    const double cos_theta_before = std::cos(value_of(x[idx::theta]));
+    const double measure_before = Model::singularity_measure(x);
     x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
     tr.steps = k + 1;
-    if (const Status s = check_state(x, cos_theta_before); s != Status::success) {
+    if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {
       record(t_next, x, u);
       std::ostringstream os;
       os << "simulate: stopped at t = " << t_next << " s: "
-         << (s == Status::non_finite_state ? "the state is no longer finite"
-                                           : "pitch reached the ZYX Euler singularity (theta = +-90 deg)");
+         << (s == Status::non_finite_state ? "the state is no longer finite" : Model::kSingularityName);
       return finish(s, os.str());
     }
   }

@@ -1,0 +1,79 @@
+#pragma once
+// Exact Jacobians of any model by forward-mode automatic differentiation of its own templated
+// derivative (Eigen's AutoDiffScalar with a fixed-size derivative vector: no heap allocation).
+// A model qualifies if it has Scalar, State, Input, kStates, kInputs, derivative(x, u) and
+// cast<T>() returning the same model in scalar T.
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace quadcopter {
+
+template <int N, int M>
+struct Linearization {
+  Eigen::Matrix<double, N, N> A;  ///< df/dx at the operating point
+  Eigen::Matrix<double, N, M> B;  ///< df/du at the operating point
+};
+
+/// A = df/dx (N x N) at (x, u); used for CVODE's Newton matrix.
+template <class Model>
+Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model& model,
+                                                                     const typename Model::State& x,
+                                                                     const typename Model::Input& u) {
+  constexpr int N = Model::kStates, M = Model::kInputs;
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
+  const auto ad_model = model.template cast<AD>();
+  Eigen::Matrix<AD, N, 1> xa;
+  Eigen::Matrix<AD, M, 1> ua;
+  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N, i);
+  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]));  // constant: zero derivatives
+  const Eigen::Matrix<AD, N, 1> f = ad_model.derivative(xa, ua);
+  Eigen::Matrix<double, N, N> A;
+  for (int i = 0; i < N; ++i) A.row(i) = f[i].derivatives().transpose();
+  return A;
+}
+
+/// A = df/dx and B = df/du at (x, u), exact to rounding.
+template <class Model>
+Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
+                                                        const typename Model::Input& u) {
+  constexpr int N = Model::kStates, M = Model::kInputs;
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N + M, 1>>;
+  const auto ad_model = model.template cast<AD>();
+  Eigen::Matrix<AD, N, 1> xa;
+  Eigen::Matrix<AD, M, 1> ua;
+  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N + M, i);
+  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + M, N + j);
+  const Eigen::Matrix<AD, N, 1> f = ad_model.derivative(xa, ua);
+  Linearization<N, M> lin;
+  for (int i = 0; i < N; ++i) {
+    lin.A.row(i) = f[i].derivatives().template head<N>().transpose();
+    lin.B.row(i) = f[i].derivatives().template tail<M>().transpose();
+  }
+  return lin;
+}
+
+/// The same linearisation with the squared rotor speeds u_i = w_i^2 as inputs (Tang & Phelps' choice):
+/// df/du_i = (df/dw_i) / (2 w_i). Throws std::domain_error if a rotor speed is not > 0.
+template <class Model>
+Linearization<Model::kStates, Model::kInputs> linearize_squared_inputs(const Model& model,
+                                                                       const typename Model::State& x,
+                                                                       const typename Model::Input& omega) {
+  auto lin = linearize(model, x, omega);
+  for (int j = 0; j < Model::kInputs; ++j) {
+    const double w = static_cast<double>(omega[j]);
+    if (!(w > 0.0)) {
+      std::ostringstream os;
+      os << "linearize_squared_inputs: rotor " << (j + 1) << " speed " << w
+         << " rad/s must be > 0 (d/d(w^2) = d/dw / 2w)";
+      throw std::domain_error(os.str());
+    }
+    lin.B.col(j) /= 2.0 * w;
+  }
+  return lin;
+}
+
+}  // namespace quadcopter

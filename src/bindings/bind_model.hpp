@@ -1,0 +1,103 @@
+#pragma once
+// The Python API every model shares, written once as templates: each bind_<area>.cpp calls
+// def_model_api on its class and def_model_functions once per model type.
+#include "common.hpp"
+
+namespace qcb {
+
+/// derivative, params, linearize, ... on the model's class.
+template <class Model>
+void def_model_api(py::class_<Model>& c) {
+  using MState = typename Model::State;
+  c.def(py::init<const Params&>(), py::arg("params") = Params{})
+      .def_property_readonly("params", &Model::params, "The model's parameters (a copy).")
+      .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })
+      .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
+      .def(
+          "derivative",
+          [](const Model& self, const py::object& x, const py::object& omega) {
+            return MState(self.derivative(to_state<Model>(x), to_rotor_speeds(omega, self.params())));
+          },
+          py::arg("x"), py::arg("omega"), R"doc(
+State derivative ``x_dot = f(x, omega)``.
+
+Parameters
+----------
+x : array_like, shape (12,)
+    State (see the class docstring).
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s], each within [0, params.omega_max].
+
+Returns
+-------
+numpy.ndarray, shape (12,)
+
+Raises
+------
+ValueError
+    On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+)doc")
+      .def(
+          "linearize",
+          [](const Model& self, const py::object& x, const py::object& omega, bool squared_inputs) {
+            const MState xs = to_state<Model>(x);
+            const Input w = to_rotor_speeds(omega, self.params());
+            const auto lin = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w)
+                                            : quadcopter::linearize(self, xs, w);
+            return py::make_tuple(lin.A, lin.B);
+          },
+          py::arg("x"), py::arg("omega"), py::arg("squared_inputs") = false, R"doc(
+Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+
+Parameters
+----------
+x : array_like, shape (12,)
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s].
+squared_inputs : bool
+    If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+    every rotor speed must then be > 0.
+
+Returns
+-------
+A : numpy.ndarray, shape (12, 12)
+    df/dx.
+B : numpy.ndarray, shape (12, 4)
+    df/domega (or df/du).
+)doc")
+      .def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
+           "Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].")
+      .def("__repr__", [](const Model& self) {
+        return std::string(py::str(py::type::of(py::cast(self)).attr("__name__"))) + "(" +
+               std::string(py::repr(py::cast(self.params()))) + ")";
+      });
+}
+
+/// rk4_step / euler_step overloads for one model type.
+template <class Model>
+void def_model_functions(py::module_& m) {
+  using MState = typename Model::State;
+  m.def(
+      "rk4_step",
+      [](const Model& model, const py::object& x, const py::object& omega, double h) {
+        return MState(quadcopter::rk4_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+                                           to_positive(h, "h")));
+      },
+      py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), R"doc(
+One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+
+Returns
+-------
+numpy.ndarray, shape (12,)
+)doc");
+  m.def(
+      "euler_step",
+      [](const Model& model, const py::object& x, const py::object& omega, double h) {
+        return MState(quadcopter::euler_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+                                             to_positive(h, "h")));
+      },
+      py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"),
+      "One forward-Euler step of size ``h`` [s] with rotor speeds held constant.");
+}
+
+}  // namespace qcb

@@ -12,6 +12,8 @@ add_executable(quadcopter_tests
   test_instantiation.cpp
   test_alloc.cpp
   test_scenarios.cpp
-  test_linearize.cpp)
+  test_linearize.cpp
+  test_models.cpp
+  test_lqr.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)

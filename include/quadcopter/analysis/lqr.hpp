@@ -1,0 +1,325 @@
+#pragma once
+// Linear analysis on Eigen: controllability, stability classification (Tang & Phelps section 2.3),
+// and the continuous-time LQR via the algebraic Riccati equation
+//   A^T P + P A - P B R^{-1} B^T P + Q = 0,   K = R^{-1} B^T P.
+//
+// Method: the Schur method (Laub 1979) on the Hamiltonian H = [A, -G; -Q, -A^T], G = B R^{-1} B^T,
+// after symmetric diagonal balancing of H. Eigen has no real-Schur reordering, so the *complex* Schur
+// form is used, whose reordering is a sequence of 2x2 Givens swaps; the stable invariant subspace
+// [U11; U21] gives P = U21 U11^{-1}. It is backward stable and, unlike the matrix-sign or
+// eigenvector methods, does not break down on defective or clustered spectra. The result is then
+// polished by Newton-Kleinman steps (each a Lyapunov solve, here via its Kronecker form, fine for
+// n <= 40), which restores full accuracy on ill-conditioned problems; the final relative residual is
+// reported. Problems without a stabilising solution are refused with the reason.
+#include <cmath>
+#include <complex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+namespace quadcopter {
+
+using MatrixXd = Eigen::MatrixXd;
+using VectorXcd = Eigen::VectorXcd;
+
+namespace detail {
+inline void require(bool ok, const std::string& msg) {
+  if (!ok) throw std::invalid_argument(msg);
+}
+inline std::string shape(const MatrixXd& M) {
+  return "(" + std::to_string(M.rows()) + ", " + std::to_string(M.cols()) + ")";
+}
+inline int numerical_rank(const MatrixXd& M, double rtol = 1e-10) {
+  if (M.size() == 0) return 0;
+  Eigen::JacobiSVD<MatrixXd> svd(M);
+  const auto& s = svd.singularValues();
+  const double tol = rtol * std::max(1.0, s.size() ? s[0] : 0.0) * static_cast<double>(std::max(M.rows(), M.cols()));
+  int r = 0;
+  for (int i = 0; i < s.size(); ++i) r += s[i] > tol;
+  return r;
+}
+}  // namespace detail
+
+/// [B, AB, ..., A^{n-1} B] (n x n m).
+inline MatrixXd controllability_matrix(const MatrixXd& A, const MatrixXd& B) {
+  detail::require(A.rows() == A.cols(), "controllability_matrix: A must be square, got " + detail::shape(A));
+  detail::require(B.rows() == A.rows(), "controllability_matrix: B must have " + std::to_string(A.rows()) +
+                                            " rows, got " + detail::shape(B));
+  const Eigen::Index n = A.rows(), m = B.cols();
+  MatrixXd C(n, n * m);
+  MatrixXd block = B;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    C.middleCols(i * m, m) = block;
+    block = A * block;
+  }
+  return C;
+}
+
+/// Numerical rank (SVD, relative tolerance rtol) — e.g. of the controllability matrix.
+inline int matrix_rank(const MatrixXd& M, double rtol = 1e-10) { return detail::numerical_rank(M, rtol); }
+
+enum class Stability { asymptotically_stable, marginally_stable, unstable };
+
+inline const char* to_string(Stability s) noexcept {
+  switch (s) {
+    case Stability::asymptotically_stable: return "asymptotically stable";
+    case Stability::marginally_stable: return "marginally stable";
+    case Stability::unstable: return "unstable";
+  }
+  return "?";
+}
+
+/// One distinct eigenvalue: algebraic multiplicity and its index (the size of its largest Jordan
+/// block, i.e. its multiplicity as a root of the minimal polynomial).
+struct EigenvalueInfo {
+  std::complex<double> value;
+  int algebraic_multiplicity;
+  int index;
+};
+
+struct StabilityReport {
+  Stability classification;
+  VectorXcd eigenvalues;                  ///< all n eigenvalues
+  std::vector<EigenvalueInfo> distinct;   ///< clustered within `tol`
+  Eigen::VectorXd minimal_polynomial;     ///< real coefficients, highest power first (monic)
+};
+
+/// Stability of x_dot = A x by the criterion of Tang & Phelps section 2.3 (Chen 1995): asymptotically
+/// stable iff every eigenvalue has Re < 0; marginally stable iff every Re <= 0 and those with Re = 0
+/// are simple roots of the minimal polynomial; unstable otherwise. Eigenvalues closer than `tol`
+/// (relative to ||A||) are one cluster; ranks use the same tolerance.
+inline StabilityReport stability(const MatrixXd& A, double tol = 1e-8) {
+  detail::require(A.rows() == A.cols() && A.rows() > 0, "stability: A must be square and non-empty, got " +
+                                                            detail::shape(A));
+  detail::require(A.allFinite(), "stability: A must be finite");
+  const Eigen::Index n = A.rows();
+  const double scale = std::max(1.0, A.cwiseAbs().maxCoeff());
+  StabilityReport rep;
+  rep.eigenvalues = Eigen::ComplexEigenSolver<MatrixXd>(A, false).eigenvalues();
+  std::vector<bool> used(n, false);
+  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (used[i]) continue;
+    std::complex<double> sum = 0;
+    int count = 0;
+    for (Eigen::Index j = i; j < n; ++j)
+      if (!used[j] && std::abs(rep.eigenvalues[j] - rep.eigenvalues[i]) <= std::sqrt(tol) * scale) {
+        used[j] = true;
+        sum += rep.eigenvalues[j];
+        ++count;
+      }
+    std::complex<double> lambda = sum / static_cast<double>(count);
+    if (std::abs(lambda.imag()) <= tol * scale) lambda.imag(0.0);
+    if (std::abs(lambda.real()) <= tol * scale) lambda.real(0.0);
+    // Index: smallest k with rank (A - lambda I)^k = rank (A - lambda I)^{k+1}.
+    const Eigen::MatrixXcd N = Ac - lambda * Eigen::MatrixXcd::Identity(n, n);
+    Eigen::MatrixXcd Nk = N;
+    auto crank = [&](const Eigen::MatrixXcd& M) {
+      Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
+      const auto& s = svd.singularValues();
+      int r = 0;
+      for (int q = 0; q < s.size(); ++q) r += s[q] > std::sqrt(tol) * scale;
+      return r;
+    };
+    int k = 1, r_prev = crank(Nk);
+    while (k < count) {
+      Nk = Nk * N;
+      const int r = crank(Nk);
+      if (r == r_prev) break;
+      r_prev = r;
+      ++k;
+    }
+    rep.distinct.push_back({lambda, count, k});
+  }
+  bool any_positive = false, all_negative = true, imaginary_axis_simple = true;
+  for (const auto& e : rep.distinct) {
+    if (e.value.real() > 0) any_positive = true;
+    if (e.value.real() >= 0) all_negative = false;
+    if (e.value.real() == 0 && e.index > 1) imaginary_axis_simple = false;
+  }
+  rep.classification = all_negative ? Stability::asymptotically_stable
+                       : (!any_positive && imaginary_axis_simple) ? Stability::marginally_stable
+                                                                  : Stability::unstable;
+  // Minimal polynomial: prod (s - lambda)^index, expanded (complex pairs give real coefficients).
+  Eigen::VectorXcd poly = Eigen::VectorXcd::Ones(1);
+  for (const auto& e : rep.distinct)
+    for (int q = 0; q < e.index; ++q) {
+      Eigen::VectorXcd next = Eigen::VectorXcd::Zero(poly.size() + 1);
+      next.head(poly.size()) += poly;
+      next.tail(poly.size()) -= e.value * poly;
+      poly = next;
+    }
+  rep.minimal_polynomial = poly.real();
+  return rep;
+}
+
+struct LqrResult {
+  MatrixXd K;                        ///< optimal gain, u = -K x
+  MatrixXd P;                        ///< stabilising solution of the CARE (symmetric, PSD)
+  VectorXcd closed_loop_eigenvalues; ///< eig(A - B K)
+  double residual;                   ///< ||A^T P + P A - P G P + Q||_F / max(1, ||Q||_F)
+  int newton_steps;                  ///< Newton-Kleinman polishing steps taken
+};
+
+namespace detail {
+
+/// Reorders a complex Schur form T = U^* H U so that eigenvalues with Re < 0 come first.
+inline void reorder_stable_first(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
+  const Eigen::Index n = T.rows();
+  // Bubble sort with adjacent Givens swaps: each swap exchanges T(k,k) and T(k+1,k+1).
+  bool swapped = true;
+  while (swapped) {
+    swapped = false;
+    for (Eigen::Index k = 0; k + 1 < n; ++k) {
+      if (T(k, k).real() >= 0 && T(k + 1, k + 1).real() < 0) {
+        const std::complex<double> t11 = T(k, k), t22 = T(k + 1, k + 1), t12 = T(k, k + 1);
+        Eigen::JacobiRotation<std::complex<double>> G;
+        G.makeGivens(t12, t22 - t11);
+        T.applyOnTheLeft(k, k + 1, G.adjoint());
+        T.applyOnTheRight(k, k + 1, G);
+        U.applyOnTheRight(k, k + 1, G);
+        T(k + 1, k) = 0;
+        swapped = true;
+      }
+    }
+  }
+}
+
+/// Solves A_c^T X + X A_c = -M by the Kronecker form (n^2 x n^2 LU).
+inline MatrixXd lyapunov_kron(const MatrixXd& Ac, const MatrixXd& M) {
+  const Eigen::Index n = Ac.rows();
+  MatrixXd L = MatrixXd::Zero(n * n, n * n);
+  // vec(A^T X + X A) = (I kron A^T + A^T kron I) vec(X), column-major vec.
+  for (Eigen::Index j = 0; j < n; ++j) L.block(j * n, j * n, n, n) += Ac.transpose();
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) L.block(i * n, j * n, n, n).diagonal().array() += Ac(j, i);
+  const Eigen::VectorXd rhs = -Eigen::Map<const Eigen::VectorXd>(M.data(), n * n);
+  const Eigen::VectorXd v = L.partialPivLu().solve(rhs);
+  MatrixXd X = Eigen::Map<const MatrixXd>(v.data(), n, n);
+  return 0.5 * (X + X.transpose());
+}
+
+}  // namespace detail
+
+/// Continuous-time LQR. Throws std::invalid_argument with the reason for: mismatched shapes,
+/// non-finite entries, Q not symmetric positive semi-definite, R not symmetric positive definite,
+/// and problems without a stabilising solution ((A, B) not stabilisable or (Q, A) with an
+/// undetectable mode on the imaginary axis or in the right half-plane).
+inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R) {
+  using detail::require;
+  using detail::shape;
+  const Eigen::Index n = A.rows(), m = B.cols();
+  require(n > 0 && A.cols() == n, "lqr: A must be square and non-empty, got " + shape(A));
+  require(B.rows() == n && m > 0, "lqr: B must have shape (" + std::to_string(n) + ", m), got " + shape(B));
+  require(Q.rows() == n && Q.cols() == n, "lqr: Q must have shape (" + std::to_string(n) + ", " +
+                                              std::to_string(n) + "), got " + shape(Q));
+  require(R.rows() == m && R.cols() == m, "lqr: R must have shape (" + std::to_string(m) + ", " +
+                                              std::to_string(m) + "), got " + shape(R));
+  require(A.allFinite() && B.allFinite() && Q.allFinite() && R.allFinite(), "lqr: A, B, Q and R must be finite");
+  const double qs = std::max(1.0, Q.cwiseAbs().maxCoeff()), rs = std::max(1e-300, R.cwiseAbs().maxCoeff());
+  require((Q - Q.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * qs, "lqr: Q must be symmetric");
+  require((R - R.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * rs, "lqr: R must be symmetric");
+  {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Q);
+    require(es.eigenvalues().minCoeff() >= -1e-10 * qs,
+            "lqr: Q must be positive semi-definite (smallest eigenvalue " + std::to_string(es.eigenvalues().minCoeff()) + ")");
+  }
+  const Eigen::LLT<MatrixXd> Rllt(R);
+  require(Rllt.info() == Eigen::Success && Eigen::SelfAdjointEigenSolver<MatrixXd>(R).eigenvalues().minCoeff() > 0,
+          "lqr: R must be positive definite");
+
+  // PBH tests on the modes that matter, for a clear reason when there is no stabilising solution:
+  // a mode lambda with Re >= 0 is unstabilisable if some left eigenvector w has w^H B = 0, and
+  // undetectable if some right eigenvector v has Q v = 0. Eigenvectors span the null space of
+  // A - lambda I (SVD); the tests are relative to |B| and |Q| so that badly scaled weights pass.
+  const double scale = std::max({1.0, A.cwiseAbs().maxCoeff()});
+  const Eigen::VectorXcd lam = Eigen::ComplexEigenSolver<MatrixXd>(A, false).eigenvalues();
+  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  auto null_space = [&](const Eigen::MatrixXcd& M) {
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullV);
+    const auto& sv = svd.singularValues();
+    Eigen::Index k = 0;
+    for (Eigen::Index q = 0; q < sv.size(); ++q) k += sv[q] <= 1e-9 * scale;
+    return Eigen::MatrixXcd(svd.matrixV().rightCols(k));
+  };
+  auto smallest_singular = [](const Eigen::MatrixXcd& X) {
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(X);
+    return X.cols() > X.rows() ? 0.0 : svd.singularValues().minCoeff();
+  };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (lam[i].real() < -1e-9 * scale) continue;
+    const Eigen::MatrixXcd M = Ac - lam[i] * Eigen::MatrixXcd::Identity(n, n);
+    std::ostringstream os;
+    os << lam[i];
+    const Eigen::MatrixXcd left = null_space(M.adjoint()), right = null_space(M);
+    if (left.cols() > 0)
+      require(smallest_singular((left.adjoint() * B.cast<std::complex<double>>()).adjoint()) > 1e-13 * B.norm(),
+              "lqr: (A, B) is not stabilisable: the mode at eigenvalue " + os.str() +
+                  " is not strictly stable and not controllable");
+    if (right.cols() > 0)
+      require(smallest_singular(Q.cast<std::complex<double>>() * right) > 1e-13 * Q.norm(),
+              "lqr: (Q, A) is not detectable: the mode at eigenvalue " + os.str() +
+                  " is not strictly stable and not seen by Q, so no stabilising solution exists");
+  }
+
+  const MatrixXd Rinv = Rllt.solve(MatrixXd::Identity(m, m));
+  const MatrixXd G = B * Rinv * B.transpose();
+  MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+  // Similarity by diag(I, s I) keeps H Hamiltonian: [A, -G/s; -s Q, -A^T], whose stable subspace
+  // is [I; s P]. s = sqrt(|G| / |Q|) evens the off-diagonal blocks.
+  const double gn = G.norm(), qn = Q.norm();
+  const double s = (gn > 0 && qn > 0) ? std::sqrt(gn / qn) : 1.0;
+  MatrixXd Hs = H;
+  Hs.topRightCorner(n, n) /= s;
+  Hs.bottomLeftCorner(n, n) *= s;
+  Eigen::ComplexSchur<MatrixXd> schur(Hs);
+  require(schur.info() == Eigen::Success, "lqr: the Schur decomposition of the Hamiltonian did not converge");
+  Eigen::MatrixXcd T = schur.matrixT(), U = schur.matrixU();
+  for (Eigen::Index i = 0; i < 2 * n; ++i)
+    require(std::abs(T(i, i).real()) > 1e-12 * std::max(1.0, Hs.norm()),
+            "lqr: the Hamiltonian has eigenvalues on the imaginary axis: no stabilising solution");
+  detail::reorder_stable_first(T, U);
+  const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n), U21 = U.bottomLeftCorner(n, n);
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
+  const double rcond = lu.rcond();
+  require(rcond > 1e-14, "lqr: the stable invariant subspace is not a graph (U11 singular): no stabilising solution");
+  // s P = U21 U11^{-1}.
+  MatrixXd P = (lu.solve(U21.transpose())).transpose().real() / s;
+  P = 0.5 * (P + P.transpose());
+
+  auto residual = [&](const MatrixXd& X) {
+    return A.transpose() * X + X * A - X * G * X + Q;
+  };
+  LqrResult out;
+  out.newton_steps = 0;
+  double res = residual(P).norm();
+  if (n <= 40) {
+    for (int it = 0; it < 8 && res > 1e-15 * std::max(1.0, Q.norm()); ++it) {
+      const MatrixXd Acl = A - G * P;
+      const MatrixXd dP = detail::lyapunov_kron(Acl, residual(P));
+      const MatrixXd Pn = P + dP;
+      const double rn = residual(Pn).norm();
+      if (!(rn < res)) break;
+      P = 0.5 * (Pn + Pn.transpose());
+      res = rn;
+      ++out.newton_steps;
+    }
+  }
+  out.P = P;
+  out.K = Rinv * B.transpose() * P;
+  out.closed_loop_eigenvalues = Eigen::ComplexEigenSolver<MatrixXd>(A - B * out.K, false).eigenvalues();
+  out.residual = res / std::max(1.0, Q.norm());
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!(out.closed_loop_eigenvalues[i].real() < 0))
+      throw std::runtime_error("lqr: the computed closed loop is not stable; the problem is too ill-conditioned");
+  return out;
+}
+
+}  // namespace quadcopter

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'body_to_euler_rates', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'luukkonen_open_loop_schedule', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds']
+__all__: list[str] = ['EulerLagrange', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -176,6 +176,8 @@ class NewtonEuler:
     params : Params, optional
         Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
     """
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
     def __init__(self, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
@@ -187,7 +189,7 @@ class NewtonEuler:
         Parameters
         ----------
         x : array_like, shape (12,)
-            State (see ``STATE_NAMES``).
+            State (see the class docstring).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
@@ -198,7 +200,7 @@ class NewtonEuler:
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or pitch at +-90 deg.
+            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
         """
     def derivative_from_wrench(self, x: typing.Any, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -213,11 +215,223 @@ class NewtonEuler:
         """
         Hover equilibrium state at ``position`` with yaw ``psi``.
         """
+    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (12, 12)
+            df/dx.
+        B : numpy.ndarray, shape (12, 4)
+            df/domega (or df/du).
+        """
     @property
     def params(self) -> Params:
         """
         The model's parameters (a copy).
         """
+class EulerLagrange:
+    """
+    Euler-Lagrange quadrotor model (Luukkonen 2011, eq. 13-20, with the generalised torques W^T tau_B).
+    
+    State ``x`` (12,): position and velocity in the world frame, ZYX Euler angles (phi, theta, psi) and
+    their rates (phi_dot, theta_dot, psi_dot) — not body rates. Same drag and gyroscopic terms as
+    ``NewtonEuler``, so both describe the same motion; convert with ``to_euler_lagrange_state`` and
+    ``to_newton_euler_state``.
+    """
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see the class docstring).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (12, 12)
+            df/dx.
+        B : numpy.ndarray, shape (12, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> Params:
+        """
+        The model's parameters (a copy).
+        """
+class TangPhelps:
+    """
+    Tang & Phelps (2017) quadrotor model, eq. (1)-(11), faithful to the paper: 3-1-3 Euler angles
+    (R = Rz(psi) Rx(theta) Rz(phi)) with the paper's (ZYX) rate matrix of eq. (10), linear drag
+    k_d = params.Ax, its rotor numbering (1 at +y, 2 at -x, 3 at -y, 4 at +x) and torque signs, no
+    gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
+    """
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see the class docstring).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (12, 12)
+            df/dx.
+        B : numpy.ndarray, shape (12, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> Params:
+        """
+        The model's parameters (a copy).
+        """
+class LqrController:
+    """
+    LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
+    yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
+    plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Gain (4, 12).
+        """
+    @property
+    def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def squared_inputs(self) -> bool:
+        ...
+    @property
+    def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class LqrControllerEulerLagrange:
+    """
+    LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
+    yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
+    plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Gain (4, 12).
+        """
+    @property
+    def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def squared_inputs(self) -> bool:
+        ...
+    @property
+    def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class LqrControllerTangPhelps:
+    """
+    LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
+    yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
+    plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Gain (4, 12).
+        """
+    @property
+    def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def squared_inputs(self) -> bool:
+        ...
+    @property
+    def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
 class Schedule:
     """
     Piecewise-constant rotor speeds: ``speeds[i]`` applies on ``[times[i], times[i+1])`` and the last
@@ -254,11 +468,65 @@ def body_to_euler_rates(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArra
     """
     W_eta^-1 of eq. (4): Euler-angle rates = W_eta^-1 @ body rates.
     """
+def controllability_matrix(A: typing.Any, B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    """
+    [B, AB, ..., A^(n-1) B], shape (n, n m).
+    """
+@typing.overload
+def design_hover_lqr(model: NewtonEuler, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrController, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+    """
+    Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
+    
+    Returns
+    -------
+    controller : LqrController
+        Callable ``controller(t, x) -> omega``.
+    P : numpy.ndarray, shape (12, 12)
+        Riccati solution.
+    closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
+    """
+@typing.overload
+def design_hover_lqr(model: EulerLagrange, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerEulerLagrange, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+    """
+    Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
+    
+    Returns
+    -------
+    controller : LqrController
+        Callable ``controller(t, x) -> omega``.
+    P : numpy.ndarray, shape (12, 12)
+        Riccati solution.
+    closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
+    """
+@typing.overload
+def design_hover_lqr(model: TangPhelps, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerTangPhelps, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+    """
+    Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
+    
+    Returns
+    -------
+    controller : LqrController
+        Callable ``controller(t, x) -> omega``.
+    P : numpy.ndarray, shape (12, 12)
+        Riccati solution.
+    closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
+    """
 def euler_rates_to_body(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.
     """
+@typing.overload
 def euler_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+@typing.overload
+def euler_step(model: EulerLagrange, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+@typing.overload
+def euler_step(model: TangPhelps, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
@@ -266,17 +534,62 @@ def hover_speed(params: Params = ...) -> float:
     """
     Rotor speed of hover, sqrt(m g / 4 k) [rad/s].
     """
+def lqr(A: typing.Any, B: typing.Any, Q: typing.Any, R: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+    """
+    Continuous-time LQR: minimises the integral of x^T Q x + u^T R u subject to x_dot = A x + B u.
+    
+    Solves A^T P + P A - P B R^-1 B^T P + Q = 0 by the Schur method on the balanced Hamiltonian with
+    Newton-Kleinman refinement.
+    
+    Returns
+    -------
+    K : numpy.ndarray, shape (m, n)
+        Optimal gain, u = -K x.
+    P : numpy.ndarray, shape (n, n)
+        Stabilising Riccati solution.
+    closed_loop_eigenvalues : numpy.ndarray, shape (n,), complex
+        eig(A - B K).
+    
+    Raises
+    ------
+    ValueError
+        Mismatched shapes, non-finite entries, Q not symmetric positive semi-definite, R not
+        positive definite, or no stabilising solution ((A, B) not stabilisable, (Q, A) not detectable).
+    """
 def luukkonen_open_loop_schedule(params: Params = ..., *, climb: typing.SupportsFloat | typing.SupportsIndex = 53.0, roll: typing.SupportsFloat | typing.SupportsIndex = 20.5, pitch: typing.SupportsFloat | typing.SupportsIndex = 20.0, yaw: typing.SupportsFloat | typing.SupportsIndex = 47.0) -> Schedule:
     """
     Rotor-speed schedule of Luukkonen (2011) section 3: eight 0.25 s phases around hover (climb and stop,
     roll and stop, pitch and stop, yaw and stop), then hover. The steps [rad/s] are this engine's choice
     (the paper prints none), tuned to its reported outcomes.
     """
+def matrix_rank(M: typing.Any, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
+    """
+    Numerical rank by SVD (relative tolerance rtol).
+    """
 def mixer_matrix(params: Params = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).
     """
+@typing.overload
 def rk4_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (12,)
+    """
+@typing.overload
+def rk4_step(model: EulerLagrange, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    
+    Returns
+    -------
+    numpy.ndarray, shape (12,)
+    """
+@typing.overload
+def rk4_step(model: TangPhelps, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
     
@@ -305,6 +618,29 @@ def rotor_wrench(params: Params, omega: typing.Any) -> tuple[float, typing.Annot
 def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.
+    """
+def stability(A: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> dict:
+    """
+    Stability of ``x_dot = A x`` (Tang & Phelps section 2.3).
+    
+    Returns
+    -------
+    dict
+        ``classification`` ("asymptotically stable", "marginally stable" or "unstable"),
+        ``eigenvalues`` (n,), ``distinct`` (value, algebraic multiplicity, index in the minimal
+        polynomial), ``minimal_polynomial`` (coefficients, highest power first).
+    """
+def tang_phelps_printed_linearization(appendix: bool = True) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
+    """
+    Tang & Phelps' printed A (12, 12), B (12, 4) (inputs Omega^2) and initial state X0 (Appendix A).
+    """
+def to_euler_lagrange_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    Newton-Euler state (body rates) -> Euler-Lagrange state (Euler-angle rates).
+    """
+def to_newton_euler_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).
     """
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')

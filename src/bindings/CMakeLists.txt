@@ -8,6 +8,7 @@ pybind11_add_module(_core
   bind_params.cpp
   bind_models.cpp
   bind_integrate.cpp
+  bind_analysis.cpp
   bind_sim.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 target_compile_definitions(_core PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERSION}")

@@ -42,6 +42,33 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
           "Hover equilibrium state at ``position`` with yaw ``psi``.");
 
+  using EL = quadcopter::EulerLagrange<double>;
+  py::class_<EL> el(m, "EulerLagrange", R"doc(
+Euler-Lagrange quadrotor model (Luukkonen 2011, eq. 13-20, with the generalised torques W^T tau_B).
+
+State ``x`` (12,): position and velocity in the world frame, ZYX Euler angles (phi, theta, psi) and
+their rates (phi_dot, theta_dot, psi_dot) — not body rates. Same drag and gyroscopic terms as
+``NewtonEuler``, so both describe the same motion; convert with ``to_euler_lagrange_state`` and
+``to_newton_euler_state``.
+)doc");
+  def_model_api(el);
+
+  using TP = quadcopter::TangPhelps<double>;
+  py::class_<TP> tp(m, "TangPhelps", R"doc(
+Tang & Phelps (2017) quadrotor model, eq. (1)-(11), faithful to the paper: 3-1-3 Euler angles
+(R = Rz(psi) Rx(theta) Rz(phi)) with the paper's (ZYX) rate matrix of eq. (10), linear drag
+k_d = params.Ax, its rotor numbering (1 at +y, 2 at -x, 3 at -y, 4 at +x) and torque signs, no
+gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
+)doc");
+  def_model_api(tp);
+
+  m.def("to_euler_lagrange_state",
+        [](const py::object& x) { return State(quadcopter::to_euler_lagrange_state(to_state(x))); }, py::arg("x"),
+        "Newton-Euler state (body rates) -> Euler-Lagrange state (Euler-angle rates).");
+  m.def("to_newton_euler_state",
+        [](const py::object& x) { return State(quadcopter::to_newton_euler_state(to_state<EL>(x))); }, py::arg("x"),
+        "Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).");
+
   m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
         py::arg("params") = Params{}, "Rotor speed of hover, sqrt(m g / 4 k) [rad/s].");
   m.def("mixer_matrix", [](const Params& p) { return Eigen::Matrix4d(quadcopter::mixer_matrix(p)); },

@@ -120,6 +120,7 @@ py::array to_numpy(Matrix&& m) {
 void bind_params(py::module_& m);
 void bind_models(py::module_& m);
 void bind_integrate(py::module_& m);
+void bind_analysis(py::module_& m);
 void bind_sim(py::module_& m);
 
 }  // namespace qcb

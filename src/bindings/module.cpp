@@ -7,5 +7,6 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_params(m);
   qcb::bind_models(m);
   qcb::bind_integrate(m);
+  qcb::bind_analysis(m);
   qcb::bind_sim(m);
 }

@@ -53,30 +53,34 @@ class NewtonEuler {
     const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
-    State xd;
-
-    // Position rates: world-frame velocity.
-    xd[idx::x] = vx;
-    xd[idx::y] = vy;
-    xd[idx::z] = vz;
-
     // eq. (10) + (21): thrust along z_B, rotated into W by the third column of R_WB.
     const Scalar Tm = u.thrust / p_.m;
-    xd[idx::vx] = Tm * (c.cpsi * c.sth * c.cphi + c.spsi * c.sphi) - p_.Ax * vx / p_.m;
-    xd[idx::vy] = Tm * (c.spsi * c.sth * c.cphi - c.cpsi * c.sphi) - p_.Ay * vy / p_.m;
-    xd[idx::vz] = Tm * (c.cth * c.cphi) - p_.g - p_.Az * vz / p_.m;
+    const Scalar ax = Tm * (c.cpsi * c.sth * c.cphi + c.spsi * c.sphi) - p_.Ax * vx / p_.m;
+    const Scalar ay = Tm * (c.spsi * c.sth * c.cphi - c.cpsi * c.sphi) - p_.Ay * vy / p_.m;
+    const Scalar az = Tm * (c.cth * c.cphi) - p_.g - p_.Az * vz / p_.m;
 
     // eq. (4): eta_dot = W_eta^{-1} w_B.
     const Scalar s = c.sphi * q + c.cphi * r;  // shared by the first and last rows
-    xd[idx::phi] = p + s * c.sth / c.cth;
-    xd[idx::theta] = c.cphi * q - c.sphi * r;
-    xd[idx::psi] = s / c.cth;
+    const Scalar phid = p + s * c.sth / c.cth;
+    const Scalar thetad = c.cphi * q - c.sphi * r;
+    const Scalar psid = s / c.cth;
 
     // eq. (11), body frame: w_B x h_B = h (q, -p, 0) with h = I_M * spin_sum.
     const Scalar h = p_.I_M * spin_sum;
-    xd[idx::p] = ((p_.Iyy - p_.Izz) * q * r - h * q + u.tau_B[0]) / p_.Ixx;
-    xd[idx::q] = ((p_.Izz - p_.Ixx) * p * r + h * p + u.tau_B[1]) / p_.Iyy;
-    xd[idx::r] = ((p_.Ixx - p_.Iyy) * p * q + u.tau_B[2]) / p_.Izz;
+    const Scalar pd = ((p_.Iyy - p_.Izz) * q * r - h * q + u.tau_B[0]) / p_.Ixx;
+    const Scalar qd = ((p_.Izz - p_.Ixx) * p * r + h * p + u.tau_B[1]) / p_.Iyy;
+    const Scalar rd = ((p_.Ixx - p_.Iyy) * p * q + u.tau_B[2]) / p_.Izz;
+
+    // Written in aligned pairs: element-wise stores defeat store-to-load forwarding into the
+    // integrator's vector loads (measured: 56 -> 43 ns per derivative, benchmarks/README.md).
+    using Pair = Eigen::Matrix<Scalar, 2, 1>;
+    State xd;
+    xd.template segment<2>(0) = Pair(vx, vy);
+    xd.template segment<2>(2) = Pair(vz, ax);
+    xd.template segment<2>(4) = Pair(ay, az);
+    xd.template segment<2>(6) = Pair(phid, thetad);
+    xd.template segment<2>(8) = Pair(psid, pd);
+    xd.template segment<2>(10) = Pair(qd, rd);
     return xd;
   }
 

@@ -16,3 +16,4 @@
 #include "analysis/linearize.hpp"
 #include "analysis/lqr.hpp"
 #include "control/lqr.hpp"
+#include "analysis/linear.hpp"

@@ -20,6 +20,7 @@ from ._core import (
     euler_rates_to_body,
     euler_step,
     hover_speed,
+    linear_response,
     lqr,
     matrix_rank,
     mixer_matrix,
@@ -33,12 +34,26 @@ from ._core import (
     to_euler_lagrange_state,
     to_newton_euler_state,
 )
-from ._sim import METHODS, SimulationError, Trajectory, simulate
+from ._sim import (
+    FIXED_STEP_METHODS,
+    HAS_CVODE,
+    METHODS,
+    VARIABLE_STEP_METHODS,
+    Event,
+    EventHit,
+    SimulationError,
+    Trajectory,
+    simulate,
+)
 from . import scenarios
 
 __all__ = [
     "EulerLagrange",
     "LqrController",
+    "Event",
+    "EventHit",
+    "FIXED_STEP_METHODS",
+    "HAS_CVODE",
     "METHODS",
     "NewtonEuler",
     "TangPhelps",
@@ -48,6 +63,7 @@ __all__ = [
     "Schedule",
     "SimulationError",
     "Trajectory",
+    "VARIABLE_STEP_METHODS",
     "__version__",
     "body_to_euler_rates",
     "controllability_matrix",
@@ -55,6 +71,7 @@ __all__ = [
     "euler_rates_to_body",
     "euler_step",
     "hover_speed",
+    "linear_response",
     "lqr",
     "matrix_rank",
     "mixer_matrix",

@@ -125,6 +125,27 @@ ValueError
       py::arg("appendix") = true,
       "Tang & Phelps' printed A (12, 12), B (12, 4) (inputs Omega^2) and initial state X0 (Appendix A).");
 
+  m.def(
+      "linear_response",
+      [](const py::object& A, const py::object& B, const py::object& K, const py::object& x0, double t_final,
+         int n_samples) {
+        const Eigen::MatrixXd x0m = to_matrix(py::module_::import("numpy").attr("atleast_2d")(x0), "x0");
+        if (x0m.rows() != 1) throw py::value_error("x0 must be a vector");
+        auto r = quadcopter::linear_response(to_matrix(A, "A"), to_matrix(B, "B"), to_matrix(K, "K"),
+                                             Eigen::VectorXd(x0m.row(0).transpose()), t_final, n_samples);
+        return py::make_tuple(to_numpy(std::move(r.t)), to_numpy(std::move(r.x)), to_numpy(std::move(r.u)));
+      },
+      py::arg("A"), py::arg("B"), py::arg("K"), py::arg("x0"), py::arg("t_final"), py::arg("n_samples"), R"doc(
+Exact response of x_dot = (A - B K) x from x0 on ``n_samples`` evenly spaced times over [0, t_final]
+(matrix exponential, no integration error).
+
+Returns
+-------
+t : (n_samples,)
+x : (n_samples, n)
+u : (n_samples, m), u = -K x
+)doc");
+
   def_lqr_controller<quadcopter::NewtonEuler<double>>(m, "LqrController");
   def_lqr_controller<quadcopter::EulerLagrange<double>>(m, "LqrControllerEulerLagrange");
   def_lqr_controller<quadcopter::TangPhelps<double>>(m, "LqrControllerTangPhelps");

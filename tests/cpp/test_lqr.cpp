@@ -149,3 +149,30 @@ TEST_CASE("LQR on the exact Newton-Euler linearisation returns the nonlinear mod
     CHECK((tr.u.array() >= 0).all());
   }
 }
+
+TEST_CASE("Tang-Phelps section 3.2 with the printed matrices: uncontrolled rests, LQR settles", "[lqr][tang_phelps]") {
+  const auto tp = quadcopter::tang_phelps_printed_linearization();
+  const MatrixXd A = tp.A, B = tp.B;
+  // Uncontrolled (u = 0): X0 is an equilibrium of the printed A, so nothing moves (erratum TP10).
+  CHECK((A * tp.x0).norm() == 0.0);
+  const auto free = quadcopter::linear_response(A, B, MatrixXd::Zero(4, 12), tp.x0, 10.0, 501);
+  CHECK((free.x.row(500).transpose() - tp.x0).norm() == 0.0);
+  // LQR (Q = I, R = I), 10 s, 501 samples as in Appendix A.
+  const auto res = quadcopter::lqr(A, B, MatrixXd::Identity(12, 12), MatrixXd::Identity(4, 4));
+  const auto cl = quadcopter::linear_response(A, B, res.K, tp.x0, 10.0, 501);
+  REQUIRE(cl.t.size() == 501);
+  CHECK(cl.t[500] == 10.0);
+  auto row = [&](double t) { return Eigen::VectorXd(cl.x.row(static_cast<Eigen::Index>(std::lround(t * 50))).transpose()); };
+  // "the position of quadcopter reaches original point after 6 seconds"
+  CHECK(row(6.0).head(3).norm() < 5e-3);
+  // "After 6 seconds, all of roll angle, pitch angle, and yaw angle goes to zero"
+  CHECK(row(6.0).segment(6, 3).norm() < 5e-3);
+  // "After 8 seconds, the velocity of quadcopter becomes zeros"
+  CHECK(row(8.0).segment(3, 3).norm() < 1e-2);
+  // Exact: the samples equal expm((A - B K) t) x0.
+  const Eigen::VectorXd ref = ((A - B * res.K) * 7.3).exp() * tp.x0;
+  const auto fine = quadcopter::linear_response(A, B, res.K, tp.x0, 7.3, 2);
+  CHECK((Eigen::VectorXd(fine.x.row(1).transpose()) - ref).norm() < 1e-12);
+  CHECK((Eigen::VectorXd(cl.u.row(0).transpose()) + res.K * tp.x0).norm() < 1e-15);
+  CHECK_THROWS_WITH(quadcopter::linear_response(A, B, res.K.transpose(), tp.x0, 10.0, 501), Contains("K must have shape (4, 12)"));
+}

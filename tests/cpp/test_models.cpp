@@ -161,3 +161,42 @@ TEST_CASE("Tang-Phelps model: hover equilibrium, torque signs, and its eq. (10) 
   CHECK(std::abs(printed_row3 - f[8]) > 0.1 * std::abs(f[8]));
   (void)p;
 }
+
+TEST_CASE("Tang-Phelps: the ZYX rate matrix does not fit the 3-1-3 rotation (erratum TP3)", "[models][tang_phelps][errata]") {
+  // For a consistent attitude parameterisation, R_dot = R [w_B]x along eta_dot = C^-1 w_B.
+  const TangPhelps<double> tp;
+  State x = generic_state();
+  const Vec3 eta = x.segment<3>(6), w_B = x.tail<3>();
+  const Vec3 eta_dot = tp.derivative(x, tp.hover_input()).segment<3>(6);
+  const double h = 1e-6;
+  const Matrix3<double> Rdot = (TangPhelps<double>::rotation(Vec3(eta + h * eta_dot)) -
+                                TangPhelps<double>::rotation(Vec3(eta - h * eta_dot))) / (2 * h);
+  Matrix3<double> hat;
+  hat << 0, -w_B[2], w_B[1], w_B[2], 0, -w_B[0], -w_B[1], w_B[0], 0;
+  CHECK((Rdot - TangPhelps<double>::rotation(eta) * hat).norm() > 0.1);
+  // The Newton-Euler (ZYX) model is consistent in the same test.
+  const NewtonEuler<double> ne;
+  const Vec3 ed = ne.derivative(x, ne.hover_input()).segment<3>(6);
+  const Matrix3<double> Rdot_ne = (quadcopter::rotation_WB(Vec3(eta + h * ed)) - quadcopter::rotation_WB(Vec3(eta - h * ed))) / (2 * h);
+  CHECK((Rdot_ne - quadcopter::rotation_WB(eta) * hat).norm() < 1e-8);
+}
+
+TEST_CASE("Tang-Phelps: the exact linearisation of its own model at hover is not controllable (erratum TP9)",
+          "[models][tang_phelps][errata]") {
+  const TangPhelps<double> tp;
+  const auto lin = quadcopter::linearize_squared_inputs(tp, State::Zero().eval(), tp.hover_input());
+  // x_ddot ~ sin(theta) sin(psi): no first-order dependence at theta = psi = 0 (3-1-3 singular at theta = 0).
+  CHECK(lin.A.row(3).tail<6>().norm() == 0.0);  // no angle or rate term
+  CHECK(lin.B.row(3).norm() == 0.0);
+  CHECK(quadcopter::matrix_rank(quadcopter::controllability_matrix(lin.A, lin.B)) == 10);
+  // The printed matrices claim rank 12.
+  const auto printed = quadcopter::tang_phelps_printed_linearization();
+  CHECK(quadcopter::matrix_rank(quadcopter::controllability_matrix(printed.A, printed.B)) == 12);
+  // Exact input columns: k/m, l k / I, b / Izz.
+  const auto& p = tp.params();
+  CHECK(lin.B(5, 0) == Approx(p.k / p.m));
+  CHECK(lin.B(9, 0) == Approx(p.l * p.k / p.Ixx));
+  CHECK(lin.B(11, 1) == Approx(-p.b / p.Izz));
+  CHECK(lin.A(5, 6) == 0.0);
+  CHECK(lin.A(4, 7) == Approx(-p.g));
+}

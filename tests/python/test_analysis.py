@@ -145,3 +145,18 @@ def test_hover_lqr_returns_nonlinear_model_to_hover():
                                          squared_inputs=True)
     np.testing.assert_allclose(P_u, P, rtol=1e-9)
     assert ctrl_u.squared_inputs and not ctrl.squared_inputs
+
+
+def test_tang_phelps_section_3_2_simulations():
+    """Appendix A: X0, 10 s, 501 samples; uncontrolled and LQR-controlled, on the printed matrices."""
+    A, B, X0 = qc.tang_phelps_printed_linearization()
+    t, x, u = qc.linear_response(A, B, np.zeros((4, 12)), X0, 10.0, 501)
+    assert t.shape == (501,) and x.shape == (501, 12) and u.shape == (501, 4)
+    np.testing.assert_array_equal(x[-1], X0)  # X0 is an equilibrium of the printed A (erratum TP10)
+    K, _, _ = qc.lqr(A, B, np.eye(12), np.eye(4))
+    t, x, u = qc.linear_response(A, B, K, X0, 10.0, 501)
+    assert np.linalg.norm(x[300, :3]) < 5e-3 and np.linalg.norm(x[300, 6:9]) < 5e-3  # settled by 6 s
+    assert np.linalg.norm(x[400, 3:6]) < 1e-2  # velocities zero by 8 s
+    np.testing.assert_allclose(u, -x @ K.T, atol=1e-15)
+    with pytest.raises(ValueError, match="n_samples"):
+        qc.linear_response(A, B, K, X0, 10.0, 1)

@@ -34,3 +34,47 @@ TEST_CASE("Luukkonen section 3: the open-loop manoeuvre reproduces the reported 
   const double wh = quadcopter::hover_speed(p);
   CHECK((tr.u.array() - wh).abs().maxCoeff() <= 53.0 + 1e-9);
 }
+
+namespace {
+// Integrates a jounce profile f four times (trapezoid on a fine grid) and returns the final
+// (jerk, acceleration, velocity) after the accelerating part [0, 4b].
+template <class F>
+Eigen::Vector3d integrate_jounce(F f, double b) {
+  const int n = 400000;
+  const double h = 4 * b / n;
+  double jerk = 0, acc = 0, vel = 0, f_prev = f(0.0);
+  for (int i = 1; i <= n; ++i) {
+    const double fi = f(i * h);
+    const double jerk_new = jerk + 0.5 * h * (f_prev + fi);
+    const double acc_new = acc + 0.5 * h * (jerk + jerk_new);
+    vel += 0.5 * h * (acc + acc_new);
+    jerk = jerk_new;
+    acc = acc_new;
+    f_prev = fi;
+  }
+  return {jerk, acc, vel};
+}
+}  // namespace
+
+TEST_CASE("The jounce of eq. (28) as printed does not end at constant velocity (erratum E9)", "[errata]") {
+  const double a = 1.0, b = 0.5;  // section 5.1's example
+  auto printed = [&](double t) {
+    if (t <= b) return a * std::sin(M_PI * t / b);
+    if (t <= 3 * b) return -a * std::sin(M_PI * t / b - M_PI);
+    return a * std::sin(M_PI * t / b - 3 * M_PI);
+  };
+  // Middle piece as a half sine of width 2b: -a sin(pi t / (2b) - pi/2).
+  auto fixed = [&](double t) {
+    if (t <= b) return a * std::sin(M_PI * t / b);
+    if (t <= 3 * b) return -a * std::sin(M_PI * t / (2 * b) - M_PI / 2);
+    return a * std::sin(M_PI * t / b - 3 * M_PI);
+  };
+  const Eigen::Vector3d p = integrate_jounce(printed, b), q = integrate_jounce(fixed, b);
+  // Fixed: jerk and acceleration back to zero, a constant velocity reached (4 a b^3 / pi * ... > 0).
+  CHECK(std::abs(q[0]) < 1e-9);
+  CHECK(std::abs(q[1]) < 1e-9);
+  CHECK(q[2] > 0.01);
+  // Printed: the jerk is left at 4 a b / pi, so the acceleration keeps growing.
+  CHECK(p[0] == Approx(4 * a * b / M_PI).epsilon(1e-6));
+  CHECK(std::abs(p[1]) > 0.1);
+}

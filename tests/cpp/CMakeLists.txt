@@ -14,6 +14,7 @@ add_executable(quadcopter_tests
   test_scenarios.cpp
   test_linearize.cpp
   test_models.cpp
-  test_lqr.cpp)
+  test_lqr.cpp
+  test_rk45.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)

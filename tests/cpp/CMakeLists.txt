@@ -18,3 +18,11 @@ add_executable(quadcopter_tests
   test_rk45.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)
+
+# SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
+# above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
+if(TARGET quadcopter::cvode)
+  add_executable(quadcopter_cvode_tests main.cpp test_cvode.cpp)
+  target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter::cvode quadcopter_warnings Catch2::Catch2)
+  catch_discover_tests(quadcopter_cvode_tests)
+endif()

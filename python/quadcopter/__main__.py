@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from . import scenarios
-from ._sim import METHODS, SimulationError
+from ._sim import METHODS, VARIABLE_STEP_METHODS, SimulationError
 
 
 def _measure_open_loop(traj):
@@ -31,9 +31,9 @@ def _measure_open_loop(traj):
 CLAIMS = {"luukkonen-open-loop": _measure_open_loop}
 
 
-def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None):
+def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None):
     sc = scenarios.get(name)
-    traj = sc.run(method=method, dt=dt, t_final=t_final)
+    traj = sc.run(method=method, dt=dt, t_final=t_final, rtol=rtol, atol=atol)
     if out_csv:
         traj.to_csv(out_csv)
     if out_png:
@@ -57,8 +57,12 @@ def main(argv=None) -> int:
     sub.add_parser("list", help="list the scenarios")
     run = sub.add_parser("run", help="run one scenario")
     run.add_argument("name", help="scenario name (see `list`)")
-    run.add_argument("--method", choices=METHODS, help="integration method")
-    run.add_argument("--dt", type=float, help="fixed step [s]")
+    run.add_argument("--method", choices=METHODS + ("cvode",),
+                     help="integration method (cvode = cvode-bdf; default: the scenario's)")
+    run.add_argument("--dt", type=float,
+                     help="fixed-step methods: the step [s]; variable-step methods: the output interval [s]")
+    run.add_argument("--rtol", type=float, help="relative tolerance (variable-step methods; default 1e-6)")
+    run.add_argument("--atol", type=float, help="absolute tolerance (variable-step methods; default 1e-9)")
     run.add_argument("--t-final", type=float, help="end time [s]")
     run.add_argument("--csv", help="write the trajectory to this CSV file")
     run.add_argument("--plot", help="write a figure to this PNG file")
@@ -72,8 +76,17 @@ def main(argv=None) -> int:
                 print(f"{n:24s} {scenarios.get(n).description}")
             return 0
         if args.command == "run":
-            sc, traj = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final)
-            print(f"{sc.name}: {traj.t.size} samples, {traj.steps} steps of {traj.dt:g} s ({traj.method})")
+            sc, traj = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final, args.rtol, args.atol)
+            if traj.method in VARIABLE_STEP_METHODS:
+                s = traj.stats
+                print(f"{sc.name}: {traj.t.size} samples every {traj.dt:g} s, {traj.steps} steps ({traj.method}, "
+                      f"rtol {1e-6 if args.rtol is None else args.rtol:g}, atol {1e-9 if args.atol is None else args.atol:g}): "
+                      f"{s['rhs_evals']} rhs evaluations, {s['jac_evals']} Jacobians, "
+                      f"{s['err_test_fails']} rejected steps, {s['reinits']} restarts")
+            else:
+                print(f"{sc.name}: {traj.t.size} samples, {traj.steps} steps of {traj.dt:g} s ({traj.method})")
+            for e in traj.events:
+                print(f"  event {e.name!r} at t = {e.t:.9g} s")
             return 0
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)

@@ -2,10 +2,11 @@
 Compiled core of the quadcopter dynamics engine (C++ / Eigen, bound with pybind11).
 """
 from __future__ import annotations
+import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['EulerLagrange', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -304,6 +305,48 @@ class EulerLagrange:
         """
         The model's parameters (a copy).
         """
+class Event:
+    """
+    An event ``g(t, x) = 0`` for the variable-step methods (rk45, cvode-bdf, cvode-adams), located on
+    the solver's dense output (rk45) or by CVODE's root finding.
+    
+    Parameters
+    ----------
+    g : callable
+        ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
+        for the whole run); exceptions propagate.
+    name : str
+        Reported in ``Trajectory.events`` and in the stop message.
+    direction : {-1, 0, +1}
+        Only crossings where g decreases (-1) / increases (+1) through zero; 0: both.
+    terminal : bool
+        Stop the run at the event (``Trajectory.status == "event"``); otherwise record it and go on.
+    
+    See also ``Event.crossing`` (a state component reaching a value; evaluated in C++, GIL released).
+    """
+    @staticmethod
+    def crossing(state: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex, *, direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True, name: str = '') -> Event:
+        """
+        The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
+        ``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
+        """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> float:
+        """
+        g(t, x).
+        """
+    def __init__(self, g: collections.abc.Callable, *, name: str = '', direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def direction(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def terminal(self) -> bool:
+        ...
 class TangPhelps:
     """
     Tang & Phelps (2017) quadrotor model, eq. (1)-(11), faithful to the paper: 3-1-3 Euler angles
@@ -460,9 +503,9 @@ class Schedule:
         """
         Breakpoints [s].
         """
-def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1) -> tuple:
+def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
-    Low-level fixed-step simulation; use quadcopter.simulate, which wraps the result.
+    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
     """
 def body_to_euler_rates(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -642,6 +685,7 @@ def to_newton_euler_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArra
     """
     Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).
     """
+HAS_CVODE: bool = True
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
 __version__: str = '0.1.0'

@@ -1,18 +1,53 @@
-"""Fixed-step simulation with rotor speeds from a constant, a Schedule or a callable u(t, x)."""
+"""Simulation with fixed-step (euler, rk4) or variable-step (rk45, CVODE BDF/Adams) integration.
+
+Rotor speeds come from a constant, a Schedule or a callable ``omega(t, x)``, held between samples
+(zero-order hold). See :func:`simulate`.
+"""
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass, field
-from typing import Callable, Union
+from typing import Callable, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _core
 
-__all__ = ["Trajectory", "SimulationError", "simulate", "METHODS"]
+__all__ = [
+    "Trajectory",
+    "SimulationError",
+    "simulate",
+    "Event",
+    "EventHit",
+    "METHODS",
+    "FIXED_STEP_METHODS",
+    "VARIABLE_STEP_METHODS",
+    "HAS_CVODE",
+]
 
-METHODS = ("euler", "rk4")
+FIXED_STEP_METHODS = ("euler", "rk4")
+VARIABLE_STEP_METHODS = ("rk45", "cvode-bdf", "cvode-adams")
+#: Every method name; "cvode" is accepted too and means "cvode-bdf".
+METHODS = FIXED_STEP_METHODS + VARIABLE_STEP_METHODS
+_ALIASES = {"cvode": "cvode-bdf"}
+#: Whether this build has SUNDIALS CVODE (methods cvode-bdf, cvode-adams).
+HAS_CVODE: bool = bool(_core.HAS_CVODE)
+Event = _core.Event
 
 RotorInput = Union[np.ndarray, "list[float]", _core.Schedule, Callable[[float, np.ndarray], np.ndarray]]
+
+
+@dataclass(frozen=True)
+class EventHit:
+    """An event located during a run: which one (``name``, ``index`` into ``events``), when (``t``
+    [s]), the state there (``x``, shape (12,)) and the sign of the crossing (``direction`` +1 / -1)."""
+
+    name: str
+    index: int
+    t: float
+    x: np.ndarray
+    direction: int
 
 
 @dataclass(frozen=True)
@@ -28,11 +63,21 @@ class Trajectory:
     u : numpy.ndarray, shape (n, 4)
         Rotor speeds [rad/s] applied from each sample time on.
     status : str
-        ``"success"`` or why the run stopped early.
+        ``"success"``, ``"event"`` (stopped at a terminal event), or why the run stopped early.
     message : str
         Human-readable reason when ``status`` is not ``"success"``.
     steps : int
-        Integration steps taken.
+        Integration steps taken (accepted).
+    method : str
+        The integration method.
+    dt : float
+        Fixed-step methods: the step. Variable-step methods: the output interval (0: a sample per step).
+    stats : dict
+        Integrator counters: steps, rhs_evals (all included), rhs_evals_jacobian (CVODE's difference
+        quotients), jac_evals, err_test_fails, nonlin_iters, nonlin_conv_fails, lin_setups,
+        root_evals, input_updates (zero-order-hold samples, t = 0 included), reinits (restarts).
+    events : tuple of EventHit
+        The events located, in time order.
     """
 
     t: np.ndarray
@@ -43,10 +88,13 @@ class Trajectory:
     steps: int = 0
     method: str = "rk4"
     dt: float = field(default=float("nan"))
+    stats: dict = field(default_factory=dict)
+    events: tuple = ()
 
     @property
     def ok(self) -> bool:
-        return self.status == "success"
+        """Reached t_final or stopped at a terminal event."""
+        return self.status in ("success", "event")
 
     def column(self, name: str) -> np.ndarray:
         """One state component by name, e.g. ``traj.column("theta")``."""
@@ -63,9 +111,10 @@ class Trajectory:
 
 
 class SimulationError(RuntimeError):
-    """A run stopped early (infeasible rotor command, non-finite state, Euler singularity).
+    """A run stopped early (infeasible rotor command, non-finite state, Euler singularity, too much
+    work, a solver failure).
 
-    The samples up to the failure are in ``.trajectory``.
+    The samples up to the failure, the last one at the time reached, are in ``.trajectory``.
     """
 
     def __init__(self, message: str, trajectory: Trajectory):
@@ -73,16 +122,61 @@ class SimulationError(RuntimeError):
         self.trajectory = trajectory
 
 
+def _positive(name, value, allow_inf=False):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} must be a number, got {type(value).__name__}")
+    v = float(value)
+    if not (v > 0 and (math.isfinite(v) or (allow_inf and v == math.inf))):
+        raise ValueError(f"{name} = {value!r} must be {'> 0' if allow_inf else 'finite and > 0'}")
+    return v
+
+
+def _atol(atol):
+    if isinstance(atol, bool):
+        raise ValueError("atol must be a number or an array of shape (12,), got bool")
+    if isinstance(atol, numbers.Real):
+        return _positive("atol", atol)
+    try:
+        a = np.asarray(atol, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"atol must be a number or an array of shape (12,), got {type(atol).__name__}") from None
+    if a.shape != (12,):
+        raise ValueError(f"atol must be a number or an array of shape (12,), got shape {a.shape}")
+    bad = np.flatnonzero(~(np.isfinite(a) & (a > 0)))
+    if bad.size:
+        raise ValueError(f"atol[{bad[0]}] = {a[bad[0]]!r} must be finite and > 0")
+    return a
+
+
+def _event(e, i):
+    if isinstance(e, _core.Event):
+        return e
+    if callable(e):  # SciPy's convention: optional attributes `terminal` (default False) and `direction`
+        return _core.Event(e, name=getattr(e, "__name__", f"event {i}"), direction=int(getattr(e, "direction", 0)),
+                           terminal=bool(getattr(e, "terminal", False)))
+    raise ValueError(f"events[{i}] must be a quadcopter.Event or a callable g(t, x), got {type(e).__name__}")
+
+
 def simulate(
-    model: _core.NewtonEuler,
+    model,
     x0,
     omega: RotorInput,
     t_final: float,
-    dt: float,
+    dt: Optional[float] = None,
     method: str = "rk4",
     record_every: int = 1,
+    *,
+    rtol: Optional[float] = None,
+    atol=None,
+    max_steps: Optional[int] = None,
+    max_step: Optional[float] = None,
+    first_step: Optional[float] = None,
+    t_eval=None,
+    events: Optional[Sequence] = None,
+    jacobian: Optional[str] = None,
+    control_dt: Optional[float] = None,
 ) -> Trajectory:
-    """Integrate ``model`` from ``x0`` over ``[0, t_final]`` with a fixed step.
+    """Integrate ``model`` from ``x0`` over ``[0, t_final]``.
 
     Parameters
     ----------
@@ -92,15 +186,43 @@ def simulate(
         Initial state.
     omega : array_like (4,), Schedule or callable
         Rotor speeds [rad/s]: a constant, a piecewise-constant ``Schedule``, or a callable
-        ``omega(t, x) -> (4,)`` sampled at the start of every step and held over it (zero-order hold).
+        ``omega(t, x) -> (4,)``, each sampled at update times and held in between (zero-order hold):
+        fixed-step methods sample at the start of every step; variable-step methods sample a
+        callable every ``control_dt`` (default: every ``dt``), a Schedule at its breakpoints and a
+        constant once, and restart exactly at every update whose sample changed.
     t_final : float
-        End time [s], >= 0. The last step is shortened so the run ends exactly there.
-    dt : float
-        Step [s], > 0.
-    method : {"euler", "rk4"}
-        Integration method.
+        End time [s], >= 0.
+    dt : float, optional
+        Fixed-step methods (required): the step [s], > 0; the last one is shortened to land on
+        t_final. Variable-step methods: the output interval [s] -- samples on the same grid
+        0, dt, 2 dt, ..., t_final as a fixed-step run, from the solver's dense output; it does not
+        limit the step (``max_step`` does). None or 0: one sample per accepted step.
+    method : {"euler", "rk4", "rk45", "cvode-bdf", "cvode-adams", "cvode"}
+        Integration method; "cvode" is "cvode-bdf". The CVODE methods need a build with SUNDIALS
+        (``quadcopter.HAS_CVODE``).
     record_every : int
-        Keep every k-th step (first and last samples always kept).
+        Keep every k-th sample (first and last samples always kept).
+    rtol, atol : float; float or array_like (12,)
+        Relative and absolute tolerances of the variable-step methods (default 1e-6 and 1e-9);
+        atol may be one value per state. rtol in [1e-14, 1), atol > 0.
+    max_steps : int
+        Accepted steps allowed over the whole run (default 1e6); beyond, SimulationError with
+        status "too_much_work" and the samples so far.
+    max_step, first_step : float
+        Largest step [s] (default no limit); first step [s] (default automatic).
+    t_eval : array_like, optional
+        Output times, strictly increasing within [0, t_final]; replaces the dt grid.
+    events : sequence of Event or callables g(t, x)
+        Events ``g(t, x) = 0`` (variable-step methods). Plain callables follow SciPy's
+        convention: optional attributes ``terminal`` (default False) and ``direction``. A terminal
+        event ends the run there with ``status == "event"``; every event located is in
+        ``Trajectory.events``.
+    jacobian : {"exact", "fd"}
+        Newton matrix of the CVODE methods: exact (AutoDiff of the C++ model, default) or CVODE's
+        difference quotients.
+    control_dt : float, optional
+        Zero-order-hold period [s] for the input: for fixed-step methods a whole multiple of dt;
+        ``math.inf`` holds the first sample.
 
     Returns
     -------
@@ -109,18 +231,71 @@ def simulate(
     Raises
     ------
     ValueError
-        Bad shapes, non-finite values, a non-positive step, an unknown method.
+        Bad shapes, non-finite values, a non-positive step, an unknown method, tolerances out of
+        range, options that do not apply to the method.
     SimulationError
         The run stopped early; the partial trajectory is attached.
     """
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; valid methods: {', '.join(METHODS)}")
+    name = _ALIASES.get(method, method)
+    if name not in METHODS:
+        raise ValueError(f"unknown method {method!r}; valid methods: {', '.join(METHODS)} (cvode = cvode-bdf)")
+    if name.startswith("cvode") and not HAS_CVODE:
+        raise ValueError(f"method {method!r} needs SUNDIALS CVODE, which this build of quadcopter lacks "
+                         "(configure found no SUNDIALS >= 6); use rk45, or install libsundials-dev and rebuild")
     if not isinstance(record_every, (int, np.integer)) or isinstance(record_every, bool) or record_every < 1:
         raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    t, x, u, status, message, steps = _core._simulate(
-        model, x0, omega, float(t_final), float(dt), method, int(record_every)
+    variable = name in VARIABLE_STEP_METHODS
+    opts = dict(rtol=rtol, atol=atol, max_steps=max_steps, max_step=max_step, first_step=first_step,
+                t_eval=t_eval, events=events, jacobian=jacobian)
+    kw = {}
+    if not variable:
+        given = [k for k, v in opts.items() if v is not None]
+        if given:
+            raise ValueError(f"{', '.join(given)} apply only to the variable-step methods "
+                             f"({', '.join(VARIABLE_STEP_METHODS)}), not to {name!r}")
+        if dt is None:
+            raise ValueError(f"dt (the step) is required for the fixed-step method {name!r}")
+    else:
+        if rtol is not None:
+            rtol = _positive("rtol", rtol)
+            if not 1e-14 <= rtol < 1:
+                raise ValueError(f"rtol = {rtol!r} must be in [1e-14, 1)")
+            kw["rtol"] = rtol
+        if atol is not None:
+            kw["atol"] = _atol(atol)
+        if max_steps is not None:
+            if not isinstance(max_steps, (int, np.integer)) or isinstance(max_steps, bool) or max_steps < 1:
+                raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+            kw["max_steps"] = int(max_steps)
+        if max_step is not None:
+            kw["max_step"] = _positive("max_step", max_step, allow_inf=True)
+        if first_step is not None:
+            kw["first_step"] = _positive("first_step", first_step)
+        if t_eval is not None:
+            te = np.asarray(t_eval, dtype=float)
+            if te.ndim != 1:
+                raise ValueError(f"t_eval must have shape (n,), got shape {te.shape}")
+            kw["t_eval"] = te
+        if events is not None:
+            if callable(events) or isinstance(events, _core.Event):
+                events = [events]
+            kw["events"] = [_event(e, i) for i, e in enumerate(events)]
+        if jacobian is not None:
+            if not name.startswith("cvode"):
+                raise ValueError(f"jacobian applies only to the CVODE methods, not to {name!r}")
+            if jacobian not in ("exact", "fd"):
+                raise ValueError(f"jacobian must be 'exact' or 'fd', got {jacobian!r}")
+            kw["jacobian"] = jacobian
+        if dt is None:
+            dt = 0.0
+    if control_dt is not None:
+        kw["control_dt"] = _positive("control_dt", control_dt, allow_inf=True)
+    t, x, u, status, message, steps, stats, hits = _core._simulate(
+        model, x0, omega, float(t_final), float(dt), name, int(record_every), **kw
     )
-    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=method, dt=float(dt))
-    if status != "success":
+    found = tuple(EventHit(name=n, index=i, t=te, x=xe, direction=d) for i, n, te, d, xe in hits)
+    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=name, dt=float(dt),
+                      stats=stats, events=found)
+    if not traj.ok:
         raise SimulationError(message, traj)
     return traj

@@ -26,12 +26,16 @@ class Scenario:
     method: str = "rk4"
 
     def run(self, method: Optional[str] = None, dt: Optional[float] = None,
-            t_final: Optional[float] = None, record_every: int = 1) -> Trajectory:
+            t_final: Optional[float] = None, record_every: int = 1, *, rtol: Optional[float] = None,
+            atol=None, **options) -> Trajectory:
+        """Run with the scenario's settings, each overridable; ``dt`` is the step of a fixed-step
+        method and the output interval of a variable-step one. ``rtol``, ``atol`` and ``options``
+        (max_steps, t_eval, events, ...) go to :func:`quadcopter.simulate`."""
         return simulate(self.model, self.x0, self.omega,
                         t_final=self.t_final if t_final is None else t_final,
                         dt=self.dt if dt is None else dt,
                         method=self.method if method is None else method,
-                        record_every=record_every)
+                        record_every=record_every, rtol=rtol, atol=atol, **options)
 
 
 def luukkonen_open_loop(params: Optional[_core.Params] = None) -> Scenario:

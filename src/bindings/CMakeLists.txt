@@ -11,5 +11,11 @@ pybind11_add_module(_core
   bind_analysis.cpp
   bind_sim.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
+# SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
+# source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is
+# False and the cvode methods raise ValueError.
+if(TARGET quadcopter::cvode)
+  target_link_libraries(_core PRIVATE quadcopter::cvode)
+endif()
 target_compile_definitions(_core PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERSION}")
 install(TARGETS _core LIBRARY DESTINATION quadcopter)

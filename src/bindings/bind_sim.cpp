@@ -1,11 +1,23 @@
+#include <limits>
+#include <vector>
+
 #include "common.hpp"
 
 namespace qcb {
 namespace {
 
 using Schedule = quadcopter::Schedule<double>;
+using Event = quadcopter::Event;
 
-/// Wraps an input source so that a long run with the GIL released still answers Ctrl-C.
+/// An event as Python sees it: the C++ Event plus whether g calls back into Python (then the GIL
+/// must stay held during the run).
+struct PyEvent {
+  Event event;
+  bool python = false;
+};
+
+/// Wraps an input source so that a long run with the GIL released still answers Ctrl-C. Forwards
+/// the source's breakpoints (a Schedule's times), which the variable-step methods restart at.
 template <class Fn>
 struct Interruptible {
   Fn fn;
@@ -18,12 +30,61 @@ struct Interruptible {
     }
     return fn(t, x);
   }
+  template <class F = std::decay_t<Fn>>
+  auto breakpoints() const -> decltype(quadcopter::input_breakpoints(std::declval<const F&>())) {
+    return quadcopter::input_breakpoints(fn);
+  }
 };
+
+py::dict stats_dict(const quadcopter::SolverStats& s) {
+  py::dict d;
+  d["steps"] = s.steps;
+  d["rhs_evals"] = s.rhs_evals;
+  d["rhs_evals_jacobian"] = s.rhs_evals_jacobian;
+  d["jac_evals"] = s.jac_evals;
+  d["err_test_fails"] = s.err_test_fails;
+  d["nonlin_iters"] = s.nonlin_iters;
+  d["nonlin_conv_fails"] = s.nonlin_conv_fails;
+  d["lin_setups"] = s.lin_setups;
+  d["root_evals"] = s.root_evals;
+  d["input_updates"] = s.input_updates;
+  d["reinits"] = s.reinits;
+  return d;
+}
 
 py::tuple pack(quadcopter::Trajectory<double>&& tr) {
   const std::string status = quadcopter::to_string(tr.status);
+  py::list events;
+  for (const auto& e : tr.events)
+    events.append(py::make_tuple(e.index, e.name, e.t, e.direction, State(e.x)));
+  py::dict stats = stats_dict(tr.stats);
   return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
-                        status, tr.message, tr.steps);
+                        status, tr.message, tr.steps, stats, events);
+}
+
+/// Absolute tolerance: None (the default), a number, or one per state.
+template <int N>
+void set_atol(quadcopter::SimulateOptions& opt, const py::object& atol) {
+  if (atol.is_none()) return;
+  const DoubleArray a = as_double_array(atol, "atol");
+  if (a.ndim() == 0) {
+    opt.atol = *a.data();
+  } else if (a.ndim() == 1 && a.shape(0) == N) {
+    opt.atol_state.assign(a.data(), a.data() + N);
+  } else {
+    throw py::value_error("atol must be a number or an array of shape (" + std::to_string(N) + ",), got shape " +
+                          shape_of(a));
+  }
+  auto check = [](double v, const std::string& what) {
+    if (!(std::isfinite(v) && v > 0.0)) {
+      std::ostringstream os;
+      os << what << " = " << v << " must be finite and > 0";
+      throw py::value_error(os.str());
+    }
+  };
+  if (opt.atol_state.empty()) check(opt.atol, "atol");
+  for (std::size_t i = 0; i < opt.atol_state.size(); ++i)
+    check(opt.atol_state[i], "atol[" + std::to_string(i) + "]");
 }
 
 /// quadcopter._core._simulate for one model type (overloaded on the model's class).
@@ -33,24 +94,52 @@ void def_simulate(py::module_& m) {
   m.def(
       "_simulate",
       [](const M& model, const py::object& x0_obj, const py::object& omega, double t_final, double dt,
-         const std::string& method, int record_every) {
+         const std::string& method, int record_every, double rtol, const py::object& atol, long max_steps,
+         double max_step, double first_step, const py::object& t_eval, const py::object& events,
+         const std::string& jacobian, double control_dt) {
         quadcopter::SimulateOptions opt;
         opt.t_final = t_final;
         opt.dt = dt;
         opt.method = quadcopter::method_from_string(method);
         opt.record_every = record_every;
+        opt.rtol = rtol;
+        set_atol<M::kStates>(opt, atol);
+        opt.max_steps = max_steps;
+        opt.max_step = max_step;
+        opt.first_step = first_step;
+        opt.jacobian = quadcopter::jacobian_from_string(jacobian);
+        opt.control_dt = control_dt;
+        if (!t_eval.is_none()) {
+          const DoubleArray te = as_double_array(t_eval, "t_eval");
+          if (te.ndim() != 1) throw py::value_error("t_eval must have shape (n,), got " + shape_of(te));
+          opt.t_eval.assign(te.data(), te.data() + te.shape(0));
+        }
+        bool python_events = false;
+        if (!events.is_none())
+          for (const py::handle& e : events) {
+            if (!py::isinstance<PyEvent>(e)) throw py::value_error("events must be quadcopter.Event objects");
+            const PyEvent& pe = e.cast<const PyEvent&>();
+            opt.events.push_back(pe.event);
+            python_events = python_events || pe.python;
+          }
         const MState x0 = to_state<M>(x0_obj, "x0");
         quadcopter::validate_options(opt);
         quadcopter::validate_initial_state(model, x0);
 
-        if (py::isinstance<Schedule>(omega)) {
-          const Schedule& sched = omega.cast<const Schedule&>();
+        // The GIL is released unless Python code runs during the integration.
+        auto run = [&](auto&& input) {
           quadcopter::Trajectory<double> tr;
-          {
+          if (python_events) {
+            tr = quadcopter::simulate(model, x0, input, opt);
+          } else {
             py::gil_scoped_release nogil;
-            tr = quadcopter::simulate(model, x0, Interruptible<const Schedule&>{sched}, opt);
+            tr = quadcopter::simulate(model, x0, input, opt);
           }
           return pack(std::move(tr));
+        };
+        if (py::isinstance<Schedule>(omega)) {
+          const Schedule& sched = omega.cast<const Schedule&>();
+          return run(Interruptible<const Schedule&>{sched});
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.
@@ -61,26 +150,50 @@ void def_simulate(py::module_& m) {
           return pack(quadcopter::simulate(model, x0, fn, opt));
         }
         const Input w = to_rotor_speeds(omega, model.params());
-        auto constant = [w](double, const MState&) { return w; };
-        quadcopter::Trajectory<double> tr;
-        {
-          py::gil_scoped_release nogil;
-          tr = quadcopter::simulate(model, x0, Interruptible<decltype(constant)>{constant}, opt);
-        }
-        return pack(std::move(tr));
+        return run(Interruptible<quadcopter::ConstantInput<Input>>{quadcopter::constant_input(w)});
       },
       py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("t_final"), py::arg("dt"),
-      py::arg("method") = "rk4", py::arg("record_every") = 1,
-      "Low-level fixed-step simulation; use quadcopter.simulate, which wraps the result.");
+      py::arg("method") = "rk4", py::arg("record_every") = 1, py::kw_only(), py::arg("rtol") = 1e-6,
+      py::arg("atol") = py::none(), py::arg("max_steps") = 1000000,
+      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("first_step") = 0.0,
+      py::arg("t_eval") = py::none(), py::arg("events") = py::none(), py::arg("jacobian") = "exact",
+      py::arg("control_dt") = 0.0,
+      "Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.");
+}
 
+int state_index(const py::object& state) {
+  if (py::isinstance<py::str>(state)) {
+    const std::string name = state.cast<std::string>();
+    for (int i = 0; i < quadcopter::kStateSize; ++i)
+      if (name == quadcopter::kStateNames[i]) return i;
+    std::string valid;
+    for (const char* n : quadcopter::kStateNames) valid += (valid.empty() ? "" : ", ") + std::string(n);
+    throw py::value_error("unknown state name '" + name + "'; valid: " + valid);
+  }
+  if (py::isinstance<py::int_>(state)) {
+    const int i = state.cast<int>();
+    if (i < 0 || i >= quadcopter::kStateSize)
+      throw py::value_error("state index " + std::to_string(i) + " is outside [0, 12)");
+    return i;
+  }
+  throw py::value_error("state must be a state name (e.g. 'z') or an index");
+}
+
+int checked_direction(int d) {
+  if (d < -1 || d > 1) throw py::value_error("direction must be -1, 0 or +1, got " + std::to_string(d));
+  return d;
 }
 
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  m.attr("HAS_CVODE") = quadcopter::kHasCvode;
+
   py::class_<Schedule>(m, "Schedule", R"doc(
 Piecewise-constant rotor speeds: ``speeds[i]`` applies on ``[times[i], times[i+1])`` and the last
 row from ``times[-1]`` on (the first row also before ``times[0]``).
+
+The variable-step methods stop exactly at every breakpoint and restart there when the speeds change.
 
 Parameters
 ----------
@@ -107,6 +220,81 @@ speeds : array_like, shape (n, 4)
       .def_property_readonly("speeds", [](const Schedule& s) { return s.speeds(); }, "Rotor speeds (n, 4) [rad/s].")
       .def("__call__", [](const Schedule& s, double t) { return Input(s(t)); }, py::arg("t"),
            "Rotor speeds in force at time t.");
+
+  py::class_<PyEvent>(m, "Event", R"doc(
+An event ``g(t, x) = 0`` for the variable-step methods (rk45, cvode-bdf, cvode-adams), located on
+the solver's dense output (rk45) or by CVODE's root finding.
+
+Parameters
+----------
+g : callable
+    ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
+    for the whole run); exceptions propagate.
+name : str
+    Reported in ``Trajectory.events`` and in the stop message.
+direction : {-1, 0, +1}
+    Only crossings where g decreases (-1) / increases (+1) through zero; 0: both.
+terminal : bool
+    Stop the run at the event (``Trajectory.status == "event"``); otherwise record it and go on.
+
+See also ``Event.crossing`` (a state component reaching a value; evaluated in C++, GIL released).
+)doc")
+      .def(py::init([](const py::function& g, const std::string& name, int direction, bool terminal) {
+             PyEvent pe;
+             pe.python = true;
+             pe.event.name = name.empty() ? std::string(py::str(py::getattr(g, "__name__", py::str("event")))) : name;
+             pe.event.direction = checked_direction(direction);
+             pe.event.terminal = terminal;
+             const std::string label = pe.event.name;
+             pe.event.g = [g, label](double t, const Event::StateRef& x) -> double {
+               py::gil_scoped_acquire gil;
+               const py::object r = g(t, to_numpy(State(x)));
+               double v;
+               try {
+                 v = r.cast<double>();
+               } catch (const py::cast_error&) {
+                 throw py::value_error("event '" + label + "' must return a number, got " +
+                                       std::string(py::str(py::type::of(r).attr("__name__"))));
+               }
+               if (!std::isfinite(v)) {
+                 std::ostringstream os;
+                 os << "event '" << label << "' returned " << v << " at t = " << t << "; it must be finite";
+                 throw py::value_error(os.str());
+               }
+               return v;
+             };
+             return pe;
+           }),
+           py::arg("g"), py::kw_only(), py::arg("name") = "", py::arg("direction") = 0, py::arg("terminal") = true)
+      .def_static(
+          "crossing",
+          [](const py::object& state, double value, int direction, bool terminal, const std::string& name) {
+            if (!std::isfinite(value)) throw py::value_error("value must be finite");
+            const int i = state_index(state);
+            PyEvent pe;
+            std::ostringstream label;
+            label << quadcopter::kStateNames[i] << " = " << value;
+            pe.event = Event::crossing(name.empty() ? label.str() : name, i, value, checked_direction(direction), terminal);
+            return pe;
+          },
+          py::arg("state"), py::arg("value"), py::kw_only(), py::arg("direction") = 0, py::arg("terminal") = true,
+          py::arg("name") = "", R"doc(
+The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
+``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
+)doc")
+      .def_property_readonly("name", [](const PyEvent& e) { return e.event.name; })
+      .def_property_readonly("direction", [](const PyEvent& e) { return e.event.direction; })
+      .def_property_readonly("terminal", [](const PyEvent& e) { return e.event.terminal; })
+      .def(
+          "__call__",
+          [](const PyEvent& e, double t, const py::object& x) { return e.event.g(t, to_vector<12>(x, "x")); },
+          py::arg("t"), py::arg("x"), "g(t, x).")
+      .def("__repr__", [](const PyEvent& e) {
+        std::ostringstream os;
+        os << "Event(name='" << e.event.name << "', direction=" << e.event.direction
+           << ", terminal=" << (e.event.terminal ? "True" : "False") << ")";
+        return os.str();
+      });
 
   def_simulate<Model>(m);
 

@@ -9,7 +9,7 @@ OUT ?= out
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all demo test test-cpp test-python test-install python bench stubs deps system-deps clean
+.PHONY: all demo test test-cpp test-python test-install python bench stubs deps core-deps system-deps configure clean
 
 all: test
 
@@ -20,26 +20,30 @@ demo: python
 ## test: every C++ test (ctest), the install test (examples/ against the installed package), every Python test
 test: test-cpp test-install test-python
 
-deps: system-deps $(VENV)/.deps-stamp
+deps: core-deps $(VENV)/.deps-stamp
+
+core-deps:
+	@tools/install-system-deps.sh core
 
 system-deps:
-	@tools/install-system-deps.sh
+	@tools/install-system-deps.sh test
 
-$(VENV)/.deps-stamp: requirements-dev.txt | system-deps
+$(VENV)/.deps-stamp: requirements-dev.txt | core-deps
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -r requirements-dev.txt
 	@touch $@
 
-$(BUILD)/build.ninja: CMakeLists.txt | system-deps
-	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+# Configure every time (a no-op when nothing changed) so that CMAKE_FLAGS are never silently ignored.
+configure: system-deps
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) > /dev/null
 
-test-cpp: $(BUILD)/build.ninja
+test-cpp: configure
 	cmake --build $(BUILD) -j$(JOBS)
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 ## test-install: install the headers and CMake package, then build and run examples/cpp against it
-test-install: $(BUILD)/build.ninja
+test-install: configure
 	cmake --install $(BUILD) --prefix $(BUILD)/install > /dev/null
 	cmake -S examples/cpp -B $(BUILD)/example -G Ninja -DCMAKE_BUILD_TYPE=Release \
 	  -DCMAKE_PREFIX_PATH=$(abspath $(BUILD)/install) > /dev/null

@@ -24,13 +24,12 @@ def plot_trajectory(traj: Trajectory, title: str = "", path=None):
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
+    # A figure of its own (not pyplot's), so saving never switches the user's backend or closes
+    # their figures; in a notebook the returned figure still displays.
+    from matplotlib.figure import Figure
 
-    if path is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True, constrained_layout=True)
+    fig = Figure(figsize=(8, 9), constrained_layout=True)
+    axes = fig.subplots(3, 1, sharex=True)
     t = traj.t
     for i, name in enumerate(("x", "y", "z")):
         axes[0].plot(t, traj.x[:, i], label=name)
@@ -49,5 +48,4 @@ def plot_trajectory(traj: Trajectory, title: str = "", path=None):
         fig.suptitle(title)
     if path is not None:
         fig.savefig(path, dpi=150)
-        plt.close(fig)
     return fig

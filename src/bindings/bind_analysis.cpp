@@ -38,7 +38,7 @@ plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
         auto c = quadcopter::design_hover_lqr(model, to_matrix(Q, "Q"), to_matrix(R, "R"),
                                               squared_inputs ? quadcopter::InputKind::squared_rotor_speeds
                                                              : quadcopter::InputKind::rotor_speeds,
-                                              to_vector<3>(position, "position"), psi, &design);
+                                              to_vector<3>(position, "position"), to_finite(psi, "psi"), &design);
         return py::make_tuple(c, design.P, design.closed_loop_eigenvalues);
       },
       py::arg("model"), py::arg("Q"), py::arg("R"), py::arg("squared_inputs") = false,
@@ -98,8 +98,8 @@ dict
       py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), R"doc(
 Continuous-time LQR: minimises the integral of x^T Q x + u^T R u subject to x_dot = A x + B u.
 
-Solves A^T P + P A - P B R^-1 B^T P + Q = 0 by the Schur method on the balanced Hamiltonian with
-Newton-Kleinman refinement.
+Solves A^T P + P A - P B R^-1 B^T P + Q = 0 by the Schur method on the (scaled) Hamiltonian with
+Newton-Kleinman refinement (for n <= 20).
 
 Returns
 -------
@@ -114,7 +114,10 @@ Raises
 ------
 ValueError
     Mismatched shapes, non-finite entries, Q not symmetric positive semi-definite, R not
-    positive definite, or no stabilising solution ((A, B) not stabilisable, (Q, A) not detectable).
+    positive definite, or no stabilising solution ((A, B) not stabilisable, or a mode on the
+    imaginary axis that Q does not see).
+RuntimeError
+    If the problem is too ill-conditioned for the computed closed loop to come out stable.
 )doc");
   m.def(
       "tang_phelps_printed_linearization",

@@ -10,7 +10,9 @@ template <class Model>
 void def_model_api(py::class_<Model>& c) {
   using MState = typename Model::State;
   c.def(py::init<const Params&>(), py::arg("params") = Params{})
-      .def_property_readonly("params", &Model::params, "The model's parameters (a copy).")
+      .def_property_readonly(
+          "params", [](const Model& self) { return self.params(); },
+          "The model's parameters (a copy: a model's parameters cannot change after construction).")
       .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })
       .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
       .def(

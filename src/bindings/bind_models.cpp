@@ -37,7 +37,7 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
       .def(
           "hover_state",
           [](const Model& self, const py::object& position, double psi) {
-            return State(self.hover_state(to_vector<3>(position, "position"), psi));
+            return State(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
           },
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
           "Hover equilibrium state at ``position`` with yaw ``psi``.");
@@ -71,12 +71,13 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
 
   m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
         py::arg("params") = Params{}, "Rotor speed of hover, sqrt(m g / 4 k) [rad/s].");
-  m.def("mixer_matrix", [](const Params& p) { return Eigen::Matrix4d(quadcopter::mixer_matrix(p)); },
+  m.def("mixer_matrix", [](const Params& p) { p.validate(); return Eigen::Matrix4d(quadcopter::mixer_matrix(p)); },
         py::arg("params") = Params{},
         "Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).");
   m.def(
       "rotor_wrench",
       [](const Params& p, const py::object& omega) {
+        p.validate();
         const auto w = quadcopter::rotor_wrench(p, to_rotor_speeds(omega, p));
         return py::make_tuple(w.thrust, Vec3(w.tau_B));
       },
@@ -85,15 +86,16 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
   m.def(
       "squared_rotor_speeds",
       [](const Params& p, double thrust, const py::object& tau_B) {
-        return Input(quadcopter::squared_rotor_speeds(p, thrust, to_vector<3>(tau_B, "tau_B")));
+        p.validate();
+        return Input(quadcopter::squared_rotor_speeds(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
       },
       py::arg("params"), py::arg("thrust"), py::arg("tau_B"),
       "Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.");
   m.def(
       "rotor_speeds",
       [](const Params& p, double thrust, const py::object& tau_B) {
-        if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
-        return Input(quadcopter::rotor_speeds(p, thrust, to_vector<3>(tau_B, "tau_B")));
+        p.validate();
+        return Input(quadcopter::rotor_speeds(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
       },
       py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
 Rotor speeds [rad/s] realising thrust [N] and body torques tau_B (3,) [N m], eq. (24) corrected.

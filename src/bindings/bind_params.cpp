@@ -79,6 +79,7 @@ ValueError
              double* f[] = {&p.m, &p.g, &p.l, &p.k, &p.b, &p.I_M, &p.Ixx, &p.Iyy, &p.Izz,
                             &p.Ax, &p.Ay, &p.Az, &p.omega_max};
              for (int i = 0; i < 13; ++i) *f[i] = t[i].cast<double>();
+             p.validate();
              return p;
            }))
       .def("__eq__", [](const Params& a, const Params& b) {

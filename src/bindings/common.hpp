@@ -33,6 +33,15 @@ inline std::string shape_of(const py::array& a) {
 
 /// Any array-like of floats as a double array; ValueError when it is not numeric.
 inline DoubleArray as_double_array(const py::handle& obj, const char* name) {
+  // Refuse what forcecast would silently truncate (complex) or misread (objects, strings).
+  if (py::isinstance<py::array>(obj)) {
+    const char kind = py::reinterpret_borrow<py::array>(obj).dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
+      throw py::value_error(std::string(name) + " must be a real numeric array, got dtype " +
+                            std::string(py::str(py::reinterpret_borrow<py::array>(obj).dtype())));
+  } else if (PyComplex_Check(obj.ptr())) {
+    throw py::value_error(std::string(name) + " must be real, got a complex number");
+  }
   DoubleArray a = DoubleArray::ensure(obj);
   if (!a) {
     PyErr_Clear();
@@ -88,6 +97,15 @@ inline Input to_rotor_speeds(const py::handle& obj, const Params& p, const char*
       throw py::value_error(os.str());
     }
   return w;
+}
+
+inline double to_finite(double v, const char* name) {
+  if (!std::isfinite(v)) {
+    std::ostringstream os;
+    os << name << " = " << v << " must be finite";
+    throw py::value_error(os.str());
+  }
+  return v;
 }
 
 inline double to_positive(double h, const char* name) {

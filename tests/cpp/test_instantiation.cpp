@@ -13,11 +13,21 @@ template struct quadcopter::Params<AD>;
 template class quadcopter::NewtonEuler<double>;
 template class quadcopter::NewtonEuler<float>;
 template class quadcopter::NewtonEuler<AD>;
+template class quadcopter::EulerLagrange<double>;
+template class quadcopter::EulerLagrange<float>;
+template class quadcopter::EulerLagrange<AD>;
+template class quadcopter::TangPhelps<double>;
+template class quadcopter::TangPhelps<float>;
+template class quadcopter::TangPhelps<AD>;
 
 #define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
   template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
   template quadcopter::StateVector<S> quadcopter::rk4_step(const NewtonEuler<S>&,                    \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::EulerLagrange<S>&,      \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::TangPhelps<S>&,         \
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept; \
   template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);

@@ -13,7 +13,7 @@ double care_residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
 }
 }  // namespace
 
-TEST_CASE("Tang-Phelps section 3.1: closed-loop eigenvalues of the printed A, B with Q = I, R = I", "[lqr][tang_phelps]") {
+TEST_CASE("Tang-Phelps section 3.1: closed-loop eigenvalues of the printed A, B with Q = I, R = I", "[lqr][tang_phelps][errata]") {
   const auto tp = quadcopter::tang_phelps_printed_linearization();
   const MatrixXd A = tp.A, B = tp.B;
   CHECK(quadcopter::matrix_rank(quadcopter::controllability_matrix(A, B)) == 12);  // section 2.2
@@ -46,7 +46,7 @@ TEST_CASE("Tang-Phelps section 3.1: closed-loop eigenvalues of the printed A, B 
   CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(res.P).eigenvalues().minCoeff() > 0);
 }
 
-TEST_CASE("Tang-Phelps section 2.3: the printed A is unstable with minimal polynomial x^4 + 0.5342 x^3", "[lqr][tang_phelps]") {
+TEST_CASE("Tang-Phelps section 2.3: the printed A is unstable with minimal polynomial x^4 + 0.5342 x^3", "[lqr][tang_phelps][errata]") {
   const auto rep = quadcopter::stability(quadcopter::tang_phelps_printed_linearization().A);
   CHECK(rep.classification == quadcopter::Stability::unstable);
   REQUIRE(rep.minimal_polynomial.size() == 5);
@@ -102,7 +102,7 @@ TEST_CASE("lqr refuses problems without a stabilising solution and bad weights",
   CHECK_THROWS_WITH(quadcopter::lqr(A, B, Q, R), Contains("not stabilisable"));
   A << 0, 1, -1, 0;
   B << 0, 1;
-  CHECK_THROWS_WITH(quadcopter::lqr(A, B, MatrixXd::Zero(2, 2), R), Contains("not detectable"));
+  CHECK_THROWS_WITH(quadcopter::lqr(A, B, MatrixXd::Zero(2, 2), R), Contains("not seen by Q"));
   A << 0, 1, 0, 0;
   MatrixXd Qn(2, 2);
   Qn << 1, 2, 0, 1;
@@ -150,7 +150,7 @@ TEST_CASE("LQR on the exact Newton-Euler linearisation returns the nonlinear mod
   }
 }
 
-TEST_CASE("Tang-Phelps section 3.2 with the printed matrices: uncontrolled rests, LQR settles", "[lqr][tang_phelps]") {
+TEST_CASE("Tang-Phelps section 3.2 with the printed matrices: uncontrolled rests, LQR settles", "[lqr][tang_phelps][errata]") {
   const auto tp = quadcopter::tang_phelps_printed_linearization();
   const MatrixXd A = tp.A, B = tp.B;
   // Uncontrolled (u = 0): X0 is an equilibrium of the printed A, so nothing moves (erratum TP10).
@@ -175,4 +175,23 @@ TEST_CASE("Tang-Phelps section 3.2 with the printed matrices: uncontrolled rests
   CHECK((Eigen::VectorXd(fine.x.row(1).transpose()) - ref).norm() < 1e-12);
   CHECK((Eigen::VectorXd(cl.u.row(0).transpose()) + res.K * tp.x0).norm() < 1e-15);
   CHECK_THROWS_WITH(quadcopter::linear_response(A, B, res.K.transpose(), tp.x0, 10.0, 501), Contains("K must have shape (4, 12)"));
+}
+
+TEST_CASE("stability, lqr and matrix_rank on the review's edge cases", "[lqr]") {
+  using quadcopter::Stability;
+  MatrixXd A = Eigen::Vector2d(0.0, -1e-4).asDiagonal();
+  CHECK(quadcopter::stability(A).classification == Stability::marginally_stable);  // -1e-4 is not 0
+  A = Eigen::Vector3d(0.0, 0.0, -1e-3).asDiagonal();
+  const auto rep = quadcopter::stability(A);
+  CHECK(rep.classification == Stability::marginally_stable);  // diagonal: zero has index 1
+  CHECK(rep.minimal_polynomial.size() == 3);                  // s (s + 1e-3)
+  CHECK_THROWS_AS(quadcopter::stability(A, -1.0), std::invalid_argument);
+  // An unstable mode that Q does not see is still stabilised: scalar a = 1, b = 1, q = 0, r = 1 gives P = 2.
+  const auto res = quadcopter::lqr(MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1), MatrixXd::Zero(1, 1), MatrixXd::Ones(1, 1));
+  CHECK(res.P(0, 0) == Approx(2.0).epsilon(1e-12));
+  CHECK(res.closed_loop_eigenvalues[0].real() == Approx(-1.0));
+  // Ranks are relative to the largest singular value.
+  CHECK(quadcopter::matrix_rank(1e-12 * MatrixXd::Identity(3, 3)) == 3);
+  CHECK(quadcopter::matrix_rank(MatrixXd::Zero(3, 3)) == 0);
+  CHECK_THROWS_AS(quadcopter::matrix_rank(MatrixXd::Identity(2, 2), -1.0), std::invalid_argument);
 }

@@ -120,7 +120,7 @@ def test_lqr_on_an_ill_scaled_exact_jacobian():
         ((np.eye(2), np.ones((2, 1)), -np.eye(2), np.eye(1)), "positive semi-definite"),
         ((np.eye(2), np.ones((2, 1)), np.eye(2), -np.eye(1)), "R must be positive definite"),
         ((np.diag([1.0, -1]), np.array([[0.0], [1]]), np.eye(2), np.eye(1)), "not stabilisable"),
-        ((np.array([[0, 1], [-1, 0.0]]), np.array([[0.0], [1]]), np.zeros((2, 2)), np.eye(1)), "not detectable"),
+        ((np.array([[0, 1], [-1, 0.0]]), np.array([[0.0], [1]]), np.zeros((2, 2)), np.eye(1)), "not seen by Q"),
         ((np.eye(2), np.ones(2), np.eye(2), np.eye(1)), "B must be a 2-D array"),
         ((np.eye(2) * np.nan, np.ones((2, 1)), np.eye(2), np.eye(1)), "A must be finite"),
     ],

@@ -165,3 +165,19 @@ def test_linearize_matches_central_differences(model, generic_state):
     np.testing.assert_allclose(Bu, B / (2 * w), rtol=1e-14)
     with pytest.raises(ValueError, match="must be > 0"):
         model.linearize(generic_state, [0.0, 600, 600, 600], squared_inputs=True)
+
+
+def test_model_params_is_a_copy_and_complex_input_is_refused(model):
+    model.params.m = -1.0  # changes a copy, not the model
+    assert model.params.m == 0.468
+    np.testing.assert_allclose(model.derivative(np.zeros(12), model.hover_input()), 0.0, atol=1e-13)
+    with pytest.raises(ValueError, match="real numeric array"):
+        model.derivative(np.zeros(12, dtype=complex), model.hover_input())
+    with pytest.raises(ValueError, match="real numeric array"):
+        qc.stability(1j * np.eye(2))
+    p = qc.Params()
+    p.k = 0.0
+    with pytest.raises(ValueError, match="k \\["):
+        qc.rotor_wrench(p, [600.0] * 4)
+    with pytest.raises(ValueError, match="psi"):
+        model.hover_state([0, 0, 0], float("nan"))

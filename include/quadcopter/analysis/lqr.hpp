@@ -4,12 +4,12 @@
 //   A^T P + P A - P B R^{-1} B^T P + Q = 0,   K = R^{-1} B^T P.
 //
 // Method: the Schur method (Laub 1979) on the Hamiltonian H = [A, -G; -Q, -A^T], G = B R^{-1} B^T,
-// after symmetric diagonal balancing of H. Eigen has no real-Schur reordering, so the *complex* Schur
+// after a Hamiltonian-preserving scaling diag(I, s I) that evens its off-diagonal blocks. Eigen has no real-Schur reordering, so the *complex* Schur
 // form is used, whose reordering is a sequence of 2x2 Givens swaps; the stable invariant subspace
 // [U11; U21] gives P = U21 U11^{-1}. It is backward stable and, unlike the matrix-sign or
 // eigenvector methods, does not break down on defective or clustered spectra. The result is then
-// polished by Newton-Kleinman steps (each a Lyapunov solve, here via its Kronecker form, fine for
-// n <= 40), which restores full accuracy on ill-conditioned problems; the final relative residual is
+// polished by Newton-Kleinman steps (each a Lyapunov solve, here via its Kronecker form, done for
+// n <= 20), which restores full accuracy on ill-conditioned problems; the final relative residual is
 // reported. Problems without a stabilising solution are refused with the reason.
 #include <cmath>
 #include <complex>
@@ -36,10 +36,13 @@ inline std::string shape(const MatrixXd& M) {
   return "(" + std::to_string(M.rows()) + ", " + std::to_string(M.cols()) + ")";
 }
 inline int numerical_rank(const MatrixXd& M, double rtol = 1e-10) {
+  if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1)) throw std::invalid_argument("matrix_rank: rtol must be in (0, 1)");
   if (M.size() == 0) return 0;
   Eigen::JacobiSVD<MatrixXd> svd(M);
   const auto& s = svd.singularValues();
-  const double tol = rtol * std::max(1.0, s.size() ? s[0] : 0.0) * static_cast<double>(std::max(M.rows(), M.cols()));
+  if (!(s[0] > 0)) return 0;
+  // Relative to the largest singular value, so that the rank does not depend on the units.
+  const double tol = rtol * s[0] * static_cast<double>(std::max(M.rows(), M.cols()));
   int r = 0;
   for (int i = 0; i < s.size(); ++i) r += s[i] > tol;
   return r;
@@ -92,57 +95,67 @@ struct StabilityReport {
 
 /// Stability of x_dot = A x by the criterion of Tang & Phelps section 2.3 (Chen 1995): asymptotically
 /// stable iff every eigenvalue has Re < 0; marginally stable iff every Re <= 0 and those with Re = 0
-/// are simple roots of the minimal polynomial; unstable otherwise. Eigenvalues closer than `tol`
-/// (relative to ||A||) are one cluster; ranks use the same tolerance.
+/// are simple roots of the minimal polynomial; unstable otherwise. An eigenvalue counts as on the
+/// imaginary axis when |Re| <= tol ||A||. Eigenvalues closer than sqrt(tol) ||A|| are one cluster,
+/// never across the axis. A cluster's index (its multiplicity in the minimal polynomial) is the
+/// smallest k with rank (A - lambda I)^k = rank (A - lambda I)^{k+1}, each rank relative to the
+/// largest singular value of that power, so that other small eigenvalues do not pass for zeros.
 inline StabilityReport stability(const MatrixXd& A, double tol = 1e-8) {
   detail::require(A.rows() == A.cols() && A.rows() > 0, "stability: A must be square and non-empty, got " +
                                                             detail::shape(A));
   detail::require(A.allFinite(), "stability: A must be finite");
+  detail::require(std::isfinite(tol) && tol > 0 && tol < 1, "stability: tol must be in (0, 1)");
   const Eigen::Index n = A.rows();
   const double scale = std::max(1.0, A.cwiseAbs().maxCoeff());
   StabilityReport rep;
   rep.eigenvalues = Eigen::ComplexEigenSolver<MatrixXd>(A, false).eigenvalues();
-  std::vector<bool> used(n, false);
+  auto on_axis = [&](std::complex<double> z) { return std::abs(z.real()) <= tol * scale; };
   const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  auto relative_rank = [&](const Eigen::MatrixXcd& M) {
+    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
+    const auto& s = svd.singularValues();
+    if (!(s[0] > 1e-300)) return 0;
+    int r = 0;
+    for (int q = 0; q < s.size(); ++q) r += s[q] > std::sqrt(tol) * s[0];
+    return r;
+  };
+  std::vector<bool> used(n, false);
   for (Eigen::Index i = 0; i < n; ++i) {
     if (used[i]) continue;
+    const bool axis = on_axis(rep.eigenvalues[i]);
     std::complex<double> sum = 0;
     int count = 0;
     for (Eigen::Index j = i; j < n; ++j)
-      if (!used[j] && std::abs(rep.eigenvalues[j] - rep.eigenvalues[i]) <= std::sqrt(tol) * scale) {
+      if (!used[j] && on_axis(rep.eigenvalues[j]) == axis &&
+          std::abs(rep.eigenvalues[j] - rep.eigenvalues[i]) <= std::sqrt(tol) * scale) {
         used[j] = true;
         sum += rep.eigenvalues[j];
         ++count;
       }
     std::complex<double> lambda = sum / static_cast<double>(count);
+    if (axis) lambda.real(0.0);
     if (std::abs(lambda.imag()) <= tol * scale) lambda.imag(0.0);
-    if (std::abs(lambda.real()) <= tol * scale) lambda.real(0.0);
-    // Index: smallest k with rank (A - lambda I)^k = rank (A - lambda I)^{k+1}.
     const Eigen::MatrixXcd N = Ac - lambda * Eigen::MatrixXcd::Identity(n, n);
     Eigen::MatrixXcd Nk = N;
-    auto crank = [&](const Eigen::MatrixXcd& M) {
-      Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
-      const auto& s = svd.singularValues();
-      int r = 0;
-      for (int q = 0; q < s.size(); ++q) r += s[q] > std::sqrt(tol) * scale;
-      return r;
-    };
-    int k = 1, r_prev = crank(Nk);
-    while (k < count) {
+    int k = 1, r_prev = relative_rank(Nk);
+    while (k < count && r_prev > 0) {
       Nk = Nk * N;
-      const int r = crank(Nk);
+      const int r = relative_rank(Nk);
       if (r == r_prev) break;
       r_prev = r;
       ++k;
     }
     rep.distinct.push_back({lambda, count, k});
   }
+  // The classification reads the raw eigenvalues; only the index test needs the clusters.
   bool any_positive = false, all_negative = true, imaginary_axis_simple = true;
-  for (const auto& e : rep.distinct) {
-    if (e.value.real() > 0) any_positive = true;
-    if (e.value.real() >= 0) all_negative = false;
-    if (e.value.real() == 0 && e.index > 1) imaginary_axis_simple = false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto z = rep.eigenvalues[i];
+    if (!on_axis(z) && z.real() > 0) any_positive = true;
+    if (on_axis(z) || z.real() > 0) all_negative = false;
   }
+  for (const auto& e : rep.distinct)
+    if (e.value.real() == 0.0 && e.index > 1) imaginary_axis_simple = false;
   rep.classification = all_negative ? Stability::asymptotically_stable
                        : (!any_positive && imaginary_axis_simple) ? Stability::marginally_stable
                                                                   : Stability::unstable;
@@ -209,8 +222,8 @@ inline MatrixXd lyapunov_kron(const MatrixXd& Ac, const MatrixXd& M) {
 
 /// Continuous-time LQR. Throws std::invalid_argument with the reason for: mismatched shapes,
 /// non-finite entries, Q not symmetric positive semi-definite, R not symmetric positive definite,
-/// and problems without a stabilising solution ((A, B) not stabilisable or (Q, A) with an
-/// undetectable mode on the imaginary axis or in the right half-plane).
+/// and problems without a stabilising solution ((A, B) not stabilisable, or a mode on the imaginary
+/// axis that Q does not see). Throws std::runtime_error if the computed closed loop is not stable.
 inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R) {
   using detail::require;
   using detail::shape;
@@ -262,10 +275,12 @@ inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
       require(smallest_singular((left.adjoint() * B.cast<std::complex<double>>()).adjoint()) > 1e-13 * B.norm(),
               "lqr: (A, B) is not stabilisable: the mode at eigenvalue " + os.str() +
                   " is not strictly stable and not controllable");
-    if (right.cols() > 0)
+    // Only an unobservable mode *on* the imaginary axis rules out a stabilising solution; one with
+    // Re > 0 that Q does not see is still stabilised (the solution is then not the maximal one).
+    if (right.cols() > 0 && std::abs(lam[i].real()) <= 1e-9 * scale)
       require(smallest_singular(Q.cast<std::complex<double>>() * right) > 1e-13 * Q.norm(),
-              "lqr: (Q, A) is not detectable: the mode at eigenvalue " + os.str() +
-                  " is not strictly stable and not seen by Q, so no stabilising solution exists");
+              "lqr: the mode at eigenvalue " + os.str() +
+                  " is on the imaginary axis and not seen by Q (unobservable), so no stabilising solution exists");
   }
 
   const MatrixXd Rinv = Rllt.solve(MatrixXd::Identity(m, m));
@@ -286,12 +301,18 @@ inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
     require(std::abs(T(i, i).real()) > 1e-12 * std::max(1.0, Hs.norm()),
             "lqr: the Hamiltonian has eigenvalues on the imaginary axis: no stabilising solution");
   detail::reorder_stable_first(T, U);
+  for (Eigen::Index i = 0; i < 2 * n; ++i)
+    require((T(i, i).real() < 0) == (i < n), "lqr: the Hamiltonian does not split into n stable and n unstable "
+                                             "eigenvalues: no stabilising solution");
   const Eigen::MatrixXcd U11 = U.topLeftCorner(n, n), U21 = U.bottomLeftCorner(n, n);
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
   const double rcond = lu.rcond();
   require(rcond > 1e-14, "lqr: the stable invariant subspace is not a graph (U11 singular): no stabilising solution");
   // s P = U21 U11^{-1}.
-  MatrixXd P = (lu.solve(U21.transpose())).transpose().real() / s;
+  const Eigen::MatrixXcd Pc = lu.solve(U21.transpose()).transpose() / s;
+  if (!(Pc.imag().norm() <= 1e-8 * std::max(1e-300, Pc.real().norm())))
+    throw std::runtime_error("lqr: the Riccati solution came out complex; the problem is too ill-conditioned");
+  MatrixXd P = Pc.real();
   P = 0.5 * (P + P.transpose());
 
   auto residual = [&](const MatrixXd& X) {
@@ -300,8 +321,12 @@ inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, co
   LqrResult out;
   out.newton_steps = 0;
   double res = residual(P).norm();
-  if (n <= 40) {
-    for (int it = 0; it < 8 && res > 1e-15 * std::max(1.0, Q.norm()); ++it) {
+  // Newton-Kleinman polishing while it helps; each step is an n^2 x n^2 LU, so only for small n.
+  auto converged = [&](const MatrixXd& X, double r) {
+    return r <= 1e-14 * ((A.transpose() * X).norm() + (X * G * X).norm() + Q.norm());
+  };
+  if (n <= 20) {
+    for (int it = 0; it < 8 && !converged(P, res); ++it) {
       const MatrixXd Acl = A - G * P;
       const MatrixXd dP = detail::lyapunov_kron(Acl, residual(P));
       const MatrixXd Pn = P + dP;

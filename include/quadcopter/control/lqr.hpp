@@ -3,7 +3,7 @@
 // any model and applied to the nonlinear model:
 //   rotor-speed inputs:   omega   = omega_h   - K (x - x_ref)
 //   squared-speed inputs: omega^2 = omega_h^2 - K (x - x_ref)        (Tang & Phelps' input)
-// The yaw error is wrapped to (-pi, pi]. Commands are clipped to [0, omega_max] (the best feasible
+// The yaw error is wrapped to [-pi, pi]. Commands are clipped to [0, omega_max] (the best feasible
 // allocation under saturation is a separate step).
 #include <algorithm>
 #include <cmath>
@@ -29,7 +29,8 @@ class LqrController {
 
   Input operator()(double /*t*/, const State& x) const noexcept {
     State e = x - x_ref_;
-    e[idx::psi] = std::remainder(e[idx::psi], 2.0 * M_PI);
+    constexpr double kTwoPi = 6.283185307179586476925286766559;
+    e[idx::psi] = std::remainder(e[idx::psi], kTwoPi);  // in [-pi, pi]
     const Input du = -(K_ * e);
     Input w;
     for (int i = 0; i < Model::kInputs; ++i) {

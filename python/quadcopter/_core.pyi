@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -239,7 +239,7 @@ class NewtonEuler:
     @property
     def params(self) -> Params:
         """
-        The model's parameters (a copy).
+        The model's parameters (a copy: a model's parameters cannot change after construction).
         """
 class EulerLagrange:
     """
@@ -303,50 +303,8 @@ class EulerLagrange:
     @property
     def params(self) -> Params:
         """
-        The model's parameters (a copy).
+        The model's parameters (a copy: a model's parameters cannot change after construction).
         """
-class Event:
-    """
-    An event ``g(t, x) = 0`` for the variable-step methods (rk45, cvode-bdf, cvode-adams), located on
-    the solver's dense output (rk45) or by CVODE's root finding.
-    
-    Parameters
-    ----------
-    g : callable
-        ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
-        for the whole run); exceptions propagate.
-    name : str
-        Reported in ``Trajectory.events`` and in the stop message.
-    direction : {-1, 0, +1}
-        Only crossings where g decreases (-1) / increases (+1) through zero; 0: both.
-    terminal : bool
-        Stop the run at the event (``Trajectory.status == "event"``); otherwise record it and go on.
-    
-    See also ``Event.crossing`` (a state component reaching a value; evaluated in C++, GIL released).
-    """
-    @staticmethod
-    def crossing(state: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex, *, direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True, name: str = '') -> Event:
-        """
-        The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
-        ``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
-        """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> float:
-        """
-        g(t, x).
-        """
-    def __init__(self, g: collections.abc.Callable, *, name: str = '', direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    @property
-    def direction(self) -> int:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def terminal(self) -> bool:
-        ...
 class TangPhelps:
     """
     Tang & Phelps (2017) quadrotor model, eq. (1)-(11), faithful to the paper: 3-1-3 Euler angles
@@ -407,7 +365,7 @@ class TangPhelps:
     @property
     def params(self) -> Params:
         """
-        The model's parameters (a copy).
+        The model's parameters (a copy: a model's parameters cannot change after construction).
         """
 class LqrController:
     """
@@ -480,6 +438,8 @@ class Schedule:
     Piecewise-constant rotor speeds: ``speeds[i]`` applies on ``[times[i], times[i+1])`` and the last
     row from ``times[-1]`` on (the first row also before ``times[0]``).
     
+    The variable-step methods stop exactly at every breakpoint and restart there when the speeds change.
+    
     Parameters
     ----------
     times : array_like, shape (n,)
@@ -503,6 +463,48 @@ class Schedule:
         """
         Breakpoints [s].
         """
+class Event:
+    """
+    An event ``g(t, x) = 0`` for the variable-step methods (rk45, cvode-bdf, cvode-adams), located on
+    the solver's dense output (rk45) or by CVODE's root finding.
+    
+    Parameters
+    ----------
+    g : callable
+        ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
+        for the whole run); exceptions propagate.
+    name : str
+        Reported in ``Trajectory.events`` and in the stop message.
+    direction : {-1, 0, +1}
+        Only crossings where g decreases (-1) / increases (+1) through zero; 0: both.
+    terminal : bool
+        Stop the run at the event (``Trajectory.status == "event"``); otherwise record it and go on.
+    
+    See also ``Event.crossing`` (a state component reaching a value; evaluated in C++, GIL released).
+    """
+    @staticmethod
+    def crossing(state: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex, *, direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True, name: str = '') -> Event:
+        """
+        The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
+        ``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
+        """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> float:
+        """
+        g(t, x).
+        """
+    def __init__(self, g: collections.abc.Callable, *, name: str = '', direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def direction(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def terminal(self) -> bool:
+        ...
 def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
@@ -577,12 +579,23 @@ def hover_speed(params: Params = ...) -> float:
     """
     Rotor speed of hover, sqrt(m g / 4 k) [rad/s].
     """
+def linear_response(A: typing.Any, B: typing.Any, K: typing.Any, x0: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, n_samples: typing.SupportsInt | typing.SupportsIndex) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray]:
+    """
+    Exact response of x_dot = (A - B K) x from x0 on ``n_samples`` evenly spaced times over [0, t_final]
+    (matrix exponential, no integration error).
+    
+    Returns
+    -------
+    t : (n_samples,)
+    x : (n_samples, n)
+    u : (n_samples, m), u = -K x
+    """
 def lqr(A: typing.Any, B: typing.Any, Q: typing.Any, R: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Continuous-time LQR: minimises the integral of x^T Q x + u^T R u subject to x_dot = A x + B u.
     
-    Solves A^T P + P A - P B R^-1 B^T P + Q = 0 by the Schur method on the balanced Hamiltonian with
-    Newton-Kleinman refinement.
+    Solves A^T P + P A - P B R^-1 B^T P + Q = 0 by the Schur method on the (scaled) Hamiltonian with
+    Newton-Kleinman refinement (for n <= 20).
     
     Returns
     -------
@@ -597,7 +610,10 @@ def lqr(A: typing.Any, B: typing.Any, Q: typing.Any, R: typing.Any) -> tuple[typ
     ------
     ValueError
         Mismatched shapes, non-finite entries, Q not symmetric positive semi-definite, R not
-        positive definite, or no stabilising solution ((A, B) not stabilisable, (Q, A) not detectable).
+        positive definite, or no stabilising solution ((A, B) not stabilisable, or a mode on the
+        imaginary axis that Q does not see).
+    RuntimeError
+        If the problem is too ill-conditioned for the computed closed loop to come out stable.
     """
 def luukkonen_open_loop_schedule(params: Params = ..., *, climb: typing.SupportsFloat | typing.SupportsIndex = 53.0, roll: typing.SupportsFloat | typing.SupportsIndex = 20.5, pitch: typing.SupportsFloat | typing.SupportsIndex = 20.0, yaw: typing.SupportsFloat | typing.SupportsIndex = 47.0) -> Schedule:
     """

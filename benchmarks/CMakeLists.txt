@@ -8,6 +8,14 @@ find_package(Catch2 2.13 REQUIRED)
 add_executable(quadcopter_bench bench_main.cpp bench_core.cpp)
 target_link_libraries(quadcopter_bench PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 
+# Variable-step integrators (rk45, and CVODE when SUNDIALS was found) on the section-3 scenario.
+add_executable(quadcopter_bench_integrators bench_main.cpp bench_integrators.cpp)
+if(TARGET quadcopter::cvode)
+  target_link_libraries(quadcopter_bench_integrators PRIVATE quadcopter::cvode quadcopter_warnings Catch2::Catch2)
+else()
+  target_link_libraries(quadcopter_bench_integrators PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
+endif()
+
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   message(STATUS "quadcopter_bench: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; "
                  "benchmark figures will not be representative")

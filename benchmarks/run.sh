@@ -99,4 +99,38 @@ if len(sys.argv) > 2:
         print(f"  {name:40s} {100 * (max(ms) / min(ms) - 1):5.1f} %")
 PY
 
+# Variable-step integrators: whole section-3 runs of simulate() per method and tolerance
+# (bench_integrators.cpp), then the same from Python against SciPy's solve_ivp (compare_ivp.py).
+echo
+echo "== build quadcopter_bench_integrators"
+cmake --build "$build" --target quadcopter_bench_integrators -j "$jobs"
+ibench="$build/benchmarks/quadcopter_bench_integrators"
+echo "== integrators on section 3: accuracy against an RK4 long-double reference, and work"
+"$ibench" "accuracy and work of the integrators on section 3" || status=$?
+ixml="$build/bench-integrators.xml"
+echo "== integrators on section 3: time per run"
+"$ibench" "time per section-3 run" --benchmark-samples 30 --benchmark-resamples 10000 -r xml -o "$ixml" || status=$?
+python3 - "$ixml" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+
+res = {}
+for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults"):
+    res[b.get("name")] = (float(b.find("mean").get("value")) / 1e3, float(b.find("standardDeviation").get("value")) / 1e3)
+print(f"{'section 3, one simulate() run, 201 samples':44s} {'mean [us]':>10s} {'sd':>7s} {'vs rk45':>8s}")
+for name, (m, s) in res.items():
+    tol = name.split()[-1]
+    key = "rtol=1e-06" if tol in ("rtol=1e-06", "dt=0.001") else "rtol=1e-10"
+    base = res.get(f"section3 rk45 {key}", (float("nan"),))[0]
+    print(f"{name:44s} {m:10.1f} {s:7.1f} {m / base:7.2f}x")
+PY
+py="$repo/.venv/bin/python"
+echo
+if "$py" -c "import quadcopter, scipy" 2>/dev/null; then
+  echo "== Python: quadcopter.simulate vs scipy.integrate.solve_ivp (benchmarks/python/compare_ivp.py)"
+  "$py" benchmarks/python/compare_ivp.py || status=$?
+else
+  echo "== skipped benchmarks/python/compare_ivp.py: it needs the package and SciPy in .venv (make python)"
+fi
+
 exit "$status"

@@ -57,8 +57,9 @@ python: deps
 test-python: python
 	$(PY) -m pytest -q tests/python
 
-## bench: Release microbenchmarks (C++); see benchmarks/README.md
-bench: deps
+## bench: Release microbenchmarks (C++), the integrators on section 3 and the comparison with SciPy
+## (benchmarks/python/compare_ivp.py needs the package in .venv); see benchmarks/README.md
+bench: system-deps python
 	benchmarks/run.sh
 
 ## stubs: regenerate python/quadcopter/_core.pyi from the compiled module

@@ -2,8 +2,10 @@
 // smooth manoeuvre and on Luukkonen's section 3, exact vs difference-quotient Jacobians, events by
 // CVodeRootInit, zero-order-hold restarts (CVodeReInit), failures with the partial result, silence
 // on stderr, no leaks, and allocation-free stepping (also of RK45). Built only with quadcopter::cvode.
-#include <malloc.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <atomic>
 #include <cstdio>
@@ -331,11 +333,15 @@ TEST_CASE("Repeated CVODE runs do not leak", "[cvode]") {
   opt.events.push_back(quadcopter::Event::crossing("ground", quadcopter::idx::z, -1.0, -1));
   auto run = [&] { return quadcopter::simulate(model, State::Zero().eval(), sched, opt); };
   run();
-  const std::size_t before = mallinfo2().uordblks;
+#if defined(__GLIBC__)
+  const std::size_t before = mallinfo2().uordblks;  // bytes in use, SUNDIALS' C allocations included
   for (int i = 0; i < 200; ++i) REQUIRE(run().ok());
   const std::size_t after = mallinfo2().uordblks;
   INFO("heap in use before " << before << " after " << after);
   CHECK(after <= before + 4096);
+#else
+  for (int i = 0; i < 200; ++i) REQUIRE(run().ok());
+#endif
 }
 
 TEST_CASE("RK45 and CVODE steps do not allocate; a run allocates the same for any length", "[cvode][alloc]") {

@@ -570,7 +570,6 @@ class CvodeStepper {
     s.lin_setups = c.lin_setups;
     s.reinits = c.reinits;
   }
-  CvodeIntegrator<Model>* integrator() noexcept { return cv_ ? &*cv_ : nullptr; }
 
  private:
   const Model& model_;

@@ -17,6 +17,7 @@
 
 #include <quadcopter/cvode.hpp>
 
+#include "section3_reference.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -60,32 +61,6 @@ State smooth_reference(double t_final) {  // RK4 in long double at h = 1e-4
   return x.cast<double>();
 }
 
-/// Section 3 by RK4 in long double at 1e-4 s (an exact zero-order hold of the schedule).
-const quadcopter::Trajectory<long double>& section3_reference() {
-  static const quadcopter::Trajectory<long double> ref = [] {
-    const Params<double> p;
-    const auto sched = quadcopter::luukkonen_open_loop_schedule(p);
-    const NewtonEuler<long double> model(p.cast<long double>());
-    SimulateOptions opt;
-    opt.method = Method::rk4;
-    opt.t_final = 2.0;
-    opt.dt = 1e-4;
-    return quadcopter::simulate(model, quadcopter::StateVector<long double>::Zero().eval(),
-                                [&](long double t, const auto&) {
-                                  return quadcopter::RotorSpeeds<long double>(sched(double(t)).cast<long double>());
-                                }, opt);
-  }();
-  return ref;
-}
-
-double section3_error(const quadcopter::Trajectory<double>& tr) {
-  const auto& ref = section3_reference();
-  double e = 0.0;
-  for (Eigen::Index k = 0; k < tr.x.rows(); ++k)
-    e = std::max(e, (State(tr.x.row(k).transpose()) - State(ref.x.row(100 * k).transpose().cast<double>()))
-                        .lpNorm<Eigen::Infinity>());
-  return e;
-}
 
 /// Everything written to stderr (fd 2) while fn runs.
 template <class F>

@@ -10,6 +10,8 @@
 namespace quadcopter {
 
 template <class Scalar>
+using Vector2 = Eigen::Matrix<Scalar, 2, 1>;
+template <class Scalar>
 using Vector3 = Eigen::Matrix<Scalar, 3, 1>;
 template <class Scalar>
 using Matrix3 = Eigen::Matrix<Scalar, 3, 3>;
@@ -18,6 +20,10 @@ using StateVector = Eigen::Matrix<Scalar, 12, 1>;
 /// Rotor speeds w_1..w_4 [rad/s].
 template <class Scalar>
 using RotorSpeeds = Eigen::Matrix<Scalar, 4, 1>;
+
+/// What a linearisation's or controller's input vector holds: rotor speeds w_i [rad/s] or their
+/// squares w_i^2 [rad^2/s^2] (Tang & Phelps' u_i = Omega_i^2).
+enum class InputKind { rotor_speeds, squared_rotor_speeds };
 
 /// Index of every state component: x[idx::theta] is the pitch angle.
 namespace idx {

@@ -7,21 +7,23 @@
 // allocation under saturation is a separate step).
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "../analysis/linearize.hpp"
 #include "../analysis/lqr.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
+#include "controller.hpp"
 
 namespace quadcopter {
 
-enum class InputKind { rotor_speeds, squared_rotor_speeds };
-
 template <class Model>
-class LqrController {
+class LqrController final : public Controller {
  public:
   using State = typename Model::State;
   using Input = typename Model::Input;
+  static_assert(std::is_same_v<State, Controller::State> && std::is_same_v<Input, Controller::Input>,
+                "LqrController: a 12-state, 4-input double-precision model");
   using Gain = Eigen::Matrix<double, Model::kInputs, Model::kStates>;
 
   LqrController(const Gain& K, const State& x_ref, const Input& omega_ref, InputKind kind, double omega_max)
@@ -41,6 +43,8 @@ class LqrController {
     }
     return w;
   }
+
+  Input compute(double t, const State& x) override { return (*this)(t, x); }
 
   const Gain& gain() const noexcept { return K_; }
   const State& reference_state() const noexcept { return x_ref_; }

@@ -25,4 +25,25 @@ typename Model::State rk4_step(const Model& model, const typename Model::State& 
   return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
 }
 
+/// RK4 with the input re-evaluated at every stage, u = input(t_stage, x_stage): the controller runs
+/// continuously inside the right-hand side. u1 = input(t, x), already computed by the caller. The
+/// input is any callable (t, x) -> Input, used through its own type (no type erasure).
+template <class Model, class InputFn>
+typename Model::State rk4_step_closed_loop(const Model& model, InputFn& input, const typename Model::Scalar& t,
+                                           const typename Model::State& x, const typename Model::Input& u1,
+                                           const typename Model::Scalar& h) {
+  using Scalar = typename Model::Scalar;
+  using State = typename Model::State;
+  using Input = typename Model::Input;
+  const Scalar half = h / Scalar(2);
+  const State k1 = model.derivative(x, u1);
+  const State x2 = x + half * k1;
+  const State k2 = model.derivative(x2, Input(input(Scalar(t + half), x2)));
+  const State x3 = x + half * k2;
+  const State k3 = model.derivative(x3, Input(input(Scalar(t + half), x3)));
+  const State x4 = x + h * k3;
+  const State k4 = model.derivative(x4, Input(input(Scalar(t + h), x4)));
+  return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+}
+
 }  // namespace quadcopter

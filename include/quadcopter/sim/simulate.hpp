@@ -115,6 +115,17 @@ struct Event {
   }
 };
 
+/// How the input u(t, x) is evaluated: sampled at update times and held (zero-order hold), or
+/// continuously inside the right-hand side, at every stage of the integrator (as the papers do;
+/// fixed-step methods only, and the input must be a pure function of (t, x)).
+enum class ControlMode { sampled, continuous };
+inline const char* to_string(ControlMode c) noexcept { return c == ControlMode::sampled ? "sampled" : "continuous"; }
+inline ControlMode control_mode_from_string(const std::string& name) {
+  if (name == "sampled" || name == "zoh") return ControlMode::sampled;
+  if (name == "continuous") return ControlMode::continuous;
+  throw std::invalid_argument("unknown control mode '" + name + "'; valid: sampled (= zoh), continuous");
+}
+
 struct SimulateOptions {
   double t_final = 1.0;    ///< end time [s], >= 0; the run starts at t = 0
   double dt = 1e-3;        ///< fixed-step methods: the step [s], > 0, the last one shortened to land on
@@ -131,6 +142,7 @@ struct SimulateOptions {
   double first_step = 0.0;         ///< first step [s]; 0: automatic
   std::vector<double> t_eval;      ///< output times (increasing, in [0, t_final]); replaces the dt grid
   double control_dt = 0.0;         ///< zero-order-hold period [s] (see the file comment); >= 0 or inf
+  ControlMode control = ControlMode::sampled;  ///< continuous: euler / rk4 only, control_dt = 0
   Jacobian jacobian = Jacobian::exact;  ///< CVODE only
   std::vector<Event> events;
 };
@@ -250,6 +262,12 @@ inline void validate_options(const SimulateOptions& opt) {
   if (opt.record_every < 1) fail("record_every must be >= 1");
   if (opt.dt > 0.0 && opt.t_final / opt.dt > 1e10) fail("t_final / dt exceeds 1e10 steps");
   if (!(opt.control_dt >= 0.0)) fail("control_dt must be >= 0 (0: see the docs; inf: hold the first sample)");
+  if (opt.control == ControlMode::continuous) {
+    if (variable)
+      fail(std::string("continuous control evaluation needs a fixed-step method (euler, rk4), not ") +
+           to_string(opt.method) + "; with variable-step methods the input is sampled every control_dt");
+    if (opt.control_dt != 0.0) fail("continuous control evaluation has no control_dt (set control_dt = 0)");
+  }
   if (!variable) {
     if (!opt.events.empty() || !opt.t_eval.empty())
       fail(std::string("events and t_eval need a variable-step method (rk45, cvode-bdf, cvode-adams), not ") +
@@ -394,7 +412,7 @@ Trajectory<typename Model::Scalar> simulate_fixed(const Model& model, const type
   const long n_steps = fixed_step_count(opt.t_final, opt.dt);
   const long n_samples = n_steps == 0 ? 1 : (n_steps - 1) / opt.record_every + 2;
   // Input sampled every `every` steps (control_dt a multiple of dt; inf: once).
-  long every = 1;
+  long every = 1;  // continuous control: the sample at each step start is the first stage's input
   if (opt.control_dt > 0.0)
     every = std::isfinite(opt.control_dt) ? static_cast<long>(std::round(opt.control_dt / opt.dt))
                                           : std::numeric_limits<long>::max();
@@ -426,7 +444,10 @@ Trajectory<typename Model::Scalar> simulate_fixed(const Model& model, const type
     const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
     const Scalar h = Scalar(t_next - t);
     const double measure_before = Model::singularity_measure(x);
-    x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
+    if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
+      x = rk4_step_closed_loop(model, input, Scalar(t), x, u, h);  // u is the first stage's input
+    else
+      x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
     tr.steps = k + 1;
     if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {
       rec.push(t_next, x, u);

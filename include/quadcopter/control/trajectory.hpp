@@ -1,0 +1,180 @@
+#pragma once
+// Trajectory control, Luukkonen (2011) section 5.
+//   FeedforwardController  (5.1): open-loop inversion of a planned flat output: the rotor speeds
+//                          are a function of time only ("the simulation is performed with given
+//                          control inputs").
+//   IntegratedPdController (5.2): the inversion with d of eq. (26) from a PD on position, eq. (29),
+//                          and the attitude from a PD, eq. (30).
+//   CheckpointController   (Fig. 14): the 5.1 method flown checkpoint to checkpoint, replanning from
+//                          the actual position whenever a plan ends.
+// All take their own Params (the controller's model of the vehicle, which may differ from the
+// simulated one).
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "../params.hpp"
+#include "../rotation.hpp"
+#include "allocation.hpp"
+#include "controller.hpp"
+#include "inversion.hpp"
+#include "jounce.hpp"
+#include "pd.hpp"
+
+namespace quadcopter {
+
+class FeedforwardController final : public Controller {
+ public:
+  FeedforwardController(const Params<double>& p, JounceTrajectory plan) : p_(p), plan_(std::move(plan)) { p_.validate(); }
+  InversionResult command(double t, const State& /*x*/) const { return invert_flat_output(p_, plan_.at(t)); }
+  Input compute(double t, const State& x) override { return command(t, x).allocation.omega; }
+  const JounceTrajectory& plan() const noexcept { return plan_; }
+
+ private:
+  Params<double> p_;
+  JounceTrajectory plan_;
+};
+
+/// Table 3 gains: position P, D, DD per axis (x, y, z) and attitude P, D per angle.
+struct IntegratedPdGains {
+  Vector3<double> kp{1.85, 8.55, 1.85}, kd{0.75, 0.75, 0.75}, kdd{1.0, 1.0, 1.0};
+  Vector3<double> katt_p{3.0, 3.0, 3.0}, katt_d{0.75, 0.75, 0.75};
+};
+
+/// eq. (29)-(30). The printed eq. (29), d = K_P e + K_D e_dot + K_DD (xi_ddot_d - xi_ddot), feeds back
+/// the measured acceleration xi_ddot, which is not part of the 12-state model and depends on the
+/// very d being computed (an algebraic loop). With eq. (27)'s own relation xi_ddot = d - A xi_dot / m
+/// the loop solves exactly, per axis:
+///   d = (K_P e + K_D e_dot + K_DD (xi_ddot_d + A xi_dot / m)) / (1 + K_DD)
+/// On the plan (e = 0) this is the section 5.1 inversion's d; K_DD = 0 gives the printed PD. Simply
+/// dropping xi_ddot (d = K_DD xi_ddot_d + ...) makes Table 3's gains unstable (docs/errata.md, E10).
+/// The commanded angle rates of eq. (30) are those of the plan (from the jets of the inversion), the
+/// yaw error is wrapped.
+class IntegratedPdController final : public Controller {
+ public:
+  IntegratedPdController(const Params<double>& p, JounceTrajectory plan, const IntegratedPdGains& g = {})
+      : p_(p), plan_(std::move(plan)), k_(g) {
+    p_.validate();
+  }
+
+  InversionResult command(double t, const State& x) const noexcept {
+    const FlatOutput f = plan_.at(t);
+    const Vector3<double> A(p_.Ax, p_.Ay, p_.Az);
+    const Vector3<double> pos = x.segment<3>(idx::position), vel = x.segment<3>(idx::velocity);
+    const Vector3<double> d = (k_.kp.cwiseProduct(f.pos - pos) + k_.kd.cwiseProduct(f.vel - vel) +
+                               k_.kdd.cwiseProduct(f.acc + A.cwiseProduct(vel) / p_.m))
+                                  .cwiseQuotient(Vector3<double>::Ones() + k_.kdd);
+    const TiltThrust<double> tt = tilt_thrust(p_, d[0], d[1], d[2], f.psi);
+    const TiltThrust<Jet2<double>> plan_tt = tilt_thrust_jet(p_, f);
+
+    const Vector3<double> eta = x.segment<3>(idx::euler);
+    const Vector3<double> eta_dot = body_to_euler_rates(eta) * x.segment<3>(idx::body_rates);
+    InversionResult r;
+    r.eta << tt.phi, tt.theta, f.psi;
+    r.eta_dot << plan_tt.phi.d, plan_tt.theta.d, f.psi_dot;
+    r.thrust = tt.thrust;
+    Vector3<double> e = r.eta - eta;
+    e[2] = wrap_angle(e[2]);
+    const Vector3<double> I(p_.Ixx, p_.Iyy, p_.Izz);
+    r.tau_B = I.cwiseProduct(k_.katt_p.cwiseProduct(e) + k_.katt_d.cwiseProduct(r.eta_dot - eta_dot));
+    r.allocation = allocate(p_, r.thrust, r.tau_B);
+    return r;
+  }
+  Input compute(double t, const State& x) override { return command(t, x).allocation.omega; }
+  const JounceTrajectory& plan() const noexcept { return plan_; }
+  const IntegratedPdGains& gains() const noexcept { return k_; }
+
+ private:
+  Params<double> p_;
+  JounceTrajectory plan_;
+  IntegratedPdGains k_;
+};
+
+/// Fig. 14: fly through checkpoints with the 5.1 feedforward, replanning from the actual position.
+/// Each leg is a straight jounce plan (shape b, c) from where the vehicle is to the current target.
+/// When a leg's plan has ended, the vehicle is "close enough" if within `radius` of the target:
+/// the target advances to the next checkpoint; otherwise the leg is replanned to the same target.
+/// After the last checkpoint it hovers (still open loop). Must be sampled (it has memory).
+class CheckpointController final : public Controller {
+ public:
+  struct Options {
+    double b = 0.5;       ///< jounce shape [s]
+    double c = 1.0;       ///< coasting time [s]
+    double radius = 0.25;  ///< "close enough" [m]
+    int max_legs = 100;   ///< replanning budget (a leg that never gets closer would loop forever)
+  };
+  struct Leg {
+    double t0;
+    Vector3<double> from, to;
+    int target;  ///< checkpoint index
+  };
+
+  CheckpointController(const Params<double>& p, std::vector<Vector3<double>> checkpoints, const Options& opt)
+      : p_(p), cps_(std::move(checkpoints)), opt_(opt) {
+    p_.validate();
+    if (cps_.empty()) throw std::invalid_argument("CheckpointController: need at least one checkpoint");
+    for (const auto& c : cps_)
+      if (!c.allFinite()) throw std::invalid_argument("CheckpointController: checkpoints must be finite");
+    if (!(opt.b > 0.0) || !(opt.c >= 0.0) || !(opt.radius > 0.0) || opt.max_legs < 1)
+      throw std::invalid_argument("CheckpointController: need b > 0, c >= 0, radius > 0, max_legs >= 1");
+  }
+  explicit CheckpointController(const Params<double>& p, std::vector<Vector3<double>> checkpoints)
+      : CheckpointController(p, std::move(checkpoints), Options{}) {}
+
+  Input compute(double t, const State& x) override {
+    const Vector3<double> pos = x.segment<3>(idx::position);
+    if (!started_ || (t >= plan_.t_end() && !done_)) {
+      if (started_ && (pos - cps_[static_cast<std::size_t>(target_)]).norm() <= opt_.radius) ++target_;
+      if (target_ >= static_cast<int>(cps_.size())) {
+        done_ = true;
+        arrival_time_ = t;
+        arrival_position_ = pos;
+        plan_ = JounceTrajectory({}, pos, 0.0);  // hover where it is
+      } else if (static_cast<int>(legs_.size()) >= opt_.max_legs) {
+        done_ = true;
+        plan_ = JounceTrajectory({}, pos, 0.0);
+      } else {
+        plan_ = JounceTrajectory::line(pos, cps_[static_cast<std::size_t>(target_)], opt_.b, opt_.c, t);
+        legs_.push_back({t, pos, cps_[static_cast<std::size_t>(target_)], target_});
+      }
+      started_ = true;
+    }
+    return invert_flat_output(p_, plan_.at(t)).allocation.omega;
+  }
+  void reset() override {
+    started_ = done_ = false;
+    arrival_time_ = std::numeric_limits<double>::quiet_NaN();
+    arrival_position_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    target_ = 0;
+    legs_.clear();
+    plan_ = JounceTrajectory();
+  }
+  bool is_stateless() const override { return false; }
+
+  /// Every leg planned so far (a replan to the same target is a new leg).
+  const std::vector<Leg>& legs() const noexcept { return legs_; }
+  /// All checkpoints reached (or the leg budget spent: then reached() is false).
+  bool done() const noexcept { return done_; }
+  int checkpoints_reached() const noexcept { return target_; }
+  bool reached() const noexcept { return target_ >= static_cast<int>(cps_.size()); }
+  const std::vector<Vector3<double>>& checkpoints() const noexcept { return cps_; }
+  /// When and where the final destination was found reached (NaN until then).
+  double arrival_time() const noexcept { return arrival_time_; }
+  const Vector3<double>& arrival_position() const noexcept { return arrival_position_; }
+  const Options& options() const noexcept { return opt_; }
+
+ private:
+  Params<double> p_;
+  std::vector<Vector3<double>> cps_;
+  Options opt_;
+  bool started_ = false, done_ = false;
+  int target_ = 0;
+  JounceTrajectory plan_;
+  std::vector<Leg> legs_;
+  double arrival_time_ = std::numeric_limits<double>::quiet_NaN();
+  Vector3<double> arrival_position_ = Vector3<double>::Constant(std::numeric_limits<double>::quiet_NaN());
+};
+
+}  // namespace quadcopter

@@ -49,6 +49,7 @@ test-install: configure
 	  -DCMAKE_PREFIX_PATH=$(abspath $(BUILD)/install) > /dev/null
 	cmake --build $(BUILD)/example -j$(JOBS)
 	$(BUILD)/example/hover_example
+	$(BUILD)/example/flight_example
 
 ## python: build the extension and install the package into .venv (incremental)
 python: deps

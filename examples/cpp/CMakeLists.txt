@@ -6,3 +6,6 @@ find_package(quadcopter 0.1 REQUIRED)
 
 add_executable(hover_example hover_example.cpp)
 target_link_libraries(hover_example PRIVATE quadcopter::quadcopter)
+
+add_executable(flight_example flight_example.cpp)
+target_link_libraries(flight_example PRIVATE quadcopter::quadcopter)

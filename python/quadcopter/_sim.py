@@ -30,6 +30,7 @@ FIXED_STEP_METHODS = ("euler", "rk4")
 VARIABLE_STEP_METHODS = ("rk45", "cvode-bdf", "cvode-adams")
 #: Every method name; "cvode" is accepted too and means "cvode-bdf".
 METHODS = FIXED_STEP_METHODS + VARIABLE_STEP_METHODS
+CONTROL_MODES = ("sampled", "continuous")
 _ALIASES = {"cvode": "cvode-bdf"}
 #: Whether this build has SUNDIALS CVODE (methods cvode-bdf, cvode-adams).
 HAS_CVODE: bool = bool(_core.HAS_CVODE)
@@ -175,17 +176,19 @@ def simulate(
     events: Optional[Sequence] = None,
     jacobian: Optional[str] = None,
     control_dt: Optional[float] = None,
+    control: Optional[str] = None,
 ) -> Trajectory:
     """Integrate ``model`` from ``x0`` over ``[0, t_final]``.
 
     Parameters
     ----------
-    model : NewtonEuler
+    model : NewtonEuler, EulerLagrange, TangPhelps, WindyNewtonEuler or LinearModel
         The model to integrate.
     x0 : array_like, shape (12,)
         Initial state.
-    omega : array_like (4,), Schedule or callable
-        Rotor speeds [rad/s]: a constant, a piecewise-constant ``Schedule``, or a callable
+    omega : array_like (4,), Schedule, Controller or callable
+        Rotor speeds [rad/s]: a constant, a piecewise-constant ``Schedule``, a ``Controller`` (the
+        C++ ones run without the GIL; a Python subclass overrides ``compute``), or a callable
         ``omega(t, x) -> (4,)``, each sampled at update times and held in between (zero-order hold):
         fixed-step methods sample at the start of every step; variable-step methods sample a
         callable every ``control_dt`` (default: every ``dt``), a Schedule at its breakpoints and a
@@ -223,6 +226,10 @@ def simulate(
     control_dt : float, optional
         Zero-order-hold period [s] for the input: for fixed-step methods a whole multiple of dt;
         ``math.inf`` holds the first sample.
+    control : {"sampled", "continuous"}, optional
+        "sampled" (default): the zero-order hold above. "continuous": the input is evaluated at every
+        stage of the integrator, inside the right-hand side (as the papers do); fixed-step methods
+        only, and the controller must be a pure function of (t, x).
 
     Returns
     -------
@@ -290,6 +297,13 @@ def simulate(
             dt = 0.0
     if control_dt is not None:
         kw["control_dt"] = _positive("control_dt", control_dt, allow_inf=True)
+    if control is not None:
+        if control not in CONTROL_MODES:
+            raise ValueError(f"control must be one of {', '.join(CONTROL_MODES)}, got {control!r}")
+        if control == "continuous" and variable:
+            raise ValueError(f"control='continuous' needs a fixed-step method ({', '.join(FIXED_STEP_METHODS)}); "
+                             f"{name!r} samples the input every control_dt")
+        kw["control"] = control
     t, x, u, status, message, steps, stats, hits = _core._simulate(
         model, x0, omega, float(t_final), float(dt), name, int(record_every), **kw
     )

@@ -1,68 +1,148 @@
-"""The papers' experiments as runnable scenarios."""
+"""The papers' experiments as named scenarios, built from the same C++ pieces as ``run_scenario``.
+
+>>> import quadcopter as qc
+>>> qc.scenarios.names()[:2]
+('luukkonen-open-loop', 'luukkonen-pd')
+>>> traj = qc.scenarios.get("luukkonen-pd").run()
+"""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
 from . import _core
-from ._sim import Trajectory, simulate
+from ._sim import VARIABLE_STEP_METHODS, SimulationError, Trajectory, simulate
 
-__all__ = ["Scenario", "luukkonen_open_loop", "get", "names"]
+__all__ = ["Scenario", "get", "names", "run_in_cpp"]
+
+_SPECS = {s["name"]: s for s in _core.SCENARIO_SPECS}
 
 
 @dataclass
 class Scenario:
-    """A named experiment: model, initial state, rotor input and integration settings."""
+    """A named experiment: model, initial state, input (a schedule or a controller) and settings.
+
+    ``omega`` builds a fresh input every time it is read, so a controller with memory (the
+    checkpoint flight's) starts afresh on every run.
+    """
 
     name: str
     description: str
-    model: _core.NewtonEuler
+    model: object
     x0: np.ndarray
-    omega: object
+    make_input: Callable[[], object]
     t_final: float
     dt: float
     method: str = "rk4"
+    control: str = "sampled"
+    record_every: int = 1
 
-    def run(self, method: Optional[str] = None, dt: Optional[float] = None,
-            t_final: Optional[float] = None, record_every: int = 1, *, rtol: Optional[float] = None,
-            atol=None, **options) -> Trajectory:
+    @property
+    def omega(self):
+        return self.make_input()
+
+    def run(self, method: Optional[str] = None, dt: Optional[float] = None, t_final: Optional[float] = None,
+            record_every: Optional[int] = None, *, rtol: Optional[float] = None, atol=None,
+            control: Optional[str] = None, **options) -> Trajectory:
         """Run with the scenario's settings, each overridable; ``dt`` is the step of a fixed-step
-        method and the output interval of a variable-step one. ``rtol``, ``atol`` and ``options``
-        (max_steps, t_eval, events, ...) go to :func:`quadcopter.simulate`."""
+        method and the output interval of a variable-step one (which sample the controller every
+        ``control_dt``, default ``dt``). ``rtol``, ``atol`` and ``options`` (max_steps, t_eval, events,
+        control_dt, ...) go to :func:`quadcopter.simulate`."""
+        method = self.method if method is None else method
+        variable = {"cvode": "cvode-bdf"}.get(method, method) in VARIABLE_STEP_METHODS
+        if control is None:
+            control = "sampled" if variable else self.control
         return simulate(self.model, self.x0, self.omega,
                         t_final=self.t_final if t_final is None else t_final,
-                        dt=self.dt if dt is None else dt,
-                        method=self.method if method is None else method,
-                        record_every=record_every, rtol=rtol, atol=atol, **options)
+                        dt=self.dt if dt is None else dt, method=method,
+                        record_every=self.record_every if record_every is None else record_every,
+                        rtol=rtol, atol=atol, control=control, **options)
 
 
-def luukkonen_open_loop(params: Optional[_core.Params] = None) -> Scenario:
-    """Luukkonen (2011) section 3: open-loop climb, roll, pitch and yaw from hover, 2 s at 0.1 ms."""
-    params = _core.Params() if params is None else params
-    model = _core.NewtonEuler(params)
-    return Scenario(
-        name="luukkonen-open-loop",
-        description="Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)",
-        model=model,
-        x0=np.zeros(12),
-        omega=_core.luukkonen_open_loop_schedule(params),
-        t_final=2.0,
-        dt=1e-4,
-    )
+def _spec(name: str, model, x0, make_input) -> Scenario:
+    s = _SPECS[name]
+    return Scenario(name=name, description=s["description"], model=model, x0=np.asarray(x0, dtype=float),
+                    make_input=make_input, t_final=s["t_final"], dt=s["dt"], method=s["method"],
+                    control=s["control"], record_every=s["record_every"])
 
 
-_REGISTRY = {"luukkonen-open-loop": luukkonen_open_loop}
+def _luukkonen_open_loop(p):
+    return _spec("luukkonen-open-loop", _core.NewtonEuler(p), np.zeros(12),
+                 lambda: _core.luukkonen_open_loop_schedule(p))
+
+
+def _luukkonen_pd(p):
+    return _spec("luukkonen-pd", _core.NewtonEuler(p), _core.luukkonen_pd_initial_state(),
+                 lambda: _core.PdController(p))
+
+
+def _luukkonen_feedforward(p):
+    return _spec("luukkonen-feedforward", _core.NewtonEuler(p), np.zeros(12),
+                 lambda: _core.FeedforwardController(p, _core.luukkonen_feedforward_plan()))
+
+
+def _luukkonen_integrated_pd(p):
+    return _spec("luukkonen-integrated-pd", _core.NewtonEuler(p), np.zeros(12),
+                 lambda: _core.IntegratedPdController(p, _core.luukkonen_integrated_pd_plan()))
+
+
+def _luukkonen_checkpoints(p):
+    return _spec("luukkonen-checkpoints", _core.WindyNewtonEuler(p, _core.luukkonen_checkpoint_wind()), np.zeros(12),
+                 lambda: _core.CheckpointController(p, _core.luukkonen_checkpoints()))
+
+
+def _tang_phelps_uncontrolled(p):
+    model = _core.tang_phelps_printed_model(p)
+    return _spec("tang-phelps-uncontrolled", model, _core.tang_phelps_printed_linearization()[2],
+                 lambda: model.hover_input())
+
+
+def _tang_phelps_lqr(p):
+    model = _core.tang_phelps_printed_model(p)
+    return _spec("tang-phelps-lqr", model, _core.tang_phelps_printed_linearization()[2],
+                 lambda: _core.tang_phelps_lqr_controller(model))
+
+
+_REGISTRY = {
+    "luukkonen-open-loop": _luukkonen_open_loop,
+    "luukkonen-pd": _luukkonen_pd,
+    "luukkonen-feedforward": _luukkonen_feedforward,
+    "luukkonen-integrated-pd": _luukkonen_integrated_pd,
+    "luukkonen-checkpoints": _luukkonen_checkpoints,
+    "tang-phelps-uncontrolled": _tang_phelps_uncontrolled,
+    "tang-phelps-lqr": _tang_phelps_lqr,
+}
+assert tuple(_REGISTRY) == tuple(_SPECS), "the Python and C++ scenario lists differ"
 
 
 def names() -> tuple:
+    """The scenario names, in the papers' order."""
     return tuple(_REGISTRY)
 
 
 def get(name: str, params: Optional[_core.Params] = None) -> Scenario:
+    """The scenario ``name`` on ``params`` (Luukkonen's Table 1 by default); ValueError listing the
+    valid names otherwise."""
     try:
         factory = _REGISTRY[name]
     except KeyError:
         raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_REGISTRY)}") from None
-    return factory(params)
+    return factory(_core.Params() if params is None else params)
+
+
+def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] = None,
+               t_final: Optional[float] = None, record_every: Optional[int] = None,
+               control: Optional[str] = None) -> Trajectory:
+    """The same scenario run by the C++ ``quadcopter::run_scenario`` (GIL released throughout)."""
+    if name not in _REGISTRY:
+        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_REGISTRY)}")
+    t, x, u, status, message, steps, stats, _ = _core._run_scenario(
+        name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
+    spec = _SPECS[name]
+    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps,
+                      method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=())
+    if not traj.ok:
+        raise SimulationError(message, traj)
+    return traj

@@ -9,6 +9,7 @@ pybind11_add_module(_core
   bind_models.cpp
   bind_integrate.cpp
   bind_analysis.cpp
+  bind_control.cpp
   bind_sim.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every

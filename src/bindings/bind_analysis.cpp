@@ -17,7 +17,7 @@ MatrixXd to_matrix(const py::handle& obj, const char* name) {
 template <class Model>
 void def_lqr_controller(py::module_& m, const char* name) {
   using C = quadcopter::LqrController<Model>;
-  py::class_<C>(m, name, R"doc(
+  py::class_<C, quadcopter::Controller>(m, name, R"doc(
 LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
 yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
 plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
@@ -152,6 +152,7 @@ u : (n_samples, m), u = -K x
   def_lqr_controller<quadcopter::NewtonEuler<double>>(m, "LqrController");
   def_lqr_controller<quadcopter::EulerLagrange<double>>(m, "LqrControllerEulerLagrange");
   def_lqr_controller<quadcopter::TangPhelps<double>>(m, "LqrControllerTangPhelps");
+  def_lqr_controller<quadcopter::LinearModel<double>>(m, "LqrControllerLinear");
 }
 
 }  // namespace qcb

@@ -6,11 +6,11 @@
 namespace qcb {
 
 /// derivative, params, linearize, ... on the model's class.
-template <class Model>
+template <bool kParamsConstructor = true, class Model>
 void def_model_api(py::class_<Model>& c) {
   using MState = typename Model::State;
-  c.def(py::init<const Params&>(), py::arg("params") = Params{})
-      .def_property_readonly(
+  if constexpr (kParamsConstructor) c.def(py::init<const Params&>(), py::arg("params") = Params{});
+  c.def_property_readonly(
           "params", [](const Model& self) { return self.params(); },
           "The model's parameters (a copy: a model's parameters cannot change after construction).")
       .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })

@@ -96,7 +96,7 @@ void def_simulate(py::module_& m) {
       [](const M& model, const py::object& x0_obj, const py::object& omega, double t_final, double dt,
          const std::string& method, int record_every, double rtol, const py::object& atol, long max_steps,
          double max_step, double first_step, const py::object& t_eval, const py::object& events,
-         const std::string& jacobian, double control_dt) {
+         const std::string& jacobian, double control_dt, const std::string& control) {
         quadcopter::SimulateOptions opt;
         opt.t_final = t_final;
         opt.dt = dt;
@@ -109,6 +109,7 @@ void def_simulate(py::module_& m) {
         opt.first_step = first_step;
         opt.jacobian = quadcopter::jacobian_from_string(jacobian);
         opt.control_dt = control_dt;
+        opt.control = quadcopter::control_mode_from_string(control);
         if (!t_eval.is_none()) {
           const DoubleArray te = as_double_array(t_eval, "t_eval");
           if (te.ndim() != 1) throw py::value_error("t_eval must have shape (n,), got " + shape_of(te));
@@ -141,6 +142,18 @@ void def_simulate(py::module_& m) {
           const Schedule& sched = omega.cast<const Schedule&>();
           return run(Interruptible<const Schedule&>{sched});
         }
+        if (py::isinstance<quadcopter::Controller>(omega)) {
+          quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
+          if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
+            throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
+                                  "evaluated continuously at trial states; use control='sampled'");
+          if (py::get_override(&c, "compute")) {  // a Python subclass: its compute runs with the GIL held
+            auto fn = [&c](double t, const MState& x) -> Input { return c.compute(t, x); };
+            return pack(quadcopter::simulate(model, x0, fn, opt));
+          }
+          auto fn = [&c](double t, const MState& x) -> Input { return c.compute(t, x); };
+          return run(Interruptible<decltype(fn)>{fn});  // a C++ controller: the GIL is released
+        }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.
           auto fn = [&](double t, const MState& x) -> Input {
@@ -157,7 +170,7 @@ void def_simulate(py::module_& m) {
       py::arg("atol") = py::none(), py::arg("max_steps") = 1000000,
       py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("first_step") = 0.0,
       py::arg("t_eval") = py::none(), py::arg("events") = py::none(), py::arg("jacobian") = "exact",
-      py::arg("control_dt") = 0.0,
+      py::arg("control_dt") = 0.0, py::arg("control") = "sampled",
       "Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.");
 }
 
@@ -297,6 +310,32 @@ The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, d
       });
 
   def_simulate<Model>(m);
+  def_simulate<quadcopter::EulerLagrange<double>>(m);
+  def_simulate<quadcopter::TangPhelps<double>>(m);
+  def_simulate<quadcopter::WindyNewtonEuler<double>>(m);
+  def_simulate<quadcopter::LinearModel<double>>(m);
+
+  m.def(
+      "_run_scenario",
+      [](const std::string& name, const py::object& method, const py::object& dt, const py::object& t_final,
+         const py::object& record_every, const py::object& control) {
+        quadcopter::SimulateOptions opt = quadcopter::scenario_options(name);
+        if (!method.is_none()) opt.method = quadcopter::method_from_string(method.cast<std::string>());
+        if (!dt.is_none()) opt.dt = dt.cast<double>();
+        if (!t_final.is_none()) opt.t_final = t_final.cast<double>();
+        if (!record_every.is_none()) opt.record_every = record_every.cast<int>();
+        if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
+        if (quadcopter::is_variable_step(opt.method)) opt.control = quadcopter::ControlMode::sampled;
+        quadcopter::Trajectory<double> tr;
+        {
+          py::gil_scoped_release nogil;
+          tr = quadcopter::run_scenario(name, opt);
+        }
+        return pack(std::move(tr));
+      },
+      py::arg("name"), py::kw_only(), py::arg("method") = py::none(), py::arg("dt") = py::none(),
+      py::arg("t_final") = py::none(), py::arg("record_every") = py::none(), py::arg("control") = py::none(),
+      "A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.");
 
   const quadcopter::OpenLoopSteps d;
   m.def(

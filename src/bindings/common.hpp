@@ -73,6 +73,19 @@ Eigen::Matrix<double, N, 1> to_vector(const py::handle& obj, const char* name) {
   return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
 }
 
+/// A fixed-size R x C matrix from any array-like of shape (R, C), finite.
+template <int R, int C>
+Eigen::Matrix<double, R, C> to_vector_matrix(const py::handle& obj, const char* name) {
+  const DoubleArray a = as_double_array(obj, name);
+  if (a.ndim() != 2 || a.shape(0) != R || a.shape(1) != C) {
+    std::ostringstream os;
+    os << name << " must have shape (" << R << ", " << C << "), got " << shape_of(a);
+    throw py::value_error(os.str());
+  }
+  require_finite(a.data(), R * C, name);
+  return Eigen::Map<const Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>>(a.data());
+}
+
 /// A state vector of `Model`, finite and away from the model's attitude singularity.
 template <class Model = quadcopter::NewtonEuler<double>>
 typename Model::State to_state(const py::handle& obj, const char* name = "x") {
@@ -140,5 +153,7 @@ void bind_models(py::module_& m);
 void bind_integrate(py::module_& m);
 void bind_analysis(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_control(py::module_& m);
+void bind_scenarios(py::module_& m);
 
 }  // namespace qcb

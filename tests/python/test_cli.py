@@ -9,9 +9,35 @@ def run_cli(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "quadcopter", *args], capture_output=True, text=True, cwd=cwd)
 
 
+SCENARIOS = ("luukkonen-open-loop", "luukkonen-pd", "luukkonen-feedforward", "luukkonen-integrated-pd",
+             "luukkonen-checkpoints", "tang-phelps-uncontrolled", "tang-phelps-lqr")
+HEADER = "t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4"
+
+
 def test_list():
     r = run_cli("list")
-    assert r.returncode == 0 and "luukkonen-open-loop" in r.stdout
+    assert r.returncode == 0
+    assert [line.split()[0] for line in r.stdout.splitlines()] == list(SCENARIOS)
+
+
+def test_run_every_scenario_with_options(tmp_path):
+    for name in SCENARIOS:
+        csv = tmp_path / f"{name}.csv"
+        r = run_cli("run", name, "--t-final", "0.5", "--csv", str(csv))
+        assert r.returncode == 0, r.stderr
+        assert csv.read_text().splitlines()[0] == HEADER
+        data = np.loadtxt(csv, delimiter=",", skiprows=1)
+        assert data.shape[1] == 17 and data[-1, 0] == 0.5 and np.all(data[:, 13:] >= 0)
+    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--rtol", "1e-8", "--atol", "1e-10", "--dt", "0.01",
+                "--t-final", "1", "--csv", str(tmp_path / "v.csv"))
+    assert r.returncode == 0, r.stderr
+    assert np.loadtxt(tmp_path / "v.csv", delimiter=",", skiprows=1).shape == (101, 17)
+    r = run_cli("run", "luukkonen-pd", "--control", "sampled", "--t-final", "0.1")
+    assert r.returncode == 0, r.stderr
+    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--control", "continuous")
+    assert r.returncode == 2 and "fixed-step" in r.stderr
+    r = run_cli("run", "luukkonen-pd", "--control", "always")
+    assert r.returncode == 2 and "invalid choice" in r.stderr and "continuous" in r.stderr
 
 
 def test_run_writes_csv_and_png(tmp_path):
@@ -35,6 +61,10 @@ def test_unknown_names_give_clear_errors():
 def test_demo_writes_outputs_and_claims(tmp_path):
     r = run_cli("demo", "--out", str(tmp_path / "out"))
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "out" / "luukkonen-open-loop.csv").exists()
-    assert (tmp_path / "out" / "luukkonen-open-loop.png").exists()
+    for name in SCENARIOS:
+        assert (tmp_path / "out" / f"{name}.csv").read_text().startswith(HEADER + "\n")
+        assert (tmp_path / "out" / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert name in r.stdout
     assert "about 25 deg" in r.stdout and "climb in the first 0.5 s" in r.stdout
+    assert "over 1 m, +x" in r.stdout and "reaches the final destination" in r.stdout
+    assert "erratum TP10" in r.stdout

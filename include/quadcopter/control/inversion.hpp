@@ -32,14 +32,14 @@ struct TiltThrust {
 template <class S>
 TiltThrust<S> tilt_thrust(const Params<double>& p, const S& dx, const S& dy, const S& dz, const S& psi) noexcept {
   using std::asin, std::atan, std::cos, std::sin, std::sqrt;
-  const S dzg = dz + p.g;
+  const S dzg = dz + S(p.g);
   const S sps = sin(psi), cps = cos(psi);
   const S norm = sqrt(dx * dx + dy * dy + dzg * dzg);
   TiltThrust<S> out;
   out.phi = asin((dx * sps - dy * cps) / norm);
   out.theta = atan((dx * cps + dy * sps) / dzg);
   const S sph = sin(out.phi), cph = cos(out.phi), sth = sin(out.theta), cth = cos(out.theta);
-  out.thrust = p.m * (dx * (sth * cps * cph + sps * sph) + dy * (sth * sps * cph - cps * sph) + dzg * cth * cph);
+  out.thrust = S(p.m) * (dx * (sth * cps * cph + sps * sph) + dy * (sth * sps * cph - cps * sph) + dzg * cth * cph);
   return out;
 }
 

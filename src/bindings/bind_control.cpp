@@ -1,0 +1,337 @@
+// Controllers (Luukkonen 2011 sections 4-5, LQR), trajectory generation, allocation, the wind
+// field and the extra model types the scenarios need, and the scenario registry.
+#include "bind_model.hpp"
+
+namespace qcb {
+namespace {
+
+using quadcopter::Controller;
+using quadcopter::JounceAxis;
+using quadcopter::JounceTrajectory;
+
+/// Python subclasses of quadcopter.Controller: compute(t, x) is overridden in Python.
+class PyController : public Controller {
+ public:
+  Input compute(double t, const State& x) override {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const Controller*>(this), "compute");
+    if (!f) throw py::type_error("quadcopter.Controller subclasses must define compute(self, t, x)");
+    return to_vector<4>(f(t, to_numpy(State(x))), "compute(t, x) return value");
+  }
+  void reset() override { PYBIND11_OVERRIDE(void, Controller, reset, ); }
+  bool is_stateless() const override { PYBIND11_OVERRIDE(bool, Controller, is_stateless, ); }
+};
+
+py::list saturation_names(unsigned s) {
+  py::list l;
+  if (s & quadcopter::kSaturatedThrust) l.append("thrust");
+  if (s & quadcopter::kSaturatedRoll) l.append("roll");
+  if (s & quadcopter::kSaturatedPitch) l.append("pitch");
+  if (s & quadcopter::kSaturatedYaw) l.append("yaw");
+  return l;
+}
+py::dict allocation_dict(const quadcopter::Allocation& a) {
+  py::dict d;
+  d["omega"] = Input(a.omega);
+  d["thrust"] = a.thrust;
+  d["tau_B"] = Vec3(a.tau_B);
+  d["tilt_scale"] = a.tilt_scale;
+  d["yaw_scale"] = a.yaw_scale;
+  d["saturated"] = saturation_names(a.saturated);
+  return d;
+}
+py::dict command_dict(const quadcopter::InversionResult& r) {
+  py::dict d;
+  d["eta"] = Vec3(r.eta);
+  d["eta_dot"] = Vec3(r.eta_dot);
+  d["thrust"] = r.thrust;
+  d["tau_B"] = Vec3(r.tau_B);
+  d["allocation"] = allocation_dict(r.allocation);
+  return d;
+}
+py::dict flat_dict(const quadcopter::FlatOutput& f) {
+  py::dict d;
+  d["pos"] = Vec3(f.pos);
+  d["vel"] = Vec3(f.vel);
+  d["acc"] = Vec3(f.acc);
+  d["jerk"] = Vec3(f.jerk);
+  d["snap"] = Vec3(f.snap);
+  d["psi"] = f.psi;
+  return d;
+}
+/// ValueError for the C++ constructors' std::invalid_argument is automatic (pybind11 maps it).
+template <class C>
+void def_compute(py::class_<C, Controller>& c) {
+  c.def(
+      "command", [](const C& self, double t, const py::object& x) { return command_dict(self.command(t, to_state(x))); },
+      py::arg("t"), py::arg("x"),
+      "The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` "
+      "(rotor speeds, delivered thrust and torques, which commands ``saturated``).");
+}
+
+}  // namespace
+
+void bind_control(py::module_& m) {
+  py::class_<Controller, PyController>(m, "Controller", R"doc(
+Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
+
+Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
+``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
+``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
+derive from it too and run entirely in C++ (the GIL is released).
+)doc")
+      .def(py::init<>())
+      .def(
+          "compute", [](Controller& c, double t, const py::object& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
+          py::arg("t"), py::arg("x"), "Rotor speeds [rad/s] at time t [s] in state x (12,).")
+      .def(
+          "__call__", [](Controller& c, double t, const py::object& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
+          py::arg("t"), py::arg("x"))
+      .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
+      .def("is_stateless", &Controller::is_stateless,
+           "True when compute depends only on (t, x), so that it may run with control='continuous'.");
+
+  py::class_<quadcopter::PdGains>(m, "PdGains", "Gains of eq. (23); Luukkonen's Table 2 by default.")
+      .def(py::init<>())
+      .def_readwrite("kz_p", &quadcopter::PdGains::kz_p)
+      .def_readwrite("kz_d", &quadcopter::PdGains::kz_d)
+      .def_readwrite("kphi_p", &quadcopter::PdGains::kphi_p)
+      .def_readwrite("kphi_d", &quadcopter::PdGains::kphi_d)
+      .def_readwrite("ktheta_p", &quadcopter::PdGains::ktheta_p)
+      .def_readwrite("ktheta_d", &quadcopter::PdGains::ktheta_d)
+      .def_readwrite("kpsi_p", &quadcopter::PdGains::kpsi_p)
+      .def_readwrite("kpsi_d", &quadcopter::PdGains::kpsi_d)
+      .def("__repr__", [](const quadcopter::PdGains& g) {
+        std::ostringstream os;
+        os << "PdGains(kz_p=" << g.kz_p << ", kz_d=" << g.kz_d << ", kphi_p=" << g.kphi_p << ", kphi_d=" << g.kphi_d
+           << ", ktheta_p=" << g.ktheta_p << ", ktheta_d=" << g.ktheta_d << ", kpsi_p=" << g.kpsi_p
+           << ", kpsi_d=" << g.kpsi_d << ")";
+        return os.str();
+      });
+
+  py::class_<quadcopter::PdController, Controller> pd(m, "PdController", R"doc(
+PD stabilisation of altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
+eq. (24) inside the rotor limits (``allocate``). x and y are not controlled.
+
+Parameters
+----------
+params : Params
+    The controller's model of the vehicle.
+gains : PdGains, optional
+    Table 2 by default.
+z_d : float
+    Desired altitude [m].
+eta_d : array_like (3,)
+    Desired (phi, theta, psi) [rad].
+)doc");
+  pd.def(py::init([](const Params& p, const quadcopter::PdGains& g, double z_d, const py::object& eta_d) {
+           return quadcopter::PdController(p, g, to_finite(z_d, "z_d"), to_vector<3>(eta_d, "eta_d"));
+         }),
+         py::arg("params") = Params{}, py::arg("gains") = quadcopter::PdGains{}, py::arg("z_d") = 0.0,
+         py::arg("eta_d") = py::make_tuple(0.0, 0.0, 0.0));
+  def_compute(pd);
+
+  py::class_<JounceAxis>(m, "JounceAxis", R"doc(
+One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
+mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
+
+Parameters
+----------
+a : float
+    Jounce amplitude [m/s^4] (its sign sets the direction).
+b : float
+    Quarter length of the accelerating part [s], > 0.
+c : float
+    Coasting time [s], >= 0.
+t0, p0 : float
+    Start time [s] and position [m].
+)doc")
+      .def(py::init<double, double, double, double, double>(), py::arg("a"), py::arg("b"), py::arg("c"),
+           py::arg("t0") = 0.0, py::arg("p0") = 0.0)
+      .def_static("for_displacement", &JounceAxis::for_displacement, py::arg("distance"), py::arg("b"), py::arg("c"),
+                  py::arg("t0") = 0.0, py::arg("p0") = 0.0, "The plan of shape (b, c) that moves by distance [m].")
+      .def(
+          "at",
+          [](const JounceAxis& a, double t) {
+            const auto d = a.at(t);
+            return py::make_tuple(d.pos, d.vel, d.acc, d.jerk, d.snap);
+          },
+          py::arg("t"), "(position, velocity, acceleration, jerk, snap) at time t.")
+      .def_property_readonly("a", &JounceAxis::a)
+      .def_property_readonly("b", &JounceAxis::b)
+      .def_property_readonly("c", &JounceAxis::c)
+      .def_property_readonly("t0", &JounceAxis::t0)
+      .def_property_readonly("t_end", &JounceAxis::t_end)
+      .def_property_readonly("displacement", &JounceAxis::displacement)
+      .def_property_readonly("cruise_velocity", &JounceAxis::cruise_velocity);
+
+  py::class_<JounceTrajectory>(m, "JounceTrajectory", R"doc(
+A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
+)doc")
+      .def(py::init([](const std::vector<JounceAxis>& axes, const py::object& start, double psi) {
+             if (axes.size() != 3) throw py::value_error("axes must be 3 JounceAxis objects (x, y, z)");
+             return JounceTrajectory({axes[0], axes[1], axes[2]}, to_vector<3>(start, "start"), to_finite(psi, "psi"));
+           }),
+           py::arg("axes"), py::arg("start") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0)
+      .def_static(
+          "line",
+          [](const py::object& from, const py::object& to, double b, double c, double t0, double psi) {
+            return JounceTrajectory::line(to_vector<3>(from, "from"), to_vector<3>(to, "to"), b, c, t0, psi);
+          },
+          py::arg("start"), py::arg("end"), py::arg("b") = 0.5, py::arg("c") = 1.0, py::arg("t0") = 0.0,
+          py::arg("psi") = 0.0, "Straight plan from start to end, every axis of shape (b, c).")
+      .def("at", [](const JounceTrajectory& j, double t) { return flat_dict(j.at(t)); }, py::arg("t"),
+           "Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.")
+      .def_property_readonly("t_end", &JounceTrajectory::t_end)
+      .def_property_readonly("final_position", [](const JounceTrajectory& j) { return Vec3(j.final_position()); })
+      .def_property_readonly("axes", [](const JounceTrajectory& j) {
+        return py::make_tuple(j.axes()[0], j.axes()[1], j.axes()[2]);
+      });
+
+  py::class_<quadcopter::FeedforwardController, Controller> ff(m, "FeedforwardController", R"doc(
+Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
+eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a function of time.
+)doc");
+  ff.def(py::init<const Params&, JounceTrajectory>(), py::arg("params"), py::arg("plan"));
+  def_compute(ff);
+
+  using IG = quadcopter::IntegratedPdGains;
+  py::class_<IG>(m, "IntegratedPdGains", "Gains of eq. (29)-(30) per axis / angle; Luukkonen's Table 3 by default.")
+      .def(py::init<>())
+      .def_readwrite("kp", &IG::kp)
+      .def_readwrite("kd", &IG::kd)
+      .def_readwrite("kdd", &IG::kdd)
+      .def_readwrite("katt_p", &IG::katt_p)
+      .def_readwrite("katt_d", &IG::katt_d)
+      .def("__repr__", [](const IG& g) {
+        auto v = [](const Vec3& x) {
+          std::ostringstream os;
+          os << "(" << x[0] << ", " << x[1] << ", " << x[2] << ")";
+          return os.str();
+        };
+        return "IntegratedPdGains(kp=" + v(g.kp) + ", kd=" + v(g.kd) + ", kdd=" + v(g.kdd) + ", katt_p=" + v(g.katt_p) +
+               ", katt_d=" + v(g.katt_d) + ")";
+      });
+  py::class_<quadcopter::IntegratedPdController, Controller> ipd(m, "IntegratedPdController", R"doc(
+Luukkonen (2011) section 5.2: the trajectory inversion with d from a PD on position, eq. (29) (the
+measured acceleration eliminated through eq. 27: erratum E10), and the attitude PD of eq. (30).
+)doc");
+  ipd.def(py::init<const Params&, JounceTrajectory, const IG&>(), py::arg("params"), py::arg("plan"),
+          py::arg("gains") = IG{});
+  def_compute(ipd);
+
+  using CC = quadcopter::CheckpointController;
+  py::class_<CC, Controller>(m, "CheckpointController", R"doc(
+Luukkonen (2011) Fig. 14: fly through checkpoints with the section 5.1 feedforward, replanning from
+the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
+the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
+)doc")
+      .def(py::init([](const Params& p, const py::object& checkpoints, double b, double c, double radius, int max_legs) {
+             const DoubleArray a = as_double_array(checkpoints, "checkpoints");
+             if (a.ndim() != 2 || a.shape(1) != 3 || a.shape(0) < 1)
+               throw py::value_error("checkpoints must have shape (n, 3) with n >= 1, got " + shape_of(a));
+             std::vector<Vec3> cps;
+             for (py::ssize_t i = 0; i < a.shape(0); ++i) cps.emplace_back(a.at(i, 0), a.at(i, 1), a.at(i, 2));
+             return CC(p, std::move(cps), CC::Options{b, c, radius, max_legs});
+           }),
+           py::arg("params"), py::arg("checkpoints"), py::kw_only(), py::arg("b") = 0.5, py::arg("c") = 1.0,
+           py::arg("radius") = 0.25, py::arg("max_legs") = 100)
+      .def_property_readonly("legs", [](const CC& c) {
+        py::list l;
+        for (const auto& g : c.legs()) l.append(py::make_tuple(g.t0, Vec3(g.from), Vec3(g.to), g.target));
+        return l;
+      }, "Every leg planned: (t0, from, to, checkpoint index).")
+      .def_property_readonly("reached", &CC::reached, "All checkpoints reached.")
+      .def_property_readonly("checkpoints_reached", &CC::checkpoints_reached)
+      .def_property_readonly("arrival_time", &CC::arrival_time, "When the destination was found reached [s] (NaN before).")
+      .def_property_readonly("arrival_position", [](const CC& c) { return Vec3(c.arrival_position()); });
+
+  m.def(
+      "allocate",
+      [](const Params& p, double thrust, const py::object& tau_B) {
+        return allocation_dict(quadcopter::allocate(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
+      },
+      py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
+Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
+thrust clipped first, then roll/pitch scaled together, yaw scaled last (given up first).
+
+Returns
+-------
+dict
+    ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
+    ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
+)doc");
+  m.def(
+      "tilt_thrust",
+      [](const Params& p, const py::object& d, double psi) {
+        const Vec3 v = to_vector<3>(d, "d");
+        const auto r = quadcopter::tilt_thrust(p, v[0], v[1], v[2], to_finite(psi, "psi"));
+        return py::make_tuple(r.phi, r.theta, r.thrust);
+      },
+      py::arg("params"), py::arg("d"), py::arg("psi"),
+      "eq. (26) with erratum E7: (phi, theta, thrust) producing d (eq. 27, world frame) at yaw psi.");
+
+  py::class_<quadcopter::WindField>(m, "WindField", R"doc(
+A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
+forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
+)doc")
+      .def_static("random", &quadcopter::WindField::random, py::arg("seed"), py::arg("mean_force"),
+                  py::arg("gust_force"), py::arg("wavelength") = 4.0)
+      .def("force", [](const quadcopter::WindField& w, double x, double y) { return Eigen::Vector2d(w.force(x, y)); },
+           py::arg("x"), py::arg("y"), "Force (2,) [N] at (x, y), world frame.");
+
+  using Windy = quadcopter::WindyNewtonEuler<double>;
+  py::class_<Windy> wm(m, "WindyNewtonEuler", "NewtonEuler with a WindField force on the translational dynamics.");
+  wm.def(py::init<const Params&, const quadcopter::WindField&>(), py::arg("params"), py::arg("wind"))
+      .def_property_readonly("wind", &Windy::wind);
+  def_model_api<false>(wm);
+
+  using Linear = quadcopter::LinearModel<double>;
+  py::class_<Linear> lm(m, "LinearModel", R"doc(
+x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
+a linear(ised) model run through the same integrators, controllers and plots.
+)doc");
+  lm.def(py::init([](const py::object& A, const py::object& B, bool squared, const Params& p) {
+           return Linear(to_vector_matrix<12, 12>(A, "A"), to_vector_matrix<12, 4>(B, "B"),
+                         squared ? quadcopter::InputKind::squared_rotor_speeds : quadcopter::InputKind::rotor_speeds, p);
+         }),
+         py::arg("A"), py::arg("B"), py::arg("squared_inputs") = false, py::arg("params") = Params{})
+      .def_property_readonly("A", [](const Linear& l) { return Eigen::MatrixXd(l.A()); })
+      .def_property_readonly("B", [](const Linear& l) { return Eigen::MatrixXd(l.B()); });
+  def_model_api<false>(lm);
+}
+
+void bind_scenarios(py::module_& m) {
+  m.def("tang_phelps_printed_model", &quadcopter::tang_phelps_printed_model, py::arg("params") = Params{},
+        "Tang & Phelps' printed A, B (Appendix A) as a LinearModel on squared rotor speeds.");
+  m.def("tang_phelps_lqr_controller", &quadcopter::tang_phelps_lqr_controller, py::arg("model"),
+        "Their LQR (Q = I, R = I) on the printed matrices, for a LinearModel.");
+  m.def("luukkonen_pd_initial_state", &quadcopter::luukkonen_pd_initial_state,
+        "Section 4's initial state: z = 1 m, angles 10 deg.");
+  m.def("luukkonen_feedforward_plan", &quadcopter::luukkonen_feedforward_plan, "Section 5.1's plan (a=1, b=0.5, c=2 along x).");
+  m.def("luukkonen_integrated_pd_plan", &quadcopter::luukkonen_integrated_pd_plan, "Section 5.2's plan.");
+  m.def("luukkonen_checkpoints", []() {
+    Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> a(quadcopter::luukkonen_checkpoints().size(), 3);
+    for (std::size_t i = 0; i < quadcopter::luukkonen_checkpoints().size(); ++i)
+      a.row(static_cast<Eigen::Index>(i)) = quadcopter::luukkonen_checkpoints()[i].transpose();
+    return a;
+  }, "Fig. 14's checkpoints (n, 3) [m]; the last is the destination.");
+  m.def("luukkonen_checkpoint_wind", &quadcopter::luukkonen_checkpoint_wind,
+        py::arg("seed") = quadcopter::kCheckpointWindSeed, "The checkpoint flight's wind field.");
+  m.attr("CHECKPOINT_WIND_SEED") = quadcopter::kCheckpointWindSeed;
+  py::list specs;
+  for (const auto& s : quadcopter::scenario_specs()) {
+    py::dict d;
+    d["name"] = s.name;
+    d["description"] = s.description;
+    d["t_final"] = s.t_final;
+    d["dt"] = s.dt;
+    d["method"] = quadcopter::to_string(s.method);
+    d["control"] = quadcopter::to_string(s.control);
+    d["record_every"] = s.record_every;
+    specs.append(d);
+  }
+  m.attr("SCENARIO_SPECS") = py::tuple(specs);
+}
+
+}  // namespace qcb

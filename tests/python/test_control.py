@@ -1,0 +1,171 @@
+"""Controllers, allocation, trajectory generation and the papers' closed-loop scenarios (Python side)."""
+import numpy as np
+import pytest
+
+import quadcopter as qc
+from quadcopter.__main__ import CLAIMS
+
+
+@pytest.fixture(scope="module")
+def params():
+    return qc.Params()
+
+
+@pytest.mark.parametrize("name", qc.scenarios.names())
+def test_every_scenario_reproduces_its_paper_claims(name):
+    sc = qc.scenarios.get(name)
+    ctrl = sc.make_input()
+    traj = qc.simulate(sc.model, sc.x0, ctrl, t_final=sc.t_final, dt=sc.dt, method=sc.method,
+                       record_every=sc.record_every, control=sc.control)
+    rows = CLAIMS[name](traj, ctrl)
+    assert rows
+    for claim, paper, engine, verdict in rows:
+        if name == "tang-phelps-uncontrolled":  # the paper's claim cannot hold (erratum TP10)
+            assert verdict.startswith("no (X0 is an equilibrium")
+        else:
+            assert verdict in ("yes", "-"), (claim, paper, engine)
+
+
+@pytest.mark.parametrize("name", qc.scenarios.names())
+def test_python_scenario_equals_the_cpp_run_scenario(name):
+    py_run = qc.scenarios.get(name).run(t_final=3.0)
+    cpp_run = qc.scenarios.run_in_cpp(name, t_final=3.0)
+    np.testing.assert_array_equal(py_run.t, cpp_run.t)
+    np.testing.assert_array_equal(py_run.x, cpp_run.x)
+    np.testing.assert_array_equal(py_run.u, cpp_run.u)
+
+
+def _pd_in_python(p):
+    """eq. (23) with Table 2 written in Python: the same law as qc.PdController."""
+    g = qc.PdGains()
+
+    def law(t, x):
+        eta, w = x[6:9], x[9:12]
+        eta_dot = qc.body_to_euler_rates(eta) @ w
+        T = (p.g + g.kz_d * (0.0 - x[5]) + g.kz_p * (0.0 - x[2])) * p.m / (np.cos(eta[0]) * np.cos(eta[1]))
+        tau = np.array([(g.kphi_d * -eta_dot[0] + g.kphi_p * -eta[0]) * p.Ixx,
+                        (g.ktheta_d * -eta_dot[1] + g.ktheta_p * -eta[1]) * p.Iyy,
+                        (g.kpsi_d * -eta_dot[2] + g.kpsi_p * np.remainder(-eta[2] + np.pi, 2 * np.pi) - g.kpsi_p * np.pi) * p.Izz])
+        return qc.allocate(p, T, tau)["omega"]
+
+    return law
+
+
+def test_python_controller_and_cpp_controller_fly_the_same(params):
+    model = qc.NewtonEuler(params)
+    x0 = qc.luukkonen_pd_initial_state()
+    cpp = qc.simulate(model, x0, qc.PdController(params), t_final=3.0, dt=1e-3, control="continuous")
+
+    class Delegate(qc.Controller):  # a Python subclass (trampoline) calling the C++ law
+        def __init__(self):
+            super().__init__()
+            self.inner = qc.PdController(params)
+
+        def compute(self, t, x):
+            return self.inner.compute(t, x)
+
+    sub = qc.simulate(model, x0, Delegate(), t_final=3.0, dt=1e-3, control="continuous")
+    np.testing.assert_array_equal(sub.x, cpp.x)  # bit for bit
+    law = _pd_in_python(params)
+    fn = qc.simulate(model, x0, law, t_final=3.0, dt=1e-3, control="continuous")
+    np.testing.assert_allclose(fn.x, cpp.x, rtol=0, atol=1e-10)  # the same law, NumPy's rounding
+
+
+def test_controller_subclass_errors(params):
+    class NoCompute(qc.Controller):
+        pass
+
+    with pytest.raises(TypeError, match="compute"):
+        qc.simulate(qc.NewtonEuler(params), np.zeros(12), NoCompute(), t_final=0.01, dt=1e-3)
+
+    class BadShape(qc.Controller):
+        def compute(self, t, x):
+            return np.zeros(3)
+
+    with pytest.raises(ValueError, match=r"shape \(4,\)"):
+        qc.simulate(qc.NewtonEuler(params), np.zeros(12), BadShape(), t_final=0.01, dt=1e-3)
+
+
+def test_continuous_needs_a_stateless_controller_and_a_fixed_step(params):
+    sc = qc.scenarios.get("luukkonen-checkpoints")
+    with pytest.raises(ValueError, match="memory"):
+        qc.simulate(sc.model, sc.x0, sc.omega, t_final=0.1, dt=1e-3, control="continuous")
+    with pytest.raises(ValueError, match="fixed-step"):
+        qc.simulate(qc.NewtonEuler(params), np.zeros(12), qc.PdController(params), t_final=0.1, dt=1e-3,
+                    method="rk45", control="continuous")
+    with pytest.raises(ValueError, match="sampled, continuous"):
+        qc.simulate(qc.NewtonEuler(params), np.zeros(12), qc.PdController(params), t_final=0.1, dt=1e-3,
+                    control="zoh-ish")
+
+
+def test_sampled_converges_to_continuous(params):
+    model = qc.NewtonEuler(params)
+    x0 = qc.luukkonen_pd_initial_state()
+    ref = qc.simulate(model, x0, qc.PdController(params), t_final=2.0, dt=1e-4, control="continuous").x[-1]
+    err = [np.linalg.norm(qc.simulate(model, x0, qc.PdController(params), t_final=2.0, dt=h).x[-1] - ref)
+           for h in (4e-3, 2e-3, 1e-3)]
+    assert err[0] / err[1] == pytest.approx(2.0, rel=0.15) and err[1] / err[2] == pytest.approx(2.0, rel=0.15)
+
+
+def test_allocation_bounds_and_yaw_first():
+    p = qc.Params(omega_max=800.0)
+    T = p.m * p.g
+    ok = qc.allocate(p, T, [0.02, -0.03, 0.004])
+    assert ok["saturated"] == []
+    w = qc.rotor_wrench(p, ok["omega"])
+    np.testing.assert_allclose(w[0], T, rtol=1e-13)
+    yaw = qc.allocate(p, T, [0.01, 0.01, 0.5])
+    assert yaw["saturated"] == ["yaw"] and 0 < yaw["yaw_scale"] < 1 and yaw["tilt_scale"] == 1.0
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        a = qc.allocate(p, T * (1 + 2 * rng.uniform(-1, 1)), rng.uniform(-0.5, 0.5, 3))
+        assert np.all(a["omega"] >= 0) and np.all(a["omega"] <= 800.0 * (1 + 1e-12))
+    with pytest.raises(ValueError, match="shape"):
+        qc.allocate(p, T, [0.0, 0.0])
+    with pytest.raises(ValueError, match="finite"):
+        qc.allocate(p, float("nan"), [0.0, 0.0, 0.0])
+
+
+def test_jounce_plan_and_inversion(params):
+    ax = qc.JounceAxis(1.0, 0.5, 2.0)
+    pos, vel, acc, jerk, snap = ax.at(ax.t_end + 1.0)
+    assert abs(vel) < 1e-12 and abs(acc) < 1e-12 and pos == pytest.approx(ax.displacement)
+    assert qc.JounceAxis.for_displacement(2.0, 0.5, 1.0).displacement == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="b > 0"):
+        qc.JounceAxis(1.0, 0.0, 1.0)
+    plan = qc.JounceTrajectory.line([0, 0, 0], [1.0, -2.0, 0.5], b=0.5, c=1.0)
+    np.testing.assert_allclose(plan.final_position, [1.0, -2.0, 0.5], atol=1e-12)
+    phi, theta, T = qc.tilt_thrust(params, [1.0, -0.5, 0.3], 0.4)
+    f = T * qc.rotation_WB([phi, theta, 0.4])[:, 2]
+    np.testing.assert_allclose(f, params.m * np.array([1.0, -0.5, 0.3 + params.g]), atol=1e-12)
+    cmd = qc.FeedforwardController(params, plan).command(1.0, np.zeros(12))
+    assert set(cmd) == {"eta", "eta_dot", "thrust", "tau_B", "allocation"}
+
+
+def test_checkpoint_flight_is_seeded_and_reproducible(params):
+    def fly(seed):
+        model = qc.WindyNewtonEuler(params, qc.luukkonen_checkpoint_wind(seed))
+        ctrl = qc.CheckpointController(params, qc.luukkonen_checkpoints())
+        return qc.simulate(model, np.zeros(12), ctrl, t_final=12.0, dt=1e-3, record_every=10), ctrl
+
+    a, ca = fly(qc._core.CHECKPOINT_WIND_SEED)
+    b, _ = fly(2011)
+    c, _ = fly(99)
+    np.testing.assert_array_equal(a.x, b.x)
+    assert not np.array_equal(a.x, c.x)
+    assert len(ca.legs) >= 2
+    w = qc.WindField.random(1, 0.01, 0.01)
+    np.testing.assert_array_equal(w.force(0.3, 0.4), qc.WindField.random(1, 0.01, 0.01).force(0.3, 0.4))
+    with pytest.raises(ValueError, match=r"\(n, 3\)"):
+        qc.CheckpointController(params, [[1.0, 2.0]])
+
+
+def test_tang_phelps_linear_model_matches_linear_response():
+    lin = qc.tang_phelps_printed_model()
+    A, B, X0 = qc.tang_phelps_printed_linearization()
+    ctrl = qc.tang_phelps_lqr_controller(lin)
+    tr = qc.simulate(lin, X0, ctrl, t_final=10.0, dt=1e-3, record_every=20, control="continuous")
+    t, x, _ = qc.linear_response(A, B, ctrl.K, X0, 10.0, 501)
+    np.testing.assert_allclose(tr.x, x, atol=1e-9)
+    with pytest.raises(ValueError, match=r"\(12, 12\)"):
+        qc.LinearModel(np.eye(3), B, squared_inputs=True)

@@ -141,7 +141,7 @@ def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, r
 def _print_table(rows, out=sys.stdout):
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     for j, r in enumerate(rows):
-        print("  ".join(c.ljust(w) for c, w in zip(r, widths)), file=out)
+        print("  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip(), file=out)
         if j == 0:
             print("  ".join("-" * w for w in widths), file=out)
 

@@ -398,6 +398,8 @@ class PdGains:
     """
     def __init__(self) -> None:
         ...
+    def __repr__(self) -> str:
+        ...
     @property
     def kphi_d(self) -> float:
         ...
@@ -556,6 +558,8 @@ class IntegratedPdGains:
     Gains of eq. (29)-(30) per axis / angle; Luukkonen's Table 3 by default.
     """
     def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
         ...
     @property
     def katt_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:

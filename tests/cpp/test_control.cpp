@@ -362,3 +362,24 @@ TEST_CASE("Scenarios: every name runs; unknown names list the valid ones", "[sce
   }
   CHECK_THROWS_WITH(quadcopter::run_scenario("luukkonen"), Catch::Contains("tang-phelps-lqr"));
 }
+
+TEST_CASE("Rotor limits in closed loop: commands stay in bounds and the saturation is reported", "[control]") {
+  Params<double> p;
+  p.omega_max = 640.0;  // 3 % above hover: the section 4 recovery needs more
+  const NewtonEuler<double> model(p);
+  quadcopter::PdController pd(p);
+  quadcopter::SimulateOptions o = quadcopter::scenario_options("luukkonen-pd");
+  const auto tr = quadcopter::simulate(model, quadcopter::luukkonen_pd_initial_state(), pd, o);
+  REQUIRE(tr.ok());  // never an infeasible command: allocate keeps every rotor within [0, omega_max]
+  CHECK(tr.u.maxCoeff() <= 640.0);
+  CHECK(tr.u.minCoeff() >= 0.0);
+  int saturated = 0, yaw_only = 0;
+  for (Eigen::Index i = 0; i < tr.t.size(); ++i) {
+    const auto a = pd.command(tr.t[i], tr.x.row(i).transpose()).allocation;
+    saturated += a.feasible() ? 0 : 1;
+    yaw_only += a.saturated == quadcopter::kSaturatedYaw ? 1 : 0;
+  }
+  CHECK(saturated > 0);
+  CHECK(yaw_only > 0);  // yaw is the first command given up
+  CHECK(std::abs(row(tr, 10.0)[idx::z]) < 0.05);  // still recovers
+}

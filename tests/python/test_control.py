@@ -169,3 +169,21 @@ def test_tang_phelps_linear_model_matches_linear_response():
     np.testing.assert_allclose(tr.x, x, atol=1e-9)
     with pytest.raises(ValueError, match=r"\(12, 12\)"):
         qc.LinearModel(np.eye(3), B, squared_inputs=True)
+
+
+def test_every_model_type_can_be_simulated(params):
+    x0 = qc.luukkonen_pd_initial_state()
+    ne = qc.simulate(qc.NewtonEuler(params), x0, qc.PdController(params), t_final=1.0, dt=1e-3)
+    # The same flight on the Euler-Lagrange states (angle rates instead of body rates).
+    pd = qc.PdController(params)
+    el = qc.simulate(qc.EulerLagrange(params), qc.to_euler_lagrange_state(x0),
+                     lambda t, x: pd.compute(t, qc.to_newton_euler_state(x)), t_final=1.0, dt=1e-3)
+    np.testing.assert_allclose(qc.to_newton_euler_state(el.x[-1]), ne.x[-1], atol=1e-9)
+    tp = qc.simulate(qc.TangPhelps(params), np.zeros(12) + np.eye(12)[7] * 0.1, qc.TangPhelps(params).hover_input(),
+                     t_final=0.5, dt=1e-3)
+    assert tp.ok
+    windy = qc.WindyNewtonEuler(params, qc.WindField.random(3, 0.05, 0.0))
+    A, _ = windy.linearize(np.zeros(12), windy.hover_input())
+    assert A.shape == (12, 12)
+    d = windy.derivative(np.zeros(12), windy.hover_input())
+    np.testing.assert_allclose(d[3:5], windy.wind.force(0.0, 0.0) / params.m, rtol=1e-12)

@@ -15,7 +15,8 @@ add_executable(quadcopter_tests
   test_linearize.cpp
   test_models.cpp
   test_lqr.cpp
-  test_rk45.cpp)
+  test_rk45.cpp
+  test_batch.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 catch_discover_tests(quadcopter_tests)
 

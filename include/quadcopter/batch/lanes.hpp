@@ -1,0 +1,287 @@
+#pragma once
+// A SIMD lane-vector scalar: Lanes<T, W> holds W independent values of T (float or double) and
+// behaves like an arithmetic scalar, so the SAME templated model code (NewtonEuler<Lanes>,
+// Params<Lanes>, EulerTrig<Lanes>, rk4_step) evaluates W drones at once. Every operator is a short
+// loop over the W lanes, always inlined; GCC vectorises those loops (SLP) with the baseline x86-64
+// ISA (SSE2) at -O2/-O3, without -march=native or -ffast-math. Lanes never interact, so a drone's
+// result does not depend on which lane or chunk it sits in (bit-identical for any thread count).
+//
+// sin/cos/sqrt/abs are found by ADL (rotation.hpp writes `using std::sin; sin(x)`), and sin/cos
+// are the branch-free vectorised sincos of this file: Eigen 3.4 vectorises float sin/cos but not
+// double, and std::sin in a lane loop is a scalar libm call per lane.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+#include "../scalar.hpp"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define QUADCOPTER_LANE_INLINE inline __attribute__((always_inline))
+#else
+#define QUADCOPTER_LANE_INLINE inline
+#endif
+
+namespace quadcopter::batch {
+
+// ---------------------------------------------------------------------------------------------
+// Vectorised sincos on arrays of W values.
+//
+// Range reduction (Cody-Waite): n = rint(x 2/pi) by the 1.5 2^p "magic number" addition, whose
+// low mantissa bits are then n's two's complement (the quadrant n mod 4 needs no float->int
+// conversion); r = x - n pi/2 with pi/2 split into parts whose products with n are exact.
+//   double: fdlibm's three 33-bit parts (+ tail), the reduced argument kept as hi + lo; exact
+//           products for |n| < 2^20, i.e. |x| < 1.6e6 rad (beyond that accuracy degrades).
+//   float:  Eigen's 4-part split for targets without FMA, accurate for |x| < 2.5e4 rad.
+// Kernels on [-pi/4, pi/4]: fdlibm's __kernel_sin/__kernel_cos minimax polynomials (double, with
+// the lo correction) and Eigen's psin/pcos float polynomials. The quadrant picks sin or cos and the
+// sign with bit operations: no branches, no lookup, every line a lane-wise operation.
+// tests/cpp/test_batch.cpp measures the error in ULP against long double (double) and double (float).
+template <class T>
+struct SincosTraits;
+
+template <>
+struct SincosTraits<double> {
+  using Bits = std::uint64_t;
+  static constexpr int kSignShift = 63;
+  static constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  static constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52
+  /// |x| below which the reduction is as accurate as documented.
+  static constexpr double kMaxAccurate = 1.6e6;
+};
+
+template <>
+struct SincosTraits<float> {
+  using Bits = std::uint32_t;
+  static constexpr int kSignShift = 31;
+  static constexpr float kTwoOverPi = 0.636619772367581382433f;
+  static constexpr float kMagic = 12582912.0f;  // 1.5 * 2^23
+  static constexpr float kMaxAccurate = 2.5e4f;
+};
+
+namespace detail {
+
+template <class To, class From>
+QUADCOPTER_LANE_INLINE To bit_cast(const From& f) noexcept {
+  static_assert(sizeof(To) == sizeof(From));
+  To t;
+  std::memcpy(&t, &f, sizeof(To));
+  return t;
+}
+
+/// sin and cos of the reduced argument r (+ lo) in [-pi/4, pi/4]; double: fdlibm's kernels.
+QUADCOPTER_LANE_INLINE void sincos_kernel(double x, double y, double& s, double& c) noexcept {
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const double z = x * x;
+  // __kernel_sin(x, y, iy = 1)
+  const double v = z * x;
+  const double rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  s = x - ((z * (0.5 * y - v * rs) - y) - v * S1);
+  // __kernel_cos(x, y) for |x| < 0.78: w = 1 - z/2 with its rounding error recovered.
+  const double rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  const double hz = 0.5 * z;
+  const double w = 1.0 - hz;
+  c = w + (((1.0 - w) - hz) + (z * rc - x * y));
+}
+
+/// float: Eigen 3.4's psin_float/pcos_float polynomials (y unused: the float reduction has no lo).
+QUADCOPTER_LANE_INLINE void sincos_kernel(float x, float /*y*/, float& s, float& c) noexcept {
+  const float z = x * x;
+  float yc = 2.4372266125283204019069671630859375e-05f;
+  yc = yc * z + -0.00138865201734006404876708984375f;
+  yc = yc * z + 0.041666619479656219482421875f;
+  yc = yc * z + -0.5f;
+  c = yc * z + 1.0f;
+  float ys = -0.0001959234114083702898469196984621021329076029360294342041015625f;
+  ys = ys * z + 0.0083326873655616851693794799871284340042620897293090820312500f;
+  ys = ys * z + -0.1666666203982298255503735617821803316473960876464843750000000f;
+  ys = ys * z;
+  s = ys * x + x;
+}
+
+/// x - n pi/2 as hi + lo (double: fdlibm's medium-argument reduction without its branches).
+QUADCOPTER_LANE_INLINE void reduce(double x, double n, double& hi, double& lo) noexcept {
+  constexpr double P1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
+  constexpr double P2 = 6.07710050630396597660e-11;   // next 33 bits
+  constexpr double P3 = 2.02226624871116645580e-21;   // next 33 bits
+  constexpr double P3t = 8.47842766036889956997e-32;  // pi/2 - (P1 + P2 + P3)
+  const double t = x - n * P1;                        // exact for |n| < 2^20
+  const double w = n * P2;                            // exact
+  hi = t - w;
+  lo = ((t - hi) - w) - (n * P3 + n * P3t);  // (t - hi) - w: the exact rounding error of hi
+  const double r = hi + lo;
+  lo = (hi - r) + lo;
+  hi = r;
+}
+
+QUADCOPTER_LANE_INLINE void reduce(float x, float n, float& hi, float& lo) noexcept {
+  // Eigen 3.4 (psincos_float, no-FMA branch): each part has few enough bits for n * part to be exact.
+  float r = x - n * 1.5703125f;
+  r = r - n * 0.000483989715576171875f;
+  r = r + n * 1.62865035235881805419921875e-07f;
+  r = r + n * 5.5644315544167710640977020375430583953857421875e-11f;
+  hi = r;
+  lo = 0.0f;
+}
+
+}  // namespace detail
+
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < W; branch-free, vectorisable, NaN/inf -> NaN.
+template <class T, int W>
+QUADCOPTER_LANE_INLINE void sincos_lanes(const T* __restrict x, T* __restrict s, T* __restrict c) noexcept {
+  using Tr = SincosTraits<T>;
+  using Bits = typename Tr::Bits;
+  for (int i = 0; i < W; ++i) {
+    const T k = x[i] * Tr::kTwoOverPi + Tr::kMagic;  // round to nearest: n sits in k's low bits
+    const T n = k - Tr::kMagic;
+    const Bits q = detail::bit_cast<Bits>(k);        // quadrant = n mod 4 (two's complement)
+    T hi, lo, sr, cr;
+    detail::reduce(x[i], n, hi, lo);
+    detail::sincos_kernel(hi, lo, sr, cr);
+    const Bits swap = Bits(0) - (q & Bits(1));  // all ones in odd quadrants: sin <-> cos
+    const Bits sb = detail::bit_cast<Bits>(sr), cb = detail::bit_cast<Bits>(cr);
+    const Bits sin_bits = ((cb & swap) | (sb & ~swap)) ^ ((q & Bits(2)) << (Tr::kSignShift - 1));
+    const Bits cos_bits = ((sb & swap) | (cb & ~swap)) ^ (((q + Bits(1)) & Bits(2)) << (Tr::kSignShift - 1));
+    s[i] = detail::bit_cast<T>(sin_bits);
+    c[i] = detail::bit_cast<T>(cos_bits);
+  }
+}
+
+/// Scalar convenience (tests, one-off use): the same code path with W = 1.
+template <class T>
+inline void sincos_scalar(T x, T& s, T& c) noexcept {
+  sincos_lanes<T, 1>(&x, &s, &c);
+}
+
+// ---------------------------------------------------------------------------------------------
+/// W values of T, one per drone, with the arithmetic of a scalar. Default-constructed lanes are
+/// uninitialised, like a double; construction from an arithmetic value broadcasts it.
+template <class T, int W>
+struct alignas(16) Lanes {
+  static_assert(std::is_floating_point_v<T>, "Lanes<T, W>: T must be float or double");
+  static_assert(W >= 1, "Lanes<T, W>: W >= 1");
+  using value_type = T;
+  static constexpr int width = W;
+  T v[W];
+
+  Lanes() = default;
+  template <class S, std::enable_if_t<std::is_arithmetic_v<S>, int> = 0>
+  QUADCOPTER_LANE_INLINE constexpr Lanes(S s) noexcept : v{} {  // NOLINT: implicit, like double
+    for (int i = 0; i < W; ++i) v[i] = static_cast<T>(s);
+  }
+
+  QUADCOPTER_LANE_INLINE T& operator[](int i) noexcept { return v[i]; }
+  QUADCOPTER_LANE_INLINE const T& operator[](int i) const noexcept { return v[i]; }
+
+#define QUADCOPTER_LANE_OP(op)                                                                  \
+  QUADCOPTER_LANE_INLINE Lanes& operator op##=(const Lanes& o) noexcept {                       \
+    for (int i = 0; i < W; ++i) v[i] op## = o.v[i];                                             \
+    return *this;                                                                               \
+  }                                                                                             \
+  friend QUADCOPTER_LANE_INLINE Lanes operator op(const Lanes& a, const Lanes& b) noexcept {    \
+    Lanes r;                                                                                    \
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];                                      \
+    return r;                                                                                   \
+  }
+  QUADCOPTER_LANE_OP(+)
+  QUADCOPTER_LANE_OP(-)
+  QUADCOPTER_LANE_OP(*)
+  QUADCOPTER_LANE_OP(/)
+#undef QUADCOPTER_LANE_OP
+
+  friend QUADCOPTER_LANE_INLINE Lanes operator-(const Lanes& a) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
+    return r;
+  }
+  friend QUADCOPTER_LANE_INLINE Lanes operator+(const Lanes& a) noexcept { return a; }
+
+  // ADL math: the model's `using std::sin; sin(x)` lands here.
+  friend QUADCOPTER_LANE_INLINE Lanes sin(const Lanes& a) noexcept {
+    Lanes s, c;
+    sincos_lanes<T, W>(a.v, s.v, c.v);  // inlined twice with cos(): GCC merges the common work
+    return s;
+  }
+  friend QUADCOPTER_LANE_INLINE Lanes cos(const Lanes& a) noexcept {
+    Lanes s, c;
+    sincos_lanes<T, W>(a.v, s.v, c.v);
+    return c;
+  }
+  friend QUADCOPTER_LANE_INLINE void sincos(const Lanes& a, Lanes& s, Lanes& c) noexcept {
+    sincos_lanes<T, W>(a.v, s.v, c.v);
+  }
+  friend QUADCOPTER_LANE_INLINE Lanes sqrt(const Lanes& a) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
+    return r;
+  }
+  friend QUADCOPTER_LANE_INLINE Lanes abs(const Lanes& a) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = std::abs(a.v[i]);
+    return r;
+  }
+  /// Lane-wise min/max (NaN in `a` propagates as in std::fmin's operand order-dependent form).
+  friend QUADCOPTER_LANE_INLINE Lanes min(const Lanes& a, const Lanes& b) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
+    return r;
+  }
+  friend QUADCOPTER_LANE_INLINE Lanes max(const Lanes& a, const Lanes& b) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
+    return r;
+  }
+};
+
+/// Boundary code (Params::validate, singularity_measure) reads a plain value with value_of(). For
+/// lanes it reads lane 0 only: the batch engine validates every drone's Params<double> and checks
+/// every lane's state itself before packing (batch/rollout.hpp) and never relies on this, which
+/// exists so that the shared templated code compiles for lanes.
+template <class T, int W>
+constexpr double value_of(const Lanes<T, W>& s) noexcept {
+  return static_cast<double>(s.v[0]);
+}
+
+/// Default lane width: two SSE registers per lane vector (4 doubles, 8 floats), which gives the
+/// out-of-order core two independent dependency chains per instruction.
+template <class T>
+inline constexpr int kDefaultWidth = static_cast<int>(32 / sizeof(T));
+
+}  // namespace quadcopter::batch
+
+namespace quadcopter {
+using batch::value_of;  // also for qualified calls quadcopter::value_of(lanes)
+}  // namespace quadcopter
+
+namespace Eigen {
+template <class T, int W>
+struct NumTraits<quadcopter::batch::Lanes<T, W>> : GenericNumTraits<quadcopter::batch::Lanes<T, W>> {
+  using L = quadcopter::batch::Lanes<T, W>;
+  using Real = L;
+  using NonInteger = L;
+  using Nested = L;
+  using Literal = T;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 0,
+    ReadCost = W,
+    AddCost = W,
+    MulCost = W
+  };
+  static inline L epsilon() { return L(NumTraits<T>::epsilon()); }
+  static inline L dummy_precision() { return L(NumTraits<T>::dummy_precision()); }
+  static inline L highest() { return L(NumTraits<T>::highest()); }
+  static inline L lowest() { return L(NumTraits<T>::lowest()); }
+  static inline int digits10() { return NumTraits<T>::digits10(); }
+};
+}  // namespace Eigen

@@ -1,0 +1,398 @@
+// The batched engine (include/quadcopter/batch): the lane scalar compiles the shared model code,
+// the vectorised sincos meets its ULP bound, batched rollouts equal the single-drone engine to
+// rounding, results do not depend on the thread count, per-drone inputs/params and the in-loop
+// feedback behave, and errors surface as exceptions or per-drone statuses.
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <quadcopter/batch/rollout.hpp>
+#include <quadcopter/control/lqr.hpp>
+
+#include "test_support.hpp"
+
+using quadcopter::batch::Lanes;
+using LD = Lanes<double, 4>;
+using LF = Lanes<float, 8>;
+
+// Explicit instantiation: the SAME templated model code for lane scalars.
+template struct quadcopter::Params<LD>;
+template struct quadcopter::Params<LF>;
+template class quadcopter::NewtonEuler<LD>;
+template class quadcopter::NewtonEuler<LF>;
+template struct quadcopter::EulerTrig<LD>;
+template struct quadcopter::EulerTrig<LF>;
+#define QUADCOPTER_INSTANTIATE_LANE_STEPS(S)                                                        \
+  template quadcopter::StateVector<S> quadcopter::euler_step(const quadcopter::NewtonEuler<S>&,    \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;     \
+  template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::NewtonEuler<S>&,      \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;     \
+  template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept;
+QUADCOPTER_INSTANTIATE_LANE_STEPS(LD)
+QUADCOPTER_INSTANTIATE_LANE_STEPS(LF)
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<double, 4>(
+    const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<float, 8>(
+    const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
+
+namespace {
+
+namespace qb = quadcopter::batch;
+using quadcopter::NewtonEuler;
+using quadcopter::Params;
+using quadcopter::RotorSpeeds;
+using quadcopter::StateVector;
+
+/// |y - ref| in units of the spacing of T at ref.
+template <class T>
+double ulp_error(T y, long double ref) {
+  const T r = static_cast<T>(ref);
+  const T a = std::abs(r);
+  const T ulp = std::nextafter(a, std::numeric_limits<T>::infinity()) - a;
+  return static_cast<double>(std::abs(static_cast<long double>(y) - ref) / static_cast<long double>(ulp));
+}
+
+/// Max ULP error of sincos_lanes over `count` points: a uniform grid on [lo, hi] and as many random ones.
+template <class T>
+std::pair<double, double> max_ulp(double lo, double hi, int count) {
+  constexpr int W = qb::kDefaultWidth<T>;
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> dist(lo, hi);
+  double es = 0, ec = 0;
+  T x[W], s[W], c[W];
+  for (int i = 0; i < count; i += W) {
+    for (int l = 0; l < W; ++l)
+      x[l] = static_cast<T>((i / W) % 2 ? dist(gen) : lo + (hi - lo) * (i + l) / count);
+    qb::sincos_lanes<T, W>(x, s, c);
+    for (int l = 0; l < W; ++l) {
+      // double's reference in long double (x86: 64-bit mantissa); float's in double.
+      const long double xs = x[l];
+      const long double rs = sizeof(T) == 8 ? std::sin(xs) : static_cast<long double>(std::sin(static_cast<double>(x[l])));
+      const long double rc = sizeof(T) == 8 ? std::cos(xs) : static_cast<long double>(std::cos(static_cast<double>(x[l])));
+      es = std::max(es, ulp_error(s[l], rs));
+      ec = std::max(ec, ulp_error(c[l], rc));
+    }
+  }
+  return {es, ec};
+}
+
+/// A random batch near hover with per-drone parameters (domain randomisation).
+template <class T>
+struct Batch {
+  int n;
+  std::vector<T> x0, omega;
+  std::vector<Params<double>> params;
+  Batch(int n_, unsigned seed, double spread = 0.3) : n(n_), x0(12 * n_), omega(4 * n_), params(n_) {
+    std::mt19937 gen(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      Params<double>& p = params[i];
+      p.m *= 1 + 0.2 * u(gen);
+      p.Ixx *= 1 + 0.1 * u(gen);
+      p.Iyy *= 1 + 0.1 * u(gen);
+      p.Ax *= 1 + 0.5 * u(gen);
+      p.k *= 1 + 0.05 * u(gen);
+      p.b *= 1 + 0.05 * u(gen);
+      for (int j = 0; j < 12; ++j) x0[12 * i + j] = static_cast<T>(spread * u(gen));
+      const double wh = quadcopter::hover_speed(p);
+      for (int j = 0; j < 4; ++j) omega[4 * i + j] = static_cast<T>(wh * (1 + 0.01 * u(gen)));
+    }
+  }
+  qb::RolloutProblem<T> problem() const {
+    qb::RolloutProblem<T> pb;
+    pb.n = n;
+    pb.x0 = x0.data();
+    pb.omega = omega.data();
+    pb.params = params.data();
+    pb.n_params = n;
+    return pb;
+  }
+  StateVector<T> state(int i) const { return Eigen::Map<const StateVector<T>>(&x0[12 * i]); }
+  RotorSpeeds<T> input(int i) const { return Eigen::Map<const RotorSpeeds<T>>(&omega[4 * i]); }
+};
+
+template <class T>
+double rel_diff(const StateVector<T>& a, const StateVector<T>& b) {
+  return static_cast<double>((a - b).template lpNorm<Eigen::Infinity>() /
+                             std::max(T(1), b.template lpNorm<Eigen::Infinity>()));
+}
+
+template <class T>
+void check_against_single(qb::Step method, double tol) {
+  const int n = 37, steps = 400;  // 37: the last chunk is partly padding
+  const Batch<T> b(n, 11);
+  qb::RolloutOptions opt;
+  opt.dt = 1e-3;
+  opt.steps = steps;
+  opt.method = method;
+  opt.threads = 2;
+  std::vector<T> xf(12 * n);
+  const qb::RolloutReport rep = qb::rollout<T>(b.problem(), opt, xf.data());
+  REQUIRE(rep.ok());
+  double worst = 0;
+  for (int i = 0; i < n; ++i) {
+    const NewtonEuler<T> model(b.params[i].template cast<T>());
+    StateVector<T> x = b.state(i);
+    for (int s = 0; s < steps; ++s)
+      x = method == qb::Step::rk4 ? quadcopter::rk4_step(model, x, b.input(i), T(opt.dt))
+                                  : quadcopter::euler_step(model, x, b.input(i), T(opt.dt));
+    worst = std::max(worst, rel_diff<T>(Eigen::Map<const StateVector<T>>(&xf[12 * i]), x));
+  }
+  INFO("max relative difference batched vs single-drone: " << worst);
+  CHECK(worst <= tol);
+}
+
+}  // namespace
+
+TEST_CASE("Lanes: arithmetic is lane-wise and broadcasts scalars", "[batch]") {
+  LD a, b;
+  for (int l = 0; l < 4; ++l) a[l] = l + 1, b[l] = 2 * l - 3;
+  const LD c = (a + b) * a / LD(2) - (-b) + 1.5;
+  for (int l = 0; l < 4; ++l) CHECK(c[l] == ((a[l] + b[l]) * a[l] / 2 + b[l] + 1.5));
+  const LD r = sqrt(abs(b));
+  for (int l = 0; l < 4; ++l) CHECK(r[l] == std::sqrt(std::abs(b[l])));
+  CHECK(quadcopter::value_of(a) == 1.0);  // boundary code reads lane 0
+}
+
+TEST_CASE("NewtonEuler<Lanes> equals NewtonEuler<double> lane by lane", "[batch]") {
+  const Batch<double> b(4, 3);
+  quadcopter::Params<LD> pl;
+  StateVector<LD> x;
+  RotorSpeeds<LD> u;
+  for (int l = 0; l < 4; ++l) {
+    pl.m[l] = b.params[l].m, pl.Ixx[l] = b.params[l].Ixx, pl.Iyy[l] = b.params[l].Iyy;
+    pl.Ax[l] = b.params[l].Ax, pl.k[l] = b.params[l].k, pl.b[l] = b.params[l].b;
+    for (int j = 0; j < 12; ++j) x[j][l] = b.x0[12 * l + j];
+    for (int j = 0; j < 4; ++j) u[j][l] = b.omega[4 * l + j];
+  }
+  const NewtonEuler<LD> ml(pl);
+  const StateVector<LD> xd = ml.derivative(x, u);
+  const StateVector<LD> x1 = quadcopter::rk4_step(ml, x, u, LD(1e-3));
+  for (int l = 0; l < 4; ++l) {
+    const NewtonEuler<double> m(b.params[l]);
+    const StateVector<double> d = m.derivative(b.state(l), b.input(l));
+    const StateVector<double> s1 = quadcopter::rk4_step(m, b.state(l), b.input(l), 1e-3);
+    StateVector<double> dl, s1l;
+    for (int j = 0; j < 12; ++j) dl[j] = xd[j][l], s1l[j] = x1[j][l];
+    CHECK(rel_diff<double>(dl, d) <= 1e-14);
+    CHECK(rel_diff<double>(s1l, s1) <= 1e-15);
+  }
+}
+
+TEST_CASE("vectorised sincos: error bound in ULP", "[batch][sincos]") {
+  // Angles met in flight: |x| <= 2 pi densely; yaw may wind, so also |x| <= 1e4 (float) / 1e5 (double).
+  const auto d_small = max_ulp<double>(-2 * M_PI, 2 * M_PI, 1 << 20);
+  const auto d_large = max_ulp<double>(-1e5, 1e5, 1 << 19);
+  const auto f_small = max_ulp<float>(-2 * M_PI, 2 * M_PI, 1 << 20);
+  const auto f_large = max_ulp<float>(-1e4, 1e4, 1 << 19);
+  std::printf("sincos max error [ULP]: double |x|<=2pi sin %.3f cos %.3f; |x|<=1e5 sin %.3f cos %.3f\n",
+              d_small.first, d_small.second, d_large.first, d_large.second);
+  std::printf("                        float  |x|<=2pi sin %.3f cos %.3f; |x|<=1e4 sin %.3f cos %.3f\n",
+              f_small.first, f_small.second, f_large.first, f_large.second);
+  CHECK(d_small.first <= 1.0);
+  CHECK(d_small.second <= 1.0);
+  CHECK(d_large.first <= 1.0);
+  CHECK(d_large.second <= 1.0);
+  CHECK(f_small.first <= 2.0);
+  CHECK(f_small.second <= 2.0);
+  CHECK(f_large.first <= 3.0);
+  CHECK(f_large.second <= 3.0);
+}
+
+TEST_CASE("vectorised sincos: special values", "[batch][sincos]") {
+  double s, c;
+  qb::sincos_scalar(0.0, s, c);
+  CHECK(s == 0.0);
+  CHECK(c == 1.0);
+  qb::sincos_scalar(-0.0, s, c);
+  CHECK(std::signbit(s));
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()}) {
+    qb::sincos_scalar(bad, s, c);
+    CHECK(std::isnan(s));
+    CHECK(std::isnan(c));
+  }
+  // Exact quadrant boundaries and their neighbours.
+  for (int k = -8; k <= 8; ++k) {
+    const double x = k * M_PI / 2;
+    qb::sincos_scalar(x, s, c);
+    CHECK(std::abs(s - std::sin(x)) <= 1e-15);
+    CHECK(std::abs(c - std::cos(x)) <= 1e-15);
+  }
+}
+
+TEST_CASE("batched rk4/euler equal the single-drone engine (double 1e-12, float 1e-5)", "[batch]") {
+  SECTION("rk4 double") { check_against_single<double>(qb::Step::rk4, 1e-12); }
+  SECTION("rk4 float") { check_against_single<float>(qb::Step::rk4, 1e-5); }
+  SECTION("euler double") { check_against_single<double>(qb::Step::euler, 1e-12); }
+  SECTION("euler float") { check_against_single<float>(qb::Step::euler, 1e-5); }
+}
+
+TEST_CASE("batched results are bit-identical for any thread count and block size", "[batch]") {
+  const int n = 53, steps = 300, k = 7;
+  const Batch<double> b(n, 5);
+  const std::int64_t nrec = qb::recorded_count(steps, k);
+  std::vector<double> ref(12 * n), ref_rec(nrec * 12 * n);
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.record_every = k;
+  opt.threads = 1;
+  REQUIRE(qb::rollout<double>(b.problem(), opt, ref.data(), ref_rec.data()).ok());
+  for (int threads : {2, 3, 7, 64}) {
+    for (std::int64_t block : {std::int64_t(1), std::int64_t(17), std::int64_t(0)}) {
+      std::vector<double> xf(12 * n), rec(nrec * 12 * n);
+      opt.threads = threads;
+      opt.block_steps = block;
+      const auto rep = qb::rollout<double>(b.problem(), opt, xf.data(), rec.data());
+      INFO("threads " << threads << ", block " << block);
+      CHECK(rep.ok());
+      CHECK(std::memcmp(xf.data(), ref.data(), xf.size() * sizeof(double)) == 0);
+      CHECK(std::memcmp(rec.data(), ref_rec.data(), rec.size() * sizeof(double)) == 0);
+    }
+  }
+  // The recorded states are the states at steps 0, k, 2k, ...
+  const NewtonEuler<double> m(b.params[4]);
+  StateVector<double> x = b.state(4);
+  for (int s = 1; s <= steps; ++s) {
+    x = quadcopter::rk4_step(m, x, b.input(4), opt.dt);
+    if (s % k == 0) CHECK(rel_diff<double>(Eigen::Map<const StateVector<double>>(&ref_rec[(s / k) * 12 * n + 12 * 4]), x) <= 1e-12);
+  }
+  CHECK(std::memcmp(&ref_rec[0], b.x0.data(), 12 * n * sizeof(double)) == 0);
+}
+
+TEST_CASE("per-step rotor inputs and a shared Params", "[batch]") {
+  const int n = 9, steps = 120;
+  Batch<float> b(n, 21);
+  std::vector<float> w(static_cast<std::size_t>(steps) * n * 4);
+  std::mt19937 gen(2);
+  std::uniform_real_distribution<float> u(590.f, 650.f);
+  for (float& v : w) v = u(gen);
+  const Params<double> shared;
+  qb::RolloutProblem<float> pb = b.problem();
+  pb.omega = w.data();
+  pb.omega_per_step = true;
+  pb.params = &shared;
+  pb.n_params = 1;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.dt = 2e-3;
+  std::vector<float> xf(12 * n);
+  REQUIRE(qb::rollout<float>(pb, opt, xf.data()).ok());
+  const NewtonEuler<float> m(shared.cast<float>());
+  for (int i = 0; i < n; ++i) {
+    StateVector<float> x = b.state(i);
+    for (int s = 0; s < steps; ++s)
+      x = quadcopter::rk4_step(m, x, RotorSpeeds<float>(Eigen::Map<const RotorSpeeds<float>>(&w[4 * (s * n + i)])), 2e-3f);
+    CHECK(rel_diff<float>(Eigen::Map<const StateVector<float>>(&xf[12 * i]), x) <= 1e-5);
+  }
+}
+
+TEST_CASE("in-loop linear feedback equals LqrController on the single-drone engine", "[batch]") {
+  const Params<double> p;
+  const NewtonEuler<double> model(p);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(12, 12), R = Eigen::MatrixXd::Identity(4, 4);
+  const auto ctrl = quadcopter::design_hover_lqr(model, Q, R);
+  const int n = 11, steps = 2000;
+  Batch<double> b(n, 8, 0.2);
+  for (int i = 0; i < n; ++i) {
+    b.params[i] = p;
+    b.x0[12 * i + quadcopter::idx::psi] += 3.0 * (i % 3);  // the yaw error is wrapped
+  }
+  qb::LinearFeedback<double> fb;
+  fb.K = ctrl.gain();
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.omega = nullptr;  // feedforward: each drone's hover speed
+  pb.feedback = &fb;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  std::vector<double> xf(12 * n);
+  REQUIRE(qb::rollout<double>(pb, opt, xf.data()).ok());
+  for (int i = 0; i < n; ++i) {
+    StateVector<double> x = b.state(i);
+    for (int s = 0; s < steps; ++s) x = quadcopter::rk4_step(model, x, ctrl(0.0, x), opt.dt);
+    const StateVector<double> xb = Eigen::Map<const StateVector<double>>(&xf[12 * i]);
+    INFO("drone " << i);
+    CHECK(rel_diff<double>(xb, x) <= 1e-9);
+    CHECK(xb.head<3>().norm() < 0.5);  // stabilised towards hover at the origin
+  }
+}
+
+TEST_CASE("batched errors: invalid arguments throw, failures mid-run are per drone", "[batch]") {
+  Batch<double> b(10, 4);
+  std::vector<double> xf(12 * 10);
+  qb::RolloutOptions opt;
+  opt.steps = 10;
+  auto throws_with = [&](qb::RolloutProblem<double> pb, qb::RolloutOptions o, const char* what) {
+    INFO(what);
+    CHECK_THROWS_WITH(qb::rollout<double>(pb, o, xf.data()), Catch::Contains(what));
+  };
+  SECTION("arguments") {
+    qb::RolloutOptions o = opt;
+    o.dt = 0.0;
+    throws_with(b.problem(), o, "dt = 0");
+    o = opt;
+    o.steps = -1;
+    throws_with(b.problem(), o, "steps = -1");
+    qb::RolloutProblem<double> pb = b.problem();
+    pb.n = 0;
+    throws_with(pb, opt, "at least one drone");
+    b.params[2].m = -1.0;
+    throws_with(b.problem(), opt, "params[2]");
+    b.params[2].m = 0.5;
+    b.omega[4 * 3 + 1] = -5.0;
+    throws_with(b.problem(), opt, "rotor 2 of drone 3");
+    b.omega[4 * 3 + 1] = 600.0;
+    b.x0[12 * 5 + quadcopter::idx::theta] = M_PI / 2;
+    throws_with(b.problem(), opt, "x0[5] is at the ZYX Euler singularity");
+    b.x0[12 * 5 + quadcopter::idx::theta] = std::numeric_limits<double>::quiet_NaN();
+    throws_with(b.problem(), opt, "x0[5, 7]");
+  }
+  SECTION("singularity and overflow mid-run") {
+    b.x0[12 * 1 + quadcopter::idx::q] = 40.0;       // pitches through 90 deg within 0.05 s
+    b.x0[12 * 6 + quadcopter::idx::vx] = 1e308;     // overflows to inf
+    b.x0[12 * 6 + quadcopter::idx::vy] = -1e308;
+    opt.steps = 100;
+    const qb::RolloutReport rep = qb::rollout<double>(b.problem(), opt, xf.data());
+    CHECK_FALSE(rep.ok());
+    CHECK(rep.failed() == 2);
+    CHECK(rep.status[1] == qb::DroneStatus::singular);
+    CHECK(rep.fail_step[1] > 0);
+    CHECK(rep.fail_step[1] < 100);
+    CHECK(rep.status[6] == qb::DroneStatus::non_finite);
+    CHECK(rep.status[0] == qb::DroneStatus::ok);
+    CHECK(rep.message().find("drone 1") != std::string::npos);
+    for (int i : {0, 2, 3, 4, 5, 7, 8, 9}) CHECK(std::isfinite(xf[12 * i]));
+  }
+}
+
+TEST_CASE("progress is reported on the calling thread and can cancel the run", "[batch]") {
+  const Batch<float> b(64, 9);
+  std::vector<float> xf(12 * 64);
+  qb::RolloutOptions opt;
+  opt.steps = 1000;
+  opt.block_steps = 50;
+  opt.threads = 2;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::int64_t last = -1, calls = 0;
+  bool same_thread = true, monotonic = true;
+  opt.progress = [&](std::int64_t done, std::int64_t total) {
+    same_thread = same_thread && std::this_thread::get_id() == caller;
+    monotonic = monotonic && done >= last && total == 64000;
+    last = done;
+    ++calls;
+    return true;
+  };
+  CHECK(qb::rollout<float>(b.problem(), opt, xf.data()).ok());
+  CHECK(same_thread);
+  CHECK(monotonic);
+  CHECK(last == 64000);
+  CHECK(calls >= 20);
+  opt.progress = [&](std::int64_t, std::int64_t) { return false; };
+  const auto rep = qb::rollout<float>(b.problem(), opt, xf.data());
+  CHECK(rep.cancelled);
+  CHECK_FALSE(rep.ok());
+  opt.progress = [&](std::int64_t, std::int64_t) -> bool { throw std::runtime_error("stop here"); };
+  CHECK_THROWS_WITH(qb::rollout<float>(b.problem(), opt, xf.data()), "stop here");
+}

@@ -45,6 +45,7 @@ from ._sim import (
     Trajectory,
     simulate,
 )
+from ._batch import PARAM_FIELDS, RolloutError, rollout
 from . import scenarios
 
 __all__ = [
@@ -58,6 +59,7 @@ __all__ = [
     "NewtonEuler",
     "TangPhelps",
     "Params",
+    "PARAM_FIELDS",
     "ROTOR_SPIN",
     "STATE_NAMES",
     "Schedule",
@@ -76,6 +78,8 @@ __all__ = [
     "matrix_rank",
     "mixer_matrix",
     "rk4_step",
+    "rollout",
+    "RolloutError",
     "rotation_WB",
     "rotor_speeds",
     "rotor_wrench",

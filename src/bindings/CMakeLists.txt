@@ -9,7 +9,8 @@ pybind11_add_module(_core
   bind_models.cpp
   bind_integrate.cpp
   bind_analysis.cpp
-  bind_sim.cpp)
+  bind_sim.cpp
+  bind_batch.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
 # source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is

@@ -1,6 +1,10 @@
 // quadcopter._core: the compiled half of the Python package. One bind_<area>.cpp per area.
 #include "common.hpp"
 
+namespace qcb {
+void bind_batch(py::module_& m);  // bind_batch.cpp
+}  // namespace qcb
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "Compiled core of the quadcopter dynamics engine (C++ / Eigen, bound with pybind11).";
   m.attr("__version__") = QUADCOPTER_VERSION_INFO;
@@ -9,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_integrate(m);
   qcb::bind_analysis(m);
   qcb::bind_sim(m);
+  qcb::bind_batch(m);
 }

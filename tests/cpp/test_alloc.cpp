@@ -3,8 +3,6 @@
 #include <cstdlib>
 #include <new>
 
-#include <quadcopter/batch/rollout.hpp>
-
 #include "test_support.hpp"
 
 namespace {
@@ -38,27 +36,5 @@ TEST_CASE("derivative, euler_step and rk4_step do not allocate", "[alloc]") {
   CHECK(x.allFinite());
 }
 
-TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batch]") {
-  const int n = 40;
-  std::vector<double> x0(12 * n, 0.1), omega(4 * n, 620.0), xf(12 * n), rec(12 * n * 11);
-  quadcopter::batch::RolloutProblem<double> pb;
-  pb.n = n;
-  pb.x0 = x0.data();
-  pb.omega = omega.data();
-  for (int threads : {1, 2}) {
-    quadcopter::batch::RolloutOptions opt;
-    opt.steps = 200;
-    opt.block_steps = 10;
-    opt.record_every = 20;
-    opt.threads = threads;
-    long first = -1, last = -1;
-    opt.progress = [&](std::int64_t, std::int64_t) {
-      last = g_allocations.load();
-      if (first < 0) first = last;
-      return true;
-    };
-    CHECK(quadcopter::batch::rollout<double>(pb, opt, xf.data(), rec.data()).ok());
-    CHECK(first >= 0);
-    CHECK(last == first);
-  }
-}
+/// The allocation counter for tests in other translation units (test_batch.cpp).
+long qct_allocation_count() { return g_allocations.load(); }

@@ -37,6 +37,8 @@ template quadcopter::batch::RolloutReport quadcopter::batch::rollout<double, 4>(
 template quadcopter::batch::RolloutReport quadcopter::batch::rollout<float, 8>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
 
+long qct_allocation_count();  // test_alloc.cpp: heap allocations so far (global operator new)
+
 namespace {
 
 namespace qb = quadcopter::batch;
@@ -395,4 +397,29 @@ TEST_CASE("progress is reported on the calling thread and can cancel the run", "
   CHECK_FALSE(rep.ok());
   opt.progress = [&](std::int64_t, std::int64_t) -> bool { throw std::runtime_error("stop here"); };
   CHECK_THROWS_WITH(qb::rollout<float>(b.problem(), opt, xf.data()), "stop here");
+}
+
+TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batch]") {
+  const int n = 40;
+  std::vector<double> x0(12 * n, 0.1), omega(4 * n, 620.0), xf(12 * n), rec(12 * n * 11);
+  quadcopter::batch::RolloutProblem<double> pb;
+  pb.n = n;
+  pb.x0 = x0.data();
+  pb.omega = omega.data();
+  for (int threads : {1, 2}) {
+    quadcopter::batch::RolloutOptions opt;
+    opt.steps = 200;
+    opt.block_steps = 10;
+    opt.record_every = 20;
+    opt.threads = threads;
+    long first = -1, last = -1;
+    opt.progress = [&](std::int64_t, std::int64_t) {
+      last = qct_allocation_count();
+      if (first < 0) first = last;
+      return true;
+    };
+    CHECK(quadcopter::batch::rollout<double>(pb, opt, xf.data(), rec.data()).ok());
+    CHECK(first >= 0);
+    CHECK(last == first);
+  }
 }

@@ -1,0 +1,226 @@
+"""Batched, vectorised rollouts of many quadrotors at once: ``quadcopter.rollout``.
+
+The work is done by ``quadcopter::batch::rollout`` (C++): the drones are packed into SIMD lanes
+(4 float64 or 8 float32 per lane vector) and split over threads with a static partition, so the
+results are bit-identical whatever the thread count. The GIL is released while it runs; Ctrl-C
+interrupts it (``KeyboardInterrupt``) within about 20 ms of the end of a block.
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Callable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from ._core import Params, _rollout
+
+#: Order of the columns of a parameter table (``params`` as an (N, 13) array).
+PARAM_FIELDS = ("m", "g", "l", "k", "b", "I_M", "Ixx", "Iyy", "Izz", "Ax", "Ay", "Az", "omega_max")
+
+_STATUS = {1: "non-finite state", 2: "pitch reached the ZYX Euler singularity (theta = +-90 deg)"}
+
+
+class RolloutError(RuntimeError):
+    """Some drones of a batch failed during the run (non-finite state or the Euler singularity).
+
+    ``final`` and ``recorded`` hold every drone's states (the failed ones are meaningless after
+    their failure), ``status`` (N,) is 0 for a good drone, 1 non-finite, 2 singular, and
+    ``fail_step`` (N,) the step by which the failure was detected (-1 if none).
+    """
+
+    def __init__(self, message, final, recorded, status, fail_step):
+        super().__init__(message)
+        self.final = final
+        self.recorded = recorded
+        self.status = status
+        self.fail_step = fail_step
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Indices of the drones that failed."""
+        return np.flatnonzero(self.status)
+
+
+class _ProgressBar:
+    """A one-line text progress bar on stderr (no dependency)."""
+
+    def __init__(self, width: int = 30, stream=None):
+        self.width = width
+        self.stream = stream if stream is not None else sys.stderr
+        self.start = time.perf_counter()
+
+    def __call__(self, done: int, total: int) -> None:
+        frac = done / total if total else 1.0
+        filled = int(round(self.width * frac))
+        elapsed = time.perf_counter() - self.start
+        rate = done / elapsed / 1e6 if elapsed > 0 else 0.0
+        self.stream.write(f"\rrollout [{'#' * filled}{'.' * (self.width - filled)}] {100 * frac:5.1f}% "
+                          f"{elapsed:6.1f} s {rate:8.1f} M drone-steps/s")
+        if done >= total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _float_dtype(x0: np.ndarray) -> np.dtype:
+    """float32/float64 are kept; float16 becomes float32, integers and bools float64 (both exact)."""
+    dt = x0.dtype
+    if dt in (np.float32, np.float64):
+        return dt
+    if dt == np.float16:
+        return np.dtype(np.float32)
+    if dt.kind in "biu":
+        return np.dtype(np.float64)
+    raise ValueError(f"x0 must be float32 or float64 (or safely convertible: float16 -> float32, "
+                     f"integers -> float64), got dtype {dt}")
+
+
+def _real_array(a, name: str, dtype) -> np.ndarray:
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "fiub":
+        raise ValueError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
+    return np.ascontiguousarray(arr, dtype=dtype)
+
+
+def _param_table(params, n: int) -> Optional[np.ndarray]:
+    if params is None:
+        return None
+    if isinstance(params, Params):
+        return np.array([[getattr(params, f) for f in PARAM_FIELDS]], dtype=np.float64)
+    if isinstance(params, Mapping):
+        unknown = set(params) - set(PARAM_FIELDS)
+        if unknown:
+            raise ValueError(f"params: unknown field(s) {sorted(unknown)}; fields are {PARAM_FIELDS}")
+        base = Params()
+        table = np.empty((n, len(PARAM_FIELDS)))
+        for j, f in enumerate(PARAM_FIELDS):
+            v = _real_array(params.get(f, getattr(base, f)), f"params[{f!r}]", np.float64)
+            if v.ndim > 1 or (v.ndim == 1 and v.shape[0] != n):
+                raise ValueError(f"params[{f!r}] must be a scalar or have shape (N,) = ({n},), got {v.shape}")
+            table[:, j] = v
+        return table
+    if isinstance(params, np.ndarray):
+        return _real_array(params, "params", np.float64)
+    items = list(params)
+    if not all(isinstance(p, Params) for p in items):
+        raise ValueError("params must be a Params, a sequence of N Params, a mapping of field -> value or "
+                         "(N,) array, or an (N, 13) array")
+    if len(items) != n:
+        raise ValueError(f"params: got {len(items)} Params for {n} drones")
+    return np.array([[getattr(p, f) for f in PARAM_FIELDS] for p in items], dtype=np.float64)
+
+
+def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
+            params: Union[None, Params, Sequence[Params], Mapping, np.ndarray] = None,
+            method: str = "rk4", record_every: Optional[int] = None, threads: Optional[int] = None,
+            controller=None, x_ref=None,
+            progress: Union[bool, Callable[[int, int], None], None] = False,
+            check: bool = True):
+    """Simulate N Newton-Euler quadrotors at once with fixed steps.
+
+    Parameters
+    ----------
+    x0 : array_like, shape (N, 12)
+        Initial states (``quadcopter.STATE_NAMES``). float32 and float64 are computed in that
+        precision; float16 becomes float32 and integers float64; anything else is a ValueError.
+    omega : array_like, shape (N, 4), (4,) or (steps, N, 4), optional
+        Rotor speeds [rad/s] held over the whole rollout (``(4,)`` is shared by every drone) or one
+        set per step. Converted to the dtype of x0. With a ``controller`` it is the feedforward
+        (default: each drone's hover speed).
+    dt : float
+        Step [s], > 0.
+    steps : int
+        Number of steps, >= 0.
+    params : Params, sequence of N Params, mapping or (N, 13) array, optional
+        Shared or per-drone parameters (domain randomisation). A mapping gives fields by name
+        (``{"m": masses, "Ixx": ...}``), each a scalar or an (N,) array; missing fields keep their
+        defaults. Array columns follow ``PARAM_FIELDS``.
+    method : {'rk4', 'euler'}
+    record_every : int, optional
+        Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, 12).
+    threads : int, optional
+        Worker threads; None uses every core. Results do not depend on it.
+    controller : LqrController or array_like (4, 12), optional
+        In-loop linear state feedback ``omega = omega_ff - K (x - x_ref)`` (yaw error wrapped,
+        clamped to [0, omega_max]), recomputed every step. Only rotor-speed LQRs.
+    x_ref : array_like, shape (12,) or (N, 12), optional
+        Reference state of the feedback (default: the controller's, else hover at the origin).
+    progress : bool or callable(done, total), optional
+        True draws a text progress bar on stderr; a callable receives the drone-steps done and
+        the total about every 0.1 s (from the calling thread, GIL held; an exception stops the run).
+    check : bool
+        Raise ``RolloutError`` when a drone fails (default); False returns the states anyway.
+
+    Returns
+    -------
+    numpy.ndarray or tuple
+        The final states (N, 12) in the dtype of x0; with ``record_every``, ``(final, recorded)``.
+
+    Raises
+    ------
+    ValueError
+        Wrong shapes or dtypes, non-finite values, rotor speeds outside [0, omega_max], a
+        non-positive dt, non-physical parameters, x0 at the Euler singularity.
+    RolloutError
+        A drone's state became non-finite or reached theta = +-90 deg during the run.
+    KeyboardInterrupt
+        Ctrl-C.
+    """
+    x0a = np.asarray(x0)
+    dtype = _float_dtype(x0a)
+    x0a = np.ascontiguousarray(x0a, dtype=dtype)
+    if x0a.ndim != 2 or x0a.shape[1] != 12 or x0a.shape[0] < 1:
+        raise ValueError(f"x0 must have shape (N, 12) with N >= 1, got {x0a.shape}")
+    n = x0a.shape[0]
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)):
+        raise ValueError(f"steps must be an int, got {type(steps).__name__}")
+    steps = int(steps)
+    if steps < 0:
+        raise ValueError(f"steps = {steps} must be >= 0")
+    dt = float(dt)
+    if not (np.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt = {dt} must be finite and > 0")
+    k = 0
+    if record_every is not None:
+        if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
+            raise ValueError(f"record_every must be an int >= 1 or None, got {record_every!r}")
+        k = int(record_every)
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1):
+        raise ValueError(f"threads must be an int >= 1 or None (every core), got {threads!r}")
+    if method not in ("rk4", "euler"):
+        raise ValueError(f"method must be 'rk4' or 'euler', got {method!r}")
+
+    w = None
+    if omega is not None:
+        w = _real_array(omega, "omega", dtype)
+        if w.shape == (4,):
+            w = np.ascontiguousarray(np.broadcast_to(w, (n, 4)))
+
+    gain = None
+    if controller is not None:
+        if hasattr(controller, "K") and hasattr(controller, "x_ref"):
+            if getattr(controller, "squared_inputs", False):
+                raise ValueError("rollout supports rotor-speed LQRs only (squared_inputs=False)")
+            gain = np.asarray(controller.K, dtype=np.float64)
+            if x_ref is None:
+                x_ref = np.asarray(controller.x_ref)
+        else:
+            gain = _real_array(controller, "controller", np.float64)
+    if x_ref is not None:
+        x_ref = _real_array(x_ref, "x_ref", dtype)
+
+    if progress is True:
+        cb = _ProgressBar()
+    elif progress is False or progress is None:
+        cb = None
+    elif callable(progress):
+        cb = progress
+    else:
+        raise ValueError("progress must be a bool or a callable(done, total)")
+
+    final, recorded, status, fail_step, message, _threads = _rollout(
+        x0a, w, dt, steps, params=_param_table(params, n), method=method, record_every=k,
+        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, progress=cb)
+    if check and status.any():
+        raise RolloutError(message, final, recorded, status, fail_step)
+    return (final, recorded) if k else final

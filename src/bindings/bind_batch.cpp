@@ -1,0 +1,207 @@
+// Batched rollouts (include/quadcopter/batch/rollout.hpp): quadcopter._core._rollout, wrapped by
+// quadcopter.rollout (python/quadcopter/_batch.py), which applies the dtype policy and builds the
+// parameter table. Here: shape checks (ValueError), the GIL released for the whole run, Ctrl-C
+// (PyErr_CheckSignals) and the Python progress callback from the calling thread between blocks.
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include <quadcopter/batch/rollout.hpp>
+
+#include "common.hpp"
+
+namespace qcb {
+namespace {
+
+namespace qb = quadcopter::batch;
+constexpr int kParamFields = 13;  // m g l k b I_M Ixx Iyy Izz Ax Ay Az omega_max (Python: PARAM_FIELDS)
+
+std::vector<Params> params_table(const py::handle& obj, py::ssize_t n) {
+  std::vector<Params> out;
+  if (obj.is_none()) return out;
+  const DoubleArray a = as_double_array(obj, "params");
+  if (a.ndim() != 2 || a.shape(1) != kParamFields || !(a.shape(0) == 1 || a.shape(0) == n)) {
+    std::ostringstream os;
+    os << "params must have shape (1, " << kParamFields << ") or (N, " << kParamFields << ") = (" << n << ", "
+       << kParamFields << "), got " << shape_of(a);
+    throw py::value_error(os.str());
+  }
+  out.resize(static_cast<std::size_t>(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    const double* r = a.data() + kParamFields * i;
+    Params& p = out[static_cast<std::size_t>(i)];
+    p.m = r[0], p.g = r[1], p.l = r[2], p.k = r[3], p.b = r[4], p.I_M = r[5], p.Ixx = r[6], p.Iyy = r[7];
+    p.Izz = r[8], p.Ax = r[9], p.Ay = r[10], p.Az = r[11], p.omega_max = r[12];
+  }
+  return out;
+}
+
+template <class T>
+py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, double dt, std::int64_t steps,
+                       const py::object& params_obj, const std::string& method, std::int64_t record_every,
+                       int threads, const py::object& gain_obj, const py::object& x_ref_obj,
+                       const py::object& progress, double progress_interval, std::int64_t block_steps) {
+  using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
+  const Arr x0 = Arr::ensure(x0_obj);
+  if (!x0 || x0.ndim() != 2 || x0.shape(1) != 12 || x0.shape(0) < 1)
+    throw py::value_error("x0 must have shape (N, 12) with N >= 1, got " + shape_of(x0_obj));
+  const py::ssize_t n = x0.shape(0);
+  if (steps < 0) throw py::value_error("steps = " + std::to_string(steps) + " must be >= 0");
+  if (record_every < 0) throw py::value_error("record_every must be >= 0");
+
+  qb::RolloutProblem<T> pb;
+  pb.n = n;
+  pb.x0 = x0.data();
+  Arr omega;
+  if (!omega_obj.is_none()) {
+    omega = Arr::ensure(omega_obj);
+    if (!omega) throw py::value_error("omega must be an array of numbers");
+    if (omega.ndim() == 2 && omega.shape(0) == n && omega.shape(1) == 4) {
+      pb.omega_per_step = false;
+    } else if (omega.ndim() == 3 && omega.shape(0) == steps && omega.shape(1) == n && omega.shape(2) == 4) {
+      pb.omega_per_step = true;
+    } else {
+      std::ostringstream os;
+      os << "omega must have shape (N, 4) = (" << n << ", 4) (constant) or (steps, N, 4) = (" << steps << ", " << n
+         << ", 4) (per step), got " << shape_of(omega);
+      throw py::value_error(os.str());
+    }
+    pb.omega = omega.data();
+  }
+  const std::vector<Params> params = params_table(params_obj, n);
+  if (!params.empty()) {
+    pb.params = params.data();
+    pb.n_params = static_cast<std::int64_t>(params.size());
+  }
+  qb::LinearFeedback<T> fb;
+  Arr x_ref;
+  if (!gain_obj.is_none()) {
+    const DoubleArray K = as_double_array(gain_obj, "controller gain K");
+    if (K.ndim() != 2 || K.shape(0) != 4 || K.shape(1) != 12)
+      throw py::value_error("controller gain K must have shape (4, 12), got " + shape_of(K));
+    fb.K = Eigen::Map<const Eigen::Matrix<double, 4, 12, Eigen::RowMajor>>(K.data());
+    if (!x_ref_obj.is_none()) {
+      x_ref = Arr::ensure(x_ref_obj);
+      if (x_ref && x_ref.ndim() == 1 && x_ref.shape(0) == 12) {
+        fb.x_ref_per_drone = false;
+      } else if (x_ref && x_ref.ndim() == 2 && x_ref.shape(0) == n && x_ref.shape(1) == 12) {
+        fb.x_ref_per_drone = true;
+      } else {
+        throw py::value_error("x_ref must have shape (12,) or (N, 12) = (" + std::to_string(n) + ", 12), got " +
+                              shape_of(x_ref_obj));
+      }
+      fb.x_ref = x_ref.data();
+    }
+    pb.feedback = &fb;
+  } else if (!x_ref_obj.is_none()) {
+    throw py::value_error("x_ref needs a controller");
+  }
+  if (!pb.omega && !pb.feedback) throw py::value_error("omega is required unless a controller is given");
+
+  qb::RolloutOptions opt;
+  opt.dt = dt;
+  opt.steps = steps;
+  opt.record_every = record_every;
+  opt.threads = threads;
+  opt.block_steps = block_steps;
+  if (method == "rk4")
+    opt.method = qb::Step::rk4;
+  else if (method == "euler")
+    opt.method = qb::Step::euler;
+  else
+    throw py::value_error("method must be 'rk4' or 'euler', got '" + method + "'");
+
+  // Ctrl-C and the Python progress callback: checked from the calling thread between blocks, at
+  // most every 20 ms for signals and every progress_interval seconds for the callback.
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last_signal = Clock::now(), last_progress = Clock::time_point{};
+  const bool has_progress = !progress.is_none();
+  opt.progress = [&](std::int64_t done, std::int64_t total) {
+    const Clock::time_point now = Clock::now();
+    const bool is_final = done == total;
+    const bool want_signal = now - last_signal >= std::chrono::milliseconds(20);
+    const bool want_progress =
+        has_progress && (is_final || std::chrono::duration<double>(now - last_progress).count() >= progress_interval);
+    if (!want_signal && !want_progress) return true;
+    py::gil_scoped_acquire gil;
+    if (want_signal) {
+      last_signal = now;
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+    if (want_progress) {
+      last_progress = now;
+      progress(done, total);
+    }
+    return true;
+  };
+
+  const std::int64_t nrec = qb::recorded_count(steps, record_every);
+  py::array_t<T> final_states({n, py::ssize_t(12)});
+  py::array_t<T> recorded;
+  if (nrec > 0) recorded = py::array_t<T>({py::ssize_t(nrec), n, py::ssize_t(12)});
+  T* rec_ptr = nrec > 0 ? recorded.mutable_data() : nullptr;
+  T* out_ptr = final_states.mutable_data();
+  qb::RolloutReport report;
+  {
+    py::gil_scoped_release release;
+    report = qb::rollout<T>(pb, opt, out_ptr, rec_ptr);
+  }
+  py::array_t<std::uint8_t> status(n);
+  py::array_t<std::int64_t> fail_step(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    status.mutable_data()[i] = static_cast<std::uint8_t>(report.status[static_cast<std::size_t>(i)]);
+    fail_step.mutable_data()[i] = report.fail_step[static_cast<std::size_t>(i)];
+  }
+  py::object rec_out = nrec > 0 ? py::object(recorded) : py::object(py::none());
+  return py::make_tuple(final_states, rec_out, status, fail_step, report.message(), report.threads);
+}
+
+}  // namespace
+
+void bind_batch(py::module_& m) {
+  m.attr("BATCH_LANES_FLOAT32") = qb::kDefaultWidth<float>;
+  m.attr("BATCH_LANES_FLOAT64") = qb::kDefaultWidth<double>;
+  m.def(
+      "_rollout",
+      [](const py::array& x0, const py::object& omega, double dt, std::int64_t steps, const py::object& params,
+         const std::string& method, std::int64_t record_every, int threads, const py::object& gain,
+         const py::object& x_ref, const py::object& progress, double progress_interval, std::int64_t block_steps) {
+        if (x0.dtype().is(py::dtype::of<float>()))
+          return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
+                                     progress, progress_interval, block_steps);
+        if (x0.dtype().is(py::dtype::of<double>()))
+          return rollout_impl<double>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
+                                      progress, progress_interval, block_steps);
+        throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
+      },
+      py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
+      py::arg("method") = "rk4", py::arg("record_every") = 0, py::arg("threads") = 0,
+      py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("progress") = py::none(),
+      py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0, R"doc(
+Low-level batched rollout; use ``quadcopter.rollout``.
+
+Parameters
+----------
+x0 : numpy.ndarray, float32 or float64, shape (N, 12)
+omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
+dt : float
+steps : int
+params : array (1, 13) or (N, 13) of float64 in the order of ``quadcopter.PARAM_FIELDS``, or None
+method : {'rk4', 'euler'}
+record_every : int, 0 = no recording
+threads : int, 0 = all cores
+gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
+x_ref : array (12,) or (N, 12) or None
+progress : callable(done, total) or None, called with the GIL held
+progress_interval : float, seconds between progress calls
+block_steps : int, steps per block (0 = automatic)
+
+Returns
+-------
+tuple
+    (final (N, 12), recorded (steps // record_every + 1, N, 12) or None, status (N,) uint8,
+    fail_step (N,) int64, message str, threads used int)
+)doc");
+}
+
+}  // namespace qcb

@@ -1,0 +1,232 @@
+"""quadcopter.rollout: batched results equal the single-drone engine, dtypes are kept, thread count
+does not matter, per-drone params/inputs and the in-loop LQR work, errors are clear."""
+import _thread
+import io
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import quadcopter as qc
+
+
+def batch(n, seed=0, spread=0.3, dtype=np.float64):
+    rng = np.random.default_rng(seed)
+    x0 = (spread * rng.uniform(-1, 1, (n, 12))).astype(dtype)
+    wh = qc.hover_speed(qc.Params())
+    omega = (wh * (1 + 0.01 * rng.uniform(-1, 1, (n, 4)))).astype(dtype)
+    return x0, omega
+
+
+def single(x0, omega, dt, steps, params=None, method="rk4"):
+    model = qc.NewtonEuler(params or qc.Params())
+    step = qc.rk4_step if method == "rk4" else qc.euler_step
+    x = np.array(x0, dtype=np.float64)
+    for s in range(steps):
+        w = omega[s] if omega.ndim == 2 and omega.shape[0] == steps else omega
+        x = step(model, x, w, dt)
+    return x
+
+
+def rel(a, b):
+    return np.max(np.abs(np.asarray(a, np.float64) - b)) / max(1.0, np.max(np.abs(b)))
+
+
+@pytest.mark.parametrize("method", ["rk4", "euler"])
+def test_float64_equals_single_drone_engine(method):
+    x0, omega = batch(13, seed=1)
+    final = qc.rollout(x0, omega, 1e-3, 200, method=method)
+    assert final.shape == (13, 12) and final.dtype == np.float64
+    for i in range(13):
+        assert rel(final[i], single(x0[i], omega[i], 1e-3, 200, method=method)) <= 1e-12
+
+
+def test_float32_keeps_dtype_and_matches_to_1e5():
+    x0, omega = batch(10, seed=2, dtype=np.float32)
+    final = qc.rollout(x0, omega, 1e-3, 200)
+    assert final.dtype == np.float32
+    for i in range(10):
+        # the float64 single-drone engine: float32 rounding stays far below 1e-5 over 0.2 s
+        assert rel(final[i], single(x0[i], omega[i], 1e-3, 200)) <= 1e-5
+
+
+def test_dtype_policy():
+    x0, omega = batch(3)
+    assert qc.rollout(x0.astype(np.float16), omega, 1e-3, 2).dtype == np.float32
+    assert qc.rollout(np.zeros((3, 12), dtype=np.int64), omega, 1e-3, 2).dtype == np.float64
+    assert qc.rollout(x0.tolist(), omega.tolist(), 1e-3, 2).dtype == np.float64
+    with pytest.raises(ValueError, match="float32 or float64"):
+        qc.rollout(x0.astype(np.complex128), omega, 1e-3, 2)
+    with pytest.raises(ValueError, match="float32 or float64"):
+        qc.rollout(x0.astype(object), omega, 1e-3, 2)
+    with pytest.raises(ValueError, match="omega must be a real numeric array"):
+        qc.rollout(x0, omega.astype(np.complex64), 1e-3, 2)
+
+
+def test_shape_and_value_errors():
+    x0, omega = batch(4)
+    with pytest.raises(ValueError, match=r"x0 must have shape \(N, 12\)"):
+        qc.rollout(x0[0], omega, 1e-3, 1)
+    with pytest.raises(ValueError, match=r"x0 must have shape \(N, 12\)"):
+        qc.rollout(x0[:, :11], omega, 1e-3, 1)
+    with pytest.raises(ValueError, match=r"omega must have shape \(N, 4\) = \(4, 4\)"):
+        qc.rollout(x0, omega[:3], 1e-3, 1)
+    with pytest.raises(ValueError, match=r"\(steps, N, 4\) = \(5, 4, 4\)"):
+        qc.rollout(x0, np.broadcast_to(omega, (4, 4, 4)), 1e-3, 5)
+    with pytest.raises(ValueError, match="dt = 0.0"):
+        qc.rollout(x0, omega, 0.0, 1)
+    with pytest.raises(ValueError, match="steps = -1"):
+        qc.rollout(x0, omega, 1e-3, -1)
+    with pytest.raises(ValueError, match="steps must be an int"):
+        qc.rollout(x0, omega, 1e-3, 1.5)
+    with pytest.raises(ValueError, match="record_every"):
+        qc.rollout(x0, omega, 1e-3, 1, record_every=0)
+    with pytest.raises(ValueError, match="threads"):
+        qc.rollout(x0, omega, 1e-3, 1, threads=0)
+    with pytest.raises(ValueError, match="method"):
+        qc.rollout(x0, omega, 1e-3, 1, method="rk45")
+    bad = omega.copy()
+    bad[2, 1] = -1.0
+    with pytest.raises(ValueError, match="rotor 2 of drone 2"):
+        qc.rollout(x0, bad, 1e-3, 1)
+    nan = x0.copy()
+    nan[1, 3] = np.nan
+    with pytest.raises(ValueError, match=r"x0\[1, 3\] = nan must be finite"):
+        qc.rollout(nan, omega, 1e-3, 1)
+    sing = x0.copy()
+    sing[3, 7] = np.pi / 2
+    with pytest.raises(ValueError, match="singularity"):
+        qc.rollout(sing, omega, 1e-3, 1)
+    with pytest.raises(ValueError, match=r"params\[1\].*m \[kg\]"):
+        qc.rollout(x0, omega, 1e-3, 1, params={"m": np.array([0.5, -1.0, 0.5, 0.5])})
+    with pytest.raises(ValueError, match="got 2 Params for 4 drones"):
+        qc.rollout(x0, omega, 1e-3, 1, params=[qc.Params(), qc.Params()])
+    with pytest.raises(ValueError, match="unknown field"):
+        qc.rollout(x0, omega, 1e-3, 1, params={"mass": 1.0})
+    with pytest.raises(ValueError, match="omega is required"):
+        qc.rollout(x0, None, 1e-3, 1)
+
+
+def test_thread_count_and_block_size_do_not_change_results():
+    x0, omega = batch(37, seed=3)
+    ref, ref_rec = qc.rollout(x0, omega, 1e-3, 150, threads=1, record_every=10)
+    for threads in (2, 3, 8):
+        out, rec = qc.rollout(x0, omega, 1e-3, 150, threads=threads, record_every=10)
+        assert np.array_equal(out, ref) and np.array_equal(rec, ref_rec)
+    out = qc._core._rollout(x0, omega, 1e-3, 150, threads=2, block_steps=7)[0]
+    assert np.array_equal(out, ref)
+
+
+def test_record_every():
+    x0, omega = batch(5, seed=4)
+    final, rec = qc.rollout(x0, omega, 1e-3, 100, record_every=25)
+    assert rec.shape == (5, 5, 12) and rec.dtype == np.float64
+    assert np.array_equal(rec[0], x0)
+    assert np.array_equal(rec[-1], final)
+    assert rel(rec[2, 3], single(x0[3], omega[3], 1e-3, 50)) <= 1e-12
+    _, rec = qc.rollout(x0, omega, 1e-3, 10, record_every=3)
+    assert rec.shape == (4, 5, 12)
+
+
+def test_per_step_inputs_and_shared_omega():
+    x0, _ = batch(6, seed=5)
+    rng = np.random.default_rng(0)
+    w = rng.uniform(590, 650, (40, 6, 4))
+    final = qc.rollout(x0, w, 2e-3, 40)
+    for i in range(6):
+        assert rel(final[i], single(x0[i], w[:, i], 2e-3, 40)) <= 1e-12
+    shared = qc.rollout(x0, w[0, 0], 2e-3, 40)
+    assert np.array_equal(shared, qc.rollout(x0, np.tile(w[0, 0], (6, 1)), 2e-3, 40))
+
+
+def test_per_drone_params():
+    x0, omega = batch(8, seed=6)
+    masses = np.linspace(0.4, 0.6, 8)
+    ixx = np.linspace(4e-3, 6e-3, 8)
+    out_map = qc.rollout(x0, omega, 1e-3, 100, params={"m": masses, "Ixx": ixx, "Az": 0.1})
+    plist = [qc.Params(m=m, Ixx=i, Az=0.1) for m, i in zip(masses, ixx)]
+    out_list = qc.rollout(x0, omega, 1e-3, 100, params=plist)
+    assert np.array_equal(out_map, out_list)
+    for i in range(8):
+        assert rel(out_list[i], single(x0[i], omega[i], 1e-3, 100, params=plist[i])) <= 1e-12
+    shared = qc.rollout(x0, omega, 1e-3, 100, params=qc.Params(m=0.5))
+    assert rel(shared[2], single(x0[2], omega[2], 1e-3, 100, params=qc.Params(m=0.5))) <= 1e-12
+
+
+def test_in_loop_lqr_matches_simulate_with_the_controller():
+    model = qc.NewtonEuler(qc.Params())
+    ctrl, _, _ = qc.design_hover_lqr(model, np.eye(12), np.eye(4))
+    x0, _ = batch(5, seed=7, spread=0.2)
+    final = qc.rollout(x0, None, 1e-3, 1000, controller=ctrl)
+    for i in range(5):
+        traj = qc.simulate(model, x0[i], ctrl, t_final=1.0, dt=1e-3, method="rk4")
+        assert rel(final[i], traj.x[-1]) <= 1e-9
+    # the gain as a plain array, and a per-drone reference
+    x_ref = np.zeros((5, 12))
+    x_ref[:, 2] = 1.0
+    out = qc.rollout(x0, None, 1e-3, 4000, controller=np.asarray(ctrl.K), x_ref=x_ref)
+    assert np.all(np.abs(out[:, 2] - 1.0) < 0.05)
+
+
+def test_failures_mid_run_raise_rollout_error():
+    x0, omega = batch(6, seed=8)
+    x0[4, 10] = 40.0  # pitch rate: reaches theta = 90 deg within 0.05 s
+    with pytest.raises(qc.RolloutError, match="drone 4") as info:
+        qc.rollout(x0, omega, 1e-3, 100)
+    err = info.value
+    assert isinstance(err, RuntimeError)
+    assert list(err.failed) == [4] and err.status[4] == 2 and 0 < err.fail_step[4] < 100
+    assert np.all(np.isfinite(err.final[[0, 1, 2, 3, 5]]))
+    final = qc.rollout(x0, omega, 1e-3, 100, check=False)
+    assert final.shape == (6, 12)
+
+
+def test_progress_bar_and_callback(capsys):
+    x0, omega = batch(64, seed=9, dtype=np.float32)
+    calls = []
+    qc.rollout(x0, omega, 1e-3, 2000, progress=lambda done, total: calls.append((done, total)))
+    assert calls and calls[-1] == (64 * 2000, 64 * 2000)
+    assert all(a[0] <= b[0] for a, b in zip(calls, calls[1:]))
+    qc.rollout(x0, omega, 1e-3, 100, progress=True)
+    err = capsys.readouterr().err
+    assert "rollout [" in err and "100.0%" in err
+
+    def boom(done, total):
+        raise RuntimeError("stop from Python")
+
+    with pytest.raises(RuntimeError, match="stop from Python"):
+        qc.rollout(x0, omega, 1e-3, 100, progress=boom)
+
+
+def test_ctrl_c_interrupts_a_long_run():
+    x0, omega = batch(256, seed=10, spread=0.01)
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    t0 = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            qc.rollout(x0, omega, 1e-4, 10**8, threads=2)  # would take many minutes
+    finally:
+        timer.cancel()
+    assert time.perf_counter() - t0 < 10.0
+
+
+def test_gil_is_released():
+    x0, omega = batch(512, seed=11, spread=0.01)
+    ticks = []
+    stop = threading.Event()
+
+    def ticker():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.005)
+
+    t = threading.Thread(target=ticker)
+    t.start()
+    try:
+        qc.rollout(x0, omega, 1e-4, 2000, threads=1)
+    finally:
+        stop.set()
+        t.join()
+    assert len(ticks) >= 3

@@ -58,8 +58,10 @@ test-python: python
 	$(PY) -m pytest -q tests/python
 
 ## bench: Release microbenchmarks (C++), the integrators on section 3 and the comparison with SciPy
-## (benchmarks/python/compare_ivp.py needs the package in .venv); see benchmarks/README.md
+## (benchmarks/python/compare_ivp.py needs the package in .venv), the batched engine against NumPy,
+## numba, SciPy and RotorPy (benchmarks/python/compare.py, requirements-bench.txt); see benchmarks/README.md
 bench: system-deps python
+	$(PY) -m pip install -q -r requirements-bench.txt
 	benchmarks/run.sh
 
 ## stubs: regenerate python/quadcopter/_core.pyi from the compiled module

@@ -20,3 +20,10 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   message(STATUS "quadcopter_bench: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; "
                  "benchmark figures will not be representative")
 endif()
+
+# Batched rollouts (include/quadcopter/batch): RK4 per drone-step for N = 1 ... 65,536, float and
+# double, 1 and all threads; the LQR design. Threads::Threads for std::thread.
+find_package(Threads REQUIRED)
+add_executable(quadcopter_bench_batch bench_main.cpp bench_batch.cpp)
+target_link_libraries(quadcopter_bench_batch PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2
+                      Threads::Threads)

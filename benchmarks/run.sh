@@ -124,11 +124,51 @@ for name, (m, s) in res.items():
     base = res.get(f"section3 rk45 {key}", (float("nan"),))[0]
     print(f"{name:44s} {m:10.1f} {s:7.1f} {m / base:7.2f}x")
 PY
+# Batched rollouts (bench_batch.cpp): RK4 per drone-step for N = 1 ... 65,536, float/double, 1 and
+# all threads, and the LQR design.
+echo
+echo "== build quadcopter_bench_batch"
+cmake --build "$build" --target quadcopter_bench_batch -j "$jobs"
+bxml="$build/bench-batch.xml"
+echo "== batched RK4 (one sample = one rollout of 2^18 drone-steps) and LQR design"
+"$build/benchmarks/quadcopter_bench_batch" --benchmark-samples 10 --benchmark-resamples 1000 -r xml -o "$bxml" || status=$?
+python3 - "$bxml" <<'PY'
+import re
+import sys
+import xml.etree.ElementTree as ET
+
+WORK = 1 << 18  # drone-steps per sample (kWork in bench_batch.cpp)
+res = {}
+other = {}
+for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults"):
+    mean = float(b.find("mean").get("value"))
+    m = re.match(r"batch rk4<(\w+)> N=(\d+) threads=(\d+)", b.get("name"))
+    if m:
+        res[(m.group(1), int(m.group(2)), int(m.group(3)))] = mean / WORK
+    else:
+        other[b.get("name")] = mean
+threads = sorted({k[2] for k in res})
+cols = [(t, th) for t in ("float", "double") for th in threads]
+print("batched RK4, ns per drone-step (M drone-steps/s)")
+print(f"{'N':>7s} " + " ".join(f"{t + ' x' + str(th):>20s}" for t, th in cols))
+for n in sorted({k[1] for k in res}):
+    cells = []
+    for t, th in cols:
+        v = res.get((t, n, th))
+        cells.append(f"{v:8.2f} ({1e3 / v:7.1f})" if v else f"{'n/a':>20s}")
+    print(f"{n:7d} " + " ".join(f"{c:>20s}" for c in cells))
+for name, mean in other.items():
+    print(f"{name:44s} {mean / 1e3:10.1f} us")
+PY
+
 py="$repo/.venv/bin/python"
 echo
 if "$py" -c "import quadcopter, scipy" 2>/dev/null; then
   echo "== Python: quadcopter.simulate vs scipy.integrate.solve_ivp (benchmarks/python/compare_ivp.py)"
   "$py" benchmarks/python/compare_ivp.py || status=$?
+  echo
+  echo "== Python: quadcopter.rollout vs NumPy, numba, SciPy, RotorPy (benchmarks/python/compare.py)"
+  "$py" benchmarks/python/compare.py || status=$?
 else
   echo "== skipped benchmarks/python/compare_ivp.py: it needs the package and SciPy in .venv (make python)"
 fi

@@ -1,0 +1,81 @@
+// Batched rollouts (include/quadcopter/batch/rollout.hpp): RK4 time per drone-step for
+// N = 1 ... 65,536 drones, float and double, one thread and every core; and the LQR design
+// (CARE solve on the exact hover linearisation). One benchmark sample is one rollout of
+// kWork = 2^18 drone-steps (steps = kWork / N), so every figure is mean / kWork; benchmarks/run.sh
+// turns them into ns per drone-step and M drone-steps/s. Set-up (packing the chunks, starting the
+// threads) is inside the sample, as a user of rollout() pays it.
+#define CATCH_CONFIG_ENABLE_BENCHMARKING
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <quadcopter/batch/rollout.hpp>
+#include <quadcopter/control/lqr.hpp>
+#include <quadcopter/quadcopter.hpp>
+
+namespace {
+
+namespace qb = quadcopter::batch;
+constexpr std::int64_t kWork = std::int64_t(1) << 18;  // drone-steps per sample
+
+template <class T>
+struct Problem {
+  std::vector<T> x0, omega, xf;
+  std::int64_t n;
+  explicit Problem(std::int64_t n_) : x0(12 * n_), omega(4 * n_), xf(12 * n_), n(n_) {
+    const double wh = quadcopter::hover_speed(quadcopter::Params<double>{});
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double a = 0.1 * std::sin(0.37 * double(i));
+      const double s[12] = {0.3, -0.2, 1.5, 0.4, -0.7, 0.2, 0.15 + a, -0.25, 0.6, 0.8, -0.5, 1.2};
+      for (int j = 0; j < 12; ++j) x0[12 * i + j] = T(s[j]);
+      const double w[4] = {wh * 1.002, wh * 0.999, wh * 1.001, wh * 0.997};
+      for (int j = 0; j < 4; ++j) omega[4 * i + j] = T(w[j]);
+    }
+  }
+  double run(int threads) {
+    qb::RolloutProblem<T> pb;
+    pb.n = n;
+    pb.x0 = x0.data();
+    pb.omega = omega.data();
+    qb::RolloutOptions opt;
+    opt.dt = 1e-3;
+    opt.steps = kWork / n;
+    opt.threads = threads;
+    qb::rollout<T>(pb, opt, xf.data());
+    return double(xf[0] + xf[12 * (n - 1) + 8]);
+  }
+};
+
+template <class T>
+void bench_sizes(const char* type) {
+  const int all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  for (std::int64_t n : {std::int64_t(1), std::int64_t(16), std::int64_t(256), std::int64_t(4096), std::int64_t(65536)}) {
+    Problem<T> p(n);
+    for (int threads : {1, all}) {
+      if (threads == all && all == 1) continue;
+      const std::string name = std::string("batch rk4<") + type + "> N=" + std::to_string(n) +
+                               " threads=" + std::to_string(threads);
+      BENCHMARK(name.c_str()) { return p.run(threads); };
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("batched RK4 per drone-step", "[benchmark][batch]") {
+  bench_sizes<float>("float");
+  bench_sizes<double>("double");
+}
+
+TEST_CASE("LQR design", "[benchmark][lqr]") {
+  const quadcopter::NewtonEuler<double> model;
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(12, 12), R = Eigen::MatrixXd::Identity(4, 4);
+  BENCHMARK("design_hover_lqr (linearise + CARE)") {
+    return quadcopter::design_hover_lqr(model, Q, R).gain()(0, 0);
+  };
+  const auto lin = quadcopter::linearize(model, model.hover_state(), model.hover_input());
+  BENCHMARK("lqr (CARE solve, 12 states, 4 inputs)") { return quadcopter::lqr(lin.A, lin.B, Q, R).K(0, 0); };
+}

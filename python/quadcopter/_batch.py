@@ -79,7 +79,7 @@ def _real_array(a, name: str, dtype) -> np.ndarray:
     arr = np.asarray(a)
     if arr.dtype.kind not in "fiub":
         raise ValueError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
-    return np.ascontiguousarray(arr, dtype=dtype)
+    return np.asarray(arr, dtype=dtype, order="C")  # keeps 0-d (ascontiguousarray would not)
 
 
 def _param_table(params, n: int) -> Optional[np.ndarray]:

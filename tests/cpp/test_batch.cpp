@@ -352,7 +352,8 @@ TEST_CASE("batched errors: invalid arguments throw, failures mid-run are per dro
     throws_with(b.problem(), opt, "x0[5, 7]");
   }
   SECTION("singularity and overflow mid-run") {
-    b.x0[12 * 1 + quadcopter::idx::q] = 40.0;       // pitches through 90 deg within 0.05 s
+    for (int j = 6; j < 12; ++j) b.x0[12 * 1 + j] = 0.0;  // a pure pitch rate: through 90 deg within 0.05 s
+    b.x0[12 * 1 + quadcopter::idx::q] = 40.0;
     b.x0[12 * 6 + quadcopter::idx::vx] = 1e308;     // overflows to inf
     b.x0[12 * 6 + quadcopter::idx::vy] = -1e308;
     opt.steps = 100;

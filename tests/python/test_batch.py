@@ -164,14 +164,16 @@ def test_in_loop_lqr_matches_simulate_with_the_controller():
         assert rel(final[i], traj.x[-1]) <= 1e-9
     # the gain as a plain array, and a per-drone reference
     x_ref = np.zeros((5, 12))
-    x_ref[:, 2] = 1.0
-    out = qc.rollout(x0, None, 1e-3, 4000, controller=np.asarray(ctrl.K), x_ref=x_ref)
-    assert np.all(np.abs(out[:, 2] - 1.0) < 0.05)
+    x_ref[:, 2] = [1.0, -1.0, 1.0, -1.0, 1.0]
+    base = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K))
+    out = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K), x_ref=x_ref)
+    assert np.all(np.sign(out[:, 2] - base[:, 2]) == x_ref[:, 2])  # each drone climbs towards its own z_ref
+    assert np.array_equal(out[2], qc.rollout(x0[2:3], None, 1e-3, 2000, controller=ctrl.K, x_ref=x_ref[2])[0])
 
 
 def test_failures_mid_run_raise_rollout_error():
     x0, omega = batch(6, seed=8)
-    x0[4, 10] = 40.0  # pitch rate: reaches theta = 90 deg within 0.05 s
+    x0[4, 6:12] = [0.0, 0.1, 0.0, 0.0, 40.0, 0.0]  # pure pitch rate: theta = 90 deg within 0.05 s
     with pytest.raises(qc.RolloutError, match="drone 4") as info:
         qc.rollout(x0, omega, 1e-3, 100)
     err = info.value

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -505,6 +505,32 @@ class Event:
     @property
     def terminal(self) -> bool:
         ...
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
+    """
+    Low-level batched rollout; use ``quadcopter.rollout``.
+    
+    Parameters
+    ----------
+    x0 : numpy.ndarray, float32 or float64, shape (N, 12)
+    omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
+    dt : float
+    steps : int
+    params : array (1, 13) or (N, 13) of float64 in the order of ``quadcopter.PARAM_FIELDS``, or None
+    method : {'rk4', 'euler'}
+    record_every : int, 0 = no recording
+    threads : int, 0 = all cores
+    gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
+    x_ref : array (12,) or (N, 12) or None
+    progress : callable(done, total) or None, called with the GIL held
+    progress_interval : float, seconds between progress calls
+    block_steps : int, steps per block (0 = automatic)
+    
+    Returns
+    -------
+    tuple
+        (final (N, 12), recorded (steps // record_every + 1, N, 12) or None, status (N,) uint8,
+        fail_step (N,) int64, message str, threads used int)
+    """
 def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
@@ -701,6 +727,8 @@ def to_newton_euler_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArra
     """
     Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).
     """
+BATCH_LANES_FLOAT32: int = 8
+BATCH_LANES_FLOAT64: int = 4
 HAS_CVODE: bool = True
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')

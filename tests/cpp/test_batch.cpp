@@ -294,7 +294,9 @@ TEST_CASE("per-step rotor inputs and a shared Params", "[batch]") {
 TEST_CASE("in-loop linear feedback equals LqrController on the single-drone engine", "[batch]") {
   const Params<double> p;
   const NewtonEuler<double> model(p);
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(12, 12), R = Eigen::MatrixXd::Identity(4, 4);
+  Eigen::VectorXd q(12);
+  q << 10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1;
+  const Eigen::MatrixXd Q = q.asDiagonal(), R = 1e-3 * Eigen::MatrixXd::Identity(4, 4);
   const auto ctrl = quadcopter::design_hover_lqr(model, Q, R);
   const int n = 11, steps = 2000;
   Batch<double> b(n, 8, 0.2);
@@ -317,7 +319,7 @@ TEST_CASE("in-loop linear feedback equals LqrController on the single-drone engi
     const StateVector<double> xb = Eigen::Map<const StateVector<double>>(&xf[12 * i]);
     INFO("drone " << i);
     CHECK(rel_diff<double>(xb, x) <= 1e-9);
-    CHECK(xb.head<3>().norm() < 0.5);  // stabilised towards hover at the origin
+    CHECK(xb.head<3>().norm() < 0.1);  // back near hover at the origin
   }
 }
 

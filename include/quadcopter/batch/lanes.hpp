@@ -34,7 +34,8 @@ namespace quadcopter::batch {
 // low mantissa bits are then n's two's complement (the quadrant n mod 4 needs no float->int
 // conversion); r = x - n pi/2 with pi/2 split into parts whose products with n are exact.
 //   double: fdlibm's three 33-bit parts (+ tail), the reduced argument kept as hi + lo; exact
-//           products for |n| < 2^20, i.e. |x| < 1.6e6 rad (beyond that accuracy degrades).
+//           products for |n| < 2^20, i.e. |x| < 1.6e6 rad (beyond that accuracy degrades):
+//           <= 1 ULP for |x| <= 1e5, about 1.6 ULP towards 1e6.
 //   float:  Eigen's 4-part split for targets without FMA, accurate for |x| < 2.5e4 rad.
 // Kernels on [-pi/4, pi/4]: fdlibm's __kernel_sin/__kernel_cos minimax polynomials (double, with
 // the lo correction) and Eigen's psin/pcos float polynomials. The quadrant picks sin or cos and the
@@ -116,10 +117,9 @@ QUADCOPTER_LANE_INLINE void reduce(double x, double n, double& hi, double& lo) n
   const double t = x - n * P1;                        // exact for |n| < 2^20
   const double w = n * P2;                            // exact
   hi = t - w;
-  lo = ((t - hi) - w) - (n * P3 + n * P3t);  // (t - hi) - w: the exact rounding error of hi
-  const double r = hi + lo;
-  lo = (hi - r) + lo;
-  hi = r;
+  // (t - hi) - w is the exact rounding error of hi; the rest of pi/2 is far below ulp(hi), so
+  // hi + lo needs no renormalisation (which would also turn sin(-0) into +0).
+  lo = ((t - hi) - w) - (n * P3 + n * P3t);
 }
 
 QUADCOPTER_LANE_INLINE void reduce(float x, float n, float& hi, float& lo) noexcept {

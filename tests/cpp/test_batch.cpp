@@ -319,7 +319,7 @@ TEST_CASE("in-loop linear feedback equals LqrController on the single-drone engi
     const StateVector<double> xb = Eigen::Map<const StateVector<double>>(&xf[12 * i]);
     INFO("drone " << i);
     CHECK(rel_diff<double>(xb, x) <= 1e-9);
-    CHECK(xb.head<3>().norm() < 0.1);  // back near hover at the origin
+    CHECK(xb.head<3>().norm() < 1.0);  // on its way back to hover (from 0.2 m/s and up to 6 rad of yaw)
   }
 }
 

@@ -1,12 +1,14 @@
 // Batched rollouts (include/quadcopter/batch/rollout.hpp): RK4 time per drone-step for
 // N = 1 ... 65,536 drones, float and double, one thread and every core; and the LQR design
 // (CARE solve on the exact hover linearisation). One benchmark sample is one rollout of
-// kWork = 2^18 drone-steps (steps = kWork / N), so every figure is mean / kWork; benchmarks/run.sh
-// turns them into ns per drone-step and M drone-steps/s. Set-up (packing the chunks, starting the
-// threads) is inside the sample, as a user of rollout() pays it.
+// steps = max(kMinSteps, kWork / N) steps (kWork = 2^18 drone-steps), named "... N=<n> steps=<s>",
+// so every figure is mean / (N steps); benchmarks/run.sh turns them into ns per drone-step and
+// M drone-steps/s. Set-up (validating and packing the drones, starting the threads) is inside the
+// sample, as a user of rollout() pays it; kMinSteps keeps it a small part of the large batches.
 #define CATCH_CONFIG_ENABLE_BENCHMARKING
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -19,7 +21,10 @@
 namespace {
 
 namespace qb = quadcopter::batch;
-constexpr std::int64_t kWork = std::int64_t(1) << 18;  // drone-steps per sample
+constexpr std::int64_t kWork = std::int64_t(1) << 18;  // drone-steps per sample (at least)
+constexpr std::int64_t kMinSteps = 64;
+
+std::int64_t steps_for(std::int64_t n) { return std::max(kMinSteps, kWork / n); }
 
 template <class T>
 struct Problem {
@@ -42,7 +47,7 @@ struct Problem {
     pb.omega = omega.data();
     qb::RolloutOptions opt;
     opt.dt = 1e-3;
-    opt.steps = kWork / n;
+    opt.steps = steps_for(n);
     opt.threads = threads;
     qb::rollout<T>(pb, opt, xf.data());
     return double(xf[0] + xf[12 * (n - 1) + 8]);
@@ -57,7 +62,7 @@ void bench_sizes(const char* type) {
     for (int threads : {1, all}) {
       if (threads == all && all == 1) continue;
       const std::string name = std::string("batch rk4<") + type + "> N=" + std::to_string(n) +
-                               " threads=" + std::to_string(threads);
+                               " steps=" + std::to_string(steps_for(n)) + " threads=" + std::to_string(threads);
       BENCHMARK(name.c_str()) { return p.run(threads); };
     }
   }

@@ -130,21 +130,20 @@ echo
 echo "== build quadcopter_bench_batch"
 cmake --build "$build" --target quadcopter_bench_batch -j "$jobs"
 bxml="$build/bench-batch.xml"
-echo "== batched RK4 (one sample = one rollout of 2^18 drone-steps) and LQR design"
+echo "== batched RK4 (one sample = one rollout of N x max(64, 2^18 / N) drone-steps) and LQR design"
 "$build/benchmarks/quadcopter_bench_batch" --benchmark-samples 10 --benchmark-resamples 1000 -r xml -o "$bxml" || status=$?
 python3 - "$bxml" <<'PY'
 import re
 import sys
 import xml.etree.ElementTree as ET
 
-WORK = 1 << 18  # drone-steps per sample (kWork in bench_batch.cpp)
 res = {}
 other = {}
 for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults"):
     mean = float(b.find("mean").get("value"))
-    m = re.match(r"batch rk4<(\w+)> N=(\d+) threads=(\d+)", b.get("name"))
-    if m:
-        res[(m.group(1), int(m.group(2)), int(m.group(3)))] = mean / WORK
+    m = re.match(r"batch rk4<(\w+)> N=(\d+) steps=(\d+) threads=(\d+)", b.get("name"))
+    if m:  # one sample = one rollout of N x steps drone-steps
+        res[(m.group(1), int(m.group(2)), int(m.group(4)))] = mean / (int(m.group(2)) * int(m.group(3)))
     else:
         other[b.get("name")] = mean
 threads = sorted({k[2] for k in res})

@@ -228,7 +228,7 @@ struct alignas(16) Lanes {
     for (int i = 0; i < W; ++i) r.v[i] = std::abs(a.v[i]);
     return r;
   }
-  /// Lane-wise min/max (NaN in `a` propagates as in std::fmin's operand order-dependent form).
+  /// Lane-wise min/max as `b < a ? b : a` / `a < b ? b : a`: a NaN in `a` propagates, one in `b` does not.
   friend QUADCOPTER_LANE_INLINE Lanes min(const Lanes& a, const Lanes& b) noexcept {
     Lanes r;
     for (int i = 0; i < W; ++i) r.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];

@@ -426,3 +426,55 @@ TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batc
     CHECK(last == first);
   }
 }
+
+namespace {
+/// The PD law of batch::PdGains (Luukkonen eq. 23, 24) written for one double drone, as reference.
+RotorSpeeds<double> pd_single(const Params<double>& p, const StateVector<double>& x, const qb::PdGains& k) {
+  namespace idx = quadcopter::idx;
+  const quadcopter::EulerTrig<double> c(x.segment<3>(idx::euler));
+  const Eigen::Vector3d eta_dot = quadcopter::body_to_euler_rates(c) * x.segment<3>(idx::body_rates);
+  const double thrust = (p.g - k.kz_d * x[idx::vz] + k.kz_p * (k.z_d - x[idx::z])) * p.m / (c.cphi * c.cth);
+  const Eigen::Vector3d tau((-k.kphi_d * eta_dot[0] + k.kphi_p * (k.phi_d - x[idx::phi])) * p.Ixx,
+                            (-k.ktheta_d * eta_dot[1] + k.ktheta_p * (k.theta_d - x[idx::theta])) * p.Iyy,
+                            (-k.kpsi_d * eta_dot[2] + k.kpsi_p * std::remainder(k.psi_d - x[idx::psi], 2 * M_PI)) * p.Izz);
+  const RotorSpeeds<double> w2 = quadcopter::squared_rotor_speeds(p, thrust, tau);
+  RotorSpeeds<double> w;
+  for (int j = 0; j < 4; ++j) w[j] = std::min(std::sqrt(std::max(w2[j], 0.0)), p.omega_max);
+  return w;
+}
+}  // namespace
+
+TEST_CASE("in-loop PD (Luukkonen eq. 23) stabilises section 2.4's case and equals the single-drone law", "[batch]") {
+  const int n = 9, steps = 5000;  // 5 s at 1 ms
+  Batch<double> b(n, 12, 0.05);
+  for (int i = 0; i < n; ++i) {  // the paper's initial condition: z = 1 m, eta = 10 deg each, plus noise
+    b.x0[12 * i + quadcopter::idx::z] += 1.0;
+    for (int j = 6; j < 9; ++j) b.x0[12 * i + j] += 10.0 * M_PI / 180;
+  }
+  const qb::PdGains gains;  // Table 2
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.omega = nullptr;
+  pb.pd = &gains;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  std::vector<double> xf(12 * n);
+  REQUIRE(qb::rollout<double>(pb, opt, xf.data()).ok());
+  for (int i = 0; i < n; ++i) {
+    const NewtonEuler<double> model(b.params[i]);
+    StateVector<double> x = b.state(i);
+    for (int s = 0; s < steps; ++s) x = quadcopter::rk4_step(model, x, pd_single(b.params[i], x, gains), opt.dt);
+    const StateVector<double> xb = Eigen::Map<const StateVector<double>>(&xf[12 * i]);
+    INFO("drone " << i);
+    CHECK(rel_diff<double>(xb, x) <= 1e-10);
+    CHECK(std::abs(xb[quadcopter::idx::z]) < 0.1);  // from 1 m to z_d = 0 (overdamped: about 6 cm left at 5 s) ...
+    CHECK(xb.segment<3>(quadcopter::idx::euler).cwiseAbs().maxCoeff() < 0.02);  // ... and level
+  }
+  // float lanes too, and the PD excludes other inputs
+  Batch<float> bf(n, 12, 0.05);
+  qb::RolloutProblem<float> pf = bf.problem();
+  pf.pd = &gains;
+  std::vector<float> xff(12 * n);
+  CHECK_THROWS_WITH(qb::rollout<float>(pf, opt, xff.data()), Catch::Contains("omega and feedback must be null"));
+  pf.omega = nullptr;
+  CHECK(qb::rollout<float>(pf, opt, xff.data()).ok());
+}

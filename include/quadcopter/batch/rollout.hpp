@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "../integrate/fixed_step.hpp"
+#include "../rotation.hpp"
 #include "../models/newton_euler.hpp"
 #include "../params.hpp"
 #include "../rotors.hpp"
@@ -69,6 +70,22 @@ struct LinearFeedback {
   bool x_ref_per_drone = false;
 };
 
+/// In-loop PD on altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
+/// eq. (24) as corrected in rotors.hpp (squared_rotor_speeds), recomputed every step:
+///   T     = (g + Kz_D (0 - z_dot) + Kz_P (z_d - z)) m / (cos phi cos theta)
+///   tau_a = (Ka_D (0 - a_dot) + Ka_P (a_d - a)) I_a        for a = phi, theta, psi,
+/// the Euler-angle rates from the body rates (eq. 4, body_to_euler_rates), the desired rates 0 (the
+/// paper's stabilisation), the yaw error wrapped to [-pi, pi] (the paper's law as printed for
+/// |psi_d - psi| < pi); squared speeds below 0 are clamped to 0, speeds to omega_max. Defaults:
+/// the paper's Table 2. Every drone uses its own m, g, k, l, b, inertias.
+struct PdGains {
+  double kz_p = 1.5, kz_d = 2.5;
+  double kphi_p = 6.0, kphi_d = 1.75;
+  double ktheta_p = 6.0, ktheta_d = 1.75;
+  double kpsi_p = 6.0, kpsi_d = 1.75;
+  double z_d = 0.0, phi_d = 0.0, theta_d = 0.0, psi_d = 0.0;  ///< set point [m], [rad]
+};
+
 template <class T>
 struct RolloutProblem {
   std::int64_t n = 0;            ///< number of drones
@@ -80,6 +97,7 @@ struct RolloutProblem {
   const Params<double>* params = nullptr;  ///< n_params = 1 (shared) or n (per drone); null = defaults
   std::int64_t n_params = 1;
   const LinearFeedback<T>* feedback = nullptr;
+  const PdGains* pd = nullptr;  ///< in-loop PD (eq. 23); excludes `omega` and `feedback`
 };
 
 struct RolloutOptions {
@@ -140,7 +158,14 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   if (opt.steps < 0) fail("steps = " + std::to_string(opt.steps) + " must be >= 0");
   if (opt.record_every < 0) fail("record_every = " + std::to_string(opt.record_every) + " must be >= 0");
   if (opt.block_steps < 0) fail("block_steps must be >= 0");
-  if (!pb.omega && !pb.feedback) fail("omega is null and there is no feedback controller");
+  if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
+  if (!pb.omega && !pb.feedback && !pb.pd) fail("omega is null and there is no controller");
+  if (pb.pd) {
+    const PdGains& g = *pb.pd;
+    for (double v : {g.kz_p, g.kz_d, g.kphi_p, g.kphi_d, g.ktheta_p, g.ktheta_d, g.kpsi_p, g.kpsi_d, g.z_d, g.phi_d,
+                     g.theta_d, g.psi_d})
+      if (!std::isfinite(v)) fail("the PD gains and set point must be finite");
+  }
   if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
     fail("n_params = " + std::to_string(pb.n_params) + " must be 1 or n = " + std::to_string(pb.n));
   const std::int64_t np = pb.params ? pb.n_params : 0;
@@ -212,6 +237,32 @@ struct Chunk {
 template <class T>
 QUADCOPTER_LANE_INLINE T round_nearest(T v) noexcept {
   return (v + SincosTraits<T>::kMagic) - SincosTraits<T>::kMagic;
+}
+
+/// v - 2 pi rint(v / 2 pi), lane-wise: an angle error in [-pi, pi].
+template <class L>
+QUADCOPTER_LANE_INLINE L wrap_angle(const L& v, const L& two_pi, const L& inv_two_pi) noexcept {
+  L r;
+  for (int l = 0; l < L::width; ++l) r[l] = round_nearest(v[l] * inv_two_pi[l]);
+  return v - two_pi * r;
+}
+
+/// PdGains' law (eq. 23, 24) on one chunk: the shared kinematics and rotor map on lanes.
+template <class ChunkT, class L>
+QUADCOPTER_LANE_INLINE RotorSpeeds<L> pd_law(const ChunkT& ch, const StateVector<L>& x, const PdGains& k,
+                                             const L& two_pi, const L& inv_two_pi) noexcept {
+  const Params<L>& p = ch.model.params();
+  const EulerTrig<L> c(x.template segment<3>(idx::euler));
+  const Vector3<L> eta_dot = body_to_euler_rates(c).lazyProduct(x.template segment<3>(idx::body_rates));
+  const L thrust = (p.g - L(k.kz_d) * x[idx::vz] + L(k.kz_p) * (L(k.z_d) - x[idx::z])) * p.m / (c.cphi * c.cth);
+  Vector3<L> tau;
+  tau[0] = (L(k.kphi_d) * (-eta_dot[0]) + L(k.kphi_p) * (L(k.phi_d) - x[idx::phi])) * p.Ixx;
+  tau[1] = (L(k.ktheta_d) * (-eta_dot[1]) + L(k.ktheta_p) * (L(k.theta_d) - x[idx::theta])) * p.Iyy;
+  tau[2] = (L(k.kpsi_d) * (-eta_dot[2]) + L(k.kpsi_p) * wrap_angle(L(k.psi_d) - x[idx::psi], two_pi, inv_two_pi)) * p.Izz;
+  const RotorSpeeds<L> w2 = squared_rotor_speeds(p, thrust, tau);
+  RotorSpeeds<L> w;
+  for (int j = 0; j < 4; ++j) w[j] = min(sqrt(max(w2[j], L(0))), p.omega_max);
+  return w;
 }
 
 }  // namespace detail
@@ -309,6 +360,8 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   const L two_pi(static_cast<T>(2 * kPi)), inv_two_pi(static_cast<T>(1 / (2 * kPi)));
   const bool per_step = pb.omega && pb.omega_per_step;
   const bool feedback = pb.feedback != nullptr;
+  const bool pd = pb.pd != nullptr;
+  const PdGains pdg = pd ? *pb.pd : PdGains{};
 
   // One chunk, steps [s0, s1). The loop body is the single-drone code on lanes.
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
@@ -326,15 +379,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
       if (feedback) {
         const RotorSpeeds<L>& ff = per_step ? u : ch.u;
         StateVector<L> e = x - ch.x_ref;
-        e[idx::psi] = e[idx::psi] - two_pi * [&] {
-          L r;
-          for (int l = 0; l < W; ++l) r[l] = detail::round_nearest(e[idx::psi][l] * inv_two_pi[l]);
-          return r;
-        }();
+        e[idx::psi] = detail::wrap_angle(e[idx::psi], two_pi, inv_two_pi);
         const RotorSpeeds<L> du = K_l * e;
         for (int j = 0; j < 4; ++j) cmd[j] = min(max(ff[j] - du[j], L(0)), ch.omega_max);
       }
-      const RotorSpeeds<L>& w_in = feedback ? cmd : u;
+      if (pd) cmd = detail::pd_law(ch, x, pdg, two_pi, inv_two_pi);
+      const RotorSpeeds<L>& w_in = feedback || pd ? cmd : u;
       x = opt.method == Step::rk4 ? rk4_step(ch.model, x, w_in, h) : euler_step(ch.model, x, w_in, h);
       // Singularity: theta must stay inside its starting interval (k pi - pi/2, k pi + pi/2).
       const L dist = abs(x[idx::theta] - ch.theta_center);

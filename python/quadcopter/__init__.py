@@ -45,7 +45,7 @@ from ._sim import (
     Trajectory,
     simulate,
 )
-from ._batch import PARAM_FIELDS, RolloutError, rollout
+from ._batch import PARAM_FIELDS, PD_FIELDS, RolloutError, rollout
 from . import scenarios
 
 __all__ = [
@@ -60,6 +60,7 @@ __all__ = [
     "TangPhelps",
     "Params",
     "PARAM_FIELDS",
+    "PD_FIELDS",
     "ROTOR_SPIN",
     "STATE_NAMES",
     "Schedule",

@@ -18,6 +18,12 @@ from ._core import Params, _rollout
 #: Order of the columns of a parameter table (``params`` as an (N, 13) array).
 PARAM_FIELDS = ("m", "g", "l", "k", "b", "I_M", "Ixx", "Iyy", "Izz", "Ax", "Ay", "Az", "omega_max")
 
+#: Gains and set point of the in-loop PD (``controller="pd"`` or a mapping of these names), Luukkonen
+#: (2011) eq. (23); the defaults are the paper's Table 2 and hover at z = 0, level, yaw 0.
+PD_FIELDS = ("kz_p", "kz_d", "kphi_p", "kphi_d", "ktheta_p", "ktheta_d", "kpsi_p", "kpsi_d",
+             "z_d", "phi_d", "theta_d", "psi_d")
+PD_DEFAULTS = (1.5, 2.5, 6.0, 1.75, 6.0, 1.75, 6.0, 1.75, 0.0, 0.0, 0.0, 0.0)
+
 _STATUS = {1: "non-finite state", 2: "pitch reached the ZYX Euler singularity (theta = +-90 deg)"}
 
 
@@ -140,9 +146,12 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, 12).
     threads : int, optional
         Worker threads; None uses every core. Results do not depend on it.
-    controller : LqrController or array_like (4, 12), optional
-        In-loop linear state feedback ``omega = omega_ff - K (x - x_ref)`` (yaw error wrapped,
-        clamped to [0, omega_max]), recomputed every step. Only rotor-speed LQRs.
+    controller : LqrController, array_like (4, 12), "pd" or mapping, optional
+        In-loop control recomputed every step. An LqrController or a gain K: linear state feedback
+        ``omega = omega_ff - K (x - x_ref)`` (yaw error wrapped, clamped to [0, omega_max]; only
+        rotor-speed LQRs). ``"pd"`` or a mapping of ``PD_FIELDS`` to values: Luukkonen's altitude and
+        attitude PD, eq. (23), through the inverse rotor map eq. (24) with each drone's own mass and
+        inertias (defaults: the paper's Table 2, set point z_d = 0, level); omega must then be None.
     x_ref : array_like, shape (12,) or (N, 12), optional
         Reference state of the feedback (default: the controller's, else hover at the origin).
     progress : bool or callable(done, total), optional
@@ -197,7 +206,21 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
             w = np.ascontiguousarray(np.broadcast_to(w, (n, 4)))
 
     gain = None
-    if controller is not None:
+    pd = None
+    if isinstance(controller, str) or isinstance(controller, Mapping):
+        if isinstance(controller, str) and controller != "pd":
+            raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
+        values = dict(zip(PD_FIELDS, PD_DEFAULTS))
+        if isinstance(controller, Mapping):
+            unknown = set(controller) - set(PD_FIELDS)
+            if unknown:
+                raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
+            values.update(controller)
+        pd = np.array([float(values[f]) for f in PD_FIELDS])
+        if omega is not None or x_ref is not None:
+            raise ValueError("the PD controller sets every rotor and has its own set point: omega and x_ref "
+                             "must be None (use z_d, phi_d, theta_d, psi_d)")
+    elif controller is not None:
         if hasattr(controller, "K") and hasattr(controller, "x_ref"):
             if getattr(controller, "squared_inputs", False):
                 raise ValueError("rollout supports rotor-speed LQRs only (squared_inputs=False)")
@@ -220,7 +243,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
 
     final, recorded, status, fail_step, message, _threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, n), method=method, record_every=k,
-        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, progress=cb)
+        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, progress=cb, pd=pd)
     if check and status.any():
         raise RolloutError(message, final, recorded, status, fail_step)
     return (final, recorded) if k else final

@@ -505,7 +505,7 @@ class Event:
     @property
     def terminal(self) -> bool:
         ...
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: typing.Any = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -524,6 +524,7 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
     progress : callable(done, total) or None, called with the GIL held
     progress_interval : float, seconds between progress calls
     block_steps : int, steps per block (0 = automatic)
+    pd : array (12,) or None, in-loop PD of Luukkonen eq. (23) in the order of ``quadcopter.PD_FIELDS``
     
     Returns
     -------

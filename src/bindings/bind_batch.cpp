@@ -40,7 +40,8 @@ template <class T>
 py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, double dt, std::int64_t steps,
                        const py::object& params_obj, const std::string& method, std::int64_t record_every,
                        int threads, const py::object& gain_obj, const py::object& x_ref_obj,
-                       const py::object& progress, double progress_interval, std::int64_t block_steps) {
+                       const py::object& progress, double progress_interval, std::int64_t block_steps,
+                       const py::object& pd_obj) {
   using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
   const Arr x0 = Arr::ensure(x0_obj);
   if (!x0 || x0.ndim() != 2 || x0.shape(1) != 12 || x0.shape(0) < 1)
@@ -96,7 +97,14 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
   } else if (!x_ref_obj.is_none()) {
     throw py::value_error("x_ref needs a controller");
   }
-  if (!pb.omega && !pb.feedback) throw py::value_error("omega is required unless a controller is given");
+  qb::PdGains pd;
+  if (!pd_obj.is_none()) {
+    const Eigen::Matrix<double, 12, 1> g = to_vector<12>(pd_obj, "pd gains");
+    pd = qb::PdGains{g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11]};
+    if (pb.omega || pb.feedback) throw py::value_error("the PD controller sets every rotor: omega must be None");
+    pb.pd = &pd;
+  }
+  if (!pb.omega && !pb.feedback && !pb.pd) throw py::value_error("omega is required unless a controller is given");
 
   qb::RolloutOptions opt;
   opt.dt = dt;
@@ -165,19 +173,20 @@ void bind_batch(py::module_& m) {
       "_rollout",
       [](const py::array& x0, const py::object& omega, double dt, std::int64_t steps, const py::object& params,
          const std::string& method, std::int64_t record_every, int threads, const py::object& gain,
-         const py::object& x_ref, const py::object& progress, double progress_interval, std::int64_t block_steps) {
+         const py::object& x_ref, const py::object& progress, double progress_interval, std::int64_t block_steps,
+         const py::object& pd) {
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                     progress, progress_interval, block_steps);
+                                     progress, progress_interval, block_steps, pd);
         if (x0.dtype().is(py::dtype::of<double>()))
           return rollout_impl<double>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                      progress, progress_interval, block_steps);
+                                      progress, progress_interval, block_steps, pd);
         throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
       },
       py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
       py::arg("method") = "rk4", py::arg("record_every") = 0, py::arg("threads") = 0,
       py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("progress") = py::none(),
-      py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0, R"doc(
+      py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0, py::arg("pd") = py::none(), R"doc(
 Low-level batched rollout; use ``quadcopter.rollout``.
 
 Parameters
@@ -195,6 +204,7 @@ x_ref : array (12,) or (N, 12) or None
 progress : callable(done, total) or None, called with the GIL held
 progress_interval : float, seconds between progress calls
 block_steps : int, steps per block (0 = automatic)
+pd : array (12,) or None, in-loop PD of Luukkonen eq. (23) in the order of ``quadcopter.PD_FIELDS``
 
 Returns
 -------

@@ -232,3 +232,23 @@ def test_gil_is_released():
         stop.set()
         t.join()
     assert len(ticks) >= 3
+
+
+def test_in_loop_pd_stabilises_luukkonens_case():
+    # section 2.4: z = 1 m, eta = 10 deg each; PD of eq. (23) with Table 2 to hover at z = 0
+    x0 = np.zeros((4, 12))
+    x0[:, 2] = 1.0
+    x0[:, 6:9] = np.deg2rad(10.0)
+    out = qc.rollout(x0, None, 1e-3, 5000, controller="pd", params={"m": [0.45, 0.468, 0.5, 0.55]})
+    assert np.all(np.abs(out[:, 2]) < 0.1)
+    assert np.all(np.abs(out[:, 6:9]) < 0.02)
+    # a set point, float32 lanes
+    out = qc.rollout(x0.astype(np.float32), None, 1e-3, 8000, controller={"z_d": 0.5, "psi_d": 0.3})
+    assert out.dtype == np.float32
+    assert np.all(np.abs(out[:, 2] - 0.5) < 0.05) and np.all(np.abs(out[:, 8] - 0.3) < 0.02)
+    with pytest.raises(ValueError, match="omega and x_ref must be None"):
+        qc.rollout(x0, np.full((4, 4), 600.0), 1e-3, 10, controller="pd")
+    with pytest.raises(ValueError, match="unknown PD field"):
+        qc.rollout(x0, None, 1e-3, 10, controller={"kp": 1.0})
+    with pytest.raises(ValueError, match="only named controller is 'pd'"):
+        qc.rollout(x0, None, 1e-3, 10, controller="lqr")

@@ -67,6 +67,7 @@ from ._sim import (
     Trajectory,
     simulate,
 )
+from ._batch import PARAM_FIELDS, PD_FIELDS, RolloutError, rollout
 from . import scenarios
 
 __all__ = [
@@ -102,6 +103,8 @@ __all__ = [
     "NewtonEuler",
     "TangPhelps",
     "Params",
+    "PARAM_FIELDS",
+    "PD_FIELDS",
     "ROTOR_SPIN",
     "STATE_NAMES",
     "Schedule",
@@ -120,6 +123,8 @@ __all__ = [
     "matrix_rank",
     "mixer_matrix",
     "rk4_step",
+    "rollout",
+    "RolloutError",
     "rotation_WB",
     "rotor_speeds",
     "rotor_wrench",

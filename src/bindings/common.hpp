@@ -155,5 +155,6 @@ void bind_analysis(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_control(py::module_& m);
 void bind_scenarios(py::module_& m);
+void bind_batch(py::module_& m);
 
 }  // namespace qcb

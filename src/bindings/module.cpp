@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_analysis(m);
   qcb::bind_sim(m);
   qcb::bind_scenarios(m);
+  qcb::bind_batch(m);
 }

@@ -35,3 +35,6 @@ TEST_CASE("derivative, euler_step and rk4_step do not allocate", "[alloc]") {
   CHECK(g_allocations.load() - before == 0);
   CHECK(x.allFinite());
 }
+
+/// The allocation counter for tests in other translation units (test_batch.cpp).
+long qct_allocation_count() { return g_allocations.load(); }

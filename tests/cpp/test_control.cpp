@@ -365,13 +365,13 @@ TEST_CASE("Scenarios: every name runs; unknown names list the valid ones", "[sce
 
 TEST_CASE("Rotor limits in closed loop: commands stay in bounds and the saturation is reported", "[control]") {
   Params<double> p;
-  p.omega_max = 640.0;  // 3 % above hover: the section 4 recovery needs more
+  p.omega_max = 625.0;  // 0.7 % above hover: the section 4 recovery asks for up to 626 rad/s
   const NewtonEuler<double> model(p);
   quadcopter::PdController pd(p);
   quadcopter::SimulateOptions o = quadcopter::scenario_options("luukkonen-pd");
   const auto tr = quadcopter::simulate(model, quadcopter::luukkonen_pd_initial_state(), pd, o);
   REQUIRE(tr.ok());  // never an infeasible command: allocate keeps every rotor within [0, omega_max]
-  CHECK(tr.u.maxCoeff() <= 640.0);
+  CHECK(tr.u.maxCoeff() <= 625.0);
   CHECK(tr.u.minCoeff() >= 0.0);
   int saturated = 0, yaw_only = 0;
   for (Eigen::Index i = 0; i < tr.t.size(); ++i) {

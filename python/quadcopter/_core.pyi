@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'EulerLagrange', 'Event', 'HAS_CVODE', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'ROTOR_SPIN', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_open_loop_schedule', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_printed_linearization', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CheckpointController', 'Controller', 'EulerLagrange', 'Event', 'FeedforwardController', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -367,7 +367,411 @@ class TangPhelps:
         """
         The model's parameters (a copy: a model's parameters cannot change after construction).
         """
-class LqrController:
+class Controller:
+    """
+    Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
+    
+    Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
+    ``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
+    ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
+    derive from it too and run entirely in C++ (the GIL is released).
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    def __init__(self) -> None:
+        ...
+    def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds [rad/s] at time t [s] in state x (12,).
+        """
+    def is_stateless(self) -> bool:
+        """
+        True when compute depends only on (t, x), so that it may run with control='continuous'.
+        """
+    def reset(self) -> None:
+        """
+        Back to the initial internal state (controllers with memory).
+        """
+class PdGains:
+    """
+    Gains of eq. (23); Luukkonen's Table 2 by default.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def kphi_d(self) -> float:
+        ...
+    @kphi_d.setter
+    def kphi_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kphi_p(self) -> float:
+        ...
+    @kphi_p.setter
+    def kphi_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kpsi_d(self) -> float:
+        ...
+    @kpsi_d.setter
+    def kpsi_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kpsi_p(self) -> float:
+        ...
+    @kpsi_p.setter
+    def kpsi_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ktheta_d(self) -> float:
+        ...
+    @ktheta_d.setter
+    def ktheta_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ktheta_p(self) -> float:
+        ...
+    @ktheta_p.setter
+    def ktheta_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kz_d(self) -> float:
+        ...
+    @kz_d.setter
+    def kz_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def kz_p(self) -> float:
+        ...
+    @kz_p.setter
+    def kz_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class PdController(Controller):
+    """
+    PD stabilisation of altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
+    eq. (24) inside the rotor limits (``allocate``). x and y are not controlled.
+    
+    Parameters
+    ----------
+    params : Params
+        The controller's model of the vehicle.
+    gains : PdGains, optional
+        Table 2 by default.
+    z_d : float
+        Desired altitude [m].
+    eta_d : array_like (3,)
+        Desired (phi, theta, psi) [rad].
+    """
+    def __init__(self, params: Params = ..., gains: PdGains = ..., z_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, eta_d: typing.Any = (0.0, 0.0, 0.0)) -> None:
+        ...
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+        """
+        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+class JounceAxis:
+    """
+    One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
+    mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
+    
+    Parameters
+    ----------
+    a : float
+        Jounce amplitude [m/s^4] (its sign sets the direction).
+    b : float
+        Quarter length of the accelerating part [s], > 0.
+    c : float
+        Coasting time [s], >= 0.
+    t0, p0 : float
+        Start time [s] and position [m].
+    """
+    @staticmethod
+    def for_displacement(distance: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceAxis:
+        """
+        The plan of shape (b, c) that moves by distance [m].
+        """
+    def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float, float, float]:
+        """
+        (position, velocity, acceleration, jerk, snap) at time t.
+        """
+    @property
+    def a(self) -> float:
+        ...
+    @property
+    def b(self) -> float:
+        ...
+    @property
+    def c(self) -> float:
+        ...
+    @property
+    def cruise_velocity(self) -> float:
+        ...
+    @property
+    def displacement(self) -> float:
+        ...
+    @property
+    def t0(self) -> float:
+        ...
+    @property
+    def t_end(self) -> float:
+        ...
+class JounceTrajectory:
+    """
+    A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
+    """
+    @staticmethod
+    def line(start: typing.Any, end: typing.Any, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceTrajectory:
+        """
+        Straight plan from start to end, every axis of shape (b, c).
+        """
+    def __init__(self, axes: collections.abc.Sequence[JounceAxis], start: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+        """
+        Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.
+        """
+    @property
+    def axes(self) -> tuple[JounceAxis, JounceAxis, JounceAxis]:
+        ...
+    @property
+    def final_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def t_end(self) -> float:
+        ...
+class FeedforwardController(Controller):
+    """
+    Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
+    eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a function of time.
+    """
+    def __init__(self, params: Params, plan: JounceTrajectory) -> None:
+        ...
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+        """
+        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+class IntegratedPdGains:
+    """
+    Gains of eq. (29)-(30) per axis / angle; Luukkonen's Table 3 by default.
+    """
+    def __init__(self) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def katt_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @katt_d.setter
+    def katt_d(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def katt_p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @katt_p.setter
+    def katt_p(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def kd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @kd.setter
+    def kd(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def kdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @kdd.setter
+    def kdd(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def kp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @kp.setter
+    def kp(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+class IntegratedPdController(Controller):
+    """
+    Luukkonen (2011) section 5.2: the trajectory inversion with d from a PD on position, eq. (29) (the
+    measured acceleration eliminated through eq. 27: erratum E10), and the attitude PD of eq. (30).
+    """
+    def __init__(self, params: Params, plan: JounceTrajectory, gains: IntegratedPdGains = ...) -> None:
+        ...
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+        """
+        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+class CheckpointController(Controller):
+    """
+    Luukkonen (2011) Fig. 14: fly through checkpoints with the section 5.1 feedforward, replanning from
+    the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
+    the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
+    """
+    def __init__(self, params: Params, checkpoints: typing.Any, *, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, max_legs: typing.SupportsInt | typing.SupportsIndex = 100) -> None:
+        ...
+    @property
+    def arrival_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def arrival_time(self) -> float:
+        """
+        When the destination was found reached [s] (NaN before).
+        """
+    @property
+    def checkpoints_reached(self) -> int:
+        ...
+    @property
+    def legs(self) -> list:
+        """
+        Every leg planned: (t0, from, to, checkpoint index).
+        """
+    @property
+    def reached(self) -> bool:
+        """
+        All checkpoints reached.
+        """
+class WindField:
+    """
+    A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
+    forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
+    """
+    @staticmethod
+    def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
+        ...
+    def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        Force (2,) [N] at (x, y), world frame.
+        """
+class WindyNewtonEuler:
+    """
+    NewtonEuler with a WindField force on the translational dynamics.
+    """
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __init__(self, params: Params, wind: WindField) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see the class docstring).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (12, 12)
+            df/dx.
+        B : numpy.ndarray, shape (12, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> Params:
+        """
+        The model's parameters (a copy: a model's parameters cannot change after construction).
+        """
+    @property
+    def wind(self) -> WindField:
+        ...
+class LinearModel:
+    """
+    x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
+    a linear(ised) model run through the same integrators, controllers and plots.
+    """
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __init__(self, A: typing.Any, B: typing.Any, squared_inputs: bool = False, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see the class docstring).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (12, 12)
+            df/dx.
+        B : numpy.ndarray, shape (12, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def params(self) -> Params:
+        """
+        The model's parameters (a copy: a model's parameters cannot change after construction).
+        """
+class LqrController(Controller):
     """
     LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
@@ -389,7 +793,7 @@ class LqrController:
     @property
     def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         ...
-class LqrControllerEulerLagrange:
+class LqrControllerEulerLagrange(Controller):
     """
     LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
@@ -411,7 +815,29 @@ class LqrControllerEulerLagrange:
     @property
     def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         ...
-class LqrControllerTangPhelps:
+class LqrControllerTangPhelps(Controller):
+    """
+    LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
+    yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
+    plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        Gain (4, 12).
+        """
+    @property
+    def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def squared_inputs(self) -> bool:
+        ...
+    @property
+    def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class LqrControllerLinear(Controller):
     """
     LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
@@ -532,9 +958,45 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
         (final (N, 12), recorded (steps // record_every + 1, N, 12) or None, status (N,) uint8,
         fail_step (N,) int64, message str, threads used int)
     """
-def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+def _run_scenario(name: str, *, method: typing.Any = None, dt: typing.Any = None, t_final: typing.Any = None, record_every: typing.Any = None, control: typing.Any = None) -> tuple:
+    """
+    A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.
+    """
+@typing.overload
+def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
     """
     Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    """
+@typing.overload
+def _simulate(model: EulerLagrange, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+    """
+    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    """
+@typing.overload
+def _simulate(model: TangPhelps, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+    """
+    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    """
+@typing.overload
+def _simulate(model: WindyNewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+    """
+    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    """
+@typing.overload
+def _simulate(model: LinearModel, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+    """
+    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    """
+def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> dict:
+    """
+    Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
+    thrust clipped first, then roll/pitch scaled together, yaw scaled last (given up first).
+    
+    Returns
+    -------
+    dict
+        ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
+        ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
     """
 def body_to_euler_rates(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -572,6 +1034,19 @@ def design_hover_lqr(model: EulerLagrange, Q: typing.Any, R: typing.Any, squared
     """
 @typing.overload
 def design_hover_lqr(model: TangPhelps, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerTangPhelps, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+    """
+    Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
+    
+    Returns
+    -------
+    controller : LqrController
+        Callable ``controller(t, x) -> omega``.
+    P : numpy.ndarray, shape (12, 12)
+        Riccati solution.
+    closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
+    """
+@typing.overload
+def design_hover_lqr(model: LinearModel, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerLinear, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
     
@@ -642,11 +1117,31 @@ def lqr(A: typing.Any, B: typing.Any, Q: typing.Any, R: typing.Any) -> tuple[typ
     RuntimeError
         If the problem is too ill-conditioned for the computed closed loop to come out stable.
     """
+def luukkonen_checkpoint_wind(seed: typing.SupportsInt | typing.SupportsIndex = 2011) -> WindField:
+    """
+    The checkpoint flight's wind field.
+    """
+def luukkonen_checkpoints() -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 3]"]:
+    """
+    Fig. 14's checkpoints (n, 3) [m]; the last is the destination.
+    """
+def luukkonen_feedforward_plan() -> JounceTrajectory:
+    """
+    Section 5.1's plan (a=1, b=0.5, c=2 along x).
+    """
+def luukkonen_integrated_pd_plan() -> JounceTrajectory:
+    """
+    Section 5.2's plan.
+    """
 def luukkonen_open_loop_schedule(params: Params = ..., *, climb: typing.SupportsFloat | typing.SupportsIndex = 53.0, roll: typing.SupportsFloat | typing.SupportsIndex = 20.5, pitch: typing.SupportsFloat | typing.SupportsIndex = 20.0, yaw: typing.SupportsFloat | typing.SupportsIndex = 47.0) -> Schedule:
     """
     Rotor-speed schedule of Luukkonen (2011) section 3: eight 0.25 s phases around hover (climb and stop,
     roll and stop, pitch and stop, yaw and stop), then hover. The steps [rad/s] are this engine's choice
     (the paper prints none), tuned to its reported outcomes.
+    """
+def luukkonen_pd_initial_state() -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    Section 4's initial state: z = 1 m, angles 10 deg.
     """
 def matrix_rank(M: typing.Any, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
     """
@@ -716,9 +1211,21 @@ def stability(A: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex = 
         ``eigenvalues`` (n,), ``distinct`` (value, algebraic multiplicity, index in the minimal
         polynomial), ``minimal_polynomial`` (coefficients, highest power first).
     """
+def tang_phelps_lqr_controller(model: LinearModel) -> LqrControllerLinear:
+    """
+    Their LQR (Q = I, R = I) on the printed matrices, for a LinearModel.
+    """
 def tang_phelps_printed_linearization(appendix: bool = True) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
     """
     Tang & Phelps' printed A (12, 12), B (12, 4) (inputs Omega^2) and initial state X0 (Appendix A).
+    """
+def tang_phelps_printed_model(params: Params = ...) -> LinearModel:
+    """
+    Tang & Phelps' printed A, B (Appendix A) as a LinearModel on squared rotor speeds.
+    """
+def tilt_thrust(params: Params, d: typing.Any, psi: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
+    """
+    eq. (26) with erratum E7: (phi, theta, thrust) producing d (eq. 27, world frame) at yaw psi.
     """
 def to_euler_lagrange_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
@@ -730,7 +1237,9 @@ def to_newton_euler_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArra
     """
 BATCH_LANES_FLOAT32: int = 8
 BATCH_LANES_FLOAT64: int = 4
+CHECKPOINT_WIND_SEED: int = 2011
 HAS_CVODE: bool = True
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
+SCENARIO_SPECS: tuple = ({'name': 'luukkonen-open-loop', 'description': 'Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)', 't_final': 2.0, 'dt': 0.0001, 'method': 'rk4', 'control': 'sampled', 'record_every': 1}, {'name': 'luukkonen-pd', 'description': 'Luukkonen (2011) section 4: PD stabilisation from z = 1 m, angles 10 deg (eq. 23, Table 2)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-feedforward', 'description': 'Luukkonen (2011) section 5.1: open-loop inversion of a jounce plan along x (a=1, b=0.5, c=2)', 't_final': 8.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-integrated-pd', 'description': 'Luukkonen (2011) section 5.2: integrated PD tracking the section 5.1 plan (eq. 29-30, Table 3)', 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-checkpoints', 'description': 'Luukkonen (2011) Fig. 14: checkpoint flight through seeded random wind, replanning', 't_final': 30.0, 'dt': 0.001, 'method': 'rk4', 'control': 'sampled', 'record_every': 10}, {'name': 'tang-phelps-uncontrolled', 'description': 'Tang & Phelps (2017) section 3.2.1: printed linear model from y = 1 m, psi = 45 deg, no control', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20}, {'name': 'tang-phelps-lqr', 'description': 'Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20})
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
 __version__: str = '0.1.0'

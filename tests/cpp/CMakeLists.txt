@@ -1,30 +1,40 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Build time (see "Build and install time" in the README): the tests include only the light part of
+# the engine (test_support.hpp), precompiled once for the whole executable; the few that need the
+# LQR, the linear analysis or the scenarios include engine.hpp, whose heaviest templates engine.cpp
+# compiles once. Catch2's main is compiled once for both executables.
+add_library(quadcopter_test_main OBJECT main.cpp)
+target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2)
+
 add_executable(quadcopter_tests
-  main.cpp
-  test_params.cpp
-  test_rotation.cpp
-  test_rotors.cpp
-  test_newton_euler.cpp
-  test_integrate.cpp
-  test_simulate.cpp
-  test_instantiation.cpp
-  test_alloc.cpp
-  test_scenarios.cpp
-  test_linearize.cpp
-  test_models.cpp
+  engine.cpp
+  test_control.cpp
+  test_batch.cpp
   test_lqr.cpp
   test_rk45.cpp
-  test_control.cpp
-  test_batch.cpp)
-target_link_libraries(quadcopter_tests PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
+  test_models.cpp
+  test_scenarios.cpp
+  test_instantiation.cpp
+  test_linearize.cpp
+  test_simulate.cpp
+  test_integrate.cpp
+  test_newton_euler.cpp
+  test_alloc.cpp
+  test_rotation.cpp
+  test_rotors.cpp
+  test_params.cpp)
+target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
+                      Catch2::Catch2)
+target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
 catch_discover_tests(quadcopter_tests)
 
 # SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
 if(TARGET quadcopter::cvode)
-  add_executable(quadcopter_cvode_tests main.cpp test_cvode.cpp)
-  target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter::cvode quadcopter_warnings Catch2::Catch2)
+  add_executable(quadcopter_cvode_tests test_cvode.cpp)
+  target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
+                        Catch2::Catch2)
   catch_discover_tests(quadcopter_cvode_tests)
 endif()

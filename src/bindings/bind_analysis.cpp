@@ -1,4 +1,5 @@
 #include "bind_model.hpp"
+#include "bound_models.hpp"
 
 namespace qcb {
 namespace {
@@ -149,10 +150,10 @@ x : (n_samples, n)
 u : (n_samples, m), u = -K x
 )doc");
 
-  def_lqr_controller<quadcopter::NewtonEuler<double>>(m, "LqrController");
-  def_lqr_controller<quadcopter::EulerLagrange<double>>(m, "LqrControllerEulerLagrange");
-  def_lqr_controller<quadcopter::TangPhelps<double>>(m, "LqrControllerTangPhelps");
-  def_lqr_controller<quadcopter::LinearModel<double>>(m, "LqrControllerLinear");
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kLqrClass != nullptr) def_lqr_controller<typename B::Model>(m, B::kLqrClass);
+  });
 }
 
 }  // namespace qcb

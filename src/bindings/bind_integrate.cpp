@@ -1,11 +1,13 @@
 #include "bind_model.hpp"
+#include "bound_models.hpp"
 
 namespace qcb {
 
 void bind_integrate(py::module_& m) {
-  def_model_functions<Model>(m);
-  def_model_functions<quadcopter::EulerLagrange<double>>(m);
-  def_model_functions<quadcopter::TangPhelps<double>>(m);
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kSteps) def_model_functions<typename B::Model>(m);
+  });
 }
 
 }  // namespace qcb

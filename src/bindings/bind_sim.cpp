@@ -1,6 +1,7 @@
 #include <limits>
 #include <vector>
 
+#include "bound_models.hpp"
 #include "common.hpp"
 
 namespace qcb {
@@ -309,11 +310,7 @@ The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, d
         return os.str();
       });
 
-  def_simulate<Model>(m);
-  def_simulate<quadcopter::EulerLagrange<double>>(m);
-  def_simulate<quadcopter::TangPhelps<double>>(m);
-  def_simulate<quadcopter::WindyNewtonEuler<double>>(m);
-  def_simulate<quadcopter::LinearModel<double>>(m);
+  for_each_model([&](auto bound) { def_simulate<typename decltype(bound)::Model>(m); });
 
   m.def(
       "_run_scenario",

@@ -1,0 +1,74 @@
+#pragma once
+// The model types the module binds, listed once. Every bind file that defines something per model
+// type (bind_integrate.cpp: rk4_step / euler_step, bind_analysis.cpp: LqrController* and
+// design_hover_lqr, bind_simulate_<k>.cpp: _simulate) iterates over BoundModels with
+// for_each_model, so adding a model type is one line below (plus its py::class_, which
+// bind_models.cpp or bind_control.cpp defines before any of these run).
+#include <cstddef>
+#include <utility>
+
+#include <quadcopter/models/euler_lagrange.hpp>
+#include <quadcopter/models/linear.hpp>
+#include <quadcopter/models/newton_euler.hpp>
+#include <quadcopter/models/tang_phelps.hpp>
+#include <quadcopter/models/wind.hpp>
+
+namespace qcb {
+
+template <class... T>
+struct TypeList {
+  static constexpr std::size_t size = sizeof...(T);
+};
+
+/// One bound model type M: _simulate has an overload for every one; Steps: rk4_step / euler_step
+/// overloads too; LqrClass: the Python name of LqrController<M> (with a design_hover_lqr
+/// overload), nullptr for none.
+template <class M, bool Steps, const char* LqrClass>
+struct Bound {
+  using Model = M;
+  static constexpr bool kSteps = Steps;
+  static constexpr const char* kLqrClass = LqrClass;
+};
+
+inline constexpr char kLqrNewtonEuler[] = "LqrController";
+inline constexpr char kLqrEulerLagrange[] = "LqrControllerEulerLagrange";
+inline constexpr char kLqrTangPhelps[] = "LqrControllerTangPhelps";
+inline constexpr char kLqrLinear[] = "LqrControllerLinear";
+
+/// In registration order (it is the order of the overloads, and so of the stub's entries).
+using BoundModels = TypeList<                                      //
+    Bound<quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler>,      //
+    Bound<quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange>,  //
+    Bound<quadcopter::TangPhelps<double>, true, kLqrTangPhelps>,        //
+    Bound<quadcopter::WindyNewtonEuler<double>, false, nullptr>,        //
+    Bound<quadcopter::LinearModel<double>, false, kLqrLinear>>;
+
+namespace detail {
+template <std::size_t I, class List>
+struct TypeAt;
+template <std::size_t I, class Head, class... Tail>
+struct TypeAt<I, TypeList<Head, Tail...>> : TypeAt<I - 1, TypeList<Tail...>> {};
+template <class Head, class... Tail>
+struct TypeAt<0, TypeList<Head, Tail...>> {
+  using type = Head;
+};
+template <std::size_t Begin, class F, std::size_t... I>
+void for_each_model_at(F& f, std::index_sequence<I...>) {
+  (f(typename TypeAt<Begin + I, BoundModels>::type{}), ...);
+}
+}  // namespace detail
+
+/// f(Bound<M, ...>{}) for every bound model type with index in [Begin, End), in list order.
+template <std::size_t Begin, std::size_t End, class F>
+void for_each_model_in(F&& f) {
+  static_assert(Begin <= End && End <= BoundModels::size, "for_each_model_in: range outside BoundModels");
+  detail::for_each_model_at<Begin>(f, std::make_index_sequence<End - Begin>{});
+}
+
+/// f(Bound<M, ...>{}) for every bound model type, in list order.
+template <class F>
+void for_each_model(F&& f) {
+  for_each_model_in<0, BoundModels::size>(f);
+}
+
+}  // namespace qcb

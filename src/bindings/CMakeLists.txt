@@ -3,15 +3,19 @@
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.12 CONFIG REQUIRED)
 
+# The slowest sources first: ninja starts them in this order, so the long ones do not end up
+# alone at the end of a 2-core build.
 pybind11_add_module(_core
-  module.cpp
-  bind_params.cpp
-  bind_models.cpp
-  bind_integrate.cpp
-  bind_analysis.cpp
-  bind_control.cpp
   bind_sim.cpp
-  bind_batch.cpp)
+  bind_control.cpp
+  bind_analysis.cpp
+  bind_simulate_0.cpp
+  bind_simulate_1.cpp
+  bind_models.cpp
+  bind_batch.cpp
+  bind_integrate.cpp
+  bind_params.cpp
+  module.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
 # source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is

@@ -1,3 +1,7 @@
+#include <quadcopter/analysis/linear.hpp>
+#include <quadcopter/analysis/lqr.hpp>
+#include <quadcopter/control/lqr.hpp>
+
 #include "bind_model.hpp"
 #include "bound_models.hpp"
 

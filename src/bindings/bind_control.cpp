@@ -1,5 +1,7 @@
 // Controllers (Luukkonen 2011 sections 4-5, LQR), trajectory generation, allocation, the wind
 // field and the extra model types the scenarios need, and the scenario registry.
+#include <quadcopter/quadcopter.hpp>
+
 #include "bind_model.hpp"
 
 namespace qcb {

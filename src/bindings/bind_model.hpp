@@ -1,6 +1,9 @@
 #pragma once
 // The Python API every model shares, written once as templates: each bind_<area>.cpp calls
 // def_model_api on its class and def_model_functions once per model type.
+#include <quadcopter/analysis/linearize.hpp>
+#include <quadcopter/integrate/fixed_step.hpp>
+
 #include "common.hpp"
 
 namespace qcb {

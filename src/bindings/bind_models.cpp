@@ -1,4 +1,5 @@
 #include "bind_model.hpp"
+#include "bound_models.hpp"
 
 namespace qcb {
 

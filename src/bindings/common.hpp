@@ -11,7 +11,14 @@
 #include <string>
 #include <utility>
 
-#include <quadcopter/quadcopter.hpp>
+// Only the light headers: a translation unit that includes the whole engine
+// (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
+// code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.
+#include <quadcopter/models/newton_euler.hpp>
+#include <quadcopter/params.hpp>
+#include <quadcopter/rotation.hpp>
+#include <quadcopter/rotors.hpp>
+#include <quadcopter/state.hpp>
 
 namespace qcb {
 namespace py = pybind11;

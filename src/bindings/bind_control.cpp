@@ -1,5 +1,9 @@
 // Controllers (Luukkonen 2011 sections 4-5, LQR), trajectory generation, allocation, the wind
 // field and the extra model types the scenarios need, and the scenario registry.
+// First, before the headers that would instantiate them: templates compiled in another source.
+#include "eigen_decompositions.hpp"
+#include "scenario_simulations.hpp"
+
 #include <quadcopter/quadcopter.hpp>
 
 #include "bind_model.hpp"

@@ -3,6 +3,12 @@
 #include <utility>
 #include <vector>
 
+// First, before the headers that would instantiate them: the Eigen decompositions are compiled in
+// eigen_decompositions.cpp; the scenarios' simulations here (run_scenario runs them).
+#include "eigen_decompositions.hpp"
+#define QCB_SCENARIO_SIMULATIONS_DEFINE
+#include "scenario_simulations.hpp"
+
 #include <quadcopter/sim/scenarios.hpp>
 
 #include "bind_simulate.hpp"

@@ -7,6 +7,14 @@ include(Catch)
 # compiles once. Catch2's main is compiled once for both executables.
 add_library(quadcopter_test_main OBJECT main.cpp)
 target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2)
+# No try/catch around each CHECK / REQUIRE (~12% of test_rk45.cpp's compile time): an unexpected
+# exception still fails the test case, it is only reported at the test case instead of at the
+# assertion. Must be the same in every source of an executable, hence PUBLIC.
+target_compile_definitions(quadcopter_test_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
+# Catch2's runner needs neither optimisation nor debug information: 28 s -> 11 s.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(quadcopter_test_main PRIVATE -O0 -g0)
+endif()
 
 add_executable(quadcopter_tests
   engine.cpp

@@ -46,12 +46,41 @@ TEST_CASE("Params::validate names the offending field", "[params]") {
 }
 
 TEST_CASE("Params::cast keeps every value", "[params]") {
+  // Every field set to a distinct value that float holds exactly, so a field the list (or cast)
+  // forgot would keep its default and show.
   Params<double> p;
-  p.m = 0.5;
-  p.omega_max = 900.0;
+  std::size_t i = 0;
+  quadcopter::for_each_param([&i](const quadcopter::ParamInfo&, double& v) { v = 0.25 * static_cast<double>(++i); }, p);
+  REQUIRE(i == quadcopter::kParamCount);
   const Params<float> f = p.cast<float>();
-  CHECK(f.m == 0.5f);
-  CHECK(f.omega_max == 900.0f);
-  CHECK(f.Izz == static_cast<float>(p.Izz));
+  const Params<double> back = f.cast<double>();
+  i = 0;
+  quadcopter::for_each_param(
+      [&i](const quadcopter::ParamInfo& info, const double& a, const float& b, const double& c) {
+        INFO(info.name);
+        CHECK(a == 0.25 * static_cast<double>(++i));
+        CHECK(static_cast<double>(b) == a);
+        CHECK(c == a);
+      },
+      p, f, back);
+  CHECK(back == p);
   CHECK(std::isinf(Params<double>{}.cast<float>().omega_max));
+}
+
+TEST_CASE("Params field list: names, units, rules, param_at and equality", "[params]") {
+  CHECK(quadcopter::kParamCount == 13);
+  CHECK(std::string(quadcopter::kParamInfos[0].name) == "m");
+  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "omega_max");
+  Params<double> p;
+  for (std::size_t i = 0; i < quadcopter::kParamCount; ++i) {
+    const quadcopter::ParamInfo& info = quadcopter::kParamInfos[i];
+    INFO(info.name);
+    Params<double> q = p;
+    quadcopter::param_at(q, i) *= 2.0;  // equality sees every field
+    CHECK_FALSE(q == p);
+    CHECK(q != p);
+    quadcopter::param_at(q, i) = -1.0;  // every rule refuses a negative value, naming the field
+    CHECK_THROWS_WITH(q.validate(), Catch::Contains(std::string(info.name) + " [" + info.unit + "]"));
+  }
+  CHECK(&quadcopter::param_at(p, 6) == &p.Ixx);
 }

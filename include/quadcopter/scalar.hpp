@@ -1,6 +1,9 @@
 #pragma once
-// Scalar helpers shared by every templated model: the plain value of a scalar
-// (double, float or an Eigen::AutoDiffScalar) for checks made outside the hot path.
+// Scalar helpers shared by every templated model and control law: the plain value of a scalar
+// (double, float or an Eigen::AutoDiffScalar) for checks made outside the hot path, and the few
+// branch-free primitives (select, clamp, round, wrap) that let ONE control law run on double,
+// float, AutoDiff and the batch engine's SIMD lanes (batch/lanes.hpp overloads them lane-wise).
+#include <cmath>
 #include <type_traits>
 
 namespace quadcopter {
@@ -16,6 +19,39 @@ constexpr double value_of(const Scalar& s) noexcept {
 template <class Scalar, std::enable_if_t<!std::is_arithmetic_v<Scalar>, int> = 0>
 constexpr double value_of(const Scalar& s) noexcept(noexcept(s.value())) {
   return value_of(s.value());
+}
+
+/// `a < b ? x : y`, the one branch the control laws need. For AutoDiff the comparison is on the
+/// values and the chosen operand keeps its derivatives; for lanes it is a lane-wise select.
+template <class S>
+inline S if_less(const S& a, const S& b, const S& x, const S& y) {
+  return a < b ? x : y;
+}
+
+/// x limited to [lo, hi] (as std::clamp: a NaN x stays NaN, so failures remain visible).
+template <class S>
+inline S clamp_to(const S& x, const S& lo, const S& hi) {
+  return if_less(x, lo, lo, if_less(hi, x, hi, x));
+}
+
+/// The nearest integer (ties to even), as the scalar type. Lanes use a branch-free magic-number
+/// rounding that gives the same result for |x| < 2^51 (double).
+template <class S, std::enable_if_t<std::is_arithmetic_v<S>, int> = 0>
+inline S nearest_integer(const S& x) noexcept {
+  return std::nearbyint(x);
+}
+/// AutoDiff: a constant (the derivative of rounding is zero almost everywhere).
+template <class S, std::enable_if_t<!std::is_arithmetic_v<S>, int> = 0>
+inline S nearest_integer(const S& x) {
+  return S(std::nearbyint(value_of(x)));
+}
+
+/// An angle [rad] wrapped to [-pi, pi]: a - 2 pi round(a / 2 pi). Every angle error of every
+/// control law (yaw of the PD and the LQR, single drone and batch) goes through this one function.
+template <class S>
+inline S wrap_angle(const S& a) {
+  constexpr double kTwoPi = 6.283185307179586476925286766559;
+  return a - S(kTwoPi) * nearest_integer(S(a * S(1.0 / kTwoPi)));
 }
 
 }  // namespace quadcopter

@@ -36,6 +36,22 @@ QUADCOPTER_INSTANTIATE_STEPS(double)
 QUADCOPTER_INSTANTIATE_STEPS(float)
 QUADCOPTER_INSTANTIATE_STEPS(AD)
 
+// The control laws: one templated copy each, for every scalar (the lanes in test_batch.cpp).
+#define QUADCOPTER_INSTANTIATE_LAWS(S)                                                                   \
+  template quadcopter::ThrustTorques<S> quadcopter::pd_law(const quadcopter::Params<S>&,                \
+      const quadcopter::PdGains&, const quadcopter::PdSetpoint&, const quadcopter::StateVector<S>&) noexcept; \
+  template quadcopter::RotorSpeeds<S> quadcopter::pd_rotor_speeds(const quadcopter::Params<S>&,         \
+      const quadcopter::PdGains&, const quadcopter::PdSetpoint&, const quadcopter::StateVector<S>&) noexcept; \
+  template quadcopter::AllocatedSpeeds<S> quadcopter::allocate_speeds(const quadcopter::Params<S>&,     \
+      const S&, const quadcopter::Vector3<S>&) noexcept;                                                \
+  template quadcopter::RotorSpeeds<S> quadcopter::linear_feedback(const Eigen::MatrixBase<Eigen::Matrix<S, 4, 12>>&, \
+      const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, quadcopter::InputKind, const S&, \
+      const quadcopter::StateVector<S>&) noexcept;                                                      \
+  template S quadcopter::wrap_angle(const S&);
+QUADCOPTER_INSTANTIATE_LAWS(double)
+QUADCOPTER_INSTANTIATE_LAWS(float)
+QUADCOPTER_INSTANTIATE_LAWS(AD)
+
 using namespace qct;
 
 TEST_CASE("float model agrees with double to single precision", "[instantiation]") {
@@ -73,4 +89,34 @@ TEST_CASE("AutoDiff through the model gives the Jacobian of central differences"
   }
   for (int i = 0; i < 12; ++i) CHECK(fa[i].value() == Approx(md.derivative(x, u)[i]).margin(1e-15));
   CHECK((J_ad - J_fd).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, J_fd.cwiseAbs().maxCoeff()));
+}
+
+TEST_CASE("AutoDiff through the PD law and its allocation gives the closed-loop Jacobian", "[instantiation]") {
+  // The closed loop x_dot = f(x, pd(x)) differentiated through the model AND the controller: the
+  // same templated code as PdController, so exact Jacobians of closed loops need no second copy.
+  using AD12 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
+  const Params<double> p;
+  const quadcopter::PdGains k;
+  const quadcopter::PdSetpoint sp{0.5, Eigen::Vector3d(0.05, -0.02, 0.3)};
+  const NewtonEuler<double> md(p);
+  const NewtonEuler<AD12> mad(p.cast<AD12>());
+  const Params<AD12> pad = p.cast<AD12>();
+  State x = generic_state() * 0.2;  // near hover: the allocation is unsaturated
+  auto closed = [&](const State& s) { return md.derivative(s, quadcopter::pd_rotor_speeds(p, k, sp, s)); };
+  quadcopter::StateVector<AD12> xa;
+  for (int i = 0; i < 12; ++i) xa[i] = AD12(x[i], 12, i);
+  const auto fa = mad.derivative(xa, quadcopter::pd_rotor_speeds(pad, k, sp, xa));
+  Eigen::Matrix<double, 12, 12> J_ad, J_fd;
+  for (int i = 0; i < 12; ++i) J_ad.row(i) = fa[i].derivatives().transpose();
+  for (int j = 0; j < 12; ++j) {
+    State xp = x, xm = x;
+    xp[j] += 1e-6;
+    xm[j] -= 1e-6;
+    J_fd.col(j) = (closed(xp) - closed(xm)) / 2e-6;
+  }
+  for (int i = 0; i < 12; ++i) CHECK(fa[i].value() == Approx(closed(x)[i]).margin(1e-12));
+  CHECK((J_ad - J_fd).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, J_fd.cwiseAbs().maxCoeff()));
+  // the PdController is this law
+  quadcopter::PdController c(p, k, sp.z_d, sp.eta_d);
+  CHECK(c.compute(0.0, x) == quadcopter::pd_rotor_speeds(p, k, sp, x));
 }

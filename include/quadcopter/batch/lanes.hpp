@@ -239,6 +239,19 @@ struct alignas(16) Lanes {
     for (int i = 0; i < W; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
     return r;
   }
+  /// Lane-wise `a < b ? x : y` (scalar.hpp's if_less, which every shared control law uses).
+  friend QUADCOPTER_LANE_INLINE Lanes if_less(const Lanes& a, const Lanes& b, const Lanes& x, const Lanes& y) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] < b.v[i] ? x.v[i] : y.v[i];
+    return r;
+  }
+  /// Lane-wise round to nearest, ties to even, by the 1.5 2^p magic addition (vectorisable; equals
+  /// std::nearbyint for |x| < 2^51 (double) or 2^22 (float), which covers every angle / 2 pi).
+  friend QUADCOPTER_LANE_INLINE Lanes nearest_integer(const Lanes& a) noexcept {
+    Lanes r;
+    for (int i = 0; i < W; ++i) r.v[i] = (a.v[i] + SincosTraits<T>::kMagic) - SincosTraits<T>::kMagic;
+    return r;
+  }
 };
 
 /// Boundary code (Params::validate, singularity_measure) reads a plain value with value_of(). For

@@ -3,8 +3,12 @@
 // any model and applied to the nonlinear model:
 //   rotor-speed inputs:   omega   = omega_h   - K (x - x_ref)
 //   squared-speed inputs: omega^2 = omega_h^2 - K (x - x_ref)        (Tang & Phelps' input)
-// The yaw error is wrapped to [-pi, pi]. Commands are clipped to [0, omega_max] (the best feasible
-// allocation under saturation is a separate step).
+// The yaw error is wrapped to [-pi, pi] (wrap_angle). Saturation: each rotor command is clipped to
+// [0, omega_max] (a squared-speed command below 0 becomes 0). The law is linear in the rotor
+// commands, so clipping per rotor is its saturation; thrust-and-torque laws use allocate().
+//
+// linear_feedback is the ONE copy of the law, templated on the scalar: LqrController (double) and
+// the batch engine's in-loop feedback (batch/rollout.hpp, on SIMD lanes) evaluate this code.
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -12,10 +16,33 @@
 #include "../analysis/linearize.hpp"
 #include "../analysis/lqr.hpp"
 #include "../rotors.hpp"
+#include "../scalar.hpp"
 #include "../state.hpp"
 #include "controller.hpp"
 
 namespace quadcopter {
+
+/// Rotor speeds of the linear feedback omega = omega_ref - K (x - x_ref) (or its squared-speed
+/// form), yaw error wrapped, clipped to [0, omega_max]; any scalar.
+template <class Scalar, class GainDerived>
+RotorSpeeds<Scalar> linear_feedback(const Eigen::MatrixBase<GainDerived>& K, const StateVector<Scalar>& x_ref,
+                                    const RotorSpeeds<Scalar>& omega_ref, InputKind kind, const Scalar& omega_max,
+                                    const StateVector<Scalar>& x) noexcept {
+  static_assert(std::is_same_v<typename GainDerived::Scalar, Scalar>, "linear_feedback: K in the scalar of x");
+  using std::sqrt;
+  StateVector<Scalar> e = x - x_ref;
+  e[idx::psi] = wrap_angle(e[idx::psi]);
+  const RotorSpeeds<Scalar> du = -K.lazyProduct(e);
+  const Scalar zero(0);
+  RotorSpeeds<Scalar> w;
+  for (int i = 0; i < 4; ++i) {
+    const Scalar squared = omega_ref[i] * omega_ref[i] + du[i];
+    const Scalar v = kind == InputKind::rotor_speeds ? Scalar(omega_ref[i] + du[i])
+                                                     : Scalar(sqrt(if_less(squared, zero, zero, squared)));
+    w[i] = clamp_to(v, zero, omega_max);
+  }
+  return w;
+}
 
 template <class Model>
 class LqrController final : public Controller {
@@ -30,18 +57,7 @@ class LqrController final : public Controller {
       : K_(K), x_ref_(x_ref), omega_ref_(omega_ref), kind_(kind), omega_max_(omega_max) {}
 
   Input operator()(double /*t*/, const State& x) const noexcept {
-    State e = x - x_ref_;
-    constexpr double kTwoPi = 6.283185307179586476925286766559;
-    e[idx::psi] = std::remainder(e[idx::psi], kTwoPi);  // in [-pi, pi]
-    const Input du = -(K_ * e);
-    Input w;
-    for (int i = 0; i < Model::kInputs; ++i) {
-      const double v = kind_ == InputKind::rotor_speeds
-                           ? omega_ref_[i] + du[i]
-                           : std::sqrt(std::max(0.0, omega_ref_[i] * omega_ref_[i] + du[i]));
-      w[i] = std::clamp(v, 0.0, omega_max_);
-    }
-    return w;
+    return linear_feedback(K_, x_ref_, omega_ref_, kind_, omega_max_, x);
   }
 
   Input compute(double t, const State& x) override { return (*this)(t, x); }

@@ -428,53 +428,131 @@ TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batc
 }
 
 namespace {
-/// The PD law of batch::PdGains (Luukkonen eq. 23, 24) written for one double drone, as reference.
-RotorSpeeds<double> pd_single(const Params<double>& p, const StateVector<double>& x, const qb::PdGains& k) {
-  namespace idx = quadcopter::idx;
-  const quadcopter::EulerTrig<double> c(x.segment<3>(idx::euler));
-  const Eigen::Vector3d eta_dot = quadcopter::body_to_euler_rates(c) * x.segment<3>(idx::body_rates);
-  const double thrust = (p.g - k.kz_d * x[idx::vz] + k.kz_p * (k.z_d - x[idx::z])) * p.m / (c.cphi * c.cth);
-  const Eigen::Vector3d tau((-k.kphi_d * eta_dot[0] + k.kphi_p * (k.phi_d - x[idx::phi])) * p.Ixx,
-                            (-k.ktheta_d * eta_dot[1] + k.ktheta_p * (k.theta_d - x[idx::theta])) * p.Iyy,
-                            (-k.kpsi_d * eta_dot[2] + k.kpsi_p * std::remainder(k.psi_d - x[idx::psi], 2 * M_PI)) * p.Izz);
-  const RotorSpeeds<double> w2 = quadcopter::squared_rotor_speeds(p, thrust, tau);
-  RotorSpeeds<double> w;
-  for (int j = 0; j < 4; ++j) w[j] = std::min(std::sqrt(std::max(w2[j], 0.0)), p.omega_max);
-  return w;
+/// The final state of simulate() (rk4, the input sampled every step) with `controller`.
+template <class Controller>
+StateVector<double> simulate_final(const Params<double>& p, const StateVector<double>& x0, Controller& controller,
+                                   int steps, double dt) {
+  quadcopter::SimulateOptions so;
+  so.method = quadcopter::Method::rk4;
+  so.dt = dt;
+  so.t_final = steps * dt;
+  const auto traj = quadcopter::simulate(NewtonEuler<double>(p), x0, controller, so);
+  REQUIRE(traj.ok());
+  REQUIRE(traj.steps == steps);
+  return traj.x.row(traj.x.rows() - 1).transpose();
+}
+
+/// Runs every drone of `b` in the batch with `pd` in the loop and compares it with simulate()
+/// driven by a PdController of that drone's parameters and the same gains and set point.
+double batch_pd_vs_simulate(const Batch<double>& b, const quadcopter::PdController& pd, int steps,
+                            std::vector<double>& xf) {
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.omega = nullptr;
+  pb.pd = &pd;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  xf.assign(12 * b.n, 0.0);
+  REQUIRE(qb::rollout<double>(pb, opt, xf.data()).ok());
+  double worst = 0;
+  for (int i = 0; i < b.n; ++i) {
+    quadcopter::PdController single(b.params[i], pd.gains(), pd.z_d(), pd.eta_d());
+    const StateVector<double> x = simulate_final(b.params[i], b.state(i), single, steps, opt.dt);
+    worst = std::max(worst, rel_diff<double>(Eigen::Map<const StateVector<double>>(&xf[12 * i]), x));
+  }
+  return worst;
 }
 }  // namespace
 
-TEST_CASE("in-loop PD (Luukkonen eq. 23) stabilises section 2.4's case and equals the single-drone law", "[batch]") {
+TEST_CASE("in-loop PD (Luukkonen eq. 23) stabilises section 2.4's case and equals PdController", "[batch]") {
   const int n = 9, steps = 5000;  // 5 s at 1 ms
   Batch<double> b(n, 12, 0.05);
   for (int i = 0; i < n; ++i) {  // the paper's initial condition: z = 1 m, eta = 10 deg each, plus noise
     b.x0[12 * i + quadcopter::idx::z] += 1.0;
     for (int j = 6; j < 9; ++j) b.x0[12 * i + j] += 10.0 * M_PI / 180;
   }
-  const qb::PdGains gains;  // Table 2
-  qb::RolloutProblem<double> pb = b.problem();
-  pb.omega = nullptr;
-  pb.pd = &gains;
-  qb::RolloutOptions opt;
-  opt.steps = steps;
-  std::vector<double> xf(12 * n);
-  REQUIRE(qb::rollout<double>(pb, opt, xf.data()).ok());
+  const quadcopter::PdController pd(Params<double>{});  // Table 2, hover at z = 0, level
+  std::vector<double> xf;
+  const double worst = batch_pd_vs_simulate(b, pd, steps, xf);
+  INFO("max relative difference batch vs simulate(PdController): " << worst);
+  CHECK(worst <= 1e-10);
   for (int i = 0; i < n; ++i) {
-    const NewtonEuler<double> model(b.params[i]);
-    StateVector<double> x = b.state(i);
-    for (int s = 0; s < steps; ++s) x = quadcopter::rk4_step(model, x, pd_single(b.params[i], x, gains), opt.dt);
     const StateVector<double> xb = Eigen::Map<const StateVector<double>>(&xf[12 * i]);
     INFO("drone " << i);
-    CHECK(rel_diff<double>(xb, x) <= 1e-10);
     CHECK(std::abs(xb[quadcopter::idx::z]) < 0.1);  // from 1 m to z_d = 0 (overdamped: about 6 cm left at 5 s) ...
     CHECK(xb.segment<3>(quadcopter::idx::euler).cwiseAbs().maxCoeff() < 0.02);  // ... and level
   }
   // float lanes too, and the PD excludes other inputs
   Batch<float> bf(n, 12, 0.05);
   qb::RolloutProblem<float> pf = bf.problem();
-  pf.pd = &gains;
+  pf.pd = &pd;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
   std::vector<float> xff(12 * n);
   CHECK_THROWS_WITH(qb::rollout<float>(pf, opt, xff.data()), Catch::Contains("omega and feedback must be null"));
   pf.omega = nullptr;
   CHECK(qb::rollout<float>(pf, opt, xff.data()).ok());
+}
+
+TEST_CASE("in-loop PD under rotor saturation equals PdController (the best-feasible allocation)", "[batch]") {
+  // Issue 10's reproducer: omega_max = 640 rad/s (hover needs 620), a large tilt and yaw error.
+  // The batch once clamped each rotor while PdController allocates by priority: 8.6 m apart at 3 s.
+  const int n = 6, steps = 3000;
+  Batch<double> b(n, 21, 0.02);
+  for (int i = 0; i < n; ++i) {
+    b.params[i].omega_max = 640.0 * (1 + 0.02 * i);
+    b.x0[12 * i + quadcopter::idx::z] += 5.0;
+    b.x0[12 * i + quadcopter::idx::phi] += 40.0 * M_PI / 180;
+    b.x0[12 * i + quadcopter::idx::theta] += -35.0 * M_PI / 180;
+    b.x0[12 * i + quadcopter::idx::psi] += 60.0 * M_PI / 180;
+  }
+  Params<double> p;
+  p.omega_max = 640.0;
+  const quadcopter::PdController pd(p, quadcopter::PdGains{}, 1.0);  // climb towards z_d = 1 m
+  std::vector<double> xf;
+  const double worst = batch_pd_vs_simulate(b, pd, steps, xf);
+  INFO("max relative difference batch vs simulate(PdController), saturated: " << worst);
+  CHECK(worst <= 1e-9);
+  // The case saturates: the allocation gives up part of a command for a while on every drone.
+  for (int i = 0; i < n; ++i) {
+    quadcopter::PdController single(b.params[i], pd.gains(), pd.z_d(), pd.eta_d());
+    quadcopter::SimulateOptions so;
+    so.t_final = steps * 1e-3;
+    const auto traj = quadcopter::simulate(NewtonEuler<double>(b.params[i]), b.state(i), single, so);
+    int saturated = 0;
+    for (Eigen::Index k = 0; k < traj.x.rows(); ++k)
+      saturated += !single.command(traj.t[k], traj.x.row(k).transpose()).allocation.feasible();
+    INFO("drone " << i);
+    CHECK(saturated > 100);
+  }
+}
+
+TEST_CASE("in-loop linear feedback under rotor saturation equals LqrController", "[batch]") {
+  Params<double> p;
+  p.omega_max = 700.0;
+  const NewtonEuler<double> model(p);
+  Eigen::VectorXd q(12);
+  q << 10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1;
+  const Eigen::MatrixXd Q = q.asDiagonal(), R = 1e-4 * Eigen::MatrixXd::Identity(4, 4);
+  auto ctrl = quadcopter::design_hover_lqr(model, Q, R, quadcopter::InputKind::rotor_speeds,
+                                           Eigen::Vector3d(0.5, -0.5, 1.0), 0.3);
+  const int n = 5, steps = 3000;
+  Batch<double> b(n, 5, 0.3);
+  for (int i = 0; i < n; ++i) b.params[i] = p;
+  const qb::LinearFeedback<double> fb = qb::LinearFeedback<double>::from(ctrl);
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.omega = nullptr;  // the feedforward: hover, which is LqrController's reference input here
+  pb.feedback = &fb;
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  std::vector<double> xf(12 * n);
+  REQUIRE(qb::rollout<double>(pb, opt, xf.data()).ok());
+  int saturated = 0;
+  for (int i = 0; i < n; ++i) {
+    const RotorSpeeds<double> w0 = ctrl(0.0, b.state(i));
+    saturated += (w0.array() == 0.0).any() || (w0.array() == p.omega_max).any();
+    const StateVector<double> x = simulate_final(p, b.state(i), ctrl, steps, opt.dt);
+    INFO("drone " << i);
+    CHECK(rel_diff<double>(Eigen::Map<const StateVector<double>>(&xf[12 * i]), x) <= 1e-9);
+  }
+  CHECK(saturated > 0);  // the comparison covers clipped commands
 }

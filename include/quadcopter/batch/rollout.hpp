@@ -7,10 +7,10 @@
 // rk4_step / euler_step (integrate/fixed_step.hpp) on NewtonEuler<Lanes<T, W>> (models/newton_euler.hpp),
 // with per-drone parameters in the lanes of Params<Lanes>. Nothing is a second copy of the equations.
 //
-// Threads. Chunks are split into `threads` contiguous ranges (a static partition); each thread runs
-// its chunks block by block (a block = a run of steps), the calling thread included. Lanes never
-// interact, so every drone's result is bit-identical for any thread count and any lane position.
-// Nothing is allocated once the threads start.
+// Threads. Chunks are split into `threads` contiguous ranges (a static partition, run_shares in
+// batch/parallel.hpp); each thread runs its chunks block by block (a block = a run of steps), the
+// calling thread included. Lanes never interact, so every drone's result is bit-identical for any
+// thread count and any lane position. Nothing is allocated once the threads start.
 //
 // Progress and cancellation. Between blocks, the calling thread (only it) calls
 // `options.progress(done, total)` with the drone-steps done so far; returning false cancels the
@@ -36,6 +36,8 @@
 #include <thread>
 #include <vector>
 
+#include "../control/lqr.hpp"
+#include "../control/pd.hpp"
 #include "../integrate/fixed_step.hpp"
 #include "../rotation.hpp"
 #include "../models/newton_euler.hpp"
@@ -43,6 +45,7 @@
 #include "../rotors.hpp"
 #include "../state.hpp"
 #include "lanes.hpp"
+#include "parallel.hpp"
 
 namespace quadcopter::batch {
 
@@ -59,31 +62,27 @@ inline const char* to_string(DroneStatus s) noexcept {
   return "?";
 }
 
-/// In-loop linear state feedback (LQR-style, around hover):
-///   omega = omega_ff - K (x - x_ref), the yaw error wrapped to [-pi, pi], clamped to [0, omega_max],
-/// recomputed at the start of every step (zero-order hold, like simulate() with control_dt = dt).
-/// omega_ff is the rollout's `omega` when given, else each drone's hover speed sqrt(m g / 4 k).
+/// In-loop linear state feedback: the law of LqrController (control/lqr.hpp, linear_feedback) on
+/// every drone, recomputed at the start of every step (zero-order hold, like simulate() with
+/// control_dt = dt): omega = omega_ff - K (x - x_ref) (or its squared-speed form), the yaw error
+/// wrapped, clipped to [0, omega_max] of each drone. omega_ff is the rollout's `omega` when given,
+/// else each drone's hover speed sqrt(m g / 4 k).
 template <class T>
 struct LinearFeedback {
-  Eigen::Matrix<double, 4, 12, Eigen::RowMajor> K = Eigen::Matrix<double, 4, 12, Eigen::RowMajor>::Zero();
-  const T* x_ref = nullptr;  ///< 12 values (shared) or n x 12 (per drone, see x_ref_per_drone); null: hover at 0
-  bool x_ref_per_drone = false;
-};
+  Eigen::Matrix<double, 4, 12> K = Eigen::Matrix<double, 4, 12>::Zero();
+  InputKind kind = InputKind::rotor_speeds;
+  StateVector<double> x_ref = StateVector<double>::Zero();  ///< shared reference state
+  const T* x_ref_per_drone = nullptr;  ///< n x 12, row-major: one reference per drone (overrides x_ref)
 
-/// In-loop PD on altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
-/// eq. (24) as corrected in rotors.hpp (squared_rotor_speeds), recomputed every step:
-///   T     = (g + Kz_D (0 - z_dot) + Kz_P (z_d - z)) m / (cos phi cos theta)
-///   tau_a = (Ka_D (0 - a_dot) + Ka_P (a_d - a)) I_a        for a = phi, theta, psi,
-/// the Euler-angle rates from the body rates (eq. 4, body_to_euler_rates), the desired rates 0 (the
-/// paper's stabilisation), the yaw error wrapped to [-pi, pi] (the paper's law as printed for
-/// |psi_d - psi| < pi); squared speeds below 0 are clamped to 0, speeds to omega_max. Defaults:
-/// the paper's Table 2. Every drone uses its own m, g, k, l, b, inertias.
-struct PdGains {
-  double kz_p = 1.5, kz_d = 2.5;
-  double kphi_p = 6.0, kphi_d = 1.75;
-  double ktheta_p = 6.0, ktheta_d = 1.75;
-  double kpsi_p = 6.0, kpsi_d = 1.75;
-  double z_d = 0.0, phi_d = 0.0, theta_d = 0.0, psi_d = 0.0;  ///< set point [m], [rad]
+  /// The gain, input kind and reference of an LqrController.
+  template <class Model>
+  static LinearFeedback from(const LqrController<Model>& c) {
+    LinearFeedback f;
+    f.K = c.gain();
+    f.kind = c.input_kind();
+    f.x_ref = c.reference_state();
+    return f;
+  }
 };
 
 template <class T>
@@ -97,7 +96,16 @@ struct RolloutProblem {
   const Params<double>* params = nullptr;  ///< n_params = 1 (shared) or n (per drone); null = defaults
   std::int64_t n_params = 1;
   const LinearFeedback<T>* feedback = nullptr;
-  const PdGains* pd = nullptr;  ///< in-loop PD (eq. 23); excludes `omega` and `feedback`
+  /// In-loop PD: the law of this PdController (control/pd.hpp, pd_rotor_speeds: eq. 23 and the
+  /// best-feasible allocation) with its gains and set point and each drone's own Params (when
+  /// `params` is null, the controller's). Excludes `omega` and `feedback`.
+  const PdController* pd = nullptr;
+
+  /// Parameters of drone i.
+  Params<double> params_of(std::int64_t i) const {
+    if (params) return params[n_params == 1 ? 0 : i];
+    return pd ? pd->params() : Params<double>{};
+  }
 };
 
 struct RolloutOptions {
@@ -160,12 +168,6 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   if (opt.block_steps < 0) fail("block_steps must be >= 0");
   if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
   if (!pb.omega && !pb.feedback && !pb.pd) fail("omega is null and there is no controller");
-  if (pb.pd) {
-    const PdGains& g = *pb.pd;
-    for (double v : {g.kz_p, g.kz_d, g.kphi_p, g.kphi_d, g.ktheta_p, g.ktheta_d, g.kpsi_p, g.kpsi_d, g.z_d, g.phi_d,
-                     g.theta_d, g.psi_d})
-      if (!std::isfinite(v)) fail("the PD gains and set point must be finite");
-  }
   if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
     fail("n_params = " + std::to_string(pb.n_params) + " must be 1 or n = " + std::to_string(pb.n));
   const std::int64_t np = pb.params ? pb.n_params : 0;
@@ -176,9 +178,6 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       fail("params[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  auto params_of = [&](std::int64_t i) -> Params<double> {
-    return pb.params ? pb.params[pb.n_params == 1 ? 0 : i] : Params<double>{};
-  };
   for (std::int64_t i = 0; i < pb.n; ++i) {
     const T* x = pb.x0 + 12 * i;
     for (int j = 0; j < 12; ++j)
@@ -194,7 +193,7 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
     const std::int64_t rows = pb.omega_per_step ? opt.steps * pb.n : pb.n;
     for (std::int64_t r = 0; r < rows; ++r) {
       const std::int64_t drone = r % pb.n;
-      const double wmax = params_of(drone).omega_max;
+      const double wmax = pb.params_of(drone).omega_max;
       for (int j = 0; j < 4; ++j) {
         const double w = static_cast<double>(pb.omega[4 * r + j]);
         if (!(w >= 0.0 && w <= wmax)) {
@@ -209,11 +208,10 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   }
   if (pb.feedback) {
     if (!pb.feedback->K.allFinite()) fail("the feedback gain K must be finite");
-    if (pb.feedback->x_ref) {
-      const std::int64_t m = pb.feedback->x_ref_per_drone ? 12 * pb.n : 12;
-      for (std::int64_t i = 0; i < m; ++i)
-        if (!std::isfinite(pb.feedback->x_ref[i])) fail("x_ref must be finite");
-    }
+    if (!pb.feedback->x_ref.allFinite()) fail("x_ref must be finite");
+    if (pb.feedback->x_ref_per_drone)
+      for (std::int64_t i = 0; i < 12 * pb.n; ++i)
+        if (!std::isfinite(pb.feedback->x_ref_per_drone[i])) fail("x_ref must be finite");
   }
 }
 
@@ -224,7 +222,6 @@ struct Chunk {
   StateVector<L> x;
   RotorSpeeds<L> u;        ///< constant input, or the feedforward of the feedback law
   StateVector<L> x_ref;    ///< feedback only
-  L omega_max;
   L theta_center;          ///< k pi with theta0 in (k pi - pi/2, k pi + pi/2): the singularity-free interval
   NewtonEuler<L> model;
   std::int64_t first;      ///< index of the first drone in this chunk
@@ -232,38 +229,6 @@ struct Chunk {
   explicit Chunk(const Params<L>& p) : model(p) {}
   EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
-
-/// rint by the magic-number addition (vectorisable; |v| < 2^51 for double, 2^22 for float).
-template <class T>
-QUADCOPTER_LANE_INLINE T round_nearest(T v) noexcept {
-  return (v + SincosTraits<T>::kMagic) - SincosTraits<T>::kMagic;
-}
-
-/// v - 2 pi rint(v / 2 pi), lane-wise: an angle error in [-pi, pi].
-template <class L>
-QUADCOPTER_LANE_INLINE L wrap_angle(const L& v, const L& two_pi, const L& inv_two_pi) noexcept {
-  L r;
-  for (int l = 0; l < L::width; ++l) r[l] = round_nearest(v[l] * inv_two_pi[l]);
-  return v - two_pi * r;
-}
-
-/// PdGains' law (eq. 23, 24) on one chunk: the shared kinematics and rotor map on lanes.
-template <class ChunkT, class L>
-QUADCOPTER_LANE_INLINE RotorSpeeds<L> pd_law(const ChunkT& ch, const StateVector<L>& x, const PdGains& k,
-                                             const L& two_pi, const L& inv_two_pi) noexcept {
-  const Params<L>& p = ch.model.params();
-  const EulerTrig<L> c(x.template segment<3>(idx::euler));
-  const Vector3<L> eta_dot = body_to_euler_rates(c).lazyProduct(x.template segment<3>(idx::body_rates));
-  const L thrust = (p.g - L(k.kz_d) * x[idx::vz] + L(k.kz_p) * (L(k.z_d) - x[idx::z])) * p.m / (c.cphi * c.cth);
-  Vector3<L> tau;
-  tau[0] = (L(k.kphi_d) * (-eta_dot[0]) + L(k.kphi_p) * (L(k.phi_d) - x[idx::phi])) * p.Ixx;
-  tau[1] = (L(k.ktheta_d) * (-eta_dot[1]) + L(k.ktheta_p) * (L(k.theta_d) - x[idx::theta])) * p.Iyy;
-  tau[2] = (L(k.kpsi_d) * (-eta_dot[2]) + L(k.kpsi_p) * wrap_angle(L(k.psi_d) - x[idx::psi], two_pi, inv_two_pi)) * p.Izz;
-  const RotorSpeeds<L> w2 = squared_rotor_speeds(p, thrust, tau);
-  RotorSpeeds<L> w;
-  for (int j = 0; j < 4; ++j) w[j] = min(sqrt(max(w2[j], L(0))), p.omega_max);
-  return w;
-}
 
 }  // namespace detail
 
@@ -290,20 +255,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     const std::int64_t first = c * W;
     const int count = static_cast<int>(std::min<std::int64_t>(W, n - first));
     auto drone = [&](int lane) { return first + std::min(lane, count - 1); };
-    auto params_of = [&](std::int64_t i) -> Params<double> {
-      return pb.params ? pb.params[pb.n_params == 1 ? 0 : i] : Params<double>{};
-    };
     Params<L> pl;
-    for (int l = 0; l < W; ++l) {
-      const Params<double> p = params_of(drone(l));
-      pl.m[l] = T(p.m), pl.g[l] = T(p.g), pl.l[l] = T(p.l), pl.k[l] = T(p.k), pl.b[l] = T(p.b);
-      pl.I_M[l] = T(p.I_M), pl.Ixx[l] = T(p.Ixx), pl.Iyy[l] = T(p.Iyy), pl.Izz[l] = T(p.Izz);
-      pl.Ax[l] = T(p.Ax), pl.Ay[l] = T(p.Ay), pl.Az[l] = T(p.Az), pl.omega_max[l] = T(p.omega_max);
-    }
+    for (int l = 0; l < W; ++l)  // lane l holds drone(l)'s parameters: the field list packs them
+      for_each_param([l](const ParamInfo&, const double& v, L& dst) { dst[l] = T(v); }, pb.params_of(drone(l)), pl);
     ChunkT ch(pl);
     ch.first = first;
     ch.count = count;
-    ch.omega_max = pl.omega_max;
     for (int l = 0; l < W; ++l) {
       const std::int64_t i = drone(l);
       for (int j = 0; j < 12; ++j) ch.x[j][l] = pb.x0[12 * i + j];
@@ -312,11 +269,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
         if (pb.omega && !pb.omega_per_step)
           ch.u[j][l] = pb.omega[4 * i + j];
         else  // per-step inputs are gathered in the loop; without omega the feedforward is hover
-          ch.u[j][l] = T(hover_speed(params_of(i)));
+          ch.u[j][l] = T(hover_speed(pb.params_of(i)));
       }
       for (int j = 0; j < 12; ++j) {
         T r = T(0);
-        if (pb.feedback && pb.feedback->x_ref) r = pb.feedback->x_ref[(pb.feedback->x_ref_per_drone ? 12 * i : 0) + j];
+        if (pb.feedback)
+          r = pb.feedback->x_ref_per_drone ? pb.feedback->x_ref_per_drone[12 * i + j] : T(pb.feedback->x_ref[j]);
         ch.x_ref[j][l] = r;
       }
     }
@@ -324,9 +282,9 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   }
   // The gain in lanes, broadcast (shared by every drone).
   Eigen::Matrix<L, 4, 12> K_l;
-  if (pb.feedback)
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 12; ++j) K_l(i, j) = L(pb.feedback->K(i, j));
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 12; ++j) K_l(i, j) = L(pb.feedback ? pb.feedback->K(i, j) : 0.0);
+  const InputKind fb_kind = pb.feedback ? pb.feedback->kind : InputKind::rotor_speeds;
 
   RolloutReport report;
   report.status.assign(static_cast<std::size_t>(n), DroneStatus::ok);
@@ -357,11 +315,11 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
 
   const L h(static_cast<T>(opt.dt));
   const L half_pi_margin(static_cast<T>(kPi / 2 - kEulerSingularityCos));
-  const L two_pi(static_cast<T>(2 * kPi)), inv_two_pi(static_cast<T>(1 / (2 * kPi)));
   const bool per_step = pb.omega && pb.omega_per_step;
   const bool feedback = pb.feedback != nullptr;
   const bool pd = pb.pd != nullptr;
-  const PdGains pdg = pd ? *pb.pd : PdGains{};
+  const PdGains pd_gains = pd ? pb.pd->gains() : PdGains{};
+  const PdSetpoint pd_setpoint = pd ? pb.pd->setpoint() : PdSetpoint{};
 
   // One chunk, steps [s0, s1). The loop body is the single-drone code on lanes.
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
@@ -375,15 +333,11 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
           for (int j = 0; j < 4; ++j) u[j][l] = w[4 * src + j];
         }
       }
+      // The control laws are the single-drone ones (control/lqr.hpp, control/pd.hpp) on lanes.
       RotorSpeeds<L> cmd;
-      if (feedback) {
-        const RotorSpeeds<L>& ff = per_step ? u : ch.u;
-        StateVector<L> e = x - ch.x_ref;
-        e[idx::psi] = detail::wrap_angle(e[idx::psi], two_pi, inv_two_pi);
-        const RotorSpeeds<L> du = K_l * e;
-        for (int j = 0; j < 4; ++j) cmd[j] = min(max(ff[j] - du[j], L(0)), ch.omega_max);
-      }
-      if (pd) cmd = detail::pd_law(ch, x, pdg, two_pi, inv_two_pi);
+      if (feedback)
+        cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
+      if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
       const RotorSpeeds<L>& w_in = feedback || pd ? cmd : u;
       x = opt.method == Step::rk4 ? rk4_step(ch.model, x, w_in, h) : euler_step(ch.model, x, w_in, h);
       // Singularity: theta must stay inside its starting interval (k pi - pi/2, k pi + pi/2).
@@ -417,7 +371,6 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   const std::int64_t total = steps * n;
   std::atomic<bool> cancel{false};
   std::atomic<std::int64_t> done{0};
-  std::atomic<int> finished{0};
 
   auto work = [&](int tid, bool caller) {
     const std::int64_t c0 = n_chunks * tid / n_threads, c1 = n_chunks * (tid + 1) / n_threads;
@@ -435,26 +388,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     }
   };
 
-  std::exception_ptr error;
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(n_threads - 1));
-  for (int t = 1; t < n_threads; ++t)
-    pool.emplace_back([&, t] {
-      work(t, false);
-      finished.fetch_add(1, std::memory_order_release);
-    });
-  try {
-    work(0, true);
-    while (finished.load(std::memory_order_acquire) < n_threads - 1) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      if (opt.progress && !cancel.load() && !opt.progress(done.load(std::memory_order_relaxed), total)) cancel = true;
-    }
-  } catch (...) {
-    cancel = true;
-    error = std::current_exception();
-  }
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  report.threads = run_shares(
+      n_threads, work,
+      [&] {
+        if (opt.progress && !cancel.load() && !opt.progress(done.load(std::memory_order_relaxed), total)) cancel = true;
+      },
+      [&] { cancel = true; });
   report.cancelled = cancel.load();
   if (opt.progress && !report.cancelled) opt.progress(done.load(), total);
   for (const ChunkT& ch : chunks) write_state(ch, x_final);

@@ -1,0 +1,57 @@
+#pragma once
+// The batch engine's threads: a static partition of the work into shares, share 0 on the calling
+// thread, the others on threads of their own, with the calling thread polling (progress, Ctrl-C)
+// while it waits. Kept apart from batch/rollout.hpp, which only says what a share does.
+//
+// Robustness: every buffer is reserved before the first thread starts; a thread that cannot be
+// created (std::system_error: thread or memory limits) does not abort the process: its share runs
+// on the calling thread after its own, which gives the same results because shares never
+// interact. An exception from the calling thread's share or from `poll` cancels the others
+// (through `cancel`) and is rethrown once every thread has joined.
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <thread>
+#include <vector>
+
+namespace quadcopter::batch {
+
+/// Runs work(share, on_caller) for share = 0 .. n_shares - 1 and returns how many threads ran
+/// them (the calling thread included). `poll()` is called every 2 ms once the calling thread has
+/// done its shares, until the others finish; `cancel()` must make the other shares stop soon.
+/// work on the other threads must not throw.
+template <class Work, class Poll, class Cancel>
+int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel) {
+  std::vector<std::thread> pool;
+  std::vector<int> orphaned;  // shares whose thread could not be started
+  pool.reserve(static_cast<std::size_t>(n_shares > 1 ? n_shares - 1 : 0));      // may throw: nothing runs yet
+  orphaned.reserve(static_cast<std::size_t>(n_shares > 1 ? n_shares - 1 : 0));
+  std::atomic<int> finished{0};
+  for (int s = 1; s < n_shares; ++s) {
+    try {
+      pool.emplace_back([&work, &finished, s] {
+        work(s, false);
+        finished.fetch_add(1, std::memory_order_release);
+      });
+    } catch (...) {
+      orphaned.push_back(s);  // reserved: cannot throw
+    }
+  }
+  std::exception_ptr error;
+  try {
+    work(0, true);
+    for (int s : orphaned) work(s, true);
+    while (finished.load(std::memory_order_acquire) < static_cast<int>(pool.size())) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      poll();
+    }
+  } catch (...) {
+    cancel();
+    error = std::current_exception();
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return static_cast<int>(pool.size()) + 1;
+}
+
+}  // namespace quadcopter::batch

@@ -1,3 +1,5 @@
+#include <random>
+
 #include "test_support.hpp"
 
 using namespace qct;
@@ -130,16 +132,46 @@ TEST_CASE("With rotor momentum h_B the total |I w_B + h_B| is conserved only wit
   CHECK(drift_printed > 1e-3);
 }
 
-TEST_CASE("derivative_from_wrench equals derivative for the rotor-speed wrench", "[newton_euler]") {
-  const NewtonEuler<double> model;
-  const State x = generic_state();
-  const Input u(610, 590, 640, 625);
-  const State a = model.derivative(x, u);
-  const State b = model.derivative_from_wrench(x, quadcopter::rotor_wrench(model.params(), u),
-                                               quadcopter::rotor_spin_sum(u));
-  CHECK(rel_err(a, b) == 0.0);
-  // Euler-angle rates are W_eta^-1 w_B.
-  CHECK(rel_err(Eigen::Vector3d(a.segment<3>(phi)),
-                Eigen::Vector3d(quadcopter::body_to_euler_rates(Eigen::Vector3d(x.segment<3>(phi))) * x.tail<3>())) <
-        1e-15);
+TEST_CASE("derivative_from_wrench equals the Newton-Euler laws written as vectors", "[newton_euler]") {
+  // An independent statement of eq. (10), (11), (21) and (4) with Eigen's rotations, driven by
+  // arbitrary wrenches and spin sums (not only those of some rotor speeds):
+  //   m a = R_WB e3 T - m g e3 - A v,   I w_dot = tau - w x (I w) - w x (0, 0, I_M spin),   w = W eta_dot
+  Params<double> p;
+  p.Ixx = 4.0e-3;  // asymmetric, so every inertia term matters
+  const NewtonEuler<double> model(p);
+  const Eigen::Vector3d I(p.Ixx, p.Iyy, p.Izz), A(p.Ax, p.Ay, p.Az);
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    State x;
+    for (int i = 0; i < 12; ++i) x[i] = 2.0 * u(gen);
+    x[theta] = 1.2 * u(gen);  // away from the singularity
+    quadcopter::Wrench<double> wr;
+    wr.thrust = 6.0 * (1.0 + u(gen));
+    wr.tau_B = Eigen::Vector3d(0.1 * u(gen), 0.1 * u(gen), 0.02 * u(gen));
+    const double spin = 300.0 * u(gen);
+    const State xd = model.derivative_from_wrench(x, wr, spin);
+
+    const double ph = x[phi], th = x[theta], ps = x[psi];
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(ps, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(ph, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const Eigen::Vector3d v = x.segment<3>(3), w = x.tail<3>();
+    const Eigen::Vector3d a = R.col(2) * wr.thrust / p.m - p.g * Eigen::Vector3d::UnitZ() - A.cwiseProduct(v) / p.m;
+    const Eigen::Vector3d wdot =
+        (wr.tau_B - w.cross(I.cwiseProduct(w)) - w.cross(Eigen::Vector3d(0, 0, p.I_M * spin))).cwiseQuotient(I);
+    Eigen::Matrix3d W;  // w_B = W eta_dot, eq. (4)
+    W << 1, 0, -std::sin(th), 0, std::cos(ph), std::cos(th) * std::sin(ph), 0, -std::sin(ph), std::cos(th) * std::cos(ph);
+    const Eigen::Vector3d eta_dot = W.partialPivLu().solve(w);
+    INFO("trial " << trial);
+    CHECK(rel_err(Eigen::Vector3d(xd.head<3>()), v) == 0.0);
+    CHECK(rel_err(Eigen::Vector3d(xd.segment<3>(3)), a) < 1e-14);
+    CHECK(rel_err(Eigen::Vector3d(xd.segment<3>(phi)), eta_dot) < 1e-13);
+    CHECK(rel_err(Eigen::Vector3d(xd.tail<3>()), wdot) < 1e-14);
+  }
+  // derivative() is this law with the rotor-speed wrench of eq. (6)-(8) (tested in test_rotors.cpp).
+  const Input om(610, 590, 640, 625);
+  CHECK(rel_err(model.derivative(generic_state(), om),
+                model.derivative_from_wrench(generic_state(), quadcopter::rotor_wrench(p, om),
+                                             quadcopter::rotor_spin_sum(om))) == 0.0);
 }

@@ -1,4 +1,4 @@
-"""The papers' experiments as named scenarios, built from the same C++ pieces as ``run_scenario``.
+"""The papers' experiments as named scenarios: the C++ registry's own objects (``run_scenario``).
 
 >>> import quadcopter as qc
 >>> qc.scenarios.names()[:2]
@@ -61,83 +61,35 @@ class Scenario:
                         rtol=rtol, atol=atol, control=control, **options)
 
 
-def _spec(name: str, model, x0, make_input) -> Scenario:
+def _build(name: str, params: _core.Params) -> Scenario:
+    """The scenario from its one C++ definition (``quadcopter::scenario_specs``): its model, initial
+    state and input come from ``_core._scenario_setup``, its settings from the spec."""
     s = _SPECS[name]
+    model, x0, _ = _core._scenario_setup(name, params)
     return Scenario(name=name, description=s["description"], model=model, x0=np.asarray(x0, dtype=float),
-                    make_input=make_input, t_final=s["t_final"], dt=s["dt"], method=s["method"],
-                    control=s["control"], record_every=s["record_every"])
-
-
-def _luukkonen_open_loop(p):
-    return _spec("luukkonen-open-loop", _core.NewtonEuler(p), np.zeros(12),
-                 lambda: _core.luukkonen_open_loop_schedule(p))
-
-
-def _luukkonen_pd(p):
-    return _spec("luukkonen-pd", _core.NewtonEuler(p), _core.luukkonen_pd_initial_state(),
-                 lambda: _core.PdController(p))
-
-
-def _luukkonen_feedforward(p):
-    return _spec("luukkonen-feedforward", _core.NewtonEuler(p), np.zeros(12),
-                 lambda: _core.FeedforwardController(p, _core.luukkonen_feedforward_plan()))
-
-
-def _luukkonen_integrated_pd(p):
-    return _spec("luukkonen-integrated-pd", _core.NewtonEuler(p), np.zeros(12),
-                 lambda: _core.IntegratedPdController(p, _core.luukkonen_integrated_pd_plan()))
-
-
-def _luukkonen_checkpoints(p):
-    return _spec("luukkonen-checkpoints", _core.WindyNewtonEuler(p, _core.luukkonen_checkpoint_wind()), np.zeros(12),
-                 lambda: _core.CheckpointController(p, _core.luukkonen_checkpoints()))
-
-
-def _tang_phelps_uncontrolled(p):
-    model = _core.tang_phelps_printed_model(p)
-    return _spec("tang-phelps-uncontrolled", model, _core.tang_phelps_printed_linearization()[2],
-                 lambda: model.hover_input())
-
-
-def _tang_phelps_lqr(p):
-    model = _core.tang_phelps_printed_model(p)
-    return _spec("tang-phelps-lqr", model, _core.tang_phelps_printed_linearization()[2],
-                 lambda: _core.tang_phelps_lqr_controller(model))
-
-
-_REGISTRY = {
-    "luukkonen-open-loop": _luukkonen_open_loop,
-    "luukkonen-pd": _luukkonen_pd,
-    "luukkonen-feedforward": _luukkonen_feedforward,
-    "luukkonen-integrated-pd": _luukkonen_integrated_pd,
-    "luukkonen-checkpoints": _luukkonen_checkpoints,
-    "tang-phelps-uncontrolled": _tang_phelps_uncontrolled,
-    "tang-phelps-lqr": _tang_phelps_lqr,
-}
-assert tuple(_REGISTRY) == tuple(_SPECS), "the Python and C++ scenario lists differ"
+                    make_input=lambda: _core._scenario_setup(name, params)[2], t_final=s["t_final"],
+                    dt=s["dt"], method=s["method"], control=s["control"], record_every=s["record_every"])
 
 
 def names() -> tuple:
     """The scenario names, in the papers' order."""
-    return tuple(_REGISTRY)
+    return tuple(_SPECS)
 
 
 def get(name: str, params: Optional[_core.Params] = None) -> Scenario:
     """The scenario ``name`` on ``params`` (Luukkonen's Table 1 by default); ValueError listing the
     valid names otherwise."""
-    try:
-        factory = _REGISTRY[name]
-    except KeyError:
-        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_REGISTRY)}") from None
-    return factory(_core.Params() if params is None else params)
+    if name not in _SPECS:
+        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_SPECS)}")
+    return _build(name, _core.Params() if params is None else params)
 
 
 def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] = None,
                t_final: Optional[float] = None, record_every: Optional[int] = None,
                control: Optional[str] = None) -> Trajectory:
     """The same scenario run by the C++ ``quadcopter::run_scenario`` (GIL released throughout)."""
-    if name not in _REGISTRY:
-        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_REGISTRY)}")
+    if name not in _SPECS:
+        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_SPECS)}")
     t, x, u, status, message, steps, stats, _ = _core._run_scenario(
         name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
     spec = _SPECS[name]

@@ -168,7 +168,7 @@ def main():
     n, steps, dt = args.n, args.steps, 1e-3
     cores = os.cpu_count() or 1
     x0, omega = scenario(n)
-    ref = qc.rollout(x0, omega, dt, steps)
+    ref = qc.rollout(x0, omega, dt, steps).final
     rows = []  # (name, dtype, threads, drones, steps, seconds, max rel diff vs ref)
 
     def add(name, dtype, threads, drones, nsteps, fn, compare=True):
@@ -182,7 +182,7 @@ def main():
         xd, wd = x0.astype(dtype), omega.astype(dtype)
         for th in sorted({1, cores}):
             add("quadcopter.rollout", dtype.__name__, th, n, steps,
-                lambda: qc.rollout(xd, wd, dt, steps, threads=th))
+                lambda: qc.rollout(xd, wd, dt, steps, threads=th).final)
     for dtype in (np.float32, np.float64):
         add("NumPy (vectorised over N)", dtype.__name__, 1, n, steps,
             lambda: numpy_rollout(x0, omega, dt, steps, dtype))

@@ -5,7 +5,10 @@
 >>> traj = qc.simulate(model, model.hover_state(), model.hover_input(), t_final=1.0, dt=1e-3)
 """
 from ._core import (
+    Allocation,
     CheckpointController,
+    ControllerCommand,
+    FrozenParams,
     Controller,
     FeedforwardController,
     IntegratedPdController,
@@ -67,11 +70,14 @@ from ._sim import (
     Trajectory,
     simulate,
 )
-from ._batch import PARAM_FIELDS, PD_FIELDS, RolloutError, rollout
-from . import scenarios
+from ._batch import PARAM_FIELDS, PD_FIELDS, STATUS_NAMES, RolloutError, RolloutResult, rollout
+from . import claims, scenarios
 
 __all__ = [
+    "Allocation",
     "CheckpointController",
+    "ControllerCommand",
+    "FrozenParams",
     "Controller",
     "FeedforwardController",
     "IntegratedPdController",
@@ -113,6 +119,7 @@ __all__ = [
     "VARIABLE_STEP_METHODS",
     "__version__",
     "body_to_euler_rates",
+    "claims",
     "controllability_matrix",
     "design_hover_lqr",
     "euler_rates_to_body",
@@ -125,6 +132,8 @@ __all__ = [
     "rk4_step",
     "rollout",
     "RolloutError",
+    "RolloutResult",
+    "STATUS_NAMES",
     "rotation_WB",
     "rotor_speeds",
     "rotor_wrench",

@@ -9,43 +9,85 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import dataclass
 from typing import Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import Params, _rollout
+from ._core import LqrController, Params, PdController, PdGains, _rollout
 
-#: Order of the columns of a parameter table (``params`` as an (N, 13) array).
-PARAM_FIELDS = ("m", "g", "l", "k", "b", "I_M", "Ixx", "Iyy", "Izz", "Ax", "Ay", "Az", "omega_max")
+#: Order of the columns of a parameter table (``params`` as an (N, len(PARAM_FIELDS)) array): the
+#: C++ field list itself (``Params.FIELDS``).
+PARAM_FIELDS = tuple(Params.FIELDS)
 
 #: Gains and set point of the in-loop PD (``controller="pd"`` or a mapping of these names), Luukkonen
-#: (2011) eq. (23); the defaults are the paper's Table 2 and hover at z = 0, level, yaw 0.
-PD_FIELDS = ("kz_p", "kz_d", "kphi_p", "kphi_d", "ktheta_p", "ktheta_d", "kpsi_p", "kpsi_d",
-             "z_d", "phi_d", "theta_d", "psi_d")
-PD_DEFAULTS = (1.5, 2.5, 6.0, 1.75, 6.0, 1.75, 6.0, 1.75, 0.0, 0.0, 0.0, 0.0)
+#: (2011) eq. (23): the fields of ``PdGains`` (defaults: the paper's Table 2) and the set point of
+#: ``PdController`` (default: hover at z = 0, level, yaw 0).
+PD_SETPOINT_FIELDS = ("z_d", "phi_d", "theta_d", "psi_d")
+PD_FIELDS = tuple(PdGains.FIELDS) + PD_SETPOINT_FIELDS
 
-_STATUS = {1: "non-finite state", 2: "pitch reached the ZYX Euler singularity (theta = +-90 deg)"}
+#: Meaning of the per-drone status codes of a RolloutResult.
+STATUS_NAMES = {0: "ok", 1: "non-finite state", 2: "pitch reached the ZYX Euler singularity (theta = +-90 deg)"}
 
 
-class RolloutError(RuntimeError):
-    """Some drones of a batch failed during the run (non-finite state or the Euler singularity).
+@dataclass(frozen=True)
+class RolloutResult:
+    """What ``rollout`` returns: every drone's states and status.
 
-    ``final`` and ``recorded`` hold every drone's states (the failed ones are meaningless after
-    their failure), ``status`` (N,) is 0 for a good drone, 1 non-finite, 2 singular, and
-    ``fail_step`` (N,) the step by which the failure was detected (-1 if none).
+    Attributes
+    ----------
+    final : numpy.ndarray, shape (N, 12)
+        The states after the last step, in the dtype of x0.
+    recorded : numpy.ndarray, shape (steps // record_every + 1, N, 12), or None
+        The states at steps 0, k, 2k, ... (``record_every=k``); None without recording.
+    status : numpy.ndarray of uint8, shape (N,)
+        0 for a good drone, 1 non-finite state, 2 the Euler singularity (``STATUS_NAMES``).
+    fail_step : numpy.ndarray of int64, shape (N,)
+        The step by which each failure was detected, -1 if none.
+    message : str
+        One line naming the first failed drone ("" when all are fine).
+    threads : int
+        Threads the run used.
     """
 
-    def __init__(self, message, final, recorded, status, fail_step):
-        super().__init__(message)
-        self.final = final
-        self.recorded = recorded
-        self.status = status
-        self.fail_step = fail_step
+    final: np.ndarray
+    recorded: Optional[np.ndarray]
+    status: np.ndarray
+    fail_step: np.ndarray
+    message: str = ""
+    threads: int = 1
+
+    @property
+    def ok(self) -> bool:
+        """True when no drone failed."""
+        return not self.status.any()
 
     @property
     def failed(self) -> np.ndarray:
         """Indices of the drones that failed."""
         return np.flatnonzero(self.status)
+
+
+class RolloutError(RuntimeError):
+    """Some drones of a batch failed during the run (non-finite state or the Euler singularity).
+
+    ``result`` is the RolloutResult with every drone's states (the failed ones are meaningless after
+    their failure) and statuses; ``final``, ``recorded``, ``status``, ``fail_step`` and ``failed``
+    are its fields. Pickles (for process pools).
+    """
+
+    def __init__(self, message: str, result: RolloutResult):
+        super().__init__(message)
+        self.result = result
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.result))
+
+    final = property(lambda self: self.result.final)
+    recorded = property(lambda self: self.result.recorded)
+    status = property(lambda self: self.result.status)
+    fail_step = property(lambda self: self.result.fail_step)
+    failed = property(lambda self: self.result.failed, doc="Indices of the drones that failed.")
 
 
 class _ProgressBar:
@@ -92,7 +134,7 @@ def _param_table(params, n: int) -> Optional[np.ndarray]:
     if params is None:
         return None
     if isinstance(params, Params):
-        return np.array([[getattr(params, f) for f in PARAM_FIELDS]], dtype=np.float64)
+        return np.array([params.values()], dtype=np.float64)
     if isinstance(params, Mapping):
         unknown = set(params) - set(PARAM_FIELDS)
         if unknown:
@@ -113,7 +155,21 @@ def _param_table(params, n: int) -> Optional[np.ndarray]:
                          "(N,) array, or an (N, 13) array")
     if len(items) != n:
         raise ValueError(f"params: got {len(items)} Params for {n} drones")
-    return np.array([[getattr(p, f) for f in PARAM_FIELDS] for p in items], dtype=np.float64)
+    return np.array([p.values() for p in items], dtype=np.float64)
+
+
+def _pd_controller(controller) -> PdController:
+    """A PdController from ``"pd"`` (Table 2, hover at z = 0) or a mapping of PD_FIELDS."""
+    if isinstance(controller, str):
+        if controller != "pd":
+            raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
+        return PdController()
+    unknown = set(controller) - set(PD_FIELDS)
+    if unknown:
+        raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
+    gains = PdGains(**{k: float(v) for k, v in controller.items() if k not in PD_SETPOINT_FIELDS})
+    eta_d = [float(controller.get(k, 0.0)) for k in ("phi_d", "theta_d", "psi_d")]
+    return PdController(gains=gains, z_d=float(controller.get("z_d", 0.0)), eta_d=eta_d)
 
 
 def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
@@ -121,7 +177,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
             method: str = "rk4", record_every: Optional[int] = None, threads: Optional[int] = None,
             controller=None, x_ref=None,
             progress: Union[bool, Callable[[int, int], None], None] = False,
-            check: bool = True):
+            check: bool = True) -> RolloutResult:
     """Simulate N Newton-Euler quadrotors at once with fixed steps.
 
     Parameters
@@ -146,24 +202,29 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, 12).
     threads : int, optional
         Worker threads; None uses every core. Results do not depend on it.
-    controller : LqrController, array_like (4, 12), "pd" or mapping, optional
-        In-loop control recomputed every step. An LqrController or a gain K: linear state feedback
-        ``omega = omega_ff - K (x - x_ref)`` (yaw error wrapped, clamped to [0, omega_max]; only
-        rotor-speed LQRs). ``"pd"`` or a mapping of ``PD_FIELDS`` to values: Luukkonen's altitude and
-        attitude PD, eq. (23), through the inverse rotor map eq. (24) with each drone's own mass and
-        inertias (defaults: the paper's Table 2, set point z_d = 0, level); omega must then be None.
+    controller : LqrController, array_like (4, 12), PdController, "pd" or mapping, optional
+        In-loop control recomputed every step, by the same C++ law as the controller object in
+        ``simulate``. An LqrController or a gain K: linear state feedback
+        ``omega = omega_ff - K (x - x_ref)`` (or its squared-speed form for an LQR designed with
+        ``squared_inputs``; yaw error wrapped, each rotor clipped to [0, omega_max]). A PdController:
+        Luukkonen's altitude and attitude PD, eq. (23), with the best-feasible allocation within the
+        rotor limits (``allocate``), with each drone's own parameters (when ``params`` is None: the
+        controller's); ``"pd"`` or a mapping of ``PD_FIELDS`` builds one (defaults: the paper's
+        Table 2, set point z_d = 0, level). With a PD, omega and x_ref must be None.
     x_ref : array_like, shape (12,) or (N, 12), optional
         Reference state of the feedback (default: the controller's, else hover at the origin).
     progress : bool or callable(done, total), optional
         True draws a text progress bar on stderr; a callable receives the drone-steps done and
         the total about every 0.1 s (from the calling thread, GIL held; an exception stops the run).
     check : bool
-        Raise ``RolloutError`` when a drone fails (default); False returns the states anyway.
+        Raise ``RolloutError`` when a drone fails (default); False returns the result anyway
+        (see ``RolloutResult.status``).
 
     Returns
     -------
-    numpy.ndarray or tuple
-        The final states (N, 12) in the dtype of x0; with ``record_every``, ``(final, recorded)``.
+    RolloutResult
+        ``final`` (N, 12) in the dtype of x0, ``recorded`` with ``record_every`` (else None), and
+        each drone's ``status``.
 
     Raises
     ------
@@ -207,28 +268,24 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
 
     gain = None
     pd = None
-    if isinstance(controller, str) or isinstance(controller, Mapping):
-        if isinstance(controller, str) and controller != "pd":
-            raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
-        values = dict(zip(PD_FIELDS, PD_DEFAULTS))
-        if isinstance(controller, Mapping):
-            unknown = set(controller) - set(PD_FIELDS)
-            if unknown:
-                raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
-            values.update(controller)
-        pd = np.array([float(values[f]) for f in PD_FIELDS])
+    squared_inputs = False
+    if isinstance(controller, (str, Mapping)):
+        controller = _pd_controller(controller)
+    if isinstance(controller, PdController):
+        pd = controller
         if omega is not None or x_ref is not None:
             raise ValueError("the PD controller sets every rotor and has its own set point: omega and x_ref "
                              "must be None (use z_d, phi_d, theta_d, psi_d)")
+    elif isinstance(controller, LqrController):
+        gain = np.asarray(controller.K, dtype=np.float64)
+        squared_inputs = bool(controller.squared_inputs)
+        if x_ref is None:
+            x_ref = np.asarray(controller.x_ref)
     elif controller is not None:
-        if hasattr(controller, "K") and hasattr(controller, "x_ref"):
-            if getattr(controller, "squared_inputs", False):
-                raise ValueError("rollout supports rotor-speed LQRs only (squared_inputs=False)")
-            gain = np.asarray(controller.K, dtype=np.float64)
-            if x_ref is None:
-                x_ref = np.asarray(controller.x_ref)
-        else:
-            gain = _real_array(controller, "controller", np.float64)
+        if not isinstance(controller, (np.ndarray, list, tuple)):
+            raise ValueError(f"controller must be an LqrController, a gain K (4, 12), a PdController, 'pd' or a "
+                             f"mapping of PD_FIELDS, got {type(controller).__name__}")
+        gain = _real_array(controller, "controller", np.float64)
     if x_ref is not None:
         x_ref = _real_array(x_ref, "x_ref", dtype)
 
@@ -241,9 +298,11 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     else:
         raise ValueError("progress must be a bool or a callable(done, total)")
 
-    final, recorded, status, fail_step, message, _threads = _rollout(
+    final, recorded, status, fail_step, message, used_threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, n), method=method, record_every=k,
-        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, progress=cb, pd=pd)
-    if check and status.any():
-        raise RolloutError(message, final, recorded, status, fail_step)
-    return (final, recorded) if k else final
+        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
+        progress=cb, pd=pd)
+    result = RolloutResult(final, recorded, status, fail_step, message, int(used_threads))
+    if check and not result.ok:
+        raise RolloutError(message, result)
+    return result

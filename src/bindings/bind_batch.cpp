@@ -14,7 +14,7 @@ namespace qcb {
 namespace {
 
 namespace qb = quadcopter::batch;
-constexpr int kParamFields = 13;  // m g l k b I_M Ixx Iyy Izz Ax Ay Az omega_max (Python: PARAM_FIELDS)
+constexpr auto kParamFields = static_cast<py::ssize_t>(quadcopter::kParamCount);  // columns: Params.FIELDS
 
 std::vector<Params> params_table(const py::handle& obj, py::ssize_t n) {
   std::vector<Params> out;
@@ -30,8 +30,7 @@ std::vector<Params> params_table(const py::handle& obj, py::ssize_t n) {
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     const double* r = a.data() + kParamFields * i;
     Params& p = out[static_cast<std::size_t>(i)];
-    p.m = r[0], p.g = r[1], p.l = r[2], p.k = r[3], p.b = r[4], p.I_M = r[5], p.Ixx = r[6], p.Iyy = r[7];
-    p.Izz = r[8], p.Ax = r[9], p.Ay = r[10], p.Az = r[11], p.omega_max = r[12];
+    for (py::ssize_t j = 0; j < kParamFields; ++j) quadcopter::param_at(p, static_cast<std::size_t>(j)) = r[j];
   }
   return out;
 }
@@ -40,8 +39,8 @@ template <class T>
 py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, double dt, std::int64_t steps,
                        const py::object& params_obj, const std::string& method, std::int64_t record_every,
                        int threads, const py::object& gain_obj, const py::object& x_ref_obj,
-                       const py::object& progress, double progress_interval, std::int64_t block_steps,
-                       const py::object& pd_obj) {
+                       bool squared_inputs, const py::object& progress, double progress_interval,
+                       std::int64_t block_steps, const quadcopter::PdController* pd) {
   using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
   const Arr x0 = Arr::ensure(x0_obj);
   if (!x0 || x0.ndim() != 2 || x0.shape(1) != 12 || x0.shape(0) < 1)
@@ -81,28 +80,25 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
     if (K.ndim() != 2 || K.shape(0) != 4 || K.shape(1) != 12)
       throw py::value_error("controller gain K must have shape (4, 12), got " + shape_of(K));
     fb.K = Eigen::Map<const Eigen::Matrix<double, 4, 12, Eigen::RowMajor>>(K.data());
+    fb.kind = squared_inputs ? quadcopter::InputKind::squared_rotor_speeds : quadcopter::InputKind::rotor_speeds;
     if (!x_ref_obj.is_none()) {
       x_ref = Arr::ensure(x_ref_obj);
       if (x_ref && x_ref.ndim() == 1 && x_ref.shape(0) == 12) {
-        fb.x_ref_per_drone = false;
+        for (int j = 0; j < 12; ++j) fb.x_ref[j] = static_cast<double>(x_ref.data()[j]);
       } else if (x_ref && x_ref.ndim() == 2 && x_ref.shape(0) == n && x_ref.shape(1) == 12) {
-        fb.x_ref_per_drone = true;
+        fb.x_ref_per_drone = x_ref.data();
       } else {
         throw py::value_error("x_ref must have shape (12,) or (N, 12) = (" + std::to_string(n) + ", 12), got " +
                               shape_of(x_ref_obj));
       }
-      fb.x_ref = x_ref.data();
     }
     pb.feedback = &fb;
   } else if (!x_ref_obj.is_none()) {
     throw py::value_error("x_ref needs a controller");
   }
-  qb::PdGains pd;
-  if (!pd_obj.is_none()) {
-    const Eigen::Matrix<double, 12, 1> g = to_vector<12>(pd_obj, "pd gains");
-    pd = qb::PdGains{g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11]};
+  if (pd) {
     if (pb.omega || pb.feedback) throw py::value_error("the PD controller sets every rotor: omega must be None");
-    pb.pd = &pd;
+    pb.pd = pd;
   }
   if (!pb.omega && !pb.feedback && !pb.pd) throw py::value_error("omega is required unless a controller is given");
 
@@ -173,20 +169,21 @@ void bind_batch(py::module_& m) {
       "_rollout",
       [](const py::array& x0, const py::object& omega, double dt, std::int64_t steps, const py::object& params,
          const std::string& method, std::int64_t record_every, int threads, const py::object& gain,
-         const py::object& x_ref, const py::object& progress, double progress_interval, std::int64_t block_steps,
-         const py::object& pd) {
+         const py::object& x_ref, bool squared_inputs, const py::object& progress, double progress_interval,
+         std::int64_t block_steps, const quadcopter::PdController* pd) {
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                     progress, progress_interval, block_steps, pd);
+                                     squared_inputs, progress, progress_interval, block_steps, pd);
         if (x0.dtype().is(py::dtype::of<double>()))
           return rollout_impl<double>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                      progress, progress_interval, block_steps, pd);
+                                      squared_inputs, progress, progress_interval, block_steps, pd);
         throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
       },
       py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
       py::arg("method") = "rk4", py::arg("record_every") = 0, py::arg("threads") = 0,
-      py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("progress") = py::none(),
-      py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0, py::arg("pd") = py::none(), R"doc(
+      py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("squared_inputs") = false,
+      py::arg("progress") = py::none(), py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0,
+      py::arg("pd") = py::none(), R"doc(
 Low-level batched rollout; use ``quadcopter.rollout``.
 
 Parameters
@@ -195,16 +192,18 @@ x0 : numpy.ndarray, float32 or float64, shape (N, 12)
 omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
 dt : float
 steps : int
-params : array (1, 13) or (N, 13) of float64 in the order of ``quadcopter.PARAM_FIELDS``, or None
+params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
 method : {'rk4', 'euler'}
 record_every : int, 0 = no recording
 threads : int, 0 = all cores
 gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
 x_ref : array (12,) or (N, 12) or None
+squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
 progress : callable(done, total) or None, called with the GIL held
 progress_interval : float, seconds between progress calls
 block_steps : int, steps per block (0 = automatic)
-pd : array (12,) or None, in-loop PD of Luukkonen eq. (23) in the order of ``quadcopter.PD_FIELDS``
+pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
+    drones' own params (default: the controller's)
 
 Returns
 -------

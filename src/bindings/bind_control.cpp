@@ -1,6 +1,7 @@
 // Controllers (Luukkonen 2011 sections 4-5, LQR), trajectory generation, allocation, the wind
 // field and the extra model types the scenarios need, and the scenario registry.
 #include "bind_model.hpp"
+#include "bind_params.hpp"
 
 namespace qcb {
 namespace {
@@ -22,33 +23,80 @@ class PyController : public Controller {
   bool is_stateless() const override { PYBIND11_OVERRIDE(bool, Controller, is_stateless, ); }
 };
 
-py::list saturation_names(unsigned s) {
+py::tuple saturation_names(unsigned s) {
   py::list l;
   if (s & quadcopter::kSaturatedThrust) l.append("thrust");
   if (s & quadcopter::kSaturatedRoll) l.append("roll");
   if (s & quadcopter::kSaturatedPitch) l.append("pitch");
   if (s & quadcopter::kSaturatedYaw) l.append("yaw");
-  return l;
+  return py::tuple(l);
 }
-py::dict allocation_dict(const quadcopter::Allocation& a) {
-  py::dict d;
-  d["omega"] = Input(a.omega);
-  d["thrust"] = a.thrust;
-  d["tau_B"] = Vec3(a.tau_B);
-  d["tilt_scale"] = a.tilt_scale;
-  d["yaw_scale"] = a.yaw_scale;
-  d["saturated"] = saturation_names(a.saturated);
-  return d;
+
+/// Allocation and ControllerCommand: typed, read-only results (numpy arrays are copies).
+void bind_results(py::module_& m) {
+  using quadcopter::Allocation;
+  py::class_<Allocation>(m, "Allocation", R"doc(
+Result of ``allocate`` (and of a controller's command): best feasible rotor speeds and what they deliver.
+
+Attributes
+----------
+omega : numpy.ndarray (4,)
+    Rotor speeds [rad/s] within [0, omega_max].
+thrust : float
+    Thrust delivered [N].
+tau_B : numpy.ndarray (3,)
+    Body torques delivered [N m].
+tilt_scale, yaw_scale : float
+    Fractions in [0, 1] of the requested roll/pitch and yaw torques delivered.
+saturated : tuple of str
+    The commands not met in full: "thrust", "roll", "pitch", "yaw".
+feasible : bool
+    No command saturated.
+)doc")
+      .def_property_readonly("omega", [](const Allocation& a) { return Input(a.omega); })
+      .def_property_readonly("thrust", [](const Allocation& a) { return a.thrust; })
+      .def_property_readonly("tau_B", [](const Allocation& a) { return Vec3(a.tau_B); })
+      .def_property_readonly("tilt_scale", [](const Allocation& a) { return a.tilt_scale; })
+      .def_property_readonly("yaw_scale", [](const Allocation& a) { return a.yaw_scale; })
+      .def_property_readonly("saturated", [](const Allocation& a) { return saturation_names(a.saturated); })
+      .def_property_readonly("feasible", &Allocation::feasible)
+      .def("__repr__", [](const Allocation& a) {
+        std::ostringstream os;
+        os << "Allocation(omega=[" << a.omega[0] << ", " << a.omega[1] << ", " << a.omega[2] << ", " << a.omega[3]
+           << "], thrust=" << a.thrust << ", saturated=" << std::string(py::repr(saturation_names(a.saturated)))
+           << ")";
+        return os.str();
+      });
+  using Cmd = quadcopter::InversionResult;
+  py::class_<Cmd>(m, "ControllerCommand", R"doc(
+A controller's full command at (t, x) (``controller.command(t, x)``).
+
+Attributes
+----------
+eta, eta_dot, eta_ddot : numpy.ndarray (3,)
+    Commanded (phi, theta, psi) [rad] and their rates [rad/s] and accelerations [rad/s^2].
+thrust : float
+    Requested thrust [N].
+tau_B : numpy.ndarray (3,)
+    Requested body torques [N m].
+allocation : Allocation
+    The rotor speeds realising it within the limits, and what they deliver.
+)doc")
+      .def_property_readonly("eta", [](const Cmd& r) { return Vec3(r.eta); })
+      .def_property_readonly("eta_dot", [](const Cmd& r) { return Vec3(r.eta_dot); })
+      .def_property_readonly("eta_ddot", [](const Cmd& r) { return Vec3(r.eta_ddot); })
+      .def_property_readonly("thrust", [](const Cmd& r) { return r.thrust; })
+      .def_property_readonly("tau_B", [](const Cmd& r) { return Vec3(r.tau_B); })
+      .def_property_readonly("allocation", [](const Cmd& r) { return r.allocation; })
+      .def("__repr__", [](const Cmd& r) {
+        std::ostringstream os;
+        os << "ControllerCommand(thrust=" << r.thrust << ", tau_B=[" << r.tau_B[0] << ", " << r.tau_B[1] << ", "
+           << r.tau_B[2] << "], saturated=" << std::string(py::repr(saturation_names(r.allocation.saturated)))
+           << ")";
+        return os.str();
+      });
 }
-py::dict command_dict(const quadcopter::InversionResult& r) {
-  py::dict d;
-  d["eta"] = Vec3(r.eta);
-  d["eta_dot"] = Vec3(r.eta_dot);
-  d["thrust"] = r.thrust;
-  d["tau_B"] = Vec3(r.tau_B);
-  d["allocation"] = allocation_dict(r.allocation);
-  return d;
-}
+
 py::dict flat_dict(const quadcopter::FlatOutput& f) {
   py::dict d;
   d["pos"] = Vec3(f.pos);
@@ -63,15 +111,17 @@ py::dict flat_dict(const quadcopter::FlatOutput& f) {
 template <class C>
 void def_compute(py::class_<C, Controller>& c) {
   c.def(
-      "command", [](const C& self, double t, const py::object& x) { return command_dict(self.command(t, to_state(x))); },
+      "command", [](const C& self, double t, const py::object& x) { return self.command(t, to_state(x)); },
       py::arg("t"), py::arg("x"),
-      "The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` "
-      "(rotor speeds, delivered thrust and torques, which commands ``saturated``).");
+      "The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, "
+      "``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands "
+      "``saturated``).");
 }
 
 }  // namespace
 
 void bind_control(py::module_& m) {
+  bind_results(m);
   py::class_<Controller, PyController>(m, "Controller", R"doc(
 Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
 
@@ -91,23 +141,50 @@ derive from it too and run entirely in C++ (the GIL is released).
       .def("is_stateless", &Controller::is_stateless,
            "True when compute depends only on (t, x), so that it may run with control='continuous'.");
 
-  py::class_<quadcopter::PdGains>(m, "PdGains", "Gains of eq. (23); Luukkonen's Table 2 by default.")
-      .def(py::init<>())
-      .def_readwrite("kz_p", &quadcopter::PdGains::kz_p)
-      .def_readwrite("kz_d", &quadcopter::PdGains::kz_d)
-      .def_readwrite("kphi_p", &quadcopter::PdGains::kphi_p)
-      .def_readwrite("kphi_d", &quadcopter::PdGains::kphi_d)
-      .def_readwrite("ktheta_p", &quadcopter::PdGains::ktheta_p)
-      .def_readwrite("ktheta_d", &quadcopter::PdGains::ktheta_d)
-      .def_readwrite("kpsi_p", &quadcopter::PdGains::kpsi_p)
-      .def_readwrite("kpsi_d", &quadcopter::PdGains::kpsi_d)
-      .def("__repr__", [](const quadcopter::PdGains& g) {
-        std::ostringstream os;
-        os << "PdGains(kz_p=" << g.kz_p << ", kz_d=" << g.kz_d << ", kphi_p=" << g.kphi_p << ", kphi_d=" << g.kphi_d
-           << ", ktheta_p=" << g.ktheta_p << ", ktheta_d=" << g.ktheta_d << ", kpsi_p=" << g.kpsi_p
-           << ", kpsi_d=" << g.kpsi_d << ")";
-        return os.str();
-      });
+  // PdGains from its field list (control/pd.hpp, for_each_gain): keywords, properties, repr, FIELDS.
+  using quadcopter::PdGains;
+  py::class_<PdGains> gains(m, "PdGains", "Gains of eq. (23); Luukkonen's Table 2 by default (keyword arguments).");
+  py::tuple gain_names(8);
+  int gi = 0;
+  quadcopter::for_each_gain([&](const char* name, double&) { gain_names[gi++] = name; }, PdGains{});
+  gains.attr("FIELDS") = gain_names;
+  gains.def(py::init([](const py::kwargs& kw) {
+                PdGains g;
+                std::size_t used = 0;
+                quadcopter::for_each_gain([&](const char* name, double& v) {
+                  if (kw.contains(name)) v = to_finite(kw[name].cast<double>(), name), ++used;
+                }, g);
+                if (used != kw.size())
+                  throw py::type_error("PdGains: unknown keyword; the gains are " + std::string(py::str(
+                                           py::module_::import("quadcopter._core").attr("PdGains").attr("FIELDS"))));
+                return g;
+              }),
+              "PdGains(**gains): any of FIELDS by keyword, the rest Table 2.");
+  quadcopter::for_each_gain([&](const char* name, double&) {
+    const std::string key = name;
+    gains.def_property(
+        name,
+        [key](const PdGains& g) {
+          double out = 0.0;
+          quadcopter::for_each_gain([&](const char* n, const double& v) { if (key == n) out = v; }, g);
+          return out;
+        },
+        [key](PdGains& g, double value) {
+          quadcopter::for_each_gain([&](const char* n, double& v) { if (key == n) v = to_finite(value, n); }, g);
+        });
+  }, PdGains{});
+  gains.def("__repr__", [](const PdGains& g) {
+    std::ostringstream os;
+    const char* sep = "PdGains(";
+    quadcopter::for_each_gain([&](const char* name, const double& v) { os << sep << name << "=" << v, sep = ", "; }, g);
+    os << ")";
+    return os.str();
+  });
+  gains.def("__eq__", [](const PdGains& a, const PdGains& b) {
+    bool same = true;
+    quadcopter::for_each_gain([&](const char*, const double& x, const double& y) { same = same && x == y; }, a, b);
+    return same;
+  }, py::arg("other"), py::is_operator());
 
   py::class_<quadcopter::PdController, Controller> pd(m, "PdController", R"doc(
 PD stabilisation of altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
@@ -129,6 +206,13 @@ eta_d : array_like (3,)
          }),
          py::arg("params") = Params{}, py::arg("gains") = quadcopter::PdGains{}, py::arg("z_d") = 0.0,
          py::arg("eta_d") = py::make_tuple(0.0, 0.0, 0.0));
+  pd.def_property_readonly(
+        "params", [](const quadcopter::PdController& c) { return frozen_params(c.params()); },
+        "The controller's Params (read-only).")
+      .def_property_readonly("gains", &quadcopter::PdController::gains, "Its PdGains.")
+      .def_property_readonly("z_d", &quadcopter::PdController::z_d, "Desired altitude [m].")
+      .def_property_readonly("eta_d", [](const quadcopter::PdController& c) { return Vec3(c.eta_d()); },
+                             "Desired (phi, theta, psi) [rad].");
   def_compute(pd);
 
   py::class_<JounceAxis>(m, "JounceAxis", R"doc(
@@ -249,7 +333,7 @@ the same one). Has memory: use it sampled (the default), and ``reset()`` before 
   m.def(
       "allocate",
       [](const Params& p, double thrust, const py::object& tau_B) {
-        return allocation_dict(quadcopter::allocate(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
+        return quadcopter::allocate(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B"));
       },
       py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
 Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
@@ -257,7 +341,7 @@ thrust clipped first, then roll/pitch scaled together, yaw scaled last (given up
 
 Returns
 -------
-dict
+Allocation
     ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
     ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
 )doc");
@@ -332,6 +416,24 @@ void bind_scenarios(py::module_& m) {
     specs.append(d);
   }
   m.attr("SCENARIO_SPECS") = py::tuple(specs);
+  m.def(
+      "_scenario_setup",
+      [](const std::string& name, const Params& p) {
+        const quadcopter::ScenarioSetup s = quadcopter::scenario_setup(name, p);
+        py::object model = std::visit([](const auto& mod) { return py::cast(mod); }, s.model);
+        py::object input = std::visit(
+            [](const auto& in) -> py::object {
+              using In = std::decay_t<decltype(in)>;
+              if constexpr (std::is_same_v<In, quadcopter::ConstantInput<Input>>)
+                return py::cast(Input(in.value));
+              else
+                return py::cast(in);
+            },
+            s.input);
+        return py::make_tuple(model, State(s.x0), input);
+      },
+      py::arg("name"), py::arg("params") = Params{},
+      "(model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.");
 }
 
 }  // namespace qcb

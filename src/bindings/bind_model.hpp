@@ -1,6 +1,7 @@
 #pragma once
 // The Python API every model shares, written once as templates: each bind_<area>.cpp calls
 // def_model_api on its class and def_model_functions once per model type.
+#include "bind_params.hpp"
 #include "common.hpp"
 
 namespace qcb {
@@ -11,8 +12,9 @@ void def_model_api(py::class_<Model>& c) {
   using MState = typename Model::State;
   if constexpr (kParamsConstructor) c.def(py::init<const Params&>(), py::arg("params") = Params{});
   c.def_property_readonly(
-          "params", [](const Model& self) { return self.params(); },
-          "The model's parameters (a copy: a model's parameters cannot change after construction).")
+          "params", [](const Model& self) { return frozen_params(self.params()); },
+          "The model's parameters, read-only (FrozenParams): a model's parameters cannot change after "
+          "construction; build a new model from ``params.replace(...)``.")
       .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })
       .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
       .def(

@@ -1,100 +1,150 @@
-#include "common.hpp"
+// quadcopter.Params: every part of the class (constructor keywords and defaults, properties,
+// docstring, repr, equality, pickling, FIELDS) is generated from the one field list,
+// quadcopter::for_each_param (include/quadcopter/params.hpp). A new field needs no change here.
+#include <array>
+#include <cstddef>
+#include <utility>
+
+#include "bind_params.hpp"
 
 namespace qcb {
+namespace {
 
-void bind_params(py::module_& m) {
+using quadcopter::kParamCount;
+using quadcopter::kParamInfos;
+using quadcopter::param_at;
+using quadcopter::ParamInfo;
+
+template <std::size_t>
+using Double = double;
+
+/// Params(*, m=..., g=..., ...): keyword-only, one keyword per field, validated.
+template <std::size_t... I>
+void def_init(py::class_<Params>& c, std::index_sequence<I...>) {
   const Params d;
-  py::class_<Params> c(m, "Params", R"doc(
-Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
-
-Parameters
-----------
-m : float
-    Mass [kg].
-g : float
-    Gravitational acceleration [m/s^2]; 0 turns gravity off.
-l : float
-    Arm length, rotor hub to centre of mass [m].
-k : float
-    Lift constant, f_i = k w_i^2 [N s^2/rad^2].
-b : float
-    Rotor drag-torque constant, tau_i = b w_i^2 [N m s^2/rad^2].
-I_M : float
-    Rotor moment of inertia about its axis [kg m^2]; 0 turns the gyroscopic term off.
-Ixx, Iyy, Izz : float
-    Principal moments of inertia of the body [kg m^2].
-Ax, Ay, Az : float
-    Linear drag coefficients along the world axes [kg/s], eq. (21).
-omega_max : float
-    Rotor speed limit [rad/s]; +inf (the default) means unbounded.
-
-Raises
-------
-ValueError
-    If a value is not physical (checked on construction and by ``validate()``).
-)doc");
-  c.def(py::init([](double m_, double g, double l, double k, double b, double I_M, double Ixx, double Iyy,
-                    double Izz, double Ax, double Ay, double Az, double omega_max) {
+  c.def(py::init([](Double<I>... v) {
           Params p;
-          p.m = m_; p.g = g; p.l = l; p.k = k; p.b = b; p.I_M = I_M;
-          p.Ixx = Ixx; p.Iyy = Iyy; p.Izz = Izz; p.Ax = Ax; p.Ay = Ay; p.Az = Az;
-          p.omega_max = omega_max;
+          ((param_at(p, I) = v), ...);
           p.validate();
           return p;
         }),
-        py::kw_only(), py::arg("m") = d.m, py::arg("g") = d.g, py::arg("l") = d.l, py::arg("k") = d.k,
-        py::arg("b") = d.b, py::arg("I_M") = d.I_M, py::arg("Ixx") = d.Ixx, py::arg("Iyy") = d.Iyy,
-        py::arg("Izz") = d.Izz, py::arg("Ax") = d.Ax, py::arg("Ay") = d.Ay, py::arg("Az") = d.Az,
-        py::arg("omega_max") = d.omega_max);
-  c.def_readwrite("m", &Params::m, "Mass [kg].")
-      .def_readwrite("g", &Params::g, "Gravitational acceleration [m/s^2].")
-      .def_readwrite("l", &Params::l, "Arm length [m].")
-      .def_readwrite("k", &Params::k, "Lift constant [N s^2/rad^2].")
-      .def_readwrite("b", &Params::b, "Rotor drag-torque constant [N m s^2/rad^2].")
-      .def_readwrite("I_M", &Params::I_M, "Rotor moment of inertia [kg m^2].")
-      .def_readwrite("Ixx", &Params::Ixx, "Body inertia about x_B [kg m^2].")
-      .def_readwrite("Iyy", &Params::Iyy, "Body inertia about y_B [kg m^2].")
-      .def_readwrite("Izz", &Params::Izz, "Body inertia about z_B [kg m^2].")
-      .def_readwrite("Ax", &Params::Ax, "Linear drag coefficient along x_W [kg/s].")
-      .def_readwrite("Ay", &Params::Ay, "Linear drag coefficient along y_W [kg/s].")
-      .def_readwrite("Az", &Params::Az, "Linear drag coefficient along z_W [kg/s].")
-      .def_readwrite("omega_max", &Params::omega_max, "Rotor speed limit [rad/s].")
-      .def("validate", &Params::validate, "Raise ValueError naming the first non-physical field.")
-      .def("to_dict", [](const Params& p) {
-        py::dict o;
-        o["m"] = p.m; o["g"] = p.g; o["l"] = p.l; o["k"] = p.k; o["b"] = p.b; o["I_M"] = p.I_M;
-        o["Ixx"] = p.Ixx; o["Iyy"] = p.Iyy; o["Izz"] = p.Izz; o["Ax"] = p.Ax; o["Ay"] = p.Ay;
-        o["Az"] = p.Az; o["omega_max"] = p.omega_max;
-        return o;
-      }, "All fields as a dict (name -> value in SI units).")
+        py::kw_only(), py::arg(kParamInfos[I].name) = param_at(d, I)...);
+}
+
+std::string class_doc() {
+  std::ostringstream os;
+  os << "Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.\n\n"
+        "Parameters\n----------\n";
+  for (const ParamInfo& f : kParamInfos) os << f.name << " : float\n    " << f.doc << " [" << f.unit << "]\n";
+  os << "\nAttributes\n----------\nFIELDS : tuple of str\n    The field names in order (the columns of a "
+        "parameter table).\n\nRaises\n------\nValueError\n    If a value is not physical (checked on "
+        "construction, on assignment of a field, and by ``validate()``).\n";
+  return os.str();
+}
+
+py::tuple values_of(const Params& p) {
+  py::tuple t(kParamCount);
+  for (std::size_t i = 0; i < kParamCount; ++i) t[i] = param_at(p, i);
+  return t;
+}
+
+}  // namespace
+
+py::object frozen_params(const Params& p) { return py::cast(FrozenParams{p}); }
+
+void bind_params(py::module_& m) {
+  static const std::string doc = class_doc();
+  py::class_<Params> c(m, "Params", doc.c_str());
+  def_init(c, std::make_index_sequence<kParamCount>{});
+  py::tuple names(kParamCount);
+  for (std::size_t i = 0; i < kParamCount; ++i) {
+    const ParamInfo& f = kParamInfos[i];
+    names[i] = f.name;
+    static std::array<std::string, kParamCount> docs;
+    docs[i] = std::string(f.doc) + " [" + f.unit + "]";
+    c.def_property(
+        f.name, [i](const Params& p) { return param_at(p, i); },
+        [i](Params& p, double v) {
+          quadcopter::check_param(kParamInfos[i], v);  // one field's rule; validate() checks the rest
+          param_at(p, i) = v;
+        },
+        docs[i].c_str());
+  }
+  c.attr("FIELDS") = names;
+  c.def("validate", &Params::validate, "Raise ValueError naming the first non-physical field.")
+      .def("values", &values_of, "The field values in the order of FIELDS (a row of a parameter table).")
+      .def(
+          "to_dict",
+          [](const Params& p) {
+            py::dict o;
+            for (std::size_t i = 0; i < kParamCount; ++i) o[kParamInfos[i].name] = param_at(p, i);
+            return o;
+          },
+          "All fields as a dict (name -> value in SI units); ``Params(**d)`` rebuilds it.")
       .def("__copy__", [](const Params& p) { return p; })
-      .def("__deepcopy__", [](const Params& p, py::dict) { return p; }, py::arg("memo"))
-      .def(py::pickle([](const Params& p) {
-             return py::make_tuple(p.m, p.g, p.l, p.k, p.b, p.I_M, p.Ixx, p.Iyy, p.Izz, p.Ax, p.Ay, p.Az,
-                                   p.omega_max);
-           },
-           [](const py::tuple& t) {
-             if (t.size() != 13) throw py::value_error("Params: bad pickle state");
-             Params p;
-             double* f[] = {&p.m, &p.g, &p.l, &p.k, &p.b, &p.I_M, &p.Ixx, &p.Iyy, &p.Izz,
-                            &p.Ax, &p.Ay, &p.Az, &p.omega_max};
-             for (int i = 0; i < 13; ++i) *f[i] = t[i].cast<double>();
-             p.validate();
-             return p;
-           }))
-      .def("__eq__", [](const Params& a, const Params& b) {
-        return a.m == b.m && a.g == b.g && a.l == b.l && a.k == b.k && a.b == b.b && a.I_M == b.I_M &&
-               a.Ixx == b.Ixx && a.Iyy == b.Iyy && a.Izz == b.Izz && a.Ax == b.Ax && a.Ay == b.Ay &&
-               a.Az == b.Az && a.omega_max == b.omega_max;
-      }, py::arg("other"))
+      .def("__deepcopy__", [](const Params& p, const py::dict&) { return p; }, py::arg("memo"))
+      .def(py::pickle([](const Params& p) { return values_of(p); },
+                      [](const py::tuple& t) {
+                        if (t.size() != kParamCount)
+                          throw py::value_error("Params: bad pickle state (" + std::to_string(t.size()) +
+                                                " values, expected " + std::to_string(kParamCount) + ")");
+                        Params p;
+                        for (std::size_t i = 0; i < kParamCount; ++i) param_at(p, i) = t[i].cast<double>();
+                        p.validate();
+                        return p;
+                      }))
+      .def("__eq__", [](const Params& a, const Params& b) { return a == b; }, py::arg("other"), py::is_operator())
+      .def(
+          "replace",
+          [](const Params& p, const py::kwargs& kw) {
+            Params out = p;
+            std::size_t used = 0;
+            for (std::size_t i = 0; i < kParamCount; ++i)
+              if (kw.contains(kParamInfos[i].name)) {
+                param_at(out, i) = kw[kParamInfos[i].name].cast<double>();
+                ++used;
+              }
+            if (used != kw.size())
+              throw py::type_error("Params.replace: unknown field; the fields are " +
+                                   std::string(py::str(py::type::of<Params>().attr("FIELDS"))));
+            out.validate();
+            return out;
+          },
+          "A new (editable) Params with the given fields changed, validated: ``model.params.replace(m=0.5)``.")
       .def("__repr__", [](const Params& p) {
         std::ostringstream os;
         os.precision(6);
-        os << "Params(m=" << p.m << ", g=" << p.g << ", l=" << p.l << ", k=" << p.k << ", b=" << p.b
-           << ", I_M=" << p.I_M << ", Ixx=" << p.Ixx << ", Iyy=" << p.Iyy << ", Izz=" << p.Izz
-           << ", Ax=" << p.Ax << ", Ay=" << p.Ay << ", Az=" << p.Az << ", omega_max=" << p.omega_max << ")";
+        os << "Params(";
+        for (std::size_t i = 0; i < kParamCount; ++i)
+          os << (i ? ", " : "") << kParamInfos[i].name << "=" << param_at(p, i);
+        os << ")";
         return os.str();
       });
+
+  // The Params a model, controller or scenario reports: read-only, so that
+  // `model.params.m = 0.5` raises instead of silently editing a copy.
+  py::class_<FrozenParams, Params> frozen(m, "FrozenParams", R"doc(
+Read-only Params, as reported by a model or controller (``model.params``): the parameters of an
+existing model cannot change. Assigning a field raises AttributeError; ``replace(**fields)`` gives
+an editable copy to build a new model from.
+)doc");
+  for (std::size_t i = 0; i < kParamCount; ++i)
+    frozen.def_property(
+        kParamInfos[i].name, [i](const FrozenParams& p) { return param_at(static_cast<const Params&>(p), i); },
+        [i](FrozenParams&, double) {
+          throw py::attribute_error(std::string("Params.") + kParamInfos[i].name +
+                                    " of a model or controller is read-only; build a new one from "
+                                    "params.replace(" + kParamInfos[i].name + "=...)");
+        });
+  frozen.def(py::pickle([](const FrozenParams& p) { return values_of(p); },
+                        [](const py::tuple& t) {
+                          if (t.size() != kParamCount) throw py::value_error("FrozenParams: bad pickle state");
+                          FrozenParams p;
+                          for (std::size_t i = 0; i < kParamCount; ++i)
+                            param_at(static_cast<Params&>(p), i) = t[i].cast<double>();
+                          p.validate();
+                          return p;
+                        }));
 }
 
 }  // namespace qcb

@@ -2,6 +2,7 @@
 does not matter, per-drone params/inputs and the in-loop LQR work, errors are clear."""
 import _thread
 import io
+import pickle
 import threading
 import time
 
@@ -29,6 +30,11 @@ def single(x0, omega, dt, steps, params=None, method="rk4"):
     return x
 
 
+def final_and_recorded(result):
+    assert isinstance(result, qc.RolloutResult) and result.ok
+    return result.final, result.recorded
+
+
 def rel(a, b):
     return np.max(np.abs(np.asarray(a, np.float64) - b)) / max(1.0, np.max(np.abs(b)))
 
@@ -36,7 +42,7 @@ def rel(a, b):
 @pytest.mark.parametrize("method", ["rk4", "euler"])
 def test_float64_equals_single_drone_engine(method):
     x0, omega = batch(13, seed=1)
-    final = qc.rollout(x0, omega, 1e-3, 200, method=method)
+    final = qc.rollout(x0, omega, 1e-3, 200, method=method).final
     assert final.shape == (13, 12) and final.dtype == np.float64
     for i in range(13):
         assert rel(final[i], single(x0[i], omega[i], 1e-3, 200, method=method)) <= 1e-12
@@ -44,7 +50,7 @@ def test_float64_equals_single_drone_engine(method):
 
 def test_float32_keeps_dtype_and_matches_to_1e5():
     x0, omega = batch(10, seed=2, dtype=np.float32)
-    final = qc.rollout(x0, omega, 1e-3, 200)
+    final = qc.rollout(x0, omega, 1e-3, 200).final
     assert final.dtype == np.float32
     for i in range(10):
         # the float64 single-drone engine: float32 rounding stays far below 1e-5 over 0.2 s
@@ -53,9 +59,9 @@ def test_float32_keeps_dtype_and_matches_to_1e5():
 
 def test_dtype_policy():
     x0, omega = batch(3)
-    assert qc.rollout(x0.astype(np.float16), omega, 1e-3, 2).dtype == np.float32
-    assert qc.rollout(np.zeros((3, 12), dtype=np.int64), omega, 1e-3, 2).dtype == np.float64
-    assert qc.rollout(x0.tolist(), omega.tolist(), 1e-3, 2).dtype == np.float64
+    assert qc.rollout(x0.astype(np.float16), omega, 1e-3, 2).final.dtype == np.float32
+    assert qc.rollout(np.zeros((3, 12), dtype=np.int64), omega, 1e-3, 2).final.dtype == np.float64
+    assert qc.rollout(x0.tolist(), omega.tolist(), 1e-3, 2).final.dtype == np.float64
     with pytest.raises(ValueError, match="float32 or float64"):
         qc.rollout(x0.astype(np.complex128), omega, 1e-3, 2)
     with pytest.raises(ValueError, match="float32 or float64"):
@@ -110,9 +116,9 @@ def test_shape_and_value_errors():
 
 def test_thread_count_and_block_size_do_not_change_results():
     x0, omega = batch(37, seed=3)
-    ref, ref_rec = qc.rollout(x0, omega, 1e-3, 150, threads=1, record_every=10)
+    ref, ref_rec = final_and_recorded(qc.rollout(x0, omega, 1e-3, 150, threads=1, record_every=10))
     for threads in (2, 3, 8):
-        out, rec = qc.rollout(x0, omega, 1e-3, 150, threads=threads, record_every=10)
+        out, rec = final_and_recorded(qc.rollout(x0, omega, 1e-3, 150, threads=threads, record_every=10))
         assert np.array_equal(out, ref) and np.array_equal(rec, ref_rec)
     out = qc._core._rollout(x0, omega, 1e-3, 150, threads=2, block_steps=7)[0]
     assert np.array_equal(out, ref)
@@ -120,12 +126,12 @@ def test_thread_count_and_block_size_do_not_change_results():
 
 def test_record_every():
     x0, omega = batch(5, seed=4)
-    final, rec = qc.rollout(x0, omega, 1e-3, 100, record_every=25)
+    final, rec = final_and_recorded(qc.rollout(x0, omega, 1e-3, 100, record_every=25))
     assert rec.shape == (5, 5, 12) and rec.dtype == np.float64
     assert np.array_equal(rec[0], x0)
     assert np.array_equal(rec[-1], final)
     assert rel(rec[2, 3], single(x0[3], omega[3], 1e-3, 50)) <= 1e-12
-    _, rec = qc.rollout(x0, omega, 1e-3, 10, record_every=3)
+    _, rec = final_and_recorded(qc.rollout(x0, omega, 1e-3, 10, record_every=3))
     assert rec.shape == (4, 5, 12)
 
 
@@ -133,24 +139,24 @@ def test_per_step_inputs_and_shared_omega():
     x0, _ = batch(6, seed=5)
     rng = np.random.default_rng(0)
     w = rng.uniform(590, 650, (40, 6, 4))
-    final = qc.rollout(x0, w, 2e-3, 40)
+    final = qc.rollout(x0, w, 2e-3, 40).final
     for i in range(6):
         assert rel(final[i], single(x0[i], w[:, i], 2e-3, 40)) <= 1e-12
-    shared = qc.rollout(x0, w[0, 0], 2e-3, 40)
-    assert np.array_equal(shared, qc.rollout(x0, np.tile(w[0, 0], (6, 1)), 2e-3, 40))
+    shared = qc.rollout(x0, w[0, 0], 2e-3, 40).final
+    assert np.array_equal(shared, qc.rollout(x0, np.tile(w[0, 0], (6, 1)), 2e-3, 40).final)
 
 
 def test_per_drone_params():
     x0, omega = batch(8, seed=6)
     masses = np.linspace(0.4, 0.6, 8)
     ixx = np.linspace(4e-3, 6e-3, 8)
-    out_map = qc.rollout(x0, omega, 1e-3, 100, params={"m": masses, "Ixx": ixx, "Az": 0.1})
+    out_map = qc.rollout(x0, omega, 1e-3, 100, params={"m": masses, "Ixx": ixx, "Az": 0.1}).final
     plist = [qc.Params(m=m, Ixx=i, Az=0.1) for m, i in zip(masses, ixx)]
-    out_list = qc.rollout(x0, omega, 1e-3, 100, params=plist)
+    out_list = qc.rollout(x0, omega, 1e-3, 100, params=plist).final
     assert np.array_equal(out_map, out_list)
     for i in range(8):
         assert rel(out_list[i], single(x0[i], omega[i], 1e-3, 100, params=plist[i])) <= 1e-12
-    shared = qc.rollout(x0, omega, 1e-3, 100, params=qc.Params(m=0.5))
+    shared = qc.rollout(x0, omega, 1e-3, 100, params=qc.Params(m=0.5)).final
     assert rel(shared[2], single(x0[2], omega[2], 1e-3, 100, params=qc.Params(m=0.5))) <= 1e-12
 
 
@@ -158,17 +164,17 @@ def test_in_loop_lqr_matches_simulate_with_the_controller():
     model = qc.NewtonEuler(qc.Params())
     ctrl, _, _ = qc.design_hover_lqr(model, np.eye(12), np.eye(4))
     x0, _ = batch(5, seed=7, spread=0.2)
-    final = qc.rollout(x0, None, 1e-3, 1000, controller=ctrl)
+    final = qc.rollout(x0, None, 1e-3, 1000, controller=ctrl).final
     for i in range(5):
         traj = qc.simulate(model, x0[i], ctrl, t_final=1.0, dt=1e-3, method="rk4")
         assert rel(final[i], traj.x[-1]) <= 1e-9
     # the gain as a plain array, and a per-drone reference
     x_ref = np.zeros((5, 12))
     x_ref[:, 2] = [1.0, -1.0, 1.0, -1.0, 1.0]
-    base = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K))
-    out = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K), x_ref=x_ref)
+    base = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K)).final
+    out = qc.rollout(x0, None, 1e-3, 2000, controller=np.asarray(ctrl.K), x_ref=x_ref).final
     assert np.all(np.sign(out[:, 2] - base[:, 2]) == x_ref[:, 2])  # each drone climbs towards its own z_ref
-    assert np.array_equal(out[2], qc.rollout(x0[2:3], None, 1e-3, 2000, controller=ctrl.K, x_ref=x_ref[2])[0])
+    assert np.array_equal(out[2], qc.rollout(x0[2:3], None, 1e-3, 2000, controller=ctrl.K, x_ref=x_ref[2]).final[0])
 
 
 def test_failures_mid_run_raise_rollout_error():
@@ -180,8 +186,11 @@ def test_failures_mid_run_raise_rollout_error():
     assert isinstance(err, RuntimeError)
     assert list(err.failed) == [4] and err.status[4] == 2 and 0 < err.fail_step[4] < 100
     assert np.all(np.isfinite(err.final[[0, 1, 2, 3, 5]]))
-    final = qc.rollout(x0, omega, 1e-3, 100, check=False)
-    assert final.shape == (6, 12)
+    res = qc.rollout(x0, omega, 1e-3, 100, check=False)
+    assert res.final.shape == (6, 12) and not res.ok and list(res.failed) == [4]
+    assert qc.STATUS_NAMES[int(res.status[4])].startswith("pitch") and res.message == str(err)
+    again = pickle.loads(pickle.dumps(err))  # process pools send it back (it once could not be unpickled)
+    assert type(again) is qc.RolloutError and str(again) == str(err) and list(again.failed) == [4]
 
 
 def test_progress_bar_and_callback(capsys):
@@ -239,11 +248,11 @@ def test_in_loop_pd_stabilises_luukkonens_case():
     x0 = np.zeros((4, 12))
     x0[:, 2] = 1.0
     x0[:, 6:9] = np.deg2rad(10.0)
-    out = qc.rollout(x0, None, 1e-3, 5000, controller="pd", params={"m": [0.45, 0.468, 0.5, 0.55]})
+    out = qc.rollout(x0, None, 1e-3, 5000, controller="pd", params={"m": [0.45, 0.468, 0.5, 0.55]}).final
     assert np.all(np.abs(out[:, 2]) < 0.1)
     assert np.all(np.abs(out[:, 6:9]) < 0.02)
     # a set point, float32 lanes
-    out = qc.rollout(x0.astype(np.float32), None, 1e-3, 8000, controller={"z_d": 0.5, "psi_d": 0.3})
+    out = qc.rollout(x0.astype(np.float32), None, 1e-3, 8000, controller={"z_d": 0.5, "psi_d": 0.3}).final
     assert out.dtype == np.float32
     assert np.all(np.abs(out[:, 2] - 0.5) < 0.05) and np.all(np.abs(out[:, 8] - 0.3) < 0.02)
     with pytest.raises(ValueError, match="omega and x_ref must be None"):
@@ -252,3 +261,52 @@ def test_in_loop_pd_stabilises_luukkonens_case():
         qc.rollout(x0, None, 1e-3, 10, controller={"kp": 1.0})
     with pytest.raises(ValueError, match="only named controller is 'pd'"):
         qc.rollout(x0, None, 1e-3, 10, controller="lqr")
+
+
+@pytest.mark.parametrize("omega_max", [np.inf, 640.0])
+def test_in_loop_pd_equals_pd_controller_in_simulate(omega_max):
+    # Issue 10's reproducer: with omega_max = 640 rad/s the batch once clamped each rotor while
+    # PdController allocates by priority (thrust, then roll/pitch, then yaw): 8.6 m apart at 3 s.
+    p = qc.Params(omega_max=omega_max)
+    x0 = np.zeros(12)
+    x0[2] = 5.0
+    x0[6:9] = np.radians([40, -35, 60])
+    pd = qc.PdController(p)
+    traj = qc.simulate(qc.NewtonEuler(p), x0, pd, t_final=3.0, dt=1e-3, method="rk4")
+    assert len(traj.t) == 3001
+    saturated = sum(bool(pd.command(t, x).allocation.saturated) for t, x in zip(traj.t, traj.x))
+    assert (saturated > 100) == np.isfinite(omega_max)  # the limited case saturates for a while
+    for controller in (pd, "pd"):
+        params = None if controller is pd else p  # a PdController brings its own Params
+        b = qc.rollout(x0[None, :], None, 1e-3, 3000, controller=controller, params=params).final[0]
+        assert rel(b, traj.x[-1]) <= 1e-9, (controller, b - traj.x[-1])
+
+
+@pytest.mark.parametrize("squared_inputs", [False, True])
+def test_in_loop_lqr_equals_lqr_controller_under_saturation(squared_inputs):
+    p = qc.Params(omega_max=700.0)
+    model = qc.NewtonEuler(p)
+    Q = np.diag([10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1.0])
+    r = 1e-4 / (2 * qc.hover_speed(p)) ** 2 if squared_inputs else 1e-4  # the same weight per rotor
+    ctrl, _, _ = qc.design_hover_lqr(model, Q, r * np.eye(4), squared_inputs=squared_inputs,
+                                     position=[0.5, -0.5, 1.0])
+    x0, _ = batch(4, seed=3, spread=0.3)
+    final = qc.rollout(x0, None, 1e-3, 2000, controller=ctrl, params=p).final
+    clipped = 0
+    for i in range(len(x0)):
+        traj = qc.simulate(model, x0[i], ctrl, t_final=2.0, dt=1e-3, method="rk4")
+        assert rel(final[i], traj.x[-1]) <= 1e-9
+        clipped += sum(np.any((ctrl(0.0, x) == 0) | (ctrl(0.0, x) == 700.0)) for x in traj.x)
+    assert clipped > 50  # the comparison covers clipped commands
+
+
+def test_controller_types_are_checked():
+    x0 = np.zeros((2, 12))
+    with pytest.raises(ValueError, match="controller must be"):
+        qc.rollout(x0, None, 1e-3, 10, controller=object())
+    with pytest.raises(ValueError, match="finite"):
+        qc.PdController(gains=qc.PdGains(kz_p=1.0), z_d=float("nan"))
+    assert qc.PdGains(kz_p=2.0).kz_p == 2.0 and qc.PdGains().kz_d == 2.5
+    assert qc.PD_FIELDS[:8] == qc.PdGains.FIELDS
+    with pytest.raises(TypeError, match="unknown keyword"):
+        qc.PdGains(kp=1.0)

@@ -1,14 +1,77 @@
 """Controllers, allocation, trajectory generation and the papers' closed-loop scenarios (Python side)."""
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import quadcopter as qc
-from quadcopter.__main__ import CLAIMS
+from quadcopter.claims import NAMES, Claim, measure
+
+ERRATA = (Path(__file__).resolve().parents[2] / "docs" / "errata.md").read_text()
 
 
 @pytest.fixture(scope="module")
 def params():
     return qc.Params()
+
+
+def _interp(traj, t, i):
+    """State component i at time t, interpolated (independently of the claims module's sampling)."""
+    return float(np.interp(t, traj.t, traj.x[:, i]))
+
+
+def _check_open_loop(traj, _ctrl, rows):
+    climb = _interp(traj, 0.5, 2) - traj.x[0, 2]
+    assert abs(climb - 0.1) < 0.01, climb  # Luukkonen section 3: "about 0.1 m"
+    assert rows["climb in the first 0.5 s"].value == pytest.approx(climb, abs=1e-6)
+    roll = np.degrees(_interp(traj, 1.0, 6) - _interp(traj, 0.5, 6))
+    assert abs(roll - 25.0) < 2.0, roll  # "about 25 deg"
+    assert rows["roll increase during the roll phase (0.5-1.0 s)"].value == pytest.approx(roll, abs=1e-3)
+
+
+def _check_pd(traj, _ctrl, rows):
+    z5, x_end = _interp(traj, 5.0, 2), traj.x[-1, 0]
+    assert abs(z5) < 0.1, z5  # Luukkonen section 4: altitude settled after 5 s, from z = 1 m
+    assert x_end > 1.0, x_end  # "over 1 m" of x drift before hovering
+    assert rows["altitude settled after 5 s (from z = 1 m)"].value == pytest.approx(z5, abs=1e-6)
+    assert rows["x drift before hovering"].value == x_end
+
+
+def _check_feedforward(traj, _ctrl, rows):
+    plan = qc.luukkonen_feedforward_plan()
+    err = max(np.linalg.norm(x[:3] - plan.at(t)["pos"]) for t, x in zip(traj.t, traj.x))
+    assert err < 1e-4, err  # Luukkonen section 5.1: the simulated x equals the planned x
+    assert rows["simulated x equals the planned x"].value == err
+
+
+def _check_tp_uncontrolled(traj, _ctrl, rows):
+    moved = np.max(np.abs(traj.x - traj.x[0]))
+    assert moved < 1e-9, moved  # erratum TP10: X0 is an equilibrium, nothing moves (the paper: "grows")
+    assert rows["position grows without bound"].value == moved
+
+
+def _check_tp_lqr(traj, _ctrl, rows):
+    r6 = np.linalg.norm([_interp(traj, 6.0, i) for i in range(3)])
+    assert r6 < 5e-3, r6  # Tang & Phelps section 3.2.2: back over the origin after 6 s, within 5 mm
+    assert rows["back over the origin after 6 s"].value == pytest.approx(r6, abs=1e-6)
+
+
+def _check_checkpoints(traj, ctrl, rows):
+    dest = qc.luukkonen_checkpoints()[-1]
+    i = int(np.searchsorted(traj.t, ctrl.arrival_time - 1e-9))
+    assert ctrl.reached and np.linalg.norm(traj.x[i, :3] - dest) < 0.25  # Fig. 14: reaches the destination
+
+
+NUMBERS = {"luukkonen-open-loop": _check_open_loop, "luukkonen-pd": _check_pd,
+           "luukkonen-feedforward": _check_feedforward, "luukkonen-checkpoints": _check_checkpoints,
+           "tang-phelps-uncontrolled": _check_tp_uncontrolled, "tang-phelps-lqr": _check_tp_lqr}
+
+
+def test_every_scenario_has_claims():
+    assert set(NAMES) == set(qc.scenarios.names())
+    with pytest.raises(ValueError, match="no claims"):
+        measure("nope", None)
 
 
 @pytest.mark.parametrize("name", qc.scenarios.names())
@@ -17,13 +80,38 @@ def test_every_scenario_reproduces_its_paper_claims(name):
     ctrl = sc.make_input()
     traj = qc.simulate(sc.model, sc.x0, ctrl, t_final=sc.t_final, dt=sc.dt, method=sc.method,
                        record_every=sc.record_every, control=sc.control)
-    rows = CLAIMS[name](traj, ctrl)
-    assert rows
-    for claim, paper, engine, verdict in rows:
-        if name == "tang-phelps-uncontrolled":  # the paper's claim cannot hold (erratum TP10)
-            assert verdict.startswith("no (X0 is an equilibrium")
-        else:
-            assert verdict in ("yes", "-"), (claim, paper, engine)
+    rows = measure(name, traj, ctrl)
+    assert rows and all(isinstance(c, Claim) for c in rows)
+    assert len({c.claim for c in rows}) == len(rows)
+    for c in rows:
+        if c.informational:
+            assert c.value is None and c.erratum is None, c
+        elif c.erratum is None:
+            assert c.holds is True, c
+        else:  # the paper's claim is known not to hold: it must not, and the erratum must exist
+            assert c.holds is False, c
+            assert re.search(rf"^### .*\b{re.escape(c.erratum)}\b", ERRATA, re.MULTILINE), c.erratum
+    assert [c.erratum for c in rows if c.erratum] == (["TP10"] if name == "tang-phelps-uncontrolled" else [])
+    if name in NUMBERS:  # the key numbers, from the trajectory itself
+        NUMBERS[name](traj, ctrl, {c.claim: c for c in rows})
+
+
+def test_claim_verdict_strings():
+    assert Claim("c", "p", "e", 1.0, True).verdict == "yes"
+    assert Claim("c", "p", "e", 1.0, False).verdict == "no"
+    assert Claim("c", "p", "e", 1.0, False, why_not="too slow").verdict == "no (too slow)"
+    no_tp10 = Claim("c", "p", "e", 0.0, False, why_not="X0 is an equilibrium", erratum="TP10")
+    assert no_tp10.verdict == "no (X0 is an equilibrium: erratum TP10)"
+    assert Claim("c", "p", "e", 0.0, False, erratum="TP10").verdict == "no (erratum TP10)"
+    assert Claim("c", "p", "e", 0.0, True, erratum="TP10").verdict == "yes"
+    assert Claim("c", "-", "x = 1 m", None, None).verdict == "-"
+    c = Claim("c", "p", "e", np.float64(2.0), np.bool_(True))
+    assert c.holds is True and type(c.value) is float
+    assert Claim("c", "p", "e", (np.float64(1.0), 2), True).value == (1.0, 2.0)
+    with pytest.raises(ValueError, match="both None"):
+        Claim("c", "p", "e", None, True)
+    with pytest.raises(AttributeError):
+        c.holds = False  # frozen
 
 
 @pytest.mark.parametrize("name", qc.scenarios.names())
@@ -46,7 +134,7 @@ def _pd_in_python(p):
         tau = np.array([(g.kphi_d * -eta_dot[0] + g.kphi_p * -eta[0]) * p.Ixx,
                         (g.ktheta_d * -eta_dot[1] + g.ktheta_p * -eta[1]) * p.Iyy,
                         (g.kpsi_d * -eta_dot[2] + g.kpsi_p * np.remainder(-eta[2] + np.pi, 2 * np.pi) - g.kpsi_p * np.pi) * p.Izz])
-        return qc.allocate(p, T, tau)["omega"]
+        return qc.allocate(p, T, tau).omega
 
     return law
 
@@ -111,15 +199,15 @@ def test_allocation_bounds_and_yaw_first():
     p = qc.Params(omega_max=800.0)
     T = p.m * p.g
     ok = qc.allocate(p, T, [0.02, -0.03, 0.004])
-    assert ok["saturated"] == []
-    w = qc.rotor_wrench(p, ok["omega"])
+    assert ok.saturated == () and ok.feasible
+    w = qc.rotor_wrench(p, ok.omega)
     np.testing.assert_allclose(w[0], T, rtol=1e-13)
     yaw = qc.allocate(p, T, [0.01, 0.01, 0.5])
-    assert yaw["saturated"] == ["yaw"] and 0 < yaw["yaw_scale"] < 1 and yaw["tilt_scale"] == 1.0
+    assert yaw.saturated == ("yaw",) and 0 < yaw.yaw_scale < 1 and yaw.tilt_scale == 1.0
     rng = np.random.default_rng(5)
     for _ in range(300):
         a = qc.allocate(p, T * (1 + 2 * rng.uniform(-1, 1)), rng.uniform(-0.5, 0.5, 3))
-        assert np.all(a["omega"] >= 0) and np.all(a["omega"] <= 800.0 * (1 + 1e-12))
+        assert np.all(a.omega >= 0) and np.all(a.omega <= 800.0 * (1 + 1e-12))
     with pytest.raises(ValueError, match="shape"):
         qc.allocate(p, T, [0.0, 0.0])
     with pytest.raises(ValueError, match="finite"):
@@ -139,7 +227,11 @@ def test_jounce_plan_and_inversion(params):
     f = T * qc.rotation_WB([phi, theta, 0.4])[:, 2]
     np.testing.assert_allclose(f, params.m * np.array([1.0, -0.5, 0.3 + params.g]), atol=1e-12)
     cmd = qc.FeedforwardController(params, plan).command(1.0, np.zeros(12))
-    assert set(cmd) == {"eta", "eta_dot", "thrust", "tau_B", "allocation"}
+    assert isinstance(cmd, qc.ControllerCommand) and isinstance(cmd.allocation, qc.Allocation)
+    assert cmd.eta.shape == cmd.eta_dot.shape == cmd.eta_ddot.shape == cmd.tau_B.shape == (3,)
+    assert cmd.allocation.feasible and cmd.allocation.omega.shape == (4,)
+    with pytest.raises(AttributeError):
+        cmd.thrust = 1.0  # results are read-only
 
 
 def test_checkpoint_flight_is_seeded_and_reproducible(params):

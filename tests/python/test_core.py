@@ -45,16 +45,49 @@ def test_params_defaults_kwargs_and_validation():
         qc.Params(Izz=1.0)
     with pytest.raises(TypeError):
         qc.Params(0.5)  # keyword-only, so a positional value cannot land in the wrong field
-    p.Ixx = float("nan")
     with pytest.raises(ValueError, match="Ixx"):
+        p.Ixx = float("nan")  # each field's own rule is checked on assignment ...
+    assert p.Ixx == 4.856e-3  # ... and the value is kept
+    p.Izz = 1.0  # ... while the rules between fields are checked by validate() and at every use
+    with pytest.raises(ValueError, match="triangle"):
         p.validate()
-    with pytest.raises(ValueError, match="Ixx"):
+    with pytest.raises(ValueError, match="triangle"):
         qc.NewtonEuler(p)
     r = qc.Params(b=2e-7)
     assert pickle.loads(pickle.dumps(r)) == r
     assert copy.deepcopy(r) == r and copy.deepcopy(r) is not r
     assert r.to_dict()["b"] == 2e-7
     assert "Params(m=0.468" in repr(qc.Params())
+    assert r != qc.Params() and (r == 3) is False
+
+
+def test_params_field_table_drives_everything():
+    fields = qc.Params.FIELDS
+    assert fields == qc.PARAM_FIELDS and len(fields) == 13 and fields[0] == "m" and fields[-1] == "omega_max"
+    # every field differs from its default, so a field the list forgot would show
+    values = {f: 1.25 * v if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
+    values["Izz"] = values["Ixx"]  # keep the triangle inequality
+    p = qc.Params(**values)
+    assert p.values() == tuple(values[f] for f in fields)
+    assert p.to_dict() == values and qc.Params(**p.to_dict()) == p
+    assert pickle.loads(pickle.dumps(p)) == p and copy.copy(p) == p
+    text = repr(p)
+    assert all(f"{f}=" in text for f in fields)
+    for f in fields:  # equality sees every field
+        assert p.replace(**{f: values[f] * 1.5}) != p
+    with pytest.raises(TypeError, match="unknown field"):
+        p.replace(mass=1.0)
+    with pytest.raises(ValueError, match="m \\[kg\\]"):
+        p.replace(m=-1.0)
+    # the batch parameter table has the same columns
+    x0 = np.zeros((2, 12))
+    x0[:, 2] = 1.0
+    omega = np.full((2, 4), qc.hover_speed(p))
+    a = qc.rollout(x0, omega, 1e-3, 50, params=np.array([p.values(), p.values()])).final
+    b = qc.rollout(x0, omega, 1e-3, 50, params=p).final
+    assert np.array_equal(a, b)
+    with pytest.raises(ValueError, match=r"\(N, 13\)"):
+        qc.rollout(x0, omega, 1e-3, 50, params=np.ones((2, 12)))
 
 
 def test_derivative_matches_independent_numpy_model(model, generic_state):
@@ -167,17 +200,21 @@ def test_linearize_matches_central_differences(model, generic_state):
         model.linearize(generic_state, [0.0, 600, 600, 600], squared_inputs=True)
 
 
-def test_model_params_is_a_copy_and_complex_input_is_refused(model):
-    model.params.m = -1.0  # changes a copy, not the model
-    assert model.params.m == 0.468
+def test_model_params_is_read_only_and_complex_input_is_refused(model):
+    with pytest.raises(AttributeError, match="read-only"):
+        model.params.m = 0.5  # a model's parameters cannot change (this once edited a copy silently)
+    assert model.params.m == 0.468 and isinstance(model.params, qc.Params)
+    heavier = qc.NewtonEuler(model.params.replace(m=0.5))
+    assert heavier.params.m == 0.5 and model.params.m == 0.468
+    assert pickle.loads(pickle.dumps(model.params)) == model.params
     np.testing.assert_allclose(model.derivative(np.zeros(12), model.hover_input()), 0.0, atol=1e-13)
     with pytest.raises(ValueError, match="real numeric array"):
         model.derivative(np.zeros(12, dtype=complex), model.hover_input())
     with pytest.raises(ValueError, match="real numeric array"):
         qc.stability(1j * np.eye(2))
     p = qc.Params()
-    p.k = 0.0
-    with pytest.raises(ValueError, match="k \\["):
+    p.Izz = 1.0
+    with pytest.raises(ValueError, match="triangle"):
         qc.rotor_wrench(p, [600.0] * 4)
     with pytest.raises(ValueError, match="psi"):
         model.hover_state([0, 0, 0], float("nan"))

@@ -1,0 +1,276 @@
+#pragma once
+// The variable-step loop of simulate() (Method::rk45 and the CVODE methods), written once for
+// every stepper (sim/stepper.hpp): the output grid (or one sample per step, or t_eval), the
+// zero-order-hold update times (UpdateClock: multiples of control_dt and the input's
+// breakpoints), where the solver stops and, if the sample changed, restarts, and the events
+// (EventSet), bracketed on the dense output or found by the solver.
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../integrate/rk45.hpp"
+#include "../scalar.hpp"
+#include "../state.hpp"
+#include "checks.hpp"
+#include "input.hpp"
+#include "options.hpp"
+#include "stepper.hpp"
+#include "trajectory.hpp"
+
+namespace quadcopter {
+namespace detail {
+
+/// The update times of the zero-order hold after t: multiples of `period` and the breakpoints.
+class UpdateClock {
+ public:
+  UpdateClock(double period, std::vector<double> breakpoints, double t_final)
+      : period_(period), bps_(std::move(breakpoints)), t_final_(t_final) {
+    std::sort(bps_.begin(), bps_.end());
+  }
+  /// The first update time > t (merging times within 64 eps of t), or t_final.
+  double next_after(double t) {
+    const double eps = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+    double next = t_final_;
+    if (period_ > 0.0 && std::isfinite(period_)) {
+      while (static_cast<double>(k_) * period_ <= t + eps) ++k_;
+      next = std::min(next, static_cast<double>(k_) * period_);
+    }
+    while (ib_ < bps_.size() && bps_[ib_] <= t + eps) ++ib_;
+    if (ib_ < bps_.size()) next = std::min(next, bps_[ib_]);
+    return next;
+  }
+
+ private:
+  double period_;
+  std::vector<double> bps_;
+  double t_final_;
+  long k_ = 1;
+  std::size_t ib_ = 0;
+};
+
+/// Evaluates the events (g as double) and counts the evaluations; also CVODE's root function.
+template <class Model>
+struct EventSet {
+  const std::vector<Event>* events = nullptr;
+  long evals = 0;
+  int size() const noexcept { return static_cast<int>(events->size()); }
+  template <class X>
+  double eval(int i, double t, const X& x) {
+    ++evals;
+    const StateVector<double> xd = x.template cast<double>();
+    return (*events)[static_cast<std::size_t>(i)].g(t, xd);
+  }
+  static int all(void* ctx, double t, const StateVector<double>& x, double* g) {
+    auto* self = static_cast<EventSet*>(ctx);
+    for (int i = 0; i < self->size(); ++i) g[i] = self->eval(i, t, x);
+    return 0;
+  }
+};
+
+/// The variable-step loop, shared by RK45 and CVODE.
+template <class Model, class InputFn, class Stepper>
+Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typename Model::State& x0, InputFn& input,
+                                                const SimulateOptions& opt, Stepper& st, EventSet<Model>& ev) {
+  using Scalar = typename Model::Scalar;
+  using State = typename Model::State;
+  using Input = typename Model::Input;
+  const double t_final = opt.t_final;
+  const double wmax = value_of(model.params().omega_max);
+
+  // Output times (grid mode) or one sample per accepted step (natural mode).
+  std::vector<double> out;
+  const bool natural = opt.t_eval.empty() && opt.dt == 0.0;
+  if (!opt.t_eval.empty()) {
+    out = opt.t_eval;
+  } else if (!natural) {
+    const long n_steps = fixed_step_count(t_final, opt.dt);
+    out.reserve(static_cast<std::size_t>(n_steps / opt.record_every + 2));
+    for (long k = 0; k < n_steps; k += opt.record_every) out.push_back(static_cast<double>(k) * opt.dt);
+    out.push_back(t_final);
+  }
+  std::size_t io = 0;
+
+  // Zero-order-hold update times.
+  double period = opt.control_dt;
+  std::vector<double> bps;
+  if constexpr (has_input_breakpoints_v<InputFn>) {
+    for (const auto& b : input_breakpoints(input)) {
+      const double tb = static_cast<double>(value_of(b));
+      if (tb > 0.0 && tb < t_final) bps.push_back(tb);
+    }
+  } else {
+    if (period == 0.0) period = opt.dt;
+    if (period == 0.0)
+      throw std::invalid_argument(
+          "simulate: an input without breakpoints (a feedback law) needs a sampling period with a variable-step "
+          "method: set control_dt > 0 or dt > 0 (control_dt = inf holds the first sample; wrap a constant in "
+          "ConstantInput)");
+  }
+  UpdateClock clock(period, std::move(bps), t_final);
+
+  Trajectory<Scalar> tr;
+  Recorder<Scalar> rec(tr, natural ? 64 : static_cast<long>(out.size()) + 2);
+  const int n_events = ev.size();
+  std::vector<double> g_prev(static_cast<std::size_t>(n_events)), g_new(static_cast<std::size_t>(n_events));
+  struct Pending {
+    int index;
+    double t;
+    int direction;
+  };
+  std::vector<Pending> hits;
+  hits.reserve(static_cast<std::size_t>(n_events));
+  std::vector<int> found(static_cast<std::size_t>(n_events));
+
+  double t = 0.0;
+  State x = x0;
+  long natural_count = 0;
+  auto finish = [&](Status s, std::string msg) {
+    st.fill(tr.stats);
+    tr.stats.root_evals = ev.evals;
+    tr.steps = tr.stats.steps;
+    return std::move(rec.finish(s, std::move(msg)));
+  };
+  // Grid samples up to time `upto` (inclusive or not) within the step just taken.
+  auto emit_outputs = [&](double upto, bool inclusive, const Input& u) {
+    while (io < out.size() && (out[io] < upto || (inclusive && out[io] == upto))) {
+      const double to = out[io++];
+      if (to == st.t()) rec.push(to, st.x(), u);
+      else rec.push(to, st.dense(to), u);
+    }
+  };
+
+  // Grid samples at the current time (within 64 eps: a grid time that rounding put a hair after
+  // an update time is that update time), taken from the current state.
+  auto emit_due = [&](const Input& u) {
+    const double eps = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
+    while (io < out.size() && out[io] <= t + eps) rec.push(out[io++], x, u);
+  };
+
+  Input u = input(Scalar(0), x);
+  tr.stats.input_updates = 1;
+  if (std::string msg = infeasible_message(u, wmax, 0.0); !msg.empty()) {
+    rec.push(0.0, x, u);
+    return finish(Status::infeasible_input, std::move(msg));
+  }
+  if (Advance a = st.start(0.0, x, u); a.kind == Advance::failed) {
+    rec.push(0.0, x, u);
+    return finish(a.status, std::move(a.message));
+  }
+  if (natural) rec.push(0.0, x, u);
+  emit_due(u);
+  for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
+
+  double t_stop = t_final > 0.0 ? clock.next_after(0.0) : 0.0;
+  while (t < t_final) {
+    const long budget = opt.max_steps - st.steps();
+    if (budget <= 0) {
+      if (rec.last_t() != t) rec.push(t, x, u);
+      std::ostringstream os;
+      os << "simulate: too much work" << st.too_much_work_tag() << ": max_steps = " << opt.max_steps
+         << " steps taken, stopped at t = " << t << " s of t_final = " << t_final << " s";
+      return finish(Status::too_much_work, os.str());
+    }
+    const double t_target = natural ? std::numeric_limits<double>::infinity()
+                                    : std::min(io < out.size() ? out[io] : t_final, t_stop);
+    const double measure_before = Model::singularity_measure(x);
+    Advance a = st.advance(t_target, t_stop, budget);
+    if (a.kind == Advance::failed) {
+      emit_outputs(st.t(), false, u);
+      if (rec.last_t() != st.t()) rec.push(st.t(), st.x(), u);
+      return finish(a.status, std::move(a.message));
+    }
+    const double t_new = st.t();
+    const State& x_new = st.x();
+    if (const Status s = check_state<Model>(x_new, measure_before); s != Status::success) {
+      emit_outputs(t_new, false, u);
+      rec.push(t_new, x_new, u);
+      return finish(s, state_message<Model>(s, t_new));
+    }
+
+    // Events in (t, t_new].
+    if (n_events > 0) {
+      hits.clear();
+      if constexpr (Stepper::kNativeRoots) {
+        if (a.kind == Advance::root) {
+          st.roots_found(found.data());
+          for (int i = 0; i < n_events; ++i)
+            if (found[static_cast<std::size_t>(i)] != 0) hits.push_back({i, t_new, found[static_cast<std::size_t>(i)]});
+        }
+      } else {
+        const double t0 = st.t_prev();
+        const double tol = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t_new));
+        for (int i = 0; i < n_events; ++i) {
+          const std::size_t k = static_cast<std::size_t>(i);
+          g_new[k] = ev.eval(i, t_new, x_new);
+          const double ga = g_prev[k], gb = g_new[k];
+          const int dir = (*ev.events)[k].direction;
+          const bool rising = ga < 0.0 && gb >= 0.0, falling = ga > 0.0 && gb <= 0.0;
+          if ((rising && dir >= 0) || (falling && dir <= 0)) {
+            const double tr_ = find_root([&](double tt) { return ev.eval(i, tt, st.dense(tt)); }, t0, t_new, ga, gb, tol);
+            hits.push_back({i, tr_, rising ? 1 : -1});
+          }
+          g_prev[k] = gb;
+        }
+        std::sort(hits.begin(), hits.end(), [](const Pending& p, const Pending& q) { return p.t < q.t; });
+      }
+      for (const Pending& h : hits) {
+        const Event& e = (*ev.events)[static_cast<std::size_t>(h.index)];
+        EventHit hit;
+        hit.index = h.index;
+        hit.name = e.name;
+        hit.t = h.t;
+        hit.direction = h.direction;
+        const State xh = h.t == t_new ? x_new : st.dense(h.t);
+        for (int j = 0; j < kStateSize; ++j) hit.x[j] = value_of(xh[j]);
+        tr.events.push_back(std::move(hit));
+        if (e.terminal) {
+          emit_outputs(h.t, true, u);
+          if (rec.last_t() != h.t) rec.push(h.t, xh, u);
+          std::ostringstream os;
+          os << "stopped at event '" << e.name << "' at t = " << h.t << " s";
+          return finish(Status::event, os.str());
+        }
+      }
+    }
+
+    // Samples in (t, t_new]; one exactly at an update time waits for the new input.
+    const bool at_update = t_new >= t_stop && t_stop < t_final;
+    emit_outputs(t_new, !at_update, u);
+    const bool keep_step =
+        natural && a.kind != Advance::root && (++natural_count % opt.record_every == 0 || t_new >= t_final);
+    if (keep_step && !at_update) rec.push(t_new, x_new, u);
+    t = t_new;
+    x = x_new;
+
+    if (at_update) {  // zero-order-hold update
+      const Input u_new = input(Scalar(t), x);
+      ++tr.stats.input_updates;
+      if (std::string msg = infeasible_message(u_new, wmax, t); !msg.empty()) {
+        rec.push(t, x, u_new);
+        return finish(Status::infeasible_input, std::move(msg));
+      }
+      if (u_new != u) {
+        u = u_new;
+        if (Advance r = st.restart(t, x, u); r.kind == Advance::failed) {
+          rec.push(t, x, u);
+          return finish(r.status, std::move(r.message));
+        }
+      }
+      if (keep_step) rec.push(t, x, u);
+      t_stop = clock.next_after(t);
+      emit_due(u);
+    }
+  }
+  if (natural && rec.last_t() != t) rec.push(t, x, u);
+  emit_outputs(t_final, true, u);
+  return finish(Status::success, "");
+}
+
+}  // namespace detail
+}  // namespace quadcopter

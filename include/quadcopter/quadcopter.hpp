@@ -6,6 +6,7 @@
 #include "state.hpp"
 #include "rotation.hpp"
 #include "rotors.hpp"
+#include "models/concept.hpp"
 #include "models/newton_euler.hpp"
 #include "models/euler_lagrange.hpp"
 #include "models/tang_phelps.hpp"

@@ -1,14 +1,17 @@
 #pragma once
 // Exact Jacobians of any model by forward-mode automatic differentiation of its own templated
 // derivative (Eigen's AutoDiffScalar with a fixed-size derivative vector: no heap allocation).
-// A model qualifies if it has Scalar, State, Input, kStates, kInputs, derivative(x, u) and
-// cast<T>() returning the same model in scalar T.
+// A model qualifies if it is a model (models/concept.hpp) whose cast<T>() returns the same model
+// in scalar T (is_differentiable_v).
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
+
+#include "../models/concept.hpp"
 
 namespace quadcopter {
 
@@ -19,7 +22,7 @@ struct Linearization {
 };
 
 /// A = df/dx (N x N) at (x, u); used for CVODE's Newton matrix.
-template <class Model>
+template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model& model,
                                                                      const typename Model::State& x,
                                                                      const typename Model::Input& u) {
@@ -37,7 +40,7 @@ Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model
 }
 
 /// A = df/dx and B = df/du at (x, u), exact to rounding.
-template <class Model>
+template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
                                                         const typename Model::Input& u) {
   constexpr int N = Model::kStates, M = Model::kInputs;
@@ -58,7 +61,7 @@ Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, cons
 
 /// The same linearisation with the squared rotor speeds u_i = w_i^2 as inputs (Tang & Phelps' choice):
 /// df/du_i = (df/dw_i) / (2 w_i). Throws std::domain_error if a rotor speed is not > 0.
-template <class Model>
+template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize_squared_inputs(const Model& model,
                                                                        const typename Model::State& x,
                                                                        const typename Model::Input& omega) {
@@ -74,6 +77,29 @@ Linearization<Model::kStates, Model::kInputs> linearize_squared_inputs(const Mod
     lin.B.col(j) /= 2.0 * w;
   }
   return lin;
+}
+
+// Not a differentiable model: these overloads only turn the error into one readable line.
+template <class Model, class X, class U, std::enable_if_t<!is_differentiable_v<Model>, int> = 0>
+Eigen::Matrix<double, 1, 1> state_jacobian(const Model&, const X&, const U&) {
+  static_assert(is_differentiable_v<Model>,
+                "quadcopter::state_jacobian: Model must provide Scalar, State, Input, kStates, kInputs, a const "
+                "derivative(x, u) and cast<T>() to AutoDiff scalars (see quadcopter/models/concept.hpp)");
+  return {};
+}
+template <class Model, class X, class U, std::enable_if_t<!is_differentiable_v<Model>, int> = 0>
+Linearization<1, 1> linearize(const Model&, const X&, const U&) {
+  static_assert(is_differentiable_v<Model>,
+                "quadcopter::linearize: Model must provide Scalar, State, Input, kStates, kInputs, a const "
+                "derivative(x, u) and cast<T>() to AutoDiff scalars (see quadcopter/models/concept.hpp)");
+  return {};
+}
+template <class Model, class X, class U, std::enable_if_t<!is_differentiable_v<Model>, int> = 0>
+Linearization<1, 1> linearize_squared_inputs(const Model&, const X&, const U&) {
+  static_assert(is_differentiable_v<Model>,
+                "quadcopter::linearize_squared_inputs: Model must provide Scalar, State, Input, kStates, kInputs, "
+                "a const derivative(x, u) and cast<T>() to AutoDiff scalars (see quadcopter/models/concept.hpp)");
+  return {};
 }
 
 }  // namespace quadcopter

@@ -184,7 +184,14 @@ class CvodeIntegrator {
     ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));
     if (!ls_) throw std::runtime_error("CVODE: SUNLinSol_Dense failed");
     check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");  // Newton (the default)
-    if (settings.exact_jacobian) check(CVodeSetJacFn(mem, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
+    if (settings.exact_jacobian) {
+      // Only a model that casts to AutoDiff scalars can be differentiated (models/concept.hpp).
+      if constexpr (is_differentiable_v<Model>)
+        check(CVodeSetJacFn(mem, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
+      else
+        throw std::invalid_argument("CVODE: an exact Jacobian needs the model's cast<T>() to AutoDiff scalars; "
+                                    "use difference quotients (exact_jacobian = false)");
+    }
     if (settings.max_step < std::numeric_limits<double>::infinity())
       check(CVodeSetMaxStep(mem, settings.max_step), "CVodeSetMaxStep");
     if (settings.first_step > 0.0) check(CVodeSetInitStep(mem, settings.first_step), "CVodeSetInitStep");

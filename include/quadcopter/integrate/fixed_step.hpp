@@ -1,18 +1,22 @@
 #pragma once
-// Fixed-step explicit integrators, templated on any model that exposes State, Input, Scalar and a
-// const derivative(x, u). The input is held constant over the step (zero-order hold). Stages are
-// fixed-size Eigen vectors on the stack: no allocation, no type erasure.
+// Fixed-step explicit integrators, templated on any model (models/concept.hpp: State, Input,
+// Scalar and a const derivative(x, u)). The input is held constant over the step (zero-order
+// hold). Stages are fixed-size Eigen vectors on the stack: no allocation, no type erasure.
+#include <type_traits>
+
+#include "../models/concept.hpp"
+
 namespace quadcopter {
 
 /// Forward Euler: x + h f(x, u). First order.
-template <class Model>
+template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
 typename Model::State euler_step(const Model& model, const typename Model::State& x,
                                  const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
   return x + h * model.derivative(x, u);
 }
 
 /// Classical fourth-order Runge-Kutta.
-template <class Model>
+template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
 typename Model::State rk4_step(const Model& model, const typename Model::State& x,
                                const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
   using Scalar = typename Model::Scalar;
@@ -44,6 +48,22 @@ typename Model::State rk4_step_closed_loop(const Model& model, InputFn& input, c
   const State x4 = x + h * k3;
   const State k4 = model.derivative(x4, Input(input(Scalar(t + h), x4)));
   return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+}
+
+// Not a model: these overloads only turn the error into one readable line.
+template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model>, int> = 0>
+X euler_step(const Model&, const X& x, const U&, const H&) noexcept {
+  static_assert(is_model_v<Model>,
+                "quadcopter::euler_step: Model must provide Scalar, State, Input, kStates, kInputs and a const "
+                "derivative(x, u) returning State (see quadcopter/models/concept.hpp)");
+  return x;
+}
+template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model>, int> = 0>
+X rk4_step(const Model&, const X& x, const U&, const H&) noexcept {
+  static_assert(is_model_v<Model>,
+                "quadcopter::rk4_step: Model must provide Scalar, State, Input, kStates, kInputs and a const "
+                "derivative(x, u) returning State (see quadcopter/models/concept.hpp)");
+  return x;
 }
 
 }  // namespace quadcopter

@@ -63,10 +63,11 @@ struct EventSet {
   template <class X>
   double eval(int i, double t, const X& x) {
     ++evals;
-    const StateVector<double> xd = x.template cast<double>();
+    const Eigen::Matrix<double, Model::kStates, 1> xd = x.template cast<double>();
     return (*events)[static_cast<std::size_t>(i)].g(t, xd);
   }
-  static int all(void* ctx, double t, const StateVector<double>& x, double* g) {
+  /// All of them: CVODE's root function (CvodeIntegrator::RootFn; Model::Scalar is double there).
+  static int all(void* ctx, double t, const typename Model::State& x, double* g) {
     auto* self = static_cast<EventSet*>(ctx);
     for (int i = 0; i < self->size(); ++i) g[i] = self->eval(i, t, x);
     return 0;
@@ -75,13 +76,13 @@ struct EventSet {
 
 /// The variable-step loop, shared by RK45 and CVODE.
 template <class Model, class InputFn, class Stepper>
-Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typename Model::State& x0, InputFn& input,
-                                                const SimulateOptions& opt, Stepper& st, EventSet<Model>& ev) {
+TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State& x0, InputFn& input,
+                                 const SimulateOptions& opt, Stepper& st, EventSet<Model>& ev) {
   using Scalar = typename Model::Scalar;
   using State = typename Model::State;
   using Input = typename Model::Input;
   const double t_final = opt.t_final;
-  const double wmax = value_of(model.params().omega_max);
+  const InputCheck<Model> check_input(model);
 
   // Output times (grid mode) or one sample per accepted step (natural mode).
   std::vector<double> out;
@@ -114,8 +115,8 @@ Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typena
   }
   UpdateClock clock(period, std::move(bps), t_final);
 
-  Trajectory<Scalar> tr;
-  Recorder<Scalar> rec(tr, natural ? 64 : static_cast<long>(out.size()) + 2);
+  TrajectoryOf<Model> tr;
+  Recorder<Scalar, Model::kStates, Model::kInputs> rec(tr, natural ? 64 : static_cast<long>(out.size()) + 2);
   const int n_events = ev.size();
   std::vector<double> g_prev(static_cast<std::size_t>(n_events)), g_new(static_cast<std::size_t>(n_events));
   struct Pending {
@@ -154,7 +155,7 @@ Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typena
 
   Input u = input(Scalar(0), x);
   tr.stats.input_updates = 1;
-  if (std::string msg = infeasible_message(u, wmax, 0.0); !msg.empty()) {
+  if (std::string msg = check_input(u, 0.0); !msg.empty()) {
     rec.push(0.0, x, u);
     return finish(Status::infeasible_input, std::move(msg));
   }
@@ -178,7 +179,7 @@ Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typena
     }
     const double t_target = natural ? std::numeric_limits<double>::infinity()
                                     : std::min(io < out.size() ? out[io] : t_final, t_stop);
-    const double measure_before = Model::singularity_measure(x);
+    const double measure_before = singularity_measure_of<Model>(x);
     Advance a = st.advance(t_target, t_stop, budget);
     if (a.kind == Advance::failed) {
       emit_outputs(st.t(), false, u);
@@ -221,13 +222,13 @@ Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typena
       }
       for (const Pending& h : hits) {
         const Event& e = (*ev.events)[static_cast<std::size_t>(h.index)];
-        EventHit hit;
+        BasicEventHit<Model::kStates> hit;
         hit.index = h.index;
         hit.name = e.name;
         hit.t = h.t;
         hit.direction = h.direction;
         const State xh = h.t == t_new ? x_new : st.dense(h.t);
-        for (int j = 0; j < kStateSize; ++j) hit.x[j] = value_of(xh[j]);
+        for (int j = 0; j < Model::kStates; ++j) hit.x[j] = value_of(xh[j]);
         tr.events.push_back(std::move(hit));
         if (e.terminal) {
           emit_outputs(h.t, true, u);
@@ -251,7 +252,7 @@ Trajectory<typename Model::Scalar> run_adaptive(const Model& model, const typena
     if (at_update) {  // zero-order-hold update
       const Input u_new = input(Scalar(t), x);
       ++tr.stats.input_updates;
-      if (std::string msg = infeasible_message(u_new, wmax, t); !msg.empty()) {
+      if (std::string msg = check_input(u_new, t); !msg.empty()) {
         rec.push(t, x, u_new);
         return finish(Status::infeasible_input, std::move(msg));
       }

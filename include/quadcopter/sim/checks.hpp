@@ -2,12 +2,14 @@
 // What stops a simulate() run, checked at the boundary and after every step, in one place for the
 // fixed-step and the variable-step loops: an unusable initial state (validate_initial_state), a
 // new state that is not finite or reached or crossed the model's singularity (check_state), and a
-// rotor command outside [0, omega_max] (infeasible_message); with the messages they report.
+// rotor command outside [0, omega_max] (InputCheck); with the messages they report. The
+// singularity and rotor-limit checks apply to models that have those parts (models/concept.hpp).
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "../models/concept.hpp"
 #include "../rotation.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
@@ -15,28 +17,56 @@
 
 namespace quadcopter {
 
-/// Throws std::invalid_argument when x0 is not finite or sits on the model's attitude singularity.
+namespace detail {
+/// Name of state component i in messages: kStateNames for a 12-state model, else "x[i]".
+template <class Model>
+std::string state_name(int i) {
+  if constexpr (Model::kStates == kStateSize) return kStateNames[i];
+  else return "x[" + std::to_string(i) + "]";
+}
+}  // namespace detail
+
+/// Throws std::invalid_argument when x0 is not finite or sits on the model's attitude singularity
+/// (for a model that has one: has_singularity_v, models/concept.hpp).
 template <class Model>
 void validate_initial_state(const Model&, const typename Model::State& x0) {
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(value_of(x0[i])))
-      throw std::invalid_argument(std::string("simulate: initial state component ") + kStateNames[i] +
+      throw std::invalid_argument(std::string("simulate: initial state component ") + detail::state_name<Model>(i) +
                                   " is not finite");
-  if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
-    throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
+  if constexpr (has_singularity_v<Model>)
+    if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
+      throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
 }
 
 /// Why a new state stops the run (Status::success when it does not). A step can jump over the
-/// singularity, so a sign change of the model's singularity measure also counts.
+/// singularity, so a sign change of the model's singularity measure also counts. A model without
+/// a singularity is only checked for finiteness (measure_before is then unused).
 template <class Model>
 Status check_state(const typename Model::State& x, double measure_before) noexcept {
   if (!x.allFinite()) return Status::non_finite_state;
-  const double m = Model::singularity_measure(x);
-  if (!(std::abs(m) > kEulerSingularityCos) || m * measure_before < 0.0) return Status::euler_singularity;
+  if constexpr (has_singularity_v<Model>) {
+    const double m = Model::singularity_measure(x);
+    if (!(std::abs(m) > kEulerSingularityCos) || m * measure_before < 0.0) return Status::euler_singularity;
+  } else {
+    static_cast<void>(measure_before);
+  }
   return Status::success;
 }
 
 namespace detail {
+
+/// The model's singularity measure at x (the argument check_state compares with), or 1 for a
+/// model without a singularity.
+template <class Model>
+double singularity_measure_of(const typename Model::State& x) noexcept {
+  if constexpr (has_singularity_v<Model>) {
+    return Model::singularity_measure(x);
+  } else {
+    static_cast<void>(x);
+    return 1.0;
+  }
+}
 
 /// Empty if every rotor speed is in [0, wmax] (NaN is not), else the message.
 template <class Input>
@@ -53,11 +83,40 @@ std::string infeasible_message(const Input& u, double wmax, double t) {
   return {};
 }
 
+/// The check of every applied input: rotor speeds within [0, params().omega_max] for a model with
+/// a rotor limit (has_rotor_limit_v, models/concept.hpp); none for a model without one, whose
+/// inputs need not be rotor speeds.
+template <class Model>
+class InputCheck {
+ public:
+  explicit InputCheck(const Model& model) noexcept {
+    if constexpr (has_rotor_limit_v<Model>) wmax_ = value_of(model.params().omega_max);
+    else static_cast<void>(model);  // no limit: nothing to read
+  }
+  /// Empty if u may be applied at t, else the message.
+  template <class Input>
+  std::string operator()(const Input& u, double t) const {
+    if constexpr (has_rotor_limit_v<Model>) {
+      return infeasible_message(u, wmax_, t);
+    } else {
+      static_cast<void>(u);
+      static_cast<void>(t);
+      return {};
+    }
+  }
+
+ private:
+  double wmax_ = 0.0;
+};
+
 template <class Model>
 std::string state_message(Status s, double t) {
   std::ostringstream os;
-  os << "simulate: stopped at t = " << t << " s: "
-     << (s == Status::non_finite_state ? "the state is no longer finite" : Model::kSingularityName);
+  os << "simulate: stopped at t = " << t << " s: ";
+  if constexpr (has_singularity_v<Model>)
+    os << (s == Status::non_finite_state ? "the state is no longer finite" : Model::kSingularityName);
+  else
+    os << (s == Status::non_finite_state ? "the state is no longer finite" : to_string(s));
   return os.str();
 }
 

@@ -17,8 +17,8 @@ namespace quadcopter {
 namespace detail {
 
 template <class Model, class InputFn>
-Trajectory<typename Model::Scalar> simulate_fixed(const Model& model, const typename Model::State& x0,
-                                                  InputFn& input, const SimulateOptions& opt) {
+TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::State& x0, InputFn& input,
+                                   const SimulateOptions& opt) {
   using Scalar = typename Model::Scalar;
   using State = typename Model::State;
   using Input = typename Model::Input;
@@ -30,9 +30,9 @@ Trajectory<typename Model::Scalar> simulate_fixed(const Model& model, const type
     every = std::isfinite(opt.control_dt) ? static_cast<long>(std::round(opt.control_dt / opt.dt))
                                           : std::numeric_limits<long>::max();
 
-  Trajectory<Scalar> tr;
-  Recorder<Scalar> rec(tr, n_samples);
-  const double wmax = value_of(model.params().omega_max);
+  TrajectoryOf<Model> tr;
+  Recorder<Scalar, Model::kStates, Model::kInputs> rec(tr, n_samples);
+  const InputCheck<Model> check_input(model);
   const long evals_per_step = opt.method == Method::rk4 ? 4 : 1;
   State x = x0;
   auto finish = [&](Status s, std::string msg) {
@@ -49,14 +49,14 @@ Trajectory<typename Model::Scalar> simulate_fixed(const Model& model, const type
       u = input(Scalar(t), x);
       ++tr.stats.input_updates;
     }
-    if (std::string msg = infeasible_message(u, wmax, t); !msg.empty()) {
+    if (std::string msg = check_input(u, t); !msg.empty()) {
       rec.push(t, x, u);
       return finish(Status::infeasible_input, std::move(msg));
     }
     if (k % opt.record_every == 0) rec.push(t, x, u);
     const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
     const Scalar h = Scalar(t_next - t);
-    const double measure_before = Model::singularity_measure(x);
+    const double measure_before = singularity_measure_of<Model>(x);
     if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
       x = rk4_step_closed_loop(model, input, Scalar(t), x, u, h);  // u is the first stage's input
     else

@@ -1,8 +1,9 @@
 #pragma once
-// Input sources of simulate(): anything callable as u(t, x). This file holds the two traits the
-// variable-step driver asks of an input: a constant (ConstantInput: no zero-order-hold updates) and
-// breakpoints (input_breakpoints: the times where a piecewise-constant input may jump, e.g. a
-// Schedule's), which decide where the solver stops and restarts (see sim/simulate.hpp).
+// Input sources of simulate(): anything callable as u(t, x). This file holds what the
+// variable-step driver asks of an input beyond that: its breakpoints (input_breakpoints, the
+// times where a piecewise-constant input may jump, e.g. a Schedule's), which decide where the
+// solver stops and restarts (see sim/simulate.hpp), and ConstantInput, a constant with none (so
+// with control_dt = 0 it is sampled once).
 #include <type_traits>
 #include <utility>
 #include <vector>

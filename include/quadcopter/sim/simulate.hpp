@@ -37,6 +37,7 @@
 //   sim/adaptive_loop.hpp      the variable-step driver (zero-order-hold updates, events)
 //   sim/stepper.hpp            the interface between that driver and a solver
 //   integrate/rk45_stepper.hpp, integrate/cvode_stepper.hpp   the two solvers behind it
+//   models/concept.hpp         what simulate() needs of a model, and what it uses only if present
 // This file is the entry point: simulate() validates, then picks the loop and the stepper.
 #include <cstddef>
 #include <stdexcept>
@@ -47,6 +48,7 @@
 #include <Eigen/Core>
 
 #include "../integrate/rk45_stepper.hpp"
+#include "../models/concept.hpp"
 #include "adaptive_loop.hpp"
 #include "checks.hpp"
 #include "fixed_loop.hpp"
@@ -61,9 +63,12 @@
 
 namespace quadcopter {
 
-template <class Model, class InputFn>
-Trajectory<typename Model::Scalar> simulate(const Model& model, const typename Model::State& x0,
-                                            InputFn&& input, const SimulateOptions& opt) {
+/// Integrates `model` (any model, models/concept.hpp) from x0 over [0, opt.t_final] with the input
+/// u = input(t, x). Returns the samples with how the run ended; throws std::invalid_argument on
+/// unusable options or x0 (see the file comment).
+template <class Model, class InputFn, std::enable_if_t<is_model_v<Model>, int> = 0>
+TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0, InputFn&& input,
+                             const SimulateOptions& opt) {
   validate_options(opt);
   validate_initial_state(model, x0);
   if (!is_variable_step(opt.method)) return detail::simulate_fixed(model, x0, input, opt);
@@ -83,6 +88,10 @@ Trajectory<typename Model::Scalar> simulate(const Model& model, const typename M
   }
 #if QUADCOPTER_CVODE_ENABLED
   if constexpr (std::is_same_v<typename Model::Scalar, double>) {
+    if (opt.jacobian == Jacobian::exact && !is_differentiable_v<Model>)
+      throw std::invalid_argument(
+          "simulate: jacobian = exact differentiates the model, which needs its cast<T>() to AutoDiff scalars "
+          "(see quadcopter/models/concept.hpp); this model has none: use jacobian = fd");
     std::vector<int> dirs;
     for (const Event& e : opt.events) dirs.push_back(e.direction);
     detail::CvodeStepper<Model> st(model, opt, atol, static_cast<int>(dirs.size()), &detail::EventSet<Model>::all, &ev,
@@ -94,6 +103,16 @@ Trajectory<typename Model::Scalar> simulate(const Model& model, const typename M
 #else
   throw std::invalid_argument("simulate: CVODE is not available in this build");
 #endif
+}
+
+/// Not a model: only here so that the error is one readable line instead of a page of template
+/// substitution failures.
+template <class Model, class X0, class InputFn, std::enable_if_t<!is_model_v<Model>, int> = 0>
+Trajectory<double> simulate(const Model&, const X0&, InputFn&&, const SimulateOptions&) {
+  static_assert(is_model_v<Model>,
+                "quadcopter::simulate: Model must provide Scalar, State, Input, kStates, kInputs and a const "
+                "derivative(x, u) returning State (see quadcopter/models/concept.hpp)");
+  return {};
 }
 
 }  // namespace quadcopter

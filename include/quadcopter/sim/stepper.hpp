@@ -6,10 +6,14 @@
 //   Advance start(t, x, u)               begin at (t, x) with input u
 //   Advance restart(t, x, u)             a zero-order-hold update whose sample changed
 //   Advance advance(t_target, t_stop, budget)
-//                                        integrate towards t_target (inf: one step), never past
-//                                        t_stop, within `budget` more accepted steps
-//   t(), t_prev(), x(), dense(t)         where it is, where the last step began, interpolation
-//   steps(), roots_found(int*), too_much_work_tag(), fill(SolverStats&)
+//                                        move on: RK45 one accepted step, CVODE to t_target (one
+//                                        step if it is inf); never past t_stop, and at most
+//                                        `budget` more accepted steps
+//   t(), x(), t_prev()                   where it is; where the last advance() began
+//   dense(t)                             the state at t within the last step taken
+//   steps()                              accepted steps so far (checked against max_steps)
+//   roots_found(int* found)              after Advance::root: +1 / -1 / 0 per event
+//   too_much_work_tag(), fill(SolverStats&)   message text for max_steps; the counters
 #include <string>
 
 #include "trajectory.hpp"

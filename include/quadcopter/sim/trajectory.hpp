@@ -1,7 +1,8 @@
 #pragma once
 // What a simulate() run returns: the samples (Trajectory), how the run ended (Status), the
 // integrator's counters (SolverStats) and the events it found (EventHit); and the Recorder the
-// loops append samples with.
+// loops append samples with. Sized by the model (kStates, kInputs); the defaults are the 12
+// states and 4 rotor speeds of the quadrotor models, so Trajectory<double> is theirs.
 #include <algorithm>
 #include <string>
 #include <utility>
@@ -54,38 +55,52 @@ struct SolverStats {
   long reinits = 0;             ///< solver restarts at input updates whose sample changed
 };
 
-/// An event located during a run.
-struct EventHit {
+/// An event located during a run, on a model of N states.
+template <int N>
+struct BasicEventHit {
   int index = 0;       ///< position in SimulateOptions::events
   std::string name;
   double t = 0.0;      ///< [s]
   int direction = 0;   ///< +1: g increased through 0, -1: decreased
-  StateVector<double> x = StateVector<double>::Zero();
+  Eigen::Matrix<double, N, 1> x = Eigen::Matrix<double, N, 1>::Zero();
 };
+/// An event located during a run of a 12-state model.
+using EventHit = BasicEventHit<kStateSize>;
 
-/// Samples of a run: t (n), x (n x 12, row-major like NumPy), u (n x 4) = input applied from t on
-/// (the last row repeats the final input).
-template <class Scalar>
+namespace detail {
+/// Storage order of an n x C sample matrix: row-major like NumPy (Eigen has no row-major column).
+template <int C>
+inline constexpr int kSampleLayout = C == 1 ? Eigen::ColMajor : Eigen::RowMajor;
+}  // namespace detail
+
+/// Samples of a run: t (n), x (n x N, row-major like NumPy), u (n x M) = input applied from t on
+/// (the last row repeats the final input). N, M: the model's kStates, kInputs (12 and 4 for the
+/// quadrotor models, the defaults).
+template <class Scalar, int N = kStateSize, int M = kInputSize>
 struct Trajectory {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> t;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, kStateSize, Eigen::RowMajor> x;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, kInputSize, Eigen::RowMajor> u;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, N, detail::kSampleLayout<N>> x;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, M, detail::kSampleLayout<M>> u;
   Status status = Status::success;
   std::string message;
   long steps = 0;  ///< integration steps taken (accepted)
   SolverStats stats;
-  std::vector<EventHit> events;
+  std::vector<BasicEventHit<N>> events;
   /// Reached t_final, or stopped at a terminal event.
   bool ok() const noexcept { return status == Status::success || status == Status::event; }
 };
 
+/// What simulate() returns for Model: its scalar, kStates and kInputs.
+template <class Model>
+using TrajectoryOf = Trajectory<typename Model::Scalar, Model::kStates, Model::kInputs>;
+
 namespace detail {
 
 /// Appends samples to a Trajectory, growing geometrically when the count is not known up front.
-template <class Scalar>
+template <class Scalar, int N, int M>
 class Recorder {
  public:
-  explicit Recorder(Trajectory<Scalar>& tr, long capacity) : tr_(tr) { reserve(std::max(capacity, 1L)); }
+  explicit Recorder(Trajectory<Scalar, N, M>& tr, long capacity) : tr_(tr) { reserve(std::max(capacity, 1L)); }
   template <class X, class U>
   void push(double t, const X& x, const U& u) {
     if (n_ == tr_.t.size()) reserve(2 * n_ + 16);
@@ -96,22 +111,22 @@ class Recorder {
   }
   Eigen::Index size() const noexcept { return n_; }
   double last_t() const noexcept { return n_ > 0 ? static_cast<double>(value_of(tr_.t[n_ - 1])) : -1.0; }
-  Trajectory<Scalar>& finish(Status s, std::string msg) {
+  Trajectory<Scalar, N, M>& finish(Status s, std::string msg) {
     tr_.status = s;
     tr_.message = std::move(msg);
     tr_.t.conservativeResize(n_);
-    tr_.x.conservativeResize(n_, kStateSize);
-    tr_.u.conservativeResize(n_, kInputSize);
+    tr_.x.conservativeResize(n_, N);
+    tr_.u.conservativeResize(n_, M);
     return tr_;
   }
 
  private:
   void reserve(Eigen::Index n) {
     tr_.t.conservativeResize(n);
-    tr_.x.conservativeResize(n, kStateSize);
-    tr_.u.conservativeResize(n, kInputSize);
+    tr_.x.conservativeResize(n, N);
+    tr_.u.conservativeResize(n, M);
   }
-  Trajectory<Scalar>& tr_;
+  Trajectory<Scalar, N, M>& tr_;
   Eigen::Index n_ = 0;
 };
 

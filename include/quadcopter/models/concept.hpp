@@ -1,0 +1,167 @@
+#pragma once
+// The model concept: what the engine asks of a model type, written down in one place, with
+// detection traits for the entry points' static_asserts and for `if constexpr` on optional parts.
+//
+// REQUIRED (is_model_v<M>) -- enough for euler_step, rk4_step, rk4_step_closed_loop, dp5_step,
+// Rk45 and simulate() with every method:
+//   using Scalar = ...;          the scalar type (double, float, AutoDiffScalar, batch::Lanes, ...)
+//   using State = ...;           an Eigen column vector of kStates Scalars (Eigen::Matrix<Scalar, kStates, 1>)
+//   using Input = ...;           an Eigen column vector of kInputs Scalars
+//   static constexpr int kStates, kInputs;   > 0
+//   State derivative(const State& x, const Input& u) const;   x_dot = f(x, u): pure, no state
+// (the quadrotor models take any Eigen expressions, template <class DX, class DU>, and are
+// noexcept; the integrators' hot paths are noexcept and assume the derivative does not throw).
+// simulate() returns Trajectory<Scalar, kStates, kInputs>: one row per sample, kStates (kInputs)
+// columns; the 12-state models get Trajectory<Scalar>, as before.
+//
+// OPTIONAL -- used only where present; a model without them plugs in without faking them:
+//   static double singularity_measure(const State& x) noexcept;
+//   static constexpr const char* kSingularityName;                   (has_singularity_v<M>)
+//       A signed distance from a singularity of the state's parametrisation (the Euler models:
+//       cos(theta)). simulate() refuses an x0 with |measure| <= kEulerSingularityCos and stops a
+//       run with Status::euler_singularity where that holds or the measure changes sign over a
+//       step, naming kSingularityName. Without it simulate() checks finiteness only.
+//       Also required by the Python bindings' state checks (src/bindings/common.hpp, to_state).
+//   params().omega_max                                                (has_rotor_limit_v<M>)
+//       The rotor-speed limit [rad/s] (Params<Scalar>, params.hpp). simulate() then checks every
+//       applied input u_i in [0, omega_max] (Status::infeasible_input). Without it the input is
+//       not range-checked (it need not be rotor speeds). params() is also needed by
+//       design_hover_lqr (control/lqr.hpp), batch::rollout (per-lane Params) and the bindings.
+//   template <class T> M<T> cast() const;                             (has_cast_v<M, T>)
+//       The same model in scalar T. With T = Eigen::AutoDiffScalar (is_differentiable_v<M>) it
+//       is required by linearize, state_jacobian, linearize_squared_inputs and by the CVODE
+//       methods' exact Newton matrix (Jacobian::exact, the default; a model without it runs
+//       CVODE with Jacobian::finite_difference and gets std::invalid_argument for exact).
+//       The float / Lanes casts serve the bindings and the batch engine.
+//   Input hover_input() const;                                        (has_hover_input_v<M>)
+//       Rotor speeds that hold hover: design_hover_lqr, the scenarios, the bindings.
+//   State hover_state(...) const;   NewtonEuler and WindyNewtonEuler only (their bindings).
+//
+// Who uses what:
+//   euler_step / rk4_step / dp5_step / Rk45   the required part
+//   simulate (sim/simulate.hpp)               required; singularity, rotor limit if present;
+//                                             cast to AutoDiff for CVODE with Jacobian::exact
+//   linearize / state_jacobian                required + cast to AutoDiff (is_differentiable_v)
+//   batch::rollout                            NewtonEuler<Lanes> only: rk4_step / euler_step and
+//                                             params() (per-drone parameters, the in-loop PD)
+//   design_hover_lqr, LqrController           kStates, kInputs, hover_input(), params().omega_max
+//
+// How the models satisfy it today: NewtonEuler, WindyNewtonEuler, EulerLagrange, TangPhelps and
+// LinearModel provide every part (hover_state: NewtonEuler and WindyNewtonEuler only).
+// LinearModel has no singularity but keeps singularity_measure() = 1 and a kSingularityName,
+// because the bindings' to_state() asks every bound model for them.
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "../scalar.hpp"
+
+namespace quadcopter {
+
+namespace concept_detail {
+
+// An Eigen column vector of N values of scalar S (false, not an error, for anything else).
+template <class V, class S, int N, class = void>
+struct is_vector_of : std::false_type {};
+template <class V, class S, int N>
+struct is_vector_of<V, S, N, std::void_t<typename V::Scalar, decltype(V::RowsAtCompileTime), decltype(V::ColsAtCompileTime)>>
+    : std::bool_constant<std::is_same_v<typename V::Scalar, S> && V::RowsAtCompileTime == N &&
+                         V::ColsAtCompileTime == 1> {};
+
+// Scalar, State, Input, kStates, kInputs (compile-time constants > 0), State and Input vectors.
+template <class M, class = void>
+struct has_types : std::false_type {};
+template <class M>
+struct has_types<M, std::void_t<typename M::Scalar, typename M::State, typename M::Input,
+                                std::integral_constant<int, M::kStates>, std::integral_constant<int, M::kInputs>>>
+    : std::bool_constant<(M::kStates > 0) && (M::kInputs > 0) &&
+                         is_vector_of<typename M::State, typename M::Scalar, M::kStates>::value &&
+                         is_vector_of<typename M::Input, typename M::Scalar, M::kInputs>::value> {};
+
+// A const derivative(x, u) whose result converts to State.
+template <class M>
+using derivative_t = decltype(std::declval<const M&>().derivative(std::declval<const typename M::State&>(),
+                                                                  std::declval<const typename M::Input&>()));
+template <class M, class = void>
+struct has_derivative : std::false_type {};
+template <class M>
+struct has_derivative<M, std::void_t<derivative_t<M>>> : std::is_convertible<derivative_t<M>, typename M::State> {};
+
+template <class M, class = void>
+struct has_singularity : std::false_type {};
+template <class M>
+struct has_singularity<M, std::void_t<decltype(M::singularity_measure(std::declval<const typename M::State&>())),
+                                      decltype(M::kSingularityName)>>
+    : std::bool_constant<
+          std::is_convertible_v<decltype(M::singularity_measure(std::declval<const typename M::State&>())), double> &&
+          std::is_convertible_v<decltype(M::kSingularityName), const char*>> {};
+
+template <class M, class = void>
+struct has_rotor_limit : std::false_type {};
+template <class M>
+struct has_rotor_limit<M, std::void_t<decltype(value_of(std::declval<const M&>().params().omega_max))>>
+    : std::true_type {};
+
+template <class M, class T>
+using cast_t = decltype(std::declval<const M&>().template cast<T>());
+
+template <class M, class = void>
+struct has_hover_input : std::false_type {};
+template <class M>
+struct has_hover_input<M, std::void_t<decltype(std::declval<const M&>().hover_input())>>
+    : std::is_convertible<decltype(std::declval<const M&>().hover_input()), typename M::Input> {};
+
+}  // namespace concept_detail
+
+/// M is a model: Scalar, State, Input, kStates, kInputs and a const derivative(x, u) (see above).
+template <class M>
+inline constexpr bool is_model_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_derivative<M>>;
+
+/// M has an attitude (parametrisation) singularity: static singularity_measure(x) and kSingularityName.
+template <class M>
+inline constexpr bool has_singularity_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_singularity<M>>;
+
+/// M has a rotor-speed limit, params().omega_max: simulate() then range-checks every input.
+template <class M>
+inline constexpr bool has_rotor_limit_v = concept_detail::has_rotor_limit<M>::value;
+
+namespace concept_detail {
+// cast<T>() exists and gives a model whose Scalar is T.
+template <class C, class T, bool = is_model_v<C>>
+struct model_on : std::false_type {};
+template <class C, class T>
+struct model_on<C, T, true> : std::is_same<typename C::Scalar, T> {};
+template <class M, class T, class = void>
+struct has_cast : std::false_type {};
+template <class M, class T>
+struct has_cast<M, T, std::void_t<cast_t<M, T>>> : model_on<std::decay_t<cast_t<M, T>>, T> {};
+
+// The AutoDiff scalars of state_jacobian (d/dx) and linearize (d/dx, d/du).
+template <class M, bool = is_model_v<M>>
+struct differentiable : std::false_type {};
+template <class M>
+struct differentiable<M, true>
+    : std::bool_constant<
+          std::conjunction_v<has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates, 1>>>,
+                             has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates + M::kInputs, 1>>>>> {};
+}  // namespace concept_detail
+
+/// M has cast<T>() giving the same model (a model) in scalar T.
+template <class M, class T>
+inline constexpr bool has_cast_v = concept_detail::has_cast<M, T>::value;
+
+/// linearize / state_jacobian can differentiate M: a model whose cast<T>() takes it to the
+/// AutoDiff scalars they use (forward mode, fixed-size derivative vectors).
+template <class M>
+inline constexpr bool is_differentiable_v = concept_detail::differentiable<M>::value;
+
+/// M has hover_input(): the rotor speeds that hold hover.
+template <class M>
+inline constexpr bool has_hover_input_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_hover_input<M>>;
+
+}  // namespace quadcopter

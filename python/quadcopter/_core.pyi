@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CheckpointController', 'Controller', 'EulerLagrange', 'Event', 'FeedforwardController', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CheckpointController', 'Controller', 'ControllerCommand', 'EulerLagrange', 'Event', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -14,29 +14,43 @@ class Params:
     Parameters
     ----------
     m : float
-        Mass [kg].
+        Mass. [kg]
     g : float
-        Gravitational acceleration [m/s^2]; 0 turns gravity off.
+        Gravitational acceleration; 0 turns gravity off. [m/s^2]
     l : float
-        Arm length, rotor hub to centre of mass [m].
+        Arm length, rotor hub to centre of mass. [m]
     k : float
-        Lift constant, f_i = k w_i^2 [N s^2/rad^2].
+        Lift constant, f_i = k w_i^2. [N s^2/rad^2]
     b : float
-        Rotor drag-torque constant, tau_i = b w_i^2 [N m s^2/rad^2].
+        Rotor drag-torque constant, tau_i = b w_i^2. [N m s^2/rad^2]
     I_M : float
-        Rotor moment of inertia about its axis [kg m^2]; 0 turns the gyroscopic term off.
-    Ixx, Iyy, Izz : float
-        Principal moments of inertia of the body [kg m^2].
-    Ax, Ay, Az : float
-        Linear drag coefficients along the world axes [kg/s], eq. (21).
+        Rotor moment of inertia; 0 turns the gyroscopic term off. [kg m^2]
+    Ixx : float
+        Body principal inertia about x_B. [kg m^2]
+    Iyy : float
+        Body principal inertia about y_B. [kg m^2]
+    Izz : float
+        Body principal inertia about z_B. [kg m^2]
+    Ax : float
+        Linear drag coefficient along x_W, eq. (21). [kg/s]
+    Ay : float
+        Linear drag coefficient along y_W, eq. (21). [kg/s]
+    Az : float
+        Linear drag coefficient along z_W, eq. (21). [kg/s]
     omega_max : float
-        Rotor speed limit [rad/s]; +inf (the default) means unbounded.
+        Rotor speed limit; +inf (the default) is unbounded. [rad/s]
+    
+    Attributes
+    ----------
+    FIELDS : tuple of str
+        The field names in order (the columns of a parameter table).
     
     Raises
     ------
     ValueError
-        If a value is not physical (checked on construction and by ``validate()``).
+        If a value is not physical (checked on construction, on assignment of a field, and by ``validate()``).
     """
+    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max')
     __hash__: typing.ClassVar[None] = None
     def __copy__(self) -> Params:
         ...
@@ -44,7 +58,7 @@ class Params:
         ...
     def __eq__(self, other: Params) -> bool:
         ...
-    def __getstate__(self) -> tuple[float, float, float, float, float, float, float, float, float, float, float, float, float]:
+    def __getstate__(self) -> tuple:
         ...
     def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
         ...
@@ -52,117 +66,213 @@ class Params:
         ...
     def __setstate__(self, arg0: tuple) -> None:
         ...
+    def replace(self, **kwargs) -> Params:
+        """
+        A new (editable) Params with the given fields changed, validated: ``model.params.replace(m=0.5)``.
+        """
     def to_dict(self) -> dict:
         """
-        All fields as a dict (name -> value in SI units).
+        All fields as a dict (name -> value in SI units); ``Params(**d)`` rebuilds it.
         """
     def validate(self) -> None:
         """
         Raise ValueError naming the first non-physical field.
         """
+    def values(self) -> tuple:
+        """
+        The field values in the order of FIELDS (a row of a parameter table).
+        """
     @property
     def Ax(self) -> float:
         """
-        Linear drag coefficient along x_W [kg/s].
+        Linear drag coefficient along x_W, eq. (21). [kg/s]
         """
     @Ax.setter
-    def Ax(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Ax(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Ay(self) -> float:
         """
-        Linear drag coefficient along y_W [kg/s].
+        Linear drag coefficient along y_W, eq. (21). [kg/s]
         """
     @Ay.setter
-    def Ay(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Ay(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Az(self) -> float:
         """
-        Linear drag coefficient along z_W [kg/s].
+        Linear drag coefficient along z_W, eq. (21). [kg/s]
         """
     @Az.setter
-    def Az(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Az(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def I_M(self) -> float:
         """
-        Rotor moment of inertia [kg m^2].
+        Rotor moment of inertia; 0 turns the gyroscopic term off. [kg m^2]
         """
     @I_M.setter
-    def I_M(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def I_M(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Ixx(self) -> float:
         """
-        Body inertia about x_B [kg m^2].
+        Body principal inertia about x_B. [kg m^2]
         """
     @Ixx.setter
-    def Ixx(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Ixx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Iyy(self) -> float:
         """
-        Body inertia about y_B [kg m^2].
+        Body principal inertia about y_B. [kg m^2]
         """
     @Iyy.setter
-    def Iyy(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Iyy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Izz(self) -> float:
         """
-        Body inertia about z_B [kg m^2].
+        Body principal inertia about z_B. [kg m^2]
         """
     @Izz.setter
-    def Izz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def Izz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def b(self) -> float:
         """
-        Rotor drag-torque constant [N m s^2/rad^2].
+        Rotor drag-torque constant, tau_i = b w_i^2. [N m s^2/rad^2]
         """
     @b.setter
-    def b(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def b(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def g(self) -> float:
         """
-        Gravitational acceleration [m/s^2].
+        Gravitational acceleration; 0 turns gravity off. [m/s^2]
         """
     @g.setter
-    def g(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def g(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def k(self) -> float:
         """
-        Lift constant [N s^2/rad^2].
+        Lift constant, f_i = k w_i^2. [N s^2/rad^2]
         """
     @k.setter
-    def k(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def k(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def l(self) -> float:
         """
-        Arm length [m].
+        Arm length, rotor hub to centre of mass. [m]
         """
     @l.setter
-    def l(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def l(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def m(self) -> float:
         """
-        Mass [kg].
+        Mass. [kg]
         """
     @m.setter
-    def m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def omega_max(self) -> float:
         """
-        Rotor speed limit [rad/s].
+        Rotor speed limit; +inf (the default) is unbounded. [rad/s]
         """
     @omega_max.setter
-    def omega_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def omega_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class FrozenParams(Params):
+    """
+    Read-only Params, as reported by a model or controller (``model.params``): the parameters of an
+    existing model cannot change. Assigning a field raises AttributeError; ``replace(**fields)`` gives
+    an editable copy to build a new model from.
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    @property
+    def Ax(self) -> float:
+        ...
+    @Ax.setter
+    def Ax(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ay(self) -> float:
+        ...
+    @Ay.setter
+    def Ay(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Az(self) -> float:
+        ...
+    @Az.setter
+    def Az(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def I_M(self) -> float:
+        ...
+    @I_M.setter
+    def I_M(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ixx(self) -> float:
+        ...
+    @Ixx.setter
+    def Ixx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Iyy(self) -> float:
+        ...
+    @Iyy.setter
+    def Iyy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Izz(self) -> float:
+        ...
+    @Izz.setter
+    def Izz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def b(self) -> float:
+        ...
+    @b.setter
+    def b(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def g(self) -> float:
+        ...
+    @g.setter
+    def g(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k(self) -> float:
+        ...
+    @k.setter
+    def k(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def l(self) -> float:
+        ...
+    @l.setter
+    def l(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def m(self) -> float:
+        ...
+    @m.setter
+    def m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def omega_max(self) -> float:
+        ...
+    @omega_max.setter
+    def omega_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class NewtonEuler:
     """
@@ -237,9 +347,9 @@ class NewtonEuler:
             df/domega (or df/du).
         """
     @property
-    def params(self) -> Params:
+    def params(self) -> typing.Any:
         """
-        The model's parameters (a copy: a model's parameters cannot change after construction).
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
 class EulerLagrange:
     """
@@ -301,9 +411,9 @@ class EulerLagrange:
             df/domega (or df/du).
         """
     @property
-    def params(self) -> Params:
+    def params(self) -> typing.Any:
         """
-        The model's parameters (a copy: a model's parameters cannot change after construction).
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
 class TangPhelps:
     """
@@ -363,10 +473,87 @@ class TangPhelps:
             df/domega (or df/du).
         """
     @property
-    def params(self) -> Params:
+    def params(self) -> typing.Any:
         """
-        The model's parameters (a copy: a model's parameters cannot change after construction).
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
+class Allocation:
+    """
+    Result of ``allocate`` (and of a controller's command): best feasible rotor speeds and what they deliver.
+    
+    Attributes
+    ----------
+    omega : numpy.ndarray (4,)
+        Rotor speeds [rad/s] within [0, omega_max].
+    thrust : float
+        Thrust delivered [N].
+    tau_B : numpy.ndarray (3,)
+        Body torques delivered [N m].
+    tilt_scale, yaw_scale : float
+        Fractions in [0, 1] of the requested roll/pitch and yaw torques delivered.
+    saturated : tuple of str
+        The commands not met in full: "thrust", "roll", "pitch", "yaw".
+    feasible : bool
+        No command saturated.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def feasible(self) -> bool:
+        ...
+    @property
+    def omega(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    @property
+    def saturated(self) -> tuple:
+        ...
+    @property
+    def tau_B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def thrust(self) -> float:
+        ...
+    @property
+    def tilt_scale(self) -> float:
+        ...
+    @property
+    def yaw_scale(self) -> float:
+        ...
+class ControllerCommand:
+    """
+    A controller's full command at (t, x) (``controller.command(t, x)``).
+    
+    Attributes
+    ----------
+    eta, eta_dot, eta_ddot : numpy.ndarray (3,)
+        Commanded (phi, theta, psi) [rad] and their rates [rad/s] and accelerations [rad/s^2].
+    thrust : float
+        Requested thrust [N].
+    tau_B : numpy.ndarray (3,)
+        Requested body torques [N m].
+    allocation : Allocation
+        The rotor speeds realising it within the limits, and what they deliver.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def allocation(self) -> Allocation:
+        ...
+    @property
+    def eta(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def eta_ddot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def eta_dot(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def tau_B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def thrust(self) -> float:
+        ...
 class Controller:
     """
     Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
@@ -394,59 +581,65 @@ class Controller:
         """
 class PdGains:
     """
-    Gains of eq. (23); Luukkonen's Table 2 by default.
+    Gains of eq. (23); Luukkonen's Table 2 by default (keyword arguments).
     """
-    def __init__(self) -> None:
+    FIELDS: typing.ClassVar[tuple] = ('kz_p', 'kz_d', 'kphi_p', 'kphi_d', 'ktheta_p', 'ktheta_d', 'kpsi_p', 'kpsi_d')
+    __hash__: typing.ClassVar[None] = None
+    def __eq__(self, other: PdGains) -> bool:
         ...
+    def __init__(self, **kwargs) -> None:
+        """
+        PdGains(**gains): any of FIELDS by keyword, the rest Table 2.
+        """
     def __repr__(self) -> str:
         ...
     @property
     def kphi_d(self) -> float:
         ...
     @kphi_d.setter
-    def kphi_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kphi_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kphi_p(self) -> float:
         ...
     @kphi_p.setter
-    def kphi_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kphi_p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kpsi_d(self) -> float:
         ...
     @kpsi_d.setter
-    def kpsi_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kpsi_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kpsi_p(self) -> float:
         ...
     @kpsi_p.setter
-    def kpsi_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kpsi_p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def ktheta_d(self) -> float:
         ...
     @ktheta_d.setter
-    def ktheta_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def ktheta_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def ktheta_p(self) -> float:
         ...
     @ktheta_p.setter
-    def ktheta_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def ktheta_p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kz_d(self) -> float:
         ...
     @kz_d.setter
-    def kz_d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kz_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def kz_p(self) -> float:
         ...
     @kz_p.setter
-    def kz_p(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    def kz_p(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class PdController(Controller):
     """
@@ -466,9 +659,29 @@ class PdController(Controller):
     """
     def __init__(self, params: Params = ..., gains: PdGains = ..., z_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, eta_d: typing.Any = (0.0, 0.0, 0.0)) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
         """
-        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+    @property
+    def eta_d(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Desired (phi, theta, psi) [rad].
+        """
+    @property
+    def gains(self) -> PdGains:
+        """
+        Its PdGains.
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The controller's Params (read-only).
+        """
+    @property
+    def z_d(self) -> float:
+        """
+        Desired altitude [m].
         """
 class JounceAxis:
     """
@@ -549,9 +762,9 @@ class FeedforwardController(Controller):
     """
     def __init__(self, params: Params, plan: JounceTrajectory) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
         """
-        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
         """
 class IntegratedPdGains:
     """
@@ -598,9 +811,9 @@ class IntegratedPdController(Controller):
     """
     def __init__(self, params: Params, plan: JounceTrajectory, gains: IntegratedPdGains = ...) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> dict:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
         """
-        The full command at (t, x): commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
         """
 class CheckpointController(Controller):
     """
@@ -698,9 +911,9 @@ class WindyNewtonEuler:
             df/domega (or df/du).
         """
     @property
-    def params(self) -> Params:
+    def params(self) -> typing.Any:
         """
-        The model's parameters (a copy: a model's parameters cannot change after construction).
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
     @property
     def wind(self) -> WindField:
@@ -767,9 +980,9 @@ class LinearModel:
     def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         ...
     @property
-    def params(self) -> Params:
+    def params(self) -> typing.Any:
         """
-        The model's parameters (a copy: a model's parameters cannot change after construction).
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
 class LqrController(Controller):
     """
@@ -931,7 +1144,7 @@ class Event:
     @property
     def terminal(self) -> bool:
         ...
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: typing.Any = None) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -941,16 +1154,18 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
     omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
     dt : float
     steps : int
-    params : array (1, 13) or (N, 13) of float64 in the order of ``quadcopter.PARAM_FIELDS``, or None
+    params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
     method : {'rk4', 'euler'}
     record_every : int, 0 = no recording
     threads : int, 0 = all cores
     gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
     x_ref : array (12,) or (N, 12) or None
+    squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
     progress : callable(done, total) or None, called with the GIL held
     progress_interval : float, seconds between progress calls
     block_steps : int, steps per block (0 = automatic)
-    pd : array (12,) or None, in-loop PD of Luukkonen eq. (23) in the order of ``quadcopter.PD_FIELDS``
+    pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
+        drones' own params (default: the controller's)
     
     Returns
     -------
@@ -961,6 +1176,10 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
 def _run_scenario(name: str, *, method: typing.Any = None, dt: typing.Any = None, t_final: typing.Any = None, record_every: typing.Any = None, control: typing.Any = None) -> tuple:
     """
     A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.
+    """
+def _scenario_setup(name: str, params: Params = ...) -> tuple[typing.Any, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Any]:
+    """
+    (model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.
     """
 @typing.overload
 def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
@@ -987,14 +1206,14 @@ def _simulate(model: LinearModel, x0: typing.Any, omega: typing.Any, t_final: ty
     """
     Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
     """
-def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> dict:
+def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> Allocation:
     """
     Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
     thrust clipped first, then roll/pitch scaled together, yaw scaled last (given up first).
     
     Returns
     -------
-    dict
+    Allocation
         ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
         ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
     """

@@ -3,6 +3,10 @@
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.12 CONFIG REQUIRED)
 
+# No link-time optimisation: pybind11 adds -flto to Release builds unless this is set, and the LTO
+# link of the whole module re-optimises every translation unit in one serial job (minutes on a
+# 2-core machine) for no gain here: each hot loop (batch kernels, simulate) sits in one unit.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_core
   module.cpp
   bind_params.cpp

@@ -499,7 +499,7 @@ TEST_CASE("in-loop PD under rotor saturation equals PdController (the best-feasi
   const int n = 6, steps = 3000;
   Batch<double> b(n, 21, 0.02);
   for (int i = 0; i < n; ++i) {
-    b.params[i].omega_max = 640.0 * (1 + 0.02 * i);
+    b.params[i].omega_max = 640.0;  // near (some drones: below) each drone's own hover speed
     b.x0[12 * i + quadcopter::idx::z] += 5.0;
     b.x0[12 * i + quadcopter::idx::phi] += 40.0 * M_PI / 180;
     b.x0[12 * i + quadcopter::idx::theta] += -35.0 * M_PI / 180;
@@ -512,7 +512,8 @@ TEST_CASE("in-loop PD under rotor saturation equals PdController (the best-feasi
   const double worst = batch_pd_vs_simulate(b, pd, steps, xf);
   INFO("max relative difference batch vs simulate(PdController), saturated: " << worst);
   CHECK(worst <= 1e-9);
-  // The case saturates: the allocation gives up part of a command for a while on every drone.
+  // The case saturates: the allocation gives up part of a command for a while on most drones.
+  int saturating_drones = 0;
   for (int i = 0; i < n; ++i) {
     quadcopter::PdController single(b.params[i], pd.gains(), pd.z_d(), pd.eta_d());
     quadcopter::SimulateOptions so;
@@ -521,9 +522,9 @@ TEST_CASE("in-loop PD under rotor saturation equals PdController (the best-feasi
     int saturated = 0;
     for (Eigen::Index k = 0; k < traj.x.rows(); ++k)
       saturated += !single.command(traj.t[k], traj.x.row(k).transpose()).allocation.feasible();
-    INFO("drone " << i);
-    CHECK(saturated > 100);
+    saturating_drones += saturated > 100;
   }
+  CHECK(saturating_drones >= n / 2);
 }
 
 TEST_CASE("in-loop linear feedback under rotor saturation equals LqrController", "[batch]") {

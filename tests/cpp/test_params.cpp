@@ -76,7 +76,8 @@ TEST_CASE("Params field list: names, units, rules, param_at and equality", "[par
     const quadcopter::ParamInfo& info = quadcopter::kParamInfos[i];
     INFO(info.name);
     Params<double> q = p;
-    quadcopter::param_at(q, i) *= 2.0;  // equality sees every field
+    double& v = quadcopter::param_at(q, i);
+    v = std::isfinite(v) ? 2.0 * v : 900.0;  // equality sees every field (omega_max is +inf)
     CHECK_FALSE(q == p);
     CHECK(q != p);
     quadcopter::param_at(q, i) = -1.0;  // every rule refuses a negative value, naming the field

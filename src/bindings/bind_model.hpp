@@ -4,6 +4,7 @@
 #include <quadcopter/analysis/linearize.hpp>
 #include <quadcopter/integrate/fixed_step.hpp>
 
+#include "bind_params.hpp"
 #include "common.hpp"
 
 namespace qcb {
@@ -14,8 +15,9 @@ void def_model_api(py::class_<Model>& c) {
   using MState = typename Model::State;
   if constexpr (kParamsConstructor) c.def(py::init<const Params&>(), py::arg("params") = Params{});
   c.def_property_readonly(
-          "params", [](const Model& self) { return self.params(); },
-          "The model's parameters (a copy: a model's parameters cannot change after construction).")
+          "params", [](const Model& self) { return frozen_params(self.params()); },
+          "The model's parameters, read-only (FrozenParams): a model's parameters cannot change after "
+          "construction; build a new model from ``params.replace(...)``.")
       .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })
       .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
       .def(

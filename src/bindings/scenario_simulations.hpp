@@ -26,12 +26,12 @@
       const M&, const quadcopter::StateVector<double>&, std::add_rvalue_reference_t<In>,     \
       const quadcopter::SimulateOptions&);
 
-QCB_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>)
+QCB_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>&)
 QCB_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::PdController&)
 QCB_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::FeedforwardController&)
 QCB_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::IntegratedPdController&)
 QCB_SIMULATION(quadcopter::WindyNewtonEuler<double>, quadcopter::CheckpointController&)
-QCB_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>)
+QCB_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>&)
 QCB_SIMULATION(quadcopter::LinearModel<double>, quadcopter::LqrController<quadcopter::LinearModel<double>>&)
 
 #undef QCB_SIMULATION

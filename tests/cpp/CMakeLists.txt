@@ -32,7 +32,8 @@ add_executable(quadcopter_tests
   test_alloc.cpp
   test_rotation.cpp
   test_rotors.cpp
-  test_params.cpp)
+  test_params.cpp
+  test_concept.cpp)
 target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
                       Catch2::Catch2)
 target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
@@ -41,7 +42,7 @@ catch_discover_tests(quadcopter_tests)
 # SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
 if(TARGET quadcopter::cvode)
-  add_executable(quadcopter_cvode_tests test_cvode.cpp)
+  add_executable(quadcopter_cvode_tests test_cvode.cpp test_concept.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2)
   catch_discover_tests(quadcopter_cvode_tests)

@@ -46,12 +46,12 @@ QCT_INSTANTIATION class Eigen::PartialPivLU<Eigen::MatrixXcd>;
   QCT_INSTANTIATION quadcopter::Trajectory<double> quadcopter::simulate<M, In>(            \
       const M&, const quadcopter::StateVector<double>&, std::add_rvalue_reference_t<In>, \
       const quadcopter::SimulateOptions&);
-QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>)
+QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>&)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::PdController&)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::FeedforwardController&)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::IntegratedPdController&)
 QCT_SIMULATION(quadcopter::WindyNewtonEuler<double>, quadcopter::CheckpointController&)
-QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>)
+QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>&)
 QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::LqrController<quadcopter::LinearModel<double>>&)
 
 #undef QCT_SIMULATION

@@ -15,7 +15,7 @@
 #include "integrate/fixed_step.hpp"
 #include "sim/schedule.hpp"
 #include "sim/simulate.hpp"
-#include "sim/scenarios.hpp"
+#include "sim/paper_setups.hpp"
 #include "analysis/linearize.hpp"
 #include "analysis/lqr.hpp"
 #include "control/lqr.hpp"

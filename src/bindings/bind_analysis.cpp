@@ -1,5 +1,3 @@
-#include "eigen_decompositions.hpp"  // first, before the headers that would instantiate them
-
 #include <quadcopter/analysis/linear.hpp>
 #include <quadcopter/analysis/lqr.hpp>
 #include <quadcopter/control/lqr.hpp>

@@ -3,14 +3,6 @@
 #include <utility>
 #include <vector>
 
-// First, before the headers that would instantiate them: the Eigen decompositions are compiled in
-// eigen_decompositions.cpp; the scenarios' simulations here (run_scenario runs them).
-#include "eigen_decompositions.hpp"
-#define QCB_SCENARIO_SIMULATIONS_DEFINE
-#include "scenario_simulations.hpp"
-
-#include <quadcopter/sim/scenarios.hpp>
-
 #include "bind_simulate.hpp"
 
 namespace qcb {
@@ -188,41 +180,6 @@ The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, d
       });
 
   bind_simulate_parts(m, std::make_index_sequence<kSimulateParts>{});
-
-  m.def(
-      "_run_scenario",
-      [](const std::string& name, const py::object& method, const py::object& dt, const py::object& t_final,
-         const py::object& record_every, const py::object& control) {
-        quadcopter::SimulateOptions opt = quadcopter::scenario_options(name);
-        if (!method.is_none()) opt.method = quadcopter::method_from_string(method.cast<std::string>());
-        if (!dt.is_none()) opt.dt = dt.cast<double>();
-        if (!t_final.is_none()) opt.t_final = t_final.cast<double>();
-        if (!record_every.is_none()) opt.record_every = record_every.cast<int>();
-        if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
-        if (quadcopter::is_variable_step(opt.method)) opt.control = quadcopter::ControlMode::sampled;
-        quadcopter::Trajectory<double> tr;
-        {
-          py::gil_scoped_release nogil;
-          tr = quadcopter::run_scenario(name, opt);
-        }
-        return pack(std::move(tr));
-      },
-      py::arg("name"), py::kw_only(), py::arg("method") = py::none(), py::arg("dt") = py::none(),
-      py::arg("t_final") = py::none(), py::arg("record_every") = py::none(), py::arg("control") = py::none(),
-      "A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.");
-
-  const quadcopter::OpenLoopSteps d;
-  m.def(
-      "luukkonen_open_loop_schedule",
-      [](const Params& p, double climb, double roll, double pitch, double yaw) {
-        return quadcopter::luukkonen_open_loop_schedule(p, {climb, roll, pitch, yaw});
-      },
-      py::arg("params") = Params{}, py::kw_only(), py::arg("climb") = d.climb, py::arg("roll") = d.roll,
-      py::arg("pitch") = d.pitch, py::arg("yaw") = d.yaw, R"doc(
-Rotor-speed schedule of Luukkonen (2011) section 3: eight 0.25 s phases around hover (climb and stop,
-roll and stop, pitch and stop, yaw and stop), then hover. The steps [rad/s] are this engine's choice
-(the paper prints none), tuned to its reported outcomes.
-)doc");
 }
 
 }  // namespace qcb

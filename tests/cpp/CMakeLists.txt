@@ -1,10 +1,11 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Build time (see "Build and install time" in the README): the tests include only the light part of
-# the engine (test_support.hpp), precompiled once for the whole executable; the few that need the
-# LQR, the linear analysis or the scenarios include engine.hpp, whose heaviest templates engine.cpp
-# compiles once. Catch2's main is compiled once for both executables.
+# Build time (see "Build and install time" in the README): the engine's umbrella header is
+# precompiled once for the whole executable (test_support.hpp); the two sources that run the papers'
+# scenarios include scenarios_extern.hpp, whose seven simulations scenarios_extern.cpp compiles once.
+# Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
+# ninja starts them first.
 add_library(quadcopter_test_main OBJECT main.cpp)
 target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2)
 # No try/catch around each CHECK / REQUIRE (~12% of test_rk45.cpp's compile time): an unexpected
@@ -17,7 +18,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_executable(quadcopter_tests
-  engine.cpp
+  scenarios_extern.cpp
   test_control.cpp
   test_batch.cpp
   test_lqr.cpp

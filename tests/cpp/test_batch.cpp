@@ -8,7 +8,6 @@
 #include <random>
 #include <vector>
 
-#include "engine.hpp"  // the LQR, its Eigen decompositions compiled once; before other quadcopter headers
 #include <quadcopter/batch/rollout.hpp>
 #include <quadcopter/control/lqr.hpp>
 

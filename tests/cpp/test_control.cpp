@@ -1,7 +1,7 @@
 // Controllers, allocation, trajectory generation and the papers' closed-loop scenarios.
 #include <random>
 
-#include "engine.hpp"  // the whole engine (LQR, linear analysis, scenarios); before other quadcopter headers
+#include "scenarios_extern.hpp"  // the scenario registry, its simulations compiled once; before other quadcopter headers
 #include "test_support.hpp"
 
 #include <unsupported/Eigen/AutoDiff>

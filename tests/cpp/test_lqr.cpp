@@ -1,7 +1,6 @@
 // Controllability, stability classification and the LQR (CARE) solver; Tang & Phelps reproduced.
 #include <algorithm>
 
-#include "engine.hpp"  // the whole engine (LQR, linear analysis, scenarios); before other quadcopter headers
 #include "test_support.hpp"
 
 using namespace qct;

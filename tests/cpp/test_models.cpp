@@ -1,7 +1,6 @@
 // Euler-Lagrange vs Newton-Euler equivalence, the Coriolis matrix of eq. (19), and Tang-Phelps.
 #include <random>
 
-#include "engine.hpp"  // the whole engine (LQR, linear analysis, scenarios); before other quadcopter headers
 #include "test_support.hpp"
 
 using namespace qct;

@@ -3,7 +3,6 @@
 // the partial result, output grids and option validation. Eigen only (no SUNDIALS).
 #include <vector>
 
-#include "engine.hpp"  // the whole engine (LQR, linear analysis, scenarios); before other quadcopter headers
 #include "section3_reference.hpp"
 #include "test_support.hpp"
 

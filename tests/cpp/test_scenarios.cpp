@@ -1,4 +1,4 @@
-#include "engine.hpp"  // the whole engine (LQR, linear analysis, scenarios); before other quadcopter headers
+#include "scenarios_extern.hpp"  // the scenario registry, its simulations compiled once; before other quadcopter headers
 #include "test_support.hpp"
 
 using namespace qct;

@@ -4,32 +4,10 @@
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
-// The engine without analysis/lqr.hpp, analysis/linear.hpp, control/lqr.hpp and sim/scenarios.hpp:
-// their inline LQR, Schur, SVD, matrix-exponential and scenario code costs about a minute of
-// compile time in every source that includes them, used or not. A test that needs them includes
-// "engine.hpp" first (the whole engine, its heaviest templates compiled once: engine.cpp).
-#include <quadcopter/analysis/linearize.hpp>
-#include <quadcopter/control/allocation.hpp>
-#include <quadcopter/control/controller.hpp>
-#include <quadcopter/control/inversion.hpp>
-#include <quadcopter/control/jet.hpp>
-#include <quadcopter/control/jounce.hpp>
-#include <quadcopter/control/pd.hpp>
-#include <quadcopter/control/trajectory.hpp>
-#include <quadcopter/integrate/fixed_step.hpp>
-#include <quadcopter/models/euler_lagrange.hpp>
-#include <quadcopter/models/linear.hpp>
-#include <quadcopter/models/newton_euler.hpp>
-#include <quadcopter/models/tang_phelps.hpp>
-#include <quadcopter/models/wind.hpp>
-#include <quadcopter/params.hpp>
-#include <quadcopter/rotation.hpp>
-#include <quadcopter/rotors.hpp>
-#include <quadcopter/scalar.hpp>
-#include <quadcopter/sim/schedule.hpp>
-#include <quadcopter/sim/simulate.hpp>
-#include <quadcopter/state.hpp>
-#include <quadcopter/version.hpp>
+// The engine without the scenario registry (sim/scenarios.hpp, about a minute of compile time in
+// every source that includes it): the tests that run the papers' scenarios include
+// "scenarios_extern.hpp" first.
+#include <quadcopter/quadcopter.hpp>
 
 namespace qct {
 

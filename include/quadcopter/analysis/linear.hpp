@@ -17,8 +17,14 @@ struct LinearResponse {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u;  ///< (n_samples, m), u = -K x
 };
 
-inline LinearResponse linear_response(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& K,
-                                      const Eigen::VectorXd& x0, double t_final, int n_samples) {
+/// A template on the Eigen argument types (like analysis/lqr.hpp) so that the matrix exponential
+/// is compiled only where it is used.
+template <class DA, class DB, class DK, class DX>
+LinearResponse linear_response(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_in,
+                               const Eigen::MatrixBase<DK>& K_in, const Eigen::MatrixBase<DX>& x0_in, double t_final,
+                               int n_samples) {
+  const Eigen::MatrixXd A = A_in, B = B_in, K = K_in;
+  const Eigen::VectorXd x0 = x0_in;
   const Eigen::Index n = A.rows(), m = B.cols();
   auto fail = [](const std::string& s) { throw std::invalid_argument("linear_response: " + s); };
   if (A.cols() != n || n == 0) fail("A must be square and non-empty");

@@ -25,6 +25,11 @@
 
 namespace quadcopter {
 
+// Every function here is a template on its Eigen argument types (any matrix or expression of
+// doubles), not an inline function on MatrixXd: an inline function instantiates the SVD, Schur and
+// eigensolver code it calls in every translation unit that includes this header, used or not
+// (about 25 s of g++ time per unit); a template only where it is called.
+
 using MatrixXd = Eigen::MatrixXd;
 using VectorXcd = Eigen::VectorXcd;
 
@@ -35,7 +40,9 @@ inline void require(bool ok, const std::string& msg) {
 inline std::string shape(const MatrixXd& M) {
   return "(" + std::to_string(M.rows()) + ", " + std::to_string(M.cols()) + ")";
 }
-inline int numerical_rank(const MatrixXd& M, double rtol = 1e-10) {
+template <class Derived>
+int numerical_rank(const Eigen::MatrixBase<Derived>& M_in, double rtol = 1e-10) {
+  const MatrixXd M = M_in;
   if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1)) throw std::invalid_argument("matrix_rank: rtol must be in (0, 1)");
   if (M.size() == 0) return 0;
   Eigen::JacobiSVD<MatrixXd> svd(M);
@@ -50,7 +57,9 @@ inline int numerical_rank(const MatrixXd& M, double rtol = 1e-10) {
 }  // namespace detail
 
 /// [B, AB, ..., A^{n-1} B] (n x n m).
-inline MatrixXd controllability_matrix(const MatrixXd& A, const MatrixXd& B) {
+template <class DA, class DB>
+MatrixXd controllability_matrix(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_in) {
+  const MatrixXd A = A_in, B = B_in;
   detail::require(A.rows() == A.cols(), "controllability_matrix: A must be square, got " + detail::shape(A));
   detail::require(B.rows() == A.rows(), "controllability_matrix: B must have " + std::to_string(A.rows()) +
                                             " rows, got " + detail::shape(B));
@@ -65,7 +74,10 @@ inline MatrixXd controllability_matrix(const MatrixXd& A, const MatrixXd& B) {
 }
 
 /// Numerical rank (SVD, relative tolerance rtol) — e.g. of the controllability matrix.
-inline int matrix_rank(const MatrixXd& M, double rtol = 1e-10) { return detail::numerical_rank(M, rtol); }
+template <class Derived>
+int matrix_rank(const Eigen::MatrixBase<Derived>& M, double rtol = 1e-10) {
+  return detail::numerical_rank(M, rtol);
+}
 
 enum class Stability { asymptotically_stable, marginally_stable, unstable };
 
@@ -100,7 +112,9 @@ struct StabilityReport {
 /// never across the axis. A cluster's index (its multiplicity in the minimal polynomial) is the
 /// smallest k with rank (A - lambda I)^k = rank (A - lambda I)^{k+1}, each rank relative to the
 /// largest singular value of that power, so that other small eigenvalues do not pass for zeros.
-inline StabilityReport stability(const MatrixXd& A, double tol = 1e-8) {
+template <class Derived>
+StabilityReport stability(const Eigen::MatrixBase<Derived>& A_in, double tol = 1e-8) {
+  const MatrixXd A = A_in;
   detail::require(A.rows() == A.cols() && A.rows() > 0, "stability: A must be square and non-empty, got " +
                                                             detail::shape(A));
   detail::require(A.allFinite(), "stability: A must be finite");
@@ -183,7 +197,8 @@ struct LqrResult {
 namespace detail {
 
 /// Reorders a complex Schur form T = U^* H U so that eigenvalues with Re < 0 come first.
-inline void reorder_stable_first(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
+template <class MatrixC>
+void reorder_stable_first(MatrixC& T, MatrixC& U) {
   const Eigen::Index n = T.rows();
   // Bubble sort with adjacent Givens swaps: each swap exchanges T(k,k) and T(k+1,k+1).
   bool swapped = true;
@@ -205,7 +220,8 @@ inline void reorder_stable_first(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U) {
 }
 
 /// Solves A_c^T X + X A_c = -M by the Kronecker form (n^2 x n^2 LU).
-inline MatrixXd lyapunov_kron(const MatrixXd& Ac, const MatrixXd& M) {
+template <class MatrixR>
+MatrixXd lyapunov_kron(const MatrixR& Ac, const MatrixXd& M) {
   const Eigen::Index n = Ac.rows();
   MatrixXd L = MatrixXd::Zero(n * n, n * n);
   // vec(A^T X + X A) = (I kron A^T + A^T kron I) vec(X), column-major vec.
@@ -224,7 +240,10 @@ inline MatrixXd lyapunov_kron(const MatrixXd& Ac, const MatrixXd& M) {
 /// non-finite entries, Q not symmetric positive semi-definite, R not symmetric positive definite,
 /// and problems without a stabilising solution ((A, B) not stabilisable, or a mode on the imaginary
 /// axis that Q does not see). Throws std::runtime_error if the computed closed loop is not stable.
-inline LqrResult lqr(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R) {
+template <class DA, class DB, class DQ, class DR>
+LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_in, const Eigen::MatrixBase<DQ>& Q_in,
+              const Eigen::MatrixBase<DR>& R_in) {
+  const MatrixXd A = A_in, B = B_in, Q = Q_in, R = R_in;
   using detail::require;
   using detail::shape;
   const Eigen::Index n = A.rows(), m = B.cols();

@@ -13,6 +13,7 @@ pybind11_add_module(_core
   bind_sim.cpp
   bind_control.cpp
   bind_analysis.cpp
+  bind_lqr.cpp
   bind_scenarios.cpp
   bind_simulate_0.cpp
   bind_simulate_1.cpp

@@ -1,66 +1,13 @@
-#include <quadcopter/analysis/linear.hpp>
-#include <quadcopter/analysis/lqr.hpp>
-#include <quadcopter/control/lqr.hpp>
+// The linear analysis (analysis/lqr.hpp, analysis/linear.hpp): controllability, rank, stability,
+// the LQR and the exact linear response. The only source that compiles lqr(): analysis_once.hpp.
+#define QCB_ANALYSIS_DEFINE
+#include "analysis_once.hpp"
 
-#include "bind_model.hpp"
-#include "bound_models.hpp"
+#include <quadcopter/analysis/linear.hpp>
+
+#include "common.hpp"
 
 namespace qcb {
-namespace {
-
-using Eigen::MatrixXd;
-
-/// A 2-D float array as an Eigen matrix, with the argument's name in every error.
-MatrixXd to_matrix(const py::handle& obj, const char* name) {
-  const DoubleArray a = as_double_array(obj, name);
-  if (a.ndim() != 2) throw py::value_error(std::string(name) + " must be a 2-D array, got shape " + shape_of(a));
-  require_finite(a.data(), a.size(), name);
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data(), a.shape(0),
-                                                                                                  a.shape(1));
-}
-
-template <class Model>
-void def_lqr_controller(py::module_& m, const char* name) {
-  using C = quadcopter::LqrController<Model>;
-  py::class_<C, quadcopter::Controller>(m, name, R"doc(
-LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
-yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
-plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
-)doc")
-      .def("__call__", [](const C& c, double t, const py::object& x) { return Input(c(t, to_state<Model>(x))); },
-           py::arg("t"), py::arg("x"))
-      .def_property_readonly("K", [](const C& c) { return Eigen::MatrixXd(c.gain()); }, "Gain (4, 12).")
-      .def_property_readonly("x_ref", [](const C& c) { return typename Model::State(c.reference_state()); })
-      .def_property_readonly("omega_ref", [](const C& c) { return Input(c.reference_input()); })
-      .def_property_readonly("squared_inputs", [](const C& c) {
-        return c.input_kind() == quadcopter::InputKind::squared_rotor_speeds;
-      });
-  m.def(
-      "design_hover_lqr",
-      [](const Model& model, const py::object& Q, const py::object& R, bool squared_inputs, const py::object& position,
-         double psi) {
-        quadcopter::LqrResult design;
-        auto c = quadcopter::design_hover_lqr(model, to_matrix(Q, "Q"), to_matrix(R, "R"),
-                                              squared_inputs ? quadcopter::InputKind::squared_rotor_speeds
-                                                             : quadcopter::InputKind::rotor_speeds,
-                                              to_vector<3>(position, "position"), to_finite(psi, "psi"), &design);
-        return py::make_tuple(c, design.P, design.closed_loop_eigenvalues);
-      },
-      py::arg("model"), py::arg("Q"), py::arg("R"), py::arg("squared_inputs") = false,
-      py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0, R"doc(
-Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
-
-Returns
--------
-controller : LqrController
-    Callable ``controller(t, x) -> omega``.
-P : numpy.ndarray, shape (12, 12)
-    Riccati solution.
-closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
-)doc");
-}
-
-}  // namespace
 
 void bind_analysis(py::module_& m) {
   m.def(
@@ -153,11 +100,6 @@ t : (n_samples,)
 x : (n_samples, n)
 u : (n_samples, m), u = -K x
 )doc");
-
-  for_each_model([&](auto bound) {
-    using B = decltype(bound);
-    if constexpr (B::kLqrClass != nullptr) def_lqr_controller<typename B::Model>(m, B::kLqrClass);
-  });
 }
 
 }  // namespace qcb

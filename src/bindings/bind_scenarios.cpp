@@ -5,6 +5,8 @@
 #include <type_traits>
 #include <variant>
 
+#include "analysis_once.hpp"
+
 #include <quadcopter/sim/scenarios.hpp>
 
 #include "bind_simulate.hpp"

@@ -137,6 +137,15 @@ inline double to_positive(double h, const char* name) {
   return h;
 }
 
+/// A 2-D float array as an Eigen matrix, with the argument's name in every error.
+inline Eigen::MatrixXd to_matrix(const py::handle& obj, const char* name) {
+  const DoubleArray a = as_double_array(obj, name);
+  if (a.ndim() != 2) throw py::value_error(std::string(name) + " must be a 2-D array, got shape " + shape_of(a));
+  require_finite(a.data(), a.size(), name);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(a.data(), a.shape(0),
+                                                                                                  a.shape(1));
+}
+
 /// Moves an Eigen matrix to the heap and hands it to NumPy without a copy.
 template <class Matrix>
 py::array to_numpy(Matrix&& m) {
@@ -159,6 +168,7 @@ void bind_params(py::module_& m);
 void bind_models(py::module_& m);
 void bind_integrate(py::module_& m);
 void bind_analysis(py::module_& m);
+void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_control(py::module_& m);
 void bind_scenarios(py::module_& m);

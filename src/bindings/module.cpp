@@ -9,6 +9,7 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_integrate(m);
   qcb::bind_control(m);  // before bind_analysis: LqrController derives from Controller
   qcb::bind_analysis(m);
+  qcb::bind_lqr(m);
   qcb::bind_sim(m);
   qcb::bind_scenarios(m);
   qcb::bind_batch(m);

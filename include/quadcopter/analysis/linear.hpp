@@ -17,14 +17,14 @@ struct LinearResponse {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> u;  ///< (n_samples, m), u = -K x
 };
 
-/// A template on the Eigen argument types (like analysis/lqr.hpp) so that the matrix exponential
-/// is compiled only where it is used.
-template <class DA, class DB, class DK, class DX>
-LinearResponse linear_response(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_in,
-                               const Eigen::MatrixBase<DK>& K_in, const Eigen::MatrixBase<DX>& x0_in, double t_final,
-                               int n_samples) {
-  const Eigen::MatrixXd A = A_in, B = B_in, K = K_in;
-  const Eigen::VectorXd x0 = x0_in;
+/// Any Eigen matrices of doubles; one implementation, detail::linear_response<double>, a template
+/// (like analysis/lqr.hpp) so that the matrix exponential is compiled only where it is used.
+namespace detail {
+template <class Scalar>
+LinearResponse linear_response(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& A,
+                               const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+                               const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& K,
+                               const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& x0, double t_final, int n_samples) {
   const Eigen::Index n = A.rows(), m = B.cols();
   auto fail = [](const std::string& s) { throw std::invalid_argument("linear_response: " + s); };
   if (A.cols() != n || n == 0) fail("A must be square and non-empty");
@@ -51,6 +51,14 @@ LinearResponse linear_response(const Eigen::MatrixBase<DA>& A_in, const Eigen::M
     x = Phi * x;
   }
   return r;
+}
+}  // namespace detail
+
+template <class DA, class DB, class DK, class DX>
+LinearResponse linear_response(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B,
+                               const Eigen::MatrixBase<DK>& K, const Eigen::MatrixBase<DX>& x0, double t_final,
+                               int n_samples) {
+  return detail::linear_response<double>(A, B, K, x0, t_final, n_samples);
 }
 
 }  // namespace quadcopter

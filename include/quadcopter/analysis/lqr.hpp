@@ -25,10 +25,11 @@
 
 namespace quadcopter {
 
-// Every function here is a template on its Eigen argument types (any matrix or expression of
-// doubles), not an inline function on MatrixXd: an inline function instantiates the SVD, Schur and
-// eigensolver code it calls in every translation unit that includes this header, used or not
-// (about 25 s of g++ time per unit); a template only where it is called.
+// The public functions take any Eigen matrix or expression of doubles (MatrixBase) and call one
+// implementation each, detail::*<double> on MatrixXd. Both are templates, not inline functions on
+// MatrixXd: an inline function instantiates the SVD, Schur and eigensolver code it calls in every
+// translation unit that includes this header, used or not (about 25 s of g++ time per unit); a
+// template only where it is called, and the implementation once per unit whatever the argument types.
 
 using MatrixXd = Eigen::MatrixXd;
 using VectorXcd = Eigen::VectorXcd;
@@ -40,21 +41,34 @@ inline void require(bool ok, const std::string& msg) {
 inline std::string shape(const MatrixXd& M) {
   return "(" + std::to_string(M.rows()) + ", " + std::to_string(M.cols()) + ")";
 }
-template <class Derived>
-int numerical_rank(const Eigen::MatrixBase<Derived>& M_in, double rtol = 1e-10) {
-  const MatrixXd M = M_in;
+/// Singular values of X (any shape), largest first: a Householder QR reduces X (or X^H, whichever is
+/// tall) to its square R factor, which has the same singular values, then an unpreconditioned
+/// Jacobi SVD. Eigen's default JacobiSVD does the same with a column-pivoting QR, but instantiating
+/// its preconditioners for both shapes costs about 10 s of g++ time in every unit that calls it.
+template <class Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> singular_values(
+    const Eigen::Matrix<std::complex<Scalar>, Eigen::Dynamic, Eigen::Dynamic>& X) {
+  using MatrixC = Eigen::Matrix<std::complex<Scalar>, Eigen::Dynamic, Eigen::Dynamic>;
+  using Svd = Eigen::JacobiSVD<MatrixC, Eigen::NoQRPreconditioner>;
+  if (X.rows() == X.cols()) return Svd(X).singularValues();
+  const MatrixC T = X.rows() > X.cols() ? MatrixC(X) : MatrixC(X.adjoint());
+  const Eigen::HouseholderQR<MatrixC> qr(T);
+  const MatrixC R = qr.matrixQR().topRows(T.cols()).template triangularView<Eigen::Upper>();
+  return Svd(R).singularValues();
+}
+
+template <class Scalar>
+int numerical_rank(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& M, double rtol) {
   if (!(std::isfinite(rtol) && rtol > 0 && rtol < 1)) throw std::invalid_argument("matrix_rank: rtol must be in (0, 1)");
   if (M.size() == 0) return 0;
-  Eigen::JacobiSVD<MatrixXd> svd(M);
-  const auto& s = svd.singularValues();
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1> s = singular_values<Scalar>(M.template cast<std::complex<Scalar>>());
   if (!(s[0] > 0)) return 0;
   // Relative to the largest singular value, so that the rank does not depend on the units.
   const double tol = rtol * s[0] * static_cast<double>(std::max(M.rows(), M.cols()));
   int r = 0;
   for (int i = 0; i < s.size(); ++i) r += s[i] > tol;
   return r;
-}
-}  // namespace detail
+}}  // namespace detail
 
 /// [B, AB, ..., A^{n-1} B] (n x n m).
 template <class DA, class DB>
@@ -76,7 +90,7 @@ MatrixXd controllability_matrix(const Eigen::MatrixBase<DA>& A_in, const Eigen::
 /// Numerical rank (SVD, relative tolerance rtol) — e.g. of the controllability matrix.
 template <class Derived>
 int matrix_rank(const Eigen::MatrixBase<Derived>& M, double rtol = 1e-10) {
-  return detail::numerical_rank(M, rtol);
+  return detail::numerical_rank<double>(M, rtol);
 }
 
 enum class Stability { asymptotically_stable, marginally_stable, unstable };
@@ -112,9 +126,9 @@ struct StabilityReport {
 /// never across the axis. A cluster's index (its multiplicity in the minimal polynomial) is the
 /// smallest k with rank (A - lambda I)^k = rank (A - lambda I)^{k+1}, each rank relative to the
 /// largest singular value of that power, so that other small eigenvalues do not pass for zeros.
-template <class Derived>
-StabilityReport stability(const Eigen::MatrixBase<Derived>& A_in, double tol = 1e-8) {
-  const MatrixXd A = A_in;
+namespace detail {
+template <class Scalar>
+StabilityReport stability(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& A, double tol) {
   detail::require(A.rows() == A.cols() && A.rows() > 0, "stability: A must be square and non-empty, got " +
                                                             detail::shape(A));
   detail::require(A.allFinite(), "stability: A must be finite");
@@ -124,10 +138,9 @@ StabilityReport stability(const Eigen::MatrixBase<Derived>& A_in, double tol = 1
   StabilityReport rep;
   rep.eigenvalues = Eigen::ComplexEigenSolver<MatrixXd>(A, false).eigenvalues();
   auto on_axis = [&](std::complex<double> z) { return std::abs(z.real()) <= tol * scale; };
-  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  const Eigen::MatrixXcd Ac = A.template cast<std::complex<double>>();
   auto relative_rank = [&](const Eigen::MatrixXcd& M) {
-    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
-    const auto& s = svd.singularValues();
+    const Eigen::VectorXd s = singular_values<double>(M);
     if (!(s[0] > 1e-300)) return 0;
     int r = 0;
     for (int q = 0; q < s.size(); ++q) r += s[q] > std::sqrt(tol) * s[0];
@@ -185,6 +198,12 @@ StabilityReport stability(const Eigen::MatrixBase<Derived>& A_in, double tol = 1
   rep.minimal_polynomial = poly.real();
   return rep;
 }
+}  // namespace detail
+
+template <class Derived>
+StabilityReport stability(const Eigen::MatrixBase<Derived>& A, double tol = 1e-8) {
+  return detail::stability<double>(A, tol);
+}
 
 struct LqrResult {
   MatrixXd K;                        ///< optimal gain, u = -K x
@@ -240,10 +259,12 @@ MatrixXd lyapunov_kron(const MatrixR& Ac, const MatrixXd& M) {
 /// non-finite entries, Q not symmetric positive semi-definite, R not symmetric positive definite,
 /// and problems without a stabilising solution ((A, B) not stabilisable, or a mode on the imaginary
 /// axis that Q does not see). Throws std::runtime_error if the computed closed loop is not stable.
-template <class DA, class DB, class DQ, class DR>
-LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_in, const Eigen::MatrixBase<DQ>& Q_in,
-              const Eigen::MatrixBase<DR>& R_in) {
-  const MatrixXd A = A_in, B = B_in, Q = Q_in, R = R_in;
+namespace detail {
+template <class Scalar>
+LqrResult lqr(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& A,
+              const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& B,
+              const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& Q,
+              const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& R) {
   using detail::require;
   using detail::shape;
   const Eigen::Index n = A.rows(), m = B.cols();
@@ -258,12 +279,13 @@ LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_
   require((Q - Q.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * qs, "lqr: Q must be symmetric");
   require((R - R.transpose()).cwiseAbs().maxCoeff() <= 1e-10 * rs, "lqr: R must be symmetric");
   {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Q);
-    require(es.eigenvalues().minCoeff() >= -1e-10 * qs,
-            "lqr: Q must be positive semi-definite (smallest eigenvalue " + std::to_string(es.eigenvalues().minCoeff()) + ")");
+    // The general eigensolver (already needed for A) on the symmetric Q: real eigenvalues to rounding.
+    const double q_min = Eigen::ComplexEigenSolver<MatrixXd>(Q, false).eigenvalues().real().minCoeff();
+    require(q_min >= -1e-10 * qs, "lqr: Q must be positive semi-definite (smallest eigenvalue " + std::to_string(q_min) + ")");
   }
   const Eigen::LLT<MatrixXd> Rllt(R);
-  require(Rllt.info() == Eigen::Success && Eigen::SelfAdjointEigenSolver<MatrixXd>(R).eigenvalues().minCoeff() > 0,
+  require(Rllt.info() == Eigen::Success &&
+              Eigen::ComplexEigenSolver<MatrixXd>(R, false).eigenvalues().real().minCoeff() > 0,
           "lqr: R must be positive definite");
 
   // PBH tests on the modes that matter, for a clear reason when there is no stabilising solution:
@@ -272,17 +294,16 @@ LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_
   // A - lambda I (SVD); the tests are relative to |B| and |Q| so that badly scaled weights pass.
   const double scale = std::max({1.0, A.cwiseAbs().maxCoeff()});
   const Eigen::VectorXcd lam = Eigen::ComplexEigenSolver<MatrixXd>(A, false).eigenvalues();
-  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  const Eigen::MatrixXcd Ac = A.template cast<std::complex<double>>();
   auto null_space = [&](const Eigen::MatrixXcd& M) {
-    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullV);
+    Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(M, Eigen::ComputeFullV);  // M is square
     const auto& sv = svd.singularValues();
     Eigen::Index k = 0;
     for (Eigen::Index q = 0; q < sv.size(); ++q) k += sv[q] <= 1e-9 * scale;
     return Eigen::MatrixXcd(svd.matrixV().rightCols(k));
   };
   auto smallest_singular = [](const Eigen::MatrixXcd& X) {
-    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(X);
-    return X.cols() > X.rows() ? 0.0 : svd.singularValues().minCoeff();
+    return X.cols() > X.rows() ? 0.0 : detail::singular_values<double>(X).minCoeff();
   };
   for (Eigen::Index i = 0; i < n; ++i) {
     if (lam[i].real() < -1e-9 * scale) continue;
@@ -291,13 +312,13 @@ LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_
     os << lam[i];
     const Eigen::MatrixXcd left = null_space(M.adjoint()), right = null_space(M);
     if (left.cols() > 0)
-      require(smallest_singular((left.adjoint() * B.cast<std::complex<double>>()).adjoint()) > 1e-13 * B.norm(),
+      require(smallest_singular((left.adjoint() * B.template cast<std::complex<double>>()).adjoint()) > 1e-13 * B.norm(),
               "lqr: (A, B) is not stabilisable: the mode at eigenvalue " + os.str() +
                   " is not strictly stable and not controllable");
     // Only an unobservable mode *on* the imaginary axis rules out a stabilising solution; one with
     // Re > 0 that Q does not see is still stabilised (the solution is then not the maximal one).
     if (right.cols() > 0 && std::abs(lam[i].real()) <= 1e-9 * scale)
-      require(smallest_singular(Q.cast<std::complex<double>>() * right) > 1e-13 * Q.norm(),
+      require(smallest_singular(Q.template cast<std::complex<double>>() * right) > 1e-13 * Q.norm(),
               "lqr: the mode at eigenvalue " + os.str() +
                   " is on the imaginary axis and not seen by Q (unobservable), so no stabilising solution exists");
   }
@@ -364,6 +385,13 @@ LqrResult lqr(const Eigen::MatrixBase<DA>& A_in, const Eigen::MatrixBase<DB>& B_
     if (!(out.closed_loop_eigenvalues[i].real() < 0))
       throw std::runtime_error("lqr: the computed closed loop is not stable; the problem is too ill-conditioned");
   return out;
+}
+}  // namespace detail
+
+template <class DA, class DB, class DQ, class DR>
+LqrResult lqr(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, const Eigen::MatrixBase<DQ>& Q,
+              const Eigen::MatrixBase<DR>& R) {
+  return detail::lqr<double>(A, B, Q, R);
 }
 
 }  // namespace quadcopter

@@ -4,6 +4,7 @@
 #include "analysis_once.hpp"
 
 #include <quadcopter/analysis/linear.hpp>
+#include <quadcopter/models/tang_phelps.hpp>
 
 #include "common.hpp"
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <quadcopter/control/controller.hpp>
 #include <quadcopter/sim/schedule.hpp>
@@ -42,24 +43,31 @@ void bind_simulate_part(py::module_& m);
 
 namespace detail {
 
-/// Wraps an input source so that a long run with the GIL released still answers Ctrl-C. Forwards
-/// the source's breakpoints (a Schedule's times), which the variable-step methods restart at.
-template <class Fn>
-struct Interruptible {
-  Fn fn;
+/// The input of a run from Python, type-erased: a function pointer and its context. One simulate()
+/// instantiation per model type then serves every input kind (a Schedule, constant speeds, a C++ or
+/// Python controller, a Python callable) where a template per kind compiled five, each with every
+/// method: most of the module's compile time. It costs one indirect call per input evaluation,
+/// which a controller's virtual compute() costs anyway. Every 65,536 calls it checks for Ctrl-C,
+/// so that a long run with the GIL released still answers it.
+template <class MState>
+struct ErasedInput {
+  Input (*fn)(const void* ctx, double t, const MState& x);
+  const void* ctx;
   long calls = 0;
-  template <class S>
-  Input operator()(double t, const S& x) {
+  Input operator()(double t, const MState& x) {
     if ((++calls & 0xFFFF) == 0) {
       py::gil_scoped_acquire gil;
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
-    return fn(t, x);
+    return fn(ctx, t, x);
   }
-  template <class F = std::decay_t<Fn>>
-  auto breakpoints() const -> decltype(quadcopter::input_breakpoints(std::declval<const F&>())) {
-    return quadcopter::input_breakpoints(fn);
-  }
+};
+/// The same with breakpoints, for the piecewise-constant inputs (a Schedule's times; none for a
+/// constant): the variable-step methods restart at them instead of sampling every control_dt.
+template <class MState>
+struct ErasedTimedInput : ErasedInput<MState> {
+  const std::vector<double>* times;
+  const std::vector<double>& breakpoints() const noexcept { return *times; }
 };
 
 /// Absolute tolerance: None (the default), a number, or one per state.
@@ -128,9 +136,9 @@ void def_simulate(py::module_& m) {
         quadcopter::validate_initial_state(model, x0);
 
         // The GIL is released unless Python code runs during the integration.
-        auto run = [&](auto&& input) {
+        auto run = [&](auto input, bool python) {
           quadcopter::Trajectory<double> tr;
-          if (python_events) {
+          if (python || python_events) {
             tr = quadcopter::simulate(model, x0, input, opt);
           } else {
             py::gil_scoped_release nogil;
@@ -138,32 +146,41 @@ void def_simulate(py::module_& m) {
           }
           return pack(std::move(tr));
         };
+        using Feedback = ErasedInput<MState>;
+        using Timed = ErasedTimedInput<MState>;
         if (py::isinstance<Schedule>(omega)) {
           const Schedule& sched = omega.cast<const Schedule&>();
-          return run(Interruptible<const Schedule&>{sched});
+          auto fn = [](const void* c, double t, const MState& x) -> Input {
+            return (*static_cast<const Schedule*>(c))(t, x);
+          };
+          return run(Timed{{fn, &sched}, &sched.times()}, false);
         }
         if (py::isinstance<quadcopter::Controller>(omega)) {
           quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
           if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
             throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
                                   "evaluated continuously at trial states; use control='sampled'");
-          if (py::get_override(&c, "compute")) {  // a Python subclass: its compute runs with the GIL held
-            auto fn = [&c](double t, const MState& x) -> Input { return c.compute(t, x); };
-            return pack(quadcopter::simulate(model, x0, fn, opt));
-          }
-          auto fn = [&c](double t, const MState& x) -> Input { return c.compute(t, x); };
-          return run(Interruptible<decltype(fn)>{fn});  // a C++ controller: the GIL is released
+          auto fn = [](const void* ctx, double t, const MState& x) -> Input {
+            // compute() is not const (a controller may keep state); ctx points to the non-const c.
+            return static_cast<quadcopter::Controller*>(const_cast<void*>(ctx))->compute(t, x);
+          };
+          // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
+          const bool python = static_cast<bool>(py::get_override(&c, "compute"));
+          return run(Feedback{fn, &c}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.
-          auto fn = [&](double t, const MState& x) -> Input {
-            py::object r = omega(t, to_numpy(MState(x)));
+          auto fn = [](const void* ctx, double t, const MState& x) -> Input {
+            const py::object& f = *static_cast<const py::object*>(ctx);
+            py::object r = f(t, to_numpy(MState(x)));
             return to_vector<4>(r, "omega(t, x) return value");
           };
-          return pack(quadcopter::simulate(model, x0, fn, opt));
+          return run(Feedback{fn, &omega}, true);
         }
         const Input w = to_rotor_speeds(omega, model.params());
-        return run(Interruptible<quadcopter::ConstantInput<Input>>{quadcopter::constant_input(w)});
+        static const std::vector<double> no_breakpoints;
+        auto fn = [](const void* ctx, double, const MState&) -> Input { return *static_cast<const Input*>(ctx); };
+        return run(Timed{{fn, &w}, &no_breakpoints}, false);
       },
       py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("t_final"), py::arg("dt"),
       py::arg("method") = "rk4", py::arg("record_every") = 1, py::kw_only(), py::arg("rtol") = 1e-6,

@@ -23,6 +23,15 @@ pybind11_add_module(_core
   bind_params.cpp
   module.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
+# Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()
+# loops lose nothing measurable to -O3: README "Build and install time"), -O3 kept for the batched
+# kernels, -O1 for the linear analysis (12 x 12 decompositions, run once per design; their Eigen
+# templates are a third of the module's compile time at -O3). Only where the build type optimises.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(_core PRIVATE -O2)
+  set_source_files_properties(bind_batch.cpp PROPERTIES COMPILE_OPTIONS -O3)
+  set_source_files_properties(bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
+endif()
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
 # source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is
 # False and the cvode methods raise ValueError.

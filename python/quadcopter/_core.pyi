@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CheckpointController', 'Controller', 'ControllerCommand', 'EulerLagrange', 'Event', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'TangPhelps', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -293,7 +293,7 @@ class NewtonEuler:
         ...
     def __repr__(self) -> str:
         ...
-    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative ``x_dot = f(x, omega)``.
         
@@ -313,7 +313,7 @@ class NewtonEuler:
         ValueError
             On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
         """
-    def derivative_from_wrench(self, x: typing.Any, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative_from_wrench(self, x: numpy.typing.ArrayLike, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
         ``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
@@ -322,11 +322,11 @@ class NewtonEuler:
         """
         Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
         """
-    def hover_state(self, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         Hover equilibrium state at ``position`` with yaw ``psi``.
         """
-    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -366,7 +366,7 @@ class EulerLagrange:
         ...
     def __repr__(self) -> str:
         ...
-    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative ``x_dot = f(x, omega)``.
         
@@ -390,7 +390,7 @@ class EulerLagrange:
         """
         Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
         """
-    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -428,7 +428,7 @@ class TangPhelps:
         ...
     def __repr__(self) -> str:
         ...
-    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative ``x_dot = f(x, omega)``.
         
@@ -452,7 +452,7 @@ class TangPhelps:
         """
         Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
         """
-    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -563,11 +563,11 @@ class Controller:
     ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
     derive from it too and run entirely in C++ (the GIL is released).
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     def __init__(self) -> None:
         ...
-    def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
         Rotor speeds [rad/s] at time t [s] in state x (12,).
         """
@@ -657,9 +657,9 @@ class PdController(Controller):
     eta_d : array_like (3,)
         Desired (phi, theta, psi) [rad].
     """
-    def __init__(self, params: Params = ..., gains: PdGains = ..., z_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, eta_d: typing.Any = (0.0, 0.0, 0.0)) -> None:
+    def __init__(self, params: Params = ..., gains: PdGains = ..., z_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, eta_d: numpy.typing.ArrayLike = (0.0, 0.0, 0.0)) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
         The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
         """
@@ -736,11 +736,11 @@ class JounceTrajectory:
     A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
     """
     @staticmethod
-    def line(start: typing.Any, end: typing.Any, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceTrajectory:
+    def line(start: numpy.typing.ArrayLike, end: numpy.typing.ArrayLike, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceTrajectory:
         """
         Straight plan from start to end, every axis of shape (b, c).
         """
-    def __init__(self, axes: collections.abc.Sequence[JounceAxis], start: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, axes: collections.abc.Sequence[JounceAxis], start: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
         """
@@ -762,7 +762,7 @@ class FeedforwardController(Controller):
     """
     def __init__(self, params: Params, plan: JounceTrajectory) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
         The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
         """
@@ -811,7 +811,7 @@ class IntegratedPdController(Controller):
     """
     def __init__(self, params: Params, plan: JounceTrajectory, gains: IntegratedPdGains = ...) -> None:
         ...
-    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> ControllerCommand:
+    def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
         The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
         """
@@ -821,7 +821,7 @@ class CheckpointController(Controller):
     the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
     the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
     """
-    def __init__(self, params: Params, checkpoints: typing.Any, *, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, max_legs: typing.SupportsInt | typing.SupportsIndex = 100) -> None:
+    def __init__(self, params: Params, checkpoints: numpy.typing.ArrayLike, *, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, max_legs: typing.SupportsInt | typing.SupportsIndex = 100) -> None:
         ...
     @property
     def arrival_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -866,7 +866,7 @@ class WindyNewtonEuler:
         ...
     def __repr__(self) -> str:
         ...
-    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative ``x_dot = f(x, omega)``.
         
@@ -890,7 +890,7 @@ class WindyNewtonEuler:
         """
         Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
         """
-    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -925,11 +925,11 @@ class LinearModel:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
-    def __init__(self, A: typing.Any, B: typing.Any, squared_inputs: bool = False, params: Params = ...) -> None:
+    def __init__(self, A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, squared_inputs: bool = False, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
         ...
-    def derivative(self, x: typing.Any, omega: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
         State derivative ``x_dot = f(x, omega)``.
         
@@ -953,7 +953,7 @@ class LinearModel:
         """
         Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
         """
-    def linearize(self, x: typing.Any, omega: typing.Any, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -984,13 +984,60 @@ class LinearModel:
         """
         The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
+class EigenvalueInfo:
+    """
+    One distinct eigenvalue (a cluster within tol) of a StabilityReport.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def algebraic_multiplicity(self) -> int:
+        """
+        How many of the n eigenvalues it stands for.
+        """
+    @property
+    def index(self) -> int:
+        """
+        Its multiplicity as a root of the minimal polynomial (the size of its largest Jordan block).
+        """
+    @property
+    def value(self) -> complex:
+        """
+        The eigenvalue (complex).
+        """
+class StabilityReport:
+    """
+    The result of ``stability(A)``: read-only.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def classification(self) -> str:
+        """
+        "asymptotically stable", "marginally stable" or "unstable".
+        """
+    @property
+    def distinct(self) -> tuple:
+        """
+        The distinct eigenvalues, a tuple of EigenvalueInfo.
+        """
+    @property
+    def eigenvalues(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
+        """
+        All n eigenvalues (n,), complex.
+        """
+    @property
+    def minimal_polynomial(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Coefficients of the minimal polynomial, highest power first (monic, real).
+        """
 class LqrController(Controller):
     """
     LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
     plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1012,7 +1059,7 @@ class LqrControllerEulerLagrange(Controller):
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
     plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1034,7 +1081,7 @@ class LqrControllerTangPhelps(Controller):
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
     plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1056,7 +1103,7 @@ class LqrControllerLinear(Controller):
     yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
     plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
     """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1071,6 +1118,77 @@ class LqrControllerLinear(Controller):
         ...
     @property
     def x_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        ...
+class SolverStats:
+    """
+    What the integrator did during a run (``Trajectory.stats``): counts, zero for what the method does
+    not do (e.g. ``jac_evals`` for rk4). Fields: steps, rhs_evals, rhs_evals_jacobian, jac_evals, err_test_fails,
+    nonlin_iters, nonlin_conv_fails, lin_setups, root_evals, input_updates, reinits (see
+    ``SolverStats.FIELDS``). Read as attributes (``stats.steps``) or as a read-only mapping
+    (``stats["steps"]``, ``dict(stats)``).
+    """
+    FIELDS: typing.ClassVar[tuple] = ('steps', 'rhs_evals', 'rhs_evals_jacobian', 'jac_evals', 'err_test_fails', 'nonlin_iters', 'nonlin_conv_fails', 'lin_setups', 'root_evals', 'input_updates', 'reinits')
+    __hash__: typing.ClassVar[None] = None
+    def __contains__(self, arg0: typing.Any) -> bool:
+        ...
+    def __eq__(self, arg0: SolverStats) -> bool:
+        ...
+    def __getitem__(self, name: str) -> typing.Any:
+        ...
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self) -> None:
+        ...
+    def __iter__(self) -> collections.abc.Iterator:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def as_dict(self) -> dict:
+        """
+        The fields as a new dict.
+        """
+    def items(self) -> typing.Any:
+        ...
+    def keys(self) -> typing.Any:
+        ...
+    def values(self) -> typing.Any:
+        ...
+    @property
+    def err_test_fails(self) -> int:
+        ...
+    @property
+    def input_updates(self) -> int:
+        ...
+    @property
+    def jac_evals(self) -> int:
+        ...
+    @property
+    def lin_setups(self) -> int:
+        ...
+    @property
+    def nonlin_conv_fails(self) -> int:
+        ...
+    @property
+    def nonlin_iters(self) -> int:
+        ...
+    @property
+    def reinits(self) -> int:
+        ...
+    @property
+    def rhs_evals(self) -> int:
+        ...
+    @property
+    def rhs_evals_jacobian(self) -> int:
+        ...
+    @property
+    def root_evals(self) -> int:
+        ...
+    @property
+    def steps(self) -> int:
         ...
 class Schedule:
     """
@@ -1090,7 +1208,7 @@ class Schedule:
         """
         Rotor speeds in force at time t.
         """
-    def __init__(self, times: typing.Any, speeds: typing.Any) -> None:
+    def __init__(self, times: numpy.typing.ArrayLike, speeds: numpy.typing.ArrayLike) -> None:
         ...
     @property
     def speeds(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
@@ -1127,7 +1245,7 @@ class Event:
         The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
         ``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
         """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: typing.Any) -> float:
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> float:
         """
         g(t, x).
         """
@@ -1143,6 +1261,66 @@ class Event:
         ...
     @property
     def terminal(self) -> bool:
+        ...
+class SimulateOptions:
+    """
+    Options of one ``simulate`` run, converted and validated once, in C++ (``quadcopter::SimulateOptions``
+    and ``validate_options``). ``simulate`` builds one from its keywords; build one yourself to check or
+    reuse a set of options. The parameters are ``simulate``'s (see there); None means "not given" (the
+    C++ default), and a variable-step option given to a fixed-step method is an error. Read-only.
+    """
+    def __init__(self, *, t_final: typing.Any, dt: typing.Any = None, method: str = 'rk4', record_every: typing.Any = 1, rtol: typing.Any = None, atol: typing.Any = None, max_steps: typing.Any = None, max_step: typing.Any = None, first_step: typing.Any = None, t_eval: typing.Any = None, events: typing.Any = None, jacobian: typing.Any = None, control_dt: typing.Any = None, control: typing.Any = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def atol(self) -> typing.Any:
+        """
+        A number, or one per state.
+        """
+    @property
+    def control(self) -> str:
+        ...
+    @property
+    def control_dt(self) -> float:
+        ...
+    @property
+    def dt(self) -> float:
+        ...
+    @property
+    def first_step(self) -> float:
+        ...
+    @property
+    def jacobian(self) -> str:
+        ...
+    @property
+    def max_step(self) -> float:
+        ...
+    @property
+    def max_steps(self) -> int:
+        ...
+    @property
+    def method(self) -> str:
+        """
+        The method's canonical name ("cvode" reads "cvode-bdf").
+        """
+    @property
+    def n_events(self) -> int:
+        ...
+    @property
+    def record_every(self) -> int:
+        ...
+    @property
+    def rtol(self) -> float:
+        ...
+    @property
+    def t_eval(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def t_final(self) -> float:
+        ...
+    @property
+    def variable_step(self) -> bool:
         ...
 def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
     """
@@ -1182,31 +1360,31 @@ def _scenario_setup(name: str, params: Params = ...) -> tuple[typing.Any, typing
     (model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.
     """
 @typing.overload
-def _simulate(model: NewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+def _simulate(model: NewtonEuler, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
     """
-    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
-    """
-@typing.overload
-def _simulate(model: EulerLagrange, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
-    """
-    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
 @typing.overload
-def _simulate(model: TangPhelps, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+def _simulate(model: EulerLagrange, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
     """
-    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
-    """
-@typing.overload
-def _simulate(model: WindyNewtonEuler, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
-    """
-    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
 @typing.overload
-def _simulate(model: LinearModel, x0: typing.Any, omega: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 1, *, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, atol: typing.Any = None, max_steps: typing.SupportsInt | typing.SupportsIndex = 1000000, max_step: typing.SupportsFloat | typing.SupportsIndex = ..., first_step: typing.SupportsFloat | typing.SupportsIndex = 0.0, t_eval: typing.Any = None, events: typing.Any = None, jacobian: str = 'exact', control_dt: typing.SupportsFloat | typing.SupportsIndex = 0.0, control: str = 'sampled') -> tuple:
+def _simulate(model: TangPhelps, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
     """
-    Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
-def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> Allocation:
+@typing.overload
+def _simulate(model: WindyNewtonEuler, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+@typing.overload
+def _simulate(model: LinearModel, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> Allocation:
     """
     Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
     thrust clipped first, then roll/pitch scaled together, yaw scaled last (given up first).
@@ -1217,16 +1395,16 @@ def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex
         ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
         ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
     """
-def body_to_euler_rates(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+def body_to_euler_rates(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     W_eta^-1 of eq. (4): Euler-angle rates = W_eta^-1 @ body rates.
     """
-def controllability_matrix(A: typing.Any, B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+def controllability_matrix(A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     """
     [B, AB, ..., A^(n-1) B], shape (n, n m).
     """
 @typing.overload
-def design_hover_lqr(model: NewtonEuler, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrController, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+def design_hover_lqr(model: NewtonEuler, Q: numpy.typing.ArrayLike, R: numpy.typing.ArrayLike, squared_inputs: bool = False, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrController, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
     
@@ -1239,7 +1417,7 @@ def design_hover_lqr(model: NewtonEuler, Q: typing.Any, R: typing.Any, squared_i
     closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
     """
 @typing.overload
-def design_hover_lqr(model: EulerLagrange, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerEulerLagrange, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+def design_hover_lqr(model: EulerLagrange, Q: numpy.typing.ArrayLike, R: numpy.typing.ArrayLike, squared_inputs: bool = False, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerEulerLagrange, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
     
@@ -1252,7 +1430,7 @@ def design_hover_lqr(model: EulerLagrange, Q: typing.Any, R: typing.Any, squared
     closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
     """
 @typing.overload
-def design_hover_lqr(model: TangPhelps, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerTangPhelps, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+def design_hover_lqr(model: TangPhelps, Q: numpy.typing.ArrayLike, R: numpy.typing.ArrayLike, squared_inputs: bool = False, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerTangPhelps, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
     
@@ -1265,7 +1443,7 @@ def design_hover_lqr(model: TangPhelps, Q: typing.Any, R: typing.Any, squared_in
     closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
     """
 @typing.overload
-def design_hover_lqr(model: LinearModel, Q: typing.Any, R: typing.Any, squared_inputs: bool = False, position: typing.Any = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerLinear, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+def design_hover_lqr(model: LinearModel, Q: numpy.typing.ArrayLike, R: numpy.typing.ArrayLike, squared_inputs: bool = False, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[LqrControllerLinear, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Design an LQR on the exact linearisation of ``model`` at hover (position, yaw psi).
     
@@ -1277,22 +1455,22 @@ def design_hover_lqr(model: LinearModel, Q: typing.Any, R: typing.Any, squared_i
         Riccati solution.
     closed_loop_eigenvalues : numpy.ndarray, shape (12,), complex
     """
-def euler_rates_to_body(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+def euler_rates_to_body(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.
     """
 @typing.overload
-def euler_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def euler_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
 @typing.overload
-def euler_step(model: EulerLagrange, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def euler_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
 @typing.overload
-def euler_step(model: TangPhelps, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def euler_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
@@ -1300,7 +1478,7 @@ def hover_speed(params: Params = ...) -> float:
     """
     Rotor speed of hover, sqrt(m g / 4 k) [rad/s].
     """
-def linear_response(A: typing.Any, B: typing.Any, K: typing.Any, x0: typing.Any, t_final: typing.SupportsFloat | typing.SupportsIndex, n_samples: typing.SupportsInt | typing.SupportsIndex) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray]:
+def linear_response(A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, K: numpy.typing.ArrayLike, x0: numpy.typing.ArrayLike, t_final: typing.SupportsFloat | typing.SupportsIndex, n_samples: typing.SupportsInt | typing.SupportsIndex) -> tuple[numpy.ndarray, numpy.ndarray, numpy.ndarray]:
     """
     Exact response of x_dot = (A - B K) x from x0 on ``n_samples`` evenly spaced times over [0, t_final]
     (matrix exponential, no integration error).
@@ -1311,7 +1489,7 @@ def linear_response(A: typing.Any, B: typing.Any, K: typing.Any, x0: typing.Any,
     x : (n_samples, n)
     u : (n_samples, m), u = -K x
     """
-def lqr(A: typing.Any, B: typing.Any, Q: typing.Any, R: typing.Any) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
+def lqr(A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, Q: numpy.typing.ArrayLike, R: numpy.typing.ArrayLike) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]]:
     """
     Continuous-time LQR: minimises the integral of x^T Q x + u^T R u subject to x_dot = A x + B u.
     
@@ -1362,7 +1540,7 @@ def luukkonen_pd_initial_state() -> typing.Annotated[numpy.typing.NDArray[numpy.
     """
     Section 4's initial state: z = 1 m, angles 10 deg.
     """
-def matrix_rank(M: typing.Any, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
+def matrix_rank(M: numpy.typing.ArrayLike, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-10) -> int:
     """
     Numerical rank by SVD (relative tolerance rtol).
     """
@@ -1371,7 +1549,7 @@ def mixer_matrix(params: Params = ...) -> typing.Annotated[numpy.typing.NDArray[
     Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).
     """
 @typing.overload
-def rk4_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
     
@@ -1380,7 +1558,7 @@ def rk4_step(model: NewtonEuler, x: typing.Any, omega: typing.Any, h: typing.Sup
     numpy.ndarray, shape (12,)
     """
 @typing.overload
-def rk4_step(model: EulerLagrange, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def rk4_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
     
@@ -1389,7 +1567,7 @@ def rk4_step(model: EulerLagrange, x: typing.Any, omega: typing.Any, h: typing.S
     numpy.ndarray, shape (12,)
     """
 @typing.overload
-def rk4_step(model: TangPhelps, x: typing.Any, omega: typing.Any, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def rk4_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
     
@@ -1397,11 +1575,11 @@ def rk4_step(model: TangPhelps, x: typing.Any, omega: typing.Any, h: typing.Supp
     -------
     numpy.ndarray, shape (12,)
     """
-def rotation_WB(eta: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+def rotation_WB(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (3): maps body vectors to the world frame.
     """
-def rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+def rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Rotor speeds [rad/s] realising thrust [N] and body torques tau_B (3,) [N m], eq. (24) corrected.
     
@@ -1411,24 +1589,26 @@ def rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsI
         If the request is infeasible (a squared speed < 0 or a speed above omega_max); the message
         names the rotor.
     """
-def rotor_wrench(params: Params, omega: typing.Any) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+def rotor_wrench(params: Params, omega: numpy.typing.ArrayLike) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
     """
     Thrust T [N] and body torques tau_B (3,) [N m] from rotor speeds omega (4,) [rad/s], eq. (6)-(8).
     """
-def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.
     """
-def stability(A: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> dict:
+def stability(A: numpy.typing.ArrayLike, tol: typing.SupportsFloat | typing.SupportsIndex = 1e-08) -> StabilityReport:
     """
     Stability of ``x_dot = A x`` (Tang & Phelps section 2.3).
     
+    Asymptotically stable iff every eigenvalue has Re < 0; marginally stable iff every Re <= 0 and those
+    on the imaginary axis are simple roots of the minimal polynomial; unstable otherwise.
+    
     Returns
     -------
-    dict
-        ``classification`` ("asymptotically stable", "marginally stable" or "unstable"),
-        ``eigenvalues`` (n,), ``distinct`` (value, algebraic multiplicity, index in the minimal
-        polynomial), ``minimal_polynomial`` (coefficients, highest power first).
+    StabilityReport
+        ``classification``, ``eigenvalues`` (n,), ``distinct`` (EigenvalueInfo: value, algebraic
+        multiplicity, index in the minimal polynomial), ``minimal_polynomial`` (highest power first).
     """
 def tang_phelps_lqr_controller(model: LinearModel) -> LqrControllerLinear:
     """
@@ -1442,23 +1622,26 @@ def tang_phelps_printed_model(params: Params = ...) -> LinearModel:
     """
     Tang & Phelps' printed A, B (Appendix A) as a LinearModel on squared rotor speeds.
     """
-def tilt_thrust(params: Params, d: typing.Any, psi: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
+def tilt_thrust(params: Params, d: numpy.typing.ArrayLike, psi: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float]:
     """
     eq. (26) with erratum E7: (phi, theta, thrust) producing d (eq. 27, world frame) at yaw psi.
     """
-def to_euler_lagrange_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def to_euler_lagrange_state(x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     Newton-Euler state (body rates) -> Euler-Lagrange state (Euler-angle rates).
     """
-def to_newton_euler_state(x: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+def to_newton_euler_state(x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).
     """
 BATCH_LANES_FLOAT32: int = 8
 BATCH_LANES_FLOAT64: int = 4
 CHECKPOINT_WIND_SEED: int = 2011
+CONTROL_MODES: tuple = ('sampled', 'continuous')
+FIXED_STEP_METHODS: tuple = ('euler', 'rk4')
 HAS_CVODE: bool = True
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
 SCENARIO_SPECS: tuple = ({'name': 'luukkonen-open-loop', 'description': 'Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)', 't_final': 2.0, 'dt': 0.0001, 'method': 'rk4', 'control': 'sampled', 'record_every': 1}, {'name': 'luukkonen-pd', 'description': 'Luukkonen (2011) section 4: PD stabilisation from z = 1 m, angles 10 deg (eq. 23, Table 2)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-feedforward', 'description': 'Luukkonen (2011) section 5.1: open-loop inversion of a jounce plan along x (a=1, b=0.5, c=2)', 't_final': 8.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-integrated-pd', 'description': 'Luukkonen (2011) section 5.2: integrated PD tracking the section 5.1 plan (eq. 29-30, Table 3)', 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-checkpoints', 'description': 'Luukkonen (2011) Fig. 14: checkpoint flight through seeded random wind, replanning', 't_final': 30.0, 'dt': 0.001, 'method': 'rk4', 'control': 'sampled', 'record_every': 10}, {'name': 'tang-phelps-uncontrolled', 'description': 'Tang & Phelps (2017) section 3.2.1: printed linear model from y = 1 m, psi = 45 deg, no control', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20}, {'name': 'tang-phelps-lqr', 'description': 'Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20})
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+VARIABLE_STEP_METHODS: tuple = ('rk45', 'cvode-bdf', 'cvode-adams')
 __version__: str = '0.1.0'

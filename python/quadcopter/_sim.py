@@ -5,8 +5,6 @@ Rotor speeds come from a constant, a Schedule or a callable ``omega(t, x)``, hel
 """
 from __future__ import annotations
 
-import math
-import numbers
 from dataclasses import dataclass, field
 from typing import Callable, Optional, Sequence, Union
 
@@ -26,12 +24,12 @@ __all__ = [
     "HAS_CVODE",
 ]
 
-FIXED_STEP_METHODS = ("euler", "rk4")
-VARIABLE_STEP_METHODS = ("rk45", "cvode-bdf", "cvode-adams")
+# The names come from the C++ enums (quadcopter::kMethods, ControlMode).
+FIXED_STEP_METHODS: tuple = tuple(_core.FIXED_STEP_METHODS)
+VARIABLE_STEP_METHODS: tuple = tuple(_core.VARIABLE_STEP_METHODS)
 #: Every method name; "cvode" is accepted too and means "cvode-bdf".
-METHODS = FIXED_STEP_METHODS + VARIABLE_STEP_METHODS
-CONTROL_MODES = ("sampled", "continuous")
-_ALIASES = {"cvode": "cvode-bdf"}
+METHODS: tuple = FIXED_STEP_METHODS + VARIABLE_STEP_METHODS
+CONTROL_MODES: tuple = tuple(_core.CONTROL_MODES)
 #: Whether this build has SUNDIALS CVODE (methods cvode-bdf, cvode-adams).
 HAS_CVODE: bool = bool(_core.HAS_CVODE)
 Event = _core.Event
@@ -73,8 +71,9 @@ class Trajectory:
         The integration method.
     dt : float
         Fixed-step methods: the step. Variable-step methods: the output interval (0: a sample per step).
-    stats : dict
-        Integrator counters: steps, rhs_evals (all included), rhs_evals_jacobian (CVODE's difference
+    stats : SolverStats
+        Integrator counters, as attributes or a read-only mapping (``stats.steps``,
+        ``stats["steps"]``): steps, rhs_evals (all included), rhs_evals_jacobian (CVODE's difference
         quotients), jac_evals, err_test_fails, nonlin_iters, nonlin_conv_fails, lin_setups,
         root_evals, input_updates (zero-order-hold samples, t = 0 included), reinits (restarts).
     events : tuple of EventHit
@@ -89,7 +88,7 @@ class Trajectory:
     steps: int = 0
     method: str = "rk4"
     dt: float = field(default=float("nan"))
-    stats: dict = field(default_factory=dict)
+    stats: _core.SolverStats = field(default_factory=_core.SolverStats)
     events: tuple = ()
 
     @property
@@ -121,32 +120,6 @@ class SimulationError(RuntimeError):
     def __init__(self, message: str, trajectory: Trajectory):
         super().__init__(message)
         self.trajectory = trajectory
-
-
-def _positive(name, value, allow_inf=False):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a number, got {type(value).__name__}")
-    v = float(value)
-    if not (v > 0 and (math.isfinite(v) or (allow_inf and v == math.inf))):
-        raise ValueError(f"{name} = {value!r} must be {'> 0' if allow_inf else 'finite and > 0'}")
-    return v
-
-
-def _atol(atol):
-    if isinstance(atol, bool):
-        raise ValueError("atol must be a number or an array of shape (12,), got bool")
-    if isinstance(atol, numbers.Real):
-        return _positive("atol", atol)
-    try:
-        a = np.asarray(atol, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"atol must be a number or an array of shape (12,), got {type(atol).__name__}") from None
-    if a.shape != (12,):
-        raise ValueError(f"atol must be a number or an array of shape (12,), got shape {a.shape}")
-    bad = np.flatnonzero(~(np.isfinite(a) & (a > 0)))
-    if bad.size:
-        raise ValueError(f"atol[{bad[0]}] = {a[bad[0]]!r} must be finite and > 0")
-    return a
 
 
 def _event(e, i):
@@ -243,73 +216,19 @@ def simulate(
     SimulationError
         The run stopped early; the partial trajectory is attached.
     """
-    name = _ALIASES.get(method, method)
-    if name not in METHODS:
-        raise ValueError(f"unknown method {method!r}; valid methods: {', '.join(METHODS)} (cvode = cvode-bdf)")
-    if name.startswith("cvode") and not HAS_CVODE:
-        raise ValueError(f"method {method!r} needs SUNDIALS CVODE, which this build of quadcopter lacks "
-                         "(configure found no SUNDIALS >= 6); use rk45, or install libsundials-dev and rebuild")
-    if not isinstance(record_every, (int, np.integer)) or isinstance(record_every, bool) or record_every < 1:
-        raise ValueError(f"record_every must be an integer >= 1, got {record_every!r}")
-    variable = name in VARIABLE_STEP_METHODS
-    opts = dict(rtol=rtol, atol=atol, max_steps=max_steps, max_step=max_step, first_step=first_step,
-                t_eval=t_eval, events=events, jacobian=jacobian)
-    kw = {}
-    if not variable:
-        given = [k for k, v in opts.items() if v is not None]
-        if given:
-            raise ValueError(f"{', '.join(given)} apply only to the variable-step methods "
-                             f"({', '.join(VARIABLE_STEP_METHODS)}), not to {name!r}")
-        if dt is None:
-            raise ValueError(f"dt (the step) is required for the fixed-step method {name!r}")
-    else:
-        if rtol is not None:
-            rtol = _positive("rtol", rtol)
-            if not 1e-14 <= rtol < 1:
-                raise ValueError(f"rtol = {rtol!r} must be in [1e-14, 1)")
-            kw["rtol"] = rtol
-        if atol is not None:
-            kw["atol"] = _atol(atol)
-        if max_steps is not None:
-            if not isinstance(max_steps, (int, np.integer)) or isinstance(max_steps, bool) or max_steps < 1:
-                raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
-            kw["max_steps"] = int(max_steps)
-        if max_step is not None:
-            kw["max_step"] = _positive("max_step", max_step, allow_inf=True)
-        if first_step is not None:
-            kw["first_step"] = _positive("first_step", first_step)
-        if t_eval is not None:
-            te = np.asarray(t_eval, dtype=float)
-            if te.ndim != 1:
-                raise ValueError(f"t_eval must have shape (n,), got shape {te.shape}")
-            kw["t_eval"] = te
-        if events is not None:
-            if callable(events) or isinstance(events, _core.Event):
-                events = [events]
-            kw["events"] = [_event(e, i) for i, e in enumerate(events)]
-        if jacobian is not None:
-            if not name.startswith("cvode"):
-                raise ValueError(f"jacobian applies only to the CVODE methods, not to {name!r}")
-            if jacobian not in ("exact", "fd"):
-                raise ValueError(f"jacobian must be 'exact' or 'fd', got {jacobian!r}")
-            kw["jacobian"] = jacobian
-        if dt is None:
-            dt = 0.0
-    if control_dt is not None:
-        kw["control_dt"] = _positive("control_dt", control_dt, allow_inf=True)
-    if control is not None:
-        if control not in CONTROL_MODES:
-            raise ValueError(f"control must be one of {', '.join(CONTROL_MODES)}, got {control!r}")
-        if control == "continuous" and variable:
-            raise ValueError(f"control='continuous' needs a fixed-step method ({', '.join(FIXED_STEP_METHODS)}); "
-                             f"{name!r} samples the input every control_dt")
-        kw["control"] = control
-    t, x, u, status, message, steps, stats, hits = _core._simulate(
-        model, x0, omega, float(t_final), float(dt), name, int(record_every), **kw
-    )
+    # Python callables become Events here; every option is converted and validated once, in C++.
+    if events is not None:
+        if callable(events) or isinstance(events, _core.Event):
+            events = [events]
+        events = [_event(e, i) for i, e in enumerate(events)]
+    options = _core.SimulateOptions(t_final=t_final, dt=dt, method=method, record_every=record_every, rtol=rtol,
+                                    atol=atol, max_steps=max_steps, max_step=max_step, first_step=first_step,
+                                    t_eval=t_eval, events=events, jacobian=jacobian, control_dt=control_dt,
+                                    control=control)
+    t, x, u, status, message, steps, stats, hits = _core._simulate(model, x0, omega, options)
     found = tuple(EventHit(name=n, index=i, t=te, x=xe, direction=d) for i, n, te, d, xe in hits)
-    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=name, dt=float(dt),
-                      stats=stats, events=found)
+    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=options.method,
+                      dt=options.dt, stats=stats, events=found)
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

@@ -6,6 +6,12 @@
 #include <quadcopter/analysis/linear.hpp>
 #include <quadcopter/models/tang_phelps.hpp>
 
+#include <pybind11/complex.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
 #include "common.hpp"
 
 namespace qcb {
@@ -13,38 +19,60 @@ namespace qcb {
 void bind_analysis(py::module_& m) {
   m.def(
       "controllability_matrix",
-      [](const py::object& A, const py::object& B) {
+      [](const ArrayLike& A, const ArrayLike& B) {
         return quadcopter::controllability_matrix(to_matrix(A, "A"), to_matrix(B, "B"));
       },
       py::arg("A"), py::arg("B"), "[B, AB, ..., A^(n-1) B], shape (n, n m).");
   m.def(
-      "matrix_rank", [](const py::object& M, double rtol) { return quadcopter::matrix_rank(to_matrix(M, "M"), rtol); },
+      "matrix_rank", [](const ArrayLike& M, double rtol) { return quadcopter::matrix_rank(to_matrix(M, "M"), rtol); },
       py::arg("M"), py::arg("rtol") = 1e-10, "Numerical rank by SVD (relative tolerance rtol).");
+  using quadcopter::EigenvalueInfo;
+  using quadcopter::StabilityReport;
+  py::class_<EigenvalueInfo>(m, "EigenvalueInfo", "One distinct eigenvalue (a cluster within tol) of a StabilityReport.")
+      .def_readonly("value", &EigenvalueInfo::value, "The eigenvalue (complex).")
+      .def_readonly("algebraic_multiplicity", &EigenvalueInfo::algebraic_multiplicity,
+                    "How many of the n eigenvalues it stands for.")
+      .def_readonly("index", &EigenvalueInfo::index,
+                    "Its multiplicity as a root of the minimal polynomial (the size of its largest Jordan block).")
+      .def("__repr__", [](const EigenvalueInfo& e) {
+        std::ostringstream os;
+        os << "EigenvalueInfo(value=" << e.value.real() << (e.value.imag() < 0 ? "-" : "+") << std::abs(e.value.imag())
+           << "j, algebraic_multiplicity=" << e.algebraic_multiplicity << ", index=" << e.index << ")";
+        return os.str();
+      });
+  py::class_<StabilityReport>(m, "StabilityReport", "The result of ``stability(A)``: read-only.")
+      .def_property_readonly(
+          "classification", [](const StabilityReport& r) { return std::string(quadcopter::to_string(r.classification)); },
+          "\"asymptotically stable\", \"marginally stable\" or \"unstable\".")
+      .def_property_readonly(
+          "eigenvalues", [](const StabilityReport& r) { return Eigen::VectorXcd(r.eigenvalues); }, "All n eigenvalues (n,), complex.")
+      .def_property_readonly(
+          "distinct", [](const StabilityReport& r) { return py::tuple(py::cast(r.distinct)); },
+          "The distinct eigenvalues, a tuple of EigenvalueInfo.")
+      .def_property_readonly(
+          "minimal_polynomial", [](const StabilityReport& r) { return Eigen::VectorXd(r.minimal_polynomial); },
+          "Coefficients of the minimal polynomial, highest power first (monic, real).")
+      .def("__repr__", [](const StabilityReport& r) {
+        return "StabilityReport(classification='" + std::string(quadcopter::to_string(r.classification)) + "', n=" +
+               std::to_string(r.eigenvalues.size()) + ", distinct=" + std::to_string(r.distinct.size()) + ")";
+      });
   m.def(
-      "stability",
-      [](const py::object& A, double tol) {
-        const auto rep = quadcopter::stability(to_matrix(A, "A"), tol);
-        py::list distinct;
-        for (const auto& e : rep.distinct)
-          distinct.append(py::dict(py::arg("value") = e.value, py::arg("algebraic_multiplicity") = e.algebraic_multiplicity,
-                                   py::arg("index") = e.index));
-        return py::dict(py::arg("classification") = std::string(quadcopter::to_string(rep.classification)),
-                        py::arg("eigenvalues") = rep.eigenvalues, py::arg("distinct") = distinct,
-                        py::arg("minimal_polynomial") = rep.minimal_polynomial);
-      },
+      "stability", [](const ArrayLike& A, double tol) { return quadcopter::stability(to_matrix(A, "A"), tol); },
       py::arg("A"), py::arg("tol") = 1e-8, R"doc(
 Stability of ``x_dot = A x`` (Tang & Phelps section 2.3).
 
+Asymptotically stable iff every eigenvalue has Re < 0; marginally stable iff every Re <= 0 and those
+on the imaginary axis are simple roots of the minimal polynomial; unstable otherwise.
+
 Returns
 -------
-dict
-    ``classification`` ("asymptotically stable", "marginally stable" or "unstable"),
-    ``eigenvalues`` (n,), ``distinct`` (value, algebraic multiplicity, index in the minimal
-    polynomial), ``minimal_polynomial`` (coefficients, highest power first).
+StabilityReport
+    ``classification``, ``eigenvalues`` (n,), ``distinct`` (EigenvalueInfo: value, algebraic
+    multiplicity, index in the minimal polynomial), ``minimal_polynomial`` (highest power first).
 )doc");
   m.def(
       "lqr",
-      [](const py::object& A, const py::object& B, const py::object& Q, const py::object& R) {
+      [](const ArrayLike& A, const ArrayLike& B, const ArrayLike& Q, const ArrayLike& R) {
         const auto res = quadcopter::lqr(to_matrix(A, "A"), to_matrix(B, "B"), to_matrix(Q, "Q"), to_matrix(R, "R"));
         return py::make_tuple(res.K, res.P, res.closed_loop_eigenvalues);
       },
@@ -83,7 +111,7 @@ RuntimeError
 
   m.def(
       "linear_response",
-      [](const py::object& A, const py::object& B, const py::object& K, const py::object& x0, double t_final,
+      [](const ArrayLike& A, const ArrayLike& B, const ArrayLike& K, const ArrayLike& x0, double t_final,
          int n_samples) {
         const Eigen::MatrixXd x0m = to_matrix(py::module_::import("numpy").attr("atleast_2d")(x0), "x0");
         if (x0m.rows() != 1) throw py::value_error("x0 must be a vector");

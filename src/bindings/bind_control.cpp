@@ -113,7 +113,7 @@ py::dict flat_dict(const quadcopter::FlatOutput& f) {
 template <class C>
 void def_compute(py::class_<C, Controller>& c) {
   c.def(
-      "command", [](const C& self, double t, const py::object& x) { return self.command(t, to_state(x)); },
+      "command", [](const C& self, double t, const ArrayLike& x) { return self.command(t, to_state(x)); },
       py::arg("t"), py::arg("x"),
       "The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, "
       "``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands "
@@ -134,10 +134,10 @@ derive from it too and run entirely in C++ (the GIL is released).
 )doc")
       .def(py::init<>())
       .def(
-          "compute", [](Controller& c, double t, const py::object& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
+          "compute", [](Controller& c, double t, const ArrayLike& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
           py::arg("t"), py::arg("x"), "Rotor speeds [rad/s] at time t [s] in state x (12,).")
       .def(
-          "__call__", [](Controller& c, double t, const py::object& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
+          "__call__", [](Controller& c, double t, const ArrayLike& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
           py::arg("t"), py::arg("x"))
       .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
       .def("is_stateless", &Controller::is_stateless,
@@ -203,7 +203,7 @@ z_d : float
 eta_d : array_like (3,)
     Desired (phi, theta, psi) [rad].
 )doc");
-  pd.def(py::init([](const Params& p, const quadcopter::PdGains& g, double z_d, const py::object& eta_d) {
+  pd.def(py::init([](const Params& p, const quadcopter::PdGains& g, double z_d, const ArrayLike& eta_d) {
            return quadcopter::PdController(p, g, to_finite(z_d, "z_d"), to_vector<3>(eta_d, "eta_d"));
          }),
          py::arg("params") = Params{}, py::arg("gains") = quadcopter::PdGains{}, py::arg("z_d") = 0.0,
@@ -254,14 +254,14 @@ t0, p0 : float
   py::class_<JounceTrajectory>(m, "JounceTrajectory", R"doc(
 A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
 )doc")
-      .def(py::init([](const std::vector<JounceAxis>& axes, const py::object& start, double psi) {
+      .def(py::init([](const std::vector<JounceAxis>& axes, const ArrayLike& start, double psi) {
              if (axes.size() != 3) throw py::value_error("axes must be 3 JounceAxis objects (x, y, z)");
              return JounceTrajectory({axes[0], axes[1], axes[2]}, to_vector<3>(start, "start"), to_finite(psi, "psi"));
            }),
            py::arg("axes"), py::arg("start") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0)
       .def_static(
           "line",
-          [](const py::object& from, const py::object& to, double b, double c, double t0, double psi) {
+          [](const ArrayLike& from, const ArrayLike& to, double b, double c, double t0, double psi) {
             return JounceTrajectory::line(to_vector<3>(from, "from"), to_vector<3>(to, "to"), b, c, t0, psi);
           },
           py::arg("start"), py::arg("end"), py::arg("b") = 0.5, py::arg("c") = 1.0, py::arg("t0") = 0.0,
@@ -312,7 +312,7 @@ Luukkonen (2011) Fig. 14: fly through checkpoints with the section 5.1 feedforwa
 the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
 the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
 )doc")
-      .def(py::init([](const Params& p, const py::object& checkpoints, double b, double c, double radius, int max_legs) {
+      .def(py::init([](const Params& p, const ArrayLike& checkpoints, double b, double c, double radius, int max_legs) {
              const DoubleArray a = as_double_array(checkpoints, "checkpoints");
              if (a.ndim() != 2 || a.shape(1) != 3 || a.shape(0) < 1)
                throw py::value_error("checkpoints must have shape (n, 3) with n >= 1, got " + shape_of(a));
@@ -334,7 +334,7 @@ the same one). Has memory: use it sampled (the default), and ``reset()`` before 
 
   m.def(
       "allocate",
-      [](const Params& p, double thrust, const py::object& tau_B) {
+      [](const Params& p, double thrust, const ArrayLike& tau_B) {
         return quadcopter::allocate(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B"));
       },
       py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
@@ -349,7 +349,7 @@ Allocation
 )doc");
   m.def(
       "tilt_thrust",
-      [](const Params& p, const py::object& d, double psi) {
+      [](const Params& p, const ArrayLike& d, double psi) {
         const Vec3 v = to_vector<3>(d, "d");
         const auto r = quadcopter::tilt_thrust(p, v[0], v[1], v[2], to_finite(psi, "psi"));
         return py::make_tuple(r.phi, r.theta, r.thrust);
@@ -377,7 +377,7 @@ forces of the checkpoint flight. Use ``WindField.random``; the same seed gives t
 x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
 a linear(ised) model run through the same integrators, controllers and plots.
 )doc");
-  lm.def(py::init([](const py::object& A, const py::object& B, bool squared, const Params& p) {
+  lm.def(py::init([](const ArrayLike& A, const ArrayLike& B, bool squared, const Params& p) {
            return Linear(to_vector_matrix<12, 12>(A, "A"), to_vector_matrix<12, 4>(B, "B"),
                          squared ? quadcopter::InputKind::squared_rotor_speeds : quadcopter::InputKind::rotor_speeds, p);
          }),

@@ -18,7 +18,7 @@ LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the sam
 yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
 plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
 )doc")
-      .def("__call__", [](const C& c, double t, const py::object& x) { return Input(c(t, to_state<Model>(x))); },
+      .def("__call__", [](const C& c, double t, const ArrayLike& x) { return Input(c(t, to_state<Model>(x))); },
            py::arg("t"), py::arg("x"))
       .def_property_readonly("K", [](const C& c) { return Eigen::MatrixXd(c.gain()); }, "Gain (4, 12).")
       .def_property_readonly("x_ref", [](const C& c) { return typename Model::State(c.reference_state()); })
@@ -28,7 +28,7 @@ plugs straight into ``simulate``. Build one with ``design_hover_lqr``.
       });
   m.def(
       "design_hover_lqr",
-      [](const Model& model, const py::object& Q, const py::object& R, bool squared_inputs, const py::object& position,
+      [](const Model& model, const ArrayLike& Q, const ArrayLike& R, bool squared_inputs, const ArrayLike& position,
          double psi) {
         quadcopter::LqrResult design;
         auto c = quadcopter::design_hover_lqr(model, to_matrix(Q, "Q"), to_matrix(R, "R"),

@@ -22,7 +22,7 @@ void def_model_api(py::class_<Model>& c) {
       .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
       .def(
           "derivative",
-          [](const Model& self, const py::object& x, const py::object& omega) {
+          [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
             return MState(self.derivative(to_state<Model>(x), to_rotor_speeds(omega, self.params())));
           },
           py::arg("x"), py::arg("omega"), R"doc(
@@ -46,7 +46,7 @@ ValueError
 )doc")
       .def(
           "linearize",
-          [](const Model& self, const py::object& x, const py::object& omega, bool squared_inputs) {
+          [](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs) {
             const MState xs = to_state<Model>(x);
             const Input w = to_rotor_speeds(omega, self.params());
             const auto lin = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w)
@@ -86,7 +86,7 @@ void def_model_functions(py::module_& m) {
   using MState = typename Model::State;
   m.def(
       "rk4_step",
-      [](const Model& model, const py::object& x, const py::object& omega, double h) {
+      [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
         return MState(quadcopter::rk4_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
                                            to_positive(h, "h")));
       },
@@ -99,7 +99,7 @@ numpy.ndarray, shape (12,)
 )doc");
   m.def(
       "euler_step",
-      [](const Model& model, const py::object& x, const py::object& omega, double h) {
+      [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
         return MState(quadcopter::euler_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
                                              to_positive(h, "h")));
       },

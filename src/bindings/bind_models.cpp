@@ -25,7 +25,7 @@ params : Params, optional
   def_model_api(ne);
   ne.def(
         "derivative_from_wrench",
-        [](const Model& self, const py::object& x, double thrust, const py::object& tau_B, double spin_sum) {
+        [](const Model& self, const ArrayLike& x, double thrust, const ArrayLike& tau_B, double spin_sum) {
           const Vec3 tau = to_vector<3>(tau_B, "tau_B");
           if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
           if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
@@ -37,7 +37,7 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
 )doc")
       .def(
           "hover_state",
-          [](const Model& self, const py::object& position, double psi) {
+          [](const Model& self, const ArrayLike& position, double psi) {
             return State(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
           },
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
@@ -64,10 +64,10 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
   def_model_api(tp);
 
   m.def("to_euler_lagrange_state",
-        [](const py::object& x) { return State(quadcopter::to_euler_lagrange_state(to_state(x))); }, py::arg("x"),
+        [](const ArrayLike& x) { return State(quadcopter::to_euler_lagrange_state(to_state(x))); }, py::arg("x"),
         "Newton-Euler state (body rates) -> Euler-Lagrange state (Euler-angle rates).");
   m.def("to_newton_euler_state",
-        [](const py::object& x) { return State(quadcopter::to_newton_euler_state(to_state<EL>(x))); }, py::arg("x"),
+        [](const ArrayLike& x) { return State(quadcopter::to_newton_euler_state(to_state<EL>(x))); }, py::arg("x"),
         "Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).");
 
   m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
@@ -77,7 +77,7 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
         "Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).");
   m.def(
       "rotor_wrench",
-      [](const Params& p, const py::object& omega) {
+      [](const Params& p, const ArrayLike& omega) {
         p.validate();
         const auto w = quadcopter::rotor_wrench(p, to_rotor_speeds(omega, p));
         return py::make_tuple(w.thrust, Vec3(w.tau_B));
@@ -86,7 +86,7 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
       "Thrust T [N] and body torques tau_B (3,) [N m] from rotor speeds omega (4,) [rad/s], eq. (6)-(8).");
   m.def(
       "squared_rotor_speeds",
-      [](const Params& p, double thrust, const py::object& tau_B) {
+      [](const Params& p, double thrust, const ArrayLike& tau_B) {
         p.validate();
         return Input(quadcopter::squared_rotor_speeds(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
       },
@@ -94,7 +94,7 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
       "Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.");
   m.def(
       "rotor_speeds",
-      [](const Params& p, double thrust, const py::object& tau_B) {
+      [](const Params& p, double thrust, const ArrayLike& tau_B) {
         p.validate();
         return Input(quadcopter::rotor_speeds(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B")));
       },
@@ -108,13 +108,13 @@ ValueError
     names the rotor.
 )doc");
 
-  m.def("rotation_WB", [](const py::object& eta) { return Eigen::Matrix3d(quadcopter::rotation_WB(to_vector<3>(eta, "eta"))); },
+  m.def("rotation_WB", [](const ArrayLike& eta) { return Eigen::Matrix3d(quadcopter::rotation_WB(to_vector<3>(eta, "eta"))); },
         py::arg("eta"), "R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (3): maps body vectors to the world frame.");
   m.def("euler_rates_to_body",
-        [](const py::object& eta) { return Eigen::Matrix3d(quadcopter::euler_rates_to_body(to_vector<3>(eta, "eta"))); },
+        [](const ArrayLike& eta) { return Eigen::Matrix3d(quadcopter::euler_rates_to_body(to_vector<3>(eta, "eta"))); },
         py::arg("eta"), "W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.");
   m.def("body_to_euler_rates",
-        [](const py::object& eta) {
+        [](const ArrayLike& eta) {
           const Vec3 e = to_vector<3>(eta, "eta");
           if (quadcopter::is_euler_singular(e[1])) throw py::value_error("eta: theta at the ZYX singularity");
           return Eigen::Matrix3d(quadcopter::body_to_euler_rates(e));

@@ -8,20 +8,72 @@
 namespace qcb {
 namespace {
 
-py::dict stats_dict(const quadcopter::SolverStats& s) {
+using quadcopter::SolverStats;
+
+py::dict stats_dict(const SolverStats& s) {
   py::dict d;
-  d["steps"] = s.steps;
-  d["rhs_evals"] = s.rhs_evals;
-  d["rhs_evals_jacobian"] = s.rhs_evals_jacobian;
-  d["jac_evals"] = s.jac_evals;
-  d["err_test_fails"] = s.err_test_fails;
-  d["nonlin_iters"] = s.nonlin_iters;
-  d["nonlin_conv_fails"] = s.nonlin_conv_fails;
-  d["lin_setups"] = s.lin_setups;
-  d["root_evals"] = s.root_evals;
-  d["input_updates"] = s.input_updates;
-  d["reinits"] = s.reinits;
+  quadcopter::for_each_stat([&](const char* name, long SolverStats::*field) { d[name] = s.*field; });
   return d;
+}
+
+std::size_t stat_count() {
+  std::size_t n = 0;
+  quadcopter::for_each_stat([&](const char*, long SolverStats::*) { ++n; });
+  return n;
+}
+
+/// quadcopter.SolverStats: read-only attributes, and the read-only mapping interface
+/// (stats["steps"], keys(), items(), dict(stats)) over the same fields.
+void bind_solver_stats(py::module_& m) {
+  py::class_<SolverStats> c(m, "SolverStats", R"doc(
+What the integrator did during a run (``Trajectory.stats``): counts, zero for what the method does
+not do (e.g. ``jac_evals`` for rk4). Fields: steps, rhs_evals, rhs_evals_jacobian, jac_evals, err_test_fails,
+nonlin_iters, nonlin_conv_fails, lin_setups, root_evals, input_updates, reinits (see
+``SolverStats.FIELDS``). Read as attributes (``stats.steps``) or as a read-only mapping
+(``stats["steps"]``, ``dict(stats)``).
+)doc");
+  c.def(py::init<>());
+  py::list fields;
+  quadcopter::for_each_stat([&](const char* name, long SolverStats::*field) {
+    c.def_readonly(name, field);
+    fields.append(name);
+  });
+  c.attr("FIELDS") = py::tuple(fields);
+  c.def("as_dict", &stats_dict, "The fields as a new dict.")
+      .def("keys", [](const SolverStats& s) { return stats_dict(s).attr("keys")(); })
+      .def("items", [](const SolverStats& s) { return stats_dict(s).attr("items")(); })
+      .def("values", [](const SolverStats& s) { return stats_dict(s).attr("values")(); })
+      .def("__len__", [](const SolverStats&) { return stat_count(); })
+      .def("__iter__", [](const SolverStats& s) { return py::iter(stats_dict(s)); })
+      .def("__contains__", [](const SolverStats& s, const py::object& k) { return stats_dict(s).contains(k); })
+      .def("__getitem__", [](const SolverStats& s, const std::string& k) -> py::object {
+        py::dict d = stats_dict(s);
+        if (!d.contains(k)) throw py::key_error("SolverStats has no field '" + k + "'");
+        return d[py::str(k)];  // a new reference, not an accessor into the local dict
+      }, py::arg("name"))
+      .def("__eq__", [](const SolverStats& a, const SolverStats& b) {
+        bool eq = true;
+        quadcopter::for_each_stat([&](const char*, long SolverStats::*f) { eq = eq && a.*f == b.*f; });
+        return eq;
+      }, py::is_operator())
+      .def("__repr__", [](const SolverStats& s) {
+        std::string r = "SolverStats(";
+        bool first = true;
+        quadcopter::for_each_stat([&](const char* name, long SolverStats::*f) {
+          r += (first ? "" : ", ") + std::string(name) + "=" + std::to_string(s.*f);
+          first = false;
+        });
+        return r + ")";
+      })
+      .def(py::pickle([](const SolverStats& s) { return py::tuple(stats_dict(s).attr("values")()); },
+                      [](const py::tuple& t) {
+                        SolverStats s;
+                        std::size_t i = 0;
+                        if (t.size() != stat_count())
+                          throw py::value_error("SolverStats: wrong pickle state");
+                        quadcopter::for_each_stat([&](const char*, long SolverStats::*f) { s.*f = t[i++].cast<long>(); });
+                        return s;
+                      }));
 }
 
 }  // namespace
@@ -31,9 +83,8 @@ py::tuple pack(quadcopter::Trajectory<double>&& tr) {
   py::list events;
   for (const auto& e : tr.events)
     events.append(py::make_tuple(e.index, e.name, e.t, e.direction, State(e.x)));
-  py::dict stats = stats_dict(tr.stats);
   return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
-                        status, tr.message, tr.steps, stats, events);
+                        status, tr.message, tr.steps, py::cast(tr.stats), events);
 }
 
 namespace {
@@ -42,6 +93,92 @@ namespace {
 template <std::size_t... Part>
 void bind_simulate_parts(py::module_& m, std::index_sequence<Part...>) {
   (bind_simulate_part<Part>(m), ...);
+}
+
+/// A real number (not a bool or a string) as a double; ValueError naming the argument otherwise.
+double real_number(const py::handle& v, const char* name) {
+  if (PyBool_Check(v.ptr()) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || PyIndex_Check(v.ptr()) ||
+                                  py::hasattr(v, "__float__")) ||
+      PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()) || PyComplex_Check(v.ptr()))
+    throw py::value_error(std::string(name) + " must be a number, got " +
+                          std::string(py::str(py::type::of(v).attr("__name__"))));
+  return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+}
+
+/// An integer >= lo (a Python or NumPy integer, not a bool or a float).
+long integer_at_least(const py::handle& v, const char* name, long lo) {
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr()) || py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>() < lo)
+    throw py::value_error(std::string(name) + " must be an integer >= " + std::to_string(lo) + ", got " +
+                          std::string(py::repr(v)));
+  return py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>();
+}
+
+/// SimulateOptions from simulate()'s keywords: every option converted and checked here, then
+/// quadcopter::validate_options, once. None means "not given": the variable-step options given to a
+/// fixed-step method are refused by name rather than ignored.
+PySimulateOptions make_options(const py::object& t_final, const py::object& dt, const std::string& method,
+                               const py::object& record_every, const py::object& rtol, const py::object& atol,
+                               const py::object& max_steps, const py::object& max_step, const py::object& first_step,
+                               const py::object& t_eval, const py::object& events, const py::object& jacobian,
+                               const py::object& control_dt, const py::object& control) {
+  PySimulateOptions o;
+  quadcopter::SimulateOptions& opt = o.opt;
+  opt.method = quadcopter::method_from_string(method);
+  const bool variable = quadcopter::is_variable_step(opt.method);
+  if (!variable) {
+    std::string given;
+    const std::pair<const char*, const py::object*> variable_only[] = {
+        {"rtol", &rtol},         {"atol", &atol},     {"max_steps", &max_steps}, {"max_step", &max_step},
+        {"first_step", &first_step}, {"t_eval", &t_eval}, {"events", &events},     {"jacobian", &jacobian}};
+    for (const auto& [name, value] : variable_only)
+      if (!value->is_none()) given += (given.empty() ? "" : ", ") + std::string(name);
+    if (!given.empty())
+      throw py::value_error(given + " apply only to the variable-step methods (rk45, cvode-bdf, cvode-adams), not to '" +
+                            quadcopter::to_string(opt.method) + "'");
+    if (dt.is_none())
+      throw py::value_error(std::string("dt (the step) is required for the fixed-step method '") +
+                            quadcopter::to_string(opt.method) + "'");
+  }
+  opt.t_final = real_number(t_final, "t_final");
+  opt.dt = dt.is_none() ? 0.0 : real_number(dt, "dt");
+  opt.record_every = static_cast<int>(integer_at_least(record_every, "record_every", 1));
+  if (!rtol.is_none()) opt.rtol = real_number(rtol, "rtol");
+  if (!atol.is_none()) {
+    if (PyBool_Check(atol.ptr())) throw py::value_error("atol must be a number or an array (one per state), got bool");
+    const DoubleArray a = as_double_array(atol, "atol");
+    if (a.ndim() == 0) {
+      opt.atol = *a.data();
+    } else if (a.ndim() == 1) {
+      opt.atol_state.assign(a.data(), a.data() + a.shape(0));
+    } else {
+      throw py::value_error("atol must be a number or an array of shape (n_states,), got shape " + shape_of(a));
+    }
+  }
+  if (!max_steps.is_none()) opt.max_steps = integer_at_least(max_steps, "max_steps", 1);
+  if (!max_step.is_none()) opt.max_step = real_number(max_step, "max_step");
+  if (!first_step.is_none()) opt.first_step = real_number(first_step, "first_step");
+  if (!t_eval.is_none()) {
+    const DoubleArray te = as_double_array(t_eval, "t_eval");
+    if (te.ndim() != 1) throw py::value_error("t_eval must have shape (n,), got shape " + shape_of(te));
+    opt.t_eval.assign(te.data(), te.data() + te.shape(0));
+  }
+  if (!events.is_none())
+    for (const py::handle& e : events) {
+      if (!py::isinstance<PyEvent>(e)) throw py::value_error("events must be quadcopter.Event objects");
+      const PyEvent& pe = e.cast<const PyEvent&>();
+      opt.events.push_back(pe.event);
+      o.python_events = o.python_events || pe.python;
+    }
+  if (!jacobian.is_none()) {
+    if (!quadcopter::is_cvode(opt.method))
+      throw py::value_error(std::string("jacobian applies only to the CVODE methods, not to '") +
+                            quadcopter::to_string(opt.method) + "'");
+    opt.jacobian = quadcopter::jacobian_from_string(py::str(jacobian));
+  }
+  if (!control_dt.is_none()) opt.control_dt = real_number(control_dt, "control_dt");
+  if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(py::str(control));
+  quadcopter::validate_options(opt);
+  return o;
 }
 
 int state_index(const py::object& state) {
@@ -70,6 +207,7 @@ int checked_direction(int d) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  bind_solver_stats(m);
   m.attr("HAS_CVODE") = quadcopter::kHasCvode;
 
   py::class_<Schedule>(m, "Schedule", R"doc(
@@ -85,7 +223,7 @@ times : array_like, shape (n,)
 speeds : array_like, shape (n, 4)
     Rotor speeds [rad/s], finite and >= 0.
 )doc")
-      .def(py::init([](const py::object& times, const py::object& speeds) {
+      .def(py::init([](const ArrayLike& times, const ArrayLike& speeds) {
              const DoubleArray t = as_double_array(times, "times");
              const DoubleArray s = as_double_array(speeds, "speeds");
              if (t.ndim() != 1) throw py::value_error("times must have shape (n,), got " + shape_of(t));
@@ -170,12 +308,63 @@ The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, d
       .def_property_readonly("terminal", [](const PyEvent& e) { return e.event.terminal; })
       .def(
           "__call__",
-          [](const PyEvent& e, double t, const py::object& x) { return e.event.g(t, to_vector<12>(x, "x")); },
+          [](const PyEvent& e, double t, const ArrayLike& x) { return e.event.g(t, to_vector<12>(x, "x")); },
           py::arg("t"), py::arg("x"), "g(t, x).")
       .def("__repr__", [](const PyEvent& e) {
         std::ostringstream os;
         os << "Event(name='" << e.event.name << "', direction=" << e.event.direction
            << ", terminal=" << (e.event.terminal ? "True" : "False") << ")";
+        return os.str();
+      });
+
+  py::list fixed, variable;
+  for (const quadcopter::Method k : quadcopter::kMethods)
+    (quadcopter::is_variable_step(k) ? variable : fixed).append(quadcopter::to_string(k));
+  m.attr("FIXED_STEP_METHODS") = py::tuple(fixed);
+  m.attr("VARIABLE_STEP_METHODS") = py::tuple(variable);
+  m.attr("CONTROL_MODES") = py::make_tuple(quadcopter::to_string(quadcopter::ControlMode::sampled),
+                                           quadcopter::to_string(quadcopter::ControlMode::continuous));
+
+  py::class_<PySimulateOptions>(m, "SimulateOptions", R"doc(
+Options of one ``simulate`` run, converted and validated once, in C++ (``quadcopter::SimulateOptions``
+and ``validate_options``). ``simulate`` builds one from its keywords; build one yourself to check or
+reuse a set of options. The parameters are ``simulate``'s (see there); None means "not given" (the
+C++ default), and a variable-step option given to a fixed-step method is an error. Read-only.
+)doc")
+      .def(py::init(&make_options), py::kw_only(), py::arg("t_final"), py::arg("dt") = py::none(),
+           py::arg("method") = "rk4", py::arg("record_every") = 1, py::arg("rtol") = py::none(),
+           py::arg("atol") = py::none(), py::arg("max_steps") = py::none(), py::arg("max_step") = py::none(),
+           py::arg("first_step") = py::none(), py::arg("t_eval") = py::none(), py::arg("events") = py::none(),
+           py::arg("jacobian") = py::none(), py::arg("control_dt") = py::none(), py::arg("control") = py::none())
+      .def_property_readonly("t_final", [](const PySimulateOptions& o) { return o.opt.t_final; })
+      .def_property_readonly("dt", [](const PySimulateOptions& o) { return o.opt.dt; })
+      .def_property_readonly("method", [](const PySimulateOptions& o) { return std::string(quadcopter::to_string(o.opt.method)); },
+                             "The method's canonical name (\"cvode\" reads \"cvode-bdf\").")
+      .def_property_readonly("variable_step", [](const PySimulateOptions& o) { return quadcopter::is_variable_step(o.opt.method); })
+      .def_property_readonly("record_every", [](const PySimulateOptions& o) { return o.opt.record_every; })
+      .def_property_readonly("rtol", [](const PySimulateOptions& o) { return o.opt.rtol; })
+      .def_property_readonly("atol", [](const PySimulateOptions& o) -> py::object {
+        if (o.opt.atol_state.empty()) return py::float_(o.opt.atol);
+        return py::cast(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(o.opt.atol_state.data(),
+                                                                           static_cast<Eigen::Index>(o.opt.atol_state.size()))));
+      }, "A number, or one per state.")
+      .def_property_readonly("max_steps", [](const PySimulateOptions& o) { return o.opt.max_steps; })
+      .def_property_readonly("max_step", [](const PySimulateOptions& o) { return o.opt.max_step; })
+      .def_property_readonly("first_step", [](const PySimulateOptions& o) { return o.opt.first_step; })
+      .def_property_readonly("t_eval", [](const PySimulateOptions& o) {
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(o.opt.t_eval.data(), static_cast<Eigen::Index>(o.opt.t_eval.size())));
+      })
+      .def_property_readonly("n_events", [](const PySimulateOptions& o) { return o.opt.events.size(); })
+      .def_property_readonly("jacobian", [](const PySimulateOptions& o) { return std::string(quadcopter::to_string(o.opt.jacobian)); })
+      .def_property_readonly("control_dt", [](const PySimulateOptions& o) { return o.opt.control_dt; })
+      .def_property_readonly("control", [](const PySimulateOptions& o) { return std::string(quadcopter::to_string(o.opt.control)); })
+      .def("__repr__", [](const PySimulateOptions& o) {
+        std::ostringstream os;
+        os << "SimulateOptions(t_final=" << o.opt.t_final << ", dt=" << o.opt.dt << ", method='"
+           << quadcopter::to_string(o.opt.method) << "', record_every=" << o.opt.record_every;
+        if (quadcopter::is_variable_step(o.opt.method))
+          os << ", rtol=" << o.opt.rtol << ", max_steps=" << o.opt.max_steps << ", events=" << o.opt.events.size();
+        os << ", control='" << quadcopter::to_string(o.opt.control) << "', control_dt=" << o.opt.control_dt << ")";
         return os.str();
       });
 

@@ -30,6 +30,13 @@ struct PyEvent {
   bool python = false;
 };
 
+/// quadcopter.SimulateOptions: the C++ options, converted from keywords and validated once
+/// (bind_sim.cpp), plus whether an event calls back into Python (then the run keeps the GIL).
+struct PySimulateOptions {
+  quadcopter::SimulateOptions opt;
+  bool python_events = false;
+};
+
 /// (t, x, u, status, message, steps, stats, events) of a finished run; defined in bind_sim.cpp.
 py::tuple pack(quadcopter::Trajectory<double>&& tr);
 
@@ -70,69 +77,19 @@ struct ErasedTimedInput : ErasedInput<MState> {
   const std::vector<double>& breakpoints() const noexcept { return *times; }
 };
 
-/// Absolute tolerance: None (the default), a number, or one per state.
-template <int N>
-void set_atol(quadcopter::SimulateOptions& opt, const py::object& atol) {
-  if (atol.is_none()) return;
-  const DoubleArray a = as_double_array(atol, "atol");
-  if (a.ndim() == 0) {
-    opt.atol = *a.data();
-  } else if (a.ndim() == 1 && a.shape(0) == N) {
-    opt.atol_state.assign(a.data(), a.data() + N);
-  } else {
-    throw py::value_error("atol must be a number or an array of shape (" + std::to_string(N) + ",), got shape " +
-                          shape_of(a));
-  }
-  auto check = [](double v, const std::string& what) {
-    if (!(std::isfinite(v) && v > 0.0)) {
-      std::ostringstream os;
-      os << what << " = " << v << " must be finite and > 0";
-      throw py::value_error(os.str());
-    }
-  };
-  if (opt.atol_state.empty()) check(opt.atol, "atol");
-  for (std::size_t i = 0; i < opt.atol_state.size(); ++i)
-    check(opt.atol_state[i], "atol[" + std::to_string(i) + "]");
-}
-
 /// quadcopter._core._simulate for one model type (overloaded on the model's class).
 template <class M>
 void def_simulate(py::module_& m) {
   using MState = typename M::State;
   m.def(
       "_simulate",
-      [](const M& model, const py::object& x0_obj, const py::object& omega, double t_final, double dt,
-         const std::string& method, int record_every, double rtol, const py::object& atol, long max_steps,
-         double max_step, double first_step, const py::object& t_eval, const py::object& events,
-         const std::string& jacobian, double control_dt, const std::string& control) {
-        quadcopter::SimulateOptions opt;
-        opt.t_final = t_final;
-        opt.dt = dt;
-        opt.method = quadcopter::method_from_string(method);
-        opt.record_every = record_every;
-        opt.rtol = rtol;
-        set_atol<M::kStates>(opt, atol);
-        opt.max_steps = max_steps;
-        opt.max_step = max_step;
-        opt.first_step = first_step;
-        opt.jacobian = quadcopter::jacobian_from_string(jacobian);
-        opt.control_dt = control_dt;
-        opt.control = quadcopter::control_mode_from_string(control);
-        if (!t_eval.is_none()) {
-          const DoubleArray te = as_double_array(t_eval, "t_eval");
-          if (te.ndim() != 1) throw py::value_error("t_eval must have shape (n,), got " + shape_of(te));
-          opt.t_eval.assign(te.data(), te.data() + te.shape(0));
-        }
-        bool python_events = false;
-        if (!events.is_none())
-          for (const py::handle& e : events) {
-            if (!py::isinstance<PyEvent>(e)) throw py::value_error("events must be quadcopter.Event objects");
-            const PyEvent& pe = e.cast<const PyEvent&>();
-            opt.events.push_back(pe.event);
-            python_events = python_events || pe.python;
-          }
+      [](const M& model, const ArrayLike& x0_obj, const py::object& omega, const PySimulateOptions& options) {
+        const quadcopter::SimulateOptions& opt = options.opt;
+        const bool python_events = options.python_events;
+        if (!opt.atol_state.empty() && opt.atol_state.size() != static_cast<std::size_t>(M::kStates))
+          throw py::value_error("atol must be a number or an array of shape (" + std::to_string(M::kStates) +
+                                ",), got shape (" + std::to_string(opt.atol_state.size()) + ",)");
         const MState x0 = to_state<M>(x0_obj, "x0");
-        quadcopter::validate_options(opt);
         quadcopter::validate_initial_state(model, x0);
 
         // The GIL is released unless Python code runs during the integration.
@@ -182,13 +139,8 @@ void def_simulate(py::module_& m) {
         auto fn = [](const void* ctx, double, const MState&) -> Input { return *static_cast<const Input*>(ctx); };
         return run(Timed{{fn, &w}, &no_breakpoints}, false);
       },
-      py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("t_final"), py::arg("dt"),
-      py::arg("method") = "rk4", py::arg("record_every") = 1, py::kw_only(), py::arg("rtol") = 1e-6,
-      py::arg("atol") = py::none(), py::arg("max_steps") = 1000000,
-      py::arg("max_step") = std::numeric_limits<double>::infinity(), py::arg("first_step") = 0.0,
-      py::arg("t_eval") = py::none(), py::arg("events") = py::none(), py::arg("jacobian") = "exact",
-      py::arg("control_dt") = 0.0, py::arg("control") = "sampled",
-      "Low-level simulation; use quadcopter.simulate, which validates the arguments and wraps the result.");
+      py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("options"),
+      "Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.");
 }
 
 }  // namespace detail

@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 
+#include "array_like.hpp"
+
 // Only the light headers: a translation unit that includes the whole engine
 // (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
 // code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.

@@ -62,8 +62,15 @@ def test_tang_phelps_lqr_eigenvalues_and_controllability():
         got = remaining.pop(j)
         assert abs(got.real - lam.real) <= 5e-5 and abs(got.imag - lam.imag) <= 5e-5, (got, lam)
     rep = qc.stability(A)
-    assert rep["classification"] == "unstable"
-    np.testing.assert_allclose(rep["minimal_polynomial"], [1, 0.5342, 0, 0, 0], atol=1e-9)
+    assert isinstance(rep, qc.StabilityReport) and rep.classification == "unstable"
+    np.testing.assert_allclose(rep.minimal_polynomial, [1, 0.5342, 0, 0, 0], atol=1e-9)
+    assert rep.eigenvalues.shape == (12,) and rep.eigenvalues.dtype == complex
+    assert sum(e.algebraic_multiplicity for e in rep.distinct) == 12
+    zero = [e for e in rep.distinct if abs(e.value) < 1e-9]
+    assert len(zero) == 1 and zero[0].index == 3  # s^3 (s + 0.5342): a Jordan block of size 3 at 0
+    assert "unstable" in repr(rep)
+    with pytest.raises(AttributeError):
+        rep.classification = "stable"
 
 
 @pytest.mark.parametrize("seed", range(5))

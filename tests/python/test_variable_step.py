@@ -238,7 +238,7 @@ def test_per_state_atol_and_max_step(method, model, generic_state):
         (dict(rtol=0.0), "rtol"),
         (dict(rtol=-1e-6), "rtol"),
         (dict(rtol=float("nan")), "rtol"),
-        (dict(rtol=1.5), r"rtol = 1.5 must be in \[1e-14, 1\)"),
+        (dict(rtol=1.5), r"rtol = 1.5 must be finite and in \[1e-14, 1\)"),
         (dict(rtol="1e-6"), "rtol must be a number"),
         (dict(atol=0.0), "atol"),
         (dict(atol=np.full(3, 1e-9)), r"atol must be a number or an array of shape \(12,\), got shape \(3,\)"),
@@ -325,3 +325,56 @@ def test_cli_rejects_tolerances_for_fixed_step_methods():
     r = subprocess.run([sys.executable, "-m", "quadcopter", "run", "luukkonen-open-loop", "--method", "rk4",
                         "--rtol", "1e-8"], capture_output=True, text=True)
     assert r.returncode == 2 and "apply only to the variable-step methods" in r.stderr
+
+
+def test_solver_stats_is_a_typed_read_only_record(section3):
+    """Trajectory.stats is a SolverStats: attributes and mapping access over one field list, equality,
+    repr and pickling; a fixed-step run reports its steps and leaves the CVODE counters at zero."""
+    import pickle
+
+    sc, ref = section3
+    tr = qc.simulate(sc.model, sc.x0, sc.omega, t_final=2.0, dt=0.01, method="rk45", rtol=1e-8)
+    s = tr.stats
+    assert isinstance(s, qc.SolverStats)
+    assert s.FIELDS[:2] == ("steps", "rhs_evals") and len(s.FIELDS) == len(s) == 11
+    assert list(s.keys()) == list(s.FIELDS) and dict(s.items()) == s.as_dict()
+    for name in s.FIELDS:
+        assert s[name] == getattr(s, name) and name in s
+    assert s.steps == tr.steps > 0 and s.rhs_evals >= 6 * s.steps  # Dormand-Prince: 6 new stages per step
+    assert s.input_updates == 8 and s.reinits == 7  # the schedule's seven breakpoints inside (0, 2)
+    assert s.jac_evals == 0 and s.nonlin_iters == 0  # explicit: no Newton
+    with pytest.raises(KeyError, match="no field 'stepz'"):
+        s["stepz"]
+    with pytest.raises(AttributeError):
+        s.steps = 0  # read-only
+    back = pickle.loads(pickle.dumps(s))
+    assert back == s and repr(back) == repr(s) and repr(s).startswith("SolverStats(steps=")
+    assert qc.SolverStats() != s and qc.SolverStats().steps == 0
+    assert ref.stats.steps == ref.steps == 20000 and ref.stats.jac_evals == 0
+
+
+def test_simulate_options_are_converted_and_validated_once_in_cpp():
+    """qc.SimulateOptions is quadcopter::SimulateOptions checked by validate_options; simulate() builds
+    one from its keywords, so the rules live in one place (the method names come from the C++ enum)."""
+    assert qc.FIXED_STEP_METHODS == ("euler", "rk4")
+    assert qc.VARIABLE_STEP_METHODS == ("rk45", "cvode-bdf", "cvode-adams")
+    assert qc.CONTROL_MODES == ("sampled", "continuous")
+    o = qc.SimulateOptions(t_final=2.0, dt=0.01, method="rk45", rtol=1e-8, atol=[1e-9] * 12, max_steps=10**5)
+    assert (o.method, o.variable_step, o.rtol, o.max_steps, o.control) == ("rk45", True, 1e-8, 10**5, "sampled")
+    assert o.atol.shape == (12,) and o.t_eval.shape == (0,) and o.n_events == 0
+    assert qc.SimulateOptions(t_final=1.0, dt=0.01, method="cvode").method == "cvode-bdf"  # the alias, resolved
+    f = qc.SimulateOptions(t_final=1.0, dt=1e-3)
+    assert (f.method, f.variable_step, f.record_every, f.control_dt) == ("rk4", False, 1, 0.0)
+    assert "method='rk4'" in repr(f)
+    with pytest.raises(AttributeError):
+        f.dt = 0.1  # read-only
+    with pytest.raises(ValueError, match="rtol, max_step apply only to the variable-step methods"):
+        qc.SimulateOptions(t_final=1.0, dt=0.01, rtol=1e-6, max_step=0.1)
+    with pytest.raises(ValueError, match="record_every must be an integer >= 1, got True"):
+        qc.SimulateOptions(t_final=1.0, dt=0.01, record_every=True)
+    with pytest.raises(ValueError, match="t_final must be a number, got str"):
+        qc.SimulateOptions(t_final="1.0", dt=0.01)
+    with pytest.raises(ValueError, match="whole multiple of dt"):  # validate_options itself
+        qc.SimulateOptions(t_final=1.0, dt=0.01, control_dt=0.015)
+    with pytest.raises(ValueError, match=r"atol must be a number or an array of shape \(12,\), got shape \(13,\)"):
+        qc.simulate(qc.NewtonEuler(), np.zeros(12), np.zeros(4), 1.0, 0.01, method="rk45", atol=[1e-9] * 13)

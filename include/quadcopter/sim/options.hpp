@@ -30,6 +30,8 @@ namespace quadcopter {
 inline constexpr bool kHasCvode = QUADCOPTER_CVODE_ENABLED != 0;
 
 enum class Method { euler, rk4, rk45, cvode_bdf, cvode_adams };
+/// Every method, in the order of the enum (the bindings' METHODS tables come from it).
+inline constexpr Method kMethods[] = {Method::euler, Method::rk4, Method::rk45, Method::cvode_bdf, Method::cvode_adams};
 
 inline const char* to_string(Method m) noexcept {
   switch (m) {
@@ -60,7 +62,7 @@ inline const char* to_string(Jacobian j) noexcept { return j == Jacobian::exact 
 inline Jacobian jacobian_from_string(const std::string& name) {
   if (name == "exact") return Jacobian::exact;
   if (name == "fd") return Jacobian::finite_difference;
-  throw std::invalid_argument("unknown jacobian '" + name + "'; valid: exact, fd");
+  throw std::invalid_argument("jacobian must be 'exact' or 'fd', got '" + name + "'");
 }
 
 /// An event g(t, x) = 0, e.g. ground contact z = 0. Located by the variable-step methods.
@@ -93,7 +95,7 @@ inline const char* to_string(ControlMode c) noexcept { return c == ControlMode::
 inline ControlMode control_mode_from_string(const std::string& name) {
   if (name == "sampled" || name == "zoh") return ControlMode::sampled;
   if (name == "continuous") return ControlMode::continuous;
-  throw std::invalid_argument("unknown control mode '" + name + "'; valid: sampled (= zoh), continuous");
+  throw std::invalid_argument("unknown control mode '" + name + "'; valid: sampled, continuous (zoh = sampled)");
 }
 
 struct SimulateOptions {

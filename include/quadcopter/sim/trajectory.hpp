@@ -55,6 +55,23 @@ struct SolverStats {
   long reinits = 0;             ///< solver restarts at input updates whose sample changed
 };
 
+/// The fields of SolverStats, listed once: fn(name, member pointer) for each, in declaration order.
+/// The bindings build the Python SolverStats (attributes, mapping access, repr, equality) from it.
+template <class Fn>
+void for_each_stat(Fn&& fn) {
+  fn("steps", &SolverStats::steps);
+  fn("rhs_evals", &SolverStats::rhs_evals);
+  fn("rhs_evals_jacobian", &SolverStats::rhs_evals_jacobian);
+  fn("jac_evals", &SolverStats::jac_evals);
+  fn("err_test_fails", &SolverStats::err_test_fails);
+  fn("nonlin_iters", &SolverStats::nonlin_iters);
+  fn("nonlin_conv_fails", &SolverStats::nonlin_conv_fails);
+  fn("lin_setups", &SolverStats::lin_setups);
+  fn("root_evals", &SolverStats::root_evals);
+  fn("input_updates", &SolverStats::input_updates);
+  fn("reinits", &SolverStats::reinits);
+}
+
 /// An event located during a run, on a model of N states.
 template <int N>
 struct BasicEventHit {

@@ -2,8 +2,8 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # Build time (see "Build and install time" in the README): the engine's umbrella header is
-# precompiled once for the whole executable (test_support.hpp); the two sources that run the papers'
-# scenarios include scenarios_extern.hpp, whose seven simulations scenarios_extern.cpp compiles once.
+# precompiled once for the whole executable (test_support.hpp); lqr() and the seven simulations of
+# the scenario registry are compiled once, in compiled_once.cpp (compiled_once.hpp).
 # Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
 # ninja starts them first.
 add_library(quadcopter_test_main OBJECT main.cpp)
@@ -18,7 +18,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_executable(quadcopter_tests
-  scenarios_extern.cpp
+  compiled_once.cpp
   test_control.cpp
   test_batch.cpp
   test_lqr.cpp

@@ -2,6 +2,7 @@
 // the vectorised sincos meets its ULP bound, batched rollouts equal the single-drone engine to
 // rounding, results do not depend on the thread count, per-drone inputs/params and the in-loop
 // feedback behave, and errors surface as exceptions or per-drone statuses.
+#include "compiled_once.hpp"  // lqr() compiled once; first
 #include <cstdio>
 #include <cstring>
 #include <limits>

@@ -1,4 +1,5 @@
 // Controllability, stability classification and the LQR (CARE) solver; Tang & Phelps reproduced.
+#include "compiled_once.hpp"  // lqr() compiled once; first
 #include <algorithm>
 
 #include "test_support.hpp"

@@ -1,4 +1,5 @@
-#include "scenarios_extern.hpp"  // the scenario registry, its simulations compiled once; before other quadcopter headers
+#include "compiled_once.hpp"  // lqr() and the scenarios' simulations compiled once; before the registry
+#include <quadcopter/sim/scenarios.hpp>
 #include "test_support.hpp"
 
 using namespace qct;

@@ -6,7 +6,7 @@
 #include <catch2/catch.hpp>
 // The engine without the scenario registry (sim/scenarios.hpp, about a minute of compile time in
 // every source that includes it): the tests that run the papers' scenarios include
-// "scenarios_extern.hpp" first.
+// "compiled_once.hpp" before it.
 #include <quadcopter/quadcopter.hpp>
 
 namespace qct {

@@ -1,13 +1,13 @@
 #pragma once
-// The scenario registry (<quadcopter/sim/scenarios.hpp>) for the tests that run the papers'
-// scenarios, with the simulate() of its seven (model, input) pairs declared extern: the registry
-// instantiates all seven, with every method, in each source that includes it, used or not, so
-// only scenarios_extern.cpp compiles them. Include it before any other quadcopter header. A pair
-// the registry no longer uses costs only scenarios_extern.cpp's time; a new one is instantiated
-// where it is used, as without this file; a change of simulate()'s signature needs QCT_SIMULATION
-// updated.
+// The heaviest templates of the tests, declared extern here and compiled once, in compiled_once.cpp:
+// lqr() (analysis/lqr.hpp, ~40 s of g++ time wherever it is called) and the simulate() of the seven
+// (model, input) pairs of the scenario registry (<quadcopter/sim/scenarios.hpp> instantiates all
+// seven, with every method, in each source that includes it). Include it before the registry. A pair the registry no longer
+// uses costs only compiled_once.cpp's time; a new one is instantiated where it is used, as without
+// this file; a change of simulate()'s signature needs QCT_SIMULATION updated.
 #include <type_traits>
 
+#include <quadcopter/analysis/lqr.hpp>
 #include <quadcopter/control/lqr.hpp>
 #include <quadcopter/control/pd.hpp>
 #include <quadcopter/control/trajectory.hpp>
@@ -17,11 +17,14 @@
 #include <quadcopter/sim/schedule.hpp>
 #include <quadcopter/sim/simulate.hpp>
 
-#ifndef QCT_SCENARIOS_DEFINE
+#ifndef QCT_COMPILED_ONCE_DEFINE
 #define QCT_INSTANTIATION extern template
 #else
 #define QCT_INSTANTIATION template
 #endif
+
+QCT_INSTANTIATION quadcopter::LqrResult quadcopter::detail::lqr<double>(const Eigen::MatrixXd&, const Eigen::MatrixXd&,
+                                                                       const Eigen::MatrixXd&, const Eigen::MatrixXd&);
 
 // simulate<Model, InputFn>(const Model&, const State&, InputFn&&, const SimulateOptions&); the
 // registry passes its inputs as lvalues.
@@ -38,5 +41,3 @@ QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::LqrController<quadco
 
 #undef QCT_SIMULATION
 #undef QCT_INSTANTIATION
-
-#include <quadcopter/sim/scenarios.hpp>

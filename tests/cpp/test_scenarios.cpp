@@ -32,9 +32,17 @@ TEST_CASE("Luukkonen section 3: the open-loop manoeuvre reproduces the reported 
   CHECK((at(2.0)[psi] - at(1.5)[psi]) * deg == Approx(10.0).margin(1.0));
   // "the deviations of the roll and pitch angles ... the quadcopter ... is descending"
   CHECK(at(2.0)[quadcopter::idx::vz] < 0.0);
-  // Thrust stays close to hover throughout (within the climb step).
-  const double wh = quadcopter::hover_speed(p);
-  CHECK((tr.u.array() - wh).abs().maxCoeff() <= 53.0 + 1e-9);
+  // The input recorded at every sample is the one the schedule commands then: the zero-order hold
+  // switches on the 0.25 s breakpoints, not a step late (the step 1e-4 lands on them), and all nine
+  // phases are flown. (This replaces a bound that was the schedule's own climb step.)
+  const auto sched = quadcopter::luukkonen_open_loop_schedule(p);
+  int mismatches = 0, switches = 0;
+  for (Eigen::Index k = 0; k < tr.t.size(); ++k) {
+    mismatches += (tr.u.row(k).transpose() - sched(tr.t[k])).norm() != 0.0;
+    switches += k > 0 && (tr.u.row(k) - tr.u.row(k - 1)).norm() != 0.0;
+  }
+  CHECK(mismatches == 0);
+  CHECK(switches == 8);
 }
 
 namespace {

@@ -239,26 +239,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     x0a = np.asarray(x0)
     dtype = _float_dtype(x0a)
     x0a = np.ascontiguousarray(x0a, dtype=dtype)
-    if x0a.ndim != 2 or x0a.shape[1] != 12 or x0a.shape[0] < 1:
-        raise ValueError(f"x0 must have shape (N, 12) with N >= 1, got {x0a.shape}")
-    n = x0a.shape[0]
-    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)):
-        raise ValueError(f"steps must be an int, got {type(steps).__name__}")
-    steps = int(steps)
-    if steps < 0:
-        raise ValueError(f"steps = {steps} must be >= 0")
-    dt = float(dt)
-    if not (np.isfinite(dt) and dt > 0):
-        raise ValueError(f"dt = {dt} must be finite and > 0")
-    k = 0
-    if record_every is not None:
-        if isinstance(record_every, bool) or not isinstance(record_every, (int, np.integer)) or record_every < 1:
-            raise ValueError(f"record_every must be an int >= 1 or None, got {record_every!r}")
-        k = int(record_every)
-    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1):
-        raise ValueError(f"threads must be an int >= 1 or None (every core), got {threads!r}")
-    if method not in ("rk4", "euler"):
-        raise ValueError(f"method must be 'rk4' or 'euler', got {method!r}")
+    # The shapes and options (dt, steps, record_every, threads, method) are checked in C++ (_rollout).
+    n = x0a.shape[0] if x0a.ndim == 2 else 0
 
     w = None
     if omega is not None:
@@ -299,8 +281,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         raise ValueError("progress must be a bool or a callable(done, total)")
 
     final, recorded, status, fail_step, message, used_threads = _rollout(
-        x0a, w, dt, steps, params=_param_table(params, n), method=method, record_every=k,
-        threads=0 if threads is None else int(threads), gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
+        x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,
+        threads=threads, gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
         progress=cb, pd=pd)
     result = RolloutResult(final, recorded, status, fail_step, message, int(used_threads))
     if check and not result.ok:

@@ -167,10 +167,17 @@ void bind_batch(py::module_& m) {
   m.attr("BATCH_LANES_FLOAT64") = qb::kDefaultWidth<double>;
   m.def(
       "_rollout",
-      [](const py::array& x0, const py::object& omega, double dt, std::int64_t steps, const py::object& params,
-         const std::string& method, std::int64_t record_every, int threads, const py::object& gain,
-         const py::object& x_ref, bool squared_inputs, const py::object& progress, double progress_interval,
-         std::int64_t block_steps, const quadcopter::PdController* pd) {
+      [](const py::array& x0, const py::object& omega, const py::object& dt_obj, const py::object& steps_obj,
+         const py::object& params, const std::string& method, const py::object& record_every_obj,
+         const py::object& threads_obj, const py::object& gain, const py::object& x_ref, bool squared_inputs,
+         const py::object& progress, double progress_interval, std::int64_t block_steps,
+         const quadcopter::PdController* pd) {
+        // The options are converted and checked here (and by batch::validate_problem), not in Python.
+        const double dt = real_number(dt_obj, "dt");
+        const std::int64_t steps = integer_at_least(steps_obj, "steps", 0);
+        const std::int64_t record_every =
+            record_every_obj.is_none() ? 0 : integer_at_least(record_every_obj, "record_every", 1);
+        const int threads = threads_obj.is_none() ? 0 : static_cast<int>(integer_at_least(threads_obj, "threads", 1));
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
                                      squared_inputs, progress, progress_interval, block_steps, pd);
@@ -180,7 +187,7 @@ void bind_batch(py::module_& m) {
         throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
       },
       py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
-      py::arg("method") = "rk4", py::arg("record_every") = 0, py::arg("threads") = 0,
+      py::arg("method") = "rk4", py::arg("record_every") = py::none(), py::arg("threads") = py::none(),
       py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("squared_inputs") = false,
       py::arg("progress") = py::none(), py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0,
       py::arg("pd") = py::none(), R"doc(
@@ -194,8 +201,8 @@ dt : float
 steps : int
 params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
 method : {'rk4', 'euler'}
-record_every : int, 0 = no recording
-threads : int, 0 = all cores
+record_every : int >= 1, or None: no recording
+threads : int >= 1, or None: every core
 gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
 x_ref : array (12,) or (N, 12) or None
 squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)

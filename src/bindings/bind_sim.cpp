@@ -95,24 +95,6 @@ void bind_simulate_parts(py::module_& m, std::index_sequence<Part...>) {
   (bind_simulate_part<Part>(m), ...);
 }
 
-/// A real number (not a bool or a string) as a double; ValueError naming the argument otherwise.
-double real_number(const py::handle& v, const char* name) {
-  if (PyBool_Check(v.ptr()) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || PyIndex_Check(v.ptr()) ||
-                                  py::hasattr(v, "__float__")) ||
-      PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()) || PyComplex_Check(v.ptr()))
-    throw py::value_error(std::string(name) + " must be a number, got " +
-                          std::string(py::str(py::type::of(v).attr("__name__"))));
-  return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
-}
-
-/// An integer >= lo (a Python or NumPy integer, not a bool or a float).
-long integer_at_least(const py::handle& v, const char* name, long lo) {
-  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr()) || py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>() < lo)
-    throw py::value_error(std::string(name) + " must be an integer >= " + std::to_string(lo) + ", got " +
-                          std::string(py::repr(v)));
-  return py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>();
-}
-
 /// SimulateOptions from simulate()'s keywords: every option converted and checked here, then
 /// quadcopter::validate_options, once. None means "not given": the variable-step options given to a
 /// fixed-step method are refused by name rather than ignored.

@@ -139,6 +139,24 @@ inline double to_positive(double h, const char* name) {
   return h;
 }
 
+/// A real number (not a bool or a string) as a double; ValueError naming the argument otherwise.
+inline double real_number(const py::handle& v, const char* name) {
+  if (PyBool_Check(v.ptr()) || !(PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr()) || PyIndex_Check(v.ptr()) ||
+                                  py::hasattr(v, "__float__")) ||
+      PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()) || PyComplex_Check(v.ptr()))
+    throw py::value_error(std::string(name) + " must be a number, got " +
+                          std::string(py::str(py::type::of(v).attr("__name__"))));
+  return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+}
+
+/// An integer >= lo (a Python or NumPy integer, not a bool or a float).
+inline long integer_at_least(const py::handle& v, const char* name, long lo) {
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr()) || py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>() < lo)
+    throw py::value_error(std::string(name) + " must be an integer >= " + std::to_string(lo) + ", got " +
+                          std::string(py::repr(v)));
+  return py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>();
+}
+
 /// A 2-D float array as an Eigen matrix, with the argument's name in every error.
 inline Eigen::MatrixXd to_matrix(const py::handle& obj, const char* name) {
   const DoubleArray a = as_double_array(obj, name);

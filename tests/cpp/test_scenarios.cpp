@@ -33,16 +33,19 @@ TEST_CASE("Luukkonen section 3: the open-loop manoeuvre reproduces the reported 
   // "the deviations of the roll and pitch angles ... the quadcopter ... is descending"
   CHECK(at(2.0)[quadcopter::idx::vz] < 0.0);
   // The input recorded at every sample is the one the schedule commands then: the zero-order hold
-  // switches on the 0.25 s breakpoints, not a step late (the step 1e-4 lands on them), and all nine
-  // phases are flown. (This replaces a bound that was the schedule's own climb step.)
+  // switches on the 0.25 s breakpoints, not a step late (the step 1e-4 lands on them), and all eight
+  // phases are flown. The last sample, at t_final, keeps the input of the last step (the schedule's
+  // hover row starts only there). (This replaces a bound that was the schedule's own climb step.)
   const auto sched = quadcopter::luukkonen_open_loop_schedule(p);
+  const Eigen::Index last = tr.t.size() - 1;
   int mismatches = 0, switches = 0;
-  for (Eigen::Index k = 0; k < tr.t.size(); ++k) {
+  for (Eigen::Index k = 0; k < last; ++k) {
     mismatches += (tr.u.row(k).transpose() - sched(tr.t[k])).norm() != 0.0;
     switches += k > 0 && (tr.u.row(k) - tr.u.row(k - 1)).norm() != 0.0;
   }
   CHECK(mismatches == 0);
-  CHECK(switches == 8);
+  CHECK(switches == 7);
+  CHECK(tr.u.row(last) == tr.u.row(last - 1));
 }
 
 namespace {

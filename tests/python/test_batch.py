@@ -80,14 +80,18 @@ def test_shape_and_value_errors():
         qc.rollout(x0, omega[:3], 1e-3, 1)
     with pytest.raises(ValueError, match=r"\(steps, N, 4\) = \(5, 4, 4\)"):
         qc.rollout(x0, np.broadcast_to(omega, (4, 4, 4)), 1e-3, 5)
-    with pytest.raises(ValueError, match="dt = 0.0"):
+    with pytest.raises(ValueError, match="dt = 0 must be finite and > 0"):
         qc.rollout(x0, omega, 0.0, 1)
-    with pytest.raises(ValueError, match="steps = -1"):
+    with pytest.raises(ValueError, match="steps must be an integer >= 0, got -1"):
         qc.rollout(x0, omega, 1e-3, -1)
-    with pytest.raises(ValueError, match="steps must be an int"):
+    with pytest.raises(ValueError, match="steps must be an integer >= 0, got 1.5"):
         qc.rollout(x0, omega, 1e-3, 1.5)
-    with pytest.raises(ValueError, match="record_every"):
+    with pytest.raises(ValueError, match="record_every must be an integer >= 1, got 0"):
         qc.rollout(x0, omega, 1e-3, 1, record_every=0)
+    with pytest.raises(ValueError, match="threads must be an integer >= 1, got True"):
+        qc.rollout(x0, omega, 1e-3, 1, threads=True)
+    with pytest.raises(ValueError, match="dt must be a number, got str"):
+        qc.rollout(x0, omega, "1e-3", 1)
     with pytest.raises(ValueError, match="threads"):
         qc.rollout(x0, omega, 1e-3, 1, threads=0)
     with pytest.raises(ValueError, match="method"):

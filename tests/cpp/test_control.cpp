@@ -213,7 +213,7 @@ TEST_CASE("Luukkonen section 5.1: the inverted plan flies the plan open loop", "
   CHECK(row(tr, 5.0)[idx::theta] < -0.005);
 }
 
-TEST_CASE("Luukkonen section 5.2: integrated PD (eq. 29-30, Table 3; erratum E10)", "[control][scenarios][errata]") {
+TEST_CASE("Luukkonen section 5.2: integrated PD (eq. 29-30, Table 3, erratum E10)", "[control][scenarios][errata]") {
   const auto tr = quadcopter::run_scenario("luukkonen-integrated-pd");
   REQUIRE(tr.ok());
   const JounceTrajectory plan = quadcopter::luukkonen_integrated_pd_plan();
@@ -317,7 +317,7 @@ TEST_CASE("Tang & Phelps section 3.2 on the printed linear model: rests uncontro
   CHECK((lq.x - ref.x).cwiseAbs().maxCoeff() < 1e-9);
 }
 
-TEST_CASE("Continuous control is RK4 of the closed loop (order 4); sampled control is order 1", "[control][simulate]") {
+TEST_CASE("Continuous control is RK4 of the closed loop (order 4), sampled control is order 1", "[control][simulate]") {
   const Params<double> p;
   const NewtonEuler<double> model(p);
   quadcopter::PdController pd(p);
@@ -355,7 +355,7 @@ TEST_CASE("A controller through the virtual interface flies exactly like the con
         quadcopter::simulate(model, State::Zero().eval(), c, opt).x);
 }
 
-TEST_CASE("Scenarios: every name runs; unknown names list the valid ones", "[scenarios]") {
+TEST_CASE("Scenarios: every name runs, unknown names list the valid ones", "[scenarios]") {
   CHECK(quadcopter::scenario_specs().size() == 7);
   for (const auto& s : quadcopter::scenario_specs()) {
     quadcopter::SimulateOptions o = quadcopter::scenario_options(s.name);

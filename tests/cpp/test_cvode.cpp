@@ -319,7 +319,7 @@ TEST_CASE("Repeated CVODE runs do not leak", "[cvode]") {
 #endif
 }
 
-TEST_CASE("RK45 and CVODE steps do not allocate; a run allocates the same for any length", "[cvode][alloc]") {
+TEST_CASE("RK45 and CVODE steps do not allocate, a run allocates the same for any length", "[cvode][alloc]") {
   const NewtonEuler<double> model;
   const Eigen::Matrix<double, 12, 1> atol = Eigen::Matrix<double, 12, 1>::Constant(1e-10);
   quadcopter::Rk45Settings rs;

@@ -44,7 +44,7 @@ TEST_CASE("W_eta and W_eta^-1 of eq. (4) are inverses and match the kinematics o
   CHECK((Rdot - quadcopter::rotation_WB(eta) * hat(w_B)).norm() < 1e-8);
 }
 
-TEST_CASE("d/dt W_eta^-1 matches differentiation; the printed eq. (12) does not (errata E3, E4)", "[rotation][errata]") {
+TEST_CASE("d/dt W_eta^-1 matches differentiation, the printed eq. (12) does not (errata E3, E4)", "[rotation][errata]") {
   const Vector3<double> eta(0.4, 0.5, -0.3), eta_dot(0.9, -0.7, 0.5);
   const double h = 1e-6;
   const Matrix3<double> numeric = (quadcopter::body_to_euler_rates(Vector3<double>(eta + h * eta_dot)) -
@@ -84,7 +84,7 @@ TEST_CASE("W_eta is singular exactly at theta = +-90 deg (erratum E5)", "[rotati
   }
 }
 
-TEST_CASE("J = W^T I W matches the printed eq. (16); the energy of eq. (17) needs eta_dot, not eta_ddot (erratum E6)",
+TEST_CASE("J = W^T I W matches the printed eq. (16), the energy of eq. (17) needs eta_dot, not eta_ddot (erratum E6)",
           "[rotation][errata]") {
   const double Ixx = 4.0e-3, Iyy = 6.0e-3, Izz = 8.8e-3;
   const Vector3<double> eta(0.4, -0.3, 1.0), eta_dot(0.7, -1.1, 0.5), eta_ddot(3.0, 2.0, -4.0);

@@ -348,6 +348,9 @@ TEST_CASE("batched errors: invalid arguments throw, failures mid-run are per dro
     b.params[2].m = 0.5;
     b.omega[4 * 3 + 1] = -5.0;
     throws_with(b.problem(), opt, "rotor 2 of drone 3");
+    b.omega[4 * 3 + 1] = std::numeric_limits<double>::infinity();  // within omega_max = inf, not finite
+    REQUIRE(std::isinf(b.params[3].omega_max));
+    throws_with(b.problem(), opt, "rotor 2 of drone 3 is inf rad/s, it must be finite");
     b.omega[4 * 3 + 1] = 600.0;
     b.x0[12 * 5 + quadcopter::idx::theta] = M_PI / 2;
     throws_with(b.problem(), opt, "x0[5] is at the ZYX Euler singularity");

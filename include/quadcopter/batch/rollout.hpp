@@ -196,11 +196,12 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       const double wmax = pb.params_of(drone).omega_max;
       for (int j = 0; j < 4; ++j) {
         const double w = static_cast<double>(pb.omega[4 * r + j]);
-        if (!(w >= 0.0 && w <= wmax)) {
+        // finite too: with the default omega_max = inf, w = inf would pass the range check
+        if (!(std::isfinite(w) && w >= 0.0 && w <= wmax)) {
           std::ostringstream os;
           os << "omega: rotor " << (j + 1) << " of drone " << drone;
           if (pb.omega_per_step) os << " at step " << r / pb.n;
-          os << " is " << w << " rad/s, outside [0, " << wmax << "] (Params.omega_max)";
+          os << " is " << w << " rad/s, it must be finite and in [0, " << wmax << "] (Params.omega_max)";
           fail(os.str());
         }
       }

@@ -115,11 +115,16 @@ class SimulationError(RuntimeError):
     work, a solver failure).
 
     The samples up to the failure, the last one at the time reached, are in ``.trajectory``.
+    Pickles (for process pools).
     """
 
     def __init__(self, message: str, trajectory: Trajectory):
         super().__init__(message)
         self.trajectory = trajectory
+
+    def __reduce__(self):
+        # The default reduction calls __init__ with self.args alone, which lacks the trajectory.
+        return (type(self), (str(self), self.trajectory))
 
 
 def _event(e, i):

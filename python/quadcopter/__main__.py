@@ -2,11 +2,49 @@
 from __future__ import annotations
 
 import argparse
+import os
+import stat
 import sys
 from pathlib import Path
 
 from . import claims, scenarios
 from ._sim import CONTROL_MODES, METHODS, VARIABLE_STEP_METHODS, SimulationError
+
+
+def _check_output_file(path, option):
+    """ValueError when `path` cannot be written, found before the run rather than after it."""
+    p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"{option} {path}: is a directory")
+    if not p.parent.is_dir():
+        raise ValueError(f"{option} {path}: the directory {p.parent} does not exist")
+    if not p.exists():
+        if not os.access(p.parent, os.W_OK | os.X_OK):
+            raise ValueError(f"{option} {path}: cannot create a file in {p.parent} (permission denied)")
+        return
+    if not os.access(p, os.W_OK):
+        raise ValueError(f"{option} {path}: not writable (permission denied)")
+    if stat.S_ISCHR(p.stat().st_mode):  # a device such as /dev/full accepts the open, not the data
+        try:
+            with open(p, "ab") as f:
+                f.write(b"\n")
+                f.flush()
+        except OSError as e:
+            raise ValueError(f"{option} {path}: cannot be written ({e.strerror})") from None
+
+
+def _prepare_output_dir(path, option):
+    """Creates the folder `path` (ValueError when it cannot be, or is not writable) before the runs."""
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{option} {path}: exists and is not a directory")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ValueError(f"{option} {path}: cannot create the directory ({e.strerror})") from None
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise ValueError(f"{option} {path}: not writable (permission denied)")
+    return p
 
 
 def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None):
@@ -59,6 +97,10 @@ def main(argv=None) -> int:
                 print(f"{n:26s} {scenarios.get(n).description}")
             return 0
         if args.command == "run":
+            if args.csv:
+                _check_output_file(args.csv, "--csv")
+            if args.plot:
+                _check_output_file(args.plot, "--plot")
             sc, traj, _ = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final, args.rtol, args.atol,
                                args.control)
             if traj.method in VARIABLE_STEP_METHODS:
@@ -72,8 +114,7 @@ def main(argv=None) -> int:
             for e in traj.events:
                 print(f"  event {e.name!r} at t = {e.t:.9g} s")
             return 0
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
+        out = _prepare_output_dir(args.out, "--out")
         rows = [("scenario", "paper's claim", "paper", "engine", "reproduced")]
         for n in scenarios.names():
             csv, png = out / f"{n}.csv", out / f"{n}.png"
@@ -94,7 +135,7 @@ def main(argv=None) -> int:
     except SimulationError as e:
         print(f"error: {e} ({e.trajectory.t.size} samples kept)", file=sys.stderr)
         return 2
-    except ValueError as e:
+    except (ValueError, OSError) as e:  # OSError: an output that failed while being written
         print(f"error: {e}", file=sys.stderr)
         return 2
 

@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 
 def run_cli(*args, cwd=None):
@@ -68,3 +69,45 @@ def test_demo_writes_outputs_and_claims(tmp_path):
     assert "about 25 deg" in r.stdout and "climb in the first 0.5 s" in r.stdout
     assert "over 1 m, +x" in r.stdout and "reaches the final destination" in r.stdout
     assert "erratum TP10" in r.stdout
+
+
+# Before any scenario is built: a run that started would fail this check with a traceback.
+_NO_RUN = ("import sys; import quadcopter.__main__ as cli; "
+           "cli.scenarios.get = lambda name: sys.exit('error: the simulation ran before the output check'); "
+           "sys.exit(cli.main(sys.argv[1:]))")
+
+
+def run_cli_without_simulating(*args):
+    return subprocess.run([sys.executable, "-c", _NO_RUN, *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("option, path, match", [
+    ("--csv", "/nonexistent/x.csv", "the directory /nonexistent does not exist"),
+    ("--csv", "{tmp}", "is a directory"),
+    ("--csv", "/dev/full", "cannot be written"),
+    ("--plot", "/nonexistent/x.png", "the directory /nonexistent does not exist"),
+    ("--plot", "{tmp}", "is a directory"),
+])
+def test_unwritable_outputs_are_refused_before_the_run(tmp_path, option, path, match):
+    path = path.format(tmp=tmp_path)
+    for run in (run_cli_without_simulating, run_cli):
+        r = run("run", "luukkonen-open-loop", option, path)
+        assert r.returncode == 2, r.stderr
+        assert r.stderr.startswith(f"error: {option} {path}: ") and match in r.stderr
+        assert "Traceback" not in r.stderr and r.stdout == ""
+
+
+def test_unwritable_demo_folder_is_refused_before_the_runs(tmp_path):
+    (tmp_path / "file").write_text("")
+    for out, match in (("/dev/null", "exists and is not a directory"),
+                       (str(tmp_path / "file" / "sub"), "cannot create the directory")):
+        for run in (run_cli_without_simulating, run_cli):
+            r = run("demo", "--out", out)
+            assert r.returncode == 2, r.stderr
+            assert r.stderr.startswith(f"error: --out {out}: ") and match in r.stderr
+            assert "Traceback" not in r.stderr and r.stdout == ""
+
+
+def test_writable_device_is_accepted(tmp_path):
+    r = run_cli("run", "luukkonen-open-loop", "--t-final", "0.1", "--csv", "/dev/null")
+    assert r.returncode == 0, r.stderr

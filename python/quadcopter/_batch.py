@@ -123,8 +123,16 @@ def _float_dtype(x0: np.ndarray) -> np.dtype:
                      f"integers -> float64), got dtype {dt}")
 
 
+def _unmasked(a, name: str) -> np.ndarray:
+    """np.asarray(a), refusing a masked array (asarray would drop its mask)."""
+    if np.ma.isMaskedArray(a):
+        raise ValueError(f"{name} must not be a masked array (its mask would be ignored); pass the values to "
+                         f"use, e.g. a.filled(...)")
+    return np.asarray(a)
+
+
 def _real_array(a, name: str, dtype) -> np.ndarray:
-    arr = np.asarray(a)
+    arr = _unmasked(a, name)
     if arr.dtype.kind not in "fiub":
         raise ValueError(f"{name} must be a real numeric array, got dtype {arr.dtype}")
     return np.asarray(arr, dtype=dtype, order="C")  # keeps 0-d (ascontiguousarray would not)
@@ -236,7 +244,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     KeyboardInterrupt
         Ctrl-C.
     """
-    x0a = np.asarray(x0)
+    x0a = _unmasked(x0, "x0")
     dtype = _float_dtype(x0a)
     x0a = np.ascontiguousarray(x0a, dtype=dtype)
     # The shapes and options (dt, steps, record_every, threads, method) are checked in C++ (_rollout).

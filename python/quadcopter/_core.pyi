@@ -1322,7 +1322,7 @@ class SimulateOptions:
     @property
     def variable_step(self) -> bool:
         ...
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -1334,8 +1334,8 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
     steps : int
     params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
     method : {'rk4', 'euler'}
-    record_every : int, 0 = no recording
-    threads : int, 0 = all cores
+    record_every : int >= 1, or None: no recording
+    threads : int >= 1, or None: every core
     gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
     x_ref : array (12,) or (N, 12) or None
     squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
@@ -1394,6 +1394,12 @@ def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex
     Allocation
         ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
         ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
+    
+    Raises
+    ------
+    ValueError
+        A non-finite thrust or tau_B, or a request so large that its squared rotor speeds (eq. 24)
+        overflow a double (e.g. thrust = 1e308 N): the speeds would not be finite.
     """
 def body_to_euler_rates(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """

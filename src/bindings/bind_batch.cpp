@@ -4,6 +4,7 @@
 // (PyErr_CheckSignals) and the Python progress callback from the calling thread between blocks.
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <quadcopter/batch/rollout.hpp>
@@ -177,7 +178,9 @@ void bind_batch(py::module_& m) {
         const std::int64_t steps = integer_at_least(steps_obj, "steps", 0);
         const std::int64_t record_every =
             record_every_obj.is_none() ? 0 : integer_at_least(record_every_obj, "record_every", 1);
-        const int threads = threads_obj.is_none() ? 0 : static_cast<int>(integer_at_least(threads_obj, "threads", 1));
+        const int threads = threads_obj.is_none() ? 0
+                                                  : static_cast<int>(integer_at_least(
+                                                        threads_obj, "threads", 1, std::numeric_limits<int>::max()));
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
                                      squared_inputs, progress, progress_interval, block_steps, pd);

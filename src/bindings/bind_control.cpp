@@ -335,7 +335,18 @@ the same one). Has memory: use it sampled (the default), and ``reset()`` before 
   m.def(
       "allocate",
       [](const Params& p, double thrust, const ArrayLike& tau_B) {
-        return quadcopter::allocate(p, to_finite(thrust, "thrust"), to_vector<3>(tau_B, "tau_B"));
+        const Vec3 tau = to_vector<3>(tau_B, "tau_B");
+        const quadcopter::Allocation a = quadcopter::allocate(p, to_finite(thrust, "thrust"), tau);
+        // A finite request can still overflow the squared speeds of eq. (24) (s = T / 4k, ...), and
+        // then the speeds are not finite: refuse it rather than return them.
+        if (!a.omega.allFinite()) {
+          std::ostringstream os;
+          os << "allocate: thrust = " << thrust << " N and tau_B = (" << tau[0] << ", " << tau[1] << ", " << tau[2]
+             << ") N m overflow the squared rotor speeds (eq. 24) in double precision; request a wrench the "
+                "rotors can deliver";
+          throw py::value_error(os.str());
+        }
+        return a;
       },
       py::arg("params"), py::arg("thrust"), py::arg("tau_B"), R"doc(
 Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
@@ -346,6 +357,12 @@ Returns
 Allocation
     ``omega`` (4,), delivered ``thrust`` and ``tau_B``, ``tilt_scale`` and ``yaw_scale`` in [0, 1],
     ``saturated``: the names of the commands not met in full ("thrust", "roll", "pitch", "yaw").
+
+Raises
+------
+ValueError
+    A non-finite thrust or tau_B, or a request so large that its squared rotor speeds (eq. 24)
+    overflow a double (e.g. thrust = 1e308 N): the speeds would not be finite.
 )doc");
   m.def(
       "tilt_thrust",

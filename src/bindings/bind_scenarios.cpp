@@ -1,6 +1,7 @@
 // The papers' scenarios (sim/scenarios.hpp): their pieces, the registry Python builds them from
 // (_scenario_setup) and their C++ runs (_run_scenario). The only source that includes the
 // registry, which compiles simulate() for seven (model, input) pairs with every method.
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -71,7 +72,9 @@ void bind_scenarios(py::module_& m) {
         if (!method.is_none()) opt.method = quadcopter::method_from_string(method.cast<std::string>());
         if (!dt.is_none()) opt.dt = dt.cast<double>();
         if (!t_final.is_none()) opt.t_final = t_final.cast<double>();
-        if (!record_every.is_none()) opt.record_every = record_every.cast<int>();
+        if (!record_every.is_none())
+          opt.record_every =
+              static_cast<int>(integer_at_least(record_every, "record_every", 1, std::numeric_limits<int>::max()));
         if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
         if (quadcopter::is_variable_step(opt.method)) opt.control = quadcopter::ControlMode::sampled;
         quadcopter::Trajectory<double> tr;

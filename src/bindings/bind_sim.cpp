@@ -123,7 +123,8 @@ PySimulateOptions make_options(const py::object& t_final, const py::object& dt, 
   }
   opt.t_final = real_number(t_final, "t_final");
   opt.dt = dt.is_none() ? 0.0 : real_number(dt, "dt");
-  opt.record_every = static_cast<int>(integer_at_least(record_every, "record_every", 1));
+  opt.record_every =
+      static_cast<int>(integer_at_least(record_every, "record_every", 1, std::numeric_limits<int>::max()));
   if (!rtol.is_none()) opt.rtol = real_number(rtol, "rtol");
   if (!atol.is_none()) {
     if (PyBool_Check(atol.ptr())) throw py::value_error("atol must be a number or an array (one per state), got bool");
@@ -142,6 +143,8 @@ PySimulateOptions make_options(const py::object& t_final, const py::object& dt, 
   if (!t_eval.is_none()) {
     const DoubleArray te = as_double_array(t_eval, "t_eval");
     if (te.ndim() != 1) throw py::value_error("t_eval must have shape (n,), got shape " + shape_of(te));
+    // An empty vector means "not given" in C++ (the dt grid); only here can the two be told apart.
+    if (te.shape(0) == 0) throw py::value_error("t_eval must hold at least one time (None: the dt grid), got []");
     opt.t_eval.assign(te.data(), te.data() + te.shape(0));
   }
   if (!events.is_none())

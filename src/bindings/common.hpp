@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -40,24 +41,29 @@ inline std::string shape_of(const py::array& a) {
   return os.str();
 }
 
-/// Any array-like of floats as a double array; ValueError when it is not numeric.
+/// Any array-like of real numbers as a double array; ValueError naming the argument otherwise.
 inline DoubleArray as_double_array(const py::handle& obj, const char* name) {
-  // Refuse what forcecast would silently truncate (complex) or misread (objects, strings).
-  if (py::isinstance<py::array>(obj)) {
-    const char kind = py::reinterpret_borrow<py::array>(obj).dtype().kind();
-    if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
-      throw py::value_error(std::string(name) + " must be a real numeric array, got dtype " +
-                            std::string(py::str(py::reinterpret_borrow<py::array>(obj).dtype())));
-  } else if (PyComplex_Check(obj.ptr())) {
-    throw py::value_error(std::string(name) + " must be real, got a complex number");
-  }
-  DoubleArray a = DoubleArray::ensure(obj);
-  if (!a) {
-    PyErr_Clear();
+  const bool is_array = py::isinstance<py::array>(obj);
+  // The conversion below drops a masked array's mask, so the masked-out values would be used.
+  if (is_array && Py_TYPE(obj.ptr()) != py::detail::npy_api::get().PyArray_Type_ &&
+      py::isinstance(obj, py::module_::import("numpy.ma").attr("MaskedArray")))
+    throw py::value_error(std::string(name) + " must not be a masked array (its mask would be ignored); pass "
+                          "the values to use, e.g. a.filled(...)");
+  // The dtype NumPy infers first: a forced cast to double would parse strings ('0' -> 0.0) and
+  // truncate complex numbers.
+  const py::array inferred = py::array::ensure(obj);
+  if (!inferred)
     throw py::value_error(std::string(name) + " must be an array of numbers, got " +
                           std::string(py::str(py::type::of(obj).attr("__name__"))));
+  const char kind = inferred.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b') {
+    const std::string dtype = py::str(inferred.dtype());
+    if (is_array) throw py::value_error(std::string(name) + " must be a real numeric array, got dtype " + dtype);
+    throw py::value_error(std::string(name) + " must be an array of numbers, got " +
+                          std::string(py::str(py::type::of(obj).attr("__name__"))) + " (as an array: dtype " + dtype +
+                          ")");
   }
-  return a;
+  return DoubleArray::ensure(inferred);
 }
 
 inline void require_finite(const double* data, py::ssize_t n, const char* name) {
@@ -149,12 +155,24 @@ inline double real_number(const py::handle& v, const char* name) {
   return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
 }
 
-/// An integer >= lo (a Python or NumPy integer, not a bool or a float).
-inline long integer_at_least(const py::handle& v, const char* name, long lo) {
-  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr()) || py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>() < lo)
-    throw py::value_error(std::string(name) + " must be an integer >= " + std::to_string(lo) + ", got " +
-                          std::string(py::repr(v)));
-  return py::int_(py::reinterpret_borrow<py::object>(v)).cast<long>();
+/// An integer in [lo, hi] (a Python or NumPy integer, not a bool or a float); ValueError naming
+/// the argument otherwise, also for one too large for C.
+inline long integer_at_least(const py::handle& v, const char* name, long lo,
+                             long hi = std::numeric_limits<long>::max()) {
+  auto fail = [&] {
+    std::string range = hi == std::numeric_limits<long>::max()
+                            ? ">= " + std::to_string(lo)
+                            : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    throw py::value_error(std::string(name) + " must be an integer " + range + ", got " + std::string(py::repr(v)));
+  };
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr())) fail();
+  const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  if (!index) throw py::error_already_set();
+  int overflow = 0;
+  const long x = PyLong_AsLongAndOverflow(index.ptr(), &overflow);
+  if (x == -1 && PyErr_Occurred()) throw py::error_already_set();
+  if (overflow != 0 || x < lo || x > hi) fail();
+  return x;
 }
 
 /// A 2-D float array as an Eigen matrix, with the argument's name in every error.

@@ -370,7 +370,7 @@ def test_simulate_options_are_converted_and_validated_once_in_cpp():
         f.dt = 0.1  # read-only
     with pytest.raises(ValueError, match="rtol, max_step apply only to the variable-step methods"):
         qc.SimulateOptions(t_final=1.0, dt=0.01, rtol=1e-6, max_step=0.1)
-    with pytest.raises(ValueError, match="record_every must be an integer >= 1, got True"):
+    with pytest.raises(ValueError, match=r"record_every must be an integer in \[1, 2147483647\], got True"):
         qc.SimulateOptions(t_final=1.0, dt=0.01, record_every=True)
     with pytest.raises(ValueError, match="t_final must be a number, got str"):
         qc.SimulateOptions(t_final="1.0", dt=0.01)

@@ -48,3 +48,13 @@ if(TARGET quadcopter::cvode)
                         Catch2::Catch2)
   catch_discover_tests(quadcopter_cvode_tests)
 endif()
+
+# ctest must run every test case exactly once (a ';' in a name splits it into tests that run nothing).
+set(catch_executables "$<TARGET_FILE:quadcopter_tests>")
+if(TARGET quadcopter_cvode_tests)
+  string(APPEND catch_executables "|$<TARGET_FILE:quadcopter_cvode_tests>")
+endif()
+add_test(NAME catch_discovery_complete
+         COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 "-DEXECUTABLES=${catch_executables}" -DSELF=catch_discovery_complete
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_discovery.cmake)

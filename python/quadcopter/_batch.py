@@ -201,7 +201,9 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     record_every : int, optional
         Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, 12).
     threads : int, optional
-        Worker threads; None uses every core. Results do not depend on it.
+        Worker threads; None uses every core. Results do not depend on it. At most one per
+        chunk of lanes and 4 per core; threads the system refuses to start leave their share to
+        the calling thread (``RolloutResult.threads`` says how many ran).
     controller : LqrController, array_like (4, 12), PdController, "pd" or mapping, optional
         In-loop control recomputed every step, by the same C++ law as the controller object in
         ``simulate``. An LqrController or a gain K: linear state feedback

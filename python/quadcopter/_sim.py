@@ -215,6 +215,12 @@ def simulate(
         range, options that do not apply to the method.
     SimulationError
         The run stopped early; the partial trajectory is attached.
+    RuntimeError
+        ``omega`` is a controller with memory (``is_stateless()`` False, e.g. CheckpointController)
+        that is already running in another ``simulate`` (another thread): it is not copied, its
+        state is the run's, so each concurrent run needs its own.
+    KeyboardInterrupt
+        Ctrl-C, polled from the integration loop about every 20 ms (CVODE: between its calls).
     """
     # Python callables become Events here; every option is converted and validated once, in C++.
     if events is not None:

@@ -130,7 +130,9 @@ Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s]
 Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
 ``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
 ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
-derive from it too and run entirely in C++ (the GIL is released).
+derive from it too and run entirely in C++ (the GIL is released); they are final (subclassing one
+raises TypeError), since ``simulate`` would run their C++ law and ignore a Python override:
+subclass ``Controller`` and call one of them from ``compute`` instead.
 )doc")
       .def(py::init<>())
       .def(
@@ -188,7 +190,7 @@ derive from it too and run entirely in C++ (the GIL is released).
     return same;
   }, py::arg("other"), py::is_operator());
 
-  py::class_<quadcopter::PdController, Controller> pd(m, "PdController", R"doc(
+  py::class_<quadcopter::PdController, Controller> pd(m, "PdController", py::is_final(), R"doc(
 PD stabilisation of altitude and attitude, Luukkonen (2011) eq. (23) with the inverse rotor map
 eq. (24) inside the rotor limits (``allocate``). x and y are not controlled.
 
@@ -274,7 +276,7 @@ A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant
         return py::make_tuple(j.axes()[0], j.axes()[1], j.axes()[2]);
       });
 
-  py::class_<quadcopter::FeedforwardController, Controller> ff(m, "FeedforwardController", R"doc(
+  py::class_<quadcopter::FeedforwardController, Controller> ff(m, "FeedforwardController", py::is_final(), R"doc(
 Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
 eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a function of time.
 )doc");
@@ -298,7 +300,7 @@ eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a
         return "IntegratedPdGains(kp=" + v(g.kp) + ", kd=" + v(g.kd) + ", kdd=" + v(g.kdd) + ", katt_p=" + v(g.katt_p) +
                ", katt_d=" + v(g.katt_d) + ")";
       });
-  py::class_<quadcopter::IntegratedPdController, Controller> ipd(m, "IntegratedPdController", R"doc(
+  py::class_<quadcopter::IntegratedPdController, Controller> ipd(m, "IntegratedPdController", py::is_final(), R"doc(
 Luukkonen (2011) section 5.2: the trajectory inversion with d from a PD on position, eq. (29) (the
 measured acceleration eliminated through eq. 27: erratum E10), and the attitude PD of eq. (30).
 )doc");
@@ -307,10 +309,12 @@ measured acceleration eliminated through eq. 27: erratum E10), and the attitude 
   def_compute(ipd);
 
   using CC = quadcopter::CheckpointController;
-  py::class_<CC, Controller>(m, "CheckpointController", R"doc(
+  py::class_<CC, Controller>(m, "CheckpointController", py::is_final(), R"doc(
 Luukkonen (2011) Fig. 14: fly through checkpoints with the section 5.1 feedforward, replanning from
 the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
 the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
+``simulate`` updates this object (``legs``, ``reached`` after the run) and so runs it in one call
+at a time: a second concurrent ``simulate`` with it (another thread) raises RuntimeError.
 )doc")
       .def(py::init([](const Params& p, const ArrayLike& checkpoints, double b, double c, double radius, int max_legs) {
              const DoubleArray a = as_double_array(checkpoints, "checkpoints");

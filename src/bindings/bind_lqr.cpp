@@ -13,7 +13,7 @@ namespace {
 template <class Model>
 void def_lqr_controller(py::module_& m, const char* name) {
   using C = quadcopter::LqrController<Model>;
-  py::class_<C, quadcopter::Controller>(m, name, R"doc(
+  py::class_<C, quadcopter::Controller>(m, name, py::is_final(), R"doc(
 LQR state feedback around hover: ``omega = omega_h - K (x - x_ref)`` (or the same on ``omega**2``),
 yaw error wrapped to (-pi, pi], commands clipped to [0, omega_max]. Callable as ``ctrl(t, x)``, so it
 plugs straight into ``simulate``. Build one with ``design_hover_lqr``.

@@ -188,6 +188,30 @@ int checked_direction(int d) {
 
 }  // namespace
 
+/// g of an Event made from a Python callable, a named type so that the GC hooks of Event can find
+/// the callable inside the std::function (Event::g.target<PyEventFn>()).
+struct PyEventFn {
+  py::object g;
+  std::string label;
+  double operator()(double t, const Event::StateRef& x) const {
+    py::gil_scoped_acquire gil;
+    const py::object r = g(t, to_numpy(State(x)));
+    double v;
+    try {
+      v = r.cast<double>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("event '" + label + "' must return a number, got " +
+                            std::string(py::str(py::type::of(r).attr("__name__"))));
+    }
+    if (!std::isfinite(v)) {
+      std::ostringstream os;
+      os << "event '" << label << "' returned " << v << " at t = " << t << "; it must be finite";
+      throw py::value_error(os.str());
+    }
+    return v;
+  }
+};
+
 void bind_sim(py::module_& m) {
   bind_solver_stats(m);
   m.attr("HAS_CVODE") = quadcopter::kHasCvode;
@@ -197,6 +221,9 @@ Piecewise-constant rotor speeds: ``speeds[i]`` applies on ``[times[i], times[i+1
 row from ``times[-1]`` on (the first row also before ``times[0]``).
 
 The variable-step methods stop exactly at every breakpoint and restart there when the speeds change.
+Breakpoints within 64 eps (relative, at least 1) of each other are one breakpoint: the solver stops
+at the first and applies the row in force after the last, so a row that lasts less than that is
+skipped (as a fixed step of rk4 or euler skips it unless the step starts inside it).
 
 Parameters
 ----------
@@ -224,7 +251,22 @@ speeds : array_like, shape (n, 4)
       .def("__call__", [](const Schedule& s, double t) { return Input(s(t)); }, py::arg("t"),
            "Rotor speeds in force at time t.");
 
-  py::class_<PyEvent>(m, "Event", R"doc(
+  // The GC sees the callable an Event holds (tp_traverse), so that an Event whose g refers back to
+  // its owner (self.event = Event(self.g)) is collected with it; tp_clear drops g.
+  py::class_<PyEvent>(m, "Event", py::custom_type_setup([](PyHeapTypeObject* heap_type) {
+    PyTypeObject* type = &heap_type->ht_type;
+    type->tp_flags |= Py_TPFLAGS_HAVE_GC;
+    type->tp_traverse = [](PyObject* self, visitproc visit, void* arg) {
+      Py_VISIT(Py_TYPE(self));
+      if (py::detail::is_holder_constructed(self))
+        if (auto* f = py::cast<PyEvent&>(py::handle(self)).event.g.target<PyEventFn>()) Py_VISIT(f->g.ptr());
+      return 0;
+    };
+    type->tp_clear = [](PyObject* self) {
+      if (py::detail::is_holder_constructed(self)) py::cast<PyEvent&>(py::handle(self)).event.g = nullptr;
+      return 0;
+    };
+  }), R"doc(
 An event ``g(t, x) = 0`` for the variable-step methods (rk45, cvode-bdf, cvode-adams), located on
 the solver's dense output (rk45) or by CVODE's root finding.
 
@@ -248,24 +290,7 @@ See also ``Event.crossing`` (a state component reaching a value; evaluated in C+
              pe.event.name = name.empty() ? std::string(py::str(py::getattr(g, "__name__", py::str("event")))) : name;
              pe.event.direction = checked_direction(direction);
              pe.event.terminal = terminal;
-             const std::string label = pe.event.name;
-             pe.event.g = [g, label](double t, const Event::StateRef& x) -> double {
-               py::gil_scoped_acquire gil;
-               const py::object r = g(t, to_numpy(State(x)));
-               double v;
-               try {
-                 v = r.cast<double>();
-               } catch (const py::cast_error&) {
-                 throw py::value_error("event '" + label + "' must return a number, got " +
-                                       std::string(py::str(py::type::of(r).attr("__name__"))));
-               }
-               if (!std::isfinite(v)) {
-                 std::ostringstream os;
-                 os << "event '" << label << "' returned " << v << " at t = " << t << "; it must be finite";
-                 throw py::value_error(os.str());
-               }
-               return v;
-             };
+             pe.event.g = PyEventFn{g, pe.event.name};
              return pe;
            }),
            py::arg("g"), py::kw_only(), py::arg("name") = "", py::arg("direction") = 0, py::arg("terminal") = true)

@@ -6,8 +6,11 @@
 // that the parts build in parallel; bind_sim.cpp registers them in list order (the overload order).
 #include <cstddef>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -54,20 +57,36 @@ namespace detail {
 /// instantiation per model type then serves every input kind (a Schedule, constant speeds, a C++ or
 /// Python controller, a Python callable) where a template per kind compiled five, each with every
 /// method: most of the module's compile time. It costs one indirect call per input evaluation,
-/// which a controller's virtual compute() costs anyway. Every 65,536 calls it checks for Ctrl-C,
-/// so that a long run with the GIL released still answers it.
+/// which a controller's virtual compute() costs anyway. (Ctrl-C is polled by time from the loop
+/// itself, SimulateOptions::should_stop, not here: an input may be sampled once per run.)
 template <class MState>
 struct ErasedInput {
   Input (*fn)(const void* ctx, double t, const MState& x);
   const void* ctx;
-  long calls = 0;
-  Input operator()(double t, const MState& x) {
-    if ((++calls & 0xFFFF) == 0) {
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    }
-    return fn(ctx, t, x);
+  Input operator()(double t, const MState& x) { return fn(ctx, t, x); }
+};
+
+/// A controller with memory (is_stateless() false) in one run at a time: its state is the run's,
+/// and a second concurrent run (another Python thread, the GIL released) would interleave its
+/// updates with the first's. Constructed and destroyed with the GIL held, which guards the set.
+class ExclusiveUse {
+ public:
+  explicit ExclusiveUse(const void* obj) : obj_(obj) {
+    if (!in_use().insert(obj).second)
+      throw std::runtime_error(
+          "this controller has memory (is_stateless() is False) and is already running in another simulate "
+          "call: give each concurrent run its own controller");
   }
+  ~ExclusiveUse() { in_use().erase(obj_); }
+  ExclusiveUse(const ExclusiveUse&) = delete;
+  ExclusiveUse& operator=(const ExclusiveUse&) = delete;
+
+ private:
+  static std::unordered_set<const void*>& in_use() {
+    static std::unordered_set<const void*> s;  // one per module: inline function, shared by both parts
+    return s;
+  }
+  const void* obj_;
 };
 /// The same with breakpoints, for the piecewise-constant inputs (a Schedule's times; none for a
 /// constant): the variable-step methods restart at them instead of sampling every control_dt.
@@ -84,7 +103,13 @@ void def_simulate(py::module_& m) {
   m.def(
       "_simulate",
       [](const M& model, const ArrayLike& x0_obj, const py::object& omega, const PySimulateOptions& options) {
-        const quadcopter::SimulateOptions& opt = options.opt;
+        quadcopter::SimulateOptions opt = options.opt;
+        // Ctrl-C: polled by time from the loop (every ~20 ms); the GIL is taken if the run released it.
+        opt.should_stop = [] {
+          py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          return false;
+        };
         const bool python_events = options.python_events;
         if (!opt.atol_state.empty() && opt.atol_state.size() != static_cast<std::size_t>(M::kStates))
           throw py::value_error("atol must be a number or an array of shape (" + std::to_string(M::kStates) +
@@ -123,6 +148,8 @@ void def_simulate(py::module_& m) {
           };
           // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
           const bool python = static_cast<bool>(py::get_override(&c, "compute"));
+          std::optional<ExclusiveUse> exclusive;
+          if (!c.is_stateless()) exclusive.emplace(&c);
           return run(Feedback{fn, &c}, python);
         }
         if (PyCallable_Check(omega.ptr())) {

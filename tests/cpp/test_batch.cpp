@@ -3,10 +3,13 @@
 // rounding, results do not depend on the thread count, per-drone inputs/params and the in-loop
 // feedback behave, and errors surface as exceptions or per-drone statuses.
 #include "compiled_once.hpp"  // lqr() compiled once; first
+#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include <quadcopter/batch/rollout.hpp>
@@ -371,6 +374,37 @@ TEST_CASE("batched errors: invalid arguments throw, failures mid-run are per dro
     CHECK(rep.message().find("drone 1") != std::string::npos);
     for (int i : {0, 2, 3, 4, 5, 7, 8, 9}) CHECK(std::isfinite(xf[12 * i]));
   }
+}
+
+TEST_CASE("run_shares: threads that cannot start leave their shares to the caller", "[batch]") {
+  // The third spawn and later fail as a thread limit would: the two started threads are joined
+  // and every share still runs exactly once.
+  for (int fail_from : {0, 2}) {
+    std::vector<std::atomic<int>> ran(16);
+    int spawned = 0;
+    auto spawn = [&](auto&& fn) {
+      if (spawned >= fail_from) throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));
+      ++spawned;
+      return std::thread(std::forward<decltype(fn)>(fn));
+    };
+    const int used = qb::run_shares(
+        16, [&](int s, bool) { ran[static_cast<std::size_t>(s)].fetch_add(1); }, [] {}, [] {}, spawn);
+    CHECK(used == fail_from + 1);
+    for (const auto& r : ran) CHECK(r.load() == 1);
+  }
+}
+
+TEST_CASE("rollout caps threads at 4 per hardware thread and at the chunk count", "[batch]") {
+  const Batch<double> b(4096, 3);
+  std::vector<double> xf(12 * 4096), ref(12 * 4096);
+  qb::RolloutOptions opt;
+  opt.steps = 3;
+  opt.threads = 1;
+  REQUIRE(qb::rollout<double>(b.problem(), opt, ref.data()).ok());
+  opt.threads = 20000;
+  const auto rep = qb::rollout<double>(b.problem(), opt, xf.data());
+  CHECK(rep.threads <= qb::max_threads());
+  CHECK(xf == ref);
 }
 
 TEST_CASE("progress is reported on the calling thread and can cancel the run", "[batch]") {

@@ -1,3 +1,5 @@
+#include <limits>
+
 #include "test_support.hpp"
 
 using namespace qct;
@@ -33,6 +35,47 @@ TEST_CASE("simulate lands exactly on t_final and thins with record_every", "[sim
   CHECK(tr.t[tr.t.size() - 1] == 0.105);
   CHECK(tr.t.size() == 5);  // t = 0, 0.03, 0.06, 0.09 and the end
   CHECK(tr.t[1] == Approx(0.03));
+}
+
+TEST_CASE("a fixed step longer than t_final is one shortened step landing on t_final", "[simulate]") {
+  const NewtonEuler<double> model;
+  quadcopter::SimulateOptions opt;
+  opt.t_final = 1.0;
+  opt.dt = 1e9;
+  const auto input = [&](double, const State&) { return RotorSpeeds<double>(700, 600, 600, 600); };
+  const auto tr = quadcopter::simulate(model, model.hover_state(), input, opt);
+  REQUIRE(tr.ok());
+  CHECK(tr.steps == 1);
+  CHECK(tr.t[tr.t.size() - 1] == 1.0);
+  opt.dt = 1.0;  // the same single step
+  const auto ref = quadcopter::simulate(model, model.hover_state(), input, opt);
+  CHECK(tr.x.bottomRows(1) == ref.x.bottomRows(1));
+  CHECK((tr.x.bottomRows(1) - tr.x.topRows(1)).norm() > 1e-3);
+  CHECK(quadcopter::detail::fixed_step_count(0.0, 1e-3) == 0);
+  CHECK(quadcopter::detail::fixed_step_count(1e-300, 1.0) == 1);
+}
+
+TEST_CASE("should_stop cancels a run that never samples its input, fixed and variable step", "[simulate]") {
+  const NewtonEuler<double> model;
+  for (const auto method : {quadcopter::Method::rk4, quadcopter::Method::rk45}) {
+    quadcopter::SimulateOptions opt;
+    opt.method = method;
+    opt.t_final = 1e4;
+    opt.dt = 1e-4;
+    opt.max_step = 1e-6;
+    opt.max_steps = 1000000000000L;
+    opt.control_dt = std::numeric_limits<double>::infinity();
+    opt.record_every = 1000000;
+    long polls = 0;
+    opt.should_stop = [&] { return ++polls == 3; };
+    const auto tr = quadcopter::simulate(model, model.hover_state(), [&](double, const State&) {
+      return model.hover_input();
+    }, opt);
+    CHECK(tr.status == quadcopter::Status::cancelled);
+    CHECK(polls == 3);
+    CHECK(tr.t[tr.t.size() - 1] < 1e3);  // 3 polls 20 ms apart: far from t_final
+    CHECK_THAT(tr.message, Contains("cancelled"));
+  }
 }
 
 TEST_CASE("simulate follows a Schedule and reports infeasible commands with the partial run", "[simulate]") {

@@ -12,16 +12,32 @@
 #include <chrono>
 #include <exception>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace quadcopter::batch {
 
+/// Starts a thread: std::thread's own constructor. A test passes one that throws instead.
+struct SpawnThread {
+  template <class Fn>
+  std::thread operator()(Fn&& fn) const {
+    return std::thread(std::forward<Fn>(fn));
+  }
+};
+
+/// The most threads a batch uses: 4 per hardware thread (1 when unknown). More only add stacks
+/// and scheduling, and a request of thousands would otherwise start them all.
+inline int max_threads() noexcept {
+  const unsigned hc = std::thread::hardware_concurrency();
+  return 4 * (hc == 0 ? 1 : static_cast<int>(hc < 1024 ? hc : 1024));
+}
+
 /// Runs work(share, on_caller) for share = 0 .. n_shares - 1 and returns how many threads ran
 /// them (the calling thread included). `poll()` is called every 2 ms once the calling thread has
 /// done its shares, until the others finish; `cancel()` must make the other shares stop soon.
-/// work on the other threads must not throw.
-template <class Work, class Poll, class Cancel>
-int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel) {
+/// work on the other threads must not throw. `spawn(fn)` starts a thread running fn.
+template <class Work, class Poll, class Cancel, class Spawn = SpawnThread>
+int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel, Spawn&& spawn = Spawn{}) {
   std::vector<std::thread> pool;
   std::vector<int> orphaned;  // shares whose thread could not be started
   pool.reserve(static_cast<std::size_t>(n_shares > 1 ? n_shares - 1 : 0));      // may throw: nothing runs yet
@@ -29,10 +45,10 @@ int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel) {
   std::atomic<int> finished{0};
   for (int s = 1; s < n_shares; ++s) {
     try {
-      pool.emplace_back([&work, &finished, s] {
+      pool.push_back(spawn([&work, &finished, s] {
         work(s, false);
         finished.fetch_add(1, std::memory_order_release);
-      });
+      }));  // reserved: only spawn can throw, and then nothing was added
     } catch (...) {
       orphaned.push_back(s);  // reserved: cannot throw
     }

@@ -113,7 +113,10 @@ struct RolloutOptions {
   std::int64_t steps = 0;       ///< number of steps, >= 0
   Step method = Step::rk4;
   std::int64_t record_every = 0;  ///< > 0: record states 0, k, 2k, ... (steps / k + 1 of them)
-  int threads = 0;              ///< <= 0: std::thread::hardware_concurrency()
+  /// <= 0: std::thread::hardware_concurrency(). Capped at the number of chunks (W drones each)
+  /// and at max_threads() (batch/parallel.hpp: 4 per hardware thread); RolloutReport::threads
+  /// says how many ran (fewer if the system refused some: their shares ran on the caller).
+  int threads = 0;
   std::int64_t block_steps = 0;  ///< steps per block; 0 = about 2^18 drone-steps per thread and block
   std::function<bool(std::int64_t done, std::int64_t total)> progress;
 };
@@ -290,7 +293,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   report.status.assign(static_cast<std::size_t>(n), DroneStatus::ok);
   report.fail_step.assign(static_cast<std::size_t>(n), -1);
   const int n_threads = static_cast<int>(std::max<std::int64_t>(
-      1, std::min<std::int64_t>(detail::resolve_threads(opt.threads), n_chunks)));
+      1, std::min<std::int64_t>({detail::resolve_threads(opt.threads), n_chunks, max_threads()})));
   report.threads = n_threads;
 
   auto write_state = [&](const ChunkT& ch, T* out) {

@@ -33,23 +33,30 @@ class UpdateClock {
       : period_(period), bps_(std::move(breakpoints)), t_final_(t_final) {
     std::sort(bps_.begin(), bps_.end());
   }
-  /// The first update time > t (merging times within 64 eps of t), or t_final.
+  /// The first update time > t (merging times within 64 eps of t), or t_final. Call it at an
+  /// update time t before sampling the input there: sample_time() is then the time to sample at.
   double next_after(double t) {
     const double eps = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
     double next = t_final_;
+    merged_ = t;
     if (period_ > 0.0 && std::isfinite(period_)) {
-      while (static_cast<double>(k_) * period_ <= t + eps) ++k_;
+      for (; static_cast<double>(k_) * period_ <= t + eps; ++k_) merged_ = std::max(merged_, static_cast<double>(k_) * period_);
       next = std::min(next, static_cast<double>(k_) * period_);
     }
-    while (ib_ < bps_.size() && bps_[ib_] <= t + eps) ++ib_;
+    for (; ib_ < bps_.size() && bps_[ib_] <= t + eps; ++ib_) merged_ = std::max(merged_, bps_[ib_]);
     if (ib_ < bps_.size()) next = std::min(next, bps_[ib_]);
     return next;
   }
+  /// The last update time merged into the update at t by next_after(t): sampling there applies
+  /// the input in force after every merged breakpoint (a row of a Schedule that lasts under 64 eps
+  /// is skipped, not the one after it).
+  double sample_time() const noexcept { return merged_; }
 
  private:
   double period_;
   std::vector<double> bps_;
   double t_final_;
+  double merged_ = 0.0;
   long k_ = 1;
   std::size_t ib_ = 0;
 };
@@ -153,7 +160,8 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     while (io < out.size() && out[io] <= t + eps) rec.push(out[io++], x, u);
   };
 
-  Input u = input(Scalar(0), x);
+  double t_stop = t_final > 0.0 ? clock.next_after(0.0) : 0.0;
+  Input u = input(Scalar(clock.sample_time()), x);
   tr.stats.input_updates = 1;
   if (std::string msg = check_input(u, 0.0); !msg.empty()) {
     rec.push(0.0, x, u);
@@ -167,8 +175,12 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   emit_due(u);
   for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
 
-  double t_stop = t_final > 0.0 ? clock.next_after(0.0) : 0.0;
+  StopPoll stop(opt, 8);
   while (t < t_final) {
+    if (stop()) {
+      if (rec.last_t() != t) rec.push(t, x, u);
+      return finish(Status::cancelled, cancelled_message(t));
+    }
     const long budget = opt.max_steps - st.steps();
     if (budget <= 0) {
       if (rec.last_t() != t) rec.push(t, x, u);
@@ -180,7 +192,13 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     const double t_target = natural ? std::numeric_limits<double>::infinity()
                                     : std::min(io < out.size() ? out[io] : t_final, t_stop);
     const double measure_before = singularity_measure_of<Model>(x);
-    Advance a = st.advance(t_target, t_stop, budget);
+    // With a stop hook, one CVODE call takes at most kStepsPerCall steps, so that the hook is
+    // polled between calls even when the next output is far; running out of them is no failure
+    // (CVODE goes on from where it stopped). RK45 takes one step per call anyway.
+    constexpr long kStepsPerCall = 512;
+    const long per_call = opt.should_stop ? std::min(budget, kStepsPerCall) : budget;
+    Advance a = st.advance(t_target, t_stop, per_call);
+    if (a.kind == Advance::failed && a.status == Status::too_much_work && per_call < budget) a = Advance{};
     if (a.kind == Advance::failed) {
       emit_outputs(st.t(), false, u);
       if (rec.last_t() != st.t()) rec.push(st.t(), st.x(), u);
@@ -250,7 +268,8 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     x = x_new;
 
     if (at_update) {  // zero-order-hold update
-      const Input u_new = input(Scalar(t), x);
+      t_stop = clock.next_after(t);
+      const Input u_new = input(Scalar(clock.sample_time()), x);
       ++tr.stats.input_updates;
       if (std::string msg = check_input(u_new, t); !msg.empty()) {
         rec.push(t, x, u_new);
@@ -264,7 +283,6 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
         }
       }
       if (keep_step) rec.push(t, x, u);
-      t_stop = clock.next_after(t);
       emit_due(u);
     }
   }

@@ -120,6 +120,12 @@ std::string state_message(Status s, double t) {
   return os.str();
 }
 
+inline std::string cancelled_message(double t) {
+  std::ostringstream os;
+  os << "simulate: cancelled by should_stop at t = " << t << " s";
+  return os.str();
+}
+
 }  // namespace detail
 
 }  // namespace quadcopter

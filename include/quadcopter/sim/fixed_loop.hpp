@@ -41,10 +41,15 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
     return std::move(rec.finish(s, std::move(msg)));
   };
 
+  StopPoll stop(opt, 64);
   Input u = input(Scalar(0), x);
   tr.stats.input_updates = 1;
   for (long k = 0; k < n_steps; ++k) {
     const double t = static_cast<double>(k) * opt.dt;
+    if (stop()) {
+      rec.push(t, x, u);
+      return finish(Status::cancelled, cancelled_message(t));
+    }
     if (k > 0 && k % every == 0) {
       u = input(Scalar(t), x);
       ++tr.stats.input_updates;

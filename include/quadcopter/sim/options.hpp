@@ -4,6 +4,7 @@
 // (SimulateOptions), their string names (as the bindings and the CLI spell them), and
 // validate_options, which rejects unusable settings before anything runs. The meaning of dt,
 // control_dt and the zero-order hold is explained in sim/simulate.hpp.
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -117,6 +118,11 @@ struct SimulateOptions {
   ControlMode control = ControlMode::sampled;  ///< continuous: euler / rk4 only, control_dt = 0
   Jacobian jacobian = Jacobian::exact;  ///< CVODE only
   std::vector<Event> events;
+  /// Optional cancellation hook, polled from the integration loop about every 20 ms of
+  /// steady_clock (the clock itself read only every few steps): returning true ends the run with
+  /// Status::cancelled and the samples so far; an exception it throws propagates (the bindings
+  /// raise KeyboardInterrupt from it). CVODE is polled between its calls (each output or update time).
+  std::function<bool()> should_stop;
 };
 
 /// Throws std::invalid_argument with a clear message when options are unusable.
@@ -193,11 +199,35 @@ inline void validate_options(const SimulateOptions& opt) {
 
 namespace detail {
 
-/// Fixed-step sample count: the last step is shortened so the run ends exactly at t_final.
+/// SimulateOptions::should_stop as the loops poll it: one increment per call, the clock read
+/// every `every` calls (a power of 2), the hook called when 20 ms have passed since its last call.
+class StopPoll {
+ public:
+  StopPoll(const SimulateOptions& opt, unsigned every)
+      : fn_(opt.should_stop ? &opt.should_stop : nullptr), mask_(every - 1) {}
+  bool operator()() {
+    if (fn_ == nullptr || (++calls_ & mask_) != 0) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_) return false;
+    next_ = now + std::chrono::milliseconds(20);
+    return (*fn_)();
+  }
+
+ private:
+  const std::function<bool()>* fn_;
+  unsigned mask_;
+  unsigned calls_ = 0;
+  std::chrono::steady_clock::time_point next_{};
+};
+
+/// Fixed-step sample count: the last step is shortened so the run ends exactly at t_final. The
+/// tolerance absorbs the rounding of t_final / dt, but any t_final > 0 takes at least one step (a
+/// dt far above t_final is one step of t_final, not none).
 inline long fixed_step_count(double t_final, double dt) {
+  if (!(t_final > 0.0)) return 0;
   const double ratio = t_final / dt;
   const long n = static_cast<long>(std::ceil(ratio - 1e-9 * (ratio > 1.0 ? ratio : 1.0)));
-  return n < 0 ? 0 : n;
+  return n < 1 ? 1 : n;
 }
 
 }  // namespace detail

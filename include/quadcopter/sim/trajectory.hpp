@@ -24,6 +24,7 @@ enum class Status {
   too_much_work,      ///< max_steps taken before t_final
   step_too_small,     ///< the step size underflowed (RK45)
   solver_error,       ///< CVODE failed (error-test or convergence failures, ...); message names the flag
+  cancelled,          ///< SimulateOptions::should_stop returned true
 };
 
 inline const char* to_string(Status s) noexcept {
@@ -36,6 +37,7 @@ inline const char* to_string(Status s) noexcept {
     case Status::too_much_work: return "too_much_work";
     case Status::step_too_small: return "step_too_small";
     case Status::solver_error: return "solver_error";
+    case Status::cancelled: return "cancelled";
   }
   return "?";
 }

@@ -381,6 +381,7 @@ TEST_CASE("run_shares: threads that cannot start leave their shares to the calle
   // and every share still runs exactly once.
   for (int fail_from : {0, 2}) {
     std::vector<std::atomic<int>> ran(16);
+    for (auto& r : ran) r.store(0);
     int spawned = 0;
     auto spawn = [&](auto&& fn) {
       if (spawned >= fail_from) throw std::system_error(std::make_error_code(std::errc::resource_unavailable_try_again));

@@ -40,14 +40,14 @@ TEST_CASE("simulate lands exactly on t_final and thins with record_every", "[sim
 TEST_CASE("a fixed step longer than t_final is one shortened step landing on t_final", "[simulate]") {
   const NewtonEuler<double> model;
   quadcopter::SimulateOptions opt;
-  opt.t_final = 1.0;
+  opt.t_final = 0.05;
   opt.dt = 1e9;
-  const auto input = [&](double, const State&) { return RotorSpeeds<double>(700, 600, 600, 600); };
+  const auto input = [&](double, const State&) { return Input(700, 600, 600, 600); };
   const auto tr = quadcopter::simulate(model, model.hover_state(), input, opt);
   REQUIRE(tr.ok());
   CHECK(tr.steps == 1);
-  CHECK(tr.t[tr.t.size() - 1] == 1.0);
-  opt.dt = 1.0;  // the same single step
+  CHECK(tr.t[tr.t.size() - 1] == 0.05);
+  opt.dt = 0.05;  // the same single step
   const auto ref = quadcopter::simulate(model, model.hover_state(), input, opt);
   CHECK(tr.x.bottomRows(1) == ref.x.bottomRows(1));
   CHECK((tr.x.bottomRows(1) - tr.x.topRows(1)).norm() > 1e-3);

@@ -29,14 +29,14 @@ def run_python(code, **kwargs):
 def test_fixed_step_longer_than_t_final_takes_one_step(model):
     x0 = model.hover_state()
     w = [700.0, 600.0, 600.0, 600.0]
-    big = qc.simulate(model, x0, w, t_final=1.0, dt=1e9)
-    one = qc.simulate(model, x0, w, t_final=1.0, dt=1.0)
-    assert big.steps == 1 and big.t[-1] == 1.0
+    big = qc.simulate(model, x0, w, t_final=0.05, dt=1e9)
+    one = qc.simulate(model, x0, w, t_final=0.05, dt=0.05)
+    assert big.steps == 1 and big.t[-1] == 0.05
     np.testing.assert_array_equal(big.x[-1], one.x[-1])
     assert np.linalg.norm(big.x[-1] - x0) > 1e-3
     # The variable-step output grid follows the same rule: samples at 0 and t_final.
-    grid = qc.simulate(model, x0, w, t_final=1.0, dt=1e9, method="rk45")
-    np.testing.assert_array_equal(grid.t, [0.0, 1.0])
+    grid = qc.simulate(model, x0, w, t_final=0.05, dt=1e9, method="rk45")
+    np.testing.assert_array_equal(grid.t, [0.0, 0.05])
 
 
 # D3: breakpoints closer than 64 eps are one, and the row applied is the one after the last.

@@ -397,13 +397,15 @@ TEST_CASE("run_shares: threads that cannot start leave their shares to the calle
 
 TEST_CASE("rollout caps threads at 4 per hardware thread and at the chunk count", "[batch]") {
   const Batch<double> b(4096, 3);
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.params = nullptr;  // the defaults: 4096 random draws include some that are not a rigid body
   std::vector<double> xf(12 * 4096), ref(12 * 4096);
   qb::RolloutOptions opt;
   opt.steps = 3;
   opt.threads = 1;
-  REQUIRE(qb::rollout<double>(b.problem(), opt, ref.data()).ok());
+  REQUIRE(qb::rollout<double>(pb, opt, ref.data()).ok());
   opt.threads = 20000;
-  const auto rep = qb::rollout<double>(b.problem(), opt, xf.data());
+  const auto rep = qb::rollout<double>(pb, opt, xf.data());
   CHECK(rep.threads <= qb::max_threads());
   CHECK(xf == ref);
 }

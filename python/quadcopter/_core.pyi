@@ -561,7 +561,9 @@ class Controller:
     Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
     ``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
     ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
-    derive from it too and run entirely in C++ (the GIL is released).
+    derive from it too and run entirely in C++ (the GIL is released); they are final (subclassing one
+    raises TypeError), since ``simulate`` would run their C++ law and ignore a Python override:
+    subclass ``Controller`` and call one of them from ``compute`` instead.
     """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
@@ -820,6 +822,8 @@ class CheckpointController(Controller):
     Luukkonen (2011) Fig. 14: fly through checkpoints with the section 5.1 feedforward, replanning from
     the actual position whenever a leg's plan ends (to the next checkpoint if within ``radius``, else to
     the same one). Has memory: use it sampled (the default), and ``reset()`` before reusing it.
+    ``simulate`` updates this object (``legs``, ``reached`` after the run) and so runs it in one call
+    at a time: a second concurrent ``simulate`` with it (another thread) raises RuntimeError.
     """
     def __init__(self, params: Params, checkpoints: numpy.typing.ArrayLike, *, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, max_legs: typing.SupportsInt | typing.SupportsIndex = 100) -> None:
         ...
@@ -1196,6 +1200,9 @@ class Schedule:
     row from ``times[-1]`` on (the first row also before ``times[0]``).
     
     The variable-step methods stop exactly at every breakpoint and restart there when the speeds change.
+    Breakpoints within 64 eps (relative, at least 1) of each other are one breakpoint: the solver stops
+    at the first and applies the row in force after the last, so a row that lasts less than that is
+    skipped (as a fixed step of rk4 or euler skips it unless the step starts inside it).
     
     Parameters
     ----------
@@ -1322,7 +1329,7 @@ class SimulateOptions:
     @property
     def variable_step(self) -> bool:
         ...
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | typing.SupportsIndex, steps: typing.SupportsInt | typing.SupportsIndex, params: typing.Any = None, method: str = 'rk4', record_every: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 0, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -1334,8 +1341,8 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.SupportsFloat | ty
     steps : int
     params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
     method : {'rk4', 'euler'}
-    record_every : int, 0 = no recording
-    threads : int, 0 = all cores
+    record_every : int >= 1, or None: no recording
+    threads : int >= 1, or None: every core
     gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
     x_ref : array (12,) or (N, 12) or None
     squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)

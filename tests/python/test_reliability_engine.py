@@ -1,4 +1,4 @@
-"""Regression tests of issue 17's defects: each reproducer fails (crashes, hangs or is silently
+"""Regression tests of issue 17's engine defects (D1-D4, D6-D8): each reproducer fails (crashes, hangs or is silently
 wrong) without its fix. The crash and Ctrl-C cases run in a subprocess."""
 import gc
 import math

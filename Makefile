@@ -9,7 +9,8 @@ OUT ?= out
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all demo test test-cpp test-python test-install python bench stubs deps core-deps system-deps configure clean
+.PHONY: all demo test test-cpp test-python test-install python bench stubs deps core-deps system-deps configure clean \
+        sanitize sanitize-asan sanitize-tsan fuzz
 
 all: test
 
@@ -58,6 +59,29 @@ python: deps
 test-python: python
 	$(PY) -m pytest -q tests/python
 
+## sanitize: the C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/) and the
+## threaded ones under ThreadSanitizer (build-tsan/), at -O1; any finding fails (tests/cpp/CMakeLists.txt)
+SANITIZE_ENV := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=1 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+sanitize: sanitize-asan sanitize-tsan
+
+sanitize-asan: SANITIZER := address,undefined,float-cast-overflow
+sanitize-tsan: SANITIZER := thread
+sanitize-asan sanitize-tsan: sanitize-%: system-deps
+	@cmake -S . -B build-$* -G Ninja -DCMAKE_BUILD_TYPE= -DQUADCOPTER_SANITIZE=$(SANITIZER) \
+	  -DQUADCOPTER_INSTALL=OFF $(CMAKE_FLAGS) > /dev/null
+	cmake --build build-$* -j$(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir build-$* --output-on-failure -j$(JOBS)
+
+## fuzz: the atheris harness over the Python entry points (tests/fuzz), FUZZ_SECONDS long, from the
+## committed seed corpus; fails on a crash, a hang (FUZZ_TIMEOUT s per input) or an undocumented exception
+FUZZ_SECONDS ?= 120
+FUZZ_TIMEOUT ?= 30
+fuzz: python
+	@mkdir -p $(BUILD)/fuzz-corpus
+	$(PY) tests/fuzz/fuzz_entry_points.py -max_total_time=$(FUZZ_SECONDS) -timeout=$(FUZZ_TIMEOUT) \
+	  -rss_limit_mb=4096 -artifact_prefix=$(BUILD)/fuzz- $(BUILD)/fuzz-corpus tests/fuzz/corpus
+
 ## bench: Release microbenchmarks (C++), the integrators on section 3 and the comparison with SciPy
 ## (benchmarks/python/compare_ivp.py needs the package in .venv), the batched engine against NumPy,
 ## numba, SciPy and RotorPy (benchmarks/python/compare.py, requirements-bench.txt); see benchmarks/README.md
@@ -71,4 +95,4 @@ stubs: python
 	cp $(BUILD)/stubs/quadcopter/_core.pyi python/quadcopter/_core.pyi
 
 clean:
-	rm -rf $(BUILD) build-release $(OUT)
+	rm -rf $(BUILD) build-release build-asan build-tsan $(OUT)

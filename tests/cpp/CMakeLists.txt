@@ -6,8 +6,24 @@ include(Catch)
 # the scenario registry are compiled once, in compiled_once.cpp (compiled_once.hpp).
 # Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
 # ninja starts them first.
+
+# Sanitizer builds (`make sanitize`, own build directories): the tests, never the library target, at
+# -O1 (ASan's recommendation: quick enough, and stack traces still mean something), every finding
+# fatal. With "thread" only the sources that start threads are built (ThreadSanitizer slows the rest
+# 5-15x and finds nothing in single-threaded code).
+set(QUADCOPTER_SANITIZE "" CACHE STRING
+    "Build the C++ tests with -fsanitize=<value> at -O1, e.g. address,undefined or thread (empty: off)")
+add_library(quadcopter_test_sanitize INTERFACE)
+if(QUADCOPTER_SANITIZE)
+  target_compile_options(quadcopter_test_sanitize INTERFACE -fsanitize=${QUADCOPTER_SANITIZE}
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+  target_link_options(quadcopter_test_sanitize INTERFACE -fsanitize=${QUADCOPTER_SANITIZE})
+  message(STATUS "quadcopter: C++ tests built with -fsanitize=${QUADCOPTER_SANITIZE}")
+endif()
+
 add_library(quadcopter_test_main OBJECT main.cpp)
-target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2)
+# After the -O0 below, so a sanitizer build compiles main.cpp at -O1 too; PUBLIC: every test links it.
+target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2 quadcopter_test_sanitize)
 # No try/catch around each CHECK / REQUIRE (~12% of test_rk45.cpp's compile time): an unexpected
 # exception still fails the test case, it is only reported at the test case instead of at the
 # assertion. Must be the same in every source of an executable, hence PUBLIC.
@@ -17,7 +33,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(quadcopter_test_main PRIVATE -O0 -g0)
 endif()
 
-add_executable(quadcopter_tests
+set(QCT_SOURCES
   compiled_once.cpp
   test_control.cpp
   test_batch.cpp
@@ -35,6 +51,10 @@ add_executable(quadcopter_tests
   test_rotors.cpp
   test_params.cpp
   test_concept.cpp)
+if(QUADCOPTER_SANITIZE MATCHES "thread")
+  set(QCT_SOURCES compiled_once.cpp test_batch.cpp test_alloc.cpp)  # the threads; what test_batch links to
+endif()
+add_executable(quadcopter_tests ${QCT_SOURCES})
 target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
                       Catch2::Catch2)
 target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
@@ -42,7 +62,7 @@ catch_discover_tests(quadcopter_tests)
 
 # SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
-if(TARGET quadcopter::cvode)
+if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   add_executable(quadcopter_cvode_tests test_cvode.cpp test_concept.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2)

@@ -18,19 +18,8 @@
 #include <quadcopter/cvode.hpp>
 
 #include "section3_reference.hpp"
+#include "counting_new.hpp"
 #include "test_support.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // our new is malloc, our delete is free
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace qct;
 using Catch::Matchers::Contains;
@@ -332,7 +321,7 @@ TEST_CASE("RK45 and CVODE steps do not allocate; a run allocates the same for an
   cv.set_max_steps(100000);
   REQUIRE(rk.start(0.0, generic_state(), kSmoothInput, 1.0) == quadcopter::Rk45Status::ok);
   State acc = State::Zero();
-  const long before = g_allocations.load();
+  const long before = qct_alloc::count.load();
   while (rk.t() < 1.0) {
     REQUIRE(rk.step(1.0) == quadcopter::Rk45Status::ok);
     acc += rk.dense(0.5 * (rk.t() + rk.t_prev()));
@@ -341,7 +330,7 @@ TEST_CASE("RK45 and CVODE steps do not allocate; a run allocates the same for an
     REQUIRE(cv.advance(1.0, true) >= 0);
     acc += cv.dense(cv.t());
   }
-  CHECK(g_allocations.load() - before == 0);
+  CHECK(qct_alloc::count.load() - before == 0);
   CHECK(rel_err(rk.x(), cv.x()) < 1e-6);
   CHECK(acc.allFinite());
 
@@ -350,10 +339,10 @@ TEST_CASE("RK45 and CVODE steps do not allocate; a run allocates the same for an
   for (Method m : {Method::rk45, Method::cvode_bdf}) {
     auto count = [&](double rtol) {
       SimulateOptions opt = cvode_options(m, rtol, 2.0, 0.01);
-      const long b = g_allocations.load();
+      const long b = qct_alloc::count.load();
       const auto tr = quadcopter::simulate(model, State::Zero().eval(), sched, opt);
       REQUIRE(tr.ok());
-      return std::make_pair(g_allocations.load() - b, tr.steps);
+      return std::make_pair(qct_alloc::count.load() - b, tr.steps);
     };
     const auto [a1, s1] = count(1e-5);
     const auto [a2, s2] = count(1e-10);

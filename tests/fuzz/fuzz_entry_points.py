@@ -6,8 +6,9 @@ A documented error (ValueError, TypeError, KeyError, SimulationError, RolloutErr
 from the CLI's argparse) is a pass; any other exception, a crash of the extension or a hang fails.
 Results that must hold whatever the input (finite rotor speeds from allocate, samples inside
 [0, t_final]) are asserted too. Work per input is bounded (steps, drones, sizes) so that a slow but
-legitimate request is never taken for a hang. Inputs that hit a defect of issue 17 being fixed
-elsewhere are skipped by ``_known_defect``, each naming its defect: remove a line when it is fixed.
+legitimate request is never taken for a hang. Inputs that hit a known, unfixed defect are skipped by
+``_known_defect``, naming it (today only lqr's RuntimeError on ill-conditioned weights): remove the
+line when it is fixed.
 """
 from __future__ import annotations
 
@@ -43,10 +44,6 @@ class Known(Exception):
 def _known_defect(cond: bool, defect: str) -> None:
     if cond:
         raise Known(defect)
-
-
-def _big_int(v) -> bool:
-    return isinstance(v, int) and not -(2**31) < v < 2**31
 
 
 class Gen:
@@ -126,7 +123,6 @@ def fuzz_params(g: Gen):
     p = g.params()
     name = g.pick(qc.Params.FIELDS)
     value = g.float() if g.chance(0.8) else g.hostile()
-    _known_defect(isinstance(value, float) and math.isnan(value), "minor: Params setters accept NaN")
     setattr(p, name, value)
     qc.NewtonEuler(p)
 
@@ -192,14 +188,6 @@ def fuzz_simulate(g: Gen):
         return
     if isinstance(kw.get("max_step"), float) and 0 < kw["max_step"] < 1e-3:
         kw["max_step"] = 1e-3
-    _known_defect(isinstance(dt, float) and dt > t_final > 0 and dt > 1e6, "D2: dt far beyond t_final")
-    _known_defect(isinstance(kw.get("t_eval"), np.ndarray) and kw["t_eval"].size == 0, "minor: t_eval=[] ignored")
-    _known_defect(_big_int(kw.get("record_every")) or _big_int(kw.get("max_steps")),
-                  "minor: integers too large for C (pybind11's cast error)")
-    if isinstance(omega, qc.Schedule) and len(omega.times) > 1:
-        gaps = np.diff(np.asarray(omega.times))
-        _known_defect(bool(np.any(gaps < 64 * np.finfo(float).eps * np.maximum(1.0, np.asarray(omega.times)[1:]))),
-                      "D3: breakpoints closer than 64 eps")
 
     traj = qc.simulate(model, x0, omega, t_final, dt, method, **kw)
     t = np.asarray(traj.t)
@@ -232,11 +220,6 @@ def fuzz_rollout(g: Gen):
     dt = g.float(1e-4, 1e-2)
     if not (isinstance(steps, int) and steps <= 10_000 and isinstance(n, int) and n <= 10_000):
         steps, n = 0, 0  # only the conversion of the arguments; work bounded below
-    _known_defect(isinstance(kw.get("threads"), int) and kw["threads"] > 64, "D1: threads=huge accepted")
-    _known_defect(any(_big_int(v) for v in (n, steps, kw.get("record_every"), kw.get("threads"))),
-                  "minor: integers too large for C (pybind11's cast error)")
-    _known_defect(isinstance(omega, np.ndarray) and omega.size and not np.all(np.isfinite(omega)),
-                  "D10: non-finite omega raises RolloutError after stepping")
     qc.rollout(x0, omega, dt, steps, **kw)
 
 
@@ -277,21 +260,10 @@ def fuzz_lqr(g: Gen):
     assert np.all(np.isfinite(K)) and np.all(np.isfinite(P)), "lqr returned non-finite gains without an error"
 
 
-def _max_abs(a) -> float:
-    """The largest finite magnitude in an array-like (0 for anything that is not numeric)."""
-    try:
-        v = np.abs(np.nan_to_num(np.asarray(a, dtype=float), posinf=0.0, neginf=0.0))
-    except (TypeError, ValueError):
-        return 0.0
-    return float(v.max()) if v.size else 0.0
-
-
 def fuzz_allocate(g: Gen):
     p = g.params()
     thrust = g.float(0.0, 20.0)
     tau = g.array((3,), -1.0, 1.0)
-    _known_defect(isinstance(thrust, float) and abs(thrust) > 1e150, "minor: allocate(p, 1e308, ...) non-finite")
-    _known_defect(_max_abs(tau) > 1e150, "minor: allocate(p, 1e308, ...) non-finite")
     a = qc.allocate(p, thrust, tau)
     w = np.asarray(a.omega)
     assert np.all(np.isfinite(w)) and np.all(w >= 0) and np.all(w <= p.omega_max), w

@@ -598,3 +598,37 @@ TEST_CASE("in-loop linear feedback under rotor saturation equals LqrController",
   }
   CHECK(saturated > 0);  // the comparison covers clipped commands
 }
+
+TEST_CASE("simulate from several threads at once equals serial runs (one shared const model)", "[batch][threads]") {
+  // The model is const and stateless, so one instance serves every thread; each run owns its
+  // controller (a controller with memory is the run's state). Under ThreadSanitizer (make sanitize)
+  // this is the concurrent-simulate check of issue 17.
+  const Params<double> p;
+  const NewtonEuler<double> model(p);
+  const quadcopter::Schedule<double> sched = quadcopter::luukkonen_open_loop_schedule(p);
+  constexpr int kThreads = 4;
+  auto run = [&](int i, quadcopter::Method method) {
+    quadcopter::SimulateOptions opt;
+    opt.t_final = 1.0;
+    opt.dt = 1e-3;
+    opt.method = method;
+    StateVector<double> x0 = StateVector<double>::Zero();
+    x0[quadcopter::idx::z] = 1.0 + 0.1 * i;
+    x0[quadcopter::idx::phi] = 0.05 * i;
+    quadcopter::PdController pd(p);
+    const auto a = quadcopter::simulate(model, x0, pd, opt);            // a controller per run
+    const auto b = quadcopter::simulate(model, x0, sched, opt);         // the shared const schedule
+    return std::make_pair(a.x, b.x);
+  };
+  for (const auto method : {quadcopter::Method::rk4, quadcopter::Method::rk45}) {
+    std::vector<decltype(run(0, method))> serial, parallel(kThreads);
+    for (int i = 0; i < kThreads; ++i) serial.push_back(run(i, method));
+    std::vector<std::thread> pool;
+    for (int i = 0; i < kThreads; ++i) pool.emplace_back([&, i] { parallel[static_cast<std::size_t>(i)] = run(i, method); });
+    for (auto& t : pool) t.join();
+    for (int i = 0; i < kThreads; ++i) {
+      CHECK(parallel[static_cast<std::size_t>(i)].first == serial[static_cast<std::size_t>(i)].first);
+      CHECK(parallel[static_cast<std::size_t>(i)].second == serial[static_cast<std::size_t>(i)].second);
+    }
+  }
+}

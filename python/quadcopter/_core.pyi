@@ -289,9 +289,13 @@ class NewtonEuler:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params]:
+        ...
     def __init__(self, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -362,9 +366,13 @@ class EulerLagrange:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params]:
+        ...
     def __init__(self, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -424,9 +432,13 @@ class TangPhelps:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params]:
+        ...
     def __init__(self, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -589,11 +601,15 @@ class PdGains:
     __hash__: typing.ClassVar[None] = None
     def __eq__(self, other: PdGains) -> bool:
         ...
+    def __getstate__(self) -> tuple:
+        ...
     def __init__(self, **kwargs) -> None:
         """
         PdGains(**gains): any of FIELDS by keyword, the rest Table 2.
         """
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def kphi_d(self) -> float:
@@ -659,7 +675,11 @@ class PdController(Controller):
     eta_d : array_like (3,)
         Desired (phi, theta, psi) [rad].
     """
+    def __getstate__(self) -> tuple[Params, PdGains, float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
     def __init__(self, params: Params = ..., gains: PdGains = ..., z_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, eta_d: numpy.typing.ArrayLike = (0.0, 0.0, 0.0)) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
@@ -856,6 +876,10 @@ class WindField:
     @staticmethod
     def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
         ...
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
         """
         Force (2,) [N] at (x, y), world frame.
@@ -866,9 +890,13 @@ class WindyNewtonEuler:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params, WindField]:
+        ...
     def __init__(self, params: Params, wind: WindField) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -929,9 +957,13 @@ class LinearModel:
     """
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], bool, Params, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
+        ...
     def __init__(self, A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, squared_inputs: bool = False, params: Params = ...) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -1043,10 +1075,23 @@ class LqrController(Controller):
     """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], bool, float]:
+        ...
+    def __init__(self, K: numpy.typing.ArrayLike, x_ref: numpy.typing.ArrayLike, omega_ref: numpy.typing.ArrayLike, squared_inputs: bool = False, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        """
+        The law from its pieces: gain K (4, 12), reference state and rotor speeds, the input kind and the upper clip (``design_hover_lqr`` designs K on a model).
+        """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Gain (4, 12).
+        """
+    @property
+    def omega_max(self) -> float:
+        """
+        Upper clip of every rotor command [rad/s].
         """
     @property
     def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
@@ -1065,10 +1110,23 @@ class LqrControllerEulerLagrange(Controller):
     """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], bool, float]:
+        ...
+    def __init__(self, K: numpy.typing.ArrayLike, x_ref: numpy.typing.ArrayLike, omega_ref: numpy.typing.ArrayLike, squared_inputs: bool = False, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        """
+        The law from its pieces: gain K (4, 12), reference state and rotor speeds, the input kind and the upper clip (``design_hover_lqr`` designs K on a model).
+        """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Gain (4, 12).
+        """
+    @property
+    def omega_max(self) -> float:
+        """
+        Upper clip of every rotor command [rad/s].
         """
     @property
     def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
@@ -1087,10 +1145,23 @@ class LqrControllerTangPhelps(Controller):
     """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], bool, float]:
+        ...
+    def __init__(self, K: numpy.typing.ArrayLike, x_ref: numpy.typing.ArrayLike, omega_ref: numpy.typing.ArrayLike, squared_inputs: bool = False, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        """
+        The law from its pieces: gain K (4, 12), reference state and rotor speeds, the input kind and the upper clip (``design_hover_lqr`` designs K on a model).
+        """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Gain (4, 12).
+        """
+    @property
+    def omega_max(self) -> float:
+        """
+        Upper clip of every rotor command [rad/s].
         """
     @property
     def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
@@ -1109,10 +1180,23 @@ class LqrControllerLinear(Controller):
     """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"], bool, float]:
+        ...
+    def __init__(self, K: numpy.typing.ArrayLike, x_ref: numpy.typing.ArrayLike, omega_ref: numpy.typing.ArrayLike, squared_inputs: bool = False, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+        """
+        The law from its pieces: gain K (4, 12), reference state and rotor speeds, the input kind and the upper clip (``design_hover_lqr`` designs K on a model).
+        """
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     @property
     def K(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         Gain (4, 12).
+        """
+    @property
+    def omega_max(self) -> float:
+        """
+        Upper clip of every rotor command [rad/s].
         """
     @property
     def omega_ref(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:

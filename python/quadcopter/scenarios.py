@@ -7,6 +7,7 @@
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Callable, Optional
 
@@ -61,13 +62,20 @@ class Scenario:
                         rtol=rtol, atol=atol, control=control, **options)
 
 
+def _fresh_input(name: str, params: _core.Params):
+    """A new input (schedule or controller) of scenario ``name`` on ``params``."""
+    return _core._scenario_setup(name, params)[2]
+
+
 def _build(name: str, params: _core.Params) -> Scenario:
     """The scenario from its one C++ definition (``quadcopter::scenario_specs``): its model, initial
-    state and input come from ``_core._scenario_setup``, its settings from the spec."""
+    state and input come from ``_core._scenario_setup``, its settings from the spec. It pickles (the
+    input factory is a ``functools.partial`` of a module function, the model pickles as its Params)."""
     s = _SPECS[name]
     model, x0, _ = _core._scenario_setup(name, params)
     return Scenario(name=name, description=s["description"], model=model, x0=np.asarray(x0, dtype=float),
-                    make_input=lambda: _core._scenario_setup(name, params)[2], t_final=s["t_final"],
+                    make_input=functools.partial(_fresh_input, name, _core.Params(**params.to_dict())),
+                    t_final=s["t_final"],
                     dt=s["dt"], method=s["method"], control=s["control"], record_every=s["record_every"])
 
 

@@ -184,6 +184,19 @@ subclass ``Controller`` and call one of them from ``compute`` instead.
     os << ")";
     return os.str();
   });
+  gains.def(py::pickle(
+      [](const PdGains& g) {
+        py::list v;
+        quadcopter::for_each_gain([&](const char*, const double& x) { v.append(x); }, g);
+        return py::tuple(v);
+      },
+      [](const py::tuple& t) {
+        if (t.size() != 8) throw py::value_error("PdGains: bad pickle state (expected 8 gains)");
+        PdGains g;
+        std::size_t i = 0;
+        quadcopter::for_each_gain([&](const char* name, double& v) { v = to_finite(t[i++].cast<double>(), name); }, g);
+        return g;
+      }));
   gains.def("__eq__", [](const PdGains& a, const PdGains& b) {
     bool same = true;
     quadcopter::for_each_gain([&](const char*, const double& x, const double& y) { same = same && x == y; }, a, b);
@@ -216,7 +229,16 @@ eta_d : array_like (3,)
       .def_property_readonly("gains", &quadcopter::PdController::gains, "Its PdGains.")
       .def_property_readonly("z_d", &quadcopter::PdController::z_d, "Desired altitude [m].")
       .def_property_readonly("eta_d", [](const quadcopter::PdController& c) { return Vec3(c.eta_d()); },
-                             "Desired (phi, theta, psi) [rad].");
+                             "Desired (phi, theta, psi) [rad].")
+      .def(py::pickle(
+          [](const quadcopter::PdController& c) {
+            return py::make_tuple(Params(c.params()), c.gains(), c.z_d(), Vec3(c.eta_d()));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 4) throw py::value_error("PdController: bad pickle state (expected 4 items)");
+            return quadcopter::PdController(t[0].cast<Params>(), t[1].cast<quadcopter::PdGains>(),
+                                            to_finite(t[2].cast<double>(), "z_d"), t[3].cast<Vec3>());
+          }));
   def_compute(pd);
 
   py::class_<JounceAxis>(m, "JounceAxis", R"doc(
@@ -385,12 +407,45 @@ forces of the checkpoint flight. Use ``WindField.random``; the same seed gives t
       .def_static("random", &quadcopter::WindField::random, py::arg("seed"), py::arg("mean_force"),
                   py::arg("gust_force"), py::arg("wavelength") = 4.0)
       .def("force", [](const quadcopter::WindField& w, double x, double y) { return Eigen::Vector2d(w.force(x, y)); },
-           py::arg("x"), py::arg("y"), "Force (2,) [N] at (x, y), world frame.");
+           py::arg("x"), py::arg("y"), "Force (2,) [N] at (x, y), world frame.")
+      .def(py::pickle(
+          // The field itself (mean, then each mode's amplitude, direction, wavevector, phase): 26 floats.
+          [](const quadcopter::WindField& w) {
+            py::list v;
+            v.append(w.mean[0]), v.append(w.mean[1]);
+            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
+              v.append(w.amplitude[k]);
+              v.append(w.direction[k][0]), v.append(w.direction[k][1]);
+              v.append(w.wavevector[k][0]), v.append(w.wavevector[k][1]);
+              v.append(w.phase[k]);
+            }
+            return py::tuple(v);
+          },
+          [](const py::tuple& t) {
+            constexpr std::size_t kSize = 2 + 6 * quadcopter::WindField::kModes;
+            if (t.size() != kSize) throw py::value_error("WindField: bad pickle state (expected 26 floats)");
+            std::size_t i = 0;
+            auto next = [&] { return to_finite(t[i++].cast<double>(), "WindField state"); };
+            quadcopter::WindField w;
+            w.mean[0] = next(), w.mean[1] = next();
+            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
+              w.amplitude[k] = next();
+              w.direction[k][0] = next(), w.direction[k][1] = next();
+              w.wavevector[k][0] = next(), w.wavevector[k][1] = next();
+              w.phase[k] = next();
+            }
+            return w;
+          }));
 
   using Windy = quadcopter::WindyNewtonEuler<double>;
   py::class_<Windy> wm(m, "WindyNewtonEuler", "NewtonEuler with a WindField force on the translational dynamics.");
   wm.def(py::init<const Params&, const quadcopter::WindField&>(), py::arg("params"), py::arg("wind"))
-      .def_property_readonly("wind", &Windy::wind);
+      .def_property_readonly("wind", &Windy::wind)
+      .def(py::pickle([](const Windy& w) { return py::make_tuple(Params(w.params()), w.wind()); },
+                      [](const py::tuple& t) {
+                        if (t.size() != 2) throw py::value_error("WindyNewtonEuler: bad pickle state");
+                        return Windy(t[0].cast<Params>(), t[1].cast<quadcopter::WindField>());
+                      }));
   def_model_api<false>(wm);
 
   using Linear = quadcopter::LinearModel<double>;
@@ -404,7 +459,21 @@ a linear(ised) model run through the same integrators, controllers and plots.
          }),
          py::arg("A"), py::arg("B"), py::arg("squared_inputs") = false, py::arg("params") = Params{})
       .def_property_readonly("A", [](const Linear& l) { return Eigen::MatrixXd(l.A()); })
-      .def_property_readonly("B", [](const Linear& l) { return Eigen::MatrixXd(l.B()); });
+      .def_property_readonly("B", [](const Linear& l) { return Eigen::MatrixXd(l.B()); })
+      .def(py::pickle(
+          [](const Linear& l) {
+            return py::make_tuple(Eigen::MatrixXd(l.A()), Eigen::MatrixXd(l.B()),
+                                  l.input_kind() == quadcopter::InputKind::squared_rotor_speeds, Params(l.params()),
+                                  State(l.reference_state()));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 5) throw py::value_error("LinearModel: bad pickle state");
+            return Linear(to_vector_matrix<12, 12>(py::object(t[0]), "A"),
+                          to_vector_matrix<12, 4>(py::object(t[1]), "B"),
+                          t[2].cast<bool>() ? quadcopter::InputKind::squared_rotor_speeds
+                                            : quadcopter::InputKind::rotor_speeds,
+                          t[3].cast<Params>(), t[4].cast<State>());
+          }));
   def_model_api<false>(lm);
 }
 

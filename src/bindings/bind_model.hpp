@@ -13,7 +13,15 @@ namespace qcb {
 template <bool kParamsConstructor = true, class Model>
 void def_model_api(py::class_<Model>& c) {
   using MState = typename Model::State;
-  if constexpr (kParamsConstructor) c.def(py::init<const Params&>(), py::arg("params") = Params{});
+  if constexpr (kParamsConstructor) {
+    c.def(py::init<const Params&>(), py::arg("params") = Params{});
+    // A model is its parameters: it pickles as them (for process pools and Dask workers).
+    c.def(py::pickle([](const Model& self) { return py::make_tuple(Params(self.params())); },
+                     [](const py::tuple& t) {
+                       if (t.size() != 1) throw py::value_error("bad pickle state of a model (expected (params,))");
+                       return Model(t[0].cast<Params>());
+                     }));
+  }
   c.def_property_readonly(
           "params", [](const Model& self) { return frozen_params(self.params()); },
           "The model's parameters, read-only (FrozenParams): a model's parameters cannot change after "

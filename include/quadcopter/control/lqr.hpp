@@ -66,6 +66,7 @@ class LqrController final : public Controller {
   const State& reference_state() const noexcept { return x_ref_; }
   const Input& reference_input() const noexcept { return omega_ref_; }
   InputKind input_kind() const noexcept { return kind_; }
+  double omega_max() const noexcept { return omega_max_; }
 
  private:
   Gain K_;

@@ -75,7 +75,7 @@ from ._sim import (
     simulate,
 )
 from ._batch import PARAM_FIELDS, PD_FIELDS, STATUS_NAMES, RolloutError, RolloutResult, rollout
-from . import claims, scenarios
+from . import claims, scenarios, sweep  # sweep imports Dask and pandas only when run
 
 __all__ = [
     "Allocation",
@@ -149,6 +149,7 @@ __all__ = [
     "simulate",
     "squared_rotor_speeds",
     "stability",
+    "sweep",
     "tang_phelps_printed_linearization",
     "to_euler_lagrange_state",
     "to_newton_euler_state",

@@ -1,4 +1,4 @@
-"""Command line: ``python -m quadcopter {list, run, demo}``."""
+"""Command line: ``python -m quadcopter {list, run, demo, sweep}``."""
 from __future__ import annotations
 
 import argparse
@@ -69,6 +69,26 @@ def _print_table(rows, out=sys.stdout):
             print("  ".join("-" * w for w in widths), file=out)
 
 
+def _sweep(args) -> int:
+    from . import sweep
+
+    spec = sweep.SweepSpec.from_toml(args.spec)
+    out = args.out or str(Path("out") / f"sweep-{spec.name}")
+    try:
+        result = sweep.run(spec, out, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
+                           fmt=args.format, progress=not args.no_progress, timeout=args.timeout,
+                           plot=not args.no_plot)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the chunks written are in {out}; the same command resumes", file=sys.stderr)
+        return 130
+    print(sweep._summary_text(spec.name, result.summary))
+    reused = f", {result.chunks_reused} chunks found done" if result.chunks_reused else ""
+    print(f"flew {result.flown} flights in {result.seconds:.1f} s ({result.chunks_run} chunks{reused})")
+    print(f"wrote {result.table_path}, {Path(out) / 'summary.json'}"
+          + (f", {result.plot_path}" if result.plot_path else ""))
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadcopter", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -89,6 +109,17 @@ def main(argv=None) -> int:
     run.add_argument("--plot", help="write a figure to this PNG file")
     demo = sub.add_parser("demo", help="run every scenario, write CSVs and figures, print the claims table")
     demo.add_argument("--out", default="out", help="output folder (default: out)")
+    sw = sub.add_parser("sweep", help="a Monte-Carlo / parameter sweep on Dask (quadcopter.sweep), from a TOML spec")
+    sw.add_argument("spec", help="the sweep's TOML file (keys: see quadcopter.sweep.SweepSpec, README)")
+    sw.add_argument("--out", help="output folder; an interrupted sweep resumes there (default: out/sweep-NAME)")
+    sw.add_argument("--scheduler", help="address of a running Dask scheduler, tcp://HOST:PORT (default: "
+                                        "$QUADCOPTER_SCHEDULER, else an embedded LocalCluster)")
+    sw.add_argument("--workers", type=int, help="worker processes of the embedded cluster (default: the CPU count)")
+    sw.add_argument("--chunk-size", type=int, default=256, help="flights per task (default 256)")
+    sw.add_argument("--format", choices=("parquet", "csv"), help="table format (default parquet)")
+    sw.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for the scheduler (default 30)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.add_argument("--no-plot", action="store_true", help="no summary.png")
     args = parser.parse_args(argv)
 
     try:
@@ -96,6 +127,8 @@ def main(argv=None) -> int:
             for n in scenarios.names():
                 print(f"{n:26s} {scenarios.get(n).description}")
             return 0
+        if args.command == "sweep":
+            return _sweep(args)
         if args.command == "run":
             if args.csv:
                 _check_output_file(args.csv, "--csv")
@@ -135,8 +168,8 @@ def main(argv=None) -> int:
     except SimulationError as e:
         print(f"error: {e} ({e.trajectory.t.size} samples kept)", file=sys.stderr)
         return 2
-    except (ValueError, OSError) as e:  # OSError: an output that failed while being written
-        print(f"error: {e}", file=sys.stderr)
+    except (ValueError, OSError, RuntimeError) as e:  # OSError: an output that failed while being written;
+        print(f"error: {e}", file=sys.stderr)          # RuntimeError: no Dask scheduler answered (sweep)
         return 2
 
 

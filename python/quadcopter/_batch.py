@@ -91,23 +91,38 @@ class RolloutError(RuntimeError):
 
 
 class _ProgressBar:
-    """A one-line text progress bar on stderr (no dependency)."""
+    """A one-line text progress bar on stderr (no dependency): ``label [####....] 42.0%  1.2 s  rate unit``,
+    the rate being ``done * scale`` per second (rollout: M drone-steps/s; sweep: flights/s)."""
 
-    def __init__(self, width: int = 30, stream=None):
+    def __init__(self, width: int = 30, stream=None, *, label: str = "rollout", unit: str = "M drone-steps/s",
+                 scale: float = 1e-6):
         self.width = width
         self.stream = stream if stream is not None else sys.stderr
+        self.label, self.unit, self.scale = label, unit, scale
         self.start = time.perf_counter()
 
     def __call__(self, done: int, total: int) -> None:
         frac = done / total if total else 1.0
         filled = int(round(self.width * frac))
         elapsed = time.perf_counter() - self.start
-        rate = done / elapsed / 1e6 if elapsed > 0 else 0.0
-        self.stream.write(f"\rrollout [{'#' * filled}{'.' * (self.width - filled)}] {100 * frac:5.1f}% "
-                          f"{elapsed:6.1f} s {rate:8.1f} M drone-steps/s")
+        rate = done * self.scale / elapsed if elapsed > 0 else 0.0
+        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (self.width - filled)}] {100 * frac:5.1f}% "
+                          f"{elapsed:6.1f} s {rate:8.1f} {self.unit}")
         if done >= total:
             self.stream.write("\n")
         self.stream.flush()
+
+
+def _progress_callback(progress, **bar) -> Optional[Callable[[int, int], None]]:
+    """What a ``progress`` argument means: True a _ProgressBar(**bar), False/None nothing, a
+    callable(done, total) itself; ValueError otherwise."""
+    if progress is True:
+        return _ProgressBar(**bar)
+    if progress is False or progress is None:
+        return None
+    if callable(progress):
+        return progress
+    raise ValueError("progress must be a bool or a callable(done, total)")
 
 
 def _float_dtype(x0: np.ndarray) -> np.dtype:
@@ -281,14 +296,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     if x_ref is not None:
         x_ref = _real_array(x_ref, "x_ref", dtype)
 
-    if progress is True:
-        cb = _ProgressBar()
-    elif progress is False or progress is None:
-        cb = None
-    elif callable(progress):
-        cb = progress
-    else:
-        raise ValueError("progress must be a bool or a callable(done, total)")
+    cb = _progress_callback(progress)
 
     final, recorded, status, fail_step, message, used_threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,

@@ -1,0 +1,454 @@
+"""quadcopter.sweep: the spec, the draws, the metrics, reproducibility, pickling of what travels to a
+worker, and real Dask runs (a LocalCluster of 2 worker processes on loopback, a worker killed
+mid-sweep, a scheduler that does not answer, the command line)."""
+import json
+import math
+import os
+import pickle
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import quadcopter as qc
+from quadcopter import sweep
+
+try:
+    import pandas as pd
+except ImportError:  # the pickling tests below run without it
+    pd = None
+try:
+    import distributed
+except ImportError:
+    distributed = None
+
+needs_pandas = pytest.mark.skipif(pd is None, reason="quadcopter.sweep tables need pandas (requirements-dev.txt)")
+needs_dask = pytest.mark.skipif(distributed is None or pd is None,
+                                reason="the Dask tests need dask.distributed and pandas (requirements-dev.txt)")
+
+BASE = {
+    "name": "test", "seed": 7, "samples": 6, "duration": 1.0, "dt": 1e-3, "record_every": 10,
+    "controller": {"type": "pd", "z_d": 0.5},
+    "params": {"m": {"uniform": [0.42, 0.55]}, "omega_max": {"grid": [700.0, 1e9]}},
+    "initial": {"phi": {"normal": [0.0, 0.1]}, "z": {"uniform": [-0.3, 0.3]}},
+    "failure": {"max_final_error": 0.2},
+}
+
+
+def spec_of(**changes):
+    d = json.loads(json.dumps(BASE))
+    for k, v in changes.items():
+        if v is None:
+            d.pop(k, None)
+        else:
+            d[k] = v
+    return sweep.SweepSpec.from_dict(d)
+
+
+# -- the spec and its errors ----------------------------------------------------------------------
+
+def test_spec_from_toml_and_canonical_form(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text("""
+name = "mass"
+seed = 3
+samples = 4
+duration = 0.5
+[controller]
+type = "lqr"
+Q = [10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1]
+R = 1e-3
+[params]
+m = { uniform = [0.4, 0.6] }
+k = { linspace = [2.9e-6, 3.1e-6, 3] }
+Ixx = 4.9e-3
+[initial]
+psi = { normal = [0.0, 0.2] }
+""")
+    spec = sweep.SweepSpec.from_toml(path)
+    assert spec.n_flights == 12 and spec.grid_shape == (3,) and spec.steps == 500 and spec.uses_rollout
+    assert spec.controller["type"] == "lqr" and len(spec.controller["Q"]) == 12
+    again = sweep.SweepSpec.from_dict(spec.to_dict())
+    assert again == spec and again.digest() == spec.digest()
+    assert pickle.loads(pickle.dumps(spec)) == spec  # what travels to every worker
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"bogus": 1}, "unknown key"),
+    ({"params": {"mass": 0.5}}, r"unknown name\(s\) \['mass'\]"),
+    ({"initial": {"zz": 0.0}}, "unknown name"),
+    ({"params": {"m": {"uniform": [0.5, 0.5]}}}, "is empty"),
+    ({"params": {"m": {"uniform": [0.6, 0.4]}}}, "is inverted"),
+    ({"params": {"m": {"linspace": [0.6, 0.4, 3]}}}, "is inverted"),
+    ({"params": {"m": {"grid": []}}}, "grid is empty"),
+    ({"params": {"m": {"normal": [0.5, 0.0]}}}, "std must be > 0"),
+    ({"params": {"m": {"uniform": [-0.1, 0.5]}}}, "params.m = -0.1"),
+    ({"params": {"m": {"beta": [1, 2]}}}, "exactly one of"),
+    ({"params": {"m": "heavy"}}, "must be a number"),
+    ({"metrics": ["final_error", "happiness"]}, r"unknown metric\(s\) \['happiness'\]"),
+    ({"controller": {"type": "mpc"}}, "unknown controller 'mpc'"),
+    ({"controller": {"type": "pd", "kz": 1.0}}, r"unknown PD field\(s\) \['kz'\]"),
+    ({"controller": {"type": "lqr", "Q": [1, 2]}}, "controller.Q must be"),
+    ({"duration": 1.0005}, "whole number of steps"),
+    ({"record_every": 7}, "whole number of record_every"),
+    ({"samples": 0}, "samples must be an integer >= 1"),
+    ({"method": "rk5"}, "unknown method 'rk5'"),
+    ({"scenario": "nope", "controller": None}, "unknown scenario 'nope'"),
+    ({"scenario": "luukkonen-pd"}, "either scenario"),
+    ({"wind": {"gust_force": {"uniform": [-1.0, 1.0]}}}, "wind.gust_force must be >= 0"),
+    ({"rtol": 1e-6}, "variable-step methods only"),
+    ({"failure": {"ceiling": 3}}, r"\[failure\] takes"),
+])
+def test_bad_specs_are_clear_value_errors(change, message):
+    with pytest.raises(ValueError, match=message):
+        spec_of(**change)
+
+
+def test_bad_spec_files(tmp_path):
+    with pytest.raises(ValueError, match="no such file"):
+        sweep.SweepSpec.from_toml(tmp_path / "missing.toml")
+    (tmp_path / "bad.toml").write_text("samples = [")
+    with pytest.raises(ValueError, match="not valid TOML"):
+        sweep.SweepSpec.from_toml(tmp_path / "bad.toml")
+
+
+# -- draws and reproducibility without Dask -------------------------------------------------------
+
+@needs_pandas
+def test_draws_depend_on_the_flight_alone():
+    spec = spec_of()
+    assert spec.n_flights == 12 and spec.grid_shape == (2,)
+    whole = sweep.draw(spec)
+    part = sweep.draw(spec, 5, 9)
+    for col in whole:
+        assert np.array_equal(whole[col][5:9], part[col]), col
+    # the grid: flights 0..5 at the first omega_max, 6..11 at the second; the draws inside bounds
+    assert np.array_equal(whole["grid"], np.repeat([0, 1], 6))
+    assert np.array_equal(whole["omega_max"], np.repeat([700.0, 1e9], 6))
+    assert np.all((whole["m"] >= 0.42) & (whole["m"] < 0.55)) and np.unique(whole["m"]).size == 12
+    # another seed, other draws
+    other = sweep.draw(sweep.SweepSpec.from_dict({**spec.to_dict(), "seed": 8}))
+    assert not np.array_equal(other["m"], whole["m"])
+    with pytest.raises(ValueError, match="not within"):
+        sweep.draw(spec, 3, 13)
+
+
+@needs_pandas
+def test_chunks_join_to_the_whole_bit_for_bit():
+    spec = spec_of()
+    whole = sweep.run_local(spec)
+    joined = pd.concat([sweep.run_chunk(spec, a, b) for a, b in ((0, 1), (1, 7), (7, 12))], ignore_index=True)
+    pd.testing.assert_frame_equal(joined, whole, check_exact=True)
+    assert list(whole["flight"]) == list(range(12))
+
+
+@needs_pandas
+def test_the_table_is_one_local_rollout_of_the_same_samples():
+    spec = spec_of()
+    table = sweep.run_local(spec)
+    d = sweep.draw(spec)
+    n = spec.n_flights
+    x0 = np.zeros((n, 12))
+    x0[:, 6], x0[:, 2] = d["init_phi"], d["init_z"]
+    res = qc.rollout(x0, None, 1e-3, 1000, params={"m": d["m"], "omega_max": d["omega_max"]},
+                     controller={"z_d": 0.5}, record_every=10, check=False)
+    assert res.ok
+    assert np.array_equal(table["final_error"].to_numpy(), np.abs(res.final[:, 2] - 0.5))
+    att = np.abs(res.recorded[:, :, 6:8]).max(axis=(0, 2))
+    assert np.array_equal(table["max_attitude"].to_numpy(), att)
+    assert np.array_equal(table["min_z"].to_numpy(), res.recorded[:, :, 2].min(axis=0))
+    # the PD from up to 0.3 m away reaches 0.5 m within 1 s? No: it is still on its way (z error ~ 0.1-0.6 m),
+    # and the failure limit of 0.2 m marks those beyond it.
+    assert np.array_equal(table["failed"].to_numpy(), table["final_error"].to_numpy() > 0.2)
+
+
+@needs_pandas
+def test_metrics_saturation_settling_and_divergence():
+    # omega_max = 680 rad/s (hover: 590-670 for these masses) saturates the PD's climb; 1e9 never does.
+    spec = spec_of(duration=5.0, failure=None, settle_tolerance=0.1, params={"m": {"uniform": [0.42, 0.55]},
+                                                       "omega_max": {"grid": [680.0, 1e9]}})
+    t = sweep.run_local(spec)
+    low = (t["omega_max"] == 680.0).to_numpy()
+    assert (t.loc[low, "saturation_time"] > 0).sum() >= 3 and (t.loc[~low, "saturation_time"] == 0).all()
+    # the same flights by qc.simulate, whose trajectory records the rotor speeds applied
+    d = sweep.draw(spec)
+    for i in np.flatnonzero(low):
+        p = qc.Params(m=d["m"][i], omega_max=680.0)
+        x0 = np.zeros(12)
+        x0[6], x0[2] = d["init_phi"][i], d["init_z"][i]
+        traj = qc.simulate(qc.NewtonEuler(p), x0, qc.PdController(p, z_d=0.5), 5.0, dt=1e-3, record_every=10)
+        at_limit = ((traj.u <= 0) | (traj.u >= 680.0)).any(axis=1)[:-1]
+        assert t["saturation_time"][i] == pytest.approx(at_limit.sum() * 0.01, abs=1e-12)
+    assert (t["final_error"] < 0.1).all() and (t["settle_time"] > 0.5).all() and (t["settle_time"] < 5.0).all()
+    assert (t["max_error"] >= t["final_error"]).all() and not t["failed"].any()
+    # settle time: the time of the first sample after the last one outside the tolerance
+    assert np.allclose(t["settle_time"] / 0.01, np.round(t["settle_time"] / 0.01), rtol=0, atol=1e-6)
+    # open loop with a fast initial pitch rate reaches the Euler singularity: diverged, failed, NaN error
+    spec = sweep.SweepSpec.from_dict({"samples": 3, "duration": 1.0, "controller": {"type": "hover"},
+                                      "initial": {"q": {"uniform": [20.0, 30.0]}}})
+    t = sweep.run_local(spec)
+    assert t["diverged"].all() and t["failed"].all() and t["final_error"].isna().all()
+    assert (t["max_attitude"] > 1.0).all() and (t["max_attitude"] <= math.pi / 2).all()
+
+
+@needs_pandas
+def test_floor_crashes_and_lqr_brings_drones_home():
+    spec = sweep.SweepSpec.from_dict({
+        "samples": 8, "duration": 4.0, "seed": 1,
+        "controller": {"type": "lqr", "Q": [10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1], "R": 1e-3,
+                       "position": [0.0, 0.0, 1.0]},
+        "params": {"m": {"uniform": [0.45, 0.5]}},
+        "initial": {"x": {"uniform": [-0.5, 0.5]}, "psi": {"normal": [0.0, 0.3]}},
+        "failure": {"floor": 0.999, "max_final_error": 0.05}})
+    t = sweep.run_local(spec)
+    assert (t["final_error"] < 0.05).all()  # back over (0, 0, 1)
+    # they dip below z = 1 when the heavier ones settle: the floor marks exactly those
+    assert np.array_equal(t["crashed"].to_numpy(), t["min_z"].to_numpy() < 0.999)
+    assert np.array_equal(t["failed"].to_numpy(), t["crashed"].to_numpy())
+
+
+@needs_pandas
+def test_variable_step_and_wind_flights_use_simulate():
+    rk45 = spec_of(method="rk45", rtol=1e-8, atol=1e-10, samples=2)
+    assert not rk45.uses_rollout
+    a, b = sweep.run_local(rk45), sweep.run_local(spec_of(samples=2))
+    # the same flights (the rk45 run holds the PD every 1 ms like the RK4 steps): close, not identical
+    assert np.allclose(a["final_error"], b["final_error"], atol=2e-4)
+    assert np.array_equal(a["saturation_time"], b["saturation_time"])
+    windy = sweep.SweepSpec.from_dict({**spec_of(samples=3).to_dict(),
+                                       "wind": {"mean_force": 0.3, "gust_force": {"uniform": [0.0, 0.1]}}})
+    t = sweep.run_local(windy)
+    assert t["wind_seed"].nunique() == t.shape[0] and "wind_gust_force" in t
+    assert not np.array_equal(t["final_error"], sweep.run_local(spec_of(samples=3))["final_error"])
+    pd.testing.assert_frame_equal(pd.concat([sweep.run_chunk(windy, 0, 2), sweep.run_chunk(windy, 2, 6)],
+                                            ignore_index=True), t, check_exact=True)
+
+
+@needs_pandas
+def test_scenario_sweep():
+    spec = sweep.SweepSpec.from_dict({"scenario": "luukkonen-pd", "samples": 3, "duration": 1.0,
+                                      "params": {"m": {"uniform": [0.45, 0.5]}}, "metrics": ["final_error"]})
+    assert spec.dt == 1e-3 or spec.dt > 0
+    t = sweep.run_local(spec)
+    assert list(t.columns) == ["flight", "m", "final_error", "diverged", "failed"]
+    assert np.isfinite(t["final_error"]).all() and not t["diverged"].any()
+    # the nominal mass flies the nominal flight: error 0 from its own end
+    nominal = sweep.SweepSpec.from_dict({**spec.to_dict(), "params": {"m": qc.Params().m}})
+    assert sweep.run_local(nominal)["final_error"].to_numpy()[0] == 0.0
+
+
+@needs_pandas
+def test_wilson_interval_and_summary():
+    lo, hi = sweep.wilson_interval(0, 10)
+    assert lo == 0.0 and hi == pytest.approx(0.2775, abs=1e-4)
+    lo, hi = sweep.wilson_interval(5, 10)
+    assert (lo, hi) == (pytest.approx(0.2366, abs=1e-4), pytest.approx(0.7634, abs=1e-4))
+    t = sweep.run_local(spec_of())
+    s = sweep.summarize(t)
+    assert s["flights"] == 12 and s["failures"] == int(t["failed"].sum())
+    assert s["failure_rate_95ci"][0] <= s["failure_rate"] <= s["failure_rate_95ci"][1]
+    assert s["percentiles"]["final_error"]["p50"] == pytest.approx(float(np.median(t["final_error"])))
+
+
+# -- pickling of everything that travels ----------------------------------------------------------
+
+def roundtrip(obj):
+    return pickle.loads(pickle.dumps(obj))
+
+
+def test_models_pickle():
+    p = qc.Params(m=0.5, omega_max=900.0)
+    x = np.array([0.1, -0.2, 0.3, 0.4, 0.5, -0.6, 0.1, -0.2, 0.3, 0.4, -0.5, 0.6])
+    w = np.array([600.0, 610.0, 620.0, 630.0])
+    for model in (qc.NewtonEuler(p), qc.EulerLagrange(p), qc.TangPhelps(p)):
+        back = roundtrip(model)
+        assert type(back) is type(model) and back.params == model.params
+        assert np.array_equal(back.derivative(x, w), model.derivative(x, w))
+    wind = qc.WindField.random(42, 0.2, 0.1, 3.0)
+    back = roundtrip(wind)
+    for xy in ((0.0, 0.0), (1.5, -2.0), (10.0, 3.0)):
+        assert np.array_equal(back.force(*xy), wind.force(*xy))
+    windy = qc.WindyNewtonEuler(p, wind)
+    assert np.array_equal(roundtrip(windy).derivative(x, w), windy.derivative(x, w))
+    A, B = qc.NewtonEuler(p).linearize(qc.NewtonEuler(p).hover_state(), qc.NewtonEuler(p).hover_input())
+    lin = qc.LinearModel(A, B, params=p)
+    assert np.array_equal(roundtrip(lin).derivative(x, w), lin.derivative(x, w))
+    with pytest.raises(ValueError, match="bad pickle state"):
+        qc.NewtonEuler.__new__(qc.NewtonEuler).__setstate__((1, 2))
+
+
+def test_controllers_and_gains_pickle():
+    p = qc.Params(omega_max=800.0)
+    x = np.array([0.1, -0.2, 0.3, 0.4, 0.5, -0.6, 0.1, -0.2, 0.3, 0.4, -0.5, 0.6])
+    gains = qc.PdGains(kz_p=2.0, kpsi_d=0.5)
+    assert roundtrip(gains) == gains
+    pdc = qc.PdController(p, gains, z_d=1.0, eta_d=[0.1, 0.0, 0.2])
+    back = roundtrip(pdc)
+    assert back.params == p and back.gains == gains and back.z_d == 1.0
+    assert np.array_equal(back.compute(0.0, x), pdc.compute(0.0, x))
+    model = qc.NewtonEuler(p)
+    lqr, _, _ = qc.design_hover_lqr(model, np.eye(12), np.eye(4) * 1e-3, position=[1.0, 2.0, 3.0])
+    back = roundtrip(lqr)
+    assert np.array_equal(back.K, lqr.K) and np.array_equal(back.x_ref, lqr.x_ref)
+    assert back.omega_max == lqr.omega_max == 800.0
+    assert np.array_equal(back(0.0, x), lqr(0.0, x))
+    # the public constructor: the same law from its pieces
+    same = qc.LqrController(lqr.K, lqr.x_ref, lqr.omega_ref, lqr.squared_inputs, lqr.omega_max)
+    assert np.array_equal(same(0.0, x), lqr(0.0, x))
+    with pytest.raises(ValueError, match="omega_ref must be within"):
+        qc.LqrController(lqr.K, lqr.x_ref, [900.0] * 4, False, 800.0)
+
+
+def test_scenarios_trajectories_and_results_pickle():
+    specs = roundtrip(qc._core.SCENARIO_SPECS)
+    assert specs == qc._core.SCENARIO_SPECS
+    for name in qc.scenarios.names():
+        sc = qc.scenarios.get(name, qc.Params(m=0.47))
+        back = roundtrip(sc)
+        a, b = sc.run(t_final=0.3), back.run(t_final=0.3)
+        assert np.array_equal(a.x, b.x) and np.array_equal(a.u, b.u), name
+        ta = roundtrip(a)
+        assert np.array_equal(ta.x, a.x) and ta.stats == a.stats and ta.method == a.method
+    traj = qc.simulate(qc.NewtonEuler(), np.zeros(12), qc.PdController(z_d=0.2), 1.0, dt=0.01, method="rk45",
+                       events=[qc.Event(lambda t, x: x[2] - 0.01, name="up")])
+    back = roundtrip(traj)
+    assert back.events[0].name == "up" and back.events[0].t == traj.events[0].t
+    res = qc.rollout(np.zeros((3, 12)), None, 1e-3, 10, controller="pd")
+    assert np.array_equal(roundtrip(res).final, res.final)
+
+
+# -- Dask ---------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def client():
+    # Two worker processes of one thread each, loopback only, no dashboard; generous timeouts for a
+    # loaded 2-core machine.
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                       dashboard_address=None, silence_logs=40, death_timeout=120)
+    c = distributed.Client(cluster, timeout=120)
+    c.wait_for_workers(2, timeout=120)
+    yield c
+    c.close()
+    cluster.close()
+
+
+@needs_dask
+def test_two_workers_equal_the_local_run_bit_for_bit(client, tmp_path):
+    spec = spec_of(samples=10)  # 20 flights
+    local = sweep.run_local(spec)
+    for chunk, fmt in ((3, "parquet"), (20, "csv")):
+        seen = []
+        r = sweep.run(spec, tmp_path / f"c{chunk}", client=client, chunk_size=chunk, fmt=fmt,
+                      progress=lambda done, total: seen.append((done, total)))
+        table = r.table()
+        pd.testing.assert_frame_equal(table, local, check_exact=True)
+        assert r.flown == 20 and r.chunks_run == math.ceil(20 / chunk) and r.chunks_reused == 0
+        assert seen[0] == (0, 20) and seen[-1] == (20, 20)
+        assert r.table_path.name == f"flights.{fmt}"
+        summary = json.loads((tmp_path / f"c{chunk}" / "summary.json").read_text())
+        assert summary == json.loads(json.dumps(sweep.summarize(local)))
+        png = r.plot_path.read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+
+
+@needs_dask
+def test_resume_flies_only_the_missing_chunks(client, tmp_path, monkeypatch):
+    spec = spec_of(samples=10)
+    out = tmp_path / "run"
+    # through the address (QUADCOPTER_SCHEDULER), as a user of a running cluster would
+    monkeypatch.setenv("QUADCOPTER_SCHEDULER", client.scheduler.address)
+    first = sweep.run(spec, out, chunk_size=4, progress=False, plot=False)
+    chunks = sorted((out / "chunks").iterdir())
+    assert len(chunks) == 5
+    for p in chunks[1:3]:  # as if interrupted before these two were written
+        p.unlink()
+    (out / "flights.parquet").unlink()
+    again = sweep.run(spec, out, chunk_size=3, progress=False, plot=False)  # another chunk size, too
+    assert again.flown == 8 and again.chunks_reused == 3 and again.chunks_run == 3
+    pd.testing.assert_frame_equal(again.table(), first.table(), check_exact=True)
+    done = sweep.run(spec, out, progress=False, plot=False)
+    assert done.flown == 0 and done.chunks_run == 0
+    with pytest.raises(ValueError, match="holds another sweep"):
+        sweep.run(spec_of(seed=8), out, progress=False)
+
+
+@needs_dask
+def test_scheduler_that_does_not_answer_is_a_clear_error_within_the_timeout(tmp_path):
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    t0 = time.perf_counter()
+    with pytest.raises(RuntimeError, match=rf"no Dask scheduler answered at tcp://127.0.0.1:{port} within 2 s"):
+        sweep.run(spec_of(), tmp_path / "x", scheduler=f"tcp://127.0.0.1:{port}", timeout=2, progress=False)
+    assert time.perf_counter() - t0 < 30
+    with pytest.raises(ValueError, match="tcp://HOST:PORT"):
+        sweep.run(spec_of(), tmp_path / "x", scheduler="localhost", progress=False)
+    with pytest.raises(ValueError, match="chunk_size"):
+        sweep.run(spec_of(), tmp_path / "x", chunk_size=0)
+
+
+@needs_dask
+def test_cli_sweep(tmp_path):
+    spec = tmp_path / "spec.toml"
+    spec.write_text("""
+name = "cli"
+samples = 6
+duration = 0.5
+[controller]
+type = "pd"
+z_d = 0.2
+[params]
+m = { uniform = [0.45, 0.5] }
+""")
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "quadcopter", "sweep", str(spec), "--out", str(out), "--workers", "2",
+                        "--chunk-size", "2", "--format", "csv", "--timeout", "120"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "sweep cli: 6 flights" in r.stdout and "95% CI" in r.stdout and "final_error" in r.stdout
+    assert f"wrote {out / 'flights.csv'}" in r.stdout and "sweep [" in r.stderr  # the progress bar
+    table = pd.read_csv(out / "flights.csv")
+    local = sweep.run_local(spec)
+    pd.testing.assert_frame_equal(table, local, check_exact=True, check_dtype=False)  # CSV: 0.0 reads as 0
+    pd.testing.assert_frame_equal(sweep.read_table(out / "flights.csv"), local, check_exact=True)  # typed
+    assert (out / "summary.png").stat().st_size > 10_000 and (out / "summary.txt").exists()
+    spec.write_text("samples = 0\n")
+    r = subprocess.run([sys.executable, "-m", "quadcopter", "sweep", str(spec), "--out", str(tmp_path / "o2")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "samples must be an integer >= 1" in r.stderr
+
+
+@needs_dask
+def test_a_worker_killed_mid_sweep_still_gives_every_flight_once(client, tmp_path):
+    # 6 chunks of 64 five-second flights (about 0.5-1 s each); after the first result, SIGKILL the
+    # process of a worker that is flying one.
+    spec = spec_of(samples=192, duration=5.0)  # 384 flights
+    killed = []
+
+    def kill_a_busy_worker(done, total):
+        if done == 0 or killed:
+            return
+        busy = [w for w, keys in client.processing().items() if keys]
+        if busy:
+            pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    r = sweep.run(spec, tmp_path / "k", client=client, chunk_size=64, progress=kill_a_busy_worker, plot=False)
+    assert killed, "no worker was busy after the first chunk: nothing was killed"
+    table = r.table()
+    assert list(table["flight"]) == list(range(384))  # every flight exactly once
+    pd.testing.assert_frame_equal(table, sweep.run_local(spec), check_exact=True)
+    client.wait_for_workers(2, timeout=120)  # the nanny restarted it
+    assert killed[0] not in client.run(os.getpid).values()
+
+
+def test_import_quadcopter_does_not_import_dask_or_pandas():
+    code = ("import sys, quadcopter as qc; qc.sweep.SweepSpec.from_dict({'samples': 2}); "
+            "print(sorted(m for m in ('dask', 'distributed', 'pandas', 'pyarrow') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.strip() == "[]", r.stderr

@@ -168,6 +168,9 @@ if "$py" -c "import quadcopter, scipy" 2>/dev/null; then
   echo
   echo "== Python: quadcopter.rollout vs NumPy, numba, SciPy, RotorPy (benchmarks/python/compare.py)"
   "$py" benchmarks/python/compare.py || status=$?
+  echo
+  echo "== Python: sweeps on Dask, 1 and 2 worker processes (benchmarks/python/sweep_scaling.py)"
+  "$py" benchmarks/python/sweep_scaling.py 2>/dev/null || status=$?
 else
   echo "== skipped benchmarks/python/compare_ivp.py: it needs the package and SciPy in .venv (make python)"
 fi

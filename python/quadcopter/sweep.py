@@ -321,7 +321,7 @@ class SweepSpec:
                 raise ValueError(f"wind.{n} must be {'> 0' if n == 'wavelength' else '>= 0'}, got {min(args):g}")
 
         metrics = d.get("metrics", list(METRICS))
-        if isinstance(metrics, str) or not isinstance(metrics, (list, tuple)):
+        if not isinstance(metrics, (list, tuple)) or not all(isinstance(m, str) for m in metrics):
             raise ValueError(f"metrics must be a list of names, got {metrics!r}")
         bad = sorted(set(metrics) - set(METRICS))
         if bad:
@@ -352,6 +352,11 @@ class SweepSpec:
                    **tolerances)
         if spec.n_flights > 2**40:
             raise ValueError(f"{spec.n_flights} flights: too many")
+        if controller.get("type") == "lqr":  # designed now, so that bad weights fail here, not on a worker
+            try:
+                _lqr_of(spec)
+            except (ValueError, RuntimeError) as e:
+                raise ValueError(f"controller: the LQR design on the nominal parameters failed ({e})") from None
         return spec
 
     # -- derived -----------------------------------------------------------------------------------
@@ -559,17 +564,22 @@ def _initial_states(spec: SweepSpec, drawn, base_x0: np.ndarray) -> np.ndarray:
     return x0
 
 
-@functools.lru_cache(maxsize=8)
-def _nominal_lqr(spec_json: str):
+def _lqr_of(spec: SweepSpec):
     """The LQR designed at hover on the nominal parameters (the spec's fixed values, else defaults)."""
-    spec = SweepSpec.from_dict(json.loads(spec_json))
-    c = spec.controller
-    nominal = _core.Params(**{n: a[0] for n, (k, a) in spec.params.items() if k == "fixed"})
+    fixed = {n: a[0] for n, (k, a) in spec.params.items() if k == "fixed"}
+    return _design_lqr(json.dumps({"controller": dict(spec.controller), "nominal": fixed}, sort_keys=True))
+
+
+@functools.lru_cache(maxsize=8)
+def _design_lqr(key: str):
+    """``design_hover_lqr`` of a JSON {"controller": ..., "nominal": {field: value}}, once per process."""
+    d = json.loads(key)
+    c = d["controller"]
     Q, R = np.asarray(c["Q"], dtype=float), np.asarray(c["R"], dtype=float)
     Q = np.diag(Q) if Q.ndim == 1 else (Q * np.eye(12) if Q.ndim == 0 else Q)
     R = np.diag(R) if R.ndim == 1 else (R * np.eye(4) if R.ndim == 0 else R)
-    ctrl, _, _ = _core.design_hover_lqr(_core.NewtonEuler(nominal), Q, R, squared_inputs=c["squared_inputs"],
-                                        position=c["position"], psi=c["psi"])
+    ctrl, _, _ = _core.design_hover_lqr(_core.NewtonEuler(_core.Params(**d["nominal"])), Q, R,
+                                        squared_inputs=c["squared_inputs"], position=c["position"], psi=c["psi"])
     return ctrl
 
 
@@ -588,7 +598,7 @@ def _controllers(spec: SweepSpec, plist: Sequence[_core.Params]) -> list:
         eta_d = [c.get(k, 0.0) for k in ("phi_d", "theta_d", "psi_d")]
         return [_core.PdController(p, gains, c.get("z_d", 0.0), eta_d) for p in plist]
     if kind == "lqr":
-        lqr = _nominal_lqr(json.dumps(spec.to_dict(), sort_keys=True))
+        lqr = _lqr_of(spec)
         return [_core.LqrController(lqr.K, lqr.x_ref, [_core.hover_speed(p)] * 4, lqr.squared_inputs, p.omega_max)
                 for p in plist]
     w = _core.NewtonEuler(_nominal(spec)).hover_input()
@@ -678,16 +688,16 @@ def _metrics(spec: SweepSpec, x: np.ndarray, u: Optional[np.ndarray], valid: np.
 
 def _commands(controllers: Sequence, x: np.ndarray, valid: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Rotor speeds (K, n, 4) each flight's controller commands at its samples: the C++ law itself
-    (``compute``); open loop: the constant."""
+    (``compute``); open loop: the constant. ``valid[:, j]`` is a prefix (the samples before a failure)."""
     K, n = valid.shape
     u = np.full((K, n, 4), np.nan)
+    times = t.tolist()
     for j, c in enumerate(controllers):
+        m = int(valid[:, j].sum())
         if isinstance(c, np.ndarray):
-            u[:, j] = c
-            continue
-        for k in range(K):
-            if valid[k, j]:
-                u[k, j] = c.compute(float(t[k]), x[k, j])
+            u[:m, j] = c
+        elif m:
+            u[:m, j] = list(map(c.compute, times[:m], np.ascontiguousarray(x[:m, j])))
     return u
 
 
@@ -697,7 +707,7 @@ def _fly_rollout(spec: SweepSpec, table, plist, x0, controllers):
     if kind == "pd":
         omega, law = None, {k: v for k, v in ctrl.items() if k != "type"}
     elif kind == "lqr":
-        omega, law = None, _nominal_lqr(json.dumps(spec.to_dict(), sort_keys=True))
+        omega, law = None, _lqr_of(spec)
     else:
         omega, law = controllers[0] if controllers else np.zeros(4), None
     res = rollout(x0, omega, spec.dt, spec.steps, params=table, method=spec.method, record_every=spec.record_every,
@@ -762,7 +772,7 @@ def run_chunk(spec: SweepSpec, start: int, stop: int):
     if spec.scenario is not None:
         base_x0 = scenarios.get(spec.scenario).x0
     elif spec.controller["type"] == "lqr":
-        base_x0 = np.asarray(_nominal_lqr(json.dumps(spec.to_dict(), sort_keys=True)).x_ref)
+        base_x0 = np.asarray(_lqr_of(spec).x_ref)
     else:
         base_x0 = np.zeros(12)
     x0 = _initial_states(spec, drawn, base_x0)

@@ -13,6 +13,8 @@ import time
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import quadcopter as qc
 from quadcopter import sweep
@@ -93,6 +95,7 @@ psi = { normal = [0.0, 0.2] }
     ({"controller": {"type": "mpc"}}, "unknown controller 'mpc'"),
     ({"controller": {"type": "pd", "kz": 1.0}}, r"unknown PD field\(s\) \['kz'\]"),
     ({"controller": {"type": "lqr", "Q": [1, 2]}}, "controller.Q must be"),
+    ({"controller": {"type": "lqr", "Q": -1.0}}, "the LQR design on the nominal parameters failed"),
     ({"duration": 1.0005}, "whole number of steps"),
     ({"record_every": 7}, "whole number of record_every"),
     ({"samples": 0}, "samples must be an integer >= 1"),
@@ -106,6 +109,27 @@ psi = { normal = [0.0, 0.2] }
 def test_bad_specs_are_clear_value_errors(change, message):
     with pytest.raises(ValueError, match=message):
         spec_of(**change)
+
+
+_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers(-3, 10**6) | st.floats(allow_nan=True) | st.text(max_size=6),
+    lambda inner: st.lists(inner, max_size=13) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
+    max_leaves=12)
+_NAMES = st.sampled_from(sweep._TOP_KEYS + ("bogus",))
+_INNER = st.sampled_from(sweep.PARAM_FIELDS + qc.STATE_NAMES + sweep.DISTRIBUTIONS + ("type", "pd", "lqr", "Q", "x"))
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.dictionaries(_NAMES, _VALUES | st.dictionaries(_INNER, _VALUES | st.dictionaries(_INNER, _VALUES,
+                                                                                          max_size=2), max_size=3),
+                       max_size=6))
+def test_any_spec_is_accepted_or_refused_with_a_value_error(data):
+    try:
+        spec = sweep.SweepSpec.from_dict(data)
+    except ValueError as e:
+        assert str(e)
+        return
+    assert sweep.SweepSpec.from_dict(spec.to_dict()) == spec and spec.n_flights >= 1
 
 
 def test_bad_spec_files(tmp_path):

@@ -83,7 +83,8 @@ def _sweep(args) -> int:
         return 130
     print(sweep._summary_text(spec.name, result.summary))
     reused = f", {result.chunks_reused} chunks found done" if result.chunks_reused else ""
-    print(f"flew {result.flown} flights in {result.seconds:.1f} s ({result.chunks_run} chunks{reused})")
+    print(f"flew {result.flown} flights in {result.seconds:.1f} s, cluster start included ({result.chunks_run} "
+          f"chunks{reused})")
     print(f"wrote {result.table_path}, {Path(out) / 'summary.json'}"
           + (f", {result.plot_path}" if result.plot_path else ""))
     return 0
@@ -115,7 +116,7 @@ def main(argv=None) -> int:
     sw.add_argument("--scheduler", help="address of a running Dask scheduler, tcp://HOST:PORT (default: "
                                         "$QUADCOPTER_SCHEDULER, else an embedded LocalCluster)")
     sw.add_argument("--workers", type=int, help="worker processes of the embedded cluster (default: the CPU count)")
-    sw.add_argument("--chunk-size", type=int, default=256, help="flights per task (default 256)")
+    sw.add_argument("--chunk-size", type=int, help="flights per task (default: 4 tasks per worker, at most 256 flights)")
     sw.add_argument("--format", choices=("parquet", "csv"), help="table format (default parquet)")
     sw.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for the scheduler (default 30)")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -93,6 +93,8 @@ METRICS = {
     "failed": "diverged, crashed, or beyond a failure limit (failure.max_final_error, failure.max_attitude)",
 }
 _ALWAYS = ("diverged", "failed")
+_UNITS = {"final_error": "m", "max_error": "m", "max_attitude": "rad", "saturation_time": "s", "settle_time": "s",
+          "min_z": "m"}
 _WIND_FIELDS = ("mean_force", "gust_force", "wavelength")
 _WIND_DEFAULTS = {"mean_force": 0.0, "gust_force": 0.0, "wavelength": 4.0}
 _TOP_KEYS = ("name", "seed", "samples", "duration", "dt", "method", "record_every", "scenario", "controller",
@@ -870,7 +872,7 @@ def _plot(table, summary: Mapping[str, Any], title: str, path: Path) -> None:
         bins = np.histogram_bin_edges(v[ok], bins=30)
         ax.hist([v[ok & ~failed], v[ok & failed]], bins=bins, stacked=True, color=["tab:blue", "tab:red"],
                 label=["ok", "failed"])
-        ax.set_xlabel(f"{m}")
+        ax.set_xlabel(f"{m} [{_UNITS[m]}]")
         ax.set_ylabel("flights")
     for ax in list(axes.flat)[len(cols):]:
         ax.axis("off")
@@ -1037,7 +1039,7 @@ class SweepResult:
     chunks_run, chunks_reused : int
         Chunks flown by this call, and found on disk.
     seconds : float
-        Wall time of the flying.
+        Wall time of the flying (connecting to or starting the cluster included).
     """
 
     table_path: Path
@@ -1069,7 +1071,7 @@ def _connect(scheduler: Optional[str], timeout: float):
 
 
 def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[str] = None,
-        workers: Optional[int] = None, chunk_size: int = 256, fmt: Optional[str] = None,
+        workers: Optional[int] = None, chunk_size: Optional[int] = None, fmt: Optional[str] = None,
         progress: Union[bool, Callable[[int, int], None]] = True, timeout: float = 30.0,
         plot: bool = True) -> SweepResult:
     """Run a sweep on Dask, writing its table, summary and figure to the folder ``out``.
@@ -1088,8 +1090,9 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
         no dashboard), closed at the end.
     workers : int, optional
         Worker processes of the embedded cluster (default: the CPU count).
-    chunk_size : int
-        Flights per task (default 256). The results do not depend on it.
+    chunk_size : int, optional
+        Flights per task (default: 4 tasks per worker thread, at most 256 flights each). The results
+        do not depend on it.
     fmt : {"parquet", "csv"}, optional
         Table format (default Parquet when pyarrow is installed).
     progress : bool or callable(done, total)
@@ -1112,7 +1115,8 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
         No scheduler answered within ``timeout``.
     """
     spec = load_spec(spec)
-    if isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer)) or chunk_size < 1:
+    if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer))
+                                   or chunk_size < 1):
         raise ValueError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1):
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
@@ -1121,16 +1125,16 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
     fmt = _default_format() if fmt is None else fmt
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {FORMATS}, got {fmt!r}")
-    bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
+    _progress_callback(progress)  # checked now; the bar itself starts with the flying
     if scheduler is None and client is None:
         scheduler = os.environ.get("QUADCOPTER_SCHEDULER") or None
 
     out = Path(out)
     done = _prepare(out, spec, fmt)
-    todo = _missing(done, spec.n_flights, int(chunk_size))
     t0 = time.perf_counter()
-    if todo:
-        _fly_on_dask(spec, out, fmt, todo, client, scheduler, workers, timeout, bar)
+    todo = []
+    if _missing(done, spec.n_flights, spec.n_flights or 1):
+        todo = _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress)
     seconds = time.perf_counter() - t0
     chunks = _prepare(out, spec, fmt)
     if _missing(chunks, spec.n_flights, spec.n_flights or 1):
@@ -1151,7 +1155,9 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
                        seconds=seconds)
 
 
-def _fly_on_dask(spec, out, fmt, todo, client, scheduler, workers, timeout, bar) -> None:
+def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress) -> List[Tuple[int, int]]:
+    """Fly the flights missing from ``done`` on a cluster, writing each chunk as it arrives; returns the
+    chunks flown. Default chunk size: 4 chunks per worker thread, at most 256 flights."""
     try:
         from distributed import LocalCluster, as_completed
     except ImportError:
@@ -1170,13 +1176,18 @@ def _fly_on_dask(spec, out, fmt, todo, client, scheduler, workers, timeout, bar)
                                            processes=True, host="127.0.0.1", dashboard_address=None,
                                            silence_logs=40)
                 client = own_client = Client(own_cluster, timeout=timeout)
-        total = sum(b - a for a, b in todo)
-        flown = 0
+        threads = max(1, sum(client.nthreads().values()))
+        missing = sum(b - a for a, b in _missing(done, spec.n_flights, spec.n_flights or 1))
+        if chunk_size is None:
+            chunk_size = max(1, min(256, math.ceil(missing / (4 * threads))))
+        todo = _missing(done, spec.n_flights, int(chunk_size))
+        total, flown = missing, 0
+        bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
         if bar is not None:
             bar(0, total)
         digest = spec.digest()
         # A bounded window of tasks in flight (4 per worker thread): the client holds few results at once.
-        window = 4 * max(1, sum(client.nthreads().values()))
+        window = 4 * threads
         pending = iter(todo)
         ranges: Dict[str, Tuple[int, int]] = {}
 
@@ -1205,3 +1216,4 @@ def _fly_on_dask(spec, out, fmt, todo, client, scheduler, workers, timeout, bar)
             own_client.close()
         if own_cluster is not None:
             own_cluster.close()
+    return todo

@@ -95,7 +95,8 @@ def main() -> None:
                 pd.testing.assert_frame_equal(table, reference, check_exact=True)
             rates[n] = spec.n_flights / wall
             print(f"{n} worker{'s' if n > 1 else ''}: {spec.n_flights} flights in {wall:.2f} s = {rates[n]:.1f} flights/s"
-                  f" (failure rate {r.summary['failure_rate']:.3f}); one chunk on a worker "
+                  f" (flying {r.seconds:.2f} s = {spec.n_flights / r.seconds:.1f} flights/s, then join, summary and"
+                  f" figure {wall - r.seconds:.2f} s; failure rate {r.summary['failure_rate']:.3f}); one chunk on a worker "
                   f"{statistics.median(trips):.3f} s (median of {args.repeats}; flying it there "
                   f"{statistics.median(inside):.3f} s): overhead vs local {statistics.median(trips) - local_chunk:+.3f} s, "
                   f"Dask's own {statistics.median(t - i for t, i in zip(trips, inside)) * 1e3:.1f} ms; "

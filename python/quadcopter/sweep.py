@@ -200,6 +200,10 @@ class SweepSpec:
     0.05), ``target`` (reference position [x, y, z] of the error), ``[failure]`` (``floor`` [m],
     ``max_final_error`` [m], ``max_attitude`` [rad]).
 
+    The nominal parameters (the LQR's design model, the open-loop hover speed) are the fixed
+    ``[params]`` values, and ``Params()``'s defaults for the swept ones. The PD runs on each flight's
+    own parameters and the LQR feeds forward each flight's hover speed, as ``qc.rollout`` does.
+
     Each entry of ``[params]``, ``[initial]`` and ``[wind]`` is a number (fixed) or one of
     ``{uniform = [low, high]}``, ``{normal = [mean, std]}``, ``{grid = [...]}``, ``{linspace = [start,
     stop, num]}``; the grids combine as a Cartesian product (the last name varies fastest).
@@ -530,7 +534,8 @@ def draw(spec: SweepSpec, start: int = 0, stop: Optional[int] = None) -> Dict[st
     return out
 
 
-def _value(spec_dims, name, drawn, col, n, default):
+def _value(spec_dims, name, drawn, col, n, default) -> np.ndarray:
+    """The (n,) values of ``name`` for the drawn flights: drawn, fixed by the spec, or ``default``."""
     kind_args = spec_dims.get(name)
     if kind_args is None:
         return np.full(n, default, dtype=np.float64)
@@ -541,8 +546,8 @@ def _value(spec_dims, name, drawn, col, n, default):
 
 
 def _flights_setup(spec: SweepSpec, drawn: Mapping[str, np.ndarray]):
-    """(param table (n, 13), list of Params, x0 (n, 12)) of the drawn flights; ValueError naming the
-    flight whose parameters are not physical."""
+    """(parameter table (n, 13), list of n Params) of the drawn flights; ValueError naming the first
+    flight whose parameters are not physical (a normal draw can leave the physical range)."""
     n = drawn["flight"].size
     base = _core.Params()
     table = np.column_stack([_value(spec.params, f, drawn, f, n, getattr(base, f)) for f in PARAM_FIELDS]) \
@@ -558,6 +563,7 @@ def _flights_setup(spec: SweepSpec, drawn: Mapping[str, np.ndarray]):
 
 
 def _initial_states(spec: SweepSpec, drawn, base_x0: np.ndarray) -> np.ndarray:
+    """Initial states (n, 12): ``base_x0`` with the spec's [initial] entries in place."""
     n = drawn["flight"].size
     x0 = np.tile(np.asarray(base_x0, dtype=np.float64), (n, 1))
     for k, s in enumerate(_core.STATE_NAMES):

@@ -132,6 +132,14 @@ def test_any_spec_is_accepted_or_refused_with_a_value_error(data):
     assert sweep.SweepSpec.from_dict(spec.to_dict()) == spec and spec.n_flights >= 1
 
 
+@needs_pandas
+def test_a_normal_draw_outside_the_physical_range_names_the_flight():
+    spec = spec_of(params={"m": {"normal": [0.05, 0.1]}})  # some masses come out <= 0
+    bad = int(np.flatnonzero(sweep.draw(spec)["m"] <= 0)[0])
+    with pytest.raises(ValueError, match=rf"flight {bad}: the drawn parameters are not physical"):
+        sweep.run_local(spec)
+
+
 def test_bad_spec_files(tmp_path):
     with pytest.raises(ValueError, match="no such file"):
         sweep.SweepSpec.from_toml(tmp_path / "missing.toml")

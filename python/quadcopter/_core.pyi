@@ -1299,7 +1299,11 @@ class Schedule:
         """
         Rotor speeds in force at time t.
         """
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]]:
+        ...
     def __init__(self, times: numpy.typing.ArrayLike, speeds: numpy.typing.ArrayLike) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def speeds(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:

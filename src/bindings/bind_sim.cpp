@@ -215,6 +215,20 @@ struct PyEventFn {
   }
 };
 
+namespace {
+/// A Schedule from array-likes, checked (the constructor and the unpickler).
+Schedule make_schedule(const ArrayLike& times, const ArrayLike& speeds) {
+  const DoubleArray t = as_double_array(times, "times");
+  const DoubleArray s = as_double_array(speeds, "speeds");
+  if (t.ndim() != 1) throw py::value_error("times must have shape (n,), got " + shape_of(t));
+  if (s.ndim() != 2 || s.shape(1) != 4 || s.shape(0) != t.shape(0))
+    throw py::value_error("speeds must have shape (" + std::to_string(t.shape(0)) + ", 4), got " + shape_of(s));
+  std::vector<double> tv(t.data(), t.data() + t.shape(0));
+  Schedule::Table table = Eigen::Map<const Schedule::Table>(s.data(), s.shape(0), 4);
+  return Schedule(std::move(tv), std::move(table));
+}
+}  // namespace
+
 void bind_sim(py::module_& m) {
   bind_solver_stats(m);
   m.attr("HAS_CVODE") = quadcopter::kHasCvode;
@@ -235,18 +249,16 @@ times : array_like, shape (n,)
 speeds : array_like, shape (n, 4)
     Rotor speeds [rad/s], finite and >= 0.
 )doc")
-      .def(py::init([](const ArrayLike& times, const ArrayLike& speeds) {
-             const DoubleArray t = as_double_array(times, "times");
-             const DoubleArray s = as_double_array(speeds, "speeds");
-             if (t.ndim() != 1) throw py::value_error("times must have shape (n,), got " + shape_of(t));
-             if (s.ndim() != 2 || s.shape(1) != 4 || s.shape(0) != t.shape(0))
-               throw py::value_error("speeds must have shape (" + std::to_string(t.shape(0)) + ", 4), got " +
-                                     shape_of(s));
-             std::vector<double> tv(t.data(), t.data() + t.shape(0));
-             Schedule::Table table = Eigen::Map<const Schedule::Table>(s.data(), s.shape(0), 4);
-             return Schedule(std::move(tv), std::move(table));
-           }),
-           py::arg("times"), py::arg("speeds"))
+      .def(py::init(&make_schedule), py::arg("times"), py::arg("speeds"))
+      .def(py::pickle(
+          [](const Schedule& s) {
+            return py::make_tuple(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(s.times().data(), s.times().size())),
+                                  s.speeds());
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 2) throw py::value_error("Schedule: bad pickle state (expected (times, speeds))");
+            return make_schedule(t[0].cast<ArrayLike>(), t[1].cast<ArrayLike>());
+          }))
       .def_property_readonly("times", [](const Schedule& s) {
         return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(s.times().data(), s.times().size()));
       }, "Breakpoints [s].")

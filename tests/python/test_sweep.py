@@ -351,6 +351,12 @@ def test_scenarios_trajectories_and_results_pickle():
     assert back.events[0].name == "up" and back.events[0].t == traj.events[0].t
     res = qc.rollout(np.zeros((3, 12)), None, 1e-3, 10, controller="pd")
     assert np.array_equal(roundtrip(res).final, res.final)
+    sched = qc.Schedule([0.0, 0.5, 1.0], np.array([[600.0] * 4, [610.0] * 4, [0.0, 700.0, 0.0, 700.0]]))
+    back = roundtrip(sched)
+    assert np.array_equal(back.times, sched.times) and np.array_equal(back.speeds, sched.speeds)
+    assert np.array_equal(back(0.7), sched(0.7))
+    with pytest.raises(ValueError, match="strictly increasing|increasing"):
+        qc.Schedule.__new__(qc.Schedule).__setstate__((np.array([1.0, 0.0]), np.zeros((2, 4))))
 
 
 # -- Dask ---------------------------------------------------------------------------------------------

@@ -423,6 +423,12 @@ def test_scheduler_that_does_not_answer_is_a_clear_error_within_the_timeout(tmp_
     with pytest.raises(RuntimeError, match=rf"no Dask scheduler answered at tcp://127.0.0.1:{port} within 2 s"):
         sweep.run(spec_of(), tmp_path / "x", scheduler=f"tcp://127.0.0.1:{port}", timeout=2, progress=False)
     assert time.perf_counter() - t0 < 30
+    # the command line, through QUADCOPTER_SCHEDULER: exit status 2 and the same message
+    (tmp_path / "s.toml").write_text("samples = 2\nduration = 0.1\n")
+    env = {**os.environ, "QUADCOPTER_SCHEDULER": f"tcp://127.0.0.1:{port}"}
+    r = subprocess.run([sys.executable, "-m", "quadcopter", "sweep", str(tmp_path / "s.toml"), "--out",
+                        str(tmp_path / "cli"), "--timeout", "2"], capture_output=True, text=True, timeout=120, env=env)
+    assert r.returncode == 2 and f"error: no Dask scheduler answered at tcp://127.0.0.1:{port} within 2 s" in r.stderr
     with pytest.raises(ValueError, match="tcp://HOST:PORT"):
         sweep.run(spec_of(), tmp_path / "x", scheduler="localhost", progress=False)
     with pytest.raises(ValueError, match="chunk_size"):

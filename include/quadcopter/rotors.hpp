@@ -15,7 +15,9 @@
 //   Rotors 1 and 3 spin clockwise seen from above (angular momentum along -z_B), 2 and 4
 //   counter-clockwise. Each rotor's drag torque b w_i^2 acts on the body against its spin, so
 //   tau_psi = b (w1^2 - w2^2 + w3^2 - w4^2): raising 1 and 3 yaws positively (Luukkonen section 3).
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -81,16 +83,23 @@ RotorSpeeds<Scalar> squared_rotor_speeds(const Params<Scalar>& p, const Scalar& 
 
 /// Rotor speeds for (T, tau_B); throws std::domain_error naming the rotor if the request needs a
 /// negative squared speed or a speed above omega_max (best-feasible allocation is a separate step).
+/// The inverse map's own round-off is not infeasibility: a squared speed within 16 eps of the
+/// largest |w_i^2| below 0 (a stopped rotor, e.g. w^2 = -7e-15) is 0, and one as close above
+/// omega_max^2 is omega_max (tests/python/test_properties.py, the stopped-rotor round trip).
 template <class Scalar, class Derived>
 RotorSpeeds<Scalar> rotor_speeds(const Params<Scalar>& p, const Scalar& thrust,
                                  const Eigen::MatrixBase<Derived>& tau_B) {
   using std::sqrt;
   const RotorSpeeds<Scalar> w2 = squared_rotor_speeds(p, thrust, tau_B);
+  const double wmax = value_of(p.omega_max);
+  double largest = 0.0;
+  for (int i = 0; i < 4; ++i) largest = std::max(largest, std::abs(value_of(w2[i])));
+  const double eps16 = 16.0 * std::numeric_limits<double>::epsilon();
+  const double low = -eps16 * largest, high = (1.0 + eps16) * wmax * wmax;
   RotorSpeeds<Scalar> w;
   for (int i = 0; i < 4; ++i) {
     const double v = value_of(w2[i]);
-    const double wmax = value_of(p.omega_max);
-    if (!(v >= 0.0) || !(v <= wmax * wmax)) {
+    if (!(v >= low) || !(v <= high)) {
       std::ostringstream os;
       os << "rotor_speeds: infeasible request T = " << value_of(thrust) << " N, tau = ("
          << value_of(tau_B[0]) << ", " << value_of(tau_B[1]) << ", " << value_of(tau_B[2])
@@ -98,7 +107,9 @@ RotorSpeeds<Scalar> rotor_speeds(const Params<Scalar>& p, const Scalar& thrust,
          << wmax * wmax << "]";
       throw std::domain_error(os.str());
     }
-    w[i] = sqrt(w2[i]);
+    if (v <= 0.0) w[i] = Scalar(0);
+    else if (v >= wmax * wmax) w[i] = p.omega_max;
+    else w[i] = sqrt(w2[i]);
   }
   return w;
 }

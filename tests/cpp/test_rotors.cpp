@@ -69,3 +69,21 @@ TEST_CASE("rotor_speeds refuses infeasible requests and names the rotor", "[roto
   CHECK_THROWS_AS(quadcopter::rotor_speeds(p, 4 * p.k * 710.0 * 710.0, Vector3<double>::Zero()), std::domain_error);
   CHECK_NOTHROW(quadcopter::rotor_speeds(p, 4 * p.k * 690.0 * 690.0, Vector3<double>::Zero()));
 }
+
+TEST_CASE("rotor_speeds takes the inverse map's round-off at a stopped or full-speed rotor as feasible", "[rotors]") {
+  Params<double> p;
+  p.omega_max = 700.0;
+  // Forward then inverse of a stopped rotor 1 gives w1^2 of about -1e-14, not 0.
+  const Input stopped(0.0, 0.0, 0.0, 10.0);
+  const auto w = quadcopter::rotor_wrench(p, stopped);
+  const Input back = quadcopter::rotor_speeds(p, w.thrust, w.tau_B);
+  CHECK((back - stopped).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(back[0] == 0.0);
+  // All rotors at omega_max: within rounding of the limit, returned as the limit.
+  const Input full = Input::Constant(700.0);
+  const auto wf = quadcopter::rotor_wrench(p, full);
+  CHECK((quadcopter::rotor_speeds(p, wf.thrust, wf.tau_B) - full).cwiseAbs().maxCoeff() < 1e-9);
+  // A real deficit, far beyond rounding (w1^2 = w3^2 = -1e-6 rad^2/s^2), is still refused.
+  const Vector3<double> tau = w.tau_B + Vector3<double>(0.0, 0.0, -4.0 * p.b * 1e-6);
+  CHECK_THROWS_AS(quadcopter::rotor_speeds(p, w.thrust, tau), std::domain_error);
+}

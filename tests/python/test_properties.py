@@ -75,9 +75,6 @@ def test_rotor_map_and_its_inverse_are_inverses(p, frac, scale):
     np.testing.assert_allclose(np.concatenate([[T2], tau2]), wrench, rtol=0, atol=1e-10 * np.abs(wrench).max())
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="finding: rotor_speeds rejects the round-off of a feasible request (w^2 = -7e-15 "
-                          "for a stopped rotor) instead of treating |w^2| below a few ulps of the largest as 0")
 def test_rotor_speeds_round_trip_with_a_stopped_rotor():
     p = qc.Params()
     T, tau = qc.rotor_wrench(p, [0.0, 0.0, 0.0, 10.0])

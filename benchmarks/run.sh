@@ -166,6 +166,9 @@ if "$py" -c "import quadcopter, scipy" 2>/dev/null; then
   echo "== Python: quadcopter.simulate vs scipy.integrate.solve_ivp (benchmarks/python/compare_ivp.py)"
   "$py" benchmarks/python/compare_ivp.py || status=$?
   echo
+  echo "== Python: closed loops (continuous and sampled control) vs solve_ivp (benchmarks/python/closed_loop_wp.py)"
+  "$py" benchmarks/python/closed_loop_wp.py || status=$?
+  echo
   echo "== Python: quadcopter.rollout vs NumPy, numba, SciPy, RotorPy (benchmarks/python/compare.py)"
   "$py" benchmarks/python/compare.py || status=$?
 else

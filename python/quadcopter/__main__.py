@@ -47,11 +47,13 @@ def _prepare_output_dir(path, option):
     return p
 
 
-def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None):
+def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None,
+         control_dt=None):
     sc = scenarios.get(name)
     ctrl = sc.make_input()
     sc.make_input = lambda: ctrl  # keep the instance: the claims read a controller's memory
-    traj = sc.run(method=method, dt=dt, t_final=t_final, rtol=rtol, atol=atol, control=control)
+    extra = {} if control_dt is None else {"control_dt": control_dt}
+    traj = sc.run(method=method, dt=dt, t_final=t_final, rtol=rtol, atol=atol, control=control, **extra)
     if out_csv:
         traj.to_csv(out_csv)
     if out_png:
@@ -83,8 +85,10 @@ def main(argv=None) -> int:
     run.add_argument("--atol", type=float, help="absolute tolerance (variable-step methods; default 1e-9)")
     run.add_argument("--t-final", type=float, help="end time [s]")
     run.add_argument("--control", choices=CONTROL_MODES,
-                     help="controller evaluation: sampled (zero-order hold) or continuous (every integrator "
-                          "stage; fixed-step methods only); default: the scenario's")
+                     help="controller evaluation: sampled (zero-order hold) or continuous (inside the right-hand "
+                          "side, every method); default: the scenario's")
+    run.add_argument("--control-dt", type=float,
+                     help="sample the controller every CONTROL_DT s and hold it (implies --control sampled)")
     run.add_argument("--csv", help="write the trajectory to this CSV file")
     run.add_argument("--plot", help="write a figure to this PNG file")
     demo = sub.add_parser("demo", help="run every scenario, write CSVs and figures, print the claims table")
@@ -102,13 +106,13 @@ def main(argv=None) -> int:
             if args.plot:
                 _check_output_file(args.plot, "--plot")
             sc, traj, _ = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final, args.rtol, args.atol,
-                               args.control)
+                               args.control, args.control_dt)
             if traj.method in VARIABLE_STEP_METHODS:
                 s = traj.stats
                 print(f"{sc.name}: {traj.t.size} samples every {traj.dt:g} s, {traj.steps} steps ({traj.method}, "
                       f"rtol {1e-6 if args.rtol is None else args.rtol:g}, atol {1e-9 if args.atol is None else args.atol:g}): "
                       f"{s.rhs_evals} rhs evaluations, {s.jac_evals} Jacobians, "
-                      f"{s.err_test_fails} rejected steps, {s.reinits} restarts")
+                      f"{s.err_test_fails} rejected steps, {s.reinits} restarts ({traj.control} control)")
             else:
                 print(f"{sc.name}: {traj.t.size} samples, {traj.steps} steps of {traj.dt:g} s ({traj.method})")
             for e in traj.events:

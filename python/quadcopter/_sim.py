@@ -75,9 +75,12 @@ class Trajectory:
         Integrator counters, as attributes or a read-only mapping (``stats.steps``,
         ``stats["steps"]``): steps, rhs_evals (all included), rhs_evals_jacobian (CVODE's difference
         quotients), jac_evals, err_test_fails, nonlin_iters, nonlin_conv_fails, lin_setups,
-        root_evals, input_updates (zero-order-hold samples, t = 0 included), reinits (restarts).
+        root_evals, input_updates (zero-order-hold samples, t = 0 included; continuous control with a
+        variable-step method: every evaluation of the input), reinits (restarts).
     events : tuple of EventHit
         The events located, in time order.
+    control : str
+        How the input was evaluated: "sampled" (zero-order hold) or "continuous".
     """
 
     t: np.ndarray
@@ -90,6 +93,7 @@ class Trajectory:
     dt: float = field(default=float("nan"))
     stats: _core.SolverStats = field(default_factory=_core.SolverStats)
     events: tuple = ()
+    control: str = "sampled"
 
     @property
     def ok(self) -> bool:
@@ -167,10 +171,11 @@ def simulate(
     omega : array_like (4,), Schedule, Controller or callable
         Rotor speeds [rad/s]: a constant, a piecewise-constant ``Schedule``, a ``Controller`` (the
         C++ ones run without the GIL; a Python subclass overrides ``compute``), or a callable
-        ``omega(t, x) -> (4,)``, each sampled at update times and held in between (zero-order hold):
-        fixed-step methods sample at the start of every step; variable-step methods sample a
-        callable every ``control_dt`` (default: every ``dt``), a Schedule at its breakpoints and a
-        constant once, and restart exactly at every update whose sample changed.
+        ``omega(t, x) -> (4,)``. With ``control="sampled"`` (default) each is sampled at update
+        times and held in between (zero-order hold): fixed-step methods sample at the start of
+        every step; variable-step methods sample a callable every ``control_dt`` (default: every
+        ``dt``), a Schedule at its breakpoints and a constant once, and restart exactly at every
+        update whose sample changed. With ``control="continuous"`` see ``control``.
     t_final : float
         End time [s], >= 0.
     dt : float, optional
@@ -200,14 +205,21 @@ def simulate(
         ``Trajectory.events``.
     jacobian : {"exact", "fd"}
         Newton matrix of the CVODE methods: exact (AutoDiff of the C++ model, default) or CVODE's
-        difference quotients.
+        difference quotients. For a continuous closed loop, "exact" is df/dx + df/du du/dx with
+        du/dx from the controller's ``jacobian`` (exact for the C++ controllers; a Python
+        ``Controller`` may define one) or, where it has none, central differences of the
+        controller alone.
     control_dt : float, optional
         Zero-order-hold period [s] for the input: for fixed-step methods a whole multiple of dt;
         ``math.inf`` holds the first sample.
     control : {"sampled", "continuous"}, optional
-        "sampled" (default): the zero-order hold above. "continuous": the input is evaluated at every
-        stage of the integrator, inside the right-hand side (as the papers do); fixed-step methods
-        only, and the controller must be a pure function of (t, x).
+        "sampled" (default): the zero-order hold above. "continuous": the input is evaluated inside
+        the right-hand side, at every stage of every method (as the papers do), so that the closed
+        loop is one ODE integrated to rtol/atol by rk45 and CVODE (which still restart at a
+        Schedule's breakpoints); the controller must be a pure function of (t, x), and there is no
+        ``control_dt``. ``stats.input_updates`` then counts every evaluation. An exception the
+        controller raises propagates unchanged; a non-finite or out-of-range command ends the run
+        with status "infeasible_input" and the samples so far.
 
     Returns
     -------
@@ -239,7 +251,7 @@ def simulate(
     t, x, u, status, message, steps, stats, hits = _core._simulate(model, x0, omega, options)
     found = tuple(EventHit(name=n, index=i, t=te, x=xe, direction=d) for i, n, te, d, xe in hits)
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=options.method,
-                      dt=options.dt, stats=stats, events=found)
+                      dt=options.dt, stats=stats, events=found, control=options.control)
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

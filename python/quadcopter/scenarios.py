@@ -13,7 +13,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _core
-from ._sim import VARIABLE_STEP_METHODS, SimulationError, Trajectory, simulate
+from ._sim import SimulationError, Trajectory, simulate
 
 __all__ = ["Scenario", "get", "names", "run_in_cpp"]
 
@@ -47,13 +47,14 @@ class Scenario:
             record_every: Optional[int] = None, *, rtol: Optional[float] = None, atol=None,
             control: Optional[str] = None, **options) -> Trajectory:
         """Run with the scenario's settings, each overridable; ``dt`` is the step of a fixed-step
-        method and the output interval of a variable-step one (which sample the controller every
-        ``control_dt``, default ``dt``). ``rtol``, ``atol`` and ``options`` (max_steps, t_eval, events,
+        method and the output interval of a variable-step one. A scenario whose controller is
+        continuous runs continuously with every method (the closed loop inside the right-hand side
+        of rk45 and CVODE too); sampling it is explicit: ``control="sampled"``, or a ``control_dt``
+        (which implies it). ``rtol``, ``atol`` and ``options`` (max_steps, t_eval, events,
         control_dt, ...) go to :func:`quadcopter.simulate`."""
         method = self.method if method is None else method
-        variable = {"cvode": "cvode-bdf"}.get(method, method) in VARIABLE_STEP_METHODS
         if control is None:
-            control = "sampled" if variable else self.control
+            control = "sampled" if options.get("control_dt") else self.control
         return simulate(self.model, self.x0, self.omega,
                         t_final=self.t_final if t_final is None else t_final,
                         dt=self.dt if dt is None else dt, method=method,

@@ -4,6 +4,7 @@
 
 #include "bind_model.hpp"
 #include "bind_params.hpp"
+#include "bound_models.hpp"
 
 namespace qcb {
 namespace {
@@ -23,7 +24,45 @@ class PyController : public Controller {
   }
   void reset() override { PYBIND11_OVERRIDE(void, Controller, reset, ); }
   bool is_stateless() const override { PYBIND11_OVERRIDE(bool, Controller, is_stateless, ); }
+  /// A Python jacobian(t, x) returning du/dx (4, 12), or None (then simulate differences compute).
+  bool python_jacobian(double t, const State& x, InputJacobian& du_dx) const {
+    py::gil_scoped_acquire gil;
+    py::function f = py::get_override(static_cast<const Controller*>(this), "jacobian");
+    if (!f) return false;
+    py::object r = f(t, to_numpy(State(x)));
+    if (r.is_none()) return false;
+    du_dx = to_vector_matrix<4, 12>(r, "jacobian(t, x) return value");
+    return true;
+  }
 };
+
+}  // namespace
+
+/// du/dx of any bound controller: the library's, exactly (quadcopter::input_jacobian: AutoDiff,
+/// compiled here once for every bound controller type); a Python subclass through its jacobian(t, x).
+bool controller_jacobian(const Controller& c, double t, const quadcopter::StateVector<double>& x,
+                         Controller::InputJacobian& du_dx) {
+  if (auto* p = dynamic_cast<const quadcopter::PdController*>(&c)) return quadcopter::input_jacobian(*p, t, x, du_dx);
+  if (auto* p = dynamic_cast<const quadcopter::FeedforwardController*>(&c))
+    return quadcopter::input_jacobian(*p, t, x, du_dx);
+  if (auto* p = dynamic_cast<const quadcopter::IntegratedPdController*>(&c))
+    return quadcopter::input_jacobian(*p, t, x, du_dx);
+  bool found = false, ok = false;
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kLqrClass != nullptr) {
+      if (auto* p = dynamic_cast<const quadcopter::LqrController<typename B::Model>*>(&c)) {
+        found = true;
+        ok = quadcopter::input_jacobian(*p, t, x, du_dx);
+      }
+    }
+  });
+  if (found) return ok;
+  if (auto* p = dynamic_cast<const PyController*>(&c)) return p->python_jacobian(t, x, du_dx);
+  return false;  // CheckpointController: it has memory, and is never run continuously
+}
+
+namespace {
 
 py::tuple saturation_names(unsigned s) {
   py::list l;
@@ -143,7 +182,23 @@ subclass ``Controller`` and call one of them from ``compute`` instead.
           py::arg("t"), py::arg("x"))
       .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
       .def("is_stateless", &Controller::is_stateless,
-           "True when compute depends only on (t, x), so that it may run with control='continuous'.");
+           "True when compute depends only on (t, x), so that it may run with control='continuous'.")
+      .def(
+          "jacobian",
+          [](const Controller& c, double t, const ArrayLike& x) -> py::object {
+            Controller::InputJacobian J;
+            if (!controller_jacobian(c, t, to_vector<12>(x, "x"), J)) return py::none();
+            return to_numpy(Eigen::Matrix<double, 4, 12, Eigen::RowMajor>(J));
+          },
+          py::arg("t"), py::arg("x"), R"doc(
+du/dx of ``compute`` at (t, x): the derivative of the rotor speeds with respect to the state, shape
+(4, 12), or None when the controller has none.
+
+The C++ controllers differentiate their own law exactly (automatic differentiation; at a saturating
+rotor, the derivative of the active branch). A Python subclass may override it (return the (4, 12)
+array, or None). ``simulate(..., control="continuous")`` with a CVODE method uses it for the exact
+Newton matrix of the closed loop, and differences ``compute`` where it is None.
+)doc");
 
   // PdGains from its field list (control/pd.hpp, for_each_gain): keywords, properties, repr, FIELDS.
   using quadcopter::PdGains;

@@ -61,9 +61,14 @@ namespace detail {
 /// itself, SimulateOptions::should_stop, not here: an input may be sampled once per run.)
 template <class MState>
 struct ErasedInput {
+  using InputJacobian = Eigen::Matrix<double, 4, MState::RowsAtCompileTime>;
   Input (*fn)(const void* ctx, double t, const MState& x);
   const void* ctx;
+  /// du/dx for a continuous closed loop's Newton matrix (a C++ or Python Controller's jacobian());
+  /// nullptr or false: simulate differences the input (sim/closed_loop.hpp).
+  bool (*jac)(const void* ctx, double t, const MState& x, InputJacobian& du_dx) = nullptr;
   Input operator()(double t, const MState& x) { return fn(ctx, t, x); }
+  bool jacobian(double t, const MState& x, InputJacobian& du_dx) const { return jac != nullptr && jac(ctx, t, x, du_dx); }
 };
 
 /// A controller with memory (is_stateless() false) in one run at a time: its state is the run's,
@@ -146,11 +151,14 @@ void def_simulate(py::module_& m) {
             // compute() is not const (a controller may keep state); ctx points to the non-const c.
             return static_cast<quadcopter::Controller*>(const_cast<void*>(ctx))->compute(t, x);
           };
+          auto jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
+            return controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t, x, du);
+          };
           // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
           const bool python = static_cast<bool>(py::get_override(&c, "compute"));
           std::optional<ExclusiveUse> exclusive;
           if (!c.is_stateless()) exclusive.emplace(&c);
-          return run(Feedback{fn, &c}, python);
+          return run(Feedback{fn, &c, jac}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.

@@ -17,6 +17,7 @@
 // Only the light headers: a translation unit that includes the whole engine
 // (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
 // code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.
+#include <quadcopter/control/controller.hpp>
 #include <quadcopter/models/newton_euler.hpp>
 #include <quadcopter/params.hpp>
 #include <quadcopter/rotation.hpp>
@@ -209,6 +210,10 @@ void bind_analysis(py::module_& m);
 void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_control(py::module_& m);
+/// du/dx of a bound controller (exact for the library's; a Python subclass's jacobian(t, x));
+/// false when it has none. Defined in bind_control.cpp.
+bool controller_jacobian(const quadcopter::Controller& c, double t, const quadcopter::StateVector<double>& x,
+                         Eigen::Matrix<double, 4, 12>& du_dx);
 void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
 

@@ -175,6 +175,14 @@ TEST_CASE("concept: a minimal model runs with rk4 and euler", "[concept][simulat
   const auto tc = simulate(model, x0, damping, opt);
   REQUIRE(tc.status == Status::success);
   CHECK(tc.x.bottomRows(1).norm() < 0.25);  // damped (zeta = 0.5); undamped, |x| stays >= 1
+  // The same closed loop inside RK45's right-hand side agrees with RK4's to its tolerance.
+  opt.method = Method::rk45;
+  opt.dt = 0.1;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  const auto ta = simulate(model, x0, damping, opt);
+  REQUIRE(ta.status == Status::success);
+  CHECK((ta.x.bottomRows(1) - tc.x.bottomRows(1)).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 TEST_CASE("concept: a minimal model runs with rk45, events and zero-order-hold restarts", "[concept][simulate]") {

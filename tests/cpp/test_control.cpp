@@ -336,11 +336,12 @@ TEST_CASE("Continuous control is RK4 of the closed loop (order 4), sampled contr
   const double es2 = (run(0.01, quadcopter::ControlMode::sampled) - ref).norm();
   CHECK(std::log2(ec1 / ec2) == Approx(4.0).margin(0.3));
   CHECK(std::log2(es1 / es2) == Approx(1.0).margin(0.2));
-  // Variable-step methods sample; asking them for continuous evaluation is an error.
+  // A continuous closed loop has no sampling period (the variable-step methods: test_closed_loop.cpp).
   quadcopter::SimulateOptions bad;
   bad.method = quadcopter::Method::rk45;
   bad.control = quadcopter::ControlMode::continuous;
-  CHECK_THROWS_WITH(quadcopter::simulate(model, x0, pd, bad), Catch::Contains("fixed-step"));
+  bad.control_dt = 0.01;
+  CHECK_THROWS_WITH(quadcopter::simulate(model, x0, pd, bad), Catch::Contains("no control_dt"));
   CHECK_THROWS_WITH(quadcopter::control_mode_from_string("zero"), Catch::Contains("sampled"));
 }
 

@@ -35,8 +35,13 @@ def test_run_every_scenario_with_options(tmp_path):
     assert np.loadtxt(tmp_path / "v.csv", delimiter=",", skiprows=1).shape == (101, 17)
     r = run_cli("run", "luukkonen-pd", "--control", "sampled", "--t-final", "0.1")
     assert r.returncode == 0, r.stderr
-    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--control", "continuous")
-    assert r.returncode == 2 and "fixed-step" in r.stderr
+    # A continuous scenario stays continuous with an adaptive method; sampling it is explicit.
+    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--t-final", "1")
+    assert r.returncode == 0 and "0 restarts (continuous control)" in r.stdout, r.stdout + r.stderr
+    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--t-final", "1", "--control-dt", "0.01")
+    assert r.returncode == 0 and "99 restarts (sampled control)" in r.stdout, r.stdout + r.stderr
+    r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--control", "continuous", "--control-dt", "0.01")
+    assert r.returncode == 2 and "no control_dt" in r.stderr
     r = run_cli("run", "luukkonen-pd", "--control", "always")
     assert r.returncode == 2 and "invalid choice" in r.stderr and "continuous" in r.stderr
 

@@ -174,13 +174,13 @@ def test_controller_subclass_errors(params):
         qc.simulate(qc.NewtonEuler(params), np.zeros(12), BadShape(), t_final=0.01, dt=1e-3)
 
 
-def test_continuous_needs_a_stateless_controller_and_a_fixed_step(params):
+def test_continuous_needs_a_stateless_controller_and_no_control_dt(params):
     sc = qc.scenarios.get("luukkonen-checkpoints")
     with pytest.raises(ValueError, match="memory"):
         qc.simulate(sc.model, sc.x0, sc.omega, t_final=0.1, dt=1e-3, control="continuous")
-    with pytest.raises(ValueError, match="fixed-step"):
+    with pytest.raises(ValueError, match="no control_dt"):
         qc.simulate(qc.NewtonEuler(params), np.zeros(12), qc.PdController(params), t_final=0.1, dt=1e-3,
-                    method="rk45", control="continuous")
+                    method="rk45", control="continuous", control_dt=0.01)
     with pytest.raises(ValueError, match="sampled, continuous"):
         qc.simulate(qc.NewtonEuler(params), np.zeros(12), qc.PdController(params), t_final=0.1, dt=1e-3,
                     control="zoh-ish")

@@ -6,8 +6,15 @@
 // either. The concrete C++ controllers are `final`, so calls through their own type devirtualise.
 //
 // Evaluation (SimulateOptions::control): sampled at the control rate with a zero-order hold, or
-// continuously at every integrator stage (as the papers do). A controller used continuously must be
-// a pure function of (t, x); one with memory (CheckpointController replans) must be sampled.
+// continuously inside the right-hand side of every integrator (as the papers do). A controller used
+// continuously must be a pure function of (t, x); one with memory (CheckpointController replans)
+// must be sampled. For the CVODE methods' Newton matrix of such a closed loop, input_jacobian gives
+// du/dx: the library's controllers specialise ControllerJacobian with AutoDiff of their templated
+// law (a template, so that the AutoDiff code is compiled only where it is used, not by every source
+// that includes a controller), and any other input is differenced by the caller (sim/closed_loop.hpp).
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
 #include "../state.hpp"
 
 namespace quadcopter {
@@ -23,7 +30,43 @@ class Controller {
   virtual void reset() {}
   /// True when compute() depends only on (t, x): such a controller may be evaluated continuously.
   virtual bool is_stateless() const { return true; }
+  /// du/dx of compute(): 4 rotor speeds by 12 states (input_jacobian below).
+  using InputJacobian = Eigen::Matrix<double, 4, kStateSize>;
   Input operator()(double t, const State& x) { return compute(t, x); }
 };
+
+namespace detail {
+/// The AutoDiff scalar of the controllers' input_jacobian: d/dx of the 12 states.
+using ControllerAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kStateSize, 1>>;
+
+/// du/dx of a law written for any scalar, law(StateVector<ControllerAD>) -> RotorSpeeds<ControllerAD>,
+/// by forward AutoDiff at x; false if an entry is not finite (e.g. d sqrt at a stopped rotor).
+template <class Law, class X>
+bool autodiff_input_jacobian(const Law& law, const X& x, Controller::InputJacobian& du_dx) {
+  StateVector<ControllerAD> xa;
+  for (int i = 0; i < kStateSize; ++i) xa[i] = ControllerAD(x[i], kStateSize, i);
+  const RotorSpeeds<ControllerAD> u = law(xa);
+  for (int r = 0; r < 4; ++r) du_dx.row(r) = u[r].derivatives().transpose();
+  return du_dx.allFinite();
+}
+}  // namespace detail
+
+/// Which controllers have an exact du/dx: the library's specialise it (next to each controller) with
+///   static constexpr bool available = true;
+///   template <class X> static bool eval(const C& c, double t, const X& x, Controller::InputJacobian& du_dx);
+/// (a member template: instantiated only where a Jacobian is asked for).
+template <class C, class = void>
+struct ControllerJacobian {
+  static constexpr bool available = false;
+};
+
+/// du/dx of controller c at (t, x), written to du_dx [rad/s per unit of each state]; false if c has
+/// no exact one or an entry is not finite. At a kink of the law (a saturating rotor) it is the
+/// derivative of the active branch.
+template <class C, class X>
+bool input_jacobian(const C& c, double t, const X& x, Controller::InputJacobian& du_dx) {
+  if constexpr (ControllerJacobian<C>::available) return ControllerJacobian<C>::eval(c, t, x, du_dx);
+  else return static_cast<void>(c), static_cast<void>(t), static_cast<void>(x), static_cast<void>(du_dx), false;
+}
 
 }  // namespace quadcopter

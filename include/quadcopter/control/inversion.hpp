@@ -13,6 +13,8 @@
 // solved for; a short fixed-point iteration resolves it (I_M w is ~1e-4 of I w_B for these rates).
 #include <cmath>
 
+#include <unsupported/Eigen/AutoDiff>
+
 #include "../models/euler_lagrange.hpp"
 #include "../params.hpp"
 #include "../rotation.hpp"
@@ -21,6 +23,22 @@
 #include "jounce.hpp"
 
 namespace quadcopter {
+
+namespace detail {
+/// atan for every scalar of the laws (double, Jet2, AutoDiff): Eigen 3.4's AutoDiffScalar has no atan.
+template <class S>
+S arctan(const S& x) noexcept {
+  using std::atan;
+  return atan(x);
+}
+template <class D>
+auto arctan(const Eigen::AutoDiffScalar<D>& x) {
+  using P = Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject>;
+  const P a(x);
+  using std::atan;
+  return P(atan(a.value()), a.derivatives() / (1.0 + a.value() * a.value()));
+}
+}  // namespace detail
 
 template <class S>
 struct TiltThrust {
@@ -31,13 +49,13 @@ struct TiltThrust {
 /// specific force d + g e3 (d of eq. 27). Needs d_z + g > 0 (thrust upwards).
 template <class S>
 TiltThrust<S> tilt_thrust(const Params<double>& p, const S& dx, const S& dy, const S& dz, const S& psi) noexcept {
-  using std::asin, std::atan, std::cos, std::sin, std::sqrt;
+  using std::asin, std::cos, std::sin, std::sqrt;
   const S dzg = dz + S(p.g);
   const S sps = sin(psi), cps = cos(psi);
   const S norm = sqrt(dx * dx + dy * dy + dzg * dzg);
   TiltThrust<S> out;
   out.phi = asin((dx * sps - dy * cps) / norm);
-  out.theta = atan((dx * cps + dy * sps) / dzg);
+  out.theta = detail::arctan(S((dx * cps + dy * sps) / dzg));
   const S sph = sin(out.phi), cph = cos(out.phi), sth = sin(out.theta), cth = cos(out.theta);
   out.thrust = S(p.m) * (dx * (sth * cps * cph + sps * sph) + dy * (sth * sps * cph - cps * sph) + dzg * cth * cph);
   return out;

@@ -66,6 +66,7 @@ class LqrController final : public Controller {
   const State& reference_state() const noexcept { return x_ref_; }
   const Input& reference_input() const noexcept { return omega_ref_; }
   InputKind input_kind() const noexcept { return kind_; }
+  double omega_max() const noexcept { return omega_max_; }
 
  private:
   Gain K_;
@@ -73,6 +74,22 @@ class LqrController final : public Controller {
   Input omega_ref_;
   InputKind kind_;
   double omega_max_;
+};
+
+/// du/dx of the LQR: AutoDiff of linear_feedback, the law it evaluates (-K where no rotor clips).
+template <class Model>
+struct ControllerJacobian<LqrController<Model>> {
+  static constexpr bool available = true;
+  template <class X>
+  static bool eval(const LqrController<Model>& c, double /*t*/, const X& x, Controller::InputJacobian& du_dx) {
+    using AD = detail::ControllerAD;
+    const Eigen::Matrix<AD, Model::kInputs, Model::kStates> K = c.gain().template cast<AD>();
+    const StateVector<AD> x_ref = c.reference_state().template cast<AD>();
+    const RotorSpeeds<AD> w_ref = c.reference_input().template cast<AD>();
+    return detail::autodiff_input_jacobian([&](const StateVector<AD>& xa) {
+      return linear_feedback(K, x_ref, w_ref, c.input_kind(), AD(c.omega_max()), xa);
+    }, x, du_dx);
+  }
 };
 
 /// Designs the LQR on the exact linearisation of `model` at hover (position xi, yaw psi).

@@ -106,4 +106,17 @@ class PdController final : public Controller {
   PdSetpoint sp_;
 };
 
+/// du/dx of the PD: AutoDiff of pd_rotor_speeds, the law compute() evaluates.
+template <>
+struct ControllerJacobian<PdController> {
+  static constexpr bool available = true;
+  template <class X>
+  static bool eval(const PdController& c, double /*t*/, const X& x, Controller::InputJacobian& du_dx) {
+    const Params<detail::ControllerAD> pa = c.params().cast<detail::ControllerAD>();
+    return detail::autodiff_input_jacobian([&](const StateVector<detail::ControllerAD>& xa) {
+      return pd_rotor_speeds(pa, c.gains(), c.setpoint(), xa);
+    }, x, du_dx);
+  }
+};
+
 }  // namespace quadcopter

@@ -60,36 +60,86 @@ class IntegratedPdController final : public Controller {
   }
 
   InversionResult command(double t, const State& x) const noexcept {
-    const FlatOutput f = plan_.at(t);
-    const Vector3<double> A(p_.Ax, p_.Ay, p_.Az);
-    const Vector3<double> pos = x.segment<3>(idx::position), vel = x.segment<3>(idx::velocity);
-    const Vector3<double> d = (k_.kp.cwiseProduct(f.pos - pos) + k_.kd.cwiseProduct(f.vel - vel) +
-                               k_.kdd.cwiseProduct(f.acc + A.cwiseProduct(vel) / p_.m))
-                                  .cwiseQuotient(Vector3<double>::Ones() + k_.kdd);
-    const TiltThrust<double> tt = tilt_thrust(p_, d[0], d[1], d[2], f.psi);
-    const TiltThrust<Jet2<double>> plan_tt = tilt_thrust_jet(p_, f);
-
-    const Vector3<double> eta = x.segment<3>(idx::euler);
-    const Vector3<double> eta_dot = body_to_euler_rates(eta) * x.segment<3>(idx::body_rates);
+    const Command<double> c = law(plan_.at(t), x);
     InversionResult r;
-    r.eta << tt.phi, tt.theta, f.psi;
-    r.eta_dot << plan_tt.phi.d, plan_tt.theta.d, f.psi_dot;
-    r.thrust = tt.thrust;
-    Vector3<double> e = r.eta - eta;
-    e[2] = wrap_angle(e[2]);
-    const Vector3<double> I(p_.Ixx, p_.Iyy, p_.Izz);
-    r.tau_B = I.cwiseProduct(k_.katt_p.cwiseProduct(e) + k_.katt_d.cwiseProduct(r.eta_dot - eta_dot));
+    r.eta = c.eta;
+    r.eta_dot = c.eta_dot;
+    r.thrust = c.thrust;
+    r.tau_B = c.tau_B;
     r.allocation = allocate(p_, r.thrust, r.tau_B);
     return r;
   }
   Input compute(double t, const State& x) override { return command(t, x).allocation.omega; }
   const JounceTrajectory& plan() const noexcept { return plan_; }
+  const Params<double>& params() const noexcept { return p_; }
+
+  /// eq. (29)-(30) up to the allocation, for any scalar (double; AutoDiff for input_jacobian):
+  /// the commanded attitude, its rates, the thrust and the torques at the plan point f.
+  template <class S>
+  struct Command {
+    Vector3<S> eta;
+    Vector3<double> eta_dot;  ///< the plan's rates: independent of x
+    S thrust;
+    Vector3<S> tau_B;
+  };
+  template <class S>
+  Command<S> law(const FlatOutput& f, const StateVector<S>& x) const noexcept {
+    const double A[3] = {p_.Ax, p_.Ay, p_.Az};
+    Vector3<S> d;
+    for (int i = 0; i < 3; ++i) {
+      const S pos = x[idx::x + i], vel = x[idx::vx + i];
+      d[i] = (S(k_.kp[i]) * (S(f.pos[i]) - pos) + S(k_.kd[i]) * (S(f.vel[i]) - vel) +
+              S(k_.kdd[i]) * (S(f.acc[i]) + S(A[i]) * vel / S(p_.m))) /
+             S(1.0 + k_.kdd[i]);
+    }
+    const TiltThrust<S> tt = tilt_thrust(p_, d[0], d[1], d[2], S(f.psi));
+    const TiltThrust<Jet2<double>> plan_tt = tilt_thrust_jet(p_, f);
+    const Vector3<S> eta = x.template segment<3>(idx::euler);
+    const Vector3<S> eta_dot = body_to_euler_rates(eta) * x.template segment<3>(idx::body_rates);
+    Command<S> r;
+    r.eta << tt.phi, tt.theta, S(f.psi);
+    r.eta_dot << plan_tt.phi.d, plan_tt.theta.d, f.psi_dot;
+    r.thrust = tt.thrust;
+    Vector3<S> e = r.eta - eta;
+    e[2] = wrap_angle(e[2]);
+    const double I[3] = {p_.Ixx, p_.Iyy, p_.Izz};
+    for (int i = 0; i < 3; ++i)
+      r.tau_B[i] = S(I[i]) * (S(k_.katt_p[i]) * e[i] + S(k_.katt_d[i]) * (S(r.eta_dot[i]) - eta_dot[i]));
+    return r;
+  }
   const IntegratedPdGains& gains() const noexcept { return k_; }
 
  private:
   Params<double> p_;
   JounceTrajectory plan_;
   IntegratedPdGains k_;
+};
+
+/// du/dx of the feedforward: 0, its rotor speeds are a function of time only.
+template <>
+struct ControllerJacobian<FeedforwardController> {
+  static constexpr bool available = true;
+  template <class X>
+  static bool eval(const FeedforwardController&, double, const X&, Controller::InputJacobian& du_dx) {
+    du_dx.setZero();
+    return true;
+  }
+};
+
+/// du/dx of the integrated PD: AutoDiff of law() and its allocation, the code compute() evaluates.
+template <>
+struct ControllerJacobian<IntegratedPdController> {
+  static constexpr bool available = true;
+  template <class X>
+  static bool eval(const IntegratedPdController& c, double t, const X& x, Controller::InputJacobian& du_dx) {
+    using AD = detail::ControllerAD;
+    const FlatOutput f = c.plan().at(t);
+    const Params<AD> pa = c.params().cast<AD>();
+    return detail::autodiff_input_jacobian([&](const StateVector<AD>& xa) {
+      const auto cmd = c.law(f, xa);
+      return allocate_speeds(pa, cmd.thrust, cmd.tau_B).omega;
+    }, x, du_dx);
+  }
 };
 
 /// Fig. 14: fly through checkpoints with the 5.1 feedforward, replanning from the actual position.

@@ -12,7 +12,9 @@
 // through RAII, keeps CVODE from printing (its error messages are captured and returned instead),
 // never lets a C++ exception cross the C callbacks, and reports failures as CVODE return flags.
 // The input u is held constant between restarts: restart() re-initialises CVODE (CVodeReInit) at a
-// zero-order-hold update so that it never integrates across a jump of the input.
+// zero-order-hold update so that it never integrates across a jump of the input. A system
+// (integrate/system.hpp) instead of a model sees the time and may evaluate its input itself, the
+// closed loop of simulate(control = continuous); it may bring its own Jacobian.
 #include <cstdlib>
 #include <exception>
 #include <limits>
@@ -33,6 +35,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "../analysis/linearize.hpp"
+#include "system.hpp"
 
 #if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR < 6
 #error "quadcopter/integrate/cvode.hpp needs SUNDIALS 6 or newer"
@@ -185,8 +188,9 @@ class CvodeIntegrator {
     if (!ls_) throw std::runtime_error("CVODE: SUNLinSol_Dense failed");
     check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");  // Newton (the default)
     if (settings.exact_jacobian) {
-      // Only a model that casts to AutoDiff scalars can be differentiated (models/concept.hpp).
-      if constexpr (is_differentiable_v<Model>)
+      // Only a model that casts to AutoDiff scalars can be differentiated (models/concept.hpp);
+      // a system (integrate/system.hpp) may bring its own df/dx.
+      if constexpr (is_differentiable_v<Model> || detail::has_own_jacobian<Model>::value)
         check(CVodeSetJacFn(mem, &CvodeIntegrator::jacobian), "CVodeSetJacFn");
       else
         throw std::invalid_argument("CVODE: an exact Jacobian needs the model's cast<T>() to AutoDiff scalars; "
@@ -294,20 +298,28 @@ class CvodeIntegrator {
   }
 
   // --- C callbacks: never throw -------------------------------------------------------------------
-  static int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) noexcept {
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) noexcept {
     auto* self = static_cast<CvodeIntegrator*>(data);
     const State x = Eigen::Map<const State>(N_VGetArrayPointer(y));
     Eigen::Map<State> xd(N_VGetArrayPointer(ydot));
-    xd = self->model_.derivative(x, self->u_);
+    xd = detail::rhs(self->model_, t, x, self->u_);
+    if (detail::rhs_failed(self->model_)) return -1;  // the system gave up: CV_RHSFUNC_FAIL, no retries
     return xd.allFinite() ? 0 : 1;  // > 0: recoverable, CVODE retries with a smaller step
   }
 
-  static int jacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector,
+  static int jacobian(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector,
                       N_Vector) noexcept {
     auto* self = static_cast<CvodeIntegrator*>(data);
     try {
       const State x = Eigen::Map<const State>(N_VGetArrayPointer(y));
-      const Eigen::Matrix<double, N, N> A = state_jacobian(self->model_, x, self->u_);
+      Eigen::Matrix<double, N, N> A;
+      if constexpr (detail::has_own_jacobian<Model>::value) {
+        if (!self->model_.jacobian(t, x, self->u_, A)) return detail::rhs_failed(self->model_) ? -1 : 1;
+      } else if constexpr (is_differentiable_v<Model>) {
+        A = state_jacobian(self->model_, x, self->u_);
+      } else {
+        return -1;  // not reached: CVodeSetJacFn is only called for the two cases above
+      }
       if (!A.allFinite()) return 1;
       Eigen::Map<Eigen::Matrix<double, N, N>>(SUNDenseMatrix_Data(J)) = A;  // both column-major, ld = N
       return 0;

@@ -8,7 +8,8 @@
 //   find_root(f, a, b, fa, fb)    Brent's method, used to locate events on the dense output
 //
 // The input u is held constant over every step (zero-order hold); restart() starts a new segment
-// with a new input at the current state. Seven fixed-size stage vectors live inside the object:
+// with a new input at the current state. Rk45 integrates a model or a system that also sees the
+// time (integrate/system.hpp): the closed loop of simulate(control = continuous). Seven fixed-size stage vectors live inside the object:
 // stepping, interpolating and root finding never allocate and never throw.
 //
 // References: Dormand & Prince (1980), J. Comp. Appl. Math. 6(1); Hairer, Norsett & Wanner,
@@ -20,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "../scalar.hpp"
+#include "system.hpp"
 
 namespace quadcopter {
 
@@ -43,21 +45,24 @@ inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 
 }  // namespace dp5
 
 namespace detail {
-/// Stages 2..7 of one DP5 step from k[0] = f(x, u); writes x_new and k[1..6] (k[6] = f(x_new, u)).
+/// Stages 2..7 of one DP5 step from (t, x) with k[0] = f(t, x, u); writes x_new and k[1..6]
+/// (k[6] = f(t + h, x_new, u)). Stage i is evaluated at t + c_i h (a model ignores the time; a
+/// system, integrate/system.hpp, sees it).
 template <class Model>
-void dp5_stages(const Model& model, const typename Model::State& x, const typename Model::Input& u,
+void dp5_stages(const Model& model, double t, const typename Model::State& x, const typename Model::Input& u,
                 const typename Model::Scalar& h, typename Model::State* k, typename Model::State& x_new) noexcept {
   using S = typename Model::Scalar;
   using State = typename Model::State;
   using namespace dp5;
-  k[1] = model.derivative(State(x + h * (S(a21) * k[0])), u);
-  k[2] = model.derivative(State(x + h * (S(a31) * k[0] + S(a32) * k[1])), u);
-  k[3] = model.derivative(State(x + h * (S(a41) * k[0] + S(a42) * k[1] + S(a43) * k[2])), u);
-  k[4] = model.derivative(State(x + h * (S(a51) * k[0] + S(a52) * k[1] + S(a53) * k[2] + S(a54) * k[3])), u);
-  k[5] = model.derivative(
-      State(x + h * (S(a61) * k[0] + S(a62) * k[1] + S(a63) * k[2] + S(a64) * k[3] + S(a65) * k[4])), u);
+  const double hd = static_cast<double>(value_of(h));
+  k[1] = rhs(model, t + c2 * hd, State(x + h * (S(a21) * k[0])), u);
+  k[2] = rhs(model, t + c3 * hd, State(x + h * (S(a31) * k[0] + S(a32) * k[1])), u);
+  k[3] = rhs(model, t + c4 * hd, State(x + h * (S(a41) * k[0] + S(a42) * k[1] + S(a43) * k[2])), u);
+  k[4] = rhs(model, t + c5 * hd, State(x + h * (S(a51) * k[0] + S(a52) * k[1] + S(a53) * k[2] + S(a54) * k[3])), u);
+  k[5] = rhs(model, t + hd,
+             State(x + h * (S(a61) * k[0] + S(a62) * k[1] + S(a63) * k[2] + S(a64) * k[3] + S(a65) * k[4])), u);
   x_new = x + h * (S(a71) * k[0] + S(a73) * k[2] + S(a74) * k[3] + S(a75) * k[4] + S(a76) * k[5]);
-  k[6] = model.derivative(x_new, u);
+  k[6] = rhs(model, t + hd, x_new, u);
 }
 }  // namespace detail
 
@@ -69,7 +74,7 @@ typename Model::State dp5_step(const Model& model, const typename Model::State& 
   typename Model::State k[7];
   typename Model::State x_new;
   k[0] = model.derivative(x, u);
-  detail::dp5_stages(model, x, u, h, k, x_new);
+  detail::dp5_stages(model, 0.0, x, u, h, k, x_new);
   return x_new;
 }
 
@@ -115,7 +120,7 @@ class Rk45 {
     err_old_ = 1e-4;
     rejected_last_ = false;
     fsal_pending_ = false;
-    k_[0] = model_.derivative(x_, u_);
+    k_[0] = detail::rhs(model_, t_, x_, u_);
     ++rhs_evals_;
     if (!finite(k_[0])) return Rk45Status::non_finite;
     h_next_ = set_.first_step > 0.0 ? set_.first_step : initial_step(t_end);
@@ -130,7 +135,7 @@ class Rk45 {
     x_prev_ = x_;
     fsal_pending_ = false;
     rejected_last_ = false;
-    k_[0] = model_.derivative(x_, u_);
+    k_[0] = detail::rhs(model_, t_, x_, u_);
     ++rhs_evals_;
     ++restarts_;
     return finite(k_[0]) ? Rk45Status::ok : Rk45Status::non_finite;
@@ -151,8 +156,9 @@ class Rk45 {
       if (!(h > 16.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t_), std::abs(t_end))))
         return Rk45Status::step_too_small;
 
-      detail::dp5_stages(model_, x_, u_, Scalar(h), k_, x_new_);
+      detail::dp5_stages(model_, t_, x_, u_, Scalar(h), k_, x_new_);
       rhs_evals_ += 6;
+      if (detail::rhs_failed(model_)) return Rk45Status::non_finite;  // the system gave up: no retries
       const double err = error_norm(h);
 
       if (err <= 1.0) {  // accept
@@ -243,7 +249,7 @@ class Rk45 {
     double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
     h0 = std::min({h0, set_.max_step, span > 0.0 ? span : h0});
     const State x1 = x_ + Scalar(h0) * k_[0];
-    const State f1 = model_.derivative(x1, u_);
+    const State f1 = detail::rhs(model_, t_ + h0, x1, u_);
     ++rhs_evals_;
     const double d2 = scaled_rms(State(f1 - k_[0]), x_) / h0;
     const double dm = std::max(d1, d2);

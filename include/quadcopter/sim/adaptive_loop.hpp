@@ -18,6 +18,7 @@
 #include "../scalar.hpp"
 #include "../state.hpp"
 #include "checks.hpp"
+#include "closed_loop.hpp"
 #include "input.hpp"
 #include "options.hpp"
 #include "stepper.hpp"
@@ -81,15 +82,18 @@ struct EventSet {
   }
 };
 
-/// The variable-step loop, shared by RK45 and CVODE.
+/// The variable-step loop, shared by RK45 and CVODE, whose stepper integrates `sys` (the model with
+/// its input held or, for ControlMode::continuous, inside the right-hand side: sim/closed_loop.hpp).
 template <class Model, class InputFn, class Stepper>
 TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State& x0, InputFn& input,
-                                 const SimulateOptions& opt, Stepper& st, EventSet<Model>& ev) {
+                                 const SimulateOptions& opt, Stepper& st, EventSet<Model>& ev,
+                                 const InputRhs<Model, InputFn>& sys) {
   using Scalar = typename Model::Scalar;
   using State = typename Model::State;
   using Input = typename Model::Input;
   const double t_final = opt.t_final;
   const InputCheck<Model> check_input(model);
+  const bool continuous = sys.continuous();
 
   // Output times (grid mode) or one sample per accepted step (natural mode).
   std::vector<double> out;
@@ -112,7 +116,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       const double tb = static_cast<double>(value_of(b));
       if (tb > 0.0 && tb < t_final) bps.push_back(tb);
     }
-  } else {
+  } else if (!continuous) {
     if (period == 0.0) period = opt.dt;
     if (period == 0.0)
       throw std::invalid_argument(
@@ -141,15 +145,29 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   auto finish = [&](Status s, std::string msg) {
     st.fill(tr.stats);
     tr.stats.root_evals = ev.evals;
+    if (continuous) tr.stats.input_updates += sys.evaluations();  // every evaluation of the input
     tr.steps = tr.stats.steps;
     return std::move(rec.finish(s, std::move(msg)));
+  };
+  // A sample (ts, xs): the held input, or for a continuous closed loop the input at (ts, xs).
+  auto push = [&](double ts, const State& xs, const Input& u) {
+    if (continuous) rec.push(ts, xs, sys.input_at(ts, xs));
+    else rec.push(ts, xs, u);
+  };
+  // A failed advance: the closed loop's own failure (an infeasible input, an exception, which is
+  // rethrown here, after the solver has stopped) takes precedence over what the solver made of it.
+  auto cause = [&](Advance& a) {
+    if (!sys.failed()) return;
+    if (std::exception_ptr e = sys.exception()) std::rethrow_exception(e);
+    a.status = sys.failure_status();
+    a.message = sys.failure_message();
   };
   // Grid samples up to time `upto` (inclusive or not) within the step just taken.
   auto emit_outputs = [&](double upto, bool inclusive, const Input& u) {
     while (io < out.size() && (out[io] < upto || (inclusive && out[io] == upto))) {
       const double to = out[io++];
-      if (to == st.t()) rec.push(to, st.x(), u);
-      else rec.push(to, st.dense(to), u);
+      if (to == st.t()) push(to, st.x(), u);
+      else push(to, st.dense(to), u);
     }
   };
 
@@ -157,7 +175,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   // an update time is that update time), taken from the current state.
   auto emit_due = [&](const Input& u) {
     const double eps = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t));
-    while (io < out.size() && out[io] <= t + eps) rec.push(out[io++], x, u);
+    while (io < out.size() && out[io] <= t + eps) push(out[io++], x, u);
   };
 
   double t_stop = t_final > 0.0 ? clock.next_after(0.0) : 0.0;
@@ -168,22 +186,23 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     return finish(Status::infeasible_input, std::move(msg));
   }
   if (Advance a = st.start(0.0, x, u); a.kind == Advance::failed) {
+    cause(a);
     rec.push(0.0, x, u);
     return finish(a.status, std::move(a.message));
   }
-  if (natural) rec.push(0.0, x, u);
+  if (natural) push(0.0, x, u);
   emit_due(u);
   for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
 
   StopPoll stop(opt, 8);
   while (t < t_final) {
     if (stop()) {
-      if (rec.last_t() != t) rec.push(t, x, u);
+      if (rec.last_t() != t) push(t, x, u);
       return finish(Status::cancelled, cancelled_message(t));
     }
     const long budget = opt.max_steps - st.steps();
     if (budget <= 0) {
-      if (rec.last_t() != t) rec.push(t, x, u);
+      if (rec.last_t() != t) push(t, x, u);
       std::ostringstream os;
       os << "simulate: too much work" << st.too_much_work_tag() << ": max_steps = " << opt.max_steps
          << " steps taken, stopped at t = " << t << " s of t_final = " << t_final << " s";
@@ -200,7 +219,10 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     Advance a = st.advance(t_target, t_stop, per_call);
     if (a.kind == Advance::failed && a.status == Status::too_much_work && per_call < budget) a = Advance{};
     if (a.kind == Advance::failed) {
-      emit_outputs(st.t(), false, u);
+      cause(a);
+      // The samples up to where the solver stopped (the closed loop's input there is not
+      // evaluated again: it may be what failed).
+      if (!sys.failed()) emit_outputs(st.t(), false, u);
       if (rec.last_t() != st.t()) rec.push(st.t(), st.x(), u);
       return finish(a.status, std::move(a.message));
     }
@@ -250,7 +272,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
         tr.events.push_back(std::move(hit));
         if (e.terminal) {
           emit_outputs(h.t, true, u);
-          if (rec.last_t() != h.t) rec.push(h.t, xh, u);
+          if (rec.last_t() != h.t) push(h.t, xh, u);
           std::ostringstream os;
           os << "stopped at event '" << e.name << "' at t = " << h.t << " s";
           return finish(Status::event, os.str());
@@ -263,7 +285,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     emit_outputs(t_new, !at_update, u);
     const bool keep_step =
         natural && a.kind != Advance::root && (++natural_count % opt.record_every == 0 || t_new >= t_final);
-    if (keep_step && !at_update) rec.push(t_new, x_new, u);
+    if (keep_step && !at_update) push(t_new, x_new, u);
     t = t_new;
     x = x_new;
 
@@ -275,18 +297,20 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
         rec.push(t, x, u_new);
         return finish(Status::infeasible_input, std::move(msg));
       }
-      if (u_new != u) {
+      // A closed loop restarts at every breakpoint of its input (it may jump there).
+      if (u_new != u || continuous) {
         u = u_new;
         if (Advance r = st.restart(t, x, u); r.kind == Advance::failed) {
+          cause(r);
           rec.push(t, x, u);
           return finish(r.status, std::move(r.message));
         }
       }
-      if (keep_step) rec.push(t, x, u);
+      if (keep_step) push(t, x, u);
       emit_due(u);
     }
   }
-  if (natural && rec.last_t() != t) rec.push(t, x, u);
+  if (natural && rec.last_t() != t) push(t, x, u);
   emit_outputs(t_final, true, u);
   return finish(Status::success, "");
 }

@@ -89,8 +89,8 @@ struct Event {
 };
 
 /// How the input u(t, x) is evaluated: sampled at update times and held (zero-order hold), or
-/// continuously inside the right-hand side, at every stage of the integrator (as the papers do;
-/// fixed-step methods only, and the input must be a pure function of (t, x)).
+/// continuously inside the right-hand side, at every stage of every integrator (as the papers do;
+/// the input must then be a pure function of (t, x)).
 enum class ControlMode { sampled, continuous };
 inline const char* to_string(ControlMode c) noexcept { return c == ControlMode::sampled ? "sampled" : "continuous"; }
 inline ControlMode control_mode_from_string(const std::string& name) {
@@ -115,8 +115,8 @@ struct SimulateOptions {
   double first_step = 0.0;         ///< first step [s]; 0: automatic
   std::vector<double> t_eval;      ///< output times (increasing, in [0, t_final]); replaces the dt grid
   double control_dt = 0.0;         ///< zero-order-hold period [s] (see sim/simulate.hpp); >= 0 or inf
-  ControlMode control = ControlMode::sampled;  ///< continuous: euler / rk4 only, control_dt = 0
-  Jacobian jacobian = Jacobian::exact;  ///< CVODE only
+  ControlMode control = ControlMode::sampled;  ///< continuous: control_dt = 0 (sim/simulate.hpp)
+  Jacobian jacobian = Jacobian::exact;  ///< CVODE only (closed loop: see sim/closed_loop.hpp)
   std::vector<Event> events;
   /// Optional cancellation hook, polled from the integration loop about every 20 ms of
   /// steady_clock (the clock itself read only every few steps): returning true ends the run with
@@ -143,12 +143,9 @@ inline void validate_options(const SimulateOptions& opt) {
   if (opt.record_every < 1) fail("record_every must be >= 1");
   if (opt.dt > 0.0 && opt.t_final / opt.dt > 1e10) fail("t_final / dt exceeds 1e10 steps");
   if (!(opt.control_dt >= 0.0)) fail("control_dt must be >= 0 (0: see the docs; inf: hold the first sample)");
-  if (opt.control == ControlMode::continuous) {
-    if (variable)
-      fail(std::string("continuous control evaluation needs a fixed-step method (euler, rk4), not ") +
-           to_string(opt.method) + "; with variable-step methods the input is sampled every control_dt");
-    if (opt.control_dt != 0.0) fail("continuous control evaluation has no control_dt (set control_dt = 0)");
-  }
+  if (opt.control == ControlMode::continuous && opt.control_dt != 0.0)
+    fail("continuous control evaluation has no control_dt (set control_dt = 0, or control = sampled to sample "
+         "the input every control_dt)");
   if (!variable) {
     if (!opt.events.empty() || !opt.t_eval.empty())
       fail(std::string("events and t_eval need a variable-step method (rk45, cvode-bdf, cvode-adams), not ") +

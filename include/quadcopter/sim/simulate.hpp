@@ -9,7 +9,13 @@
 // a fixed-step run, interpolated from the solver's dense output (dt = 0: one sample per accepted
 // step; t_eval: exactly those times).
 //
-// Input: a zero-order hold. The input is sampled at update times and held until the next one:
+// Input, ControlMode::continuous: u(t, x) is evaluated inside the right-hand side, at every stage
+// of every method, and the closed loop is one ODE (sim/closed_loop.hpp; CVODE's exact Newton
+// matrix differentiates the model and the controller). The input must be a pure function of
+// (t, x): a Controller with memory is refused. The variable-step methods still stop and restart at
+// the input's breakpoints (a Schedule's times), where it may jump; there is no control_dt.
+//
+// Input, ControlMode::sampled: a zero-order hold. The input is sampled at update times and held until the next one:
 //   - fixed-step methods: at the start of every step (every control_dt if that is a multiple of dt);
 //   - variable-step methods: at t = 0, at every multiple of control_dt and at the input's own
 //     breakpoints (a Schedule's times, see input_breakpoints). control_dt = 0 means "dt" for an
@@ -35,6 +41,7 @@
 //   sim/checks.hpp             validate_initial_state, check_state: what stops a run
 //   sim/fixed_loop.hpp         the euler / rk4 loop
 //   sim/adaptive_loop.hpp      the variable-step driver (zero-order-hold updates, events)
+//   sim/closed_loop.hpp        the system it integrates: held input or closed loop, its Jacobian
 //   sim/stepper.hpp            the interface between that driver and a solver
 //   integrate/rk45_stepper.hpp, integrate/cvode_stepper.hpp   the two solvers behind it
 //   models/concept.hpp         what simulate() needs of a model, and what it uses only if present
@@ -47,6 +54,7 @@
 
 #include <Eigen/Core>
 
+#include "../control/controller.hpp"
 #include "../integrate/rk45_stepper.hpp"
 #include "../models/concept.hpp"
 #include "adaptive_loop.hpp"
@@ -71,6 +79,12 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
                              const SimulateOptions& opt) {
   validate_options(opt);
   validate_initial_state(model, x0);
+  if constexpr (std::is_base_of_v<Controller, std::remove_cv_t<std::remove_reference_t<InputFn>>>) {
+    if (opt.control == ControlMode::continuous && !input.is_stateless())
+      throw std::invalid_argument(
+          "simulate: this controller has memory (is_stateless() is false): it must be sampled, not evaluated "
+          "continuously at the solver's trial states; use ControlMode::sampled");
+  }
   if (!is_variable_step(opt.method)) return detail::simulate_fixed(model, x0, input, opt);
 
   constexpr int N = Model::kStates;
@@ -82,9 +96,11 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
   detail::EventSet<Model> ev;
   ev.events = &opt.events;
 
+  using Sys = detail::InputRhs<Model, std::remove_reference_t<InputFn>>;
+  const Sys sys(model, input, opt.control == ControlMode::continuous);
   if (opt.method == Method::rk45) {
-    detail::Rk45Stepper<Model> st(model, opt, atol);
-    return detail::run_adaptive(model, x0, input, opt, st, ev);
+    detail::Rk45Stepper<Sys> st(sys, opt, atol);
+    return detail::run_adaptive(model, x0, input, opt, st, ev, sys);
   }
 #if QUADCOPTER_CVODE_ENABLED
   if constexpr (std::is_same_v<typename Model::Scalar, double>) {
@@ -94,9 +110,9 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
           "(see quadcopter/models/concept.hpp); this model has none: use jacobian = fd");
     std::vector<int> dirs;
     for (const Event& e : opt.events) dirs.push_back(e.direction);
-    detail::CvodeStepper<Model> st(model, opt, atol, static_cast<int>(dirs.size()), &detail::EventSet<Model>::all, &ev,
-                                   dirs.empty() ? nullptr : dirs.data());
-    return detail::run_adaptive(model, x0, input, opt, st, ev);
+    detail::CvodeStepper<Sys> st(sys, opt, atol, static_cast<int>(dirs.size()), &detail::EventSet<Model>::all, &ev,
+                                 dirs.empty() ? nullptr : dirs.data());
+    return detail::run_adaptive(model, x0, input, opt, st, ev, sys);
   } else {
     throw std::invalid_argument("simulate: the CVODE methods need a double-precision model");
   }

@@ -53,7 +53,8 @@ struct SolverStats {
   long nonlin_conv_fails = 0;   ///< Newton convergence failures (CVODE)
   long lin_setups = 0;          ///< Newton matrix set-ups (CVODE)
   long root_evals = 0;          ///< evaluations of the event functions
-  long input_updates = 0;       ///< input samples (zero-order-hold updates), t = 0 included
+  long input_updates = 0;       ///< input samples (zero-order-hold updates), t = 0 included; with
+                                ///< continuous control and a variable-step method: every evaluation
   long reinits = 0;             ///< solver restarts at input updates whose sample changed
 };
 

@@ -1,0 +1,58 @@
+#pragma once
+// What the variable-step solvers (Rk45, CvodeIntegrator) integrate: a model (models/concept.hpp),
+// x_dot = f(x, u) with u held between restarts, or more generally a *system* that also sees the
+// time, x_dot = f(t, x, u). simulate() hands them the second kind for a closed loop evaluated
+// inside the right-hand side (sim/closed_loop.hpp: f(t, x, .) = model(x, input(t, x))).
+//
+// A system has the model's types (Scalar, State, Input, kStates, kInputs) and
+//   State derivative(double t, const State& x, const Input& u) const;     instead of derivative(x, u)
+// and optionally
+//   bool jacobian(double t, const State& x, const Input& u, Eigen::Matrix<double, N, N>& A) const;
+//       its own df/dx for CVODE's Newton matrix (false: not available at this point);
+//   bool failed() const;
+//       true once an evaluation failed for a reason of its own (an input that threw or was
+//       infeasible): the solvers then stop at once instead of retrying with smaller steps.
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Core>
+
+namespace quadcopter {
+namespace detail {
+
+template <class Sys, class = void>
+struct has_time_derivative : std::false_type {};
+template <class Sys>
+struct has_time_derivative<Sys, std::void_t<decltype(std::declval<const Sys&>().derivative(
+                                    0.0, std::declval<const typename Sys::State&>(),
+                                    std::declval<const typename Sys::Input&>()))>> : std::true_type {};
+
+template <class Sys, class = void>
+struct has_own_jacobian : std::false_type {};
+template <class Sys>
+struct has_own_jacobian<
+    Sys, std::void_t<decltype(std::declval<const Sys&>().jacobian(
+             0.0, std::declval<const typename Sys::State&>(), std::declval<const typename Sys::Input&>(),
+             std::declval<Eigen::Matrix<double, Sys::kStates, Sys::kStates>&>()))>> : std::true_type {};
+
+template <class Sys, class = void>
+struct has_failure_flag : std::false_type {};
+template <class Sys>
+struct has_failure_flag<Sys, std::void_t<decltype(bool(std::declval<const Sys&>().failed()))>> : std::true_type {};
+
+/// f(t, x, u): the system's derivative(t, x, u), or a model's derivative(x, u).
+template <class Sys, class X, class U>
+typename Sys::State rhs(const Sys& sys, double t, const X& x, const U& u) noexcept {
+  if constexpr (has_time_derivative<Sys>::value) return sys.derivative(t, x, u);
+  else return sys.derivative(x, u);
+}
+
+/// True when the system says its last evaluation failed (never for a plain model).
+template <class Sys>
+bool rhs_failed(const Sys& sys) noexcept {
+  if constexpr (has_failure_flag<Sys>::value) return sys.failed();
+  else return false;
+}
+
+}  // namespace detail
+}  // namespace quadcopter

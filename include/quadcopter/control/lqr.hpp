@@ -76,6 +76,22 @@ class LqrController final : public Controller {
   double omega_max_;
 };
 
+/// du/dx of the LQR: AutoDiff of linear_feedback, the law it evaluates (-K where no rotor clips).
+template <class Model>
+struct ControllerJacobian<LqrController<Model>> {
+  static constexpr bool available = true;
+  template <class X>
+  static bool eval(const LqrController<Model>& c, double /*t*/, const X& x, Controller::InputJacobian& du_dx) {
+    using AD = detail::ControllerAD;
+    const Eigen::Matrix<AD, Model::kInputs, Model::kStates> K = c.gain().template cast<AD>();
+    const StateVector<AD> x_ref = c.reference_state().template cast<AD>();
+    const RotorSpeeds<AD> w_ref = c.reference_input().template cast<AD>();
+    return detail::autodiff_input_jacobian([&](const StateVector<AD>& xa) {
+      return linear_feedback(K, x_ref, w_ref, c.input_kind(), AD(c.omega_max()), xa);
+    }, x, du_dx);
+  }
+};
+
 /// Designs the LQR on the exact linearisation of `model` at hover (position xi, yaw psi).
 template <class Model>
 LqrController<Model> design_hover_lqr(const Model& model, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,

@@ -589,6 +589,16 @@ class Controller:
         """
         True when compute depends only on (t, x), so that it may run with control='continuous'.
         """
+    def jacobian(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Any:
+        """
+        du/dx of ``compute`` at (t, x): the derivative of the rotor speeds with respect to the state, shape
+        (4, 12), or None when the controller has none.
+        
+        The C++ controllers differentiate their own law exactly (automatic differentiation; at a saturating
+        rotor, the derivative of the active branch). A Python subclass may override it (return the (4, 12)
+        array, or None). ``simulate(..., control="continuous")`` with a CVODE method uses it for the exact
+        Newton matrix of the closed loop, and differences ``compute`` where it is None.
+        """
     def reset(self) -> None:
         """
         Back to the initial internal state (controllers with memory).

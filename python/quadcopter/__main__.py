@@ -146,7 +146,7 @@ def main(argv=None) -> int:
                 print(f"{sc.name}: {traj.t.size} samples every {traj.dt:g} s, {traj.steps} steps ({traj.method}, "
                       f"rtol {1e-6 if args.rtol is None else args.rtol:g}, atol {1e-9 if args.atol is None else args.atol:g}): "
                       f"{s.rhs_evals} rhs evaluations, {s.jac_evals} Jacobians, "
-                      f"{s.err_test_fails} rejected steps, {s.reinits} restarts ({traj.control} control)")
+                      f"{s.err_test_fails} error-test failures, {s.reinits} restarts ({traj.control} control)")
             else:
                 print(f"{sc.name}: {traj.t.size} samples, {traj.steps} steps of {traj.dt:g} s ({traj.method})")
             for e in traj.events:

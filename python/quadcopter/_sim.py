@@ -218,8 +218,9 @@ def simulate(
         loop is one ODE integrated to rtol/atol by rk45 and CVODE (which still restart at a
         Schedule's breakpoints); the controller must be a pure function of (t, x), and there is no
         ``control_dt``. ``stats.input_updates`` then counts every evaluation. An exception the
-        controller raises propagates unchanged; a non-finite or out-of-range command ends the run
-        with status "infeasible_input" and the samples so far.
+        controller raises propagates unchanged (a non-finite or wrongly shaped return value of a
+        callable is a ValueError, as when sampled); a command outside [0, omega_max] on the
+        trajectory ends the run with status "infeasible_input" and the samples so far.
 
     Returns
     -------

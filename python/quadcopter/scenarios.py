@@ -103,7 +103,8 @@ def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] =
         name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
     spec = _SPECS[name]
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps,
-                      method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=())
+                      method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=(),
+                      control=control or spec["control"])
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

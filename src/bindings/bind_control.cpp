@@ -186,6 +186,8 @@ subclass ``Controller`` and call one of them from ``compute`` instead.
       .def(
           "jacobian",
           [](const Controller& c, double t, const ArrayLike& x) -> py::object {
+            // A Python subclass reaching the base (super().jacobian) has none: not its own override again.
+            if (dynamic_cast<const PyController*>(&c) != nullptr) return py::none();
             Controller::InputJacobian J;
             if (!controller_jacobian(c, t, to_vector<12>(x, "x"), J)) return py::none();
             return to_numpy(Eigen::Matrix<double, 4, 12, Eigen::RowMajor>(J));

@@ -76,7 +76,6 @@ void bind_scenarios(py::module_& m) {
           opt.record_every =
               static_cast<int>(integer_at_least(record_every, "record_every", 1, std::numeric_limits<int>::max()));
         if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
-        if (quadcopter::is_variable_step(opt.method)) opt.control = quadcopter::ControlMode::sampled;
         quadcopter::Trajectory<double> tr;
         {
           py::gil_scoped_release nogil;

@@ -45,6 +45,14 @@ def test_sampling_a_continuous_scenario_is_explicit():
     assert sc.run(method="rk45", t_final=0.2, dt=0.01, control="sampled").stats.input_updates == 20  # every dt
 
 
+def test_the_cpp_scenario_runner_is_continuous_too():
+    for method in VARIABLE:
+        cpp = qc.scenarios.run_in_cpp("luukkonen-pd", method=method, t_final=1.0, dt=0.01)
+        py = qc.scenarios.get("luukkonen-pd").run(method=method, t_final=1.0, dt=0.01)
+        assert cpp.control == py.control == "continuous" and cpp.stats.reinits == 0
+        assert np.abs(cpp.x - py.x).max() < 1e-9, method
+
+
 def test_controller_jacobians_are_the_laws_derivatives():
     p = qc.Params()
     x = np.array(qc.scenarios.get("luukkonen-pd").x0, dtype=float)
@@ -66,6 +74,12 @@ def test_controller_jacobians_are_the_laws_derivatives():
             return np.full(4, 620.0)
 
     assert Plain().jacobian(0.0, x) is None
+
+    class Super(Plain):
+        def jacobian(self, t, x):
+            return super().jacobian(t, x)  # the base's: None, not this override again
+
+    assert Super().jacobian(0.0, x) is None
 
 
 @pytest.mark.skipif(not qc.HAS_CVODE, reason="this build has no SUNDIALS CVODE")

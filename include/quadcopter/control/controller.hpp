@@ -10,8 +10,10 @@
 // continuously must be a pure function of (t, x); one with memory (CheckpointController replans)
 // must be sampled. For the CVODE methods' Newton matrix of such a closed loop, input_jacobian gives
 // du/dx: the library's controllers specialise ControllerJacobian with AutoDiff of their templated
-// law (a template, so that the AutoDiff code is compiled only where it is used, not by every source
-// that includes a controller), and any other input is differenced by the caller (sim/closed_loop.hpp).
+// law (a template: the AutoDiff code is compiled where a CVODE simulate() of that controller or an
+// input_jacobian call is instantiated, not by every source that includes a controller), and any
+// other input is differenced by the caller (sim/closed_loop.hpp). A controller passed as a plain
+// Controller& has no static type to dispatch on and is differenced too.
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 

@@ -157,7 +157,13 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   // A failed advance: the closed loop's own failure (an infeasible input, an exception, which is
   // rethrown here, after the solver has stopped) takes precedence over what the solver made of it.
   auto cause = [&](Advance& a) {
-    if (!sys.failed()) return;
+    if (!sys.failed()) {  // a solver that gave up where the command was infeasible: that is why
+      if (continuous && !sys.infeasible_message().empty()) {
+        a.status = Status::infeasible_input;
+        a.message = sys.infeasible_message();
+      }
+      return;
+    }
     if (std::exception_ptr e = sys.exception()) std::rethrow_exception(e);
     a.status = sys.failure_status();
     a.message = sys.failure_message();
@@ -232,6 +238,15 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       emit_outputs(t_new, false, u);
       rec.push(t_new, x_new, u);
       return finish(s, state_message<Model>(s, t_new));
+    }
+    if (continuous) {  // the command on the accepted state: what the closed loop applies there
+      Input u_acc = sys.input_at(t_new, x_new);
+      if (std::string msg = check_input(u_acc, t_new); !msg.empty()) {
+        emit_outputs(t_new, false, u);
+        rec.push(t_new, x_new, u_acc);
+        return finish(Status::infeasible_input, std::move(msg));
+      }
+      u = u_acc;  // recorded with a failure at the next step
     }
 
     // Events in (t, t_new].

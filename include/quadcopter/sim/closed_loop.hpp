@@ -15,11 +15,12 @@
 // (smaller steps around it; no event location). tests/cpp/test_closed_loop.cpp flies a saturated
 // closed loop against a reference.
 //
-// Failures inside the right-hand side (an infeasible or non-finite rotor command, an exception the
-// input throws) cannot leave it: the solvers call it from noexcept code and from C. The first one
-// is kept here, every later evaluation returns NaN at once, failed() tells the solver to stop (no
-// retries), and the driver (sim/adaptive_loop.hpp) ends the run with that status and message, or
-// rethrows the exception after the solver is released.
+// Failures inside the right-hand side cannot leave it: the solvers call it from noexcept code and
+// from C. An infeasible command at a trial state makes the step fail (NaN: RK45 rejects it, CVODE
+// retries smaller), while the driver (sim/adaptive_loop.hpp) checks the command on every accepted
+// state and ends the run there with Status::infeasible_input. An exception the input throws is kept,
+// every later evaluation returns NaN at once, failed() tells the solver to stop (no retries), and the
+// driver rethrows it; the solver's memory is freed as it unwinds.
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -76,7 +77,11 @@ class InputRhs {
   bool jacobian(double t, const State& x, const Input& held, StateMatrix& A) const noexcept {
     if constexpr (is_differentiable_v<Model>) {
       if (!continuous_) {
-        A = state_jacobian(model_, x, held);
+        try {
+          A = state_jacobian(model_, x, held);
+        } catch (...) {
+          return false;
+        }
         return true;
       }
       if (failed_) return false;
@@ -95,8 +100,12 @@ class InputRhs {
         return false;
       }
       if (!own && !difference_input(t, x, du)) return false;
-      const auto lin = linearize(model_, x, u);
-      A = lin.A + lin.B * du;
+      try {
+        const auto lin = linearize(model_, x, u);
+        A = lin.A + lin.B * du;
+      } catch (...) {
+        return false;
+      }
       return true;
     } else {
       static_cast<void>(t), static_cast<void>(x), static_cast<void>(held), static_cast<void>(A);
@@ -117,18 +126,23 @@ class InputRhs {
   std::exception_ptr exception() const noexcept { return exception_; }
   /// Input evaluations so far (continuous mode).
   long evaluations() const noexcept { return evals_; }
+  /// The last infeasible command met at a trial state (empty if none).
+  const std::string& infeasible_message() const noexcept { return infeasible_; }
 
  private:
   static State nan_state() noexcept { return State::Constant(Scalar(std::numeric_limits<double>::quiet_NaN())); }
 
-  /// u(t, x) checked like a sampled input; nullptr (and the failure kept) if it cannot be applied.
+  /// u(t, x) checked like a sampled input; nullptr if it cannot be applied. An infeasible command
+  /// at a trial state (a stage, a Newton iterate, a difference quotient) is not yet a failure: the
+  /// solver rejects the step (NaN), and the driver checks the command on every accepted state; the
+  /// message is kept for a solver that gives up there. An exception is a failure.
   const Input* evaluate(double t, const State& x) const noexcept {
     try {
       ++evals_;
       u_ = input_(Scalar(t), x);
       std::string msg = check_(u_, t);
       if (msg.empty()) return &u_;
-      fail(Status::infeasible_input, std::move(msg), nullptr);
+      infeasible_ = std::move(msg);
     } catch (...) {
       fail(Status::solver_error, "simulate: the input threw inside the right-hand side", std::current_exception());
     }
@@ -179,6 +193,7 @@ class InputRhs {
   mutable Status status_ = Status::success;
   mutable std::string message_;
   mutable std::exception_ptr exception_;
+  mutable std::string infeasible_;
 };
 
 }  // namespace detail

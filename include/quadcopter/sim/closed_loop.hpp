@@ -68,7 +68,8 @@ class InputRhs {
   /// x_dot at (t, x): with the held u (sampled) or with u(t, x) (continuous).
   State derivative(double t, const State& x, const Input& held) const noexcept {
     if (!continuous_) return model_.derivative(x, held);
-    if (failed_) return nan_state();
+    // A stage built from a failed one (NaN) is no state to ask the input about: the step fails anyway.
+    if (failed_ || !finite(x)) return nan_state();
     const Input* u = evaluate(t, x);
     return u ? State(model_.derivative(x, *u)) : nan_state();
   }
@@ -131,6 +132,11 @@ class InputRhs {
 
  private:
   static State nan_state() noexcept { return State::Constant(Scalar(std::numeric_limits<double>::quiet_NaN())); }
+  static bool finite(const State& x) noexcept {
+    for (int i = 0; i < kStates; ++i)
+      if (!std::isfinite(static_cast<double>(value_of(x[i])))) return false;
+    return true;
+  }
 
   /// u(t, x) checked like a sampled input; nullptr if it cannot be applied. An infeasible command
   /// at a trial state (a stage, a Newton iterate, a difference quotient) is not yet a failure: the

@@ -49,6 +49,11 @@ struct Params {
   Scalar Az = Scalar(0.25);         ///< linear drag coefficient along z_W [kg/s]
   /// Rotor speed limit [rad/s]. The papers give none, so the default is unbounded.
   Scalar omega_max = Scalar(std::numeric_limits<double>::infinity());
+  /// Lowest rotor speed a motor turns at [rad/s] (WithMotors, models/motors.hpp).
+  Scalar omega_min = Scalar(0);
+  /// Motor time constant [s] of w_dot = (w_cmd - w) / tau_m (WithMotors only; the papers' rotors
+  /// change speed instantly). Default: PX4 SIH's SIH_T_TAU, 0.05 s.
+  Scalar tau_m = Scalar(0.05);
 
   /// Throws std::invalid_argument naming the first field that is not physical.
   void validate() const;
@@ -79,6 +84,10 @@ constexpr void for_each_param(Fn&& fn, P0&& p0, P&&... p) {
   fn(ParamInfo{"Az", "kg/s", R::non_negative, "Linear drag coefficient along z_W, eq. (21)."}, p0.Az, p.Az...);
   fn(ParamInfo{"omega_max", "rad/s", R::positive_or_inf, "Rotor speed limit; +inf (the default) is unbounded."},
      p0.omega_max, p.omega_max...);
+  fn(ParamInfo{"omega_min", "rad/s", R::non_negative, "Lowest rotor speed of a motor (models with motors)."},
+     p0.omega_min, p.omega_min...);
+  fn(ParamInfo{"tau_m", "s", R::positive, "Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors)."},
+     p0.tau_m, p.tau_m...);
 }
 
 /// Number of fields in the list.
@@ -140,6 +149,12 @@ void Params<Scalar>::validate() const {
     os << "quadcopter::Params: inertias Ixx = " << ix << ", Iyy = " << iy << ", Izz = " << iz
        << " [kg m^2] violate the triangle inequality of a rigid body (each must be <= the sum "
           "of the other two)";
+    throw std::invalid_argument(os.str());
+  }
+  if (!(value_of(omega_min) <= value_of(omega_max))) {
+    std::ostringstream os;
+    os << "quadcopter::Params: omega_min = " << value_of(omega_min) << " rad/s is above omega_max = "
+       << value_of(omega_max) << " rad/s";
     throw std::invalid_argument(os.str());
   }
 }

@@ -12,6 +12,7 @@
 #include "models/tang_phelps.hpp"
 #include "models/wind.hpp"
 #include "models/linear.hpp"
+#include "models/motors.hpp"
 #include "integrate/fixed_step.hpp"
 #include "sim/schedule.hpp"
 #include "sim/simulate.hpp"

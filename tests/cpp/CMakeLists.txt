@@ -46,6 +46,8 @@ set(QCT_SOURCES
   test_simulate.cpp
   test_integrate.cpp
   test_newton_euler.cpp
+  test_motors.cpp
+  test_se3.cpp
   test_alloc.cpp
   test_rotation.cpp
   test_rotors.cpp

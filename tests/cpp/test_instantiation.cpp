@@ -19,6 +19,9 @@ template class quadcopter::EulerLagrange<AD>;
 template class quadcopter::TangPhelps<double>;
 template class quadcopter::TangPhelps<float>;
 template class quadcopter::TangPhelps<AD>;
+template class quadcopter::WithMotors<quadcopter::NewtonEuler<double>>;
+template class quadcopter::WithMotors<quadcopter::NewtonEuler<float>>;
+template class quadcopter::WithMotors<quadcopter::NewtonEuler<AD>>;
 
 #define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
   template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \
@@ -29,6 +32,9 @@ template class quadcopter::TangPhelps<AD>;
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
   template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::TangPhelps<S>&,         \
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::WithMotors<NewtonEuler<S>>::State quadcopter::rk4_step(                       \
+      const quadcopter::WithMotors<NewtonEuler<S>>&, const quadcopter::WithMotors<NewtonEuler<S>>::State&, \
+      const quadcopter::RotorSpeeds<S>&, const S&) noexcept;                                         \
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept; \
   template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);
 using quadcopter::NewtonEuler;

@@ -68,16 +68,16 @@ TEST_CASE("Params::cast keeps every value", "[params]") {
 }
 
 TEST_CASE("Params field list: names, units, rules, param_at and equality", "[params]") {
-  CHECK(quadcopter::kParamCount == 13);
+  CHECK(quadcopter::kParamCount == 15);
   CHECK(std::string(quadcopter::kParamInfos[0].name) == "m");
-  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "omega_max");
+  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "tau_m");
   Params<double> p;
   for (std::size_t i = 0; i < quadcopter::kParamCount; ++i) {
     const quadcopter::ParamInfo& info = quadcopter::kParamInfos[i];
     INFO(info.name);
     Params<double> q = p;
     double& v = quadcopter::param_at(q, i);
-    v = std::isfinite(v) ? 2.0 * v : 900.0;  // equality sees every field (omega_max is +inf)
+    v = !std::isfinite(v) ? 900.0 : v == 0.0 ? 1.0 : 2.0 * v;  // equality sees every field (omega_max is +inf)
     CHECK_FALSE(q == p);
     CHECK(q != p);
     quadcopter::param_at(q, i) = -1.0;  // every rule refuses a negative value, naming the field

@@ -63,7 +63,7 @@ def test_params_defaults_kwargs_and_validation():
 
 def test_params_field_table_drives_everything():
     fields = qc.Params.FIELDS
-    assert fields == qc.PARAM_FIELDS and len(fields) == 13 and fields[0] == "m" and fields[-1] == "omega_max"
+    assert fields == qc.PARAM_FIELDS and len(fields) == 15 and fields[0] == "m" and fields[-1] == "tau_m"
     # every field differs from its default, so a field the list forgot would show
     values = {f: 1.25 * v if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
     values["Izz"] = values["Ixx"]  # keep the triangle inequality

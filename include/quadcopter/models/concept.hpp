@@ -25,7 +25,9 @@
 //   params().omega_max                                                (has_rotor_limit_v<M>)
 //       The rotor-speed limit [rad/s] (Params<Scalar>, params.hpp). simulate() then checks every
 //       applied input u_i in [0, omega_max] (Status::infeasible_input). Without it the input is
-//       not range-checked (it need not be rotor speeds). params() is also needed by
+//       not range-checked (it need not be rotor speeds). A model that saturates its input itself
+//       (static constexpr bool kSaturatesInput = true: WithMotors, models/motors.hpp, whose input
+//       is a command the motors clamp) has no such check either. params() is also needed by
 //       design_hover_lqr (control/lqr.hpp), batch::rollout (per-lane Params) and the bindings.
 //   template <class T> M<T> cast() const;                             (has_cast_v<M, T>)
 //       The same model in scalar T. With T = Eigen::AutoDiffScalar (is_differentiable_v<M>) it
@@ -36,6 +38,11 @@
 //   Input hover_input() const;                                        (has_hover_input_v<M>)
 //       Rotor speeds that hold hover: design_hover_lqr, the scenarios, the bindings.
 //   State hover_state(...) const;   NewtonEuler and WindyNewtonEuler only (their bindings).
+//   void validate_state(const State& x) const;                        (has_validate_state_v<M>)
+//       Throws std::invalid_argument when x is not a state of the model (WithMotors: a rotor
+//       speed outside [omega_min, omega_max]). simulate() calls it on x0, after finiteness.
+//   static constexpr bool kSaturatesInput = true;                    (WithMotors)
+//       The input is a command the model saturates itself: no range check (see params() above).
 //
 // Who uses what:
 //   euler_step / rk4_step / dp5_step / Rk45   the required part
@@ -99,10 +106,15 @@ struct has_singularity<M, std::void_t<decltype(M::singularity_measure(std::declv
           std::is_convertible_v<decltype(M::kSingularityName), const char*>> {};
 
 template <class M, class = void>
+struct saturates_input : std::false_type {};
+template <class M>
+struct saturates_input<M, std::void_t<decltype(M::kSaturatesInput)>> : std::bool_constant<M::kSaturatesInput> {};
+
+template <class M, class = void>
 struct has_rotor_limit : std::false_type {};
 template <class M>
 struct has_rotor_limit<M, std::void_t<decltype(value_of(std::declval<const M&>().params().omega_max))>>
-    : std::true_type {};
+    : std::bool_constant<!saturates_input<M>::value> {};
 
 template <class M, class T>
 using cast_t = decltype(std::declval<const M&>().template cast<T>());
@@ -112,6 +124,12 @@ struct has_hover_input : std::false_type {};
 template <class M>
 struct has_hover_input<M, std::void_t<decltype(std::declval<const M&>().hover_input())>>
     : std::is_convertible<decltype(std::declval<const M&>().hover_input()), typename M::Input> {};
+
+template <class M, class = void>
+struct has_validate_state : std::false_type {};
+template <class M>
+struct has_validate_state<M, std::void_t<decltype(std::declval<const M&>().validate_state(
+                                 std::declval<const typename M::State&>()))>> : std::true_type {};
 
 }  // namespace concept_detail
 
@@ -125,7 +143,8 @@ template <class M>
 inline constexpr bool has_singularity_v =
     std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_singularity<M>>;
 
-/// M has a rotor-speed limit, params().omega_max: simulate() then range-checks every input.
+/// M has a rotor-speed limit, params().omega_max, and does not saturate its input itself
+/// (kSaturatesInput): simulate() then range-checks every input.
 template <class M>
 inline constexpr bool has_rotor_limit_v = concept_detail::has_rotor_limit<M>::value;
 
@@ -158,6 +177,12 @@ inline constexpr bool has_cast_v = concept_detail::has_cast<M, T>::value;
 /// AutoDiff scalars they use (forward mode, fixed-size derivative vectors).
 template <class M>
 inline constexpr bool is_differentiable_v = concept_detail::differentiable<M>::value;
+
+/// M checks a state itself: validate_state(x) throws std::invalid_argument when x is not a state
+/// of the model (simulate()'s initial state, the bindings' state conversion).
+template <class M>
+inline constexpr bool has_validate_state_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_validate_state<M>>;
 
 /// M has hover_input(): the rotor speeds that hold hover.
 template <class M>

@@ -29,7 +29,7 @@ std::string state_name(int i) {
 /// Throws std::invalid_argument when x0 is not finite or sits on the model's attitude singularity
 /// (for a model that has one: has_singularity_v, models/concept.hpp).
 template <class Model>
-void validate_initial_state(const Model&, const typename Model::State& x0) {
+void validate_initial_state(const Model& model, const typename Model::State& x0) {
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(value_of(x0[i])))
       throw std::invalid_argument(std::string("simulate: initial state component ") + detail::state_name<Model>(i) +
@@ -37,6 +37,13 @@ void validate_initial_state(const Model&, const typename Model::State& x0) {
   if constexpr (has_singularity_v<Model>)
     if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
       throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
+  if constexpr (has_validate_state_v<Model>) {
+    try {
+      model.validate_state(x0);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("simulate: initial state: ") + e.what());
+    }
+  }
 }
 
 /// Why a new state stops the run (Status::success when it does not). A step can jump over the

@@ -1,0 +1,130 @@
+#pragma once
+// First-order motors composed onto any rotor-speed model (issue 13): the four rotor speeds become
+// states, appended after the base model's, and the input becomes the *commanded* speeds:
+//   x = [ x_base | w_1 .. w_4 ],   u = w_cmd (4) [rad/s]
+//   x_base_dot = f_base(x_base, w)                                   (the rotors turn at w, not w_cmd)
+//   w_i_dot    = (sat(w_cmd_i) - w_i) / tau_m,  sat = clamp to [omega_min, omega_max]
+// The command is saturated as a real speed controller does (RotorPy's Multirotor clips it the same
+// way). With w(0) in [omega_min, omega_max] the exact flow keeps w there: w(t) is a convex
+// combination of w(0) and in-range commands. So a command outside the range is not an error (no
+// Status::infeasible_input): the model saturates it (kSaturatesInput, models/concept.hpp).
+//
+// One implementation for every base model (NewtonEuler, the quaternion model, the windy model, ...):
+// the base keeps its own law, singularity and state checks; this wrapper only forwards to them.
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "../params.hpp"
+#include "../scalar.hpp"
+#include "../state.hpp"
+#include "concept.hpp"
+
+namespace quadcopter {
+
+template <class Base>
+class WithMotors;
+
+namespace motors_detail {
+
+// The base's singularity, re-expressed on the augmented state (nothing when the base has none).
+template <class Base, class State, bool = has_singularity_v<Base>>
+struct Singularity {};
+template <class Base, class State>
+struct Singularity<Base, State, true> {
+  static double singularity_measure(const State& x) noexcept {
+    return Base::singularity_measure(typename Base::State(x.template head<Base::kStates>()));
+  }
+  static constexpr const char* kSingularityName = Base::kSingularityName;
+};
+
+}  // namespace motors_detail
+
+/// `Base` with first-order motors: kStates = Base::kStates + 4, input = commanded rotor speeds.
+template <class Base>
+class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typename Base::Scalar, Base::kStates + 4, 1>> {
+  static_assert(is_model_v<Base> && Base::kInputs == 4, "WithMotors: the base must be a model driven by 4 rotor speeds");
+
+ public:
+  using BaseModel = Base;
+  using Scalar = typename Base::Scalar;
+  static constexpr int kBaseStates = Base::kStates;
+  static constexpr int kStates = kBaseStates + 4;
+  static constexpr int kInputs = 4;
+  /// Index of w_1 in the state; the rotor speeds are x[kRotorSpeeds .. kRotorSpeeds + 3].
+  static constexpr int kRotorSpeeds = kBaseStates;
+  /// Commands outside [omega_min, omega_max] are saturated by the motors, not refused.
+  static constexpr bool kSaturatesInput = true;
+  using State = Eigen::Matrix<Scalar, kStates, 1>;
+  using BaseState = typename Base::State;
+  using Input = RotorSpeeds<Scalar>;  // commanded rotor speeds [rad/s]
+
+  /// Wraps a copy of `base`; its parameters carry tau_m, omega_min and omega_max (validated by it).
+  explicit WithMotors(const Base& base = Base{}) : base_(base) { params().validate(); }
+  /// The base model built from `params`.
+  explicit WithMotors(const Params<Scalar>& params) : WithMotors(Base(params)) {}
+
+  const Base& base() const noexcept { return base_; }
+  const Params<Scalar>& params() const noexcept { return base_.params(); }
+
+  /// The same model in another scalar type (AutoDiff Jacobians, float, batched lanes).
+  template <class T>
+  auto cast() const {
+    using B = std::decay_t<decltype(base_.template cast<T>())>;
+    return WithMotors<B>(base_.template cast<T>());
+  }
+
+  /// x_dot = f(x, w_cmd): the base law driven by the rotors' actual speeds, and the motor lag.
+  template <class DX, class DU>
+  State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& w_cmd) const noexcept {
+    const Params<Scalar>& p = params();
+    const Input w = x.template tail<4>();
+    State xd;
+    xd.template head<kBaseStates>() = base_.derivative(x.template head<kBaseStates>(), w);
+    for (int i = 0; i < 4; ++i)
+      xd[kRotorSpeeds + i] = (clamp_to(Scalar(w_cmd[i]), p.omega_min, p.omega_max) - w[i]) / p.tau_m;
+    return xd;
+  }
+
+  /// The augmented state: the base state with the rotors turning at `w`.
+  static State with_rotor_speeds(const BaseState& x_base, const Input& w) {
+    State x;
+    x << x_base, w;
+    return x;
+  }
+  /// The base part of an augmented state.
+  static BaseState base_state(const State& x) { return x.template head<kBaseStates>(); }
+  /// The rotors' actual speeds in an augmented state [rad/s].
+  static Input rotor_speeds_of(const State& x) { return x.template tail<4>(); }
+
+  /// Hover: the command that holds it equals the rotor speeds it needs.
+  Input hover_input() const { return base_.hover_input(); }
+  /// The base's hover state (same arguments) with the rotors at hover speed.
+  template <class... A>
+  State hover_state(const A&... a) const {
+    return with_rotor_speeds(base_.hover_state(a...), hover_input());
+  }
+
+  /// Throws std::invalid_argument when a rotor speed of x is not finite or outside
+  /// [omega_min, omega_max] (a motor cannot be there), naming the rotor.
+  void validate_state(const State& x) const {
+    const double lo = value_of(params().omega_min), hi = value_of(params().omega_max);
+    for (int i = 0; i < 4; ++i) {
+      const double w = value_of(x[kRotorSpeeds + i]);
+      if (!(w >= lo && w <= hi)) {
+        std::ostringstream os;
+        os << "rotor " << (i + 1) << " speed w" << (i + 1) << " = " << w << " rad/s is outside [omega_min, omega_max] = ["
+           << lo << ", " << hi << "]";
+        throw std::invalid_argument(os.str());
+      }
+    }
+  }
+
+ private:
+  Base base_;
+};
+
+}  // namespace quadcopter

@@ -27,4 +27,5 @@
 #include "control/inversion.hpp"
 #include "control/pd.hpp"
 #include "control/trajectory.hpp"
+#include "control/se3.hpp"
 #include "analysis/linear.hpp"

@@ -18,6 +18,12 @@ from ._core import (
     LinearModel,
     PdController,
     PdGains,
+    FlatReference,
+    HoverReference,
+    LemniscateReference,
+    FlipReference,
+    Se3Controller,
+    Se3Gains,
     WindField,
     WindyNewtonEuler,
     allocate,
@@ -32,6 +38,7 @@ from ._core import (
     EulerLagrange,
     LqrController,
     NewtonEuler,
+    NewtonEulerWithMotors,
     TangPhelps,
     Params,
     ROTOR_SPIN,
@@ -74,6 +81,7 @@ from ._sim import (
     Trajectory,
     simulate,
 )
+
 from ._batch import PARAM_FIELDS, PD_FIELDS, STATUS_NAMES, RolloutError, RolloutResult, rollout
 from . import claims, scenarios, sweep  # sweep imports Dask and pandas only when run
 
@@ -91,6 +99,12 @@ __all__ = [
     "LinearModel",
     "PdController",
     "PdGains",
+    "FlatReference",
+    "HoverReference",
+    "LemniscateReference",
+    "FlipReference",
+    "Se3Controller",
+    "Se3Gains",
     "WindField",
     "WindyNewtonEuler",
     "allocate",
@@ -111,6 +125,7 @@ __all__ = [
     "HAS_CVODE",
     "METHODS",
     "NewtonEuler",
+    "NewtonEulerWithMotors",
     "TangPhelps",
     "Params",
     "PARAM_FIELDS",
@@ -154,3 +169,19 @@ __all__ = [
     "to_euler_lagrange_state",
     "to_newton_euler_state",
 ]
+
+
+def _motors_keyword(cls, with_motors):
+    """``cls(params, motors=True)`` builds ``with_motors(params)``, the model with first-order motors
+    (a different class: its state has the four rotor speeds appended)."""
+    base_new = cls.__new__
+
+    def __new__(klass, *args, motors=False, **kwargs):
+        if motors:
+            return with_motors(*args, **kwargs)
+        return base_new(klass)
+
+    cls.__new__ = staticmethod(__new__)
+
+
+_motors_keyword(NewtonEuler, NewtonEulerWithMotors)

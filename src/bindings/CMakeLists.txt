@@ -18,6 +18,7 @@ pybind11_add_module(_core
   bind_simulate_0.cpp
   bind_simulate_1.cpp
   bind_models.cpp
+  bind_se3.cpp
   bind_batch.cpp
   bind_integrate.cpp
   bind_params.cpp

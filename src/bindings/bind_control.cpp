@@ -47,6 +47,7 @@ bool controller_jacobian(const Controller& c, double t, const quadcopter::StateV
     return quadcopter::input_jacobian(*p, t, x, du_dx);
   if (auto* p = dynamic_cast<const quadcopter::IntegratedPdController*>(&c))
     return quadcopter::input_jacobian(*p, t, x, du_dx);
+  if (auto* p = dynamic_cast<const quadcopter::Se3Controller*>(&c)) return quadcopter::input_jacobian(*p, t, x, du_dx);
   bool found = false, ok = false;
   for_each_model([&](auto bound) {
     using B = decltype(bound);

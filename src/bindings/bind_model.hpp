@@ -31,7 +31,7 @@ void def_model_api(py::class_<Model>& c) {
       .def(
           "derivative",
           [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
-            return MState(self.derivative(to_state<Model>(x), to_rotor_speeds(omega, self.params())));
+            return MState(self.derivative(to_state<Model>(x), to_model_input(omega, self)));
           },
           py::arg("x"), py::arg("omega"), R"doc(
 State derivative ``x_dot = f(x, omega)``.
@@ -56,7 +56,7 @@ ValueError
           "linearize",
           [](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs) {
             const MState xs = to_state<Model>(x);
-            const Input w = to_rotor_speeds(omega, self.params());
+            const Input w = to_model_input(omega, self);
             const auto lin = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w)
                                             : quadcopter::linearize(self, xs, w);
             return py::make_tuple(lin.A, lin.B);
@@ -95,7 +95,7 @@ void def_model_functions(py::module_& m) {
   m.def(
       "rk4_step",
       [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::rk4_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+        return MState(quadcopter::rk4_step(model, to_state<Model>(x), to_model_input(omega, model),
                                            to_positive(h, "h")));
       },
       py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), R"doc(
@@ -108,7 +108,7 @@ numpy.ndarray, shape (12,)
   m.def(
       "euler_step",
       [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::euler_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+        return MState(quadcopter::euler_step(model, to_state<Model>(x), to_model_input(omega, model),
                                              to_positive(h, "h")));
       },
       py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"),

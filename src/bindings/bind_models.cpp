@@ -1,6 +1,8 @@
 #include "bind_model.hpp"
 #include "bound_models.hpp"
 
+#include <quadcopter/models/motors.hpp>
+
 namespace qcb {
 
 void bind_models(py::module_& m) {
@@ -23,6 +25,13 @@ params : Params, optional
     Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
 )doc");
   def_model_api(ne);
+  // NewtonEuler(params, motors=True) returns a NewtonEulerWithMotors: quadcopter/__init__.py gives the
+  // class a __new__ that builds it, so this overload only ever sees motors=False.
+  ne.def(py::init([](const Params& p, bool motors) {
+           if (motors) throw py::value_error("NewtonEuler(motors=True) is built by NewtonEuler.__new__");
+           return Model(p);
+         }),
+         py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false);
   ne.def(
         "derivative_from_wrench",
         [](const Model& self, const ArrayLike& x, double thrust, const ArrayLike& tau_B, double spin_sum) {
@@ -42,6 +51,29 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
           },
           py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
           "Hover equilibrium state at ``position`` with yaw ``psi``.");
+
+  using Motored = quadcopter::WithMotors<Model>;
+  py::class_<Motored> nem(m, "NewtonEulerWithMotors", R"doc(
+NewtonEuler with first-order motors (models/motors.hpp): the rotor speeds are states and the input is
+the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
+
+State ``x`` (16,): the 12 NewtonEuler states, then the rotor speeds ``w1 .. w4`` [rad/s]. Input
+``omega`` (4,): commanded rotor speeds [rad/s]; any finite command is valid (the motors saturate it).
+``NewtonEuler(params, motors=True)`` builds one. See docs/motors-and-se3.md.
+
+Parameters
+----------
+params : Params, optional
+    Physical parameters, including ``tau_m`` [s], ``omega_min`` and ``omega_max`` [rad/s].
+)doc");
+  def_model_api(nem);
+  nem.def(
+      "hover_state",
+      [](const Motored& self, const ArrayLike& position, double psi) {
+        return Motored::State(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
+      },
+      py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
+      "Hover equilibrium at ``position`` with yaw ``psi``, the rotors at hover speed.");
 
   using EL = quadcopter::EulerLagrange<double>;
   py::class_<EL> el(m, "EulerLagrange", R"doc(

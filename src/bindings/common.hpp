@@ -18,6 +18,7 @@
 // (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
 // code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.
 #include <quadcopter/control/controller.hpp>
+#include <quadcopter/models/concept.hpp>
 #include <quadcopter/models/newton_euler.hpp>
 #include <quadcopter/params.hpp>
 #include <quadcopter/rotation.hpp>
@@ -128,6 +129,18 @@ inline Input to_rotor_speeds(const py::handle& obj, const Params& p, const char*
   return w;
 }
 
+/// A model's input: rotor speeds within [0, omega_max], or, for a model that saturates its input
+/// itself (WithMotors: commanded speeds), any finite values.
+template <class Model>
+Input to_model_input(const py::handle& obj, const Model& model, const char* name = "omega") {
+  if constexpr (quadcopter::saturates_input_v<Model>) {
+    static_cast<void>(model);
+    return to_vector<4>(obj, name);
+  } else {
+    return to_rotor_speeds(obj, model.params(), name);
+  }
+}
+
 inline double to_finite(double v, const char* name) {
   if (!std::isfinite(v)) {
     std::ostringstream os;
@@ -210,6 +223,7 @@ void bind_analysis(py::module_& m);
 void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_control(py::module_& m);
+void bind_se3(py::module_& m);
 /// du/dx of a bound controller (exact for the library's; a Python subclass's jacobian(t, x));
 /// false when it has none. Defined in bind_control.cpp.
 bool controller_jacobian(const quadcopter::Controller& c, double t, const quadcopter::StateVector<double>& x,

@@ -8,6 +8,7 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_models(m);
   qcb::bind_integrate(m);
   qcb::bind_control(m);  // before bind_analysis: LqrController derives from Controller
+  qcb::bind_se3(m);
   qcb::bind_analysis(m);
   qcb::bind_lqr(m);
   qcb::bind_sim(m);

@@ -143,6 +143,10 @@ template <class M>
 inline constexpr bool has_singularity_v =
     std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_singularity<M>>;
 
+/// M saturates its input itself (kSaturatesInput): any finite input is valid (WithMotors).
+template <class M>
+inline constexpr bool saturates_input_v = concept_detail::saturates_input<M>::value;
+
 /// M has a rotor-speed limit, params().omega_max, and does not saturate its input itself
 /// (kSaturatesInput): simulate() then range-checks every input.
 template <class M>

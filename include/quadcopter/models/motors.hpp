@@ -11,6 +11,8 @@
 //
 // One implementation for every base model (NewtonEuler, the quaternion model, the windy model, ...):
 // the base keeps its own law, singularity and state checks; this wrapper only forwards to them.
+#include <array>
+#include <cstddef>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -41,11 +43,33 @@ struct Singularity<Base, State, true> {
   static constexpr const char* kSingularityName = Base::kSingularityName;
 };
 
+// The base's state names followed by w1..w4 (nothing when the base has none).
+template <class Base, class = void>
+struct StateNames {};
+template <class Base>
+struct StateNames<Base, std::void_t<decltype(Base::kStateNames)>> {
+  static constexpr std::array<const char*, Base::kStates + 4> names() noexcept {
+    std::array<const char*, Base::kStates + 4> out{};
+    for (int i = 0; i < Base::kStates; ++i) out[static_cast<std::size_t>(i)] = Base::kStateNames[static_cast<std::size_t>(i)];
+    const char* w[4] = {"w1", "w2", "w3", "w4"};
+    for (int i = 0; i < 4; ++i) out[static_cast<std::size_t>(Base::kStates + i)] = w[i];
+    return out;
+  }
+  static constexpr std::array<const char*, Base::kStates + 4> kStateNames = names();
+};
+
+template <class M, class = void>
+struct has_normalize : std::false_type {};
+template <class M>
+struct has_normalize<M, std::void_t<decltype(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))>>
+    : std::true_type {};
+
 }  // namespace motors_detail
 
 /// `Base` with first-order motors: kStates = Base::kStates + 4, input = commanded rotor speeds.
 template <class Base>
-class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typename Base::Scalar, Base::kStates + 4, 1>> {
+class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typename Base::Scalar, Base::kStates + 4, 1>>,
+                   public motors_detail::StateNames<Base> {
   static_assert(is_model_v<Base> && Base::kInputs == 4, "WithMotors: the base must be a model driven by 4 rotor speeds");
 
  public:
@@ -108,9 +132,19 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
     return with_rotor_speeds(base_.hover_state(a...), hover_input());
   }
 
-  /// Throws std::invalid_argument when a rotor speed of x is not finite or outside
-  /// [omega_min, omega_max] (a motor cannot be there), naming the rotor.
+  /// The base's projection onto its manifold (the quaternion's norm), when it has one.
+  template <class B = Base, std::enable_if_t<motors_detail::has_normalize<B>::value, int> = 0>
+  void normalize_state(State& x) const noexcept {
+    BaseState xb = x.template head<kBaseStates>();
+    base_.normalize_state(xb);
+    x.template head<kBaseStates>() = xb;
+  }
+
+  /// Throws std::invalid_argument when the base refuses its part of x (validate_state, when it has
+  /// one) or a rotor speed is not finite or outside [omega_min, omega_max] (a motor cannot be
+  /// there), naming the rotor.
   void validate_state(const State& x) const {
+    if constexpr (has_validate_state_v<Base>) base_.validate_state(base_state(x));
     const double lo = value_of(params().omega_min), hi = value_of(params().omega_max);
     for (int i = 0; i < 4; ++i) {
       const double w = value_of(x[kRotorSpeeds + i]);

@@ -1,0 +1,72 @@
+"""First-order motors from Python: NewtonEuler(params, motors=True) / NewtonEulerWithMotors."""
+import pickle
+
+import numpy as np
+import pytest
+
+import quadcopter as qc
+
+P = qc.Params(tau_m=0.02, omega_min=100.0, omega_max=900.0)
+
+
+def test_motors_keyword_builds_the_motored_model():
+    m = qc.NewtonEuler(P, motors=True)
+    assert type(m) is qc.NewtonEulerWithMotors
+    assert m.n_states == 16 and m.n_inputs == 4
+    assert type(qc.NewtonEuler(P)) is qc.NewtonEuler and type(qc.NewtonEuler(P, motors=False)) is qc.NewtonEuler
+    assert type(qc.NewtonEuler()) is qc.NewtonEuler
+    assert m.params == P
+    back = pickle.loads(pickle.dumps(m))
+    assert type(back) is qc.NewtonEulerWithMotors and back.params == P
+    assert type(pickle.loads(pickle.dumps(qc.NewtonEuler(P)))) is qc.NewtonEuler
+
+
+def test_derivative_is_the_base_law_on_the_actual_speeds_plus_the_lag():
+    m = qc.NewtonEulerWithMotors(P)
+    base = qc.NewtonEuler(P)
+    x12 = np.array([0.3, -0.2, 1.5, 0.4, -0.7, 0.2, 0.15, -0.25, 0.6, 0.8, -0.5, 1.2])
+    w = np.array([600.0, 610.0, 620.0, 630.0])
+    cmd = np.array([700.0, 500.0, 2000.0, -5.0])  # rotors 3 and 4 saturate: not an error
+    xd = m.derivative(np.concatenate([x12, w]), cmd)
+    np.testing.assert_array_equal(xd[:12], base.derivative(x12, w))
+    np.testing.assert_allclose(xd[12:], (np.clip(cmd, 100.0, 900.0) - w) / 0.02, rtol=1e-15)
+    np.testing.assert_allclose(m.derivative(m.hover_state(), m.hover_input()), 0.0, atol=1e-12)
+    with pytest.raises(ValueError):
+        m.derivative(np.concatenate([x12, w]), [np.nan, 0, 0, 0])
+    with pytest.raises(ValueError):
+        m.derivative(x12, cmd)  # 12 states: the motored model has 16
+
+
+def test_linearization_has_the_motor_poles():
+    m = qc.NewtonEulerWithMotors(P)
+    A, B = m.linearize(m.hover_state(), m.hover_input())
+    assert A.shape == (16, 16) and B.shape == (16, 4)
+    np.testing.assert_allclose(B[12:], np.eye(4) / 0.02, rtol=1e-12)
+    assert np.all(B[:12] == 0.0)
+    ev = np.linalg.eigvals(A)
+    assert np.sum(np.abs(ev + 50.0) < 1e-9) == 4
+
+
+def test_step_response_and_saturation_in_simulate():
+    m = qc.NewtonEulerWithMotors(P)
+    x0 = m.hover_state(position=(0, 0, 1))
+    cmd = np.array([2000.0, 0.0, 700.0, 500.0])
+    for method, tols in (("rk4", {}), ("rk45", {"rtol": 1e-10, "atol": 1e-10})):
+        tr = qc.simulate(m, x0, cmd, t_final=0.1, dt=1e-3, method=method, **tols)
+        assert tr.status == "success" and tr.x.shape[1] == 16
+        w0 = x0[12:]
+        exact = np.clip(cmd, 100, 900) + (w0 - np.clip(cmd, 100, 900)) * np.exp(-tr.t[:, None] / 0.02)
+        np.testing.assert_allclose(tr.x[:, 12:], exact, rtol=1e-6, atol=1e-6)
+        assert tr.x[:, 12:].max() <= 900.0 + 1e-9 and tr.x[:, 12:].min() >= 100.0 - 1e-9
+
+
+def test_bad_parameters_and_initial_states():
+    with pytest.raises(ValueError, match="tau_m"):
+        qc.NewtonEuler(qc.Params(tau_m=0.0), motors=True)
+    with pytest.raises(ValueError, match="omega_min"):
+        qc.NewtonEulerWithMotors(qc.Params(omega_min=1000.0, omega_max=900.0))
+    m = qc.NewtonEulerWithMotors(P)
+    x0 = m.hover_state()
+    x0[13] = 950.0
+    with pytest.raises(ValueError, match="rotor 2"):
+        qc.simulate(m, x0, m.hover_input(), t_final=0.01, dt=1e-3)

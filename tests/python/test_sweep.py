@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 import quadcopter as qc
 from quadcopter import sweep
+from quadcopter.sweep.spec import _TOP_KEYS
 
 try:
     import pandas as pd
@@ -115,7 +116,7 @@ _VALUES = st.recursive(
     st.none() | st.booleans() | st.integers(-3, 10**6) | st.floats(allow_nan=True) | st.text(max_size=6),
     lambda inner: st.lists(inner, max_size=13) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
     max_leaves=12)
-_NAMES = st.sampled_from(sweep._TOP_KEYS + ("bogus",))
+_NAMES = st.sampled_from(_TOP_KEYS + ("bogus",))
 _INNER = st.sampled_from(sweep.PARAM_FIELDS + qc.STATE_NAMES + sweep.DISTRIBUTIONS + ("type", "pd", "lqr", "Q", "x"))
 
 

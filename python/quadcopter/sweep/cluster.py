@@ -1,0 +1,221 @@
+"""Running a sweep on Dask: the embedded ``LocalCluster`` or a running scheduler, a bounded window of
+chunk tasks, each chunk written as it arrives, then the table, summary and figure. The only module that
+knows Dask (named ``cluster``, not ``dask``, so that it cannot shadow the real package)."""
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+import re
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
+
+import numpy as np
+
+from .._batch import _progress_callback
+from .flight import run_chunk
+from .output import FORMATS, _chunk_path, _default_format, _join, _missing, _prepare, _read_table, _write_table, read_table
+from .spec import _ALWAYS, METRICS, load_spec
+from .summary import _plot, _summary_text, summarize
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """What :func:`run` returns.
+
+    Attributes
+    ----------
+    table_path : pathlib.Path
+        The per-flight table (``DIR/flights.parquet`` or ``.csv``), in flight order.
+    summary : dict
+        :func:`summarize` of the table (also in ``DIR/summary.json``).
+    plot_path : pathlib.Path or None
+        ``DIR/summary.png`` (None with ``plot=False``).
+    flights : int
+        Flights in the sweep.
+    flown : int
+        Flights flown by this call (the rest were on disk already).
+    chunks_run, chunks_reused : int
+        Chunks flown by this call, and found on disk.
+    seconds : float
+        Wall time of the flying (connecting to or starting the cluster included).
+    """
+
+    table_path: Path
+    summary: Dict[str, Any]
+    plot_path: Optional[Path]
+    flights: int
+    flown: int
+    chunks_run: int
+    chunks_reused: int
+    seconds: float
+
+    def table(self):
+        """The table as a pandas DataFrame (:func:`read_table`)."""
+        return read_table(self.table_path)
+
+
+def _connect(scheduler: Optional[str], timeout: float):
+    """A Client on the scheduler at ``scheduler``; RuntimeError when none answers within ``timeout`` s."""
+    from distributed import Client
+
+    if not isinstance(scheduler, str) or not re.match(r"^[a-z]+://[^:/]+:\d+$", scheduler):
+        raise ValueError(f"scheduler address must look like tcp://HOST:PORT, got {scheduler!r}")
+    t0 = time.perf_counter()
+    try:
+        return Client(scheduler, timeout=timeout)
+    except (OSError, TimeoutError) as e:
+        raise RuntimeError(f"no Dask scheduler answered at {scheduler} within {timeout:g} s "
+                           f"({time.perf_counter() - t0:.1f} s: {type(e).__name__}: {e})") from None
+
+
+def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[str] = None,
+        workers: Optional[int] = None, chunk_size: Optional[int] = None, fmt: Optional[str] = None,
+        progress: Union[bool, Callable[[int, int], None]] = True, timeout: float = 30.0,
+        plot: bool = True) -> SweepResult:
+    """Run a sweep on Dask, writing its table, summary and figure to the folder ``out``.
+
+    Parameters
+    ----------
+    spec : SweepSpec, mapping or path of a TOML file
+    out : path
+        Output folder (created). Holding chunks of the same sweep, it resumes: those are not flown
+        again. Holding another sweep (its ``spec.json`` differs): ValueError.
+    client : distributed.Client, optional
+        Run on this client's cluster (left open).
+    scheduler : str, optional
+        Address of a running scheduler, ``tcp://HOST:PORT``; default: ``$QUADCOPTER_SCHEDULER``, and
+        without it an embedded ``LocalCluster`` (``workers`` processes of one thread, loopback only,
+        no dashboard), closed at the end.
+    workers : int, optional
+        Worker processes of the embedded cluster (default: the CPU count).
+    chunk_size : int, optional
+        Flights per task (default: 4 tasks per worker thread, at most 256 flights each). The results
+        do not depend on it.
+    fmt : {"parquet", "csv"}, optional
+        Table format (default Parquet when pyarrow is installed).
+    progress : bool or callable(done, total)
+        A text bar on stderr (True), nothing (False), or a callable receiving the flights done and
+        the flights to fly, after each chunk (from the calling thread).
+    timeout : float
+        Seconds to wait for a scheduler (and for the embedded cluster to start).
+    plot : bool
+        Write ``summary.png``.
+
+    Returns
+    -------
+    SweepResult
+
+    Raises
+    ------
+    ValueError
+        An invalid spec or option, an output folder holding another sweep.
+    RuntimeError
+        No scheduler answered within ``timeout``.
+    """
+    spec = load_spec(spec)
+    if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer))
+                                   or chunk_size < 1):
+        raise ValueError(f"chunk_size must be an integer >= 1, got {chunk_size!r}")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if not (isinstance(timeout, (int, float)) and timeout > 0):
+        raise ValueError(f"timeout must be > 0 s, got {timeout!r}")
+    fmt = _default_format() if fmt is None else fmt
+    if fmt not in FORMATS:
+        raise ValueError(f"format must be one of {FORMATS}, got {fmt!r}")
+    _progress_callback(progress)  # checked now; the bar itself starts with the flying
+    if scheduler is None and client is None:
+        scheduler = os.environ.get("QUADCOPTER_SCHEDULER") or None
+
+    out = Path(out)
+    done = _prepare(out, spec, fmt)
+    t0 = time.perf_counter()
+    todo = []
+    if _missing(done, spec.n_flights, spec.n_flights or 1):
+        todo = _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress)
+    seconds = time.perf_counter() - t0
+    chunks = _prepare(out, spec, fmt)
+    if _missing(chunks, spec.n_flights, spec.n_flights or 1):
+        raise RuntimeError(f"{out}: flights are missing after the run")  # not expected: every task returned
+    table_path = _join(out, chunks, fmt)
+    cols = [c for c in ("failed", "diverged", *METRICS) if c in spec.metrics or c in _ALWAYS]
+    cols = list(dict.fromkeys(cols))
+    table = _read_table(table_path, fmt, cols)
+    summary = summarize(table)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    (out / "summary.txt").write_text(_summary_text(spec.name, summary) + "\n")
+    plot_path = None
+    if plot:
+        plot_path = out / "summary.png"
+        _plot(table, summary, spec.name, plot_path)
+    return SweepResult(table_path=table_path, summary=summary, plot_path=plot_path, flights=spec.n_flights,
+                       flown=sum(b - a for a, b in todo), chunks_run=len(todo), chunks_reused=len(done),
+                       seconds=seconds)
+
+
+def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress) -> List[Tuple[int, int]]:
+    """Fly the flights missing from ``done`` on a cluster, writing each chunk as it arrives; returns the
+    chunks flown. Default chunk size: 4 chunks per worker thread, at most 256 flights."""
+    try:
+        from distributed import LocalCluster, as_completed
+    except ImportError:
+        raise RuntimeError("quadcopter.sweep.run needs dask.distributed: pip install 'dask[distributed]' "
+                           "pandas pyarrow") from None
+    own_cluster = own_client = None
+    running: Dict[str, Any] = {}
+    try:
+        if client is None:
+            if scheduler is not None:
+                client = own_client = _connect(scheduler, timeout)
+            else:
+                from distributed import Client
+
+                own_cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                           processes=True, host="127.0.0.1", dashboard_address=None,
+                                           silence_logs=40)
+                client = own_client = Client(own_cluster, timeout=timeout)
+        threads = max(1, sum(client.nthreads().values()))
+        missing = sum(b - a for a, b in _missing(done, spec.n_flights, spec.n_flights or 1))
+        if chunk_size is None:
+            chunk_size = max(1, min(256, math.ceil(missing / (4 * threads))))
+        todo = _missing(done, spec.n_flights, int(chunk_size))
+        total, flown = missing, 0
+        bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
+        if bar is not None:
+            bar(0, total)
+        digest = spec.digest()
+        # A bounded window of tasks in flight (4 per worker thread): the client holds few results at once.
+        window = 4 * threads
+        pending = iter(todo)
+        ranges: Dict[str, Tuple[int, int]] = {}
+
+        def submit(a, b):
+            f = client.submit(run_chunk, spec, a, b, key=f"quadcopter-sweep-{digest}-{a}-{b}", pure=False)
+            ranges[f.key], running[f.key] = (a, b), f
+            return f
+
+        queue = as_completed([submit(a, b) for a, b in itertools.islice(pending, window)])
+        for fut in queue:
+            a, b = ranges.pop(fut.key)
+            df = fut.result()  # a worker's exception is raised here (its own type and message)
+            del running[fut.key]
+            fut.release()
+            _write_table(df, _chunk_path(out, a, b, fmt), fmt)
+            flown += b - a
+            if bar is not None:
+                bar(flown, total)
+            nxt = next(pending, None)
+            if nxt is not None:
+                queue.add(submit(*nxt))
+    finally:
+        if running and own_client is None:  # a caller's client: leave nothing of ours running on it
+            client.cancel(list(running.values()))
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    return todo

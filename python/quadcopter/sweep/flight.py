@@ -1,0 +1,306 @@
+"""Flying a chunk of flights: flight i's draws from ``SeedSequence(seed, spawn_key=(i,))`` alone, its
+parameters, initial state and controller, one ``qc.rollout`` (or one ``qc.simulate`` per flight), and the
+per-flight metrics. :func:`run_chunk` is what a Dask worker runs: it is sent by reference, so it must stay
+importable as ``quadcopter.sweep.flight.run_chunk``."""
+from __future__ import annotations
+
+import dataclasses
+import functools
+from typing import Dict, Mapping, Optional, Sequence
+
+import numpy as np
+
+from .. import _core, scenarios
+from .._batch import PARAM_FIELDS, rollout
+from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
+from .spec import _WIND_DEFAULTS, _WIND_FIELDS, SweepSpec, _lqr_of, _nominal, load_spec
+
+
+def _check_range(spec: SweepSpec, start: int, stop: int) -> None:
+    if not (isinstance(start, (int, np.integer)) and isinstance(stop, (int, np.integer))
+            and 0 <= start <= stop <= spec.n_flights):
+        raise ValueError(f"flights [{start}, {stop}) are not within [0, {spec.n_flights})")
+
+
+def draw(spec: SweepSpec, start: int = 0, stop: Optional[int] = None) -> Dict[str, np.ndarray]:
+    """The sampled quantities of flights ``start..stop-1``: column name -> values.
+
+    Columns: ``flight``; ``grid`` (the grid point) when there is a grid; each swept ``Params`` field
+    by its name, each swept initial-state entry as ``init_NAME``, each swept wind setting as
+    ``wind_NAME``; ``wind_seed`` when the spec has ``[wind]``. Flight i's draws come from
+    ``SeedSequence(spec.seed, spawn_key=(i,))`` in the canonical order, so they do not depend on
+    ``start``/``stop``.
+    """
+    stop = spec.n_flights if stop is None else stop
+    _check_range(spec, start, stop)
+    n = stop - start
+    swept = spec._swept()
+    flights = np.arange(start, stop, dtype=np.int64)
+    out: Dict[str, np.ndarray] = {"flight": flights}
+    shape = spec.grid_shape
+    if shape:
+        out["grid"] = flights // spec.samples
+        index = np.unravel_index(out["grid"], shape)
+    gi = 0
+    random_cols = []
+    for col, kind, args in swept:
+        if kind == "grid":
+            out[col] = np.asarray(args, dtype=np.float64)[index[gi]]
+            gi += 1
+        else:
+            random_cols.append((col, kind, args))
+            out[col] = np.empty(n)
+    if spec.wind:
+        out["wind_seed"] = np.empty(n, dtype=np.int64)
+    if random_cols or spec.wind:
+        for j, i in enumerate(range(start, stop)):
+            rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(spec.seed, spawn_key=(i,))))
+            for col, kind, (a, b) in random_cols:
+                out[col][j] = rng.uniform(a, b) if kind == "uniform" else rng.normal(a, b)
+            if spec.wind:
+                out["wind_seed"][j] = rng.integers(0, 2**63 - 1)
+    return out
+
+
+def _value(spec_dims, name, drawn, col, n, default) -> np.ndarray:
+    """The (n,) values of ``name`` for the drawn flights: drawn, fixed by the spec, or ``default``."""
+    kind_args = spec_dims.get(name)
+    if kind_args is None:
+        return np.full(n, default, dtype=np.float64)
+    kind, args = kind_args
+    if kind == "fixed":
+        return np.full(n, args[0], dtype=np.float64)
+    return drawn[col]
+
+
+def _flights_setup(spec: SweepSpec, drawn: Mapping[str, np.ndarray]):
+    """(parameter table (n, 13), list of n Params) of the drawn flights; ValueError naming the first
+    flight whose parameters are not physical (a normal draw can leave the physical range)."""
+    n = drawn["flight"].size
+    base = _core.Params()
+    table = np.column_stack([_value(spec.params, f, drawn, f, n, getattr(base, f)) for f in PARAM_FIELDS]) \
+        if n else np.empty((0, len(PARAM_FIELDS)))
+    plist = []
+    for j in range(n):
+        try:
+            plist.append(_core.Params(**dict(zip(PARAM_FIELDS, table[j].tolist()))))
+        except (ValueError, TypeError) as e:
+            raise ValueError(f"flight {int(drawn['flight'][j])}: the drawn parameters are not physical ({e}); "
+                             f"narrow the distribution or use uniform bounds") from None
+    return table, plist
+
+
+def _initial_states(spec: SweepSpec, drawn, base_x0: np.ndarray) -> np.ndarray:
+    """Initial states (n, 12): ``base_x0`` with the spec's [initial] entries in place."""
+    n = drawn["flight"].size
+    x0 = np.tile(np.asarray(base_x0, dtype=np.float64), (n, 1))
+    for k, s in enumerate(_core.STATE_NAMES):
+        if s in spec.initial:
+            x0[:, k] = _value(spec.initial, s, drawn, f"init_{s}", n, 0.0)
+    return x0
+
+
+def _controllers(spec: SweepSpec, plist: Sequence[_core.Params]) -> list:
+    """Each flight's controller object, the law the flight runs (rollout and simulate alike): the PD
+    on the flight's own parameters; the LQR's gain and reference with the flight's hover speed as
+    feedforward and its omega_max as clip (as ``qc.rollout`` does); open loop: the nominal hover."""
+    c = spec.controller
+    kind = c["type"]
+    if kind == "pd":
+        gains = _core.PdGains(**{k: v for k, v in c.items() if k in _core.PdGains.FIELDS})
+        eta_d = [c.get(k, 0.0) for k in ("phi_d", "theta_d", "psi_d")]
+        return [_core.PdController(p, gains, c.get("z_d", 0.0), eta_d) for p in plist]
+    if kind == "lqr":
+        lqr = _lqr_of(spec)
+        return [_core.LqrController(lqr.K, lqr.x_ref, [_core.hover_speed(p)] * 4, lqr.squared_inputs, p.omega_max)
+                for p in plist]
+    w = _core.NewtonEuler(_nominal(spec)).hover_input()
+    return [w] * len(plist)
+
+
+def _reference(spec: SweepSpec, x0: np.ndarray):
+    """("z", z_d) or ("position", (n, 3)) of the error, per the class docstring of SweepSpec."""
+    n = x0.shape[0]
+    if spec.target is not None:
+        return "position", np.tile(np.asarray(spec.target), (n, 1))
+    if spec.scenario is not None:
+        return "position", np.tile(_scenario_nominal_end(spec.scenario, spec.duration, spec.dt, spec.method), (n, 1))
+    kind = spec.controller["type"]
+    if kind == "pd":
+        return "z", float(spec.controller.get("z_d", 0.0))
+    if kind == "lqr":
+        return "position", np.tile(np.asarray(spec.controller["position"], dtype=float), (n, 1))
+    return "position", x0[:, :3].copy()
+
+
+@functools.lru_cache(maxsize=8)
+def _scenario_nominal_end(name: str, duration: float, dt: float, method: str) -> np.ndarray:
+    """Final position of scenario ``name`` on its own parameters (the reference of a scenario sweep)."""
+    sc = scenarios.get(name)
+    return np.asarray(_fly_scenario(sc, sc.x0, duration, dt, method, 1, None, None).x[-1, :3])
+
+
+def _fly_scenario(sc, x0, duration, dt, method, record_every, rtol, atol):
+    """A scenario's flight from ``x0``: fixed-step methods with its own control mode, variable-step
+    ones sampling its controller every ``dt``, output every ``record_every * dt``."""
+    sc = dataclasses.replace(sc, x0=np.asarray(x0, dtype=float))
+    if method in FIXED_STEP_METHODS:
+        return sc.run(method=method, dt=dt, t_final=duration, record_every=record_every)
+    return sc.run(method=method, dt=dt * record_every, t_final=duration, record_every=1, control_dt=dt,
+                  rtol=rtol, atol=atol)
+
+
+def _metrics(spec: SweepSpec, x: np.ndarray, u: Optional[np.ndarray], valid: np.ndarray, diverged: np.ndarray,
+             reference, omega_max: np.ndarray) -> Dict[str, np.ndarray]:
+    """The METRICS of n flights from their samples ``x`` (K, n, 12) at times k * sample_dt, rotor speeds
+    ``u`` (K, n, 4) (None: saturation not asked), ``valid`` (K, n) (samples before a failure)."""
+    K = x.shape[0]
+    kind, ref = reference
+    with np.errstate(invalid="ignore"):
+        if kind == "z":
+            err = np.abs(x[..., 2] - ref)
+        else:
+            err = np.linalg.norm(x[..., :3] - ref[None], axis=-1)
+    err = np.where(valid, err, np.nan)
+
+    def masked_max(v):
+        m = np.max(np.where(valid, v, -np.inf), axis=0)
+        return np.where(np.isneginf(m), np.nan, m)
+
+    out: Dict[str, np.ndarray] = {}
+    out["final_error"] = np.where(diverged, np.nan, err[-1])
+    out["max_error"] = masked_max(err)
+    attitude = np.maximum(np.abs(x[..., 6]), np.abs(x[..., 7]))
+    out["max_attitude"] = masked_max(attitude)
+    if u is not None:
+        # each sample stands for the interval up to the next one: at most the duration
+        at_limit = ((u <= 0.0) | (u >= omega_max[None, :, None])).any(axis=-1) & valid
+        out["saturation_time"] = at_limit[:-1].sum(axis=0) * spec.sample_dt
+    else:
+        out["saturation_time"] = np.full(x.shape[1], np.nan)
+    outside = np.where(valid, err > spec.settle_tolerance, True)
+    last_out = np.where(outside.any(axis=0), K - 1 - np.argmax(outside[::-1], axis=0), -1)
+    settle = (last_out + 1) * spec.sample_dt
+    out["settle_time"] = np.where(diverged | (last_out == K - 1), np.nan, settle)
+    out["min_z"] = -masked_max(-x[..., 2])
+    floor = spec.failure.get("floor")
+    out["crashed"] = np.zeros(x.shape[1], dtype=bool) if floor is None else np.nan_to_num(out["min_z"], nan=np.inf) < floor
+    out["diverged"] = diverged.copy()
+    failed = out["diverged"] | out["crashed"]
+    if "max_final_error" in spec.failure:
+        failed |= ~(np.nan_to_num(out["final_error"], nan=np.inf) <= spec.failure["max_final_error"])
+    if "max_attitude" in spec.failure:
+        failed |= ~(np.nan_to_num(out["max_attitude"], nan=np.inf) <= spec.failure["max_attitude"])
+    out["failed"] = failed
+    return {m: out[m] for m in spec.metrics}
+
+
+def _commands(controllers: Sequence, x: np.ndarray, valid: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Rotor speeds (K, n, 4) each flight's controller commands at its samples: the C++ law itself
+    (``compute``); open loop: the constant. ``valid[:, j]`` is a prefix (the samples before a failure)."""
+    K, n = valid.shape
+    u = np.full((K, n, 4), np.nan)
+    times = t.tolist()
+    for j, c in enumerate(controllers):
+        m = int(valid[:, j].sum())
+        if isinstance(c, np.ndarray):
+            u[:m, j] = c
+        elif m:
+            u[:m, j] = list(map(c.compute, times[:m], np.ascontiguousarray(x[:m, j])))
+    return u
+
+
+def _fly_rollout(spec: SweepSpec, table, plist, x0, controllers):
+    ctrl = spec.controller
+    kind = ctrl["type"]
+    if kind == "pd":
+        omega, law = None, {k: v for k, v in ctrl.items() if k != "type"}
+    elif kind == "lqr":
+        omega, law = None, _lqr_of(spec)
+    else:
+        omega, law = controllers[0] if controllers else np.zeros(4), None
+    res = rollout(x0, omega, spec.dt, spec.steps, params=table, method=spec.method, record_every=spec.record_every,
+                  threads=1, controller=law, check=False)
+    k_steps = np.arange(res.recorded.shape[0]) * spec.record_every
+    diverged = res.status != 0
+    valid = ~diverged[None, :] | (k_steps[:, None] < res.fail_step[None, :])
+    return res.recorded, valid, diverged
+
+
+def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
+    """Each flight by ``qc.simulate`` (variable-step methods, wind, scenarios): samples (K, n, 12),
+    rotor speeds (K, n, 4), valid (K, n), diverged (n,)."""
+    K = spec.steps // spec.record_every + 1
+    n = len(plist)
+    x = np.full((K, n, 12), np.nan)
+    u = np.full((K, n, 4), np.nan)
+    diverged = np.zeros(n, dtype=bool)
+    for j, p in enumerate(plist):
+        try:
+            if spec.scenario is not None:
+                sc = scenarios.get(spec.scenario, p)
+                traj = _fly_scenario(sc, x0[j], spec.duration, spec.dt, spec.method, spec.record_every,
+                                     spec.rtol, spec.atol)
+            else:
+                if spec.wind:
+                    wind = _core.WindField.random(int(drawn["wind_seed"][j]),
+                                                  *(float(_value(spec.wind, w, drawn, f"wind_{w}", n,
+                                                                 _WIND_DEFAULTS[w])[j]) for w in _WIND_FIELDS))
+                    model = _core.WindyNewtonEuler(p, wind)
+                else:
+                    model = _core.NewtonEuler(p)
+                if spec.method in FIXED_STEP_METHODS:
+                    traj = simulate(model, x0[j], controllers[j], t_final=spec.duration, dt=spec.dt,
+                                    method=spec.method, record_every=spec.record_every)
+                else:
+                    traj = simulate(model, x0[j], controllers[j], t_final=spec.duration, dt=spec.sample_dt,
+                                    method=spec.method, control_dt=spec.dt, rtol=spec.rtol, atol=spec.atol)
+        except SimulationError as e:
+            traj = e.trajectory
+            diverged[j] = True
+        m = min(traj.x.shape[0], K)
+        x[:m, j], u[:m, j] = traj.x[:m], traj.u[:m]
+    valid = np.isfinite(x).all(axis=-1)
+    return x, u, valid, diverged
+
+
+def run_chunk(spec: SweepSpec, start: int, stop: int):
+    """Fly flights ``start..stop-1`` and return their table (a pandas DataFrame, one row per flight:
+    the :func:`draw` columns then the spec's metrics). What a Dask worker runs; deterministic.
+
+    Raises
+    ------
+    ValueError
+        Flights outside the sweep, or drawn parameters that are not physical.
+    """
+    import pandas as pd
+
+    drawn = draw(spec, start, stop)
+    n = stop - start
+    table, plist = _flights_setup(spec, drawn)
+    if spec.scenario is not None:
+        base_x0 = scenarios.get(spec.scenario).x0
+    elif spec.controller["type"] == "lqr":
+        base_x0 = np.asarray(_lqr_of(spec).x_ref)
+    else:
+        base_x0 = np.zeros(12)
+    x0 = _initial_states(spec, drawn, base_x0)
+    controllers = [] if spec.scenario is not None else _controllers(spec, plist)
+    t = np.arange(spec.steps // spec.record_every + 1) * spec.sample_dt
+    if n == 0:
+        x, u, valid, diverged = np.empty((t.size, 0, 12)), None, np.empty((t.size, 0), bool), np.empty(0, bool)
+    elif spec.uses_rollout:
+        x, valid, diverged = _fly_rollout(spec, table, plist, x0, controllers)
+        u = _commands(controllers, x, valid, t) if "saturation_time" in spec.metrics else None
+    else:
+        x, u, valid, diverged = _fly_simulate(spec, plist, x0, controllers, drawn)
+    omega_max = table[:, PARAM_FIELDS.index("omega_max")] if n else np.empty(0)
+    metrics = _metrics(spec, x, u, valid, diverged, _reference(spec, x0), omega_max)
+    return pd.DataFrame({**drawn, **metrics})
+
+
+def run_local(spec, start: int = 0, stop: Optional[int] = None):
+    """The sweep's table computed here, in one piece (no Dask, nothing written): the reference a
+    distributed run equals bit for bit. ``spec``: a SweepSpec, a mapping or a TOML path."""
+    spec = load_spec(spec)
+    return run_chunk(spec, start, spec.n_flights if stop is None else stop)

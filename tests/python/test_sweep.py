@@ -42,8 +42,9 @@ BASE = {
 }
 
 
-def spec_of(**changes):
-    d = json.loads(json.dumps(BASE))
+def spec_of(base=BASE, **changes):
+    """A spec from ``base`` (a mapping or a SweepSpec, copied) with entries replaced (None: removed)."""
+    d = json.loads(json.dumps(base.to_dict() if isinstance(base, sweep.SweepSpec) else base))
     for k, v in changes.items():
         if v is None:
             d.pop(k, None)
@@ -164,7 +165,7 @@ def test_draws_depend_on_the_flight_alone():
     assert np.array_equal(whole["omega_max"], np.repeat([700.0, 1e9], 6))
     assert np.all((whole["m"] >= 0.42) & (whole["m"] < 0.55)) and np.unique(whole["m"]).size == 12
     # another seed, other draws
-    other = sweep.draw(sweep.SweepSpec.from_dict({**spec.to_dict(), "seed": 8}))
+    other = sweep.draw(spec_of(spec, seed=8))
     assert not np.array_equal(other["m"], whole["m"])
     with pytest.raises(ValueError, match="not within"):
         sweep.draw(spec, 3, 13)
@@ -252,8 +253,7 @@ def test_variable_step_and_wind_flights_use_simulate():
     # the same flights (the rk45 run holds the PD every 1 ms like the RK4 steps): close, not identical
     assert np.allclose(a["final_error"], b["final_error"], atol=2e-4)
     assert np.array_equal(a["saturation_time"], b["saturation_time"])
-    windy = sweep.SweepSpec.from_dict({**spec_of(samples=3).to_dict(),
-                                       "wind": {"mean_force": 0.3, "gust_force": {"uniform": [0.0, 0.1]}}})
+    windy = spec_of(samples=3, wind={"mean_force": 0.3, "gust_force": {"uniform": [0.0, 0.1]}})
     t = sweep.run_local(windy)
     assert t["wind_seed"].nunique() == t.shape[0] and "wind_gust_force" in t
     assert not np.array_equal(t["final_error"], sweep.run_local(spec_of(samples=3))["final_error"])
@@ -270,7 +270,7 @@ def test_scenario_sweep():
     assert list(t.columns) == ["flight", "m", "final_error", "diverged", "failed"]
     assert np.isfinite(t["final_error"]).all() and not t["diverged"].any()
     # the nominal mass flies the nominal flight: error 0 from its own end
-    nominal = sweep.SweepSpec.from_dict({**spec.to_dict(), "params": {"m": qc.Params().m}})
+    nominal = spec_of(spec, params={"m": qc.Params().m})
     assert sweep.run_local(nominal)["final_error"].to_numpy()[0] == 0.0
 
 

@@ -12,6 +12,8 @@ set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 pybind11_add_module(_core
   bind_sim.cpp
   bind_control.cpp
+  bind_controller.cpp
+  bind_trajectory.cpp
   bind_analysis.cpp
   bind_lqr.cpp
   bind_scenarios.cpp

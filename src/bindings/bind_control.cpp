@@ -1,68 +1,15 @@
-// Controllers (Luukkonen 2011 sections 4-5, LQR), trajectory generation, allocation, the wind
-// field and the extra model types the scenarios need (bind_scenarios.cpp binds the scenarios).
-#include <quadcopter/quadcopter.hpp>
+// Controllers (Luukkonen 2011 sections 4-5; the LQR is in bind_lqr.cpp), their commands, allocation
+// and the tilt/thrust inversion. The Controller base is in bind_controller.cpp, the plans the
+// controllers follow in bind_trajectory.cpp; both are registered first.
+#include <quadcopter/control/trajectory.hpp>
 
-#include "bind_model.hpp"
 #include "bind_params.hpp"
-#include "bound_models.hpp"
 
 namespace qcb {
 namespace {
 
 using quadcopter::Controller;
-using quadcopter::JounceAxis;
 using quadcopter::JounceTrajectory;
-
-/// Python subclasses of quadcopter.Controller: compute(t, x) is overridden in Python.
-class PyController : public Controller {
- public:
-  Input compute(double t, const State& x) override {
-    py::gil_scoped_acquire gil;
-    py::function f = py::get_override(static_cast<const Controller*>(this), "compute");
-    if (!f) throw py::type_error("quadcopter.Controller subclasses must define compute(self, t, x)");
-    return to_vector<4>(f(t, to_numpy(State(x))), "compute(t, x) return value");
-  }
-  void reset() override { PYBIND11_OVERRIDE(void, Controller, reset, ); }
-  bool is_stateless() const override { PYBIND11_OVERRIDE(bool, Controller, is_stateless, ); }
-  /// A Python jacobian(t, x) returning du/dx (4, 12), or None (then simulate differences compute).
-  bool python_jacobian(double t, const State& x, InputJacobian& du_dx) const {
-    py::gil_scoped_acquire gil;
-    py::function f = py::get_override(static_cast<const Controller*>(this), "jacobian");
-    if (!f) return false;
-    py::object r = f(t, to_numpy(State(x)));
-    if (r.is_none()) return false;
-    du_dx = to_vector_matrix<4, 12>(r, "jacobian(t, x) return value");
-    return true;
-  }
-};
-
-}  // namespace
-
-/// du/dx of any bound controller: the library's, exactly (quadcopter::input_jacobian: AutoDiff,
-/// compiled here once for every bound controller type); a Python subclass through its jacobian(t, x).
-bool controller_jacobian(const Controller& c, double t, const quadcopter::StateVector<double>& x,
-                         Controller::InputJacobian& du_dx) {
-  if (auto* p = dynamic_cast<const quadcopter::PdController*>(&c)) return quadcopter::input_jacobian(*p, t, x, du_dx);
-  if (auto* p = dynamic_cast<const quadcopter::FeedforwardController*>(&c))
-    return quadcopter::input_jacobian(*p, t, x, du_dx);
-  if (auto* p = dynamic_cast<const quadcopter::IntegratedPdController*>(&c))
-    return quadcopter::input_jacobian(*p, t, x, du_dx);
-  bool found = false, ok = false;
-  for_each_model([&](auto bound) {
-    using B = decltype(bound);
-    if constexpr (B::kLqrClass != nullptr) {
-      if (auto* p = dynamic_cast<const quadcopter::LqrController<typename B::Model>*>(&c)) {
-        found = true;
-        ok = quadcopter::input_jacobian(*p, t, x, du_dx);
-      }
-    }
-  });
-  if (found) return ok;
-  if (auto* p = dynamic_cast<const PyController*>(&c)) return p->python_jacobian(t, x, du_dx);
-  return false;  // CheckpointController: it has memory, and is never run continuously
-}
-
-namespace {
 
 py::tuple saturation_names(unsigned s) {
   py::list l;
@@ -138,16 +85,6 @@ allocation : Allocation
       });
 }
 
-py::dict flat_dict(const quadcopter::FlatOutput& f) {
-  py::dict d;
-  d["pos"] = Vec3(f.pos);
-  d["vel"] = Vec3(f.vel);
-  d["acc"] = Vec3(f.acc);
-  d["jerk"] = Vec3(f.jerk);
-  d["snap"] = Vec3(f.snap);
-  d["psi"] = f.psi;
-  return d;
-}
 /// ValueError for the C++ constructors' std::invalid_argument is automatic (pybind11 maps it).
 template <class C>
 void def_compute(py::class_<C, Controller>& c) {
@@ -163,44 +100,6 @@ void def_compute(py::class_<C, Controller>& c) {
 
 void bind_control(py::module_& m) {
   bind_results(m);
-  py::class_<Controller, PyController>(m, "Controller", R"doc(
-Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
-
-Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
-``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
-``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
-derive from it too and run entirely in C++ (the GIL is released); they are final (subclassing one
-raises TypeError), since ``simulate`` would run their C++ law and ignore a Python override:
-subclass ``Controller`` and call one of them from ``compute`` instead.
-)doc")
-      .def(py::init<>())
-      .def(
-          "compute", [](Controller& c, double t, const ArrayLike& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
-          py::arg("t"), py::arg("x"), "Rotor speeds [rad/s] at time t [s] in state x (12,).")
-      .def(
-          "__call__", [](Controller& c, double t, const ArrayLike& x) { return Input(c.compute(t, to_vector<12>(x, "x"))); },
-          py::arg("t"), py::arg("x"))
-      .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
-      .def("is_stateless", &Controller::is_stateless,
-           "True when compute depends only on (t, x), so that it may run with control='continuous'.")
-      .def(
-          "jacobian",
-          [](const Controller& c, double t, const ArrayLike& x) -> py::object {
-            // A Python subclass reaching the base (super().jacobian) has none: not its own override again.
-            if (dynamic_cast<const PyController*>(&c) != nullptr) return py::none();
-            Controller::InputJacobian J;
-            if (!controller_jacobian(c, t, to_vector<12>(x, "x"), J)) return py::none();
-            return to_numpy(Eigen::Matrix<double, 4, 12, Eigen::RowMajor>(J));
-          },
-          py::arg("t"), py::arg("x"), R"doc(
-du/dx of ``compute`` at (t, x): the derivative of the rotor speeds with respect to the state, shape
-(4, 12), or None when the controller has none.
-
-The C++ controllers differentiate their own law exactly (automatic differentiation; at a saturating
-rotor, the derivative of the active branch). A Python subclass may override it (return the (4, 12)
-array, or None). ``simulate(..., control="continuous")`` with a CVODE method uses it for the exact
-Newton matrix of the closed loop, and differences ``compute`` where it is None.
-)doc");
 
   // PdGains from its field list (control/pd.hpp, for_each_gain): keywords, properties, repr, FIELDS.
   using quadcopter::PdGains;
@@ -297,63 +196,6 @@ eta_d : array_like (3,)
                                             to_finite(t[2].cast<double>(), "z_d"), t[3].cast<Vec3>());
           }));
   def_compute(pd);
-
-  py::class_<JounceAxis>(m, "JounceAxis", R"doc(
-One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
-mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
-
-Parameters
-----------
-a : float
-    Jounce amplitude [m/s^4] (its sign sets the direction).
-b : float
-    Quarter length of the accelerating part [s], > 0.
-c : float
-    Coasting time [s], >= 0.
-t0, p0 : float
-    Start time [s] and position [m].
-)doc")
-      .def(py::init<double, double, double, double, double>(), py::arg("a"), py::arg("b"), py::arg("c"),
-           py::arg("t0") = 0.0, py::arg("p0") = 0.0)
-      .def_static("for_displacement", &JounceAxis::for_displacement, py::arg("distance"), py::arg("b"), py::arg("c"),
-                  py::arg("t0") = 0.0, py::arg("p0") = 0.0, "The plan of shape (b, c) that moves by distance [m].")
-      .def(
-          "at",
-          [](const JounceAxis& a, double t) {
-            const auto d = a.at(t);
-            return py::make_tuple(d.pos, d.vel, d.acc, d.jerk, d.snap);
-          },
-          py::arg("t"), "(position, velocity, acceleration, jerk, snap) at time t.")
-      .def_property_readonly("a", &JounceAxis::a)
-      .def_property_readonly("b", &JounceAxis::b)
-      .def_property_readonly("c", &JounceAxis::c)
-      .def_property_readonly("t0", &JounceAxis::t0)
-      .def_property_readonly("t_end", &JounceAxis::t_end)
-      .def_property_readonly("displacement", &JounceAxis::displacement)
-      .def_property_readonly("cruise_velocity", &JounceAxis::cruise_velocity);
-
-  py::class_<JounceTrajectory>(m, "JounceTrajectory", R"doc(
-A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
-)doc")
-      .def(py::init([](const std::vector<JounceAxis>& axes, const ArrayLike& start, double psi) {
-             if (axes.size() != 3) throw py::value_error("axes must be 3 JounceAxis objects (x, y, z)");
-             return JounceTrajectory({axes[0], axes[1], axes[2]}, to_vector<3>(start, "start"), to_finite(psi, "psi"));
-           }),
-           py::arg("axes"), py::arg("start") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0)
-      .def_static(
-          "line",
-          [](const ArrayLike& from, const ArrayLike& to, double b, double c, double t0, double psi) {
-            return JounceTrajectory::line(to_vector<3>(from, "from"), to_vector<3>(to, "to"), b, c, t0, psi);
-          },
-          py::arg("start"), py::arg("end"), py::arg("b") = 0.5, py::arg("c") = 1.0, py::arg("t0") = 0.0,
-          py::arg("psi") = 0.0, "Straight plan from start to end, every axis of shape (b, c).")
-      .def("at", [](const JounceTrajectory& j, double t) { return flat_dict(j.at(t)); }, py::arg("t"),
-           "Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.")
-      .def_property_readonly("t_end", &JounceTrajectory::t_end)
-      .def_property_readonly("final_position", [](const JounceTrajectory& j) { return Vec3(j.final_position()); })
-      .def_property_readonly("axes", [](const JounceTrajectory& j) {
-        return py::make_tuple(j.axes()[0], j.axes()[1], j.axes()[2]);
-      });
 
   py::class_<quadcopter::FeedforwardController, Controller> ff(m, "FeedforwardController", py::is_final(), R"doc(
 Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
@@ -456,82 +298,6 @@ ValueError
       },
       py::arg("params"), py::arg("d"), py::arg("psi"),
       "eq. (26) with erratum E7: (phi, theta, thrust) producing d (eq. 27, world frame) at yaw psi.");
-
-  py::class_<quadcopter::WindField>(m, "WindField", R"doc(
-A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
-forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
-)doc")
-      .def_static("random", &quadcopter::WindField::random, py::arg("seed"), py::arg("mean_force"),
-                  py::arg("gust_force"), py::arg("wavelength") = 4.0)
-      .def("force", [](const quadcopter::WindField& w, double x, double y) { return Eigen::Vector2d(w.force(x, y)); },
-           py::arg("x"), py::arg("y"), "Force (2,) [N] at (x, y), world frame.")
-      .def(py::pickle(
-          // The field itself (mean, then each mode's amplitude, direction, wavevector, phase): 26 floats.
-          [](const quadcopter::WindField& w) {
-            py::list v;
-            v.append(w.mean[0]), v.append(w.mean[1]);
-            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
-              v.append(w.amplitude[k]);
-              v.append(w.direction[k][0]), v.append(w.direction[k][1]);
-              v.append(w.wavevector[k][0]), v.append(w.wavevector[k][1]);
-              v.append(w.phase[k]);
-            }
-            return py::tuple(v);
-          },
-          [](const py::tuple& t) {
-            constexpr std::size_t kSize = 2 + 6 * quadcopter::WindField::kModes;
-            if (t.size() != kSize) throw py::value_error("WindField: bad pickle state (expected 26 floats)");
-            std::size_t i = 0;
-            auto next = [&] { return to_finite(t[i++].cast<double>(), "WindField state"); };
-            quadcopter::WindField w;
-            w.mean[0] = next(), w.mean[1] = next();
-            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
-              w.amplitude[k] = next();
-              w.direction[k][0] = next(), w.direction[k][1] = next();
-              w.wavevector[k][0] = next(), w.wavevector[k][1] = next();
-              w.phase[k] = next();
-            }
-            return w;
-          }));
-
-  using Windy = quadcopter::WindyNewtonEuler<double>;
-  py::class_<Windy> wm(m, "WindyNewtonEuler", "NewtonEuler with a WindField force on the translational dynamics.");
-  wm.def(py::init<const Params&, const quadcopter::WindField&>(), py::arg("params"), py::arg("wind"))
-      .def_property_readonly("wind", &Windy::wind)
-      .def(py::pickle([](const Windy& w) { return py::make_tuple(Params(w.params()), w.wind()); },
-                      [](const py::tuple& t) {
-                        if (t.size() != 2) throw py::value_error("WindyNewtonEuler: bad pickle state");
-                        return Windy(t[0].cast<Params>(), t[1].cast<quadcopter::WindField>());
-                      }));
-  def_model_api<false>(wm);
-
-  using Linear = quadcopter::LinearModel<double>;
-  py::class_<Linear> lm(m, "LinearModel", R"doc(
-x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
-a linear(ised) model run through the same integrators, controllers and plots.
-)doc");
-  lm.def(py::init([](const ArrayLike& A, const ArrayLike& B, bool squared, const Params& p) {
-           return Linear(to_vector_matrix<12, 12>(A, "A"), to_vector_matrix<12, 4>(B, "B"),
-                         squared ? quadcopter::InputKind::squared_rotor_speeds : quadcopter::InputKind::rotor_speeds, p);
-         }),
-         py::arg("A"), py::arg("B"), py::arg("squared_inputs") = false, py::arg("params") = Params{})
-      .def_property_readonly("A", [](const Linear& l) { return Eigen::MatrixXd(l.A()); })
-      .def_property_readonly("B", [](const Linear& l) { return Eigen::MatrixXd(l.B()); })
-      .def(py::pickle(
-          [](const Linear& l) {
-            return py::make_tuple(Eigen::MatrixXd(l.A()), Eigen::MatrixXd(l.B()),
-                                  l.input_kind() == quadcopter::InputKind::squared_rotor_speeds, Params(l.params()),
-                                  State(l.reference_state()));
-          },
-          [](const py::tuple& t) {
-            if (t.size() != 5) throw py::value_error("LinearModel: bad pickle state");
-            return Linear(to_vector_matrix<12, 12>(py::object(t[0]), "A"),
-                          to_vector_matrix<12, 4>(py::object(t[1]), "B"),
-                          t[2].cast<bool>() ? quadcopter::InputKind::squared_rotor_speeds
-                                            : quadcopter::InputKind::rotor_speeds,
-                          t[3].cast<Params>(), t[4].cast<State>());
-          }));
-  def_model_api<false>(lm);
 }
 
 }  // namespace qcb

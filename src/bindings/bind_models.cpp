@@ -120,6 +120,34 @@ ValueError
           return Eigen::Matrix3d(quadcopter::body_to_euler_rates(e));
         },
         py::arg("eta"), "W_eta^-1 of eq. (4): Euler-angle rates = W_eta^-1 @ body rates.");
+
+  using Linear = quadcopter::LinearModel<double>;
+  py::class_<Linear> lm(m, "LinearModel", R"doc(
+x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
+a linear(ised) model run through the same integrators, controllers and plots.
+)doc");
+  lm.def(py::init([](const ArrayLike& A, const ArrayLike& B, bool squared, const Params& p) {
+           return Linear(to_vector_matrix<12, 12>(A, "A"), to_vector_matrix<12, 4>(B, "B"),
+                         squared ? quadcopter::InputKind::squared_rotor_speeds : quadcopter::InputKind::rotor_speeds, p);
+         }),
+         py::arg("A"), py::arg("B"), py::arg("squared_inputs") = false, py::arg("params") = Params{})
+      .def_property_readonly("A", [](const Linear& l) { return Eigen::MatrixXd(l.A()); })
+      .def_property_readonly("B", [](const Linear& l) { return Eigen::MatrixXd(l.B()); })
+      .def(py::pickle(
+          [](const Linear& l) {
+            return py::make_tuple(Eigen::MatrixXd(l.A()), Eigen::MatrixXd(l.B()),
+                                  l.input_kind() == quadcopter::InputKind::squared_rotor_speeds, Params(l.params()),
+                                  State(l.reference_state()));
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 5) throw py::value_error("LinearModel: bad pickle state");
+            return Linear(to_vector_matrix<12, 12>(py::object(t[0]), "A"),
+                          to_vector_matrix<12, 4>(py::object(t[1]), "B"),
+                          t[2].cast<bool>() ? quadcopter::InputKind::squared_rotor_speeds
+                                            : quadcopter::InputKind::rotor_speeds,
+                          t[3].cast<Params>(), t[4].cast<State>());
+          }));
+  def_model_api<false>(lm);
 }
 
 }  // namespace qcb

@@ -3,7 +3,7 @@
 // type (bind_integrate.cpp: rk4_step / euler_step, bind_lqr.cpp: LqrController* and
 // design_hover_lqr, bind_simulate_<k>.cpp: _simulate) iterates over BoundModels with
 // for_each_model, so adding a model type is one line below (plus its py::class_, which
-// bind_models.cpp or bind_control.cpp defines before any of these run).
+// bind_models.cpp or bind_trajectory.cpp defines before any of these run).
 #include <cstddef>
 #include <utility>
 

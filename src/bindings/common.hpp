@@ -209,9 +209,11 @@ void bind_integrate(py::module_& m);
 void bind_analysis(py::module_& m);
 void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_controller(py::module_& m);
+void bind_trajectory(py::module_& m);
 void bind_control(py::module_& m);
 /// du/dx of a bound controller (exact for the library's; a Python subclass's jacobian(t, x));
-/// false when it has none. Defined in bind_control.cpp.
+/// false when it has none. Defined in bind_controller.cpp.
 bool controller_jacobian(const quadcopter::Controller& c, double t, const quadcopter::StateVector<double>& x,
                          Eigen::Matrix<double, 4, 12>& du_dx);
 void bind_scenarios(py::module_& m);

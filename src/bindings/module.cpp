@@ -7,7 +7,9 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_params(m);
   qcb::bind_models(m);
   qcb::bind_integrate(m);
-  qcb::bind_control(m);  // before bind_analysis: LqrController derives from Controller
+  qcb::bind_controller(m);  // before every controller class: they derive from Controller
+  qcb::bind_trajectory(m);  // before bind_control: the plan-following controllers take a JounceTrajectory
+  qcb::bind_control(m);
   qcb::bind_analysis(m);
   qcb::bind_lqr(m);
   qcb::bind_sim(m);

@@ -17,20 +17,7 @@ using quadcopter::FlatOutput;
 using quadcopter::FlatReference;
 using Mat3 = Eigen::Matrix3d;
 
-py::dict flat_output_dict(const FlatOutput& f) {
-  py::dict d;
-  d["pos"] = Vec3(f.pos);
-  d["vel"] = Vec3(f.vel);
-  d["acc"] = Vec3(f.acc);
-  d["jerk"] = Vec3(f.jerk);
-  d["snap"] = Vec3(f.snap);
-  d["psi"] = f.psi;
-  d["psi_dot"] = f.psi_dot;
-  d["psi_ddot"] = f.psi_ddot;
-  return d;
-}
-
-/// A mapping with the keys of flat_output_dict (missing keys: zero) -> FlatOutput, every entry finite.
+/// A mapping with the keys of flat_dict (missing keys: zero) -> FlatOutput, every entry finite.
 FlatOutput to_flat_output(const py::handle& obj) {
   if (!py::isinstance<py::dict>(obj))
     throw py::value_error("FlatReference.at(t) must return a dict with keys pos, vel, acc, jerk, snap (3,), "
@@ -139,7 +126,7 @@ the attitude directly (a flip). The library's references: ``HoverReference``,
 ``LemniscateReference``, ``FlipReference``.
 )doc")
       .def(py::init<>())
-      .def("at", [](const FlatReference& r, double t) { return flat_output_dict(r.at(t)); }, py::arg("t"),
+      .def("at", [](const FlatReference& r, double t) { return flat_dict(r.at(t)); }, py::arg("t"),
            "The flat output at time t [s], as a dict.")
       .def("attitude", [](const FlatReference& r, double t) { return attitude_dict(r, t); }, py::arg("t"),
            "None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).");

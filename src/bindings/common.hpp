@@ -25,6 +25,10 @@
 #include <quadcopter/rotors.hpp>
 #include <quadcopter/state.hpp>
 
+namespace quadcopter {
+struct FlatOutput;
+}  // namespace quadcopter
+
 namespace qcb {
 namespace py = pybind11;
 
@@ -222,10 +226,14 @@ void bind_integrate(py::module_& m);
 void bind_analysis(py::module_& m);
 void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
+void bind_controller(py::module_& m);
+void bind_trajectory(py::module_& m);
 void bind_control(py::module_& m);
 void bind_se3(py::module_& m);
+/// A flat output (position and derivatives, yaw and derivatives) as a dict (bind_trajectory.cpp).
+py::dict flat_dict(const quadcopter::FlatOutput& f);
 /// du/dx of a bound controller (exact for the library's; a Python subclass's jacobian(t, x));
-/// false when it has none. Defined in bind_control.cpp.
+/// false when it has none. Defined in bind_controller.cpp.
 bool controller_jacobian(const quadcopter::Controller& c, double t, const quadcopter::StateVector<double>& x,
                          Eigen::Matrix<double, 4, 12>& du_dx);
 void bind_scenarios(py::module_& m);

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 import quadcopter as qc
 from quadcopter import sweep
+from quadcopter.sweep.spec import _TOP_KEYS
 
 try:
     import pandas as pd
@@ -41,8 +42,9 @@ BASE = {
 }
 
 
-def spec_of(**changes):
-    d = json.loads(json.dumps(BASE))
+def spec_of(base=BASE, **changes):
+    """A spec from ``base`` (a mapping or a SweepSpec, copied) with entries replaced (None: removed)."""
+    d = json.loads(json.dumps(base.to_dict() if isinstance(base, sweep.SweepSpec) else base))
     for k, v in changes.items():
         if v is None:
             d.pop(k, None)
@@ -115,7 +117,7 @@ _VALUES = st.recursive(
     st.none() | st.booleans() | st.integers(-3, 10**6) | st.floats(allow_nan=True) | st.text(max_size=6),
     lambda inner: st.lists(inner, max_size=13) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
     max_leaves=12)
-_NAMES = st.sampled_from(sweep._TOP_KEYS + ("bogus",))
+_NAMES = st.sampled_from(_TOP_KEYS + ("bogus",))
 _INNER = st.sampled_from(sweep.PARAM_FIELDS + qc.STATE_NAMES + sweep.DISTRIBUTIONS + ("type", "pd", "lqr", "Q", "x"))
 
 
@@ -163,7 +165,7 @@ def test_draws_depend_on_the_flight_alone():
     assert np.array_equal(whole["omega_max"], np.repeat([700.0, 1e9], 6))
     assert np.all((whole["m"] >= 0.42) & (whole["m"] < 0.55)) and np.unique(whole["m"]).size == 12
     # another seed, other draws
-    other = sweep.draw(sweep.SweepSpec.from_dict({**spec.to_dict(), "seed": 8}))
+    other = sweep.draw(spec_of(spec, seed=8))
     assert not np.array_equal(other["m"], whole["m"])
     with pytest.raises(ValueError, match="not within"):
         sweep.draw(spec, 3, 13)
@@ -251,8 +253,7 @@ def test_variable_step_and_wind_flights_use_simulate():
     # the same flights (the rk45 run holds the PD every 1 ms like the RK4 steps): close, not identical
     assert np.allclose(a["final_error"], b["final_error"], atol=2e-4)
     assert np.array_equal(a["saturation_time"], b["saturation_time"])
-    windy = sweep.SweepSpec.from_dict({**spec_of(samples=3).to_dict(),
-                                       "wind": {"mean_force": 0.3, "gust_force": {"uniform": [0.0, 0.1]}}})
+    windy = spec_of(samples=3, wind={"mean_force": 0.3, "gust_force": {"uniform": [0.0, 0.1]}})
     t = sweep.run_local(windy)
     assert t["wind_seed"].nunique() == t.shape[0] and "wind_gust_force" in t
     assert not np.array_equal(t["final_error"], sweep.run_local(spec_of(samples=3))["final_error"])
@@ -269,7 +270,7 @@ def test_scenario_sweep():
     assert list(t.columns) == ["flight", "m", "final_error", "diverged", "failed"]
     assert np.isfinite(t["final_error"]).all() and not t["diverged"].any()
     # the nominal mass flies the nominal flight: error 0 from its own end
-    nominal = sweep.SweepSpec.from_dict({**spec.to_dict(), "params": {"m": qc.Params().m}})
+    nominal = spec_of(spec, params={"m": qc.Params().m})
     assert sweep.run_local(nominal)["final_error"].to_numpy()[0] == 0.0
 
 

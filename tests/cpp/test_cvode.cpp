@@ -351,3 +351,27 @@ TEST_CASE("RK45 and CVODE steps do not allocate, a run allocates the same for an
     CHECK(a1 == a2);
   }
 }
+
+TEST_CASE("CVODE BDF integrates fast motors (stiff) in far fewer steps than rk45, to the same answer", "[cvode][motors]") {
+  // tau_m = 0.2 ms puts eigenvalues at -5000/s next to the body's slow ones: stiff. BDF with the
+  // exact (AutoDiff) Jacobian of WithMotors steps on the slow time scale; rk45 is held by stability.
+  Params<double> p;
+  p.tau_m = 2e-4;
+  p.omega_max = 900.0;
+  const quadcopter::WithMotors<NewtonEuler<double>> m(p);
+  const Input cmd(640, 600, 640, 600);
+  SimulateOptions opt;
+  opt.t_final = 1.0;
+  opt.dt = 0.1;
+  opt.rtol = 1e-8;
+  opt.atol = 1e-8;
+  auto run = [&](Method method) {
+    opt.method = method;
+    const auto tr = quadcopter::simulate(m, m.hover_state(), [&](double, const auto&) { return cmd; }, opt);
+    REQUIRE(tr.status == Status::success);
+    return tr;
+  };
+  const auto bdf = run(Method::cvode_bdf), rk = run(Method::rk45);
+  CHECK(rel_err(bdf.x.row(bdf.x.rows() - 1), rk.x.row(rk.x.rows() - 1)) < 1e-6);
+  CHECK(bdf.stats.steps * 5 < rk.stats.steps);
+}

@@ -65,7 +65,7 @@ def test_params_field_table_drives_everything():
     fields = qc.Params.FIELDS
     assert fields == qc.PARAM_FIELDS and len(fields) == 15 and fields[0] == "m" and fields[-1] == "tau_m"
     # every field differs from its default, so a field the list forgot would show
-    values = {f: 1.25 * v if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
+    values = {f: (1.25 * v or 10.0) if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
     values["Izz"] = values["Ixx"]  # keep the triangle inequality
     p = qc.Params(**values)
     assert p.values() == tuple(values[f] for f in fields)
@@ -86,7 +86,7 @@ def test_params_field_table_drives_everything():
     a = qc.rollout(x0, omega, 1e-3, 50, params=np.array([p.values(), p.values()])).final
     b = qc.rollout(x0, omega, 1e-3, 50, params=p).final
     assert np.array_equal(a, b)
-    with pytest.raises(ValueError, match=r"\(N, 13\)"):
+    with pytest.raises(ValueError, match=r"\(N, 15\)"):
         qc.rollout(x0, omega, 1e-3, 50, params=np.ones((2, 12)))
 
 

@@ -5,6 +5,8 @@
 //   v_W   = (vx, vy, vz)     velocity, world frame [m/s]
 //   eta   = (phi, theta, psi) ZYX Euler angles of R_WB, eq. (3) [rad]
 //   w_B   = (p, q, r)        body angular rates, body frame B [rad/s]
+#include <array>
+
 #include <Eigen/Core>
 
 namespace quadcopter {
@@ -38,8 +40,9 @@ inline constexpr int kStateSize = 12;
 inline constexpr int kInputSize = 4;
 
 /// Names of the state components in order (also quadcopter.STATE_NAMES in Python).
-inline constexpr const char* kStateNames[kStateSize] = {"x",     "y",   "z", "vx", "vy", "vz",
-                                                         "phi",   "theta", "psi", "p", "q", "r"};
+/// The 12-state models' kStateNames member (models/concept.hpp) is this array.
+inline constexpr std::array<const char*, kStateSize> kStateNames = {"x",   "y",     "z",   "vx", "vy", "vz",
+                                                                    "phi", "theta", "psi", "p",  "q",  "r"};
 
 // Named segments: `position(x) = ...` works on any 12-vector expression.
 template <class Derived>

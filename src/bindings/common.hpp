@@ -9,7 +9,9 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "array_like.hpp"
@@ -18,6 +20,7 @@
 // (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
 // code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.
 #include <quadcopter/control/controller.hpp>
+#include <quadcopter/models/concept.hpp>
 #include <quadcopter/models/newton_euler.hpp>
 #include <quadcopter/params.hpp>
 #include <quadcopter/rotation.hpp>
@@ -102,15 +105,32 @@ Eigen::Matrix<double, R, C> to_vector_matrix(const py::handle& obj, const char* 
   return Eigen::Map<const Eigen::Matrix<double, R, C, (C == 1 ? Eigen::ColMajor : Eigen::RowMajor)>>(a.data());
 }
 
-/// A state vector of `Model`, finite and away from the model's attitude singularity.
+/// A state vector of `Model`: finite, away from the model's attitude singularity (for a model
+/// that has one) and accepted by the model's validate_state (for one that has it: a unit
+/// quaternion), models/concept.hpp. ValueError naming the argument otherwise. `model`: the model
+/// whose validate_state is called (nullptr: a default-constructed one, for the conversions).
 template <class Model = quadcopter::NewtonEuler<double>>
-typename Model::State to_state(const py::handle& obj, const char* name = "x") {
+typename Model::State to_state(const py::handle& obj, const char* name = "x", const Model* model = nullptr) {
   typename Model::State x = to_vector<Model::kStates>(obj, name);
-  if (!(std::abs(Model::singularity_measure(x)) > quadcopter::kEulerSingularityCos)) {
-    std::ostringstream os;
-    os << name << " is at a singularity of the Euler angles: " << Model::kSingularityName
-       << "; the model is undefined there";
-    throw py::value_error(os.str());
+  if constexpr (quadcopter::has_singularity_v<Model>) {
+    if (!(std::abs(Model::singularity_measure(x)) > quadcopter::kEulerSingularityCos)) {
+      std::ostringstream os;
+      os << name << " is at a singularity of the Euler angles: " << Model::kSingularityName
+         << "; the model is undefined there";
+      throw py::value_error(os.str());
+    }
+  }
+  if constexpr (quadcopter::has_validate_state_v<Model>) {
+    try {
+      if (model != nullptr) {
+        model->validate_state(x);
+      } else {
+        static_assert(std::is_default_constructible_v<Model>, "to_state: pass the model to validate the state with");
+        Model().validate_state(x);
+      }
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(std::string(name) + ": " + e.what());
+    }
   }
   return x;
 }

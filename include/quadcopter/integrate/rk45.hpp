@@ -177,6 +177,10 @@ class Rk45 {
         t_ = last ? t_end : t_ + h;
         h_last_ = h;
         x_ = x_new_;
+        // Back onto the state manifold (a quaternion's unit sphere; no-op for most models). The
+        // FSAL stage k_[6] = f(x_new_) is kept: it differs from f(x_) by O(|x_ - x_new_|), i.e. by
+        // the local error, which the next step's error estimate sees (docs/quaternion.md).
+        detail::project(model_, x_);
         fsal_pending_ = true;
         dense_ready_ = false;
         ++steps_;

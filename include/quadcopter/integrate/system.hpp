@@ -9,6 +9,9 @@
 // and optionally
 //   bool jacobian(double t, const State& x, const Input& u, Eigen::Matrix<double, N, N>& A) const;
 //       its own df/dx for CVODE's Newton matrix (false: not available at this point);
+//   void normalize_state(State& x) const noexcept;
+//       the projection onto the state manifold (models/concept.hpp): Rk45 applies it to every
+//       accepted step;
 //   bool failed() const;
 //       true once an evaluation failed for a reason of its own (an input that threw or was
 //       infeasible): the solvers then stop at once instead of retrying with smaller steps.
@@ -39,6 +42,19 @@ template <class Sys, class = void>
 struct has_failure_flag : std::false_type {};
 template <class Sys>
 struct has_failure_flag<Sys, std::void_t<decltype(bool(std::declval<const Sys&>().failed()))>> : std::true_type {};
+
+template <class Sys, class = void>
+struct has_projection : std::false_type {};
+template <class Sys>
+struct has_projection<Sys, std::void_t<decltype(std::declval<const Sys&>().normalize_state(
+                               std::declval<typename Sys::State&>()))>> : std::true_type {};
+
+/// Projects x onto the system's state manifold, if it has one (normalize_state).
+template <class Sys>
+void project(const Sys& sys, typename Sys::State& x) noexcept {
+  if constexpr (has_projection<Sys>::value) sys.normalize_state(x);
+  else static_cast<void>(sys), static_cast<void>(x);
+}
 
 /// f(t, x, u): the system's derivative(t, x, u), or a model's derivative(x, u).
 template <class Sys, class X, class U>

@@ -35,21 +35,26 @@
 //       The float / Lanes casts serve the bindings and the batch engine.
 //   Input hover_input() const;                                        (has_hover_input_v<M>)
 //       Rotor speeds that hold hover: design_hover_lqr, the scenarios, the bindings.
-//   State hover_state(...) const;   NewtonEuler and WindyNewtonEuler only (their bindings).
+//   State hover_state(...) const;   NewtonEuler, WindyNewtonEuler and NewtonEulerQuaternion (their bindings).
+//   static constexpr std::array<const char*, kStates> kStateNames;    (has_state_names_v<M>)
+//       The name of every state component, in order: simulate()'s messages, the bindings'
+//       STATE_NAMES, Trajectory column names and CSV headers, Event.crossing by name. The
+//       12-state models use state.hpp's kStateNames (x y z vx vy vz phi theta psi p q r, also for
+//       EulerLagrange and TangPhelps, whose last three are not body rates); NewtonEulerQuaternion
+//       x y z vx vy vz qw qx qy qz p q r. Without it messages say "x[i]".
+//   void validate_state(const State& x) const;                        (has_validate_state_v<M>)
+//       Throws std::invalid_argument with a clear message for a state the model refuses (e.g. a
+//       non-unit quaternion). simulate() calls it on x0 (validate_initial_state), the bindings on
+//       every state they convert (to_state). Not called inside a run (check_state is).
+//   void normalize_state(State& x) const noexcept;                    (has_normalize_state_v<M>)
+//       The projection onto the model's state manifold (the quaternion's unit sphere). The
+//       integrators' policy (docs/quaternion.md): simulate()'s euler / rk4 loops project after
+//       every step, Rk45 after every accepted step (its FSAL stage is kept), and the
+//       variable-step driver projects every recorded sample, event state and restart state
+//       (CVODE owns its state between restarts: the model's derivative must keep the manifold
+//       attracting itself). rk4_step / euler_step themselves never project.
 //
-// Who uses what:
-//   euler_step / rk4_step / dp5_step / Rk45   the required part
-//   simulate (sim/simulate.hpp)               required; singularity, rotor limit if present;
-//                                             cast to AutoDiff for CVODE with Jacobian::exact
-//   linearize / state_jacobian                required + cast to AutoDiff (is_differentiable_v)
-//   batch::rollout                            NewtonEuler<Lanes> only: rk4_step / euler_step and
-//                                             params() (per-drone parameters, the in-loop PD)
-//   design_hover_lqr, LqrController           kStates, kInputs, hover_input(), params().omega_max
-//
-// How the models satisfy it today: NewtonEuler, WindyNewtonEuler, EulerLagrange, TangPhelps and
-// LinearModel provide every part (hover_state: NewtonEuler and WindyNewtonEuler only).
-// LinearModel has no singularity but keeps singularity_measure() = 1 and a kSingularityName,
-// because the bindings' to_state() asks every bound model for them.
+#include <array>
 #include <type_traits>
 #include <utility>
 
@@ -99,6 +104,26 @@ struct has_singularity<M, std::void_t<decltype(M::singularity_measure(std::declv
           std::is_convertible_v<decltype(M::kSingularityName), const char*>> {};
 
 template <class M, class = void>
+struct has_state_names : std::false_type {};
+template <class M>
+struct has_state_names<M, std::void_t<decltype(M::kStateNames)>>
+    : std::is_same<std::remove_cv_t<decltype(M::kStateNames)>, std::array<const char*, M::kStates>> {};
+
+template <class M, class = void>
+struct has_validate_state : std::false_type {};
+template <class M>
+struct has_validate_state<
+    M, std::void_t<decltype(std::declval<const M&>().validate_state(std::declval<const typename M::State&>()))>>
+    : std::true_type {};
+
+template <class M, class = void>
+struct has_normalize_state : std::false_type {};
+template <class M>
+struct has_normalize_state<
+    M, std::void_t<decltype(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))>>
+    : std::bool_constant<noexcept(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))> {};
+
+template <class M, class = void>
 struct has_rotor_limit : std::false_type {};
 template <class M>
 struct has_rotor_limit<M, std::void_t<decltype(value_of(std::declval<const M&>().params().omega_max))>>
@@ -124,6 +149,21 @@ inline constexpr bool is_model_v =
 template <class M>
 inline constexpr bool has_singularity_v =
     std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_singularity<M>>;
+
+/// M names its states: static constexpr std::array<const char*, kStates> kStateNames.
+template <class M>
+inline constexpr bool has_state_names_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_state_names<M>>;
+
+/// M checks a state itself: validate_state(x) const, throwing std::invalid_argument.
+template <class M>
+inline constexpr bool has_validate_state_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_validate_state<M>>;
+
+/// M has a projection onto its state manifold: normalize_state(State&) const noexcept.
+template <class M>
+inline constexpr bool has_normalize_state_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_normalize_state<M>>;
 
 /// M has a rotor-speed limit, params().omega_max: simulate() then range-checks every input.
 template <class M>

@@ -8,6 +8,7 @@
 // of tau_B is tau_B . (W_eta d eta). With tau_B the two forms disagree off level attitude
 // (docs/errata.md, E8). The rotor gyroscopic torque -w_B x h_B enters the same way, so both
 // forms describe the same motion.
+#include <array>
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "../rotors.hpp"
@@ -26,6 +27,7 @@ class EulerLagrange {
   using Input = RotorSpeeds<Scalar>;
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
+  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
   explicit EulerLagrange(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
 

@@ -6,6 +6,7 @@
 // this with their printed A and B (Appendix A, ode45 on eom), so their experiments become scenarios
 // with the engine's integrators, controllers, CSV and plots. A linear model has no attitude
 // singularity.
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -24,6 +25,7 @@ class LinearModel {
   using Input = RotorSpeeds<Scalar>;
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
+  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
   using MatrixA = Eigen::Matrix<Scalar, kStates, kStates>;
   using MatrixB = Eigen::Matrix<Scalar, kStates, kInputs>;
 
@@ -60,8 +62,6 @@ class LinearModel {
     return A_ * (State(x) - x_ref_) + B_ * (v - v_ref_);
   }
 
-  static double singularity_measure(const State&) noexcept { return 1.0; }
-  static constexpr const char* kSingularityName = "none (linear model)";
   State hover_state() const { return x_ref_; }
   Input hover_input() const { return Input::Constant(hover_speed(p_)); }
 

@@ -7,6 +7,7 @@
 // with h_B the rotors' angular momentum in the body frame (spins s_i from rotors.hpp). The sign of
 // the gyroscopic term follows from that spin convention and differs from the printed eq. (11);
 // see docs/errata.md (E2).
+#include <array>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,6 +15,7 @@
 #include "../rotation.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
+#include "rigid_body.hpp"
 
 namespace quadcopter {
 
@@ -25,6 +27,7 @@ class NewtonEuler {
   using Input = RotorSpeeds<Scalar>;  // rotor speeds w_1..w_4 [rad/s]
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
+  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
   /// Validates the parameters (std::invalid_argument on a non-physical value).
   explicit NewtonEuler(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
@@ -53,11 +56,11 @@ class NewtonEuler {
     const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
-    // eq. (10) + (21): thrust along z_B, rotated into W by the third column of R_WB.
-    const Scalar Tm = u.thrust / p_.m;
-    const Scalar ax = Tm * (c.cpsi * c.sth * c.cphi + c.spsi * c.sphi) - p_.Ax * vx / p_.m;
-    const Scalar ay = Tm * (c.spsi * c.sth * c.cphi - c.cpsi * c.sphi) - p_.Ay * vy / p_.m;
-    const Scalar az = Tm * (c.cth * c.cphi) - p_.g - p_.Az * vz / p_.m;
+    // eq. (10) + (21) (rigid_body.hpp): thrust along z_B^W, the third column of R_WB (eq. 3).
+    const Vector3<Scalar> a_W = translational_acceleration(
+        p_, u.thrust, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi, c.spsi * c.sth * c.cphi - c.cpsi * c.sphi,
+        c.cth * c.cphi, vx, vy, vz);
+    const Scalar ax = a_W[0], ay = a_W[1], az = a_W[2];
 
     // eq. (4): eta_dot = W_eta^{-1} w_B.
     const Scalar s = c.sphi * q + c.cphi * r;  // shared by the first and last rows
@@ -65,11 +68,9 @@ class NewtonEuler {
     const Scalar thetad = c.cphi * q - c.sphi * r;
     const Scalar psid = s / c.cth;
 
-    // eq. (11), body frame: w_B x h_B = h (q, -p, 0) with h = I_M * spin_sum.
-    const Scalar h = p_.I_M * spin_sum;
-    const Scalar pd = ((p_.Iyy - p_.Izz) * q * r - h * q + u.tau_B[0]) / p_.Ixx;
-    const Scalar qd = ((p_.Izz - p_.Ixx) * p * r + h * p + u.tau_B[1]) / p_.Iyy;
-    const Scalar rd = ((p_.Ixx - p_.Iyy) * p * q + u.tau_B[2]) / p_.Izz;
+    // eq. (11), body frame (rigid_body.hpp): Euler's equation with the gyroscopic term.
+    const Vector3<Scalar> wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
+    const Scalar pd = wd_B[0], qd = wd_B[1], rd = wd_B[2];
 
     // Written in aligned pairs: element-wise stores defeat store-to-load forwarding into the
     // integrator's vector loads (measured: 56 -> 43 ns per derivative, benchmarks/README.md).

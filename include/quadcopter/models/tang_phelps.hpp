@@ -10,6 +10,7 @@
 // calling phi "roll about x"; both are kept because they are the paper's model, and recorded in
 // docs/errata.md (TP1-TP8). The drag coefficient k_d is Params::Ax (= Ay = Az by default); no rotor
 // inertia term. Rotor layout: 1 at +y_B, 3 at -y_B, 2 at -x_B, 4 at +x_B.
+#include <array>
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "../rotors.hpp"
@@ -26,6 +27,7 @@ class TangPhelps {
   using Input = RotorSpeeds<Scalar>;  // Omega_1..Omega_4 [rad/s]; the paper's input is u_i = Omega_i^2
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
+  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
   explicit TangPhelps(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
 

@@ -74,6 +74,7 @@ class WindyNewtonEuler {
   using Input = RotorSpeeds<Scalar>;
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
+  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
   WindyNewtonEuler(const Params<Scalar>& params, const WindField& wind) : ne_(params), wind_(wind) {}
 

@@ -128,6 +128,13 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
 
   TrajectoryOf<Model> tr;
   Recorder<Scalar, Model::kStates, Model::kInputs> rec(tr, natural ? 64 : static_cast<long>(out.size()) + 2);
+  // Every recorded state on the model's manifold (normalize_state, if any): CVODE's own state
+  // is not projected between restarts (models/concept.hpp, docs/quaternion.md).
+  auto record = [&](double ts, const State& xs, const Input& u) {
+    State xp = xs;
+    normalize_if_any(model, xp);
+    rec.push(ts, xp, u);
+  };
   const int n_events = ev.size();
   std::vector<double> g_prev(static_cast<std::size_t>(n_events)), g_new(static_cast<std::size_t>(n_events));
   struct Pending {
@@ -151,8 +158,8 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   };
   // A sample (ts, xs): the held input, or for a continuous closed loop the input at (ts, xs).
   auto push = [&](double ts, const State& xs, const Input& u) {
-    if (continuous) rec.push(ts, xs, sys.input_at(ts, xs));
-    else rec.push(ts, xs, u);
+    if (continuous) record(ts, xs, sys.input_at(ts, xs));
+    else record(ts, xs, u);
   };
   // A failed advance: the closed loop's own failure (an infeasible input, an exception, which is
   // rethrown here, after the solver has stopped) takes precedence over what the solver made of it.
@@ -188,12 +195,12 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   Input u = input(Scalar(clock.sample_time()), x);
   tr.stats.input_updates = 1;
   if (std::string msg = check_input(u, 0.0); !msg.empty()) {
-    rec.push(0.0, x, u);
+    record(0.0, x, u);
     return finish(Status::infeasible_input, std::move(msg));
   }
   if (Advance a = st.start(0.0, x, u); a.kind == Advance::failed) {
     cause(a);
-    rec.push(0.0, x, u);
+    record(0.0, x, u);
     return finish(a.status, std::move(a.message));
   }
   if (natural) push(0.0, x, u);
@@ -229,21 +236,21 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       // The samples up to where the solver stopped (the closed loop's input there is not
       // evaluated again: it may be what failed).
       if (!sys.failed()) emit_outputs(st.t(), false, u);
-      if (rec.last_t() != st.t()) rec.push(st.t(), st.x(), u);
+      if (rec.last_t() != st.t()) record(st.t(), st.x(), u);
       return finish(a.status, std::move(a.message));
     }
     const double t_new = st.t();
     const State& x_new = st.x();
     if (const Status s = check_state<Model>(x_new, measure_before); s != Status::success) {
       emit_outputs(t_new, false, u);
-      rec.push(t_new, x_new, u);
+      record(t_new, x_new, u);
       return finish(s, state_message<Model>(s, t_new));
     }
     if (continuous) {  // the command on the accepted state: what the closed loop applies there
       Input u_acc = sys.input_at(t_new, x_new);
       if (std::string msg = check_input(u_acc, t_new); !msg.empty()) {
         emit_outputs(t_new, false, u);
-        rec.push(t_new, x_new, u_acc);
+        record(t_new, x_new, u_acc);
         return finish(Status::infeasible_input, std::move(msg));
       }
       u = u_acc;  // recorded with a failure at the next step
@@ -282,7 +289,8 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
         hit.name = e.name;
         hit.t = h.t;
         hit.direction = h.direction;
-        const State xh = h.t == t_new ? x_new : st.dense(h.t);
+        State xh = h.t == t_new ? x_new : st.dense(h.t);
+        normalize_if_any(model, xh);
         for (int j = 0; j < Model::kStates; ++j) hit.x[j] = value_of(xh[j]);
         tr.events.push_back(std::move(hit));
         if (e.terminal) {
@@ -303,13 +311,14 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     if (keep_step && !at_update) push(t_new, x_new, u);
     t = t_new;
     x = x_new;
+    normalize_if_any(model, x);  // what a restart hands back to the solver (CVodeReInit)
 
     if (at_update) {  // zero-order-hold update
       t_stop = clock.next_after(t);
       const Input u_new = input(Scalar(clock.sample_time()), x);
       ++tr.stats.input_updates;
       if (std::string msg = check_input(u_new, t); !msg.empty()) {
-        rec.push(t, x, u_new);
+        record(t, x, u_new);
         return finish(Status::infeasible_input, std::move(msg));
       }
       // A closed loop restarts at every breakpoint of its input (it may jump there).
@@ -317,7 +326,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
         u = u_new;
         if (Advance r = st.restart(t, x, u); r.kind == Advance::failed) {
           cause(r);
-          rec.push(t, x, u);
+          record(t, x, u);
           return finish(r.status, std::move(r.message));
         }
       }

@@ -5,6 +5,7 @@
 // rotor command outside [0, omega_max] (InputCheck); with the messages they report. The
 // singularity and rotor-limit checks apply to models that have those parts (models/concept.hpp).
 #include <cmath>
+#include <cstddef>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,18 +19,27 @@
 namespace quadcopter {
 
 namespace detail {
-/// Name of state component i in messages: kStateNames for a 12-state model, else "x[i]".
+/// Name of state component i in messages: the model's kStateNames, else "x[i]".
 template <class Model>
 std::string state_name(int i) {
-  if constexpr (Model::kStates == kStateSize) return kStateNames[i];
+  if constexpr (has_state_names_v<Model>) return Model::kStateNames[static_cast<std::size_t>(i)];
   else return "x[" + std::to_string(i) + "]";
+}
+
+/// Projects x onto the model's state manifold (normalize_state) for a model that has one; the
+/// integrators' normalisation policy, models/concept.hpp.
+template <class Model>
+void normalize_if_any(const Model& model, typename Model::State& x) noexcept {
+  if constexpr (has_normalize_state_v<Model>) model.normalize_state(x);
+  else static_cast<void>(model), static_cast<void>(x);
 }
 }  // namespace detail
 
-/// Throws std::invalid_argument when x0 is not finite or sits on the model's attitude singularity
-/// (for a model that has one: has_singularity_v, models/concept.hpp).
+/// Throws std::invalid_argument when x0 is not finite, sits on the model's attitude singularity
+/// (for a model that has one: has_singularity_v, models/concept.hpp) or is refused by the model's
+/// own validate_state (has_validate_state_v).
 template <class Model>
-void validate_initial_state(const Model&, const typename Model::State& x0) {
+void validate_initial_state(const Model& model, const typename Model::State& x0) {
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(value_of(x0[i])))
       throw std::invalid_argument(std::string("simulate: initial state component ") + detail::state_name<Model>(i) +
@@ -37,6 +47,15 @@ void validate_initial_state(const Model&, const typename Model::State& x0) {
   if constexpr (has_singularity_v<Model>)
     if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
       throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
+  if constexpr (has_validate_state_v<Model>) {
+    try {
+      model.validate_state(x0);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("simulate: initial state: ") + e.what());
+    }
+  } else {
+    static_cast<void>(model);
+  }
 }
 
 /// Why a new state stops the run (Status::success when it does not). A step can jump over the

@@ -65,6 +65,10 @@ class InputRhs {
 
   bool continuous() const noexcept { return continuous_; }
 
+  /// The model's projection onto its state manifold (a no-op for a model without one): Rk45
+  /// applies it to every accepted step (integrate/system.hpp, project).
+  void normalize_state(State& x) const noexcept { normalize_if_any(model_, x); }
+
   /// x_dot at (t, x): with the held u (sampled) or with u(t, x) (continuous).
   State derivative(double t, const State& x, const Input& held) const noexcept {
     if (!continuous_) return model_.derivative(x, held);

@@ -74,12 +74,17 @@ struct Event {
   int direction = 0;     ///< +1: only where g increases through 0; -1: only where it decreases; 0: both
   bool terminal = true;  ///< stop the run at the event
 
-  /// x[state_index] = value, e.g. crossing("ground", idx::z, 0.0, -1).
-  static Event crossing(std::string name, int state_index, double value, int direction = 0, bool terminal = true) {
-    if (state_index < 0 || state_index >= kStateSize)
+  int state_index = -1;  ///< crossing(): the component it watches (simulate checks it against the model); else -1
+
+  /// x[state_index] = value, e.g. crossing("ground", idx::z, 0.0, -1); n_states: the model's
+  /// kStates (13 for NewtonEulerQuaternion), which simulate() checks again.
+  static Event crossing(std::string name, int state_index, double value, int direction = 0, bool terminal = true,
+                        int n_states = kStateSize) {
+    if (state_index < 0 || state_index >= n_states)
       throw std::invalid_argument("Event::crossing: state index " + std::to_string(state_index) +
-                                  " is outside [0, " + std::to_string(kStateSize) + ")");
+                                  " is outside [0, " + std::to_string(n_states) + ")");
     Event e;
+    e.state_index = state_index;
     e.name = std::move(name);
     e.g = [state_index, value](double, const StateRef& x) { return x[state_index] - value; };
     e.direction = direction;

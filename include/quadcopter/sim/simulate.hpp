@@ -79,6 +79,11 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
                              const SimulateOptions& opt) {
   validate_options(opt);
   validate_initial_state(model, x0);
+  for (const Event& e : opt.events)
+    if (e.state_index >= Model::kStates)
+      throw std::invalid_argument("simulate: event '" + e.name + "' watches state index " +
+                                  std::to_string(e.state_index) + ", but the model has " +
+                                  std::to_string(Model::kStates) + " states");
   if constexpr (std::is_base_of_v<Controller, std::remove_cv_t<std::remove_reference_t<InputFn>>>) {
     if (opt.control == ControlMode::continuous && !input.is_stateless())
       throw std::invalid_argument(

@@ -35,6 +35,7 @@ endif()
 
 set(QCT_SOURCES
   compiled_once.cpp
+  test_quaternion.cpp
   test_control.cpp
   test_batch.cpp
   test_lqr.cpp
@@ -63,7 +64,7 @@ catch_discover_tests(quadcopter_tests)
 # SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
 if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
-  add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp)
+  add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2)
   catch_discover_tests(quadcopter_cvode_tests)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -92,8 +93,8 @@ struct ForceStep {
 
 // The model types of the engine and what each provides.
 template <class M>
-constexpr bool kFullModel = is_model_v<M> && has_singularity_v<M> && has_rotor_limit_v<M> && has_cast_v<M, float> &&
-                            has_cast_v<M, AD> && is_differentiable_v<M> && has_hover_input_v<M>;
+constexpr bool kFullModel = is_model_v<M> && has_rotor_limit_v<M> && has_cast_v<M, float> && has_cast_v<M, AD> &&
+                            is_differentiable_v<M> && has_hover_input_v<M> && has_state_names_v<M>;
 
 }  // namespace
 
@@ -105,6 +106,23 @@ TEST_CASE("concept: every model type of the engine satisfies the model concept",
   STATIC_REQUIRE(kFullModel<EulerLagrange<double>>);
   STATIC_REQUIRE(kFullModel<TangPhelps<double>>);
   STATIC_REQUIRE(kFullModel<LinearModel<double>>);
+  STATIC_REQUIRE(kFullModel<NewtonEulerQuaternion<double>>);
+  // The Euler-angle models have the ZYX singularity; the linear and quaternion models have none
+  // and need no fake members for it (simulate and the bindings use if constexpr).
+  STATIC_REQUIRE(has_singularity_v<NewtonEuler<double>>);
+  STATIC_REQUIRE(has_singularity_v<WindyNewtonEuler<double>>);
+  STATIC_REQUIRE(has_singularity_v<EulerLagrange<double>>);
+  STATIC_REQUIRE(has_singularity_v<TangPhelps<double>>);
+  STATIC_REQUIRE_FALSE(has_singularity_v<LinearModel<double>>);
+  STATIC_REQUIRE_FALSE(has_singularity_v<NewtonEulerQuaternion<double>>);
+  // Only the quaternion model checks and projects its states.
+  STATIC_REQUIRE(has_validate_state_v<NewtonEulerQuaternion<double>>);
+  STATIC_REQUIRE(has_normalize_state_v<NewtonEulerQuaternion<double>>);
+  STATIC_REQUIRE(has_normalize_state_v<NewtonEulerQuaternion<AD>>);
+  STATIC_REQUIRE_FALSE(has_validate_state_v<NewtonEuler<double>>);
+  STATIC_REQUIRE_FALSE(has_normalize_state_v<NewtonEuler<double>>);
+  STATIC_REQUIRE(NewtonEulerQuaternion<double>::kStateNames[6] == std::string_view("qw"));
+  STATIC_REQUIRE(NewtonEuler<double>::kStateNames[7] == std::string_view("theta"));
   // Other scalars: float (the bindings' and batch engine's casts) and AutoDiff (the Jacobians).
   STATIC_REQUIRE(is_model_v<NewtonEuler<float>>);
   STATIC_REQUIRE(is_model_v<NewtonEuler<AD>>);

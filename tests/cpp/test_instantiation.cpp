@@ -19,6 +19,9 @@ template class quadcopter::EulerLagrange<AD>;
 template class quadcopter::TangPhelps<double>;
 template class quadcopter::TangPhelps<float>;
 template class quadcopter::TangPhelps<AD>;
+template class quadcopter::NewtonEulerQuaternion<double>;
+template class quadcopter::NewtonEulerQuaternion<float>;
+template class quadcopter::NewtonEulerQuaternion<AD>;
 
 #define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
   template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \
@@ -29,6 +32,18 @@ template class quadcopter::TangPhelps<AD>;
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
   template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::TangPhelps<S>&,         \
       const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;      \
+  template quadcopter::QuaternionStateVector<S> quadcopter::rk4_step(                                  \
+      const quadcopter::NewtonEulerQuaternion<S>&, const quadcopter::QuaternionStateVector<S>&,        \
+      const quadcopter::RotorSpeeds<S>&, const S&) noexcept;                                           \
+  template quadcopter::QuaternionStateVector<S> quadcopter::euler_step(                                \
+      const quadcopter::NewtonEulerQuaternion<S>&, const quadcopter::QuaternionStateVector<S>&,        \
+      const quadcopter::RotorSpeeds<S>&, const S&) noexcept;                                           \
+  template quadcopter::QuaternionStateVector<S> quadcopter::euler_to_quaternion_state(                 \
+      const Eigen::MatrixBase<quadcopter::StateVector<S>>&) noexcept;                                  \
+  template quadcopter::StateVector<S> quadcopter::quaternion_to_euler_state(                           \
+      const Eigen::MatrixBase<quadcopter::QuaternionStateVector<S>>&) noexcept;                        \
+  template quadcopter::Matrix3<S> quadcopter::quaternion_rotation_WB(                                  \
+      const Eigen::MatrixBase<quadcopter::Quaternion<S>>&) noexcept;                                   \
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept; \
   template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);
 using quadcopter::NewtonEuler;

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -287,6 +287,7 @@ class NewtonEuler:
     params : Params, optional
         Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
     """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params]:
@@ -303,19 +304,20 @@ class NewtonEuler:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
-            State (see the class docstring).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
         Returns
         -------
-        numpy.ndarray, shape (12,)
+        numpy.ndarray, shape (n_states,)
         
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
         """
     def derivative_from_wrench(self, x: numpy.typing.ArrayLike, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -336,7 +338,7 @@ class NewtonEuler:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
+        x : array_like, shape (n_states,)
         omega : array_like, shape (4,)
             Rotor speeds [rad/s].
         squared_inputs : bool
@@ -345,9 +347,9 @@ class NewtonEuler:
         
         Returns
         -------
-        A : numpy.ndarray, shape (12, 12)
+        A : numpy.ndarray, shape (n_states, n_states)
             df/dx.
-        B : numpy.ndarray, shape (12, 4)
+        B : numpy.ndarray, shape (n_states, 4)
             df/domega (or df/du).
         """
     @property
@@ -364,6 +366,7 @@ class EulerLagrange:
     ``NewtonEuler``, so both describe the same motion; convert with ``to_euler_lagrange_state`` and
     ``to_newton_euler_state``.
     """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params]:
@@ -380,19 +383,20 @@ class EulerLagrange:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
-            State (see the class docstring).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
         Returns
         -------
-        numpy.ndarray, shape (12,)
+        numpy.ndarray, shape (n_states,)
         
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
         """
     def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
@@ -404,7 +408,7 @@ class EulerLagrange:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
+        x : array_like, shape (n_states,)
         omega : array_like, shape (4,)
             Rotor speeds [rad/s].
         squared_inputs : bool
@@ -413,9 +417,9 @@ class EulerLagrange:
         
         Returns
         -------
-        A : numpy.ndarray, shape (12, 12)
+        A : numpy.ndarray, shape (n_states, n_states)
             df/dx.
-        B : numpy.ndarray, shape (12, 4)
+        B : numpy.ndarray, shape (n_states, 4)
             df/domega (or df/du).
         """
     @property
@@ -430,6 +434,7 @@ class TangPhelps:
     k_d = params.Ax, its rotor numbering (1 at +y, 2 at -x, 3 at -y, 4 at +x) and torque signs, no
     gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
     """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params]:
@@ -446,19 +451,20 @@ class TangPhelps:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
-            State (see the class docstring).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
         Returns
         -------
-        numpy.ndarray, shape (12,)
+        numpy.ndarray, shape (n_states,)
         
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
         """
     def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
@@ -470,7 +476,7 @@ class TangPhelps:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
+        x : array_like, shape (n_states,)
         omega : array_like, shape (4,)
             Rotor speeds [rad/s].
         squared_inputs : bool
@@ -479,10 +485,103 @@ class TangPhelps:
         
         Returns
         -------
-        A : numpy.ndarray, shape (12, 12)
+        A : numpy.ndarray, shape (n_states, n_states)
             df/dx.
-        B : numpy.ndarray, shape (12, 4)
+        B : numpy.ndarray, shape (n_states, 4)
             df/domega (or df/du).
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+class NewtonEulerQuaternion:
+    """
+    Newton-Euler quadrotor model with a unit-quaternion attitude: the forces and torques of
+    ``NewtonEuler`` (the same C++ functions) without the ZYX singularity.
+    
+    State ``x`` (13,): position (x, y, z) and velocity (vx, vy, vz) in the world frame (z up) [m, m/s],
+    the attitude as a unit Hamilton quaternion (qw, qx, qy, qz), scalar first, rotating body vectors into
+    the world frame (``R_WB``), and body rates (p, q, r) [rad/s]; see ``STATE_NAMES``. Input ``omega``
+    (4,): rotor speeds [rad/s]. Convert states with ``euler_to_quaternion_state`` and
+    ``quaternion_to_euler_state``. Every state passed in must have ``| |q| - 1 | <= NORM_TOLERANCE``
+    (1e-6); ``simulate`` keeps it at 1 to rounding (docs/quaternion.md).
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
+    """
+    NORM_GAIN: typing.ClassVar[float] = 1.0
+    NORM_TOLERANCE: typing.ClassVar[float] = 1e-06
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 13
+    def __getstate__(self) -> tuple[Params]:
+        ...
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def derivative_from_wrench(self, x: numpy.typing.ArrayLike, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike, spin_sum: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
+        ``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        Hover equilibrium state at ``position`` with yaw ``psi`` (q = (cos(psi/2), 0, 0, sin(psi/2))).
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 13]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    def normalize_state(self, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        A copy of ``x`` with its quaternion divided by its norm (the projection simulate applies).
         """
     @property
     def params(self) -> typing.Any:
@@ -898,6 +997,7 @@ class WindyNewtonEuler:
     """
     NewtonEuler with a WindField force on the translational dynamics.
     """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params, WindField]:
@@ -914,19 +1014,20 @@ class WindyNewtonEuler:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
-            State (see the class docstring).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
         Returns
         -------
-        numpy.ndarray, shape (12,)
+        numpy.ndarray, shape (n_states,)
         
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
         """
     def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
@@ -938,7 +1039,7 @@ class WindyNewtonEuler:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
+        x : array_like, shape (n_states,)
         omega : array_like, shape (4,)
             Rotor speeds [rad/s].
         squared_inputs : bool
@@ -947,9 +1048,9 @@ class WindyNewtonEuler:
         
         Returns
         -------
-        A : numpy.ndarray, shape (12, 12)
+        A : numpy.ndarray, shape (n_states, n_states)
             df/dx.
-        B : numpy.ndarray, shape (12, 4)
+        B : numpy.ndarray, shape (n_states, 4)
             df/domega (or df/du).
         """
     @property
@@ -965,6 +1066,7 @@ class LinearModel:
     x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
     a linear(ised) model run through the same integrators, controllers and plots.
     """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], bool, Params, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
@@ -981,19 +1083,20 @@ class LinearModel:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
-            State (see the class docstring).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
         omega : array_like, shape (4,)
             Rotor speeds [rad/s], each within [0, params.omega_max].
         
         Returns
         -------
-        numpy.ndarray, shape (12,)
+        numpy.ndarray, shape (n_states,)
         
         Raises
         ------
         ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
         """
     def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
@@ -1005,7 +1108,7 @@ class LinearModel:
         
         Parameters
         ----------
-        x : array_like, shape (12,)
+        x : array_like, shape (n_states,)
         omega : array_like, shape (4,)
             Rotor speeds [rad/s].
         squared_inputs : bool
@@ -1014,9 +1117,9 @@ class LinearModel:
         
         Returns
         -------
-        A : numpy.ndarray, shape (12, 12)
+        A : numpy.ndarray, shape (n_states, n_states)
             df/dx.
-        B : numpy.ndarray, shape (12, 4)
+        B : numpy.ndarray, shape (n_states, 4)
             df/domega (or df/du).
         """
     @property
@@ -1333,7 +1436,7 @@ class Event:
     Parameters
     ----------
     g : callable
-        ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
+        ``g(t, x) -> float`` with ``x`` of shape (n_states,) of the model simulated. Called from the integration loop (the GIL is held
         for the whole run); exceptions propagate.
     name : str
         Reported in ``Trajectory.events`` and in the stop message.
@@ -1348,11 +1451,13 @@ class Event:
     def crossing(state: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex, *, direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True, name: str = '') -> Event:
         """
         The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
-        ``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
+        ``state`` is a state name (``STATE_NAMES`` of the model simulated, e.g. ``"qw"`` for
+        ``NewtonEulerQuaternion``; resolved when the run starts, ValueError if the model has no such state)
+        or an index. Evaluated in C++.
         """
     def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> float:
         """
-        g(t, x).
+        g(t, x), x of shape (12,) or (13,).
         """
     def __init__(self, g: collections.abc.Callable, *, name: str = '', direction: typing.SupportsInt | typing.SupportsIndex = 0, terminal: bool = True) -> None:
         ...
@@ -1489,6 +1594,11 @@ def _simulate(model: LinearModel, x0: numpy.typing.ArrayLike, omega: typing.Any,
     """
     Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
+@typing.overload
+def _simulate(model: NewtonEulerQuaternion, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
 def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> Allocation:
     """
     Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
@@ -1585,6 +1695,17 @@ def euler_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
+@typing.overload
+def euler_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+def euler_to_quaternion_state(x: numpy.typing.ArrayLike) -> numpy.ndarray:
+    """
+    NewtonEuler state(s) (12,) or (n, 12) -> NewtonEulerQuaternion state(s) (13,) or (n, 13): the same
+    position, velocity and body rates, the quaternion of the ZYX Euler angles (same R_WB). Defined for
+    every attitude, theta = +-90 deg included.
+    """
 def hover_speed(params: Params = ...) -> float:
     """
     Rotor speed of hover, sqrt(m g / 4 k) [rad/s].
@@ -1659,32 +1780,52 @@ def mixer_matrix(params: Params = ...) -> typing.Annotated[numpy.typing.NDArray[
     """
     Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).
     """
+def quaternion_to_euler_state(x: numpy.typing.ArrayLike) -> numpy.ndarray:
+    """
+    NewtonEulerQuaternion state(s) (13,) or (n, 13) -> NewtonEuler state(s) (12,) or (n, 12): ZYX Euler
+    angles phi, psi in [-pi, pi], theta in [-pi/2, pi/2]; q and -q give the same state. At theta = +-90
+    deg the angles are one valid split (NewtonEuler itself is singular there). Each quaternion must be
+    of unit norm (NewtonEulerQuaternion.NORM_TOLERANCE).
+    """
 @typing.overload
 def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
     
     Returns
     -------
-    numpy.ndarray, shape (12,)
+    numpy.ndarray, shape (n_states,)
     """
 @typing.overload
 def rk4_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
     
     Returns
     -------
-    numpy.ndarray, shape (12,)
+    numpy.ndarray, shape (n_states,)
     """
 @typing.overload
 def rk4_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
     
     Returns
     -------
-    numpy.ndarray, shape (12,)
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
     """
 def rotation_WB(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """

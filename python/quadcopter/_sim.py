@@ -40,7 +40,8 @@ RotorInput = Union[np.ndarray, "list[float]", _core.Schedule, Callable[[float, n
 @dataclass(frozen=True)
 class EventHit:
     """An event located during a run: which one (``name``, ``index`` into ``events``), when (``t``
-    [s]), the state there (``x``, shape (12,)) and the sign of the crossing (``direction`` +1 / -1)."""
+    [s]), the state there (``x``, shape (n_states,): the model's state, 13 entries for
+    NewtonEulerQuaternion) and the sign of the crossing (``direction`` +1 / -1)."""
 
     name: str
     index: int
@@ -57,8 +58,9 @@ class Trajectory:
     ----------
     t : numpy.ndarray, shape (n,)
         Sample times [s].
-    x : numpy.ndarray, shape (n, 12)
-        States (columns as in ``STATE_NAMES``).
+    x : numpy.ndarray, shape (n, n_states)
+        States, columns named by ``state_names`` (the model's ``STATE_NAMES``: 12 for the
+        Euler-angle models, 13 for NewtonEulerQuaternion).
     u : numpy.ndarray, shape (n, 4)
         Rotor speeds [rad/s] applied from each sample time on.
     status : str
@@ -81,6 +83,8 @@ class Trajectory:
         The events located, in time order.
     control : str
         How the input was evaluated: "sampled" (zero-order hold) or "continuous".
+    state_names : tuple of str
+        The name of every column of ``x``; ``traj["qw"]`` (or ``traj.column("qw")``) is one column.
     """
 
     t: np.ndarray
@@ -94,6 +98,7 @@ class Trajectory:
     stats: _core.SolverStats = field(default_factory=_core.SolverStats)
     events: tuple = ()
     control: str = "sampled"
+    state_names: tuple = tuple(_core.STATE_NAMES)
 
     @property
     def ok(self) -> bool:
@@ -101,15 +106,22 @@ class Trajectory:
         return self.status in ("success", "event")
 
     def column(self, name: str) -> np.ndarray:
-        """One state component by name, e.g. ``traj.column("theta")``."""
+        """One state component by name, e.g. ``traj.column("theta")`` (names: ``state_names``)."""
         try:
-            return self.x[:, _core.STATE_NAMES.index(name)]
+            return self.x[:, self.state_names.index(name)]
         except ValueError:
-            raise ValueError(f"unknown state name {name!r}; valid: {', '.join(_core.STATE_NAMES)}") from None
+            raise ValueError(f"unknown state name {name!r}; valid: {', '.join(self.state_names)}") from None
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """``traj["z"]``: the same as ``traj.column("z")``."""
+        if not isinstance(name, str):
+            raise ValueError(f"index a Trajectory by a state name (one of {', '.join(self.state_names)}), "
+                             f"got {type(name).__name__}")
+        return self.column(name)
 
     def to_csv(self, path) -> None:
-        """Write ``t, 12 states, w1..w4`` with a header row."""
-        header = ",".join(("t",) + tuple(_core.STATE_NAMES) + ("w1", "w2", "w3", "w4"))
+        """Write ``t``, the states (``state_names``) and ``w1..w4`` with a header row."""
+        header = ",".join(("t",) + tuple(self.state_names) + ("w1", "w2", "w3", "w4"))
         data = np.column_stack([self.t, self.x, self.u])
         np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
 
@@ -164,14 +176,16 @@ def simulate(
 
     Parameters
     ----------
-    model : NewtonEuler, EulerLagrange, TangPhelps, WindyNewtonEuler or LinearModel
+    model : NewtonEuler, NewtonEulerQuaternion, EulerLagrange, TangPhelps, WindyNewtonEuler or LinearModel
         The model to integrate.
-    x0 : array_like, shape (12,)
-        Initial state.
+    x0 : array_like, shape (model.n_states,)
+        Initial state (12 entries; 13 for NewtonEulerQuaternion, whose quaternion must be of unit
+        norm; ``simulate`` keeps it so, see docs/quaternion.md).
     omega : array_like (4,), Schedule, Controller or callable
         Rotor speeds [rad/s]: a constant, a piecewise-constant ``Schedule``, a ``Controller`` (the
-        C++ ones run without the GIL; a Python subclass overrides ``compute``), or a callable
-        ``omega(t, x) -> (4,)``. With ``control="sampled"`` (default) each is sampled at update
+        C++ ones run without the GIL; a Python subclass overrides ``compute``; both take the
+        12-state, so not with NewtonEulerQuaternion), or a callable ``omega(t, x) -> (4,)`` (x:
+        the model's state, 13 entries for NewtonEulerQuaternion). With ``control="sampled"`` (default) each is sampled at update
         times and held in between (zero-order hold): fixed-step methods sample at the start of
         every step; variable-step methods sample a callable every ``control_dt`` (default: every
         ``dt``), a Schedule at its breakpoints and a constant once, and restart exactly at every
@@ -188,7 +202,7 @@ def simulate(
         (``quadcopter.HAS_CVODE``).
     record_every : int
         Keep every k-th sample (first and last samples always kept).
-    rtol, atol : float; float or array_like (12,)
+    rtol, atol : float; float or array_like (n_states,)
         Relative and absolute tolerances of the variable-step methods (default 1e-6 and 1e-9);
         atol may be one value per state. rtol in [1e-14, 1), atol > 0.
     max_steps : int
@@ -252,7 +266,8 @@ def simulate(
     t, x, u, status, message, steps, stats, hits = _core._simulate(model, x0, omega, options)
     found = tuple(EventHit(name=n, index=i, t=te, x=xe, direction=d) for i, n, te, d, xe in hits)
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=options.method,
-                      dt=options.dt, stats=stats, events=found, control=options.control)
+                      dt=options.dt, stats=stats, events=found, control=options.control,
+                      state_names=tuple(type(model).STATE_NAMES))
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

@@ -17,6 +17,7 @@ pybind11_add_module(_core
   bind_scenarios.cpp
   bind_simulate_0.cpp
   bind_simulate_1.cpp
+  bind_simulate_2.cpp
   bind_models.cpp
   bind_batch.cpp
   bind_integrate.cpp

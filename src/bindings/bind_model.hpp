@@ -3,6 +3,10 @@
 // def_model_api on its class and def_model_functions once per model type.
 #include <quadcopter/analysis/linearize.hpp>
 #include <quadcopter/integrate/fixed_step.hpp>
+#include <quadcopter/models/concept.hpp>
+
+#include <cstddef>
+#include <string>
 
 #include "bind_params.hpp"
 #include "common.hpp"
@@ -28,34 +32,46 @@ void def_model_api(py::class_<Model>& c) {
           "construction; build a new model from ``params.replace(...)``.")
       .def_property_readonly_static("n_states", [](const py::object&) { return Model::kStates; })
       .def_property_readonly_static("n_inputs", [](const py::object&) { return Model::kInputs; })
+      .def_property_readonly_static(
+          "STATE_NAMES",
+          [](const py::object&) {
+            py::list names;
+            for (int i = 0; i < Model::kStates; ++i) {
+              if constexpr (quadcopter::has_state_names_v<Model>) names.append(Model::kStateNames[static_cast<std::size_t>(i)]);
+              else names.append("x[" + std::to_string(i) + "]");
+            }
+            return py::tuple(names);
+          },
+          "The name of every state component, in order (the columns of a Trajectory of this model).")
       .def(
           "derivative",
           [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
-            return MState(self.derivative(to_state<Model>(x), to_rotor_speeds(omega, self.params())));
+            return MState(self.derivative(to_state<Model>(x, "x", &self), to_rotor_speeds(omega, self.params())));
           },
           py::arg("x"), py::arg("omega"), R"doc(
 State derivative ``x_dot = f(x, omega)``.
 
 Parameters
 ----------
-x : array_like, shape (12,)
-    State (see the class docstring).
+x : array_like, shape (n_states,)
+    State (see the class docstring and ``STATE_NAMES``).
 omega : array_like, shape (4,)
     Rotor speeds [rad/s], each within [0, params.omega_max].
 
 Returns
 -------
-numpy.ndarray, shape (12,)
+numpy.ndarray, shape (n_states,)
 
 Raises
 ------
 ValueError
-    On a wrong shape, a non-finite value, a rotor speed out of range or a singular attitude.
+    On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+    angles) or a quaternion that is not of unit norm.
 )doc")
       .def(
           "linearize",
           [](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs) {
-            const MState xs = to_state<Model>(x);
+            const MState xs = to_state<Model>(x, "x", &self);
             const Input w = to_rotor_speeds(omega, self.params());
             const auto lin = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w)
                                             : quadcopter::linearize(self, xs, w);
@@ -66,7 +82,7 @@ Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C
 
 Parameters
 ----------
-x : array_like, shape (12,)
+x : array_like, shape (n_states,)
 omega : array_like, shape (4,)
     Rotor speeds [rad/s].
 squared_inputs : bool
@@ -75,9 +91,9 @@ squared_inputs : bool
 
 Returns
 -------
-A : numpy.ndarray, shape (12, 12)
+A : numpy.ndarray, shape (n_states, n_states)
     df/dx.
-B : numpy.ndarray, shape (12, 4)
+B : numpy.ndarray, shape (n_states, 4)
     df/domega (or df/du).
 )doc")
       .def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
@@ -95,20 +111,21 @@ void def_model_functions(py::module_& m) {
   m.def(
       "rk4_step",
       [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::rk4_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+        return MState(quadcopter::rk4_step(model, to_state<Model>(x, "x", &model), to_rotor_speeds(omega, model.params()),
                                            to_positive(h, "h")));
       },
       py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), R"doc(
-One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant.
+One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
 
 Returns
 -------
-numpy.ndarray, shape (12,)
+numpy.ndarray, shape (n_states,)
 )doc");
   m.def(
       "euler_step",
       [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::euler_step(model, to_state<Model>(x), to_rotor_speeds(omega, model.params()),
+        return MState(quadcopter::euler_step(model, to_state<Model>(x, "x", &model), to_rotor_speeds(omega, model.params()),
                                              to_positive(h, "h")));
       },
       py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"),

@@ -1,7 +1,39 @@
 #include "bind_model.hpp"
 #include "bound_models.hpp"
 
+#include <stdexcept>
+#include <string>
+
 namespace qcb {
+
+namespace {
+
+/// derivative_from_wrench and hover_state of a Newton-Euler model (Euler angles or quaternion).
+template <class Model>
+void def_wrench_and_hover(py::class_<Model>& c, const char* hover_doc) {
+  using MState = typename Model::State;
+  c.def(
+       "derivative_from_wrench",
+       [](const Model& self, const ArrayLike& x, double thrust, const ArrayLike& tau_B, double spin_sum) {
+         const Vec3 tau = to_vector<3>(tau_B, "tau_B");
+         if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
+         if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
+         return MState(self.derivative_from_wrench(to_state<Model>(x, "x", &self), quadcopter::Wrench<double>{thrust, tau},
+                                                   spin_sum));
+       },
+       py::arg("x"), py::arg("thrust"), py::arg("tau_B"), py::arg("spin_sum") = 0.0, R"doc(
+State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
+``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
+)doc")
+      .def(
+          "hover_state",
+          [](const Model& self, const ArrayLike& position, double psi) {
+            return MState(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
+          },
+          py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0, hover_doc);
+}
+
+}  // namespace
 
 void bind_models(py::module_& m) {
   py::list names;
@@ -23,25 +55,7 @@ params : Params, optional
     Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
 )doc");
   def_model_api(ne);
-  ne.def(
-        "derivative_from_wrench",
-        [](const Model& self, const ArrayLike& x, double thrust, const ArrayLike& tau_B, double spin_sum) {
-          const Vec3 tau = to_vector<3>(tau_B, "tau_B");
-          if (!std::isfinite(thrust)) throw py::value_error("thrust must be finite");
-          if (!std::isfinite(spin_sum)) throw py::value_error("spin_sum must be finite");
-          return State(self.derivative_from_wrench(to_state(x), quadcopter::Wrench<double>{thrust, tau}, spin_sum));
-        },
-        py::arg("x"), py::arg("thrust"), py::arg("tau_B"), py::arg("spin_sum") = 0.0, R"doc(
-State derivative driven directly by thrust [N] along z_B and body torques ``tau_B`` (3,) [N m];
-``spin_sum`` = sum_i s_i w_i [rad/s] feeds the gyroscopic term (0: none).
-)doc")
-      .def(
-          "hover_state",
-          [](const Model& self, const ArrayLike& position, double psi) {
-            return State(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
-          },
-          py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
-          "Hover equilibrium state at ``position`` with yaw ``psi``.");
+  def_wrench_and_hover(ne, "Hover equilibrium state at ``position`` with yaw ``psi``.");
 
   using EL = quadcopter::EulerLagrange<double>;
   py::class_<EL> el(m, "EulerLagrange", R"doc(
@@ -69,6 +83,87 @@ gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
   m.def("to_newton_euler_state",
         [](const ArrayLike& x) { return State(quadcopter::to_newton_euler_state(to_state<EL>(x))); }, py::arg("x"),
         "Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).");
+
+  using NQ = quadcopter::NewtonEulerQuaternion<double>;
+  using QState = NQ::State;
+  py::class_<NQ> nq(m, "NewtonEulerQuaternion", R"doc(
+Newton-Euler quadrotor model with a unit-quaternion attitude: the forces and torques of
+``NewtonEuler`` (the same C++ functions) without the ZYX singularity.
+
+State ``x`` (13,): position (x, y, z) and velocity (vx, vy, vz) in the world frame (z up) [m, m/s],
+the attitude as a unit Hamilton quaternion (qw, qx, qy, qz), scalar first, rotating body vectors into
+the world frame (``R_WB``), and body rates (p, q, r) [rad/s]; see ``STATE_NAMES``. Input ``omega``
+(4,): rotor speeds [rad/s]. Convert states with ``euler_to_quaternion_state`` and
+``quaternion_to_euler_state``. Every state passed in must have ``| |q| - 1 | <= NORM_TOLERANCE``
+(1e-6); ``simulate`` keeps it at 1 to rounding (docs/quaternion.md).
+
+Parameters
+----------
+params : Params, optional
+    Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
+)doc");
+  def_model_api(nq);
+  nq.attr("NORM_TOLERANCE") = NQ::kNormTolerance;
+  nq.attr("NORM_GAIN") = NQ::kNormGain;
+  def_wrench_and_hover(nq, "Hover equilibrium state at ``position`` with yaw ``psi`` (q = (cos(psi/2), 0, 0, sin(psi/2))).");
+  nq.def(
+          "normalize_state",
+          [](const NQ& self, const ArrayLike& x) {
+            QState s = to_vector<NQ::kStates>(x, "x");
+            if (s.segment<4>(quadcopter::qidx::quaternion).squaredNorm() == 0.0)
+              throw py::value_error("x: the quaternion is zero and has no direction to normalise");
+            self.normalize_state(s);
+            return s;
+          },
+          py::arg("x"), "A copy of ``x`` with its quaternion divided by its norm (the projection simulate applies).");
+
+  // The conversions, for one state (n,) or a stack of them (m, n).
+  m.def(
+      "euler_to_quaternion_state",
+      [](const ArrayLike& x) -> py::array {
+        const DoubleArray a = as_double_array(x, "x");
+        if (a.ndim() == 1 && a.shape(0) == 12)
+          return to_numpy(QState(quadcopter::euler_to_quaternion_state(to_vector<12>(x, "x"))));
+        if (a.ndim() != 2 || a.shape(1) != 12)
+          throw py::value_error("x must have shape (12,) or (n, 12), got " + shape_of(a));
+        require_finite(a.data(), a.size(), "x");
+        Eigen::Matrix<double, Eigen::Dynamic, 13, Eigen::RowMajor> out(a.shape(0), 13);
+        for (py::ssize_t i = 0; i < a.shape(0); ++i)
+          out.row(i) = quadcopter::euler_to_quaternion_state(Eigen::Map<const State>(a.data() + 12 * i)).transpose();
+        return to_numpy(std::move(out));
+      },
+      py::arg("x"), R"doc(
+NewtonEuler state(s) (12,) or (n, 12) -> NewtonEulerQuaternion state(s) (13,) or (n, 13): the same
+position, velocity and body rates, the quaternion of the ZYX Euler angles (same R_WB). Defined for
+every attitude, theta = +-90 deg included.
+)doc");
+  m.def(
+      "quaternion_to_euler_state",
+      [](const ArrayLike& x) -> py::array {
+        const NQ model;
+        const DoubleArray a = as_double_array(x, "x");
+        if (a.ndim() == 1 && a.shape(0) == 13)
+          return to_numpy(State(quadcopter::quaternion_to_euler_state(to_state<NQ>(x, "x", &model))));
+        if (a.ndim() != 2 || a.shape(1) != 13)
+          throw py::value_error("x must have shape (13,) or (n, 13), got " + shape_of(a));
+        Eigen::Matrix<double, Eigen::Dynamic, 12, Eigen::RowMajor> out(a.shape(0), 12);
+        for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+          const QState row = Eigen::Map<const QState>(a.data() + 13 * i);
+          try {
+            model.validate_state(row);
+          } catch (const std::invalid_argument& e) {
+            throw py::value_error("x[" + std::to_string(i) + "]: " + e.what());
+          }
+          out.row(i) = quadcopter::quaternion_to_euler_state(row).transpose();
+        }
+        return to_numpy(std::move(out));
+      },
+      py::arg("x"), R"doc(
+NewtonEulerQuaternion state(s) (13,) or (n, 13) -> NewtonEuler state(s) (12,) or (n, 12): ZYX Euler
+angles phi, psi in [-pi, pi], theta in [-pi/2, pi/2]; q and -q give the same state. At theta = +-90
+deg the angles are one valid split (NewtonEuler itself is singular there). Each quaternion must be
+of unit norm (NewtonEulerQuaternion.NORM_TOLERANCE).
+)doc");
 
   m.def("hover_speed", [](const Params& p) { p.validate(); return quadcopter::hover_speed(p); },
         py::arg("params") = Params{}, "Rotor speed of hover, sqrt(m g / 4 k) [rad/s].");

@@ -78,13 +78,21 @@ nonlin_iters, nonlin_conv_fails, lin_setups, root_evals, input_updates, reinits 
 
 }  // namespace
 
-py::tuple pack(quadcopter::Trajectory<double>&& tr) {
+namespace {
+template <int N>
+py::tuple pack_trajectory(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr) {
   const std::string status = quadcopter::to_string(tr.status);
   py::list events;
   for (const auto& e : tr.events)
-    events.append(py::make_tuple(e.index, e.name, e.t, e.direction, State(e.x)));
+    events.append(py::make_tuple(e.index, e.name, e.t, e.direction, Eigen::Matrix<double, N, 1>(e.x)));
   return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
                         status, tr.message, tr.steps, py::cast(tr.stats), events);
+}
+}  // namespace
+
+py::tuple pack(quadcopter::Trajectory<double>&& tr) { return pack_trajectory(std::move(tr)); }
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr) {
+  return pack_trajectory(std::move(tr));
 }
 
 namespace {
@@ -152,6 +160,7 @@ PySimulateOptions make_options(const py::object& t_final, const py::object& dt, 
       if (!py::isinstance<PyEvent>(e)) throw py::value_error("events must be quadcopter.Event objects");
       const PyEvent& pe = e.cast<const PyEvent&>();
       opt.events.push_back(pe.event);
+      o.crossing_names.emplace_back(pe.state_name, pe.value);
       o.python_events = o.python_events || pe.python;
     }
   if (!jacobian.is_none()) {
@@ -166,22 +175,39 @@ PySimulateOptions make_options(const py::object& t_final, const py::object& dt, 
   return o;
 }
 
+/// The state names an Event.crossing may watch: the 12-state models' and the quaternion model's
+/// (their union); _simulate resolves the name again against the model it runs (resolve_crossings).
+using QuaternionModel = quadcopter::NewtonEulerQuaternion<double>;
+
 int state_index(const py::object& state) {
   if (py::isinstance<py::str>(state)) {
     const std::string name = state.cast<std::string>();
     for (int i = 0; i < quadcopter::kStateSize; ++i)
-      if (name == quadcopter::kStateNames[i]) return i;
+      if (name == quadcopter::kStateNames[static_cast<std::size_t>(i)]) return i;
+    for (int i = 0; i < QuaternionModel::kStates; ++i)
+      if (name == QuaternionModel::kStateNames[static_cast<std::size_t>(i)]) return i;
     std::string valid;
     for (const char* n : quadcopter::kStateNames) valid += (valid.empty() ? "" : ", ") + std::string(n);
+    valid += "; NewtonEulerQuaternion: ";
+    for (int i = 0; i < QuaternionModel::kStates; ++i)
+      valid += (i == 0 ? "" : ", ") + std::string(QuaternionModel::kStateNames[static_cast<std::size_t>(i)]);
     throw py::value_error("unknown state name '" + name + "'; valid: " + valid);
   }
   if (py::isinstance<py::int_>(state)) {
     const int i = state.cast<int>();
-    if (i < 0 || i >= quadcopter::kStateSize)
-      throw py::value_error("state index " + std::to_string(i) + " is outside [0, 12)");
+    if (i < 0 || i >= QuaternionModel::kStates)
+      throw py::value_error("state index " + std::to_string(i) + " is outside [0, " +
+                            std::to_string(QuaternionModel::kStates) + ") (the simulated model's n_states is checked too)");
     return i;
   }
   throw py::value_error("state must be a state name (e.g. 'z') or an index");
+}
+
+/// The name Event.crossing gives itself: the state's name (the index's 12-state name for an index below 12).
+std::string state_label(const py::object& state, int i) {
+  if (py::isinstance<py::str>(state)) return state.cast<std::string>();
+  if (i < quadcopter::kStateSize) return quadcopter::kStateNames[static_cast<std::size_t>(i)];
+  return "x[" + std::to_string(i) + "]";
 }
 
 int checked_direction(int d) {
@@ -288,7 +314,7 @@ the solver's dense output (rk45) or by CVODE's root finding.
 Parameters
 ----------
 g : callable
-    ``g(t, x) -> float`` with ``x`` of shape (12,). Called from the integration loop (the GIL is held
+    ``g(t, x) -> float`` with ``x`` of shape (n_states,) of the model simulated. Called from the integration loop (the GIL is held
     for the whole run); exceptions propagate.
 name : str
     Reported in ``Trajectory.events`` and in the stop message.
@@ -316,22 +342,34 @@ See also ``Event.crossing`` (a state component reaching a value; evaluated in C+
             const int i = state_index(state);
             PyEvent pe;
             std::ostringstream label;
-            label << quadcopter::kStateNames[i] << " = " << value;
-            pe.event = Event::crossing(name.empty() ? label.str() : name, i, value, checked_direction(direction), terminal);
+            label << state_label(state, i) << " = " << value;
+            pe.event = Event::crossing(name.empty() ? label.str() : name, i, value, checked_direction(direction), terminal,
+                                       QuaternionModel::kStates);
+            if (py::isinstance<py::str>(state)) pe.state_name = state.cast<std::string>();
+            pe.value = value;
             return pe;
           },
           py::arg("state"), py::arg("value"), py::kw_only(), py::arg("direction") = 0, py::arg("terminal") = true,
           py::arg("name") = "", R"doc(
 The event ``x[state] = value``, e.g. ground contact ``Event.crossing("z", 0.0, direction=-1)``.
-``state`` is a name of ``STATE_NAMES`` or an index. Evaluated in C++.
+``state`` is a state name (``STATE_NAMES`` of the model simulated, e.g. ``"qw"`` for
+``NewtonEulerQuaternion``; resolved when the run starts, ValueError if the model has no such state)
+or an index. Evaluated in C++.
 )doc")
       .def_property_readonly("name", [](const PyEvent& e) { return e.event.name; })
       .def_property_readonly("direction", [](const PyEvent& e) { return e.event.direction; })
       .def_property_readonly("terminal", [](const PyEvent& e) { return e.event.terminal; })
       .def(
           "__call__",
-          [](const PyEvent& e, double t, const ArrayLike& x) { return e.event.g(t, to_vector<12>(x, "x")); },
-          py::arg("t"), py::arg("x"), "g(t, x).")
+          [](const PyEvent& e, double t, const ArrayLike& x) {
+            const DoubleArray a = as_double_array(x, "x");
+            if (a.ndim() == 1 && a.shape(0) == QuaternionModel::kStates)
+              return e.event.g(t, to_vector<QuaternionModel::kStates>(x, "x"));
+            if (e.event.state_index >= quadcopter::kStateSize)
+              throw py::value_error("x must have shape (13,) for this event, got " + shape_of(a));
+            return e.event.g(t, to_vector<12>(x, "x"));
+          },
+          py::arg("t"), py::arg("x"), "g(t, x), x of shape (12,) or (13,).")
       .def("__repr__", [](const PyEvent& e) {
         std::ostringstream os;
         os << "Event(name='" << e.event.name << "', direction=" << e.event.direction

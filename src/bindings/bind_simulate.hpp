@@ -31,6 +31,10 @@ using Event = quadcopter::Event;
 struct PyEvent {
   Event event;
   bool python = false;
+  /// Event.crossing by state name: the name and value, resolved again against the model's own
+  /// STATE_NAMES by _simulate (a name's index differs between the 12- and the 13-state models).
+  std::string state_name;
+  double value = 0.0;
 };
 
 /// quadcopter.SimulateOptions: the C++ options, converted from keywords and validated once
@@ -38,14 +42,17 @@ struct PyEvent {
 struct PySimulateOptions {
   quadcopter::SimulateOptions opt;
   bool python_events = false;
+  /// Per event of opt.events: the state name of an Event.crossing made from one (else empty) and its value.
+  std::vector<std::pair<std::string, double>> crossing_names;
 };
 
 /// (t, x, u, status, message, steps, stats, events) of a finished run; defined in bind_sim.cpp.
 py::tuple pack(quadcopter::Trajectory<double>&& tr);
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr);
 
 /// How many bind_simulate_<k>.cpp there are: part k binds the models of index
 /// [k n / kSimulateParts, (k + 1) n / kSimulateParts) of the n in BoundModels.
-inline constexpr std::size_t kSimulateParts = 2;
+inline constexpr std::size_t kSimulateParts = 3;
 
 /// _simulate for part `Part` of BoundModels; defined in bind_simulate_<Part>.cpp.
 template <std::size_t Part>
@@ -101,6 +108,30 @@ struct ErasedTimedInput : ErasedInput<MState> {
   const std::vector<double>& breakpoints() const noexcept { return *times; }
 };
 
+/// Event.crossing events made from a state name, re-resolved against model M's kStateNames (the
+/// index was the 12-state one, or the quaternion model's for its own names): ValueError for a
+/// name M does not have.
+template <class M>
+void resolve_crossings(quadcopter::SimulateOptions& opt, const std::vector<std::pair<std::string, double>>& names) {
+  for (std::size_t k = 0; k < names.size() && k < opt.events.size(); ++k) {
+    const std::string& name = names[k].first;
+    if (name.empty()) continue;
+    int index = -1;
+    std::string valid;
+    for (int i = 0; i < M::kStates; ++i) {
+      const std::string si = quadcopter::detail::state_name<M>(i);
+      if (si == name) index = i;
+      valid += (valid.empty() ? "" : ", ") + si;
+    }
+    if (index < 0)
+      throw py::value_error("event '" + opt.events[k].name + "' watches state '" + name +
+                            "', which this model does not have; its states: " + valid);
+    Event& e = opt.events[k];
+    if (index != e.state_index)
+      e = Event::crossing(e.name, index, names[k].second, e.direction, e.terminal, M::kStates);
+  }
+}
+
 /// quadcopter._core._simulate for one model type (overloaded on the model's class).
 template <class M>
 void def_simulate(py::module_& m) {
@@ -119,12 +150,13 @@ void def_simulate(py::module_& m) {
         if (!opt.atol_state.empty() && opt.atol_state.size() != static_cast<std::size_t>(M::kStates))
           throw py::value_error("atol must be a number or an array of shape (" + std::to_string(M::kStates) +
                                 ",), got shape (" + std::to_string(opt.atol_state.size()) + ",)");
-        const MState x0 = to_state<M>(x0_obj, "x0");
+        const MState x0 = to_state<M>(x0_obj, "x0", &model);
         quadcopter::validate_initial_state(model, x0);
+        resolve_crossings<M>(opt, options.crossing_names);
 
         // The GIL is released unless Python code runs during the integration.
         auto run = [&](auto input, bool python) {
-          quadcopter::Trajectory<double> tr;
+          quadcopter::TrajectoryOf<M> tr;
           if (python || python_events) {
             tr = quadcopter::simulate(model, x0, input, opt);
           } else {
@@ -143,22 +175,29 @@ void def_simulate(py::module_& m) {
           return run(Timed{{fn, &sched}, &sched.times()}, false);
         }
         if (py::isinstance<quadcopter::Controller>(omega)) {
-          quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
-          if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
-            throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
-                                  "evaluated continuously at trial states; use control='sampled'");
-          auto fn = [](const void* ctx, double t, const MState& x) -> Input {
-            // compute() is not const (a controller may keep state); ctx points to the non-const c.
-            return static_cast<quadcopter::Controller*>(const_cast<void*>(ctx))->compute(t, x);
-          };
-          auto jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
-            return controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t, x, du);
-          };
-          // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
-          const bool python = static_cast<bool>(py::get_override(&c, "compute"));
-          std::optional<ExclusiveUse> exclusive;
-          if (!c.is_stateless()) exclusive.emplace(&c);
-          return run(Feedback{fn, &c, jac}, python);
+          if constexpr (M::kStates != quadcopter::kStateSize) {
+            throw py::value_error(
+                "the Controller classes take the 12-state (Euler-angle) state and this model has " +
+                std::to_string(M::kStates) + " states; pass a callable, e.g. lambda t, x: "
+                "controller.compute(t, quadcopter.quaternion_to_euler_state(x))");
+          } else {
+            quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
+            if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
+              throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
+                                    "evaluated continuously at trial states; use control='sampled'");
+            auto fn = [](const void* ctx, double t, const MState& x) -> Input {
+              // compute() is not const (a controller may keep state); ctx points to the non-const c.
+              return static_cast<quadcopter::Controller*>(const_cast<void*>(ctx))->compute(t, x);
+            };
+            auto jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
+              return controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t, x, du);
+            };
+            // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
+            const bool python = static_cast<bool>(py::get_override(&c, "compute"));
+            std::optional<ExclusiveUse> exclusive;
+            if (!c.is_stateless()) exclusive.emplace(&c);
+            return run(Feedback{fn, &c, jac}, python);
+          }
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.

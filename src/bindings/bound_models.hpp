@@ -10,6 +10,7 @@
 #include <quadcopter/models/euler_lagrange.hpp>
 #include <quadcopter/models/linear.hpp>
 #include <quadcopter/models/newton_euler.hpp>
+#include <quadcopter/models/newton_euler_quaternion.hpp>
 #include <quadcopter/models/tang_phelps.hpp>
 #include <quadcopter/models/wind.hpp>
 
@@ -41,7 +42,8 @@ using BoundModels = TypeList<                                      //
     Bound<quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange>,  //
     Bound<quadcopter::TangPhelps<double>, true, kLqrTangPhelps>,        //
     Bound<quadcopter::WindyNewtonEuler<double>, false, nullptr>,        //
-    Bound<quadcopter::LinearModel<double>, false, kLqrLinear>>;
+    Bound<quadcopter::LinearModel<double>, false, kLqrLinear>,        //
+    Bound<quadcopter::NewtonEulerQuaternion<double>, true, nullptr>>;
 
 namespace detail {
 template <std::size_t I, class List>

@@ -303,8 +303,13 @@ def test_event_objects():
     assert "terminal=True" in repr(qc.Event(lambda t, x: t - 1.0, name="clock"))
     with pytest.raises(ValueError, match="unknown state name 'height'"):
         qc.Event.crossing("height", 0.0)
-    with pytest.raises(ValueError, match="state index 12"):
-        qc.Event.crossing(12, 0.0)
+    with pytest.raises(ValueError, match="state index 13"):
+        qc.Event.crossing(13, 0.0)
+    # Index 12 is a state of NewtonEulerQuaternion ("r"), not of the 12-state models: checked per run.
+    late = qc.Event.crossing(12, 0.0)
+    model = qc.NewtonEuler()
+    with pytest.raises(ValueError, match="watches state index 12, but the model has 12 states"):
+        qc.simulate(model, model.hover_state(), model.hover_input(), t_final=0.1, dt=0.01, method="rk45", events=[late])
     with pytest.raises(ValueError, match="direction must be -1, 0 or \\+1"):
         qc.Event.crossing("z", 0.0, direction=2)
 

@@ -1,0 +1,11 @@
+// _simulate for part 2 of the bound model types (bind_simulate.hpp).
+#include "bind_simulate.hpp"
+
+namespace qcb {
+
+template <>
+void bind_simulate_part<2>(py::module_& m) {
+  def_simulate_part<2>(m);
+}
+
+}  // namespace qcb

@@ -179,7 +179,7 @@ TEST_CASE("quaternion: trajectories agree with NewtonEuler to the integration to
   CHECK((last_e.segment<3>(9) - last_q.segment<3>(10)).lpNorm<Eigen::Infinity>() < 1e-8);
 }
 
-TEST_CASE("quaternion: a torque-free tumble conserves energy and world angular momentum; |q| stays 1 over 1e6 RK4 steps",
+TEST_CASE("quaternion: a torque-free tumble conserves energy and world angular momentum, |q| stays 1 over 1e6 RK4 steps",
           "[quaternion][normalisation]") {
   // g = 0, no drag, I_M = 0, rotors stopped: no force, no torque. E = 1/2 w^T I w and
   // L_W = R_WB I w_B are constant. RK4 with h = 1e-4 s over 100 s (10^6 steps, about 100 turns

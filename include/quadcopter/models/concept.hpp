@@ -21,7 +21,7 @@
 //       cos(theta)). simulate() refuses an x0 with |measure| <= kEulerSingularityCos and stops a
 //       run with Status::euler_singularity where that holds or the measure changes sign over a
 //       step, naming kSingularityName. Without it simulate() checks finiteness only.
-//       Also required by the Python bindings' state checks (src/bindings/common.hpp, to_state).
+//       The Python bindings' state checks use it where present (src/bindings/common.hpp, to_state).
 //   params().omega_max                                                (has_rotor_limit_v<M>)
 //       The rotor-speed limit [rad/s] (Params<Scalar>, params.hpp). simulate() then checks every
 //       applied input u_i in [0, omega_max] (Status::infeasible_input). Without it the input is

@@ -57,10 +57,10 @@ class NewtonEuler {
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
     // eq. (10) + (21) (rigid_body.hpp): thrust along z_B^W, the third column of R_WB (eq. 3).
-    const Vector3<Scalar> a_W = translational_acceleration(
+    const auto a_W = translational_acceleration(
         p_, u.thrust, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi, c.spsi * c.sth * c.cphi - c.cpsi * c.sphi,
         c.cth * c.cphi, vx, vy, vz);
-    const Scalar ax = a_W[0], ay = a_W[1], az = a_W[2];
+    const Scalar ax = a_W.x, ay = a_W.y, az = a_W.z;
 
     // eq. (4): eta_dot = W_eta^{-1} w_B.
     const Scalar s = c.sphi * q + c.cphi * r;  // shared by the first and last rows
@@ -69,8 +69,8 @@ class NewtonEuler {
     const Scalar psid = s / c.cth;
 
     // eq. (11), body frame (rigid_body.hpp): Euler's equation with the gyroscopic term.
-    const Vector3<Scalar> wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
-    const Scalar pd = wd_B[0], qd = wd_B[1], rd = wd_B[2];
+    const auto wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
+    const Scalar pd = wd_B.x, qd = wd_B.y, rd = wd_B.z;
 
     // Written in aligned pairs: element-wise stores defeat store-to-load forwarding into the
     // integrator's vector loads (measured: 56 -> 43 ns per derivative, benchmarks/README.md).

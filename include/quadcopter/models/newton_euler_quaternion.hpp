@@ -52,8 +52,9 @@ class NewtonEulerQuaternion {
   static constexpr std::array<const char*, kStates> kStateNames = {
       "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz", "p", "q", "r"};
   /// k_n [1/s] of the norm-stabilising term: |q|^2 - 1 decays at rate 2 k_n. Small against
-  /// 1/h for any usable step (no stiffness, RK4 stable for h < 1.39 s) and large enough that the
-  /// CVODE runs of tests/cpp/test_quaternion_cvode.cpp stay within 1e-6 of |q| = 1.
+  /// 1/h for any usable step (no stiffness, RK4 stable for h < 1.39 s) and large enough that
+  /// CVODE's own state stays within 100 rtol of |q| = 1 over a 100 s tumble
+  /// (tests/cpp/test_quaternion_cvode.cpp; measured values in docs/quaternion.md).
   static constexpr double kNormGain = 1.0;
   /// Largest | |q| - 1 | validate_state accepts (a quaternion typed to 7 digits passes).
   static constexpr double kNormTolerance = 1e-6;
@@ -90,25 +91,25 @@ class NewtonEulerQuaternion {
     const Scalar zx = Scalar(2) * (qx * qz + qw * qy) * inv, zy = Scalar(2) * (qy * qz - qw * qx) * inv;
     const Scalar zz = (qw * qw - qx * qx - qy * qy + qz * qz) * inv;
     const Scalar vx = x[qidx::vx], vy = x[qidx::vy], vz = x[qidx::vz];
-    const Vector3<Scalar> a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz);
+    const auto a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz);
     // q_dot = 1/2 q (x) (0, w_B) (body rates: right multiplication) + k_n (1 - |q|^2) q.
     const Scalar kn = Scalar(kNormGain) * (Scalar(1) - n2), h(0.5);
     const Scalar qwd = h * (-qx * p - qy * q - qz * r) + kn * qw;
     const Scalar qxd = h * (qw * p + qy * r - qz * q) + kn * qx;
     const Scalar qyd = h * (qw * q + qz * p - qx * r) + kn * qy;
     const Scalar qzd = h * (qw * r + qx * q - qy * p) + kn * qz;
-    const Vector3<Scalar> wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
+    const auto wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
 
     // Aligned pairs, as NewtonEuler (store-to-load forwarding into the integrators' loads).
     using Pair = Eigen::Matrix<Scalar, 2, 1>;
     State xd;
     xd.template segment<2>(0) = Pair(vx, vy);
-    xd.template segment<2>(2) = Pair(vz, a_W[0]);
-    xd.template segment<2>(4) = Pair(a_W[1], a_W[2]);
+    xd.template segment<2>(2) = Pair(vz, a_W.x);
+    xd.template segment<2>(4) = Pair(a_W.y, a_W.z);
     xd.template segment<2>(6) = Pair(qwd, qxd);
     xd.template segment<2>(8) = Pair(qyd, qzd);
-    xd.template segment<2>(10) = Pair(wd_B[0], wd_B[1]);
-    xd[12] = wd_B[2];
+    xd.template segment<2>(10) = Pair(wd_B.x, wd_B.y);
+    xd[12] = wd_B.z;
     return xd;
   }
 

@@ -21,7 +21,7 @@
 //       cos(theta)). simulate() refuses an x0 with |measure| <= kEulerSingularityCos and stops a
 //       run with Status::euler_singularity where that holds or the measure changes sign over a
 //       step, naming kSingularityName. Without it simulate() checks finiteness only.
-//       Also required by the Python bindings' state checks (src/bindings/common.hpp, to_state).
+//       The Python bindings' state checks use it where present (src/bindings/common.hpp, to_state).
 //   params().omega_max                                                (has_rotor_limit_v<M>)
 //       The rotor-speed limit [rad/s] (Params<Scalar>, params.hpp). simulate() then checks every
 //       applied input u_i in [0, omega_max] (Status::infeasible_input). Without it the input is
@@ -37,26 +37,29 @@
 //       The float / Lanes casts serve the bindings and the batch engine.
 //   Input hover_input() const;                                        (has_hover_input_v<M>)
 //       Rotor speeds that hold hover: design_hover_lqr, the scenarios, the bindings.
-//   State hover_state(...) const;   NewtonEuler and WindyNewtonEuler only (their bindings).
+//   State hover_state(...) const;   NewtonEuler, WindyNewtonEuler and NewtonEulerQuaternion (their bindings).
+//   static constexpr std::array<const char*, kStates> kStateNames;    (has_state_names_v<M>)
+//       The name of every state component, in order: simulate()'s messages, the bindings'
+//       STATE_NAMES, Trajectory column names and CSV headers, Event.crossing by name. The
+//       12-state models use state.hpp's kStateNames (x y z vx vy vz phi theta psi p q r, also for
+//       EulerLagrange and TangPhelps, whose last three are not body rates); NewtonEulerQuaternion
+//       x y z vx vy vz qw qx qy qz p q r. Without it messages say "x[i]".
 //   void validate_state(const State& x) const;                        (has_validate_state_v<M>)
-//       Throws std::invalid_argument when x is not a state of the model (WithMotors: a rotor
-//       speed outside [omega_min, omega_max]). simulate() calls it on x0, after finiteness.
-//   static constexpr bool kSaturatesInput = true;                    (WithMotors)
-//       The input is a command the model saturates itself: no range check (see params() above).
+//       Throws std::invalid_argument with a clear message for a state the model refuses (e.g. a
+//       non-unit quaternion). simulate() calls it on x0 (validate_initial_state), the bindings on
+//       every state they convert (to_state). Not called inside a run (check_state is).
+//   void normalize_state(State& x) const noexcept;                    (has_normalize_state_v<M>)
+//       The projection onto the model's state manifold (the quaternion's unit sphere). The
+//       integrators' policy (docs/quaternion.md): simulate()'s euler / rk4 loops project after
+//       every step, Rk45 after every accepted step (its FSAL stage is kept), and the
+//       variable-step driver projects every recorded sample, event state and restart state
+//       (CVODE owns its state between restarts: the model's derivative must keep the manifold
+//       attracting itself). rk4_step / euler_step themselves never project.
+//   static constexpr bool kSaturatesInput = true;                    (saturates_input_v<M>)
+//       The input is a command the model saturates itself (WithMotors, models/motors.hpp): any
+//       finite input is valid, so simulate() does not range-check it (see params() above).
 //
-// Who uses what:
-//   euler_step / rk4_step / dp5_step / Rk45   the required part
-//   simulate (sim/simulate.hpp)               required; singularity, rotor limit if present;
-//                                             cast to AutoDiff for CVODE with Jacobian::exact
-//   linearize / state_jacobian                required + cast to AutoDiff (is_differentiable_v)
-//   batch::rollout                            NewtonEuler<Lanes> only: rk4_step / euler_step and
-//                                             params() (per-drone parameters, the in-loop PD)
-//   design_hover_lqr, LqrController           kStates, kInputs, hover_input(), params().omega_max
-//
-// How the models satisfy it today: NewtonEuler, WindyNewtonEuler, EulerLagrange, TangPhelps and
-// LinearModel provide every part (hover_state: NewtonEuler and WindyNewtonEuler only).
-// LinearModel has no singularity but keeps singularity_measure() = 1 and a kSingularityName,
-// because the bindings' to_state() asks every bound model for them.
+#include <array>
 #include <type_traits>
 #include <utility>
 
@@ -109,6 +112,24 @@ template <class M, class = void>
 struct saturates_input : std::false_type {};
 template <class M>
 struct saturates_input<M, std::void_t<decltype(M::kSaturatesInput)>> : std::bool_constant<M::kSaturatesInput> {};
+struct has_state_names : std::false_type {};
+template <class M>
+struct has_state_names<M, std::void_t<decltype(M::kStateNames)>>
+    : std::is_same<std::remove_cv_t<decltype(M::kStateNames)>, std::array<const char*, M::kStates>> {};
+
+template <class M, class = void>
+struct has_validate_state : std::false_type {};
+template <class M>
+struct has_validate_state<
+    M, std::void_t<decltype(std::declval<const M&>().validate_state(std::declval<const typename M::State&>()))>>
+    : std::true_type {};
+
+template <class M, class = void>
+struct has_normalize_state : std::false_type {};
+template <class M>
+struct has_normalize_state<
+    M, std::void_t<decltype(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))>>
+    : std::bool_constant<noexcept(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))> {};
 
 template <class M, class = void>
 struct has_rotor_limit : std::false_type {};
@@ -125,12 +146,6 @@ template <class M>
 struct has_hover_input<M, std::void_t<decltype(std::declval<const M&>().hover_input())>>
     : std::is_convertible<decltype(std::declval<const M&>().hover_input()), typename M::Input> {};
 
-template <class M, class = void>
-struct has_validate_state : std::false_type {};
-template <class M>
-struct has_validate_state<M, std::void_t<decltype(std::declval<const M&>().validate_state(
-                                 std::declval<const typename M::State&>()))>> : std::true_type {};
-
 }  // namespace concept_detail
 
 /// M is a model: Scalar, State, Input, kStates, kInputs and a const derivative(x, u) (see above).
@@ -146,6 +161,21 @@ inline constexpr bool has_singularity_v =
 /// M saturates its input itself (kSaturatesInput): any finite input is valid (WithMotors).
 template <class M>
 inline constexpr bool saturates_input_v = concept_detail::saturates_input<M>::value;
+
+/// M names its states: static constexpr std::array<const char*, kStates> kStateNames.
+template <class M>
+inline constexpr bool has_state_names_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_state_names<M>>;
+
+/// M checks a state itself: validate_state(x) const, throwing std::invalid_argument.
+template <class M>
+inline constexpr bool has_validate_state_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_validate_state<M>>;
+
+/// M has a projection onto its state manifold: normalize_state(State&) const noexcept.
+template <class M>
+inline constexpr bool has_normalize_state_v =
+    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_normalize_state<M>>;
 
 /// M has a rotor-speed limit, params().omega_max, and does not saturate its input itself
 /// (kSaturatesInput): simulate() then range-checks every input.
@@ -181,12 +211,6 @@ inline constexpr bool has_cast_v = concept_detail::has_cast<M, T>::value;
 /// AutoDiff scalars they use (forward mode, fixed-size derivative vectors).
 template <class M>
 inline constexpr bool is_differentiable_v = concept_detail::differentiable<M>::value;
-
-/// M checks a state itself: validate_state(x) throws std::invalid_argument when x is not a state
-/// of the model (simulate()'s initial state, the bindings' state conversion).
-template <class M>
-inline constexpr bool has_validate_state_v =
-    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_validate_state<M>>;
 
 /// M has hover_input(): the rotor speeds that hold hover.
 template <class M>

@@ -132,6 +132,15 @@ void resolve_crossings(quadcopter::SimulateOptions& opt, const std::vector<std::
   }
 }
 
+/// The state a Controller sees on model M: 12 (the Euler-angle layout), 13 (quaternion attitude,
+/// for controllers that accept it), the base model's for WithMotors, or 0 (none).
+template <class M>
+constexpr int controller_view() {
+  if constexpr (M::kStates == quadcopter::kStateSize || M::kStates == 13) return M::kStates;
+  else if constexpr (quadcopter::saturates_input_v<M>) return controller_view<typename M::BaseModel>();
+  else return 0;
+}
+
 /// quadcopter._core._simulate for one model type (overloaded on the model's class).
 template <class M>
 void def_simulate(py::module_& m) {
@@ -175,29 +184,40 @@ void def_simulate(py::module_& m) {
           return run(Timed{{fn, &sched}, &sched.times()}, false);
         }
         if (py::isinstance<quadcopter::Controller>(omega)) {
-          if constexpr (M::kStates != quadcopter::kStateSize) {
+          quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
+          constexpr int kView = controller_view<M>();
+          if (kView == 0 || (kView == 13 && !c.accepts_quaternion_state()))
             throw py::value_error(
-                "the Controller classes take the 12-state (Euler-angle) state and this model has " +
+                "this controller takes the 12-state (Euler-angle) state and this model has " +
                 std::to_string(M::kStates) + " states; pass a callable, e.g. lambda t, x: "
                 "controller.compute(t, quadcopter.quaternion_to_euler_state(x))");
-          } else {
-            quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
-            if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
-              throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
-                                    "evaluated continuously at trial states; use control='sampled'");
-            auto fn = [](const void* ctx, double t, const MState& x) -> Input {
-              // compute() is not const (a controller may keep state); ctx points to the non-const c.
-              return static_cast<quadcopter::Controller*>(const_cast<void*>(ctx))->compute(t, x);
+          if (opt.control == quadcopter::ControlMode::continuous && !c.is_stateless())
+            throw py::value_error("this controller has memory (is_stateless() is False): it must be sampled, not "
+                                  "evaluated continuously at trial states; use control='sampled'");
+          // compute() is not const (a controller may keep state); ctx points to the non-const c. A
+          // motored model's controller sees the base state (the first 12 or 13 components).
+          auto fn = [](const void* ctx, double t, const MState& x) -> Input {
+            auto* ctl = static_cast<quadcopter::Controller*>(const_cast<void*>(ctx));
+            if constexpr (kView == 13) return ctl->compute_quaternion(t, x.template head<13>());
+            else return ctl->compute(t, x.template head<quadcopter::kStateSize>());
+          };
+          // du/dx: the 12-state controllers' own (zero for the motor speeds); differences otherwise.
+          bool (*jac)(const void*, double, const MState&, typename Feedback::InputJacobian&) = nullptr;
+          if constexpr (kView == quadcopter::kStateSize)
+            jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
+              quadcopter::Controller::InputJacobian d12;
+              if (!controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t,
+                                       x.template head<quadcopter::kStateSize>(), d12))
+                return false;
+              du.setZero();
+              du.template leftCols<quadcopter::kStateSize>() = d12;
+              return true;
             };
-            auto jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
-              return controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t, x, du);
-            };
-            // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
-            const bool python = static_cast<bool>(py::get_override(&c, "compute"));
-            std::optional<ExclusiveUse> exclusive;
-            if (!c.is_stateless()) exclusive.emplace(&c);
-            return run(Feedback{fn, &c, jac}, python);
-          }
+          // A Python subclass's compute runs with the GIL held; a C++ controller with it released.
+          const bool python = static_cast<bool>(py::get_override(&c, "compute"));
+          std::optional<ExclusiveUse> exclusive;
+          if (!c.is_stateless()) exclusive.emplace(&c);
+          return run(Feedback{fn, &c, jac}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; its exceptions propagate unchanged.
@@ -208,7 +228,7 @@ void def_simulate(py::module_& m) {
           };
           return run(Feedback{fn, &omega}, true);
         }
-        const Input w = to_rotor_speeds(omega, model.params());
+        const Input w = to_model_input(omega, model);
         static const std::vector<double> no_breakpoints;
         auto fn = [](const void* ctx, double, const MState&) -> Input { return *static_cast<const Input*>(ctx); };
         return run(Timed{{fn, &w}, &no_breakpoints}, false);

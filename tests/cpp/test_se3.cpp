@@ -145,3 +145,27 @@ TEST_CASE("se3: bad gains and a null reference are refused", "[se3]") {
   CHECK_THROWS_AS(quadcopter::LemniscateReference(Vector3<double>::Zero(), 1, 1, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(quadcopter::HoverReference(Vector3<double>(0, NAN, 0)), std::invalid_argument);
 }
+
+TEST_CASE("se3: a pitch flip through theta = 90 deg on the quaternion model, where the Euler model stops", "[se3][quaternion]") {
+  const Params<double> p;
+  auto flip = std::make_shared<quadcopter::FlipReference>(Vector3<double>(0, 0, 2), 0.5, 0.8, p.m * p.g);
+  quadcopter::Se3Controller c(p, flip);
+  const quadcopter::NewtonEulerQuaternion<double> quat(p);
+  const NewtonEuler<double> euler(p);
+  const auto tr = quadcopter::simulate(quat, quat.hover_state(Vector3<double>(0, 0, 2)), c, continuous_rk4(5.0));
+  REQUIRE(tr.status == quadcopter::Status::success);
+  // The body's x axis turned a full circle about y: its z component went through +-1.
+  double lowest = 1.0, highest = -1.0;
+  for (Eigen::Index i = 0; i < tr.x.rows(); ++i) {
+    const Matrix3<double> R = quadcopter::attitude_of(Eigen::Matrix<double, 13, 1>(tr.x.row(i).transpose()));
+    lowest = std::min(lowest, R(2, 0)), highest = std::max(highest, R(2, 0));
+  }
+  CHECK(lowest < -0.99);
+  CHECK(highest > 0.99);
+  const Eigen::Matrix<double, 13, 1> xf = tr.x.row(tr.x.rows() - 1).transpose();
+  CHECK((xf.head<3>() - Vector3<double>(0, 0, 2)).norm() < 5e-3);       // back at the set point
+  CHECK(std::abs(std::abs(xf[6]) - 1.0) < 1e-6);                        // level, q = +-1
+  CHECK(std::abs(xf.segment<4>(6).norm() - 1.0) < 1e-12);               // unit quaternion kept
+  const auto te = quadcopter::simulate(euler, euler.hover_state(Vector3<double>(0, 0, 2)), c, continuous_rk4(5.0));
+  CHECK(te.status == quadcopter::Status::euler_singularity);
+}

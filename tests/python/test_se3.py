@@ -158,3 +158,31 @@ def test_bad_input():
     np.testing.assert_array_equal(g.k_x, [2.0, 2.0, 2.0])
     np.testing.assert_array_equal(g.k_w, [1.0, 2.0, 3.0])
     assert "Se3Gains(k_x=(2.0, 2.0, 2.0)" in repr(g)
+
+
+def test_pitch_flip_on_the_quaternion_model():
+    p = qc.Params()
+    flip = qc.FlipReference((0, 0, 2), t_start=0.5, duration=0.8, thrust=p.m * p.g)  # about y_B
+    c = qc.Se3Controller(p, flip)
+    for model in (qc.NewtonEulerQuaternion(p), qc.NewtonEulerQuaternion(p, motors=False)):
+        tr = qc.simulate(model, model.hover_state(position=(0, 0, 2)), c, t_final=5.0, dt=1e-3, control="continuous")
+        assert tr.status == "success"
+        q = tr.x[:, 6:10]
+        np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
+        # x_B's z component, 2 (qx qz - qw qy), sweeps -1 .. 1: the body went over the top
+        xz = 2 * (q[:, 1] * q[:, 3] - q[:, 0] * q[:, 2])
+        assert xz.min() < -0.99 and xz.max() > 0.99
+        np.testing.assert_allclose(tr.x[-1, :3], [0, 0, 2], atol=5e-3)
+
+
+def test_se3_flies_the_motored_models_on_their_base_state():
+    p = qc.Params(tau_m=0.01)
+    ref = qc.HoverReference((0.5, 0.0, 1.0))
+    c = qc.Se3Controller(p, ref)
+    for model in (qc.NewtonEuler(p, motors=True), qc.NewtonEulerQuaternion(p, motors=True)):
+        tr = qc.simulate(model, model.hover_state(), c, t_final=6.0, dt=1e-3, control="continuous")
+        assert tr.status == "success" and tr.x.shape[1] == model.n_states
+        np.testing.assert_allclose(tr.x[-1, :3], [0.5, 0.0, 1.0], atol=2e-3)
+        assert tr.state_names[-4:] == ("w1", "w2", "w3", "w4")
+    with pytest.raises(ValueError, match="12-state"):
+        qc.simulate(qc.NewtonEulerQuaternion(p), qc.NewtonEulerQuaternion(p).hover_state(), qc.PdController(p), t_final=0.1, dt=1e-3)

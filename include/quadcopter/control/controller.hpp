@@ -14,6 +14,8 @@
 // input_jacobian call is instantiated, not by every source that includes a controller), and any
 // other input is differenced by the caller (sim/closed_loop.hpp). A controller passed as a plain
 // Controller& has no static type to dispatch on and is differenced too.
+#include <stdexcept>
+
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
@@ -34,6 +36,14 @@ class Controller {
   virtual bool is_stateless() const { return true; }
   /// du/dx of compute(): 4 rotor speeds by 12 states (input_jacobian below).
   using InputJacobian = Eigen::Matrix<double, 4, kStateSize>;
+  /// The quaternion-attitude state of NewtonEulerQuaternion (13: x y z vx vy vz qw qx qy qz p q r).
+  using QuaternionState = Eigen::Matrix<double, 13, 1>;
+  /// True when compute_quaternion is implemented: the controller flies quaternion-attitude models.
+  virtual bool accepts_quaternion_state() const { return false; }
+  /// Rotor speeds at t in a quaternion-attitude state (controllers that accept it; the others throw).
+  virtual Input compute_quaternion(double /*t*/, const QuaternionState& /*x*/) {
+    throw std::invalid_argument("this controller takes the 12-state (Euler-angle) state only");
+  }
   Input operator()(double t, const State& x) { return compute(t, x); }
 };
 
@@ -65,8 +75,8 @@ struct ControllerJacobian {
 /// du/dx of controller c at (t, x), written to du_dx [rad/s per unit of each state]; false if c has
 /// no exact one or an entry is not finite. At a kink of the law (a saturating rotor) it is the
 /// derivative of the active branch.
-template <class C, class X>
-bool input_jacobian(const C& c, double t, const X& x, Controller::InputJacobian& du_dx) {
+template <class C, class X, class J>
+bool input_jacobian(const C& c, double t, const X& x, J& du_dx) {
   if constexpr (ControllerJacobian<C>::available) return ControllerJacobian<C>::eval(c, t, x, du_dx);
   else return static_cast<void>(c), static_cast<void>(t), static_cast<void>(x), static_cast<void>(du_dx), false;
 }

@@ -37,6 +37,7 @@
 #include "../params.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
+#include "../quaternion.hpp"
 #include "../rotation.hpp"
 #include "allocation.hpp"
 #include "controller.hpp"
@@ -312,11 +313,15 @@ class FlipReference final : public FlatReference {
   double yaw_;
 };
 
-/// R_WB of a state: ZYX Euler angles for the 12-state layout (state.hpp).
+/// R_WB of a state: ZYX Euler angles for the 12-state layout (state.hpp), the unit quaternion for
+/// the 13-state one (NewtonEulerQuaternion: x y z vx vy vz qw qx qy qz p q r). Both layouts start
+/// with position and velocity and end with the body rates.
 template <class Derived>
 Matrix3<typename Derived::Scalar> attitude_of(const Eigen::MatrixBase<Derived>& x) noexcept {
-  static_assert(Derived::RowsAtCompileTime == kStateSize, "attitude_of: a 12-state (Euler-angle) state");
-  return rotation_WB(x.template segment<3>(idx::euler));
+  static_assert(Derived::RowsAtCompileTime == kStateSize || Derived::RowsAtCompileTime == 13,
+                "attitude_of: a 12-state (Euler-angle) or 13-state (quaternion) state");
+  if constexpr (Derived::RowsAtCompileTime == kStateSize) return rotation_WB(x.template segment<3>(idx::euler));
+  else return quaternion_rotation_WB(x.template segment<4>(6));
 }
 
 /// The SE(3) tracking controller (see the file comment): a pure function of (t, x), so it may run
@@ -342,12 +347,12 @@ class Se3Controller final : public Controller {
       cmd.thrust = S(att.thrust);
       cmd.w_c = att.w_c;
       cmd.w_c_dot = att.w_c_dot;
-      return {cmd.thrust, se3_attitude_torques<S>(p, k_, attitude_of(x), x.template segment<3>(idx::body_rates), cmd)};
+      return {cmd.thrust, se3_attitude_torques<S>(p, k_, attitude_of(x), Vector3<S>(x.template tail<3>()), cmd)};
     }
     const FlatOutput r = ref_->at(t);
     const AttitudeCommand<double> ff = reference_attitude(p_, r);
     return se3_law<S>(p, k_, r, ff, x.template segment<3>(idx::position), x.template segment<3>(idx::velocity),
-                      attitude_of(x), x.template segment<3>(idx::body_rates));
+                      attitude_of(x), x.template tail<3>());
   }
   /// The rotor speeds: the law, then the best-feasible allocation.
   template <class X>
@@ -357,6 +362,11 @@ class Se3Controller final : public Controller {
     return allocate_speeds(p_.template cast<S>(), tt.thrust, tt.tau_B).omega;
   }
   Input compute(double t, const State& x) override { return rotor_speeds(t, x); }
+  /// Also callable on a quaternion-attitude state (NewtonEulerQuaternion) by simulate().
+  using Controller::operator();
+  Input operator()(double t, const QuaternionState& x) { return rotor_speeds(t, x); }
+  bool accepts_quaternion_state() const override { return true; }
+  Input compute_quaternion(double t, const QuaternionState& x) override { return rotor_speeds(t, x); }
 
   const Params<double>& params() const noexcept { return p_; }
   const Se3Gains& gains() const noexcept { return k_; }
@@ -368,14 +378,19 @@ class Se3Controller final : public Controller {
   std::shared_ptr<const FlatReference> ref_;
 };
 
-/// du/dx of the SE(3) controller: AutoDiff of the same law.
+/// du/dx of the SE(3) controller: AutoDiff of the same law, for either state layout (12 or 13).
 template <>
 struct ControllerJacobian<Se3Controller> {
   static constexpr bool available = true;
-  template <class X>
-  static bool eval(const Se3Controller& c, double t, const X& x, Controller::InputJacobian& du_dx) {
-    return detail::autodiff_input_jacobian(
-        [&](const StateVector<detail::ControllerAD>& xa) { return c.rotor_speeds(t, xa); }, x, du_dx);
+  template <class X, class J>
+  static bool eval(const Se3Controller& c, double t, const X& x, J& du_dx) {
+    constexpr int N = X::RowsAtCompileTime;
+    using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
+    Eigen::Matrix<AD, N, 1> xa;
+    for (int i = 0; i < N; ++i) xa[i] = AD(x[i], N, i);
+    const RotorSpeeds<AD> u = c.rotor_speeds(t, xa);
+    for (int r = 0; r < 4; ++r) du_dx.row(r) = u[r].derivatives().transpose();
+    return du_dx.allFinite();
   }
 };
 

@@ -120,8 +120,13 @@ class Trajectory:
         return self.column(name)
 
     def to_csv(self, path) -> None:
-        """Write ``t``, the states (``state_names``) and ``w1..w4`` with a header row."""
-        header = ",".join(("t",) + tuple(self.state_names) + ("w1", "w2", "w3", "w4"))
+        """Write ``t``, the states (``state_names``) and the inputs ``w1..w4`` with a header row; for a
+        model with motors, whose states end with the rotor speeds ``w1..w4``, the inputs (the commanded
+        speeds) are ``w1_cmd..w4_cmd``."""
+        inputs = ("w1", "w2", "w3", "w4")
+        if "w1" in self.state_names:
+            inputs = tuple(f"{w}_cmd" for w in inputs)
+        header = ",".join(("t",) + tuple(self.state_names) + inputs)
         data = np.column_stack([self.t, self.x, self.u])
         np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
 

@@ -70,3 +70,13 @@ def test_bad_parameters_and_initial_states():
     x0[13] = 950.0
     with pytest.raises(ValueError, match="rotor 2"):
         qc.simulate(m, x0, m.hover_input(), t_final=0.01, dt=1e-3)
+
+
+def test_csv_names_the_commands_apart_from_the_speeds(tmp_path):
+    m = qc.NewtonEulerWithMotors(P)
+    tr = qc.simulate(m, m.hover_state(), [700.0] * 4, t_final=0.01, dt=1e-3)
+    tr.to_csv(tmp_path / "run.csv")
+    header = (tmp_path / "run.csv").read_text().splitlines()[0].split(",")
+    assert header[13:17] == ["w1", "w2", "w3", "w4"] and header[17:] == ["w1_cmd", "w2_cmd", "w3_cmd", "w4_cmd"]
+    assert tr.state_names == qc.NewtonEulerWithMotors.STATE_NAMES
+    np.testing.assert_array_equal(tr["w1"], tr.x[:, 12])

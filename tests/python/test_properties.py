@@ -5,7 +5,7 @@ caches) so that the whole file runs in a few seconds.
 """
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import quadcopter as qc
@@ -102,7 +102,11 @@ def test_rk4_converges_at_order_four(p, x0, alpha, thrust_g):
     # inertias) and a short flight: the attitude stays well inside (-90, 90) deg, where the solution
     # is smooth and h = t/8 .. t/32 is in the asymptotic range.
     model = qc.NewtonEuler(p)
-    w = qc.rotor_speeds(p, p.m * 9.81 * thrust_g, np.array([p.Ixx, p.Iyy, p.Izz]) * alpha * [1, 1, 0.25])
+    T, tau = p.m * 9.81 * thrust_g, np.array([p.Ixx, p.Iyy, p.Izz]) * alpha * [1, 1, 0.25]
+    # A small rotor-drag constant b with a large lift constant k cannot make every yaw torque of this
+    # range: only realisable wrenches (every squared speed >= 0) are a test of the integrator.
+    assume(qc.squared_rotor_speeds(p, T, tau).min() >= 0.0)
+    w = qc.rotor_speeds(p, T, tau)
     t = 0.2
     x8, x16, x32 = (_rk4(model, x0, w, t, n) for n in (8, 16, 32))
     e1, e2 = np.linalg.norm(x8 - x16), np.linalg.norm(x16 - x32)

@@ -112,6 +112,8 @@ template <class M, class = void>
 struct saturates_input : std::false_type {};
 template <class M>
 struct saturates_input<M, std::void_t<decltype(M::kSaturatesInput)>> : std::bool_constant<M::kSaturatesInput> {};
+
+template <class M, class = void>
 struct has_state_names : std::false_type {};
 template <class M>
 struct has_state_names<M, std::void_t<decltype(M::kStateNames)>>

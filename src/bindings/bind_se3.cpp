@@ -126,20 +126,27 @@ the attitude directly (a flip). The library's references: ``HoverReference``,
 ``LemniscateReference``, ``FlipReference``.
 )doc")
       .def(py::init<>())
-      .def("at", [](const FlatReference& r, double t) { return flat_dict(r.at(t)); }, py::arg("t"),
-           "The flat output at time t [s], as a dict.")
-      .def("attitude", [](const FlatReference& r, double t) { return attitude_dict(r, t); }, py::arg("t"),
+      // super().at / super().attitude from a Python subclass must not dispatch back into it.
+      .def("at", [](const FlatReference& r, double t) {
+             if (dynamic_cast<const PyFlatReference*>(&r))
+               throw py::type_error("FlatReference.at is abstract: a subclass overrides it without calling super()");
+             return flat_dict(r.at(t));
+           }, py::arg("t"), "The flat output at time t [s], as a dict.")
+      .def("attitude", [](const FlatReference& r, double t) -> py::object {
+             if (dynamic_cast<const PyFlatReference*>(&r)) return py::none();  // the base: position mode
+             return attitude_dict(r, t);
+           }, py::arg("t"),
            "None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).");
 
   py::class_<quadcopter::HoverReference, FlatReference, std::shared_ptr<quadcopter::HoverReference>>(
-      m, "HoverReference", "Hold ``position`` (3,) [m] at yaw ``yaw`` [rad].")
+      m, "HoverReference", py::is_final(), "Hold ``position`` (3,) [m] at yaw ``yaw`` [rad].")
       .def(py::init([](const ArrayLike& position, double yaw) {
              return std::make_shared<quadcopter::HoverReference>(to_vector<3>(position, "position"), yaw);
            }),
            py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("yaw") = 0.0);
 
   py::class_<quadcopter::LemniscateReference, FlatReference, std::shared_ptr<quadcopter::LemniscateReference>>(
-      m, "LemniscateReference", R"doc(
+      m, "LemniscateReference", py::is_final(), R"doc(
 A figure-eight at constant yaw, ``x = c_x + a sin(w t)``, ``y = c_y + (b/2) sin(2 w t)``, ``z = c_z``,
 ``w = 2 pi / period``, with its derivatives up to the snap in closed form.
 )doc")
@@ -151,7 +158,7 @@ A figure-eight at constant yaw, ``x = c_x + a sin(w t)``, ``y = c_y + (b/2) sin(
       .def_property_readonly("period", &quadcopter::LemniscateReference::period, "Period [s].");
 
   py::class_<quadcopter::FlipReference, FlatReference, std::shared_ptr<quadcopter::FlipReference>>(
-      m, "FlipReference", R"doc(
+      m, "FlipReference", py::is_final(), R"doc(
 Hold ``position``, and over [t_start, t_start + duration] turn a full 360 deg about the body axis
 ``axis`` (default y_B: through theta = 90 deg, where Euler angles are singular) in attitude mode at
 thrust ``thrust`` [N]. The angle follows a quintic from rest to rest. Afterwards the position loop

@@ -94,6 +94,13 @@ py::tuple pack(quadcopter::Trajectory<double>&& tr) { return pack_trajectory(std
 py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr) {
   return pack_trajectory(std::move(tr));
 }
+// The motored models: NewtonEuler and NewtonEulerQuaternion with the four rotor speeds appended.
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kStateSize + 4, quadcopter::kInputSize>&& tr) {
+  return pack_trajectory(std::move(tr));
+}
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize + 4, quadcopter::kInputSize>&& tr) {
+  return pack_trajectory(std::move(tr));
+}
 
 namespace {
 

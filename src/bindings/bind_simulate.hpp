@@ -49,6 +49,8 @@ struct PySimulateOptions {
 /// (t, x, u, status, message, steps, stats, events) of a finished run; defined in bind_sim.cpp.
 py::tuple pack(quadcopter::Trajectory<double>&& tr);
 py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr);
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kStateSize + 4, quadcopter::kInputSize>&& tr);
+py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize + 4, quadcopter::kInputSize>&& tr);
 
 /// How many bind_simulate_<k>.cpp there are: part k binds the models of index
 /// [k n / kSimulateParts, (k + 1) n / kSimulateParts) of the n in BoundModels.

@@ -161,10 +161,10 @@ def test_bad_input():
 
 
 def test_pitch_flip_on_the_quaternion_model():
-    p = qc.Params()
+    p = qc.Params(tau_m=0.005)  # fast motors for the motored model (the attitude loop is at ~23 rad/s)
     flip = qc.FlipReference((0, 0, 2), t_start=0.5, duration=0.8, thrust=p.m * p.g)  # about y_B
     c = qc.Se3Controller(p, flip)
-    for model in (qc.NewtonEulerQuaternion(p), qc.NewtonEulerQuaternion(p, motors=False)):
+    for model in (qc.NewtonEulerQuaternion(p), qc.NewtonEulerQuaternion(p, motors=True)):  # 13 and 17 states
         tr = qc.simulate(model, model.hover_state(position=(0, 0, 2)), c, t_final=5.0, dt=1e-3, control="continuous")
         assert tr.status == "success"
         q = tr.x[:, 6:10]
@@ -186,3 +186,21 @@ def test_se3_flies_the_motored_models_on_their_base_state():
         assert tr.state_names[-4:] == ("w1", "w2", "w3", "w4")
     with pytest.raises(ValueError, match="12-state"):
         qc.simulate(qc.NewtonEulerQuaternion(p), qc.NewtonEulerQuaternion(p).hover_state(), qc.PdController(p), t_final=0.1, dt=1e-3)
+
+
+class SuperCaller(qc.FlatReference):
+    def at(self, t):
+        return {"pos": np.zeros(3)}
+
+    def attitude(self, t):
+        return super().attitude(t)  # the base: position mode, no recursion
+
+
+def test_super_calls_and_final_library_references():
+    c = qc.Se3Controller(qc.Params(), SuperCaller())
+    assert c.reference.attitude(0.0) is None
+    assert c.compute(0.0, np.zeros(12)).shape == (4,)
+    with pytest.raises(TypeError):
+
+        class Sub(qc.HoverReference):  # no trampoline: an override would be ignored, so refused
+            pass

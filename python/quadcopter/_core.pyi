@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FrozenParams', 'HAS_CVODE', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -39,6 +39,10 @@ class Params:
         Linear drag coefficient along z_W, eq. (21). [kg/s]
     omega_max : float
         Rotor speed limit; +inf (the default) is unbounded. [rad/s]
+    omega_min : float
+        Lowest rotor speed of a motor (models with motors). [rad/s]
+    tau_m : float
+        Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors). [s]
     
     Attributes
     ----------
@@ -50,7 +54,7 @@ class Params:
     ValueError
         If a value is not physical (checked on construction, on assignment of a field, and by ``validate()``).
     """
-    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max')
+    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max', 'omega_min', 'tau_m')
     __hash__: typing.ClassVar[None] = None
     def __copy__(self) -> Params:
         ...
@@ -60,7 +64,7 @@ class Params:
         ...
     def __getstate__(self) -> tuple:
         ...
-    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ...) -> None:
+    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ..., omega_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, tau_m: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -186,6 +190,22 @@ class Params:
     @omega_max.setter
     def omega_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def omega_min(self) -> float:
+        """
+        Lowest rotor speed of a motor (models with motors). [rad/s]
+        """
+    @omega_min.setter
+    def omega_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tau_m(self) -> float:
+        """
+        Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors). [s]
+        """
+    @tau_m.setter
+    def tau_m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class FrozenParams(Params):
     """
     Read-only Params, as reported by a model or controller (``model.params``): the parameters of an
@@ -274,6 +294,18 @@ class FrozenParams(Params):
     @omega_max.setter
     def omega_max(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def omega_min(self) -> float:
+        ...
+    @omega_min.setter
+    def omega_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tau_m(self) -> float:
+        ...
+    @tau_m.setter
+    def tau_m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class NewtonEuler:
     """
     Newton-Euler quadrotor model (Luukkonen 2011, eq. 4, 10, 11, 21).
@@ -290,9 +322,16 @@ class NewtonEuler:
     STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    @staticmethod
+    def __new__(klass, *args, motors = False, **kwargs):
+        ...
     def __getstate__(self) -> tuple[Params]:
         ...
+    @typing.overload
     def __init__(self, params: Params = ...) -> None:
+        ...
+    @typing.overload
+    def __init__(self, params: Params = ..., *, motors: bool = False) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -333,6 +372,86 @@ class NewtonEuler:
         Hover equilibrium state at ``position`` with yaw ``psi``.
         """
     def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+class NewtonEulerWithMotors:
+    """
+    NewtonEuler with first-order motors (models/motors.hpp): the rotor speeds are states
+    and the input is the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
+    
+    State ``x`` (16,): the 12 NewtonEuler states, then the rotor speeds ``w1 .. w4`` [rad/s]
+    (``STATE_NAMES``). Input ``omega`` (4,): commanded rotor speeds [rad/s]; any finite command is valid
+    (the motors saturate it). ``NewtonEuler(params, motors=True)`` builds one. See
+    docs/motors-and-se3.md.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters, including ``tau_m`` [s], ``omega_min`` and ``omega_max`` [rad/s].
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r', 'w1', 'w2', 'w3', 'w4')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 16
+    def __getstate__(self) -> tuple[Params]:
+        ...
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
+        """
+        Hover equilibrium at ``position`` with yaw ``psi``, the rotors at hover speed.
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 16]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 4]"]]:
         """
         Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
         
@@ -517,9 +636,16 @@ class NewtonEulerQuaternion:
     STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 13
+    @staticmethod
+    def __new__(klass, *args, motors = False, **kwargs):
+        ...
     def __getstate__(self) -> tuple[Params]:
         ...
+    @typing.overload
     def __init__(self, params: Params = ...) -> None:
+        ...
+    @typing.overload
+    def __init__(self, params: Params = ..., *, motors: bool = False) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -588,6 +714,351 @@ class NewtonEulerQuaternion:
         """
         The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
+class NewtonEulerQuaternionWithMotors:
+    """
+    NewtonEulerQuaternion with first-order motors (models/motors.hpp): the rotor speeds are states
+    and the input is the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
+    
+    State ``x`` (17,): the 13 NewtonEulerQuaternion states, then the rotor speeds ``w1 .. w4`` [rad/s]
+    (``STATE_NAMES``). Input ``omega`` (4,): commanded rotor speeds [rad/s]; any finite command is valid
+    (the motors saturate it). ``NewtonEulerQuaternion(params, motors=True)`` builds one. See
+    docs/motors-and-se3.md.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters, including ``tau_m`` [s], ``omega_min`` and ``omega_max`` [rad/s].
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r', 'w1', 'w2', 'w3', 'w4')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 17
+    def __getstate__(self) -> tuple[Params]:
+        ...
+    def __init__(self, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+        """
+        Hover equilibrium at ``position`` with yaw ``psi``, the rotors at hover speed.
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 17]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+class LinearModel:
+    """
+    x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
+    a linear(ised) model run through the same integrators, controllers and plots.
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], bool, Params, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
+        ...
+    def __init__(self, A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, squared_inputs: bool = False, params: Params = ...) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+class Controller:
+    """
+    Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
+    
+    Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
+    ``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
+    ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
+    derive from it too and run entirely in C++ (the GIL is released); they are final (subclassing one
+    raises TypeError), since ``simulate`` would run their C++ law and ignore a Python override:
+    subclass ``Controller`` and call one of them from ``compute`` instead.
+    """
+    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        ...
+    def __init__(self) -> None:
+        ...
+    def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds [rad/s] at time t [s] in state x (12,).
+        """
+    def is_stateless(self) -> bool:
+        """
+        True when compute depends only on (t, x), so that it may run with control='continuous'.
+        """
+    def jacobian(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Any:
+        """
+        du/dx of ``compute`` at (t, x): the derivative of the rotor speeds with respect to the state, shape
+        (4, 12), or None when the controller has none.
+        
+        The C++ controllers differentiate their own law exactly (automatic differentiation; at a saturating
+        rotor, the derivative of the active branch). A Python subclass may override it (return the (4, 12)
+        array, or None). ``simulate(..., control="continuous")`` with a CVODE method uses it for the exact
+        Newton matrix of the closed loop, and differences ``compute`` where it is None.
+        """
+    def reset(self) -> None:
+        """
+        Back to the initial internal state (controllers with memory).
+        """
+class JounceAxis:
+    """
+    One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
+    mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
+    
+    Parameters
+    ----------
+    a : float
+        Jounce amplitude [m/s^4] (its sign sets the direction).
+    b : float
+        Quarter length of the accelerating part [s], > 0.
+    c : float
+        Coasting time [s], >= 0.
+    t0, p0 : float
+        Start time [s] and position [m].
+    """
+    @staticmethod
+    def for_displacement(distance: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceAxis:
+        """
+        The plan of shape (b, c) that moves by distance [m].
+        """
+    def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float, float, float]:
+        """
+        (position, velocity, acceleration, jerk, snap) at time t.
+        """
+    @property
+    def a(self) -> float:
+        ...
+    @property
+    def b(self) -> float:
+        ...
+    @property
+    def c(self) -> float:
+        ...
+    @property
+    def cruise_velocity(self) -> float:
+        ...
+    @property
+    def displacement(self) -> float:
+        ...
+    @property
+    def t0(self) -> float:
+        ...
+    @property
+    def t_end(self) -> float:
+        ...
+class JounceTrajectory:
+    """
+    A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
+    """
+    @staticmethod
+    def line(start: numpy.typing.ArrayLike, end: numpy.typing.ArrayLike, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceTrajectory:
+        """
+        Straight plan from start to end, every axis of shape (b, c).
+        """
+    def __init__(self, axes: collections.abc.Sequence[JounceAxis], start: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+        """
+        Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.
+        """
+    @property
+    def axes(self) -> tuple[JounceAxis, JounceAxis, JounceAxis]:
+        ...
+    @property
+    def final_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def t_end(self) -> float:
+        ...
+class WindField:
+    """
+    A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
+    forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
+    """
+    @staticmethod
+    def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
+        ...
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        Force (2,) [N] at (x, y), world frame.
+        """
+class WindyNewtonEuler:
+    """
+    NewtonEuler with a WindField force on the translational dynamics.
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params, WindField]:
+        ...
+    def __init__(self, params: Params, wind: WindField) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+    @property
+    def wind(self) -> WindField:
+        ...
 class Allocation:
     """
     Result of ``allocate`` (and of a controller's command): best feasible rotor speeds and what they deliver.
@@ -665,43 +1136,6 @@ class ControllerCommand:
     @property
     def thrust(self) -> float:
         ...
-class Controller:
-    """
-    Base class of every controller: ``compute(t, x) -> omega`` (rotor speeds [rad/s], shape (4,)).
-    
-    Subclass it in Python and override ``compute`` (and ``reset`` / ``is_stateless`` if it has memory);
-    ``simulate`` calls it from the integration loop. The C++ controllers (``PdController``,
-    ``FeedforwardController``, ``IntegratedPdController``, ``CheckpointController``, ``LqrController``)
-    derive from it too and run entirely in C++ (the GIL is released); they are final (subclassing one
-    raises TypeError), since ``simulate`` would run their C++ law and ignore a Python override:
-    subclass ``Controller`` and call one of them from ``compute`` instead.
-    """
-    def __call__(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        ...
-    def __init__(self) -> None:
-        ...
-    def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        """
-        Rotor speeds [rad/s] at time t [s] in state x (12,).
-        """
-    def is_stateless(self) -> bool:
-        """
-        True when compute depends only on (t, x), so that it may run with control='continuous'.
-        """
-    def jacobian(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Any:
-        """
-        du/dx of ``compute`` at (t, x): the derivative of the rotor speeds with respect to the state, shape
-        (4, 12), or None when the controller has none.
-        
-        The C++ controllers differentiate their own law exactly (automatic differentiation; at a saturating
-        rotor, the derivative of the active branch). A Python subclass may override it (return the (4, 12)
-        array, or None). ``simulate(..., control="continuous")`` with a CVODE method uses it for the exact
-        Newton matrix of the closed loop, and differences ``compute`` where it is None.
-        """
-    def reset(self) -> None:
-        """
-        Back to the initial internal state (controllers with memory).
-        """
 class PdGains:
     """
     Gains of eq. (23); Luukkonen's Table 2 by default (keyword arguments).
@@ -814,78 +1248,6 @@ class PdController(Controller):
         """
         Desired altitude [m].
         """
-class JounceAxis:
-    """
-    One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
-    mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
-    
-    Parameters
-    ----------
-    a : float
-        Jounce amplitude [m/s^4] (its sign sets the direction).
-    b : float
-        Quarter length of the accelerating part [s], > 0.
-    c : float
-        Coasting time [s], >= 0.
-    t0, p0 : float
-        Start time [s] and position [m].
-    """
-    @staticmethod
-    def for_displacement(distance: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceAxis:
-        """
-        The plan of shape (b, c) that moves by distance [m].
-        """
-    def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex, c: typing.SupportsFloat | typing.SupportsIndex, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, p0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
-        ...
-    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> tuple[float, float, float, float, float]:
-        """
-        (position, velocity, acceleration, jerk, snap) at time t.
-        """
-    @property
-    def a(self) -> float:
-        ...
-    @property
-    def b(self) -> float:
-        ...
-    @property
-    def c(self) -> float:
-        ...
-    @property
-    def cruise_velocity(self) -> float:
-        ...
-    @property
-    def displacement(self) -> float:
-        ...
-    @property
-    def t0(self) -> float:
-        ...
-    @property
-    def t_end(self) -> float:
-        ...
-class JounceTrajectory:
-    """
-    A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant yaw ``psi``.
-    """
-    @staticmethod
-    def line(start: numpy.typing.ArrayLike, end: numpy.typing.ArrayLike, b: typing.SupportsFloat | typing.SupportsIndex = 0.5, c: typing.SupportsFloat | typing.SupportsIndex = 1.0, t0: typing.SupportsFloat | typing.SupportsIndex = 0.0, psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> JounceTrajectory:
-        """
-        Straight plan from start to end, every axis of shape (b, c).
-        """
-    def __init__(self, axes: collections.abc.Sequence[JounceAxis], start: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
-        ...
-    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
-        """
-        Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.
-        """
-    @property
-    def axes(self) -> tuple[JounceAxis, JounceAxis, JounceAxis]:
-        ...
-    @property
-    def final_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
-    @property
-    def t_end(self) -> float:
-        ...
 class FeedforwardController(Controller):
     """
     Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
@@ -977,161 +1339,127 @@ class CheckpointController(Controller):
         """
         All checkpoints reached.
         """
-class WindField:
+class Se3Gains:
     """
-    A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
-    forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
+    Gains of the SE(3) controller, normalised by the mass and the inertia (as RotorPy's SE3Control, whose
+    defaults they are): ``k_x`` [1/s^2] and ``k_v`` [1/s] per world axis, ``k_R`` [1/s^2] and ``k_w``
+    [1/s] per body axis. Each is a number (every axis) or 3 values, finite and > 0.
     """
-    @staticmethod
-    def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
-        ...
-    def __getstate__(self) -> tuple:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
-    def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        Force (2,) [N] at (x, y), world frame.
-        """
-class WindyNewtonEuler:
-    """
-    NewtonEuler with a WindField force on the translational dynamics.
-    """
-    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
-    n_inputs: typing.ClassVar[int] = 4
-    n_states: typing.ClassVar[int] = 12
-    def __getstate__(self) -> tuple[Params, WindField]:
-        ...
-    def __init__(self, params: Params, wind: WindField) -> None:
+    def __init__(self, *, k_x: typing.Any = None, k_v: typing.Any = None, k_R: typing.Any = None, k_w: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
-    def __setstate__(self, arg0: tuple) -> None:
+    @property
+    def k_R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Attitude gains [1/s^2].
+        """
+    @property
+    def k_v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Velocity gains [1/s].
+        """
+    @property
+    def k_w(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Rate gains [1/s].
+        """
+    @property
+    def k_x(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Position gains [1/s^2].
+        """
+class FlatReference:
+    """
+    What ``Se3Controller`` tracks. Subclass it in Python and override ``at(t)``, returning a dict with
+    ``pos``, ``vel``, ``acc``, ``jerk``, ``snap`` (3,) [m, m/s, ...] and ``psi``, ``psi_dot``,
+    ``psi_ddot`` [rad, rad/s, rad/s^2] (missing keys are zero). Optionally override ``attitude(t)``:
+    None (position mode) or a dict ``R_c`` (3, 3), ``thrust`` [N], ``w_c``, ``w_c_dot`` (3,) that commands
+    the attitude directly (a flip). The library's references: ``HoverReference``,
+    ``LemniscateReference``, ``FlipReference``.
+    """
+    def __init__(self) -> None:
         ...
-    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> dict:
         """
-        State derivative ``x_dot = f(x, omega)``.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-            State (see the class docstring and ``STATE_NAMES``).
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s], each within [0, params.omega_max].
-        
-        Returns
-        -------
-        numpy.ndarray, shape (n_states,)
-        
-        Raises
-        ------
-        ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
-            angles) or a quaternion that is not of unit norm.
+        The flat output at time t [s], as a dict.
         """
-    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+    def attitude(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Any:
         """
-        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).
         """
-    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+class HoverReference(FlatReference):
+    """
+    Hold ``position`` (3,) [m] at yaw ``yaw`` [rad].
+    """
+    def __init__(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), yaw: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+class LemniscateReference(FlatReference):
+    """
+    A figure-eight at constant yaw, ``x = c_x + a sin(w t)``, ``y = c_y + (b/2) sin(2 w t)``, ``z = c_z``,
+    ``w = 2 pi / period``, with its derivatives up to the snap in closed form.
+    """
+    def __init__(self, center: numpy.typing.ArrayLike = (0.0, 0.0, 1.0), a: typing.SupportsFloat | typing.SupportsIndex = 1.0, b: typing.SupportsFloat | typing.SupportsIndex = 1.0, period: typing.SupportsFloat | typing.SupportsIndex = 6.0, yaw: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def period(self) -> float:
         """
-        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s].
-        squared_inputs : bool
-            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
-            every rotor speed must then be > 0.
-        
-        Returns
-        -------
-        A : numpy.ndarray, shape (n_states, n_states)
-            df/dx.
-        B : numpy.ndarray, shape (n_states, 4)
-            df/domega (or df/du).
+        Period [s].
+        """
+class FlipReference(FlatReference):
+    """
+    Hold ``position``, and over [t_start, t_start + duration] turn a full 360 deg about the body axis
+    ``axis`` (default y_B: through theta = 90 deg, where Euler angles are singular) in attitude mode at
+    thrust ``thrust`` [N]. The angle follows a quintic from rest to rest. Afterwards the position loop
+    brings the drone back.
+    """
+    def __init__(self, position: numpy.typing.ArrayLike, t_start: typing.SupportsFloat | typing.SupportsIndex, duration: typing.SupportsFloat | typing.SupportsIndex, thrust: typing.SupportsFloat | typing.SupportsIndex, axis: numpy.typing.ArrayLike = (0.0, 1.0, 0.0), yaw: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+        ...
+    @property
+    def duration(self) -> float:
+        """
+        Length of the flip [s].
+        """
+    @property
+    def t_start(self) -> float:
+        """
+        Start of the flip [s].
+        """
+class Se3Controller(Controller):
+    """
+    Geometric tracking on SE(3), Lee, Leok & McClamroch (2010), in this engine's z-up frames, with the
+    reference's exact feed-forward rates, drag compensation and the best-feasible allocation. A pure
+    function of (t, x): runs sampled or continuously with every method. See docs/motors-and-se3.md.
+    
+    Parameters
+    ----------
+    params : Params
+        The controller's model of the vehicle.
+    reference : FlatReference
+        What to track (``HoverReference``, ``LemniscateReference``, ``FlipReference`` or a subclass).
+    gains : Se3Gains, optional
+        RotorPy's defaults.
+    """
+    def __init__(self, params: Params, reference: FlatReference, gains: Se3Gains = ...) -> None:
+        ...
+    def law(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> tuple[float, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        """
+        Thrust [N] and body torques tau_B (3,) [N m] before the allocation.
+        """
+    @property
+    def gains(self) -> Se3Gains:
+        """
+        Its Se3Gains.
         """
     @property
     def params(self) -> typing.Any:
         """
-        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        The controller's Params (read-only).
         """
     @property
-    def wind(self) -> WindField:
-        ...
-class LinearModel:
-    """
-    x_dot = A (x - x_ref) + B (v - v_h), v = omega or omega**2 (``squared_inputs``), v_h at hover:
-    a linear(ised) model run through the same integrators, controllers and plots.
-    """
-    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
-    n_inputs: typing.ClassVar[int] = 4
-    n_states: typing.ClassVar[int] = 12
-    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"], bool, Params, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]]:
-        ...
-    def __init__(self, A: numpy.typing.ArrayLike, B: numpy.typing.ArrayLike, squared_inputs: bool = False, params: Params = ...) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
-    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    def reference(self) -> FlatReference:
         """
-        State derivative ``x_dot = f(x, omega)``.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-            State (see the class docstring and ``STATE_NAMES``).
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s], each within [0, params.omega_max].
-        
-        Returns
-        -------
-        numpy.ndarray, shape (n_states,)
-        
-        Raises
-        ------
-        ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
-            angles) or a quaternion that is not of unit norm.
-        """
-    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        """
-        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
-        """
-    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
-        """
-        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s].
-        squared_inputs : bool
-            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
-            every rotor speed must then be > 0.
-        
-        Returns
-        -------
-        A : numpy.ndarray, shape (n_states, n_states)
-            df/dx.
-        B : numpy.ndarray, shape (n_states, 4)
-            df/domega (or df/du).
-        """
-    @property
-    def A(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-        ...
-    @property
-    def B(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-        ...
-    @property
-    def params(self) -> typing.Any:
-        """
-        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        Its FlatReference.
         """
 class EigenvalueInfo:
     """
@@ -1599,6 +1927,16 @@ def _simulate(model: NewtonEulerQuaternion, x0: numpy.typing.ArrayLike, omega: t
     """
     Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
+@typing.overload
+def _simulate(model: NewtonEulerWithMotors, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+@typing.overload
+def _simulate(model: NewtonEulerQuaternionWithMotors, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
 def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> Allocation:
     """
     Best feasible rotor speeds for thrust [N] and body torques tau_B (3,) [N m] within [0, omega_max]:
@@ -1697,6 +2035,16 @@ def euler_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing
     """
 @typing.overload
 def euler_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+@typing.overload
+def euler_step(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    """
+@typing.overload
+def euler_step(model: NewtonEulerQuaternionWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
     """
     One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
     """
@@ -1819,6 +2167,26 @@ def rk4_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.A
     """
 @typing.overload
 def rk4_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerQuaternionWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
     it does not project a quaternion state back onto |q| = 1 (``simulate`` does).

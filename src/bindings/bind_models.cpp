@@ -38,9 +38,17 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
 
 /// The model `Base` with first-order motors (models/motors.hpp) as the class `name`.
 template <class Base>
-void def_with_motors(py::module_& m, const char* name, const char* base_name, int base_states) {
+void def_with_motors(py::module_& m, py::class_<Base>& base, const char* name, int base_states) {
   using Motored = quadcopter::WithMotors<Base>;
-  const std::string doc = std::string(base_name) + R"doc( with first-order motors (models/motors.hpp): the rotor speeds are states
+  const std::string base_name = py::str(base.attr("__name__"));
+  // Base(params, motors=True) returns the motored class: quadcopter/__init__.py gives Base a __new__
+  // that builds it, so this overload only ever sees motors=False.
+  base.def(py::init([base_name](const Params& p, bool motors) {
+             if (motors) throw py::value_error(base_name + "(motors=True) is built by " + base_name + ".__new__");
+             return Base(p);
+           }),
+           py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false);
+  const std::string doc = base_name + R"doc( with first-order motors (models/motors.hpp): the rotor speeds are states
 and the input is the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
 
 State ``x`` ()doc" + std::to_string(base_states + 4) + ",): the " + std::to_string(base_states) + " " + base_name +
@@ -85,16 +93,8 @@ params : Params, optional
     Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
 )doc");
   def_model_api(ne);
-  // NewtonEuler(params, motors=True) returns a NewtonEulerWithMotors: quadcopter/__init__.py gives the
-  // class a __new__ that builds it, so this overload only ever sees motors=False.
-  ne.def(py::init([](const Params& p, bool motors) {
-           if (motors) throw py::value_error("NewtonEuler(motors=True) is built by NewtonEuler.__new__");
-           return Model(p);
-         }),
-         py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false);
+  def_with_motors<Model>(m, ne, "NewtonEulerWithMotors", 12);
   def_wrench_and_hover(ne, "Hover equilibrium state at ``position`` with yaw ``psi``.");
-
-  def_with_motors<Model>(m, "NewtonEulerWithMotors", "NewtonEuler", 12);
 
   using EL = quadcopter::EulerLagrange<double>;
   py::class_<EL> el(m, "EulerLagrange", R"doc(
@@ -145,12 +145,6 @@ params : Params, optional
   nq.attr("NORM_TOLERANCE") = NQ::kNormTolerance;
   nq.attr("NORM_GAIN") = NQ::kNormGain;
   def_wrench_and_hover(nq, "Hover equilibrium state at ``position`` with yaw ``psi`` (q = (cos(psi/2), 0, 0, sin(psi/2))).");
-  // NewtonEulerQuaternion(params, motors=True): see NewtonEuler's overload above.
-  nq.def(py::init([](const Params& p, bool motors) {
-           if (motors) throw py::value_error("NewtonEulerQuaternion(motors=True) is built by its __new__");
-           return NQ(p);
-         }),
-         py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false);
   nq.def(
           "normalize_state",
           [](const NQ& self, const ArrayLike& x) {
@@ -162,7 +156,7 @@ params : Params, optional
           },
           py::arg("x"), "A copy of ``x`` with its quaternion divided by its norm (the projection simulate applies).");
 
-  def_with_motors<NQ>(m, "NewtonEulerQuaternionWithMotors", "NewtonEulerQuaternion", 13);
+  def_with_motors<NQ>(m, nq, "NewtonEulerQuaternionWithMotors", 13);
 
   // The conversions, for one state (n,) or a stack of them (m, n).
   m.def(

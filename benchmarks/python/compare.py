@@ -222,7 +222,7 @@ def main():
 
         add("RotorPy Multirotor.step (own model, 1 drone)", "float64", 1, 1, rp_steps, rotorpy_run, compare=False)
     except ImportError:
-        print("rotorpy not installed (pip install -r requirements-bench.txt): skipped")
+        print("rotorpy not installed (pip install -r requirements-dev.txt): skipped")
 
     def rate(r):
         return r[3] * r[4] / r[5]

@@ -14,6 +14,8 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Dense>
+
 #include "scalar.hpp"
 
 namespace quadcopter {
@@ -23,6 +25,8 @@ enum class ParamRule {
   positive,         ///< finite and > 0
   non_negative,     ///< finite and >= 0 (0 switches a term off)
   positive_or_inf,  ///< > 0, +inf allowed (an unbounded limit)
+  finite,           ///< any finite value (a coordinate, a product of inertia, a wind component)
+  unit_sign,        ///< exactly -1 or +1 (a rotor's spin direction)
 };
 
 /// The field list's description of one field.
@@ -54,6 +58,28 @@ struct Params {
   /// Motor time constant [s] of w_dot = (w_cmd - w) / tau_m (WithMotors only; the papers' rotors
   /// change speed instantly). Default: PX4 SIH's SIH_T_TAU, 0.05 s.
   Scalar tau_m = Scalar(0.05);
+
+  // Full inertia tensor: the off-diagonal entries of I = [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz],
+  // [Ixz, Iyz, Izz]] in the body frame [kg m^2] (the tensor's entries, RotorPy's convention).
+  Scalar Ixy = Scalar(0), Ixz = Scalar(0), Iyz = Scalar(0);
+
+  /// Rotor layout (rotors.hpp): hub i sits at l (rx[i], ry[i], rz[i]) in the body frame, i.e. the
+  /// coordinates are in arm lengths, so that `l` scales a layout. Default: Luukkonen's "+".
+  std::array<Scalar, 4> rx{Scalar(1), Scalar(0), Scalar(-1), Scalar(0)};
+  std::array<Scalar, 4> ry{Scalar(0), Scalar(-1), Scalar(0), Scalar(1)};
+  std::array<Scalar, 4> rz{Scalar(0), Scalar(0), Scalar(0), Scalar(0)};
+  /// Spin of rotor i about +z_B: +1 counter-clockwise seen from above, -1 clockwise (kRotorSpin).
+  std::array<Scalar, 4> spin{Scalar(-1), Scalar(1), Scalar(-1), Scalar(1)};
+
+  // Aerodynamics of RotorPy's Multirotor.compute_body_wrench (models/aerodynamics.hpp,
+  // docs/aerodynamics.md). All 0 by default: the papers' model. A non-zero value switches its term on.
+  Scalar c_Dx = Scalar(0), c_Dy = Scalar(0), c_Dz = Scalar(0);  ///< parasitic drag, body axes [N s^2/m^2]
+  Scalar k_d = Scalar(0);     ///< rotor drag (H-force) in the rotor plane [N s^2/(m rad)]
+  Scalar k_z = Scalar(0);     ///< rotor drag along the rotor axis (induced inflow) [N s^2/(m rad)]
+  Scalar k_h = Scalar(0);     ///< translational lift [N s^2/m^2]
+  Scalar k_flap = Scalar(0);  ///< blade-flapping moment [N s^2/rad]
+  /// Constant wind velocity in the world frame [m/s]: the drag terms act on the airspeed v_W - wind.
+  Scalar wind_x = Scalar(0), wind_y = Scalar(0), wind_z = Scalar(0);
 
   /// Throws std::invalid_argument naming the first field that is not physical.
   void validate() const;
@@ -88,6 +114,36 @@ constexpr void for_each_param(Fn&& fn, P0&& p0, P&&... p) {
      p0.omega_min, p.omega_min...);
   fn(ParamInfo{"tau_m", "s", R::positive, "Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors)."},
      p0.tau_m, p.tau_m...);
+  fn(ParamInfo{"Ixy", "kg m^2", R::finite, "Inertia tensor entry I[0][1] = I[1][0] (body frame)."}, p0.Ixy, p.Ixy...);
+  fn(ParamInfo{"Ixz", "kg m^2", R::finite, "Inertia tensor entry I[0][2] = I[2][0] (body frame)."}, p0.Ixz, p.Ixz...);
+  fn(ParamInfo{"Iyz", "kg m^2", R::finite, "Inertia tensor entry I[1][2] = I[2][1] (body frame)."}, p0.Iyz, p.Iyz...);
+  // The layout, rotor by rotor: r<i>x, r<i>y, r<i>z (arm lengths), then the spins s1..s4.
+  constexpr const char* kR[4][3] = {{"r1x", "r1y", "r1z"}, {"r2x", "r2y", "r2z"}, {"r3x", "r3y", "r3z"},
+                                    {"r4x", "r4y", "r4z"}};
+  constexpr const char* kS[4] = {"s1", "s2", "s3", "s4"};
+  for (std::size_t i = 0; i < 4; ++i) {
+    fn(ParamInfo{kR[i][0], "l", R::finite, "Rotor hub position along x_B, in arm lengths l."}, p0.rx[i], p.rx[i]...);
+    fn(ParamInfo{kR[i][1], "l", R::finite, "Rotor hub position along y_B, in arm lengths l."}, p0.ry[i], p.ry[i]...);
+    fn(ParamInfo{kR[i][2], "l", R::finite, "Rotor hub position along z_B, in arm lengths l."}, p0.rz[i], p.rz[i]...);
+  }
+  for (std::size_t i = 0; i < 4; ++i)
+    fn(ParamInfo{kS[i], "1", R::unit_sign, "Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise."},
+       p0.spin[i], p.spin[i]...);
+  fn(ParamInfo{"c_Dx", "N s^2/m^2", R::non_negative, "Parasitic drag coefficient along x_B (quadratic in airspeed)."},
+     p0.c_Dx, p.c_Dx...);
+  fn(ParamInfo{"c_Dy", "N s^2/m^2", R::non_negative, "Parasitic drag coefficient along y_B."}, p0.c_Dy, p.c_Dy...);
+  fn(ParamInfo{"c_Dz", "N s^2/m^2", R::non_negative, "Parasitic drag coefficient along z_B."}, p0.c_Dz, p.c_Dz...);
+  fn(ParamInfo{"k_d", "N s^2/(m rad)", R::non_negative, "Rotor drag (H-force) in the rotor plane, per rotor speed."},
+     p0.k_d, p.k_d...);
+  fn(ParamInfo{"k_z", "N s^2/(m rad)", R::non_negative, "Rotor drag along the rotor axis (induced inflow)."},
+     p0.k_z, p.k_z...);
+  fn(ParamInfo{"k_h", "N s^2/m^2", R::non_negative, "Translational lift, k_h (v_ix^2 + v_iy^2) per rotor."},
+     p0.k_h, p.k_h...);
+  fn(ParamInfo{"k_flap", "N s^2/rad", R::non_negative, "Blade-flapping moment, -k_flap w_i (v_i x e3) per rotor."},
+     p0.k_flap, p.k_flap...);
+  fn(ParamInfo{"wind_x", "m/s", R::finite, "Constant wind velocity along x_W."}, p0.wind_x, p.wind_x...);
+  fn(ParamInfo{"wind_y", "m/s", R::finite, "Constant wind velocity along y_W."}, p0.wind_y, p.wind_y...);
+  fn(ParamInfo{"wind_z", "m/s", R::finite, "Constant wind velocity along z_W."}, p0.wind_z, p.wind_z...);
 }
 
 /// Number of fields in the list.
@@ -124,6 +180,8 @@ inline const char* param_rule_violation(ParamRule rule, double v) noexcept {
     case ParamRule::positive: return std::isfinite(v) && v > 0.0 ? "" : "finite and > 0";
     case ParamRule::non_negative: return std::isfinite(v) && v >= 0.0 ? "" : "finite and >= 0";
     case ParamRule::positive_or_inf: return v > 0.0 ? "" : "> 0 (may be +inf)";
+    case ParamRule::finite: return std::isfinite(v) ? "" : "finite";
+    case ParamRule::unit_sign: return v == 1.0 || v == -1.0 ? "" : "-1 or +1";
   }
   return "";
 }
@@ -138,23 +196,69 @@ inline void check_param(const ParamInfo& info, double v) {
   throw std::invalid_argument(os.str());
 }
 
+namespace params_detail {
+/// The inertia tensor of plain values (body frame).
+template <class Scalar>
+Eigen::Matrix3d inertia_values(const Params<Scalar>& p) {
+  Eigen::Matrix3d I;
+  I << value_of(p.Ixx), value_of(p.Ixy), value_of(p.Ixz), value_of(p.Ixy), value_of(p.Iyy), value_of(p.Iyz),
+      value_of(p.Ixz), value_of(p.Iyz), value_of(p.Izz);
+  return I;
+}
+/// The layout's dimensionless mixer: rows thrust, roll, pitch, yaw of (T, tau) per unit k w_i^2
+/// (k = l = 1, b = k): (1, ry_i, -rx_i, -s_i). Invertible iff thrust and the three torques can
+/// be set independently.
+template <class Scalar>
+Eigen::Matrix4d layout_mixer_values(const Params<Scalar>& p) {
+  Eigen::Matrix4d G;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    G(0, c) = 1.0;
+    G(1, c) = value_of(p.ry[i]);
+    G(2, c) = -value_of(p.rx[i]);
+    G(3, c) = -value_of(p.spin[i]);
+  }
+  return G;
+}
+}  // namespace params_detail
+
 template <class Scalar>
 void Params<Scalar>::validate() const {
   for_each_param([](const ParamInfo& info, const Scalar& s) { check_param(info, value_of(s)); }, *this);
-  // Principal moments of a rigid body obey the triangle inequality.
-  const double ix = value_of(Ixx), iy = value_of(Iyy), iz = value_of(Izz);
-  const double tol = 1e-12 * (ix + iy + iz);
-  if (ix + iy < iz - tol || iy + iz < ix - tol || iz + ix < iy - tol) {
+  // The inertia tensor of a rigid body is positive definite and its principal moments obey the
+  // triangle inequality (each <= the sum of the other two). For a diagonal tensor the principal
+  // moments are Ixx, Iyy, Izz.
+  const Eigen::Matrix3d I = params_detail::inertia_values(*this);
+  const bool diagonal = I(0, 1) == 0.0 && I(0, 2) == 0.0 && I(1, 2) == 0.0;
+  const Eigen::Vector3d lam =
+      diagonal ? Eigen::Vector3d(I.diagonal()) : Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const double tol = 1e-12 * lam.sum();
+  if (!(lam.minCoeff() > 0.0) || lam[0] + lam[1] < lam[2] - tol || lam[1] + lam[2] < lam[0] - tol ||
+      lam[2] + lam[0] < lam[1] - tol) {
     std::ostringstream os;
-    os << "quadcopter::Params: inertias Ixx = " << ix << ", Iyy = " << iy << ", Izz = " << iz
-       << " [kg m^2] violate the triangle inequality of a rigid body (each must be <= the sum "
-          "of the other two)";
+    os << "quadcopter::Params: inertias Ixx = " << I(0, 0) << ", Iyy = " << I(1, 1) << ", Izz = " << I(2, 2);
+    if (!diagonal) os << ", Ixy = " << I(0, 1) << ", Ixz = " << I(0, 2) << ", Iyz = " << I(1, 2);
+    os << " [kg m^2] are not those of a rigid body: ";
+    if (!diagonal) os << "the principal moments " << lam[0] << ", " << lam[1] << ", " << lam[2] << " must be > 0 and ";
+    os << "each principal moment must be <= the sum of the other two (triangle inequality)";
     throw std::invalid_argument(os.str());
   }
   if (!(value_of(omega_min) <= value_of(omega_max))) {
     std::ostringstream os;
     os << "quadcopter::Params: omega_min = " << value_of(omega_min) << " rad/s is above omega_max = "
        << value_of(omega_max) << " rad/s";
+    throw std::invalid_argument(os.str());
+  }
+  // Four rotors must set thrust and three torques independently (rotors.hpp inverts this map).
+  // Measured by the Hadamard ratio |det G| / prod_i |row_i| in [0, 1] (1: orthogonal rows, as
+  // the "+" and "x" presets): cheap enough to check for every drone of a batch.
+  const Eigen::Matrix4d G = params_detail::layout_mixer_values(*this);
+  const double ratio = std::abs(G.determinant()) / G.rowwise().norm().prod();
+  if (!(ratio >= 1e-6)) {
+    std::ostringstream os;
+    os << "quadcopter::Params: the rotor layout (r1..r4, s1..s4) cannot produce independent thrust and roll, "
+          "pitch and yaw torques (the Hadamard ratio of its mixer is "
+       << ratio << " < 1e-6): e.g. rotors on one line through the centre, or spins that do not cancel in yaw";
     throw std::invalid_argument(os.str());
   }
 }

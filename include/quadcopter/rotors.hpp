@@ -1,7 +1,12 @@
 #pragma once
 // Rotor geometry, spin directions and the maps between rotor speeds and (thrust, body torques),
-// Luukkonen (2011) eq. (6)-(8) and its inverse eq. (24), with the yaw sign fixed by one spin
-// convention (docs/errata.md, E1/E2):
+// Luukkonen (2011) eq. (6)-(8) and its inverse eq. (24) generalised to any layout of four rotors
+// with parallel axes along z_B (Params: rx, ry, rz in arm lengths l, spins s_i):
+//   f_i = k w_i^2 along +z_B at r_i = l (rx_i, ry_i, rz_i)
+//   T = sum_i f_i,   tau_B = sum_i r_i x (f_i e3) - b sum_i s_i w_i^2 e3
+//     = (l sum_i ry_i f_i, -l sum_i rx_i f_i, -b sum_i s_i w_i^2)
+// The drag torque b w_i^2 of a rotor acts on the body against its spin. The default layout is
+// Luukkonen's "+" with the yaw sign fixed by one spin convention (docs/errata.md, E1/E2):
 //
 //            x_B (front)
 //              ^
@@ -13,21 +18,56 @@
 //
 //   rotor 1 at (+l, 0, 0), rotor 2 at (0, -l, 0), rotor 3 at (-l, 0, 0), rotor 4 at (0, +l, 0).
 //   Rotors 1 and 3 spin clockwise seen from above (angular momentum along -z_B), 2 and 4
-//   counter-clockwise. Each rotor's drag torque b w_i^2 acts on the body against its spin, so
-//   tau_psi = b (w1^2 - w2^2 + w3^2 - w4^2): raising 1 and 3 yaws positively (Luukkonen section 3).
+//   counter-clockwise, so tau_psi = b (w1^2 - w2^2 + w3^2 - w4^2): raising 1 and 3 yaws positively
+//   (Luukkonen section 3). The "x" layout is the "+" turned by -45 deg about z_B (rotor 1 front
+//   right, 2 back right, 3 back left, 4 front left), same spins. Derivation and tests:
+//   docs/aerodynamics.md (layouts), tests/cpp/test_layout.cpp.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "params.hpp"
 #include "state.hpp"
 
 namespace quadcopter {
 
-/// Spin direction of each rotor about +z_B: +1 counter-clockwise seen from above, -1 clockwise.
+/// Spin direction of each rotor of the default layout about +z_B: +1 counter-clockwise seen from
+/// above, -1 clockwise (Params::spin holds the layout's own).
 inline constexpr int kRotorSpin[4] = {-1, +1, -1, +1};
+
+/// The layout presets.
+enum class RotorLayout { plus, x };
+
+/// Sets the rotor positions (arm lengths) and spins of a preset; l, the arm length, is kept.
+template <class Scalar>
+void set_layout(Params<Scalar>& p, RotorLayout layout) noexcept {
+  const double h = layout == RotorLayout::plus ? 1.0 : 0.70710678118654752440;  // 1/sqrt(2)
+  const double px[4] = {1, 0, -1, 0}, py[4] = {0, -1, 0, 1};
+  const double xx[4] = {h, -h, -h, h}, xy[4] = {-h, -h, h, h};
+  for (std::size_t i = 0; i < 4; ++i) {
+    p.rx[i] = Scalar(layout == RotorLayout::plus ? px[i] : xx[i]);
+    p.ry[i] = Scalar(layout == RotorLayout::plus ? py[i] : xy[i]);
+    p.rz[i] = Scalar(0);
+    p.spin[i] = Scalar(kRotorSpin[i]);
+  }
+}
+
+/// "+" or "x" -> the preset; std::invalid_argument otherwise.
+inline RotorLayout rotor_layout_from_string(const std::string& name) {
+  if (name == "+" || name == "plus") return RotorLayout::plus;
+  if (name == "x" || name == "X") return RotorLayout::x;
+  throw std::invalid_argument("unknown rotor layout '" + name + "': the presets are \"+\" and \"x\"");
+}
+
+/// Hub position of rotor i (0..3) in the body frame [m]: l (rx_i, ry_i, rz_i).
+template <class Scalar>
+Vector3<Scalar> rotor_position(const Params<Scalar>& p, int i) noexcept {
+  const auto j = static_cast<std::size_t>(i);
+  return Vector3<Scalar>(p.l * p.rx[j], p.l * p.ry[j], p.l * p.rz[j]);
+}
 
 /// Total thrust along +z_B [N] and body torques tau_B [N m].
 template <class Scalar>
@@ -36,49 +76,63 @@ struct Wrench {
   Vector3<Scalar> tau_B;  // (tau_phi, tau_theta, tau_psi), body frame
 };
 
-/// The mixer M with [T, tau_phi, tau_theta, tau_psi]^T = M (w1^2, w2^2, w3^2, w4^2)^T, eq. (7)-(8).
+/// The mixer M with [T, tau_phi, tau_theta, tau_psi]^T = M (w1^2, w2^2, w3^2, w4^2)^T, eq. (7)-(8)
+/// for the layout: column i is (k, l k ry_i, -l k rx_i, -b s_i).
 template <class Scalar>
 Eigen::Matrix<Scalar, 4, 4> mixer_matrix(const Params<Scalar>& p) {
-  const Scalar k = p.k, lk = p.l * p.k, b = p.b, z(0);
+  const Scalar lk = p.l * p.k;
   Eigen::Matrix<Scalar, 4, 4> M;
-  M << k, k, k, k,
-      z, -lk, z, lk,
-      -lk, z, lk, z,
-      b, -b, b, -b;
+  for (int i = 0; i < 4; ++i) {
+    const auto j = static_cast<std::size_t>(i);
+    M(0, i) = p.k;
+    M(1, i) = lk * p.ry[j];
+    M(2, i) = -lk * p.rx[j];
+    M(3, i) = -p.b * p.spin[j];
+  }
   return M;
 }
 
-/// Rotor speeds -> thrust and torques, eq. (6)-(8) (rotor inertia term I_M w_dot omitted, as in the paper).
+/// Rotor speeds -> thrust and torques, eq. (6)-(8) for the layout (rotor inertia term I_M w_dot
+/// omitted, as in the paper).
 template <class Scalar, class Derived>
 Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
   const Scalar w1 = omega[0] * omega[0], w2 = omega[1] * omega[1];
   const Scalar w3 = omega[2] * omega[2], w4 = omega[3] * omega[3];
+  const auto& rx = p.rx;
+  const auto& ry = p.ry;
+  const auto& s = p.spin;
   Wrench<Scalar> out;
   out.thrust = p.k * (w1 + w2 + w3 + w4);
   const Scalar lk = p.l * p.k;
-  out.tau_B << lk * (w4 - w2), lk * (w3 - w1), p.b * (w1 - w2 + w3 - w4);
+  out.tau_B << lk * (ry[0] * w1 + ry[1] * w2 + ry[2] * w3 + ry[3] * w4),
+      -lk * (rx[0] * w1 + rx[1] * w2 + rx[2] * w3 + rx[3] * w4),
+      -p.b * (s[0] * w1 + s[1] * w2 + s[2] * w3 + s[3] * w4);
   return out;
 }
 
-/// Net rotor angular momentum about +z_B divided by I_M: sum_i spin_i w_i = -(w1 - w2 + w3 - w4).
-/// Luukkonen's w_Gamma = w1 - w2 + w3 - w4 (eq. 11) is its negative.
-template <class Derived>
-typename Derived::Scalar rotor_spin_sum(const Eigen::MatrixBase<Derived>& omega) noexcept {
-  return -omega[0] + omega[1] - omega[2] + omega[3];
+/// Net rotor angular momentum about +z_B divided by I_M: sum_i s_i w_i (= -(w1 - w2 + w3 - w4) for
+/// the default spins; Luukkonen's w_Gamma = w1 - w2 + w3 - w4 of eq. 11 is its negative).
+template <class Scalar, class Derived>
+Scalar rotor_spin_sum(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
+  return p.spin[0] * omega[0] + p.spin[1] * omega[1] + p.spin[2] * omega[2] + p.spin[3] * omega[3];
 }
 
-/// Inverse map, eq. (24) with the corrected yaw sign: squared rotor speeds giving thrust T and
-/// torques tau_B exactly. Entries may be negative when the request is infeasible.
+/// M^{-1}: column j is the squared rotor speeds per unit of thrust (j = 0) or of torque j.
+/// Closed form (cofactors), so it also runs on AutoDiff scalars and the batch engine's lanes.
+template <class Scalar>
+Eigen::Matrix<Scalar, 4, 4> mixer_inverse(const Params<Scalar>& p) noexcept {
+  return mixer_matrix(p).inverse();
+}
+
+/// Inverse map, eq. (24) generalised (the corrected yaw sign for the default layout): squared
+/// rotor speeds giving thrust T and torques tau_B exactly, M^{-1} (T, tau_B). Entries may be
+/// negative when the request is infeasible. Params::validate guarantees M is invertible.
 template <class Scalar, class Derived>
 RotorSpeeds<Scalar> squared_rotor_speeds(const Params<Scalar>& p, const Scalar& thrust,
                                          const Eigen::MatrixBase<Derived>& tau_B) noexcept {
-  const Scalar a = thrust / (Scalar(4) * p.k);
-  const Scalar rp = tau_B[0] / (Scalar(2) * p.k * p.l);
-  const Scalar rt = tau_B[1] / (Scalar(2) * p.k * p.l);
-  const Scalar ry = tau_B[2] / (Scalar(4) * p.b);
-  RotorSpeeds<Scalar> w2;
-  w2 << a - rt + ry, a - rp - ry, a + rt + ry, a + rp - ry;
-  return w2;
+  Eigen::Matrix<Scalar, 4, 1> wrench;
+  wrench << thrust, Scalar(tau_B[0]), Scalar(tau_B[1]), Scalar(tau_B[2]);
+  return mixer_inverse(p) * wrench;
 }
 
 /// Rotor speeds for (T, tau_B); throws std::domain_error naming the rotor if the request needs a

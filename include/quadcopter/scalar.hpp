@@ -21,6 +21,13 @@ constexpr double value_of(const Scalar& s) noexcept(noexcept(s.value())) {
   return value_of(s.value());
 }
 
+/// True when s is exactly zero (every lane of a batch lane vector: batch/lanes.hpp overloads it).
+/// Models use it once, at construction, to skip terms whose coefficients are all zero.
+template <class Scalar>
+constexpr bool is_zero(const Scalar& s) noexcept(noexcept(value_of(s))) {
+  return value_of(s) == 0.0;
+}
+
 /// `a < b ? x : y`, the one branch the control laws need. For AutoDiff the comparison is on the
 /// values and the chosen operand keeps its derivatives; for lanes it is a lane-wise select.
 template <class S>

@@ -175,7 +175,7 @@ def _param_table(params, n: int) -> Optional[np.ndarray]:
     items = list(params)
     if not all(isinstance(p, Params) for p in items):
         raise ValueError("params must be a Params, a sequence of N Params, a mapping of field -> value or "
-                         "(N,) array, or an (N, 13) array")
+                         "(N,) array, or an (N, len(PARAM_FIELDS)) array")
     if len(items) != n:
         raise ValueError(f"params: got {len(items)} Params for {n} drones")
     return np.array([p.values() for p in items], dtype=np.float64)
@@ -216,7 +216,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         Step [s], > 0.
     steps : int
         Number of steps, >= 0.
-    params : Params, sequence of N Params, mapping or (N, 13) array, optional
+    params : Params, sequence of N Params, mapping or (N, len(PARAM_FIELDS)) array, optional
         Shared or per-drone parameters (domain randomisation). A mapping gives fields by name
         (``{"m": masses, "Ixx": ...}``), each a scalar or an (N,) array; missing fields keep their
         defaults. Array columns follow ``PARAM_FIELDS``.

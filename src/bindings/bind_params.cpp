@@ -42,6 +42,115 @@ std::string class_doc() {
   return os.str();
 }
 
+// ---- Array views of groups of fields (the layout, the inertia tensor, c_D, the wind): read as
+// NumPy arrays, set through Params(**groups) / replace(**groups). The fields stay the one storage.
+
+/// Hub positions [m], 4 x 3 (rotor i in row i): l (rx, ry, rz).
+Eigen::Matrix<double, 4, 3> rotor_positions_of(const Params& p) {
+  Eigen::Matrix<double, 4, 3> P;
+  for (int i = 0; i < 4; ++i) P.row(i) = quadcopter::rotor_position(p, i).transpose();
+  return P;
+}
+Eigen::Matrix3d inertia_of(const Params& p) { return quadcopter::params_detail::inertia_values(p); }
+
+/// The group keywords Params(...) and replace(...) accept besides the fields, in the order they apply.
+constexpr const char* kGroups[] = {"layout", "rotor_positions", "rotor_spins", "inertia", "c_D", "wind"};
+
+/// Applies the group keywords of kw to p; returns how many keywords it used.
+std::size_t apply_groups(Params& p, const py::kwargs& kw) {
+  std::size_t used = 0;
+  if (kw.contains("layout")) {
+    if (!py::isinstance<py::str>(kw["layout"]))
+      throw py::type_error("Params: layout must be \"+\" or \"x\" (a string)");
+    quadcopter::set_layout(p, quadcopter::rotor_layout_from_string(kw["layout"].cast<std::string>()));
+    ++used;
+  }
+  // l first, so that rotor_positions [m] are stored in arm lengths of the new l.
+  if (kw.contains("l")) p.l = real_number(kw["l"], "l");
+  if (kw.contains("rotor_positions")) {
+    const Eigen::Matrix<double, 4, 3> P = to_vector_matrix<4, 3>(kw["rotor_positions"], "rotor_positions");
+    for (std::size_t i = 0; i < 4; ++i) {
+      const auto r = static_cast<Eigen::Index>(i);
+      p.rx[i] = P(r, 0) / p.l;
+      p.ry[i] = P(r, 1) / p.l;
+      p.rz[i] = P(r, 2) / p.l;
+    }
+    ++used;
+  }
+  if (kw.contains("rotor_spins")) {
+    const Eigen::Vector4d sp = to_vector<4>(kw["rotor_spins"], "rotor_spins");
+    for (std::size_t i = 0; i < 4; ++i) p.spin[i] = sp[static_cast<Eigen::Index>(i)];
+    ++used;
+  }
+  if (kw.contains("inertia")) {
+    const Eigen::Matrix3d I = to_vector_matrix<3, 3>(kw["inertia"], "inertia");
+    if (!((I - I.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * I.cwiseAbs().maxCoeff()))
+      throw py::value_error("Params: inertia must be a symmetric 3 x 3 matrix (the body-frame inertia tensor)");
+    p.Ixx = I(0, 0), p.Iyy = I(1, 1), p.Izz = I(2, 2), p.Ixy = I(0, 1), p.Ixz = I(0, 2), p.Iyz = I(1, 2);
+    ++used;
+  }
+  if (kw.contains("c_D")) {
+    const Eigen::Vector3d c = to_vector<3>(kw["c_D"], "c_D");
+    p.c_Dx = c[0], p.c_Dy = c[1], p.c_Dz = c[2];
+    ++used;
+  }
+  if (kw.contains("wind")) {
+    const Eigen::Vector3d w = to_vector<3>(kw["wind"], "wind");
+    p.wind_x = w[0], p.wind_y = w[1], p.wind_z = w[2];
+    ++used;
+  }
+  return used;
+}
+
+/// p with the fields and groups of kw changed (fields after groups), validated; TypeError naming
+/// an unknown keyword.
+Params replaced(const Params& p, const py::kwargs& kw) {
+  Params out = p;
+  std::size_t used = apply_groups(out, kw);
+  for (std::size_t i = 0; i < kParamCount; ++i)
+    if (kw.contains(kParamInfos[i].name)) {
+      if (std::string(kParamInfos[i].name) != "l") param_at(out, i) = real_number(kw[kParamInfos[i].name], kParamInfos[i].name);
+      ++used;
+    }
+  if (used != kw.size()) {
+    std::string unknown;
+    for (const auto& item : kw) {
+      const std::string k = item.first.cast<std::string>();
+      bool known = false;
+      for (const ParamInfo& f : kParamInfos) known = known || k == f.name;
+      for (const char* g : kGroups) known = known || k == g;
+      if (!known) unknown += (unknown.empty() ? "" : ", ") + k;
+    }
+    throw py::type_error("Params: unknown keyword " + unknown + "; the fields are " +
+                         std::string(py::str(py::type::of<Params>().attr("FIELDS"))) + " and the groups " +
+                         "layout, rotor_positions, rotor_spins, inertia, c_D, wind");
+  }
+  out.validate();
+  return out;
+}
+
+/// The array properties, on Params and FrozenParams alike.
+template <class Class>
+void def_group_properties(Class& c) {
+  using P = typename Class::type;
+  c.def_property_readonly(
+       "rotor_positions", [](const P& p) { return to_numpy(rotor_positions_of(p)); },
+       "Rotor hub positions in the body frame [m], shape (4, 3): l (r<i>x, r<i>y, r<i>z).")
+      .def_property_readonly(
+          "rotor_spins",
+          [](const P& p) { return to_numpy(Eigen::Vector4d(p.spin[0], p.spin[1], p.spin[2], p.spin[3])); },
+          "Spin of each rotor about +z_B, shape (4,): +1 counter-clockwise seen from above, -1 clockwise.")
+      .def_property_readonly(
+          "inertia", [](const P& p) { return to_numpy(inertia_of(p)); },
+          "The body-frame inertia tensor [kg m^2], shape (3, 3).")
+      .def_property_readonly(
+          "c_D", [](const P& p) { return to_numpy(Eigen::Vector3d(p.c_Dx, p.c_Dy, p.c_Dz)); },
+          "Parasitic drag coefficients along x_B, y_B, z_B [N s^2/m^2], shape (3,).")
+      .def_property_readonly(
+          "wind", [](const P& p) { return to_numpy(Eigen::Vector3d(p.wind_x, p.wind_y, p.wind_z)); },
+          "Constant wind velocity in the world frame [m/s], shape (3,).");
+}
+
 py::tuple values_of(const Params& p) {
   py::tuple t(kParamCount);
   for (std::size_t i = 0; i < kParamCount; ++i) t[i] = param_at(p, i);
@@ -56,6 +165,10 @@ void bind_params(py::module_& m) {
   static const std::string doc = class_doc();
   py::class_<Params> c(m, "Params", doc.c_str());
   def_init(c, std::make_index_sequence<kParamCount>{});
+  // Params(layout="x", rotor_positions=..., inertia=..., c_D=..., wind=..., **fields): the groups.
+  c.def(py::init([](const py::kwargs& kw) { return replaced(Params{}, kw); }),
+        "Params from fields and the group keywords layout (\"+\" or \"x\"), rotor_positions ((4, 3) [m], "
+        "stored in arm lengths of l), rotor_spins ((4,)), inertia ((3, 3), symmetric), c_D ((3,)) and wind ((3,)).");
   py::tuple names(kParamCount);
   for (std::size_t i = 0; i < kParamCount; ++i) {
     const ParamInfo& f = kParamInfos[i];
@@ -71,6 +184,8 @@ void bind_params(py::module_& m) {
         docs[i].c_str());
   }
   c.attr("FIELDS") = names;
+  c.attr("LAYOUTS") = py::make_tuple("+", "x");
+  def_group_properties(c);
   c.def("validate", &Params::validate, "Raise ValueError naming the first non-physical field.")
       .def("values", &values_of, "The field values in the order of FIELDS (a row of a parameter table).")
       .def(
@@ -94,23 +209,9 @@ void bind_params(py::module_& m) {
                         return p;
                       }))
       .def("__eq__", [](const Params& a, const Params& b) { return a == b; }, py::arg("other"), py::is_operator())
-      .def(
-          "replace",
-          [](const Params& p, const py::kwargs& kw) {
-            Params out = p;
-            std::size_t used = 0;
-            for (std::size_t i = 0; i < kParamCount; ++i)
-              if (kw.contains(kParamInfos[i].name)) {
-                param_at(out, i) = kw[kParamInfos[i].name].cast<double>();
-                ++used;
-              }
-            if (used != kw.size())
-              throw py::type_error("Params.replace: unknown field; the fields are " +
-                                   std::string(py::str(py::type::of<Params>().attr("FIELDS"))));
-            out.validate();
-            return out;
-          },
-          "A new (editable) Params with the given fields changed, validated: ``model.params.replace(m=0.5)``.")
+      .def("replace", &replaced,
+           "A new (editable) Params with the given fields and groups (layout, rotor_positions, rotor_spins, "
+           "inertia, c_D, wind) changed, validated: ``model.params.replace(m=0.5, layout=\"x\")``.")
       .def("__repr__", [](const Params& p) {
         std::ostringstream os;
         os.precision(6);

@@ -36,6 +36,7 @@ endif()
 set(QCT_SOURCES
   compiled_once.cpp
   test_quaternion.cpp
+  test_aerodynamics.cpp
   test_control.cpp
   test_batch.cpp
   test_lqr.cpp

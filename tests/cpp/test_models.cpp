@@ -70,7 +70,7 @@ TEST_CASE("The printed eq. (18)/(20) with tau_B instead of W^T tau_B disagrees w
   const auto w = quadcopter::rotor_wrench(p, u);
   // The printed form, gyroscopic term mapped the same way so only the torque mapping differs.
   const Vec3 w_B = quadcopter::euler_rates_to_body(Vec3(y.segment<3>(6))) * eta_dot;
-  const double h = p.I_M * quadcopter::rotor_spin_sum(u);
+  const double h = p.I_M * quadcopter::rotor_spin_sum(p, u);
   const Vec3 gyro(-h * w_B[1], h * w_B[0], 0);
   const Matrix3<double> W = quadcopter::euler_rates_to_body(Vec3(y.segment<3>(6)));
   const Vec3 printed = el.inertia_matrix(c).inverse() * (w.tau_B + W.transpose() * gyro - el.coriolis_matrix(c, eta_dot) * eta_dot);

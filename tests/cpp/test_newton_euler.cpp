@@ -173,5 +173,5 @@ TEST_CASE("derivative_from_wrench equals the Newton-Euler laws written as vector
   const Input om(610, 590, 640, 625);
   CHECK(rel_err(model.derivative(generic_state(), om),
                 model.derivative_from_wrench(generic_state(), quadcopter::rotor_wrench(p, om),
-                                             quadcopter::rotor_spin_sum(om))) == 0.0);
+                                             quadcopter::rotor_spin_sum(p, om))) == 0.0);
 }

@@ -68,9 +68,10 @@ TEST_CASE("Params::cast keeps every value", "[params]") {
 }
 
 TEST_CASE("Params field list: names, units, rules, param_at and equality", "[params]") {
-  CHECK(quadcopter::kParamCount == 15);
+  CHECK(quadcopter::kParamCount == 44);
   CHECK(std::string(quadcopter::kParamInfos[0].name) == "m");
-  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "tau_m");
+  CHECK(std::string(quadcopter::kParamInfos[14].name) == "tau_m");
+  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "wind_z");
   Params<double> p;
   for (std::size_t i = 0; i < quadcopter::kParamCount; ++i) {
     const quadcopter::ParamInfo& info = quadcopter::kParamInfos[i];
@@ -80,7 +81,9 @@ TEST_CASE("Params field list: names, units, rules, param_at and equality", "[par
     v = !std::isfinite(v) ? 900.0 : v == 0.0 ? 1.0 : 2.0 * v;  // equality sees every field (omega_max is +inf)
     CHECK_FALSE(q == p);
     CHECK(q != p);
-    quadcopter::param_at(q, i) = -1.0;  // every rule refuses a negative value, naming the field
+    // Every rule refuses its own bad value, naming the field.
+    using R = quadcopter::ParamRule;
+    quadcopter::param_at(q, i) = info.rule == R::finite ? std::nan("") : info.rule == R::unit_sign ? 0.5 : -1.0;
     CHECK_THROWS_WITH(q.validate(), Catch::Contains(std::string(info.name) + " [" + info.unit + "]"));
   }
   CHECK(&quadcopter::param_at(p, 6) == &p.Ixx);

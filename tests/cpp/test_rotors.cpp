@@ -40,7 +40,7 @@ TEST_CASE("Torque signs follow Luukkonen section 3 and the rotor layout", "[roto
   // The body yaws against the spin of the rotors that speed up: rotors 1 and 3 have spin -1.
   CHECK(quadcopter::kRotorSpin[0] == -1);
   CHECK(quadcopter::kRotorSpin[2] == -1);
-  CHECK(quadcopter::rotor_spin_sum(Input(wh + d, wh - d, wh + d, wh - d)) == Approx(-4 * d));
+  CHECK(quadcopter::rotor_spin_sum(p, Input(wh + d, wh - d, wh + d, wh - d)) == Approx(-4 * d));
 }
 
 TEST_CASE("The printed eq. (24) inverts a yaw torque of the opposite sign (erratum E1)", "[rotors][errata]") {

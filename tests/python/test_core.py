@@ -63,10 +63,18 @@ def test_params_defaults_kwargs_and_validation():
 
 def test_params_field_table_drives_everything():
     fields = qc.Params.FIELDS
-    assert fields == qc.PARAM_FIELDS and len(fields) == 15 and fields[0] == "m" and fields[-1] == "tau_m"
+    assert fields == qc.PARAM_FIELDS and len(fields) == 44 and fields[0] == "m" and fields[-1] == "wind_z"
+    assert fields[14] == "tau_m"
     # every field differs from its default, so a field the list forgot would show
     values = {f: (1.25 * v or 10.0) if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
     values["Izz"] = values["Ixx"]  # keep the triangle inequality
+    values.update(Ixy=1e-5, Ixz=-2e-5, Iyz=3e-5)  # a rigid body's tensor
+    spins = ("s1", "s2", "s3", "s4")
+    for f in spins:  # the other rotation sense: still a layout that controls yaw
+        values[f] = -qc.Params().to_dict()[f]
+    for f in fields:
+        if f[0] == "r" and f[1].isdigit():  # hub coordinates [l]: scaled, zeros moved off the axes
+            values[f] = 1.25 * qc.Params().to_dict()[f] or 0.1
     p = qc.Params(**values)
     assert p.values() == tuple(values[f] for f in fields)
     assert p.to_dict() == values and qc.Params(**p.to_dict()) == p
@@ -74,8 +82,8 @@ def test_params_field_table_drives_everything():
     text = repr(p)
     assert all(f"{f}=" in text for f in fields)
     for f in fields:  # equality sees every field
-        assert p.replace(**{f: values[f] * 1.5}) != p
-    with pytest.raises(TypeError, match="unknown field"):
+        assert p.replace(**{f: -values[f] if f in spins else values[f] * 1.5}) != p
+    with pytest.raises(TypeError, match="unknown keyword mass"):
         p.replace(mass=1.0)
     with pytest.raises(ValueError, match="m \\[kg\\]"):
         p.replace(m=-1.0)
@@ -86,7 +94,7 @@ def test_params_field_table_drives_everything():
     a = qc.rollout(x0, omega, 1e-3, 50, params=np.array([p.values(), p.values()])).final
     b = qc.rollout(x0, omega, 1e-3, 50, params=p).final
     assert np.array_equal(a, b)
-    with pytest.raises(ValueError, match=r"\(N, 15\)"):
+    with pytest.raises(ValueError, match=rf"\(N, {len(fields)}\)"):
         qc.rollout(x0, omega, 1e-3, 50, params=np.ones((2, 12)))
 
 

@@ -263,6 +263,14 @@ constexpr double value_of(const Lanes<T, W>& s) noexcept {
   return static_cast<double>(s.v[0]);
 }
 
+/// Every lane exactly zero (models skip a term only when no drone of the chunk has it).
+template <class T, int W>
+constexpr bool is_zero(const Lanes<T, W>& s) noexcept {
+  for (int i = 0; i < W; ++i)
+    if (s.v[i] != T(0)) return false;
+  return true;
+}
+
 /// Default lane width: two SSE registers per lane vector (4 doubles, 8 floats), which gives the
 /// out-of-order core two independent dependency chains per instruction.
 template <class T>
@@ -272,6 +280,7 @@ inline constexpr int kDefaultWidth = static_cast<int>(32 / sizeof(T));
 
 namespace quadcopter {
 using batch::value_of;  // also for qualified calls quadcopter::value_of(lanes)
+using batch::is_zero;
 }  // namespace quadcopter
 
 namespace Eigen {

@@ -8,7 +8,9 @@
 // In squared speeds s = w^2 the map is affine: s = M^-1 (T, tau_phi, tau_theta, tau_psi) (eq. 24,
 // squared_rotor_speeds), and the box 0 <= s_i <= omega_max^2 is convex, so priorities can be met
 // exactly, in closed form, without iteration:
-//   1. thrust, clipped to [0, 4 k omega_max^2] (all rotors equal: always feasible);
+//   1. thrust, clipped to [0, 4 k omega_max^2] (all rotors equal in a layout symmetric about the
+//      centre of mass, so always feasible; in an asymmetric one the final clamp limits the rotor
+//      that the thrust alone would push past omega_max);
 //   2. roll and pitch torques together, scaled by the largest beta in [0, 1] that stays feasible
 //      (their direction is kept, so the tilt axis is right even when its magnitude is not);
 //   3. yaw torque, scaled by the largest alpha in [0, 1] feasible on top of 1 and 2.
@@ -81,10 +83,10 @@ AllocatedSpeeds<Scalar> allocate_speeds(const Params<Scalar>& p, const Scalar& t
   const Scalar smax = p.omega_max * p.omega_max;  // inf when unbounded
   AllocatedSpeeds<Scalar> out;
   out.thrust = clamp_to(thrust, zero, Scalar(Scalar(4) * p.k * smax));
-  const Vector3<Scalar> tilt(tau_B[0], tau_B[1], zero), yaw(zero, zero, tau_B[2]);
-  const RotorSpeeds<Scalar> s_T = squared_rotor_speeds(p, out.thrust, Vector3<Scalar>::Constant(zero));
-  const RotorSpeeds<Scalar> ds_tilt = squared_rotor_speeds(p, zero, tilt);
-  const RotorSpeeds<Scalar> ds_yaw = squared_rotor_speeds(p, zero, yaw);
+  const Eigen::Matrix<Scalar, 4, 4> Minv = mixer_inverse(p);  // one inverse for the three parts
+  const RotorSpeeds<Scalar> s_T = Minv.col(0) * out.thrust;
+  const RotorSpeeds<Scalar> ds_tilt = Minv.col(1) * tau_B[0] + Minv.col(2) * tau_B[1];
+  const RotorSpeeds<Scalar> ds_yaw = Minv.col(3) * tau_B[2];
   const Scalar beta = detail::feasible_fraction(s_T, ds_tilt, smax);
   const RotorSpeeds<Scalar> s_tilt = s_T + beta * ds_tilt;
   const Scalar alpha = detail::feasible_fraction(s_tilt, ds_yaw, smax);

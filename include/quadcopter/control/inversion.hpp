@@ -99,7 +99,7 @@ inline Allocation allocate_with_gyroscopic(const Params<double>& p, double thrus
   Vector3<double> tau = tau_rigid;
   if (p.I_M != 0.0) {
     for (int it = 0; it < 4; ++it) {  // contraction factor ~ I_M |w_B| / (b w) << 1
-      const double h = p.I_M * rotor_spin_sum(a.omega);
+      const double h = p.I_M * rotor_spin_sum(p, a.omega);
       tau = tau_rigid + Vector3<double>(w_B[1] * h, -w_B[0] * h, 0.0);  // w_B x (h e3)
       a = allocate(p, thrust, tau);
     }

@@ -14,6 +14,8 @@
 #include "../rotors.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
+#include "aerodynamics.hpp"
+#include "rigid_body.hpp"
 
 #include <Eigen/LU>
 
@@ -29,7 +31,11 @@ class EulerLagrange {
   static constexpr int kInputs = kInputSize;
   static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
-  explicit EulerLagrange(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
+  /// Validates the parameters; refuses products of inertia and aerodynamics (std::invalid_argument).
+  explicit EulerLagrange(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) {
+    p_.validate();
+    require_papers_physics(p_, "EulerLagrange", false, false);
+  }
 
   const Params<Scalar>& params() const noexcept { return p_; }
 
@@ -80,18 +86,19 @@ class EulerLagrange {
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     State xd;
     xd.template head<3>() = x.template segment<3>(idx::velocity);
-    // eq. (15) = (10) with the drag of (21): identical to NewtonEuler.
-    const Scalar Tm = u.thrust / p_.m;
-    xd[idx::vx] = Tm * (c.cpsi * c.sth * c.cphi + c.spsi * c.sphi) - p_.Ax * vx / p_.m;
-    xd[idx::vy] = Tm * (c.spsi * c.sth * c.cphi - c.cpsi * c.sphi) - p_.Ay * vy / p_.m;
-    xd[idx::vz] = Tm * (c.cth * c.cphi) - p_.g - p_.Az * vz / p_.m;
+    // eq. (15) = (10) with the drag of (21): NewtonEuler's law (rigid_body.hpp).
+    const auto a_W = translational_acceleration(p_, u.thrust, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi,
+                                                c.spsi * c.sth * c.cphi - c.cpsi * c.sphi, c.cth * c.cphi, vx, vy, vz);
+    xd[idx::vx] = a_W.x;
+    xd[idx::vy] = a_W.y;
+    xd[idx::vz] = a_W.z;
     xd.template segment<3>(idx::euler) = eta_dot;
 
     // Body rates only for the gyroscopic torque: w_B = W_eta eta_dot (eq. 4).
     Matrix3<Scalar> W;
     W << Scalar(1), Scalar(0), -c.sth, Scalar(0), c.cphi, c.cth * c.sphi, Scalar(0), -c.sphi, c.cth * c.cphi;
     const Vector3<Scalar> w_B = W * eta_dot;
-    const Scalar h = p_.I_M * rotor_spin_sum(omega);
+    const Scalar h = p_.I_M * rotor_spin_sum(p_, omega);
     const Vector3<Scalar> gyro(-h * w_B[1], h * w_B[0], Scalar(0));  // -(w_B x h e3)
     const Vector3<Scalar> generalised = W.transpose() * (u.tau_B + gyro) - coriolis_matrix(c, eta_dot) * eta_dot;
     // det J = Ixx Iyy Izz cos^2(theta): invertible away from the singularity. The fixed-size 3x3

@@ -1,12 +1,13 @@
 #pragma once
 // Newton-Euler quadrotor model, Luukkonen (2011) section 2.1 with the drag of section 2.3.
 //   xi_dot  = v_W
-//   v_W_dot = -g e3 + (T/m) R_WB e3 - (1/m) diag(Ax, Ay, Az) v_W          eq. (10), (21)
+//   v_W_dot = -g e3 + (T/m) R_WB e3 - (1/m) diag(Ax, Ay, Az) (v_W - wind_W) + R_WB f_aero / m   eq. (10), (21)
 //   eta_dot = W_eta^{-1} w_B                                              eq. (4)
-//   I w_B_dot = tau_B - w_B x (I w_B) - w_B x h_B,  h_B = I_M sum_i s_i w_i e3   eq. (11)
+//   I w_B_dot = tau_B + tau_aero - w_B x (I w_B) - w_B x h_B,  h_B = I_M sum_i s_i w_i e3   eq. (11)
 // with h_B the rotors' angular momentum in the body frame (spins s_i from rotors.hpp). The sign of
 // the gyroscopic term follows from that spin convention and differs from the printed eq. (11);
-// see docs/errata.md (E2).
+// see docs/errata.md (E2). Beyond the paper, all 0 by default: the rotor layout, a full inertia
+// tensor, a constant wind and RotorPy's aerodynamics (f_aero, tau_aero: aerodynamics.hpp).
 #include <array>
 #include <sstream>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "../rotation.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
+#include "aerodynamics.hpp"
 #include "rigid_body.hpp"
 
 namespace quadcopter {
@@ -30,7 +32,10 @@ class NewtonEuler {
   static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
   /// Validates the parameters (std::invalid_argument on a non-physical value).
-  explicit NewtonEuler(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
+  explicit NewtonEuler(const Params<Scalar>& params = Params<Scalar>{})
+      : p_(params), aero_(has_aerodynamics(params)), full_inertia_(has_inertia_products(params)) {
+    p_.validate();
+  }
 
   const Params<Scalar>& params() const noexcept { return p_; }
 
@@ -40,26 +45,44 @@ class NewtonEuler {
     return NewtonEuler<T>(p_.template cast<T>());
   }
 
-  /// State derivative x_dot = f(x, omega). Branch-free and allocation-free; singular where
-  /// cos(theta) = 0, which callers check at the API boundary (is_euler_singular).
+  /// State derivative x_dot = f(x, omega). Allocation-free; branch-free but for the terms the
+  /// parameters switch off (decided at construction); singular where cos(theta) = 0, which
+  /// callers check at the API boundary (is_euler_singular).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
     const Wrench<Scalar> u = rotor_wrench(p_, omega);
-    return derivative_from_wrench(x, u, rotor_spin_sum(omega));
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega);
   }
 
   /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
-  /// sum_i s_i w_i [rad/s] for the gyroscopic term (0 when the rotor speeds are unknown).
+  /// sum_i s_i w_i [rad/s] for the gyroscopic term (0 when the rotor speeds are unknown). Of the
+  /// aerodynamics only the parasitic drag acts (the rotor terms need each rotor's speed).
   template <class DX>
   State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
                                const Scalar& spin_sum) const noexcept {
+    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr));
+  }
+
+ private:
+  template <class DX, class OM>
+  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum,
+            const OM* omega) const noexcept {
     const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
     // eq. (10) + (21) (rigid_body.hpp): thrust along z_B^W, the third column of R_WB (eq. 3).
-    const auto a_W = translational_acceleration(
+    auto a_W = translational_acceleration(
         p_, u.thrust, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi, c.spsi * c.sth * c.cphi - c.cpsi * c.sphi,
         c.cth * c.cphi, vx, vy, vz);
+    Vector3<Scalar> tau_B = u.tau_B;
+    if (aero_) {
+      const AeroLoads<Scalar> a = aerodynamic_loads(p_, rotation_WB(c), Vector3<Scalar>(vx, vy, vz),
+                                                    Vector3<Scalar>(p, q, r), omega);
+      a_W.x += a.a_W[0];
+      a_W.y += a.a_W[1];
+      a_W.z += a.a_W[2];
+      tau_B += a.tau_B;
+    }
     const Scalar ax = a_W.x, ay = a_W.y, az = a_W.z;
 
     // eq. (4): eta_dot = W_eta^{-1} w_B.
@@ -69,7 +92,7 @@ class NewtonEuler {
     const Scalar psid = s / c.cth;
 
     // eq. (11), body frame (rigid_body.hpp): Euler's equation with the gyroscopic term.
-    const auto wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
+    const auto wd_B = body_rate_derivative(p_, p, q, r, tau_B, spin_sum, full_inertia_);
     const Scalar pd = wd_B.x, qd = wd_B.y, rd = wd_B.z;
 
     // Written in aligned pairs: element-wise stores defeat store-to-load forwarding into the
@@ -85,6 +108,7 @@ class NewtonEuler {
     return xd;
   }
 
+ public:
   /// Signed distance from the ZYX singularity, cos(theta): the attitude is undefined where it is 0,
   /// and a sign change between two states means a step went across it.
   static double singularity_measure(const State& x) noexcept {
@@ -105,6 +129,8 @@ class NewtonEuler {
 
  private:
   Params<Scalar> p_;
+  bool aero_;          // some aerodynamic coefficient is non-zero (aerodynamics.hpp)
+  bool full_inertia_;  // some product of inertia is non-zero
 };
 
 }  // namespace quadcopter

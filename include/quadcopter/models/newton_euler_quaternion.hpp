@@ -5,9 +5,10 @@
 //   x = [ xi_W (3) | v_W (3) | q = (qw, qx, qy, qz) (4) | w_B (3) ]
 // q is a unit Hamilton quaternion, scalar first, with v_W = R_WB(q) v_B (quaternion.hpp).
 //   xi_dot = v_W
-//   v_W_dot = -g e3 + (T/m) R_WB(q) e3 - (1/m) diag(Ax, Ay, Az) v_W         eq. (10), (21)
+//   v_W_dot = -g e3 + (T/m) R_WB(q) e3 - (1/m) diag(Ax, Ay, Az) (v_W - wind_W) + R_WB f_aero / m
 //   q_dot = 1/2 q (x) (0, w_B) + k_n (1 - |q|^2) q                          (docs/quaternion.md)
-//   I w_B_dot = tau_B - w_B x (I w_B) - w_B x h_B                           eq. (11), E2
+//   I w_B_dot = tau_B + tau_aero - w_B x (I w_B) - w_B x h_B                eq. (11), E2
+// with the layout, full inertia tensor, wind and aerodynamics of NewtonEuler (aerodynamics.hpp).
 // The second term of q_dot is zero on the unit sphere and makes it attracting off it
 // (d/dt (1 - |q|^2) = -2 k_n |q|^2 (1 - |q|^2)): the stabilisation the CVODE methods rely on, as
 // they own their state between restarts. R_WB(q) is evaluated in its homogeneous form over |q|^2,
@@ -23,6 +24,7 @@
 #include "../rotors.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
+#include "aerodynamics.hpp"
 #include "rigid_body.hpp"
 
 namespace quadcopter {
@@ -60,7 +62,10 @@ class NewtonEulerQuaternion {
   static constexpr double kNormTolerance = 1e-6;
 
   /// Validates the parameters (std::invalid_argument on a non-physical value).
-  explicit NewtonEulerQuaternion(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
+  explicit NewtonEulerQuaternion(const Params<Scalar>& params = Params<Scalar>{})
+      : p_(params), aero_(has_aerodynamics(params)), full_inertia_(has_inertia_products(params)) {
+    p_.validate();
+  }
 
   const Params<Scalar>& params() const noexcept { return p_; }
 
@@ -70,19 +75,28 @@ class NewtonEulerQuaternion {
     return NewtonEulerQuaternion<T>(p_.template cast<T>());
   }
 
-  /// State derivative x_dot = f(x, omega). Branch-free and allocation-free; defined for every
-  /// non-zero quaternion (no attitude singularity).
+  /// State derivative x_dot = f(x, omega). Allocation-free; branch-free but for the terms the
+  /// parameters switch off (decided at construction); defined for every non-zero quaternion (no
+  /// attitude singularity).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
     const Wrench<Scalar> u = rotor_wrench(p_, omega);
-    return derivative_from_wrench(x, u, rotor_spin_sum(omega));
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega);
   }
 
   /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
-  /// sum_i s_i w_i [rad/s] for the gyroscopic term (0 when the rotor speeds are unknown).
+  /// sum_i s_i w_i [rad/s] for the gyroscopic term (0 when the rotor speeds are unknown). Of the
+  /// aerodynamics only the parasitic drag acts (the rotor terms need each rotor's speed).
   template <class DX>
   State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
                                const Scalar& spin_sum) const noexcept {
+    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr));
+  }
+
+ private:
+  template <class DX, class OM>
+  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum,
+            const OM* omega) const noexcept {
     const Scalar qw = x[qidx::qw], qx = x[qidx::qx], qy = x[qidx::qy], qz = x[qidx::qz];
     const Scalar p = x[qidx::p], q = x[qidx::q], r = x[qidx::r];
     const Scalar n2 = qw * qw + qx * qx + qy * qy + qz * qz;
@@ -91,14 +105,24 @@ class NewtonEulerQuaternion {
     const Scalar zx = Scalar(2) * (qx * qz + qw * qy) * inv, zy = Scalar(2) * (qy * qz - qw * qx) * inv;
     const Scalar zz = (qw * qw - qx * qx - qy * qy + qz * qz) * inv;
     const Scalar vx = x[qidx::vx], vy = x[qidx::vy], vz = x[qidx::vz];
-    const auto a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz);
+    auto a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz);
+    Vector3<Scalar> tau_B = u.tau_B;
+    if (aero_) {
+      const AeroLoads<Scalar> a =
+          aerodynamic_loads(p_, quaternion_rotation_WB(Quaternion<Scalar>(qw, qx, qy, qz)),
+                            Vector3<Scalar>(vx, vy, vz), Vector3<Scalar>(p, q, r), omega);
+      a_W.x += a.a_W[0];
+      a_W.y += a.a_W[1];
+      a_W.z += a.a_W[2];
+      tau_B += a.tau_B;
+    }
     // q_dot = 1/2 q (x) (0, w_B) (body rates: right multiplication) + k_n (1 - |q|^2) q.
     const Scalar kn = Scalar(kNormGain) * (Scalar(1) - n2), h(0.5);
     const Scalar qwd = h * (-qx * p - qy * q - qz * r) + kn * qw;
     const Scalar qxd = h * (qw * p + qy * r - qz * q) + kn * qx;
     const Scalar qyd = h * (qw * q + qz * p - qx * r) + kn * qy;
     const Scalar qzd = h * (qw * r + qx * q - qy * p) + kn * qz;
-    const auto wd_B = body_rate_derivative(p_, p, q, r, u.tau_B, spin_sum);
+    const auto wd_B = body_rate_derivative(p_, p, q, r, tau_B, spin_sum, full_inertia_);
 
     // Aligned pairs, as NewtonEuler (store-to-load forwarding into the integrators' loads).
     using Pair = Eigen::Matrix<Scalar, 2, 1>;
@@ -113,6 +137,7 @@ class NewtonEulerQuaternion {
     return xd;
   }
 
+ public:
   /// Throws std::invalid_argument for a non-finite state or a quaternion whose norm differs from 1
   /// by more than kNormTolerance (the zero quaternion included); the message says which.
   void validate_state(const State& x) const { check_state_vector(x); }
@@ -163,6 +188,8 @@ class NewtonEulerQuaternion {
 
  private:
   Params<Scalar> p_;
+  bool aero_;          // some aerodynamic coefficient is non-zero (aerodynamics.hpp)
+  bool full_inertia_;  // some product of inertia is non-zero
 };
 
 /// NewtonEuler's state (ZYX Euler angles) -> NewtonEulerQuaternion's: the same position, velocity

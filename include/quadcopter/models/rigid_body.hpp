@@ -3,11 +3,14 @@
 // written once: NewtonEuler (Euler-angle attitude) and NewtonEulerQuaternion (quaternion attitude)
 // both call them, so their forces and torques cannot drift apart. Derivation and tests:
 // docs/quaternion.md.
-//   v_W_dot = -g e3 + (T/m) z_B^W - (1/m) diag(Ax, Ay, Az) v_W               eq. (10), (21)
+//   v_W_dot = -g e3 + (T/m) z_B^W - (1/m) diag(Ax, Ay, Az) (v_W - wind_W)      eq. (10), (21)
 //   I w_B_dot = tau_B - w_B x (I w_B) - w_B x h_B,  h_B = I_M sum_i s_i w_i e3  eq. (11), E2
 // z_B^W = R_WB e3 is the body z axis in world coordinates (the thrust direction): each model
-// computes it from its own attitude coordinates.
+// computes it from its own attitude coordinates. The drag acts on the airspeed (wind_W: the
+// constant wind of Params; 0 in the papers). I is the full inertia tensor (Ixy, Ixz, Iyz; 0 in
+// the papers, where the diagonal form below is used unchanged).
 #include "../params.hpp"
+#include "../scalar.hpp"
 #include "../state.hpp"
 
 namespace quadcopter {
@@ -38,19 +41,43 @@ Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarA
                                            const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
                                            const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W) noexcept {
   const Scalar Tm = thrust / p.m;
-  return {Tm * zBx_W - p.Ax * vx_W / p.m, Tm * zBy_W - p.Ay * vy_W / p.m, Tm * zBz_W - p.g - p.Az * vz_W / p.m};
+  return {Tm * zBx_W - p.Ax * (vx_W - p.wind_x) / p.m, Tm * zBy_W - p.Ay * (vy_W - p.wind_y) / p.m,
+          Tm * zBz_W - p.g - p.Az * (vz_W - p.wind_z) / p.m};
+}
+
+/// True when the inertia tensor has a non-zero product of inertia (in any batch lane).
+template <class Scalar>
+bool has_inertia_products(const Params<Scalar>& p) noexcept {
+  return !(is_zero(p.Ixy) && is_zero(p.Ixz) && is_zero(p.Iyz));
 }
 
 /// Euler's equation in the body frame with the rotors' gyroscopic term, solved for w_B_dot
-/// [rad/s^2] (diagonal inertia): w_B x h_B = h (q, -p, 0) with h = I_M spin_sum, spin_sum =
-/// sum_i s_i w_i [rad/s] (rotor_spin_sum; the sign follows rotors.hpp's spins, errata E2).
+/// [rad/s^2]: w_B x h_B = h (q, -p, 0) with h = I_M spin_sum, spin_sum = sum_i s_i w_i [rad/s]
+/// (rotor_spin_sum; the sign follows rotors.hpp's spins, errata E2). `full` selects the full
+/// tensor (has_inertia_products, decided once by the model); else the diagonal form, in the
+/// papers' operation order.
 template <class Scalar>
 Triple<Scalar> body_rate_derivative(const Params<Scalar>& p, const ScalarArg<Scalar>& p_B,
                                      const ScalarArg<Scalar>& q_B, const ScalarArg<Scalar>& r_B,
-                                     const Vector3<Scalar>& tau_B, const ScalarArg<Scalar>& spin_sum) noexcept {
+                                     const Vector3<Scalar>& tau_B, const ScalarArg<Scalar>& spin_sum,
+                                     bool full = false) noexcept {
   const Scalar h = p.I_M * spin_sum;
-  return {((p.Iyy - p.Izz) * q_B * r_B - h * q_B + tau_B[0]) / p.Ixx,
-          ((p.Izz - p.Ixx) * p_B * r_B + h * p_B + tau_B[1]) / p.Iyy, ((p.Ixx - p.Iyy) * p_B * q_B + tau_B[2]) / p.Izz};
+  if (!full)
+    return {((p.Iyy - p.Izz) * q_B * r_B - h * q_B + tau_B[0]) / p.Ixx,
+            ((p.Izz - p.Ixx) * p_B * r_B + h * p_B + tau_B[1]) / p.Iyy,
+            ((p.Ixx - p.Iyy) * p_B * q_B + tau_B[2]) / p.Izz};
+  // I w_B (symmetric I), then the right-hand side tau - w x (I w) - w x (h e3).
+  const Scalar A = p.Ixx, B = p.Iyy, C = p.Izz, D = p.Ixy, E = p.Ixz, F = p.Iyz;
+  const Scalar Lx = A * p_B + D * q_B + E * r_B, Ly = D * p_B + B * q_B + F * r_B, Lz = E * p_B + F * q_B + C * r_B;
+  const Scalar bx = tau_B[0] - (q_B * Lz - r_B * Ly) - h * q_B;
+  const Scalar by = tau_B[1] - (r_B * Lx - p_B * Lz) + h * p_B;
+  const Scalar bz = tau_B[2] - (p_B * Ly - q_B * Lx);
+  // I^{-1} b by the adjugate of the symmetric tensor (positive definite: Params::validate).
+  const Scalar c11 = B * C - F * F, c12 = E * F - C * D, c13 = D * F - B * E;
+  const Scalar c22 = A * C - E * E, c23 = D * E - A * F, c33 = A * B - D * D;
+  const Scalar inv_det = Scalar(1) / (A * c11 + D * c12 + E * c13);
+  return {(c11 * bx + c12 * by + c13 * bz) * inv_det, (c12 * bx + c22 * by + c23 * bz) * inv_det,
+          (c13 * bx + c23 * by + c33 * bz) * inv_det};
 }
 
 }  // namespace quadcopter

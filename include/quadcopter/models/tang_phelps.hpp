@@ -16,6 +16,7 @@
 #include "../rotors.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
+#include "aerodynamics.hpp"
 
 namespace quadcopter {
 
@@ -29,7 +30,13 @@ class TangPhelps {
   static constexpr int kInputs = kInputSize;
   static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
 
-  explicit TangPhelps(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) { p_.validate(); }
+  /// Validates the parameters; refuses what the paper's model lacks (std::invalid_argument): a
+  /// rotor layout of Params other than the default (the paper's layout is fixed, section 1.4),
+  /// products of inertia, aerodynamics and wind.
+  explicit TangPhelps(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) {
+    p_.validate();
+    require_papers_physics(p_, "TangPhelps", true, true);
+  }
 
   const Params<Scalar>& params() const noexcept { return p_; }
 

@@ -46,12 +46,14 @@ std::string class_doc() {
 // NumPy arrays, set through Params(**groups) / replace(**groups). The fields stay the one storage.
 
 /// Hub positions [m], 4 x 3 (rotor i in row i): l (rx, ry, rz).
-Eigen::Matrix<double, 4, 3> rotor_positions_of(const Params& p) {
-  Eigen::Matrix<double, 4, 3> P;
+Eigen::Matrix<double, 4, 3, Eigen::RowMajor> rotor_positions_of(const Params& p) {
+  Eigen::Matrix<double, 4, 3, Eigen::RowMajor> P;
   for (int i = 0; i < 4; ++i) P.row(i) = quadcopter::rotor_position(p, i).transpose();
   return P;
 }
-Eigen::Matrix3d inertia_of(const Params& p) { return quadcopter::params_detail::inertia_values(p); }
+Eigen::Matrix<double, 3, 3, Eigen::RowMajor> inertia_of(const Params& p) {
+  return quadcopter::params_detail::inertia_values(p);
+}
 
 /// The group keywords Params(...) and replace(...) accept besides the fields, in the order they apply.
 constexpr const char* kGroups[] = {"layout", "rotor_positions", "rotor_spins", "inertia", "c_D", "wind"};

@@ -21,7 +21,16 @@ from rotorpy.vehicles.multirotor import Multirotor  # noqa: E402
 def vehicles():
     from rotorpy.vehicles.crazyflie_params import quad_params as crazyflie
     from rotorpy.vehicles.hummingbird_params import quad_params as hummingbird
-    return {"crazyflie": crazyflie, "hummingbird": hummingbird}
+    # RotorPy's crazyflie has Izz = 2.89e-5 > Ixx + Iyy = 2.86e-5, which no rigid body has (errata
+    # RP2; Params refuses it): both sides fly it with Izz = Ixx + Iyy, a planar body, the bound.
+    crazyflie = dict(crazyflie, Izz=crazyflie["Ixx"] + crazyflie["Iyy"])
+    return {"crazyflie": crazyflie, "hummingbird": dict(hummingbird)}
+
+
+def test_rotorpys_crazyflie_inertia_is_not_a_rigid_bodys():
+    from rotorpy.vehicles.crazyflie_params import quad_params as crazyflie
+    with pytest.raises(ValueError, match="triangle inequality"):
+        our_params(crazyflie)
 
 
 def our_params(qp, wind=(0.0, 0.0, 0.0)):
@@ -94,8 +103,8 @@ def test_trajectory_matches_rotorpys_own_integration():
     tr = qc.simulate(ours, x0, cmd, t_final=dt * steps, method="rk45", rtol=1e-11, atol=1e-11)
     xf = tr.x[-1]
     theirs_x = np.concatenate([state["x"], state["v"], state["q"][[3, 0, 1, 2]], state["w"], state["rotor_speeds"]])
-    assert np.linalg.norm(xf[0:3] - theirs_x[0:3]) < 1e-7  # position [m] after 1 s
-    assert np.max(np.abs(xf - theirs_x)) < 1e-6
+    assert np.linalg.norm(xf[0:3] - theirs_x[0:3]) < 1e-9  # position [m] after 1 s (measured 3e-12)
+    assert np.max(np.abs(xf - theirs_x)) < 1e-8
     assert np.linalg.norm(xf[3:6] - x0[3:6]) > 0.1  # the run did go somewhere
 
 

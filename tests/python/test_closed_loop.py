@@ -12,23 +12,35 @@ import quadcopter as qc
 VARIABLE = [m for m in ("rk45", "cvode-bdf", "cvode-adams") if m == "rk45" or qc.HAS_CVODE]
 
 
-def _reference(sc, t_final):
-    """The scenario's continuous closed loop, x_dot = f(x, u(t, x)), by SciPy alone."""
+# The breakpoints of section 5's jounce plan (eq. 28, a = 1, b = 0.5 s, c = 2 s): its pieces last
+# b, 2b, b, c, b, 2b, b, and the plan's higher derivatives have kinks where they meet. DOP853 run
+# straight across them is only good to ~1e-6 at rtol 1e-12 (measured: 9e-7 between rtol 1e-12 and
+# 1e-13, against 1e-11 when it stops at each breakpoint), too coarse for a 1e-6 test.
+_PLAN_BREAKS = (0.5, 1.5, 2.0, 4.0, 4.5, 5.5, 6.0)
+
+
+def _reference(sc, t_final, breaks=()):
+    """The scenario's continuous closed loop, x_dot = f(x, u(t, x)), by SciPy alone, restarted at
+    each of the input's breakpoints."""
     model, ctrl = sc.model, sc.omega
 
     def f(t, x):
         return model.derivative(x, ctrl.compute(t, x))
 
-    sol = solve_ivp(f, (0.0, t_final), sc.x0, method="DOP853", rtol=1e-12, atol=1e-12)
-    assert sol.success
-    return sol.y[:, -1]
+    x, t0 = np.asarray(sc.x0, dtype=float), 0.0
+    for t1 in [b for b in breaks if b < t_final] + [t_final]:
+        sol = solve_ivp(f, (t0, t1), x, method="DOP853", rtol=1e-12, atol=1e-12)
+        assert sol.success
+        x, t0 = sol.y[:, -1], t1
+    return x
 
 
-@pytest.mark.parametrize("name, t_final", [("luukkonen-pd", 10.0), ("luukkonen-feedforward", 8.0),
-                                           ("luukkonen-integrated-pd", 12.0)])
-def test_the_papers_continuous_controllers_to_1e_6_of_dop853(name, t_final):
+@pytest.mark.parametrize("name, t_final, breaks", [("luukkonen-pd", 10.0, ()),
+                                                   ("luukkonen-feedforward", 8.0, _PLAN_BREAKS),
+                                                   ("luukkonen-integrated-pd", 12.0, _PLAN_BREAKS)])
+def test_the_papers_continuous_controllers_to_1e_6_of_dop853(name, t_final, breaks):
     sc = qc.scenarios.get(name)
-    ref = _reference(sc, t_final)
+    ref = _reference(sc, t_final, breaks)
     for method in VARIABLE:
         tr = sc.run(method=method, rtol=1e-10, atol=1e-12, dt=0.01, t_final=t_final)
         assert tr.control == "continuous" and tr.status == "success"

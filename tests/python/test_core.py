@@ -69,6 +69,8 @@ def test_params_field_table_drives_everything():
     values = {f: (1.25 * v or 10.0) if np.isfinite(v) else 900.0 for f, v in qc.Params().to_dict().items()}
     values["Izz"] = values["Ixx"]  # keep the triangle inequality
     values.update(Ixy=1e-5, Ixz=-2e-5, Iyz=3e-5)  # a rigid body's tensor
+    values.update(c_Dx=1e-3, c_Dy=2e-3, c_Dz=3e-3, k_d=1e-6, k_z=2e-6, k_h=1e-4, k_flap=1e-7,  # mild
+                  wind_x=0.5, wind_y=-0.25, wind_z=0.125)  # aerodynamics: the rollout below stays sane
     spins = ("s1", "s2", "s3", "s4")
     for f in spins:  # the other rotation sense: still a layout that controls yaw
         values[f] = -qc.Params().to_dict()[f]

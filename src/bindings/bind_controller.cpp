@@ -87,6 +87,9 @@ subclass ``Controller`` and call one of them from ``compute`` instead.
       .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
       .def("is_stateless", &Controller::is_stateless,
            "True when compute depends only on (t, x), so that it may run with control='continuous'.")
+      .def("accepts_quaternion_state", &Controller::accepts_quaternion_state,
+           "True when the controller also flies quaternion-attitude states (NewtonEulerQuaternion, 13 states; "
+           "Se3Controller); the others take the 12-state (Euler-angle) layout only.")
       .def(
           "jacobian",
           [](const Controller& c, double t, const ArrayLike& x) -> py::object {

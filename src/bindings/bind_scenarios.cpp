@@ -1,7 +1,8 @@
-// The papers' scenarios (sim/scenarios.hpp): their pieces, the registry Python builds them from
+// The named scenarios (sim/scenarios.hpp): the papers' pieces, the registry Python builds them from
 // (_scenario_setup) and their C++ runs (_run_scenario). The only source that includes the
-// registry, which compiles simulate() for seven (model, input) pairs with every method.
+// registry, which compiles simulate() for eight (model, input) pairs with every method.
 #include <limits>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -42,6 +43,7 @@ void bind_scenarios(py::module_& m) {
     d["method"] = quadcopter::to_string(s.method);
     d["control"] = quadcopter::to_string(s.control);
     d["record_every"] = s.record_every;
+    d["states"] = s.states;
     specs.append(d);
   }
   m.attr("SCENARIO_SPECS") = py::tuple(specs);
@@ -59,7 +61,7 @@ void bind_scenarios(py::module_& m) {
                 return py::cast(in);
             },
             s.input);
-        return py::make_tuple(model, State(s.x0), input);
+        return py::make_tuple(model, Eigen::VectorXd(s.x0), input);
       },
       py::arg("name"), py::arg("params") = Params{},
       "(model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.");
@@ -76,12 +78,12 @@ void bind_scenarios(py::module_& m) {
           opt.record_every =
               static_cast<int>(integer_at_least(record_every, "record_every", 1, std::numeric_limits<int>::max()));
         if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
-        quadcopter::Trajectory<double> tr;
+        std::optional<quadcopter::ScenarioTrajectory> tr;
         {
           py::gil_scoped_release nogil;
-          tr = quadcopter::run_scenario(name, opt);
+          tr = quadcopter::run_scenario_any(name, opt);
         }
-        return pack(std::move(tr));
+        return std::visit([](auto& t) { return pack(std::move(t)); }, *tr);
       },
       py::arg("name"), py::kw_only(), py::arg("method") = py::none(), py::arg("dt") = py::none(),
       py::arg("t_final") = py::none(), py::arg("record_every") = py::none(), py::arg("control") = py::none(),

@@ -1,8 +1,9 @@
 #pragma once
 // The heaviest templates of the tests, declared extern here and compiled once, in compiled_once.cpp:
-// lqr() (analysis/lqr.hpp, ~40 s of g++ time wherever it is called) and the simulate() of the seven
+// lqr() (analysis/lqr.hpp, ~40 s of g++ time wherever it is called) and the simulate() of the eight
 // (model, input) pairs of the scenario registry (<quadcopter/sim/scenarios.hpp> instantiates all
-// seven, with every method, in each source that includes it). Include it before the registry. A pair the registry no longer
+// eight, with every method, in each source that includes it; test_se3.cpp flies the quaternion
+// model with Se3Controller too, and includes this file for it). Include it before the registry. A pair the registry no longer
 // uses costs only compiled_once.cpp's time; a new one is instantiated where it is used, as without
 // this file; a change of simulate()'s signature needs QCT_SIMULATION updated.
 #include <type_traits>
@@ -10,9 +11,11 @@
 #include <quadcopter/analysis/lqr.hpp>
 #include <quadcopter/control/lqr.hpp>
 #include <quadcopter/control/pd.hpp>
+#include <quadcopter/control/se3.hpp>
 #include <quadcopter/control/trajectory.hpp>
 #include <quadcopter/models/linear.hpp>
 #include <quadcopter/models/newton_euler.hpp>
+#include <quadcopter/models/newton_euler_quaternion.hpp>
 #include <quadcopter/models/wind.hpp>
 #include <quadcopter/sim/schedule.hpp>
 #include <quadcopter/sim/simulate.hpp>
@@ -29,8 +32,8 @@ QCT_INSTANTIATION quadcopter::LqrResult quadcopter::detail::lqr<double>(const Ei
 // simulate<Model, InputFn>(const Model&, const State&, InputFn&&, const SimulateOptions&); the
 // registry passes its inputs as lvalues.
 #define QCT_SIMULATION(M, In)                                                              \
-  QCT_INSTANTIATION quadcopter::Trajectory<double> quadcopter::simulate<M, In&>(           \
-      const M&, const quadcopter::StateVector<double>&, In&, const quadcopter::SimulateOptions&);
+  QCT_INSTANTIATION quadcopter::TrajectoryOf<M> quadcopter::simulate<M, In&>(              \
+      const M&, const M::State&, In&, const quadcopter::SimulateOptions&);
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::PdController)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::FeedforwardController)
@@ -38,6 +41,7 @@ QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::IntegratedPdControll
 QCT_SIMULATION(quadcopter::WindyNewtonEuler<double>, quadcopter::CheckpointController)
 QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>)
 QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::LqrController<quadcopter::LinearModel<double>>)
+QCT_SIMULATION(quadcopter::NewtonEulerQuaternion<double>, quadcopter::Se3Controller)  // se3-flip, se3-figure-eight
 
 #undef QCT_SIMULATION
 #undef QCT_INSTANTIATION

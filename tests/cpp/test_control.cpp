@@ -357,13 +357,18 @@ TEST_CASE("A controller through the virtual interface flies exactly like the con
 }
 
 TEST_CASE("Scenarios: every name runs, unknown names list the valid ones", "[scenarios]") {
-  CHECK(quadcopter::scenario_specs().size() == 7);
+  CHECK(quadcopter::scenario_specs().size() == 9);
   for (const auto& s : quadcopter::scenario_specs()) {
     quadcopter::SimulateOptions o = quadcopter::scenario_options(s.name);
     o.t_final = 0.5;
-    CHECK(quadcopter::run_scenario(s.name, o).ok());
+    const quadcopter::ScenarioTrajectory tr = quadcopter::run_scenario_any(s.name, o);
+    CHECK(std::visit([](const auto& t) { return t.ok(); }, tr));
+    CHECK(std::visit([](const auto& t) { return static_cast<int>(t.x.cols()); }, tr) == s.states);
+    if (s.states == quadcopter::kStateSize) CHECK(quadcopter::run_scenario(s.name, o).ok());
   }
-  CHECK_THROWS_WITH(quadcopter::run_scenario("luukkonen"), Catch::Contains("tang-phelps-lqr"));
+  CHECK_THROWS_WITH(quadcopter::run_scenario("luukkonen"), Catch::Contains("se3-figure-eight"));
+  // The 12-state entry point refuses a quaternion scenario before running it, and names the other.
+  CHECK_THROWS_WITH(quadcopter::run_scenario("se3-flip"), Catch::Contains("run_scenario_any"));
 }
 
 TEST_CASE("Rotor limits in closed loop: commands stay in bounds and the saturation is reported", "[control]") {

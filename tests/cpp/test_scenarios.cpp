@@ -91,3 +91,77 @@ TEST_CASE("The jounce of eq. (28) as printed does not end at constant velocity (
   CHECK(p[0] == Approx(4 * a * b / M_PI).epsilon(1e-6));
   CHECK(std::abs(p[1]) > 0.1);
 }
+
+namespace {
+using QState = Eigen::Matrix<double, quadcopter::kQuaternionStateSize, 1>;
+QState row(const quadcopter::QuaternionTrajectory& tr, Eigen::Index i) { return tr.x.row(i).transpose(); }
+}  // namespace
+
+TEST_CASE("se3-flip: a full 360 deg roll on the quaternion model, hover to hover", "[scenarios][se3][quaternion]") {
+  const auto any = quadcopter::run_scenario_any("se3-flip");
+  REQUIRE(std::holds_alternative<quadcopter::QuaternionTrajectory>(any));
+  const auto& tr = std::get<quadcopter::QuaternionTrajectory>(any);
+  REQUIRE(tr.status == quadcopter::Status::success);
+  REQUIRE(tr.x.rows() == 5001);
+  CHECK(tr.x.allFinite());
+  // The roll turned: the unwrapped angle of y_B in the world y-z plane (0 level, 2 pi after one turn).
+  double turned = 0.0, lowest_z_up = 1.0, worst_norm = 0.0, lowest_z = 2.0;
+  double prev = 0.0;
+  for (Eigen::Index i = 0; i < tr.x.rows(); ++i) {
+    const QState x = row(tr, i);
+    const quadcopter::Matrix3<double> R = quadcopter::attitude_of(x);
+    const double a = std::atan2(R(2, 1), R(1, 1));
+    double d = a - prev;
+    d -= 2 * M_PI * std::round(d / (2 * M_PI));  // samples are 1 ms apart: steps well below pi
+    turned += i > 0 ? d : 0.0;
+    prev = a;
+    lowest_z_up = std::min(lowest_z_up, R(2, 2));
+    worst_norm = std::max(worst_norm, std::abs(x.segment<4>(6).norm() - 1.0));
+    lowest_z = std::min(lowest_z, x[2]);
+  }
+  CHECK(turned == Approx(2 * M_PI).margin(1e-3));  // one full turn, forwards
+  CHECK(lowest_z_up < -0.999);                      // upside down half way
+  CHECK(worst_norm < 1e-12);                        // |q| = 1 kept
+  CHECK(2.0 - lowest_z < 0.5);                      // altitude lost (measured 0.27 m)
+  const QState xf = row(tr, tr.x.rows() - 1);
+  CHECK((xf.head<3>() - Eigen::Vector3d(0, 0, 2)).norm() < 5e-4);  // back at the set point (measured 0.24 mm)
+  CHECK(std::abs(std::abs(xf[6]) - 1.0) < 1e-6);                   // and level
+  // Attitude mode tracks R_c(t) during the flip (measured 0.8 deg at most).
+  const auto flip = quadcopter::se3_flip_reference(Params<double>{});
+  double worst_att = 0.0;
+  for (Eigen::Index i = 0; i < tr.x.rows(); ++i) {
+    quadcopter::AttitudeCommand<double> cmd;
+    if (!flip->attitude(tr.t[i], cmd)) continue;
+    const double c = ((cmd.R_c.transpose() * quadcopter::attitude_of(row(tr, i))).trace() - 1.0) / 2.0;
+    worst_att = std::max(worst_att, std::acos(std::min(1.0, std::max(-1.0, c))));
+  }
+  CHECK(worst_att * 180.0 / M_PI < 2.0);
+}
+
+TEST_CASE("se3-figure-eight: the lemniscate is tracked to a millimetre after one period", "[scenarios][se3][quaternion]") {
+  const auto tr = std::get<quadcopter::QuaternionTrajectory>(quadcopter::run_scenario_any("se3-figure-eight"));
+  REQUIRE(tr.status == quadcopter::Status::success);
+  CHECK(tr.x.allFinite());
+  const auto ref = quadcopter::se3_figure_eight_reference();
+  double worst = 0.0, sum2 = 0.0, worst_norm = 0.0;
+  int n = 0;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e9), hi = -lo;
+  for (Eigen::Index i = 0; i < tr.x.rows(); ++i) {
+    if (tr.t[i] < 4.0) continue;
+    const QState x = row(tr, i);
+    const double e = (x.head<3>() - ref->at(tr.t[i]).pos).norm();
+    worst = std::max(worst, e), sum2 += e * e, ++n;
+    lo = lo.cwiseMin(x.head<2>()), hi = hi.cwiseMax(x.head<2>());
+    worst_norm = std::max(worst_norm, std::abs(x.segment<4>(6).norm() - 1.0));
+  }
+  CHECK(worst_norm < 1e-12);
+  CHECK(worst < 2e-3);                    // measured 0.92 mm
+  CHECK(std::sqrt(sum2 / n) < 1.2e-3);    // measured 0.57 mm
+  CHECK((hi - lo)[0] == Approx(3.0).epsilon(0.02));  // x = 1.5 sin(w t)
+  CHECK((hi - lo)[1] == Approx(1.0).epsilon(0.02));  // y = 0.5 sin(2 w t)
+  // The Python setup is the same flight: the registry's objects.
+  const quadcopter::ScenarioSetup s = quadcopter::scenario_setup("se3-figure-eight");
+  CHECK(s.x0.size() == 13);
+  CHECK(std::holds_alternative<quadcopter::NewtonEulerQuaternion<double>>(s.model));
+  CHECK(std::holds_alternative<quadcopter::Se3Controller>(s.input));
+}

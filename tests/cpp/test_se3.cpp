@@ -1,5 +1,6 @@
 // The geometric SE(3) tracking controller (control/se3.hpp): the feed-forward attitude's exact rates,
 // the attitude error's geometry, hover recovery, figure-eight tracking and du/dx.
+#include "compiled_once.hpp"  // simulate(NewtonEulerQuaternion, Se3Controller) is compiled once, there
 #include <quadcopter/control/se3.hpp>
 
 #include "test_support.hpp"

@@ -1,6 +1,7 @@
 #pragma once
-// The papers' experiments as named scenarios, runnable from C++ (run_scenario) and Python
-// (quadcopter.scenarios, `python -m quadcopter run NAME`), built from the same pieces:
+// The papers' experiments and this engine's own SE(3) scenarios as named scenarios, runnable from C++
+// (run_scenario, run_scenario_any) and Python (quadcopter.scenarios, `python -m quadcopter run NAME`),
+// built from the same pieces:
 //   luukkonen-open-loop       section 3: open-loop climb, roll, pitch and yaw steps from hover
 //   luukkonen-pd              section 4: PD stabilisation of altitude and attitude, eq. (23), Table 2
 //   luukkonen-feedforward     section 5.1: open-loop inversion of a jounce plan, a=1, b=0.5, c=2 along x
@@ -8,23 +9,33 @@
 //   luukkonen-checkpoints     Fig. 14: checkpoint flight through a seeded random wind, with replanning
 //   tang-phelps-uncontrolled  Tang & Phelps section 3.2.1: their printed linear model, no control
 //   tang-phelps-lqr           section 3.2.2: the same with their LQR (Q = I, R = I)
-// Not part of <quadcopter/quadcopter.hpp>: the registry compiles simulate() for seven (model, input)
-// pairs with every method (about a minute of g++ time) in each unit that includes it. The pieces
-// alone (schedules, plans, initial states: paper_setups.hpp) are light and in the umbrella header.
+//   se3-flip                  not from the papers: a 360 deg roll flip on NewtonEulerQuaternion, flown by
+//                             Se3Controller (Lee, Leok & McClamroch 2010) in attitude mode, hover to hover
+//   se3-figure-eight          not from the papers: Se3Controller tracking a LemniscateReference on
+//                             NewtonEulerQuaternion, from hover at the curve's centre
+// Not part of <quadcopter/quadcopter.hpp>: the registry compiles simulate() for eight (model, input)
+// pairs with every method (about a minute of g++ time) in each unit that includes it (the two SE(3)
+// scenarios share one pair). The pieces alone (schedules, plans, initial states: paper_setups.hpp)
+// are light and in the umbrella header.
 #include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
 
+#include <memory>
+
 #include "../analysis/lqr.hpp"
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
+#include "../control/se3.hpp"
 #include "../control/trajectory.hpp"
 #include "../models/linear.hpp"
 #include "../models/newton_euler.hpp"
+#include "../models/newton_euler_quaternion.hpp"
 #include "../models/tang_phelps.hpp"
 #include "../models/wind.hpp"
 #include "../params.hpp"
@@ -43,6 +54,21 @@ inline LqrController<LinearModel<double>> tang_phelps_lqr_controller(const Linea
                                             InputKind::squared_rotor_speeds, model.params().omega_max);
 }
 
+// ---- This engine's own SE(3) scenarios (not the papers'): their references, as data.
+
+/// se3-flip: hold (0, 0, 2) m; from t = 1 s, a full 360 deg roll about x_B in 0.5 s (attitude mode,
+/// quintic angle, rest to rest) at twice the hover thrust, 2 m g; then the position loop brings the
+/// drone back. (Slower or weaker flips fall further: 0.8 s at m g loses 1.8 m; at 0.5 m g the lower
+/// rotors stop and the attitude is lost. docs/motors-and-se3.md has the table.)
+inline std::shared_ptr<const FlipReference> se3_flip_reference(const Params<double>& p) {
+  return std::make_shared<const FlipReference>(Vector3<double>(0, 0, 2), 1.0, 0.5, 2.0 * p.m * p.g,
+                                               Vector3<double>::UnitX());
+}
+/// se3-figure-eight: x = 1.5 sin(w t), y = 0.5 sin(2 w t), z = 1 m, period 4 s (up to 2.8 m/s).
+inline std::shared_ptr<const LemniscateReference> se3_figure_eight_reference() {
+  return std::make_shared<const LemniscateReference>(Vector3<double>(0, 0, 1), 1.5, 1.0, 4.0);
+}
+
 // ---- The registry: each scenario is written ONCE, as a build function that hands its model,
 // initial state and input to a callback. run_scenario instantiates it with simulate(); the
 // bindings with scenario_setup(), which returns the same objects for Python (quadcopter.scenarios
@@ -50,15 +76,20 @@ inline LqrController<LinearModel<double>> tang_phelps_lqr_controller(const Linea
 
 /// A scenario's objects, type-erased for the bindings (a fresh input on every call: the
 /// checkpoint controller has memory).
-using ScenarioModel = std::variant<NewtonEuler<double>, WindyNewtonEuler<double>, LinearModel<double>>;
+using ScenarioModel =
+    std::variant<NewtonEuler<double>, WindyNewtonEuler<double>, LinearModel<double>, NewtonEulerQuaternion<double>>;
 using ScenarioInput = std::variant<Schedule<double>, ConstantInput<RotorSpeeds<double>>, PdController,
                                    FeedforwardController, IntegratedPdController, CheckpointController,
-                                   LqrController<LinearModel<double>>>;
+                                   LqrController<LinearModel<double>>, Se3Controller>;
 struct ScenarioSetup {
   ScenarioModel model;
-  StateVector<double> x0;
+  Eigen::VectorXd x0;  ///< 12 states, or 13 for NewtonEulerQuaternion
   ScenarioInput input;
 };
+
+/// A scenario's run: the trajectory of its model (12 states, or 13 for the quaternion model).
+using QuaternionTrajectory = Trajectory<double, kQuaternionStateSize, kInputSize>;
+using ScenarioTrajectory = std::variant<Trajectory<double>, QuaternionTrajectory>;
 
 /// A scenario's defaults (what it is, how long, which integrator, how the controller is evaluated)
 /// and its two uses, both instantiated from its one build function.
@@ -70,7 +101,8 @@ struct ScenarioSpec {
   Method method;
   ControlMode control;
   int record_every;
-  Trajectory<double> (*run)(const Params<double>& p, const SimulateOptions& opt);
+  int states;  ///< the model's state count: 12, or 13 (NewtonEulerQuaternion)
+  ScenarioTrajectory (*run)(const Params<double>& p, const SimulateOptions& opt);
   ScenarioSetup (*setup)(const Params<double>& p);
 };
 
@@ -123,23 +155,45 @@ struct TangPhelpsLqr {
     return fn(lin, tang_phelps_printed_linearization(true).x0, tang_phelps_lqr_controller(lin));
   }
 };
+struct Se3Flip {
+  template <class Fn>
+  static auto build(const Params<double>& p, Fn&& fn) {
+    const NewtonEulerQuaternion<double> model(p);
+    return fn(model, model.hover_state(Vector3<double>(0, 0, 2)), Se3Controller(p, se3_flip_reference(p)));
+  }
+};
+struct Se3FigureEight {
+  template <class Fn>
+  static auto build(const Params<double>& p, Fn&& fn) {
+    const NewtonEulerQuaternion<double> model(p);
+    return fn(model, model.hover_state(Vector3<double>(0, 0, 1)), Se3Controller(p, se3_figure_eight_reference()));
+  }
+};
 
 template <class S>
-Trajectory<double> run(const Params<double>& p, const SimulateOptions& opt) {
-  return S::build(p, [&](const auto& model, const StateVector<double>& x0, auto input) {
-    return simulate(model, x0, input, opt);
+ScenarioTrajectory run(const Params<double>& p, const SimulateOptions& opt) {
+  return S::build(p, [&](const auto& model, const auto& x0, auto input) {
+    return ScenarioTrajectory(simulate(model, x0, input, opt));
   });
 }
 template <class S>
 ScenarioSetup setup(const Params<double>& p) {
-  return S::build(p, [](const auto& model, const StateVector<double>& x0, auto input) {
-    return ScenarioSetup{ScenarioModel(model), x0, ScenarioInput(std::move(input))};
+  return S::build(p, [](const auto& model, const auto& x0, auto input) {
+    return ScenarioSetup{ScenarioModel(model), Eigen::VectorXd(x0), ScenarioInput(std::move(input))};
   });
 }
+/// The state count of scenario S's model, read from its build function's types (nothing is built).
+struct StatesOf {
+  template <class M, class X0, class In>
+  std::integral_constant<int, M::kStates> operator()(const M&, const X0&, const In&) const {
+    return {};
+  }
+};
 template <class S>
 ScenarioSpec spec(const char* name, const char* description, double t_final, double dt, Method method,
                   ControlMode control, int record_every) {
-  return {name, description, t_final, dt, method, control, record_every, &run<S>, &setup<S>};
+  constexpr int states = decltype(S::build(std::declval<const Params<double>&>(), StatesOf{}))::value;
+  return {name, description, t_final, dt, method, control, record_every, states, &run<S>, &setup<S>};
 }
 
 }  // namespace scenario
@@ -171,6 +225,16 @@ inline const std::vector<ScenarioSpec>& scenario_specs() {
       spec<TangPhelpsLqr>(
           "tang-phelps-lqr", "Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)",
           10.0, 1e-3, Method::rk4, ControlMode::continuous, 20),
+      spec<Se3Flip>(
+          "se3-flip",
+          "This engine's own (not the papers'): a 360 deg roll flip on the quaternion model, SE(3) controller "
+          "(Lee, Leok & McClamroch 2010), hover to hover",
+          5.0, 1e-3, Method::rk4, ControlMode::continuous, 1),
+      spec<Se3FigureEight>(
+          "se3-figure-eight",
+          "This engine's own (not the papers'): SE(3) tracking (Lee, Leok & McClamroch 2010) of a figure-eight "
+          "on the quaternion model, from hover",
+          12.0, 1e-3, Method::rk4, ControlMode::continuous, 1),
   };
   return specs;
 }
@@ -200,11 +264,26 @@ inline SimulateOptions scenario_options(const std::string& name) {
   return o;
 }
 
-/// Runs a named scenario with the given options (scenario_options(name) for its defaults) on the
-/// paper's parameters `p` (Luukkonen's Table 1 by default).
+/// Runs any named scenario with the given options (scenario_options(name) for its defaults) on the
+/// parameters `p` (Luukkonen's Table 1 by default): the trajectory of its model, 12 or 13 states
+/// (std::get<QuaternionTrajectory> for se3-flip and se3-figure-eight).
+inline ScenarioTrajectory run_scenario_any(const std::string& name, const SimulateOptions& opt,
+                                           const Params<double>& p = Params<double>{}) {
+  return scenario_spec(name).run(p, opt);
+}
+inline ScenarioTrajectory run_scenario_any(const std::string& name) {
+  return run_scenario_any(name, scenario_options(name));
+}
+
+/// Runs a named scenario of a 12-state model (every paper's scenario); std::invalid_argument, before
+/// anything runs, for a scenario of the 13-state quaternion model (use run_scenario_any).
 inline Trajectory<double> run_scenario(const std::string& name, const SimulateOptions& opt,
                                        const Params<double>& p = Params<double>{}) {
-  return scenario_spec(name).run(p, opt);
+  const ScenarioSpec& sp = scenario_spec(name);
+  if (sp.states != kStateSize)
+    throw std::invalid_argument("scenario '" + name + "' flies a " + std::to_string(sp.states) +
+                                "-state model: run it with run_scenario_any (a ScenarioTrajectory variant)");
+  return std::get<Trajectory<double>>(sp.run(p, opt));
 }
 inline Trajectory<double> run_scenario(const std::string& name) { return run_scenario(name, scenario_options(name)); }
 

@@ -47,9 +47,24 @@ def _prepare_output_dir(path, option):
     return p
 
 
+def _plot(sc, traj, ctrl, path):
+    from . import _core
+
+    if isinstance(ctrl, _core.Se3Controller):
+        from .plotting import plot_se3
+
+        plot_se3(traj, ctrl, title=sc.description, path=path)
+    else:
+        from .plotting import plot_trajectory
+
+        plot_trajectory(traj, title=sc.description, path=path)
+
+
 def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None,
-         control_dt=None):
+         control_dt=None, model=None, motors=False):
     sc = scenarios.get(name)
+    if model is not None or motors:
+        sc = sc.on_model(model, motors=motors)
     ctrl = sc.make_input()
     sc.make_input = lambda: ctrl  # keep the instance: the claims read a controller's memory
     extra = {} if control_dt is None else {"control_dt": control_dt}
@@ -57,9 +72,7 @@ def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, r
     if out_csv:
         traj.to_csv(out_csv)
     if out_png:
-        from .plotting import plot_trajectory
-
-        plot_trajectory(traj, title=sc.description, path=out_png)
+        _plot(sc, traj, getattr(ctrl, "controller", ctrl), out_png)
     return sc, traj, ctrl
 
 
@@ -111,6 +124,11 @@ def main(argv=None) -> int:
                           "side, every method); default: the scenario's")
     run.add_argument("--control-dt", type=float,
                      help="sample the controller every CONTROL_DT s and hold it (implies --control sampled)")
+    run.add_argument("--model", choices=tuple(scenarios.MODELS),
+                     help="fly the scenario on this model instead of its own (scenarios on NewtonEuler or "
+                          "NewtonEulerQuaternion; the initial state is converted)")
+    run.add_argument("--motors", action="store_true",
+                     help="add first-order motors (time constant: the params' tau_m, 0.05 s) to the model")
     run.add_argument("--csv", help="write the trajectory to this CSV file")
     run.add_argument("--plot", help="write a figure to this PNG file")
     demo = sub.add_parser("demo", help="run every scenario, write CSVs and figures, print the claims table")
@@ -141,7 +159,7 @@ def main(argv=None) -> int:
             if args.plot:
                 _check_output_file(args.plot, "--plot")
             sc, traj, _ = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final, args.rtol, args.atol,
-                               args.control, args.control_dt)
+                               args.control, args.control_dt, args.model, args.motors)
             if traj.method in VARIABLE_STEP_METHODS:
                 s = traj.stats
                 print(f"{sc.name}: {traj.t.size} samples every {traj.dt:g} s, {traj.steps} steps ({traj.method}, "
@@ -154,7 +172,7 @@ def main(argv=None) -> int:
                 print(f"  event {e.name!r} at t = {e.t:.9g} s")
             return 0
         out = _prepare_output_dir(args.out, "--out")
-        rows = [("scenario", "paper's claim", "paper", "engine", "reproduced")]
+        rows = [("scenario", "claim", "source", "stated", "engine", "holds")]
         for n in scenarios.names():
             csv, png = out / f"{n}.csv", out / f"{n}.png"
             sc, traj, ctrl = _run(n, csv, png)
@@ -167,7 +185,7 @@ def main(argv=None) -> int:
                 plot_path_xy(traj, _core.luukkonen_checkpoints(), ctrl.legs, title=sc.description, path=xy)
                 print(f"{n}: wrote {xy} (the x-y path, like Fig. 14)")
             for c in claims.measure(n, traj, ctrl):
-                rows.append((n, c.claim, c.paper, c.engine, c.verdict))
+                rows.append((n, c.claim, c.source, c.paper, c.engine, c.verdict))
         print()
         _print_table(rows)
         return 0

@@ -881,6 +881,10 @@ class Controller:
         ...
     def __init__(self) -> None:
         ...
+    def accepts_quaternion_state(self) -> bool:
+        """
+        True when the controller also flies quaternion-attitude states (NewtonEulerQuaternion, 13 states; Se3Controller); the others take the 12-state (Euler-angle) layout only.
+        """
     def compute(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
         """
         Rotor speeds [rad/s] at time t [s] in state x (12,).
@@ -1893,7 +1897,7 @@ def _run_scenario(name: str, *, method: typing.Any = None, dt: typing.Any = None
     """
     A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.
     """
-def _scenario_setup(name: str, params: Params = ...) -> tuple[typing.Any, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"], typing.Any]:
+def _scenario_setup(name: str, params: Params = ...) -> tuple[typing.Any, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Any]:
     """
     (model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.
     """
@@ -2261,7 +2265,7 @@ CONTROL_MODES: tuple = ('sampled', 'continuous')
 FIXED_STEP_METHODS: tuple = ('euler', 'rk4')
 HAS_CVODE: bool = True
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
-SCENARIO_SPECS: tuple = ({'name': 'luukkonen-open-loop', 'description': 'Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)', 't_final': 2.0, 'dt': 0.0001, 'method': 'rk4', 'control': 'sampled', 'record_every': 1}, {'name': 'luukkonen-pd', 'description': 'Luukkonen (2011) section 4: PD stabilisation from z = 1 m, angles 10 deg (eq. 23, Table 2)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-feedforward', 'description': 'Luukkonen (2011) section 5.1: open-loop inversion of a jounce plan along x (a=1, b=0.5, c=2)', 't_final': 8.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-integrated-pd', 'description': 'Luukkonen (2011) section 5.2: integrated PD tracking the section 5.1 plan (eq. 29-30, Table 3)', 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1}, {'name': 'luukkonen-checkpoints', 'description': 'Luukkonen (2011) Fig. 14: checkpoint flight through seeded random wind, replanning', 't_final': 30.0, 'dt': 0.001, 'method': 'rk4', 'control': 'sampled', 'record_every': 10}, {'name': 'tang-phelps-uncontrolled', 'description': 'Tang & Phelps (2017) section 3.2.1: printed linear model from y = 1 m, psi = 45 deg, no control', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20}, {'name': 'tang-phelps-lqr', 'description': 'Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20})
+SCENARIO_SPECS: tuple = ({'name': 'luukkonen-open-loop', 'description': 'Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)', 't_final': 2.0, 'dt': 0.0001, 'method': 'rk4', 'control': 'sampled', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-pd', 'description': 'Luukkonen (2011) section 4: PD stabilisation from z = 1 m, angles 10 deg (eq. 23, Table 2)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-feedforward', 'description': 'Luukkonen (2011) section 5.1: open-loop inversion of a jounce plan along x (a=1, b=0.5, c=2)', 't_final': 8.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-integrated-pd', 'description': 'Luukkonen (2011) section 5.2: integrated PD tracking the section 5.1 plan (eq. 29-30, Table 3)', 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-checkpoints', 'description': 'Luukkonen (2011) Fig. 14: checkpoint flight through seeded random wind, replanning', 't_final': 30.0, 'dt': 0.001, 'method': 'rk4', 'control': 'sampled', 'record_every': 10, 'states': 12}, {'name': 'tang-phelps-uncontrolled', 'description': 'Tang & Phelps (2017) section 3.2.1: printed linear model from y = 1 m, psi = 45 deg, no control', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20, 'states': 12}, {'name': 'tang-phelps-lqr', 'description': 'Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20, 'states': 12}, {'name': 'se3-flip', 'description': "This engine's own (not the papers'): a 360 deg roll flip on the quaternion model, SE(3) controller (Lee, Leok & McClamroch 2010), hover to hover", 't_final': 5.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 13}, {'name': 'se3-figure-eight', 'description': "This engine's own (not the papers'): SE(3) tracking (Lee, Leok & McClamroch 2010) of a figure-eight on the quaternion model, from hover", 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 13})
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
 VARIABLE_STEP_METHODS: tuple = ('rk45', 'cvode-bdf', 'cvode-adams')
 __version__: str = '0.1.0'

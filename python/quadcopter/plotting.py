@@ -1,15 +1,17 @@
-"""Figures in the style of the papers: positions, Euler angles and rotor speeds against time."""
+"""Figures in the style of the papers: positions, Euler angles (or the quaternion) and rotor speeds
+against time; for the SE(3) scenarios also the reference and the tracking and attitude errors."""
 from __future__ import annotations
 
 import numpy as np
 
 from ._sim import Trajectory
 
-__all__ = ["plot_trajectory", "plot_path_xy"]
+__all__ = ["plot_trajectory", "plot_path_xy", "plot_se3"]
 
 
 def plot_trajectory(traj: Trajectory, title: str = "", path=None):
-    """Plot positions [m], angles [deg] and rotor speeds [rad/s] on three stacked axes.
+    """Plot positions [m], angles [deg] (the quaternion's components for a quaternion-attitude model)
+    and rotor speeds [rad/s] on three stacked axes.
 
     Parameters
     ----------
@@ -34,18 +36,93 @@ def plot_trajectory(traj: Trajectory, title: str = "", path=None):
     for i, name in enumerate(("x", "y", "z")):
         axes[0].plot(t, traj.x[:, i], label=name)
     axes[0].set_ylabel("position [m]")
-    for i, name in enumerate((r"$\phi$", r"$\theta$", r"$\psi$")):
-        axes[1].plot(t, np.degrees(traj.x[:, 6 + i]), label=name)
-    axes[1].set_ylabel("angle [deg]")
-    for i, style in enumerate(("-", "--", "-.", ":")):  # styles keep coinciding rotors visible
-        axes[2].step(t, traj.u[:, i], where="post", linestyle=style, label=rf"$\omega_{i + 1}$")
-    axes[2].set_ylabel("rotor speed [rad/s]")
+    _plot_attitude(axes[1], traj)
+    _plot_rotors(axes[2], traj)
     axes[2].set_xlabel("t [s]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", ncol=4, fontsize="small")
     if title:
         fig.suptitle(title)
+    if path is not None:
+        fig.savefig(path, dpi=150)
+    return fig
+
+
+def _plot_attitude(ax, traj):
+    if "qw" in traj.state_names:  # quaternion attitude: its components (the Euler angles may jump)
+        for i, name in enumerate(("qw", "qx", "qy", "qz")):
+            ax.plot(traj.t, traj.x[:, 6 + i], label=rf"$q_{name[1]}$")
+        ax.set_ylabel("unit quaternion")
+        return
+    for i, name in enumerate((r"$\phi$", r"$\theta$", r"$\psi$")):
+        ax.plot(traj.t, np.degrees(traj.x[:, 6 + i]), label=name)
+    ax.set_ylabel("angle [deg]")
+
+
+def _plot_rotors(ax, traj):
+    for i, style in enumerate(("-", "--", "-.", ":")):  # styles keep coinciding rotors visible
+        ax.step(traj.t, traj.u[:, i], where="post", linestyle=style, label=rf"$\omega_{i + 1}$")
+    ax.set_ylabel("rotor speed [rad/s]")
+
+
+def plot_se3(traj: Trajectory, controller, title: str = "", path=None):
+    """A flight of ``Se3Controller``: positions against its reference (dashed), the attitude (the
+    quaternion, and the roll turned about x_B), the position error and, in attitude mode (a flip), the
+    attitude error against R_c(t), and the rotor speeds; for a figure-eight also the x-y path.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A run of ``controller`` (12- or 13-state model).
+    controller : Se3Controller
+        The controller that flew it (its ``reference`` is drawn).
+    """
+    from matplotlib.figure import Figure
+
+    from .claims import flip_attitude_error, roll_turned, tracking_error
+
+    ref = controller.reference
+    t = traj.t
+    pos = np.array([ref.at(float(tt))["pos"] for tt in t])
+    quat = "qw" in traj.state_names
+    fig8 = np.ptp(pos[:, :2], axis=0).min() > 0  # the reference moves in x and y
+    fig = Figure(figsize=(8, 12 if fig8 else 10), constrained_layout=True)
+    rows = 5 if fig8 else 4
+    axes = fig.subplots(rows, 1, sharex=False)
+    for i, name in enumerate(("x", "y", "z")):
+        line, = axes[0].plot(t, traj.x[:, i], label=name)
+        axes[0].plot(t, pos[:, i], "--", color=line.get_color(), linewidth=1, label=f"{name} ref")
+    axes[0].set_ylabel("position [m]")
+    _plot_attitude(axes[1], traj)
+    if quat:
+        tw = axes[1].twinx()
+        tw.plot(t, np.degrees(roll_turned(traj)), color="k", linewidth=1, label="roll turned")
+        tw.set_ylabel("roll turned about $x_B$ [deg]")
+        tw.legend(loc="lower right", fontsize="small")
+    axes[2].semilogy(t, np.maximum(tracking_error(traj, ref), 1e-9), label=r"$|\xi - \xi_d|$ [m]")
+    if quat:
+        ta, ea = flip_attitude_error(traj, ref)
+        if ta.size:
+            axes[2].semilogy(ta, np.maximum(np.degrees(ea), 1e-9), label="attitude error vs $R_c$ [deg]")
+    axes[2].set_ylabel("error")
+    _plot_rotors(axes[3], traj)
+    for ax in axes[:4]:
+        ax.set_xlabel("t [s]")
+    if fig8:
+        axes[4].plot(pos[:, 0], pos[:, 1], "--", color="0.5", label="reference")
+        axes[4].plot(traj.x[:, 0], traj.x[:, 1], color="C0", label="flown")
+        axes[4].plot(traj.x[0, 0], traj.x[0, 1], "s", color="k", label="start")
+        axes[4].set_xlabel("x [m]")
+        axes[4].set_ylabel("y [m]")
+        axes[4].set_aspect("equal", adjustable="datalim")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", ncol=4, fontsize="small")
+    if title:
+        import textwrap
+
+        fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
     if path is not None:
         fig.savefig(path, dpi=150)
     return fig

@@ -1,9 +1,12 @@
-"""The papers' experiments as named scenarios: the C++ registry's own objects (``run_scenario``).
+"""The named scenarios: the papers' experiments and this engine's own SE(3) flights (``se3-flip``,
+``se3-figure-eight``), the C++ registry's own objects (``run_scenario``).
 
 >>> import quadcopter as qc
 >>> qc.scenarios.names()[:2]
 ('luukkonen-open-loop', 'luukkonen-pd')
 >>> traj = qc.scenarios.get("luukkonen-pd").run()
+>>> flip = qc.scenarios.get("se3-flip").run()                                   # 13 states (quaternion)
+>>> quat_pd = qc.scenarios.get("luukkonen-pd").on_model("newton-euler-quaternion")  # the same flight, 13 states
 """
 from __future__ import annotations
 
@@ -16,9 +19,29 @@ import numpy as np
 from . import _core
 from ._sim import SimulationError, Trajectory, simulate
 
-__all__ = ["Scenario", "get", "names", "run_in_cpp"]
+__all__ = ["MODELS", "EulerAngleView", "Scenario", "get", "names", "run_in_cpp"]
 
 _SPECS = {s["name"]: s for s in _core.SCENARIO_SPECS}
+
+#: The models a scenario can be moved to (``Scenario.on_model``, the CLI's ``--model``).
+MODELS = {"newton-euler": _core.NewtonEuler, "newton-euler-quaternion": _core.NewtonEulerQuaternion}
+_BASE_OF = {_core.NewtonEuler: _core.NewtonEuler, _core.NewtonEulerWithMotors: _core.NewtonEuler,
+            _core.NewtonEulerQuaternion: _core.NewtonEulerQuaternion,
+            _core.NewtonEulerQuaternionWithMotors: _core.NewtonEulerQuaternion}
+_MODEL_NAME = {cls: name for name, cls in MODELS.items()}
+
+
+class EulerAngleView:
+    """A 12-state (Euler-angle) controller flown on a quaternion-attitude state: it sees the ZYX
+    angles of the state's quaternion (``quaternion_to_euler_state`` of the first 13 components),
+    evaluated from Python at every call. ``controller`` is the wrapped instance (its memory, such as
+    a checkpoint controller's legs, stays readable)."""
+
+    def __init__(self, controller):
+        self.controller = controller
+
+    def __call__(self, t, x):
+        return self.controller.compute(t, _core.quaternion_to_euler_state(x[:13]))
 
 
 @dataclass
@@ -44,6 +67,42 @@ class Scenario:
     def omega(self):
         return self.make_input()
 
+    def on_model(self, model: Optional[str] = None, motors: bool = False) -> "Scenario":
+        """The same scenario on another rigid-body model: ``model`` is ``"newton-euler"`` (ZYX Euler
+        angles, 12 states), ``"newton-euler-quaternion"`` (unit quaternion, 13 states) or None (the
+        scenario's own), ``motors``
+        adds first-order motors (the params' ``tau_m``; the rotors start at the hover speed, the input
+        becomes the commanded speeds). The initial state is converted (``euler_to_quaternion_state`` /
+        ``quaternion_to_euler_state``). Schedules and constant speeds are kept; a controller that
+        accepts the quaternion state (``Se3Controller``) reads it directly; an Euler-angle controller
+        on the quaternion model sees the ZYX angles of its quaternion (``EulerAngleView``, a Python
+        callable: slower). ValueError for a scenario whose model is not NewtonEuler or
+        NewtonEulerQuaternion (wind, the printed linear model) or an unknown model name."""
+        if model is not None and model not in MODELS:
+            raise ValueError(f"unknown model {model!r}; valid models: {', '.join(MODELS)}")
+        base = _BASE_OF.get(type(self.model))
+        if base is None:
+            raise ValueError(f"scenario {self.name!r} flies {type(self.model).__name__}, which --model/--motors cannot "
+                             f"replace; they apply to the scenarios on NewtonEuler or NewtonEulerQuaternion")
+        target = base if model is None else MODELS[model]
+        params = self.model.params.replace()
+        new_model = target(params, motors=motors)
+        x = np.asarray(self.x0, dtype=float)[:13 if base is _core.NewtonEulerQuaternion else 12]
+        if target is not base:
+            x = (_core.euler_to_quaternion_state(x) if target is _core.NewtonEulerQuaternion
+                 else _core.quaternion_to_euler_state(x))
+        if motors:
+            x = np.concatenate([x, np.full(4, _core.hover_speed(params))])
+        make_input = self.make_input
+        if target is _core.NewtonEulerQuaternion:
+            probe = make_input()
+            if isinstance(probe, _core.Controller) and not probe.accepts_quaternion_state():
+                make_input = functools.partial(_euler_view, self.make_input)
+        suffix = f" [on {_MODEL_NAME[target]}{' with motors' if motors else ''}]"
+        return Scenario(name=self.name, description=self.description + suffix, model=new_model, x0=np.asarray(x),
+                        make_input=make_input, t_final=self.t_final, dt=self.dt, method=self.method,
+                        control=self.control, record_every=self.record_every)
+
     def run(self, method: Optional[str] = None, dt: Optional[float] = None, t_final: Optional[float] = None,
             record_every: Optional[int] = None, *, rtol: Optional[float] = None, atol=None,
             control: Optional[str] = None, **options) -> Trajectory:
@@ -61,6 +120,10 @@ class Scenario:
                         dt=self.dt if dt is None else dt, method=method,
                         record_every=self.record_every if record_every is None else record_every,
                         rtol=rtol, atol=atol, control=control, **options)
+
+
+def _euler_view(make_input):
+    return EulerAngleView(make_input())
 
 
 def _fresh_input(name: str, params: _core.Params):
@@ -102,9 +165,10 @@ def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] =
     t, x, u, status, message, steps, stats, _ = _core._run_scenario(
         name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
     spec = _SPECS[name]
+    model = _core._scenario_setup(name, _core.Params())[0]
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps,
                       method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=(),
-                      control=control or spec["control"])
+                      control=control or spec["control"], state_names=tuple(type(model).STATE_NAMES))
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

@@ -10,9 +10,16 @@ def run_cli(*args, cwd=None):
     return subprocess.run([sys.executable, "-m", "quadcopter", *args], capture_output=True, text=True, cwd=cwd)
 
 
-SCENARIOS = ("luukkonen-open-loop", "luukkonen-pd", "luukkonen-feedforward", "luukkonen-integrated-pd",
-             "luukkonen-checkpoints", "tang-phelps-uncontrolled", "tang-phelps-lqr")
+PAPER_SCENARIOS = ("luukkonen-open-loop", "luukkonen-pd", "luukkonen-feedforward", "luukkonen-integrated-pd",
+                   "luukkonen-checkpoints", "tang-phelps-uncontrolled", "tang-phelps-lqr")
+SE3_SCENARIOS = ("se3-flip", "se3-figure-eight")  # the quaternion model: 13 states
+SCENARIOS = PAPER_SCENARIOS + SE3_SCENARIOS
 HEADER = "t,x,y,z,vx,vy,vz,phi,theta,psi,p,q,r,w1,w2,w3,w4"
+QUATERNION_HEADER = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,p,q,r,w1,w2,w3,w4"
+
+
+def header(name):
+    return QUATERNION_HEADER if name in SE3_SCENARIOS else HEADER
 
 
 def test_list():
@@ -26,9 +33,10 @@ def test_run_every_scenario_with_options(tmp_path):
         csv = tmp_path / f"{name}.csv"
         r = run_cli("run", name, "--t-final", "0.5", "--csv", str(csv))
         assert r.returncode == 0, r.stderr
-        assert csv.read_text().splitlines()[0] == HEADER
+        assert csv.read_text().splitlines()[0] == header(name)
         data = np.loadtxt(csv, delimiter=",", skiprows=1)
-        assert data.shape[1] == 17 and data[-1, 0] == 0.5 and np.all(data[:, 13:] >= 0)
+        n = len(header(name).split(","))
+        assert data.shape[1] == n and data[-1, 0] == 0.5 and np.all(data[:, n - 4:] >= 0)
     r = run_cli("run", "luukkonen-pd", "--method", "rk45", "--rtol", "1e-8", "--atol", "1e-10", "--dt", "0.01",
                 "--t-final", "1", "--csv", str(tmp_path / "v.csv"))
     assert r.returncode == 0, r.stderr
@@ -68,12 +76,54 @@ def test_demo_writes_outputs_and_claims(tmp_path):
     r = run_cli("demo", "--out", str(tmp_path / "out"))
     assert r.returncode == 0, r.stderr
     for name in SCENARIOS:
-        assert (tmp_path / "out" / f"{name}.csv").read_text().startswith(HEADER + "\n")
+        assert (tmp_path / "out" / f"{name}.csv").read_text().startswith(header(name) + "\n")
         assert (tmp_path / "out" / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         assert name in r.stdout
     assert "about 25 deg" in r.stdout and "climb in the first 0.5 s" in r.stdout
     assert "over 1 m, +x" in r.stdout and "reaches the final destination" in r.stdout
     assert "erratum TP10" in r.stdout
+    # The SE(3) rows: this project's own claims, each holding; the paper rows name their paper.
+    se3_rows = [line for line in r.stdout.splitlines() if line.startswith("se3-") and ": wrote" not in line]
+    assert len(se3_rows) == 11 and all("own (SE(3): Lee et al. 2010)" in line for line in se3_rows)
+    assert all(line.rstrip().endswith(("yes", "-")) for line in se3_rows), se3_rows
+    assert "rolls a full turn about x_B" in r.stdout and "RMS position error after 4 s" in r.stdout
+    assert any(line.startswith("luukkonen-pd") and "Luukkonen 2011" in line for line in r.stdout.splitlines())
+
+
+def test_run_on_another_model(tmp_path):
+    # A NewtonEuler scenario on the quaternion model: the initial state converted, 13 states out.
+    csv = tmp_path / "q.csv"
+    r = run_cli("run", "luukkonen-open-loop", "--model", "newton-euler-quaternion", "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+    assert csv.read_text().splitlines()[0] == QUATERNION_HEADER
+    q = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert run_cli("run", "luukkonen-open-loop", "--csv", str(tmp_path / "e.csv")).returncode == 0
+    e = np.loadtxt(tmp_path / "e.csv", delimiter=",", skiprows=1)
+    assert q.shape == (e.shape[0], 18)
+    np.testing.assert_allclose(q[:, 1:7], e[:, 1:7], atol=1e-9)  # the same motion (away from the singularity)
+    # The quaternion scenario on the Euler model (a roll flip keeps theta near 0) and with motors.
+    r = run_cli("run", "se3-figure-eight", "--model", "newton-euler", "--t-final", "1", "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+    assert csv.read_text().splitlines()[0] == HEADER
+    r = run_cli("run", "se3-figure-eight", "--motors", "--t-final", "1", "--csv", str(csv), "--plot",
+                str(tmp_path / "m.png"))
+    assert r.returncode == 0, r.stderr
+    assert csv.read_text().splitlines()[0] == QUATERNION_HEADER.replace(",w1,w2,w3,w4", ",w1,w2,w3,w4,w1_cmd,w2_cmd,w3_cmd,w4_cmd")
+    assert (tmp_path / "m.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # An Euler-angle controller on the quaternion model sees the ZYX angles of the quaternion.
+    r = run_cli("run", "luukkonen-pd", "--model", "newton-euler-quaternion", "--t-final", "1", "--csv", str(csv))
+    assert r.returncode == 0, r.stderr
+
+
+def test_unsupported_model_combinations_exit_2():
+    for args in (("luukkonen-checkpoints", "--model", "newton-euler-quaternion"),
+                 ("tang-phelps-lqr", "--motors"), ("tang-phelps-uncontrolled", "--model", "newton-euler")):
+        r = run_cli("run", *args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert r.stderr.count("\n") == 1 and r.stderr.startswith("error: scenario"), r.stderr
+        assert "NewtonEuler or NewtonEulerQuaternion" in r.stderr
+    r = run_cli("run", "se3-flip", "--model", "euler-lagrange")
+    assert r.returncode == 2 and "invalid choice" in r.stderr and "newton-euler-quaternion" in r.stderr
 
 
 # Before any scenario is built: a run that started would fail this check with a traceback.

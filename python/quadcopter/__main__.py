@@ -61,13 +61,15 @@ def _plot(sc, traj, ctrl, path):
 
 
 def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None,
-         control_dt=None, model=None, motors=False):
+         control_dt=None, model=None, motors=False, max_step=None):
     sc = scenarios.get(name)
     if model is not None or motors:
         sc = sc.on_model(model, motors=motors)
     ctrl = sc.make_input()
     sc.make_input = lambda: ctrl  # keep the instance: the claims read a controller's memory
     extra = {} if control_dt is None else {"control_dt": control_dt}
+    if max_step is not None:
+        extra["max_step"] = max_step
     traj = sc.run(method=method, dt=dt, t_final=t_final, rtol=rtol, atol=atol, control=control, **extra)
     if out_csv:
         traj.to_csv(out_csv)
@@ -119,6 +121,9 @@ def main(argv=None) -> int:
     run.add_argument("--rtol", type=float, help="relative tolerance (variable-step methods; default 1e-6)")
     run.add_argument("--atol", type=float, help="absolute tolerance (variable-step methods; default 1e-9)")
     run.add_argument("--t-final", type=float, help="end time [s]")
+    run.add_argument("--max-step", type=float,
+                     help="largest step of a variable-step method [s] (a flip that starts from an exact hover "
+                          "needs one: CVODE's steps grow over the equilibrium and may step over the manoeuvre)")
     run.add_argument("--control", choices=CONTROL_MODES,
                      help="controller evaluation: sampled (zero-order hold) or continuous (inside the right-hand "
                           "side, every method); default: the scenario's")
@@ -159,7 +164,7 @@ def main(argv=None) -> int:
             if args.plot:
                 _check_output_file(args.plot, "--plot")
             sc, traj, _ = _run(args.name, args.csv, args.plot, args.method, args.dt, args.t_final, args.rtol, args.atol,
-                               args.control, args.control_dt, args.model, args.motors)
+                               args.control, args.control_dt, args.model, args.motors, args.max_step)
             if traj.method in VARIABLE_STEP_METHODS:
                 s = traj.stats
                 print(f"{sc.name}: {traj.t.size} samples every {traj.dt:g} s, {traj.steps} steps ({traj.method}, "

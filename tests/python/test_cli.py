@@ -115,6 +115,17 @@ def test_run_on_another_model(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+def test_variable_step_flip_needs_max_step(tmp_path):
+    # From an exact hover CVODE's steps grow past the flip's start and step over it (no breakpoint
+    # tells it the attitude command starts at t = 1 s); --max-step bounds the step and the flip flies.
+    csv = tmp_path / "f.csv"
+    for extra, turned in (((), False), (("--max-step", "0.01"), True)):
+        r = run_cli("run", "se3-flip", "--method", "cvode", "--dt", "0.01", *extra, "--csv", str(csv))
+        assert r.returncode == 0, r.stderr
+        x = np.loadtxt(csv, delimiter=",", skiprows=1)
+        assert (x[:, 3].min() < 1.9) == turned  # z: the flip loses altitude
+
+
 def test_unsupported_model_combinations_exit_2():
     for args in (("luukkonen-checkpoints", "--model", "newton-euler-quaternion"),
                  ("tang-phelps-lqr", "--motors"), ("tang-phelps-uncontrolled", "--model", "newton-euler")):

@@ -103,6 +103,7 @@ psi = { normal = [0.0, 0.2] }
     ({"samples": 0}, "samples must be an integer >= 1"),
     ({"method": "rk5"}, "unknown method 'rk5'"),
     ({"scenario": "nope", "controller": None}, "unknown scenario 'nope'"),
+    ({"scenario": "se3-flip", "controller": None}, "13-state .quaternion. model; sweeps take the 12-state"),
     ({"scenario": "luukkonen-pd"}, "either scenario"),
     ({"wind": {"gust_force": {"uniform": [-1.0, 1.0]}}}, "wind.gust_force must be >= 0"),
     ({"rtol": 1e-6}, "variable-step methods only"),

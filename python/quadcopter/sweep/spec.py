@@ -221,6 +221,9 @@ class SweepSpec:
             if "wind" in d:
                 raise ValueError("[wind] applies to controller sweeps; a scenario brings its own model")
             own = _core.SCENARIO_SPECS[scenarios.names().index(scenario)]
+            if own["states"] != len(_core.STATE_NAMES):  # the metrics and [initial] read the 12-state layout
+                raise ValueError(f"scenario: {scenario!r} flies a {own['states']}-state (quaternion) model; sweeps "
+                                 f"take the 12-state scenarios")
             defaults = {"duration": own["t_final"], "dt": own["dt"], "method": own["method"]}
         else:
             defaults = {"duration": 5.0, "dt": 1e-3, "method": "rk4"}

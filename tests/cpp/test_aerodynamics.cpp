@@ -114,7 +114,7 @@ TEST_CASE("Layout: one that cannot set thrust and three torques independently is
   CHECK_THROWS_WITH(q.validate(), Catch::Contains("s3"));
 }
 
-TEST_CASE("Inertia: the full tensor solves Euler's equation; a diagonal one is the papers' form", "[inertia]") {
+TEST_CASE("Inertia: the full tensor solves Euler's equation, a diagonal one is the papers' form", "[inertia]") {
   Params<double> p;
   p.Ixy = 4e-4, p.Ixz = -3e-4, p.Iyz = 2e-4;
   p.validate();
@@ -163,7 +163,7 @@ TEST_CASE("Inertia: a torque-free tumble with products of inertia keeps angular 
   CHECK((y.segment<3>(10) - x.segment<3>(10)).norm() > 1e-2);
 }
 
-TEST_CASE("Wind: drag acts on the airspeed; a drone drifting with the air feels none", "[aero]") {
+TEST_CASE("Wind: drag acts on the airspeed, a drone drifting with the air feels none", "[aero]") {
   Params<double> p = aero_params();
   p.wind_x = 3.0, p.wind_y = -1.0, p.wind_z = 0.5;
   const NewtonEuler<double> model(p);

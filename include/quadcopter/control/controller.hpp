@@ -51,13 +51,16 @@ namespace detail {
 /// The AutoDiff scalar of the controllers' input_jacobian: d/dx of the 12 states.
 using ControllerAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kStateSize, 1>>;
 
-/// du/dx of a law written for any scalar, law(StateVector<ControllerAD>) -> RotorSpeeds<ControllerAD>,
-/// by forward AutoDiff at x; false if an entry is not finite (e.g. d sqrt at a stopped rotor).
-template <class Law, class X>
-bool autodiff_input_jacobian(const Law& law, const X& x, Controller::InputJacobian& du_dx) {
-  StateVector<ControllerAD> xa;
-  for (int i = 0; i < kStateSize; ++i) xa[i] = ControllerAD(x[i], kStateSize, i);
-  const RotorSpeeds<ControllerAD> u = law(xa);
+/// du/dx of a law written for any scalar, law(x_AD) -> RotorSpeeds<AD>, by forward AutoDiff at x
+/// for any fixed state size N (AD has N derivatives: ControllerAD for the 12 states); false if an
+/// entry is not finite (e.g. d sqrt at a stopped rotor).
+template <class Law, class X, class J>
+bool autodiff_input_jacobian(const Law& law, const X& x, J& du_dx) {
+  constexpr int N = X::RowsAtCompileTime;
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
+  Eigen::Matrix<AD, N, 1> xa;
+  for (int i = 0; i < N; ++i) xa[i] = AD(x[i], N, i);
+  const RotorSpeeds<AD> u = law(xa);
   for (int r = 0; r < 4; ++r) du_dx.row(r) = u[r].derivatives().transpose();
   return du_dx.allFinite();
 }

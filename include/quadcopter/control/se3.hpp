@@ -23,7 +23,7 @@
 // derivatives of it from the reference's jerk, snap and yaw derivatives (reference_attitude below). With zero tracking error
 // R_c = R_ff, so a drone on its reference stays there; the paper differentiates R_c with the
 // feedback terms included, which needs the acceleration error: the difference vanishes on the
-// reference and the feedback absorbs it elsewhere (documented in docs/se3.md, tested).
+// reference and the feedback absorbs it elsewhere (documented in docs/motors-and-se3.md, tested).
 //
 // se3_attitude_torques and se3_position_command are the ONE copy of the law, templated on the
 // scalar (double, float, AutoDiff for du/dx): Se3Controller evaluates them.
@@ -217,7 +217,8 @@ ThrustTorques<Scalar> se3_law(const Params<Scalar>& p, const Se3Gains& k, const 
 
 /// A reference for the position mode: the flat output (position and its first four derivatives,
 /// yaw and its first two) at time t. Virtual so that Python subclasses and the library's references
-/// share one controller type; one call per evaluation of the controller.
+/// share one controller type. Each evaluation of the controller calls attitude(t) and, in the
+/// position mode (attitude returned false), at(t) once.
 class FlatReference {
  public:
   virtual ~FlatReference() = default;
@@ -338,8 +339,30 @@ class Se3Controller final : public Controller {
   /// Thrust and torques at (t, x) before the allocation; x is any state attitude_of understands.
   template <class X>
   ThrustTorques<typename X::Scalar> law(double t, const X& x) const {
+    return law_with(p_.template cast<typename X::Scalar>(), t, x);
+  }
+  /// The rotor speeds: the law, then the best-feasible allocation.
+  template <class X>
+  RotorSpeeds<typename X::Scalar> rotor_speeds(double t, const X& x) const {
     using S = typename X::Scalar;
-    const Params<S> p = p_.template cast<S>();
+    const Params<S> p = p_.template cast<S>();  // once per evaluation, for the law and the allocation
+    const ThrustTorques<S> tt = law_with(p, t, x);
+    return allocate_speeds(p, tt.thrust, tt.tau_B).omega;
+  }
+  Input compute(double t, const State& x) override { return rotor_speeds(t, x); }
+  /// Also callable on a quaternion-attitude state (NewtonEulerQuaternion) by simulate().
+  using Controller::operator();
+  Input operator()(double t, const QuaternionState& x) { return rotor_speeds(t, x); }
+  bool accepts_quaternion_state() const override { return true; }
+  Input compute_quaternion(double t, const QuaternionState& x) override { return rotor_speeds(t, x); }
+
+  const Params<double>& params() const noexcept { return p_; }
+  const Se3Gains& gains() const noexcept { return k_; }
+  const std::shared_ptr<const FlatReference>& reference() const noexcept { return ref_; }
+
+ private:
+  template <class S, class X>
+  ThrustTorques<S> law_with(const Params<S>& p, double t, const X& x) const {
     AttitudeCommand<double> att;
     if (ref_->attitude(t, att)) {  // attitude mode: the reference's own R_c and thrust
       AttitudeCommand<S> cmd;
@@ -354,25 +377,7 @@ class Se3Controller final : public Controller {
     return se3_law<S>(p, k_, r, ff, x.template segment<3>(idx::position), x.template segment<3>(idx::velocity),
                       attitude_of(x), x.template tail<3>());
   }
-  /// The rotor speeds: the law, then the best-feasible allocation.
-  template <class X>
-  RotorSpeeds<typename X::Scalar> rotor_speeds(double t, const X& x) const {
-    using S = typename X::Scalar;
-    const ThrustTorques<S> tt = law(t, x);
-    return allocate_speeds(p_.template cast<S>(), tt.thrust, tt.tau_B).omega;
-  }
-  Input compute(double t, const State& x) override { return rotor_speeds(t, x); }
-  /// Also callable on a quaternion-attitude state (NewtonEulerQuaternion) by simulate().
-  using Controller::operator();
-  Input operator()(double t, const QuaternionState& x) { return rotor_speeds(t, x); }
-  bool accepts_quaternion_state() const override { return true; }
-  Input compute_quaternion(double t, const QuaternionState& x) override { return rotor_speeds(t, x); }
 
-  const Params<double>& params() const noexcept { return p_; }
-  const Se3Gains& gains() const noexcept { return k_; }
-  const std::shared_ptr<const FlatReference>& reference() const noexcept { return ref_; }
-
- private:
   Params<double> p_;
   Se3Gains k_;
   std::shared_ptr<const FlatReference> ref_;
@@ -384,13 +389,7 @@ struct ControllerJacobian<Se3Controller> {
   static constexpr bool available = true;
   template <class X, class J>
   static bool eval(const Se3Controller& c, double t, const X& x, J& du_dx) {
-    constexpr int N = X::RowsAtCompileTime;
-    using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
-    Eigen::Matrix<AD, N, 1> xa;
-    for (int i = 0; i < N; ++i) xa[i] = AD(x[i], N, i);
-    const RotorSpeeds<AD> u = c.rotor_speeds(t, xa);
-    for (int r = 0; r < 4; ++r) du_dx.row(r) = u[r].derivatives().transpose();
-    return du_dx.allFinite();
+    return detail::autodiff_input_jacobian([&](const auto& xa) { return c.rotor_speeds(t, xa); }, x, du_dx);
   }
 };
 

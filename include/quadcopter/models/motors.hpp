@@ -11,7 +11,9 @@
 //
 // One implementation for every base model (NewtonEuler, the quaternion model, the windy model, ...):
 // the base keeps its own law, singularity and state checks; this wrapper only forwards to them.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
@@ -44,10 +46,10 @@ struct Singularity<Base, State, true> {
 };
 
 // The base's state names followed by w1..w4 (nothing when the base has none).
-template <class Base, class = void>
+template <class Base, bool = has_state_names_v<Base>>
 struct StateNames {};
 template <class Base>
-struct StateNames<Base, std::void_t<decltype(Base::kStateNames)>> {
+struct StateNames<Base, true> {
   static constexpr std::array<const char*, Base::kStates + 4> names() noexcept {
     std::array<const char*, Base::kStates + 4> out{};
     for (int i = 0; i < Base::kStates; ++i) out[static_cast<std::size_t>(i)] = Base::kStateNames[static_cast<std::size_t>(i)];
@@ -57,12 +59,6 @@ struct StateNames<Base, std::void_t<decltype(Base::kStateNames)>> {
   }
   static constexpr std::array<const char*, Base::kStates + 4> kStateNames = names();
 };
-
-template <class M, class = void>
-struct has_normalize : std::false_type {};
-template <class M>
-struct has_normalize<M, std::void_t<decltype(std::declval<const M&>().normalize_state(std::declval<typename M::State&>()))>>
-    : std::true_type {};
 
 }  // namespace motors_detail
 
@@ -82,6 +78,8 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
   static constexpr int kRotorSpeeds = kBaseStates;
   /// Commands outside [omega_min, omega_max] are saturated by the motors, not refused.
   static constexpr bool kSaturatesInput = true;
+  /// Relative slack of validate_state on the rotor-speed bounds (rounding, not physics).
+  static constexpr double kBoundTolerance = 1e-9;
   using State = Eigen::Matrix<Scalar, kStates, 1>;
   using BaseState = typename Base::State;
   using Input = RotorSpeeds<Scalar>;  // commanded rotor speeds [rad/s]
@@ -133,7 +131,7 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
   }
 
   /// The base's projection onto its manifold (the quaternion's norm), when it has one.
-  template <class B = Base, std::enable_if_t<motors_detail::has_normalize<B>::value, int> = 0>
+  template <class B = Base, std::enable_if_t<has_normalize_state_v<B>, int> = 0>
   void normalize_state(State& x) const noexcept {
     BaseState xb = x.template head<kBaseStates>();
     base_.normalize_state(xb);
@@ -142,13 +140,15 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
 
   /// Throws std::invalid_argument when the base refuses its part of x (validate_state, when it has
   /// one) or a rotor speed is not finite or outside [omega_min, omega_max] (a motor cannot be
-  /// there), naming the rotor.
+  /// there), naming the rotor. A speed within kBoundTolerance of a bound (relative to the larger
+  /// finite bound) is in range: an integrator's state may overshoot a saturated motor by rounding.
   void validate_state(const State& x) const {
     if constexpr (has_validate_state_v<Base>) base_.validate_state(base_state(x));
     const double lo = value_of(params().omega_min), hi = value_of(params().omega_max);
+    const double tol = kBoundTolerance * std::max({1.0, lo, std::isfinite(hi) ? hi : 0.0});
     for (int i = 0; i < 4; ++i) {
       const double w = value_of(x[kRotorSpeeds + i]);
-      if (!(w >= lo && w <= hi)) {
+      if (!(w >= lo - tol && w <= hi + tol)) {
         std::ostringstream os;
         os << "rotor " << (i + 1) << " speed w" << (i + 1) << " = " << w << " rad/s is outside [omega_min, omega_max] = ["
            << lo << ", " << hi << "]";

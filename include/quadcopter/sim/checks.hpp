@@ -103,8 +103,8 @@ std::string infeasible_message(const Input& u, double wmax, double t) {
 }
 
 /// The check of every applied input: rotor speeds within [0, params().omega_max] for a model with
-/// a rotor limit (has_rotor_limit_v, models/concept.hpp); none for a model without one, whose
-/// inputs need not be rotor speeds.
+/// a rotor limit (has_rotor_limit_v, models/concept.hpp); for a model without one (its inputs need
+/// not be rotor speeds, or it saturates them itself: WithMotors) only finiteness.
 template <class Model>
 class InputCheck {
  public:
@@ -118,8 +118,12 @@ class InputCheck {
     if constexpr (has_rotor_limit_v<Model>) {
       return infeasible_message(u, wmax_, t);
     } else {
-      static_cast<void>(u);
-      static_cast<void>(t);
+      for (int i = 0; i < u.size(); ++i)
+        if (!std::isfinite(value_of(u[i]))) {
+          std::ostringstream os;
+          os << "simulate: non-finite input at t = " << t << " s: component " << (i + 1) << " is " << value_of(u[i]);
+          return os.str();
+        }
       return {};
     }
   }

@@ -40,6 +40,12 @@ template quadcopter::batch::RolloutReport quadcopter::batch::rollout<double, 4>(
     const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
 template quadcopter::batch::RolloutReport quadcopter::batch::rollout<float, 8>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
+template class quadcopter::NewtonEulerQuaternion<LD>;
+template class quadcopter::NewtonEulerQuaternion<LF>;
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEulerQuaternion, double, 4>(
+    const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEulerQuaternion, float, 8>(
+    const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
 
 long qct_allocation_count();  // test_alloc.cpp: heap allocations so far (global operator new)
 
@@ -152,6 +158,80 @@ void check_against_single(qb::Step method, double tol) {
 
 }  // namespace
 
+// The quaternion model's batches: its x0 from a Batch, simulate() of one drone.
+namespace {
+using quadcopter::NewtonEulerQuaternion;
+template <class T>
+using QState = quadcopter::QuaternionStateVector<T>;
+
+/// b's drones with their attitudes as quaternions (euler_to_quaternion_state in double, then T).
+template <class T>
+std::vector<T> quaternion_x0(const Batch<T>& b) {
+  std::vector<T> q(13 * static_cast<std::size_t>(b.n));
+  for (int i = 0; i < b.n; ++i) {
+    const QState<double> x = quadcopter::euler_to_quaternion_state(StateVector<double>(b.state(i).template cast<double>()));
+    for (int j = 0; j < 13; ++j) q[13 * i + j] = static_cast<T>(x[j]);
+  }
+  return q;
+}
+
+template <class T>
+double rel_diff13(const QState<T>& a, const QState<T>& b) {
+  return static_cast<double>((a - b).template lpNorm<Eigen::Infinity>() /
+                             std::max(T(1), b.template lpNorm<Eigen::Infinity>()));
+}
+
+/// simulate() of one quaternion drone (fixed steps, constant rotor speeds): its final state.
+QState<double> simulate_quaternion(const Params<double>& p, const QState<double>& x0, const RotorSpeeds<double>& w,
+                                   quadcopter::Method method, int steps, double dt) {
+  quadcopter::SimulateOptions so;
+  so.method = method;
+  so.dt = dt;
+  so.t_final = steps * dt;
+  const auto traj = quadcopter::simulate(NewtonEulerQuaternion<double>(p), x0, quadcopter::constant_input(w), so);
+  REQUIRE(traj.ok());
+  REQUIRE(traj.steps == steps);
+  return traj.x.row(traj.x.rows() - 1).transpose();
+}
+
+struct QuaternionVsSimulate {
+  double worst = 0;
+  int identical = 0;
+};
+
+/// Batch of 37 drones (per-drone params, the last chunk partly padding) against simulate() per
+/// drone. dt = 2^-10: simulate()'s step t_{k+1} - t_k is then exactly dt, as the batch's.
+template <class T>
+QuaternionVsSimulate quaternion_against_simulate(qb::Step method) {
+  const int n = 37, steps = 512;
+  const double dt = 1.0 / 1024;
+  const Batch<T> b(n, 11);
+  const std::vector<T> q0 = quaternion_x0(b);
+  qb::RolloutProblem<T> pb = b.problem();
+  pb.x0 = q0.data();
+  qb::RolloutOptions opt;
+  opt.dt = dt;
+  opt.steps = steps;
+  opt.method = method;
+  opt.threads = 2;
+  std::vector<T> xf(13 * n);
+  const qb::RolloutReport rep = qb::rollout<NewtonEulerQuaternion>(pb, opt, xf.data());
+  REQUIRE(rep.ok());
+  QuaternionVsSimulate r;
+  for (int i = 0; i < n; ++i) {
+    QState<double> x0;
+    for (int j = 0; j < 13; ++j) x0[j] = static_cast<double>(q0[13 * i + j]);
+    const QState<double> x = simulate_quaternion(b.params[i], x0, b.input(i).template cast<double>(),
+                                                 method == qb::Step::rk4 ? quadcopter::Method::rk4 : quadcopter::Method::euler,
+                                                 steps, dt);
+    const QState<double> xb = Eigen::Map<const QState<T>>(&xf[13 * i]).template cast<double>();
+    r.worst = std::max(r.worst, rel_diff13<double>(xb, x));
+    r.identical += xb == x;
+  }
+  return r;
+}
+}  // namespace
+
 TEST_CASE("Lanes: arithmetic is lane-wise and broadcasts scalars", "[batch]") {
   LD a, b;
   for (int l = 0; l < 4; ++l) a[l] = l + 1, b[l] = 2 * l - 3;
@@ -236,39 +316,55 @@ TEST_CASE("batched rk4/euler equal the single-drone engine (double 1e-12, float 
   SECTION("euler float") { check_against_single<float>(qb::Step::euler, 1e-5); }
 }
 
-TEST_CASE("batched results are bit-identical for any thread count and block size", "[batch]") {
-  const int n = 53, steps = 300, k = 7;
-  const Batch<double> b(n, 5);
-  const std::int64_t nrec = qb::recorded_count(steps, k);
-  std::vector<double> ref(12 * n), ref_rec(nrec * 12 * n);
+namespace {
+/// Runs pb (Model, kN states a drone) with 1 thread and then 2, 3, 7, 64 threads and block sizes 1,
+/// 17, auto: every final and recorded state must be bit-identical. Returns the recorded states.
+template <template <class> class Model>
+std::vector<double> check_thread_invariance(const qb::RolloutProblem<double>& pb, int steps, int k) {
+  constexpr int kN = Model<double>::kStates;
+  const std::int64_t n = pb.n, nrec = qb::recorded_count(steps, k);
+  std::vector<double> ref(kN * n), ref_rec(nrec * kN * n);
   qb::RolloutOptions opt;
   opt.steps = steps;
   opt.record_every = k;
   opt.threads = 1;
-  REQUIRE(qb::rollout<double>(b.problem(), opt, ref.data(), ref_rec.data()).ok());
+  REQUIRE(qb::rollout<Model>(pb, opt, ref.data(), ref_rec.data()).ok());
   for (int threads : {2, 3, 7, 64}) {
     for (std::int64_t block : {std::int64_t(1), std::int64_t(17), std::int64_t(0)}) {
-      std::vector<double> xf(12 * n), rec(nrec * 12 * n);
+      std::vector<double> xf(kN * n), rec(nrec * kN * n);
       opt.threads = threads;
       opt.block_steps = block;
-      const auto rep = qb::rollout<double>(b.problem(), opt, xf.data(), rec.data());
-      INFO("threads " << threads << ", block " << block);
+      const auto rep = qb::rollout<Model>(pb, opt, xf.data(), rec.data());
+      INFO(kN << " states, threads " << threads << ", block " << block);
       CHECK(rep.ok());
       CHECK(std::memcmp(xf.data(), ref.data(), xf.size() * sizeof(double)) == 0);
       CHECK(std::memcmp(rec.data(), ref_rec.data(), rec.size() * sizeof(double)) == 0);
     }
   }
+  CHECK(std::memcmp(ref_rec.data(), pb.x0, kN * n * sizeof(double)) == 0);  // state 0 is x0
+  return ref_rec;
+}
+}  // namespace
+
+TEST_CASE("batched results are bit-identical for any thread count and block size", "[batch]") {
+  const int n = 53, steps = 300, k = 7;
+  const Batch<double> b(n, 5);
+  const std::vector<double> ref_rec = check_thread_invariance<NewtonEuler>(b.problem(), steps, k);
   // The recorded states are the states at steps 0, k, 2k, ...
   const NewtonEuler<double> m(b.params[4]);
   StateVector<double> x = b.state(4);
   for (int s = 1; s <= steps; ++s) {
-    x = quadcopter::rk4_step(m, x, b.input(4), opt.dt);
+    x = quadcopter::rk4_step(m, x, b.input(4), 1e-3);
     if (s % k == 0) CHECK(rel_diff<double>(Eigen::Map<const StateVector<double>>(&ref_rec[(s / k) * 12 * n + 12 * 4]), x) <= 1e-12);
   }
-  CHECK(std::memcmp(&ref_rec[0], b.x0.data(), 12 * n * sizeof(double)) == 0);
+  SECTION("the quaternion model") {
+    const std::vector<double> q0 = quaternion_x0(b);
+    qb::RolloutProblem<double> pb = b.problem();
+    pb.x0 = q0.data();
+    check_thread_invariance<NewtonEulerQuaternion>(pb, steps, k);
+  }
 }
-
-TEST_CASE("per-step rotor inputs and a shared Params", "[batch]") {
+TEST_CASE("per-step rotor inputs and a shared Params (both models)", "[batch]") {
   const int n = 9, steps = 120;
   Batch<float> b(n, 21);
   std::vector<float> w(static_cast<std::size_t>(steps) * n * 4);
@@ -292,6 +388,20 @@ TEST_CASE("per-step rotor inputs and a shared Params", "[batch]") {
     for (int s = 0; s < steps; ++s)
       x = quadcopter::rk4_step(m, x, RotorSpeeds<float>(Eigen::Map<const RotorSpeeds<float>>(&w[4 * (s * n + i)])), 2e-3f);
     CHECK(rel_diff<float>(Eigen::Map<const StateVector<float>>(&xf[12 * i]), x) <= 1e-5);
+  }
+  // The quaternion model, against the single-drone fixed-step loop in double (rk4_step, then the projection).
+  const std::vector<float> q0 = quaternion_x0(b);
+  pb.x0 = q0.data();
+  std::vector<float> xq(13 * n);
+  REQUIRE(qb::rollout<NewtonEulerQuaternion>(pb, opt, xq.data()).ok());
+  const NewtonEulerQuaternion<double> mq(shared);
+  for (int i = 0; i < n; ++i) {
+    QState<double> x = Eigen::Map<const QState<float>>(&q0[13 * i]).cast<double>();
+    for (int s = 0; s < steps; ++s) {
+      x = quadcopter::rk4_step(mq, x, RotorSpeeds<double>(Eigen::Map<const RotorSpeeds<float>>(&w[4 * (s * n + i)]).cast<double>()), 2e-3);
+      mq.normalize_state(x);
+    }
+    CHECK(rel_diff13<double>(Eigen::Map<const QState<float>>(&xq[13 * i]).cast<double>(), x) <= 1e-5);
   }
 }
 
@@ -445,26 +555,32 @@ TEST_CASE("progress is reported on the calling thread and can cancel the run", "
 
 TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batch]") {
   const int n = 40;
-  std::vector<double> x0(12 * n, 0.1), omega(4 * n, 620.0), xf(12 * n), rec(12 * n * 11);
+  std::vector<double> x0(12 * n, 0.1), omega(4 * n, 620.0), xf(13 * n), rec(13 * n * 11);
+  std::vector<double> q0(13 * n, 0.1);  // the quaternion model: level attitude
+  for (int i = 0; i < n; ++i) q0[13 * i + 6] = 1.0, q0[13 * i + 7] = q0[13 * i + 8] = q0[13 * i + 9] = 0.0;
   quadcopter::batch::RolloutProblem<double> pb;
   pb.n = n;
-  pb.x0 = x0.data();
   pb.omega = omega.data();
   for (int threads : {1, 2}) {
-    quadcopter::batch::RolloutOptions opt;
-    opt.steps = 200;
-    opt.block_steps = 10;
-    opt.record_every = 20;
-    opt.threads = threads;
-    long first = -1, last = -1;
-    opt.progress = [&](std::int64_t, std::int64_t) {
-      last = qct_allocation_count();
-      if (first < 0) first = last;
-      return true;
-    };
-    CHECK(quadcopter::batch::rollout<double>(pb, opt, xf.data(), rec.data()).ok());
-    CHECK(first >= 0);
-    CHECK(last == first);
+    for (const bool quaternion : {false, true}) {
+      quadcopter::batch::RolloutOptions opt;
+      opt.steps = 200;
+      opt.block_steps = 10;
+      opt.record_every = 20;
+      opt.threads = threads;
+      long first = -1, last = -1;
+      opt.progress = [&](std::int64_t, std::int64_t) {
+        last = qct_allocation_count();
+        if (first < 0) first = last;
+        return true;
+      };
+      pb.x0 = quaternion ? q0.data() : x0.data();
+      INFO("threads " << threads << (quaternion ? ", NewtonEulerQuaternion" : ", NewtonEuler"));
+      CHECK((quaternion ? qb::rollout<NewtonEulerQuaternion>(pb, opt, xf.data(), rec.data())
+                        : qb::rollout<double>(pb, opt, xf.data(), rec.data())).ok());
+      CHECK(first >= 0);
+      CHECK(last == first);
+    }
   }
 }
 
@@ -631,4 +747,186 @@ TEST_CASE("simulate from several threads at once equals serial runs (one shared 
       CHECK(parallel[static_cast<std::size_t>(i)].second == serial[static_cast<std::size_t>(i)].second);
     }
   }
+}
+
+// ---- NewtonEulerQuaternion on the lanes: the same rollout machinery, 13 states, no singularity ----
+
+TEST_CASE("quaternion batch equals simulate() drone by drone (double 1e-14, float 1e-5)", "[batch][quaternion]") {
+  // Not bit-identical in double: the projection's |q|^2 (Eigen squaredNorm) sums the four squares
+  // in another order for double, (qw^2 + qy^2) + (qx^2 + qz^2) in SSE2 packets, than for Lanes
+  // (Eigen's scalar redux); the right-hand side and the RK4 stages are the same operations in the
+  // same order. Measured: 9.5e-16 (rk4) and 8.7e-16 (euler) relative after 512 steps.
+  for (const qb::Step method : {qb::Step::rk4, qb::Step::euler}) {
+    const QuaternionVsSimulate d = quaternion_against_simulate<double>(method);
+    const QuaternionVsSimulate f = quaternion_against_simulate<float>(method);
+    std::printf("quaternion batch vs simulate(), %s: double max rel %.3g (%d of 37 bit-identical), float %.3g\n",
+                method == qb::Step::rk4 ? "rk4" : "euler", d.worst, d.identical, f.worst);
+    CHECK(d.worst <= 1e-14);
+    CHECK(f.worst <= 1e-5);
+  }
+}
+
+TEST_CASE("quaternion batch equals the NewtonEuler batch away from the singularity (RK4, 1e-11)", "[batch][quaternion]") {
+  // The same motion in two attitude coordinates: RK4 truncation errors differ, O(h^4) each
+  // (measured 2.2e-13 relative after 1 s at 1 ms).
+  const int n = 37, steps = 1000;
+  const Batch<double> b(n, 17);
+  const std::vector<double> q0 = quaternion_x0(b);
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.dt = 1e-3;
+  std::vector<double> xe(12 * n), xq(13 * n);
+  REQUIRE(qb::rollout<double>(b.problem(), opt, xe.data()).ok());
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.x0 = q0.data();
+  REQUIRE(qb::rollout<NewtonEulerQuaternion>(pb, opt, xq.data()).ok());
+  double worst = 0, max_theta = 0;
+  for (int i = 0; i < n; ++i) {
+    const StateVector<double> e = Eigen::Map<const StateVector<double>>(&xe[12 * i]);
+    max_theta = std::max(max_theta, std::abs(e[quadcopter::idx::theta]));
+    QState<double> conv = quadcopter::euler_to_quaternion_state(e);
+    const QState<double> q = Eigen::Map<const QState<double>>(&xq[13 * i]);
+    if (conv.segment<4>(6).dot(q.segment<4>(6)) < 0) conv.segment<4>(6) *= -1.0;  // q and -q: one attitude
+    worst = std::max(worst, rel_diff13<double>(q, conv));
+  }
+  std::printf("quaternion vs NewtonEuler batch, 1 s RK4 at 1 ms: max rel %.3g (max |theta| %.2f rad)\n", worst, max_theta);
+  CHECK(max_theta < 1.2);  // away from the singularity
+  CHECK(worst <= 1e-11);
+}
+
+TEST_CASE("a flip through theta = 90 deg: the quaternion batch flies it, the Euler batch reports singular", "[batch][quaternion]") {
+  // Level, at rest, every rotor at the drone's hover speed, pitch rate 2 pi rad/s: no torque, so
+  // the rate stays exact and q(t) = (cos(pi t), 0, sin(pi t), 0), one back flip in 1 s.
+  const int n = 8, steps = 1000;
+  Batch<double> b(n, 31);
+  std::vector<double> q0(13 * n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 12; ++j) b.x0[12 * i + j] = 0.0;
+    b.x0[12 * i + quadcopter::idx::q] = 2 * M_PI;
+    for (int j = 0; j < 4; ++j) b.omega[4 * i + j] = quadcopter::hover_speed(b.params[i]);
+    q0[13 * i + quadcopter::qidx::qw] = 1.0;
+    q0[13 * i + quadcopter::qidx::q] = 2 * M_PI;
+  }
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.dt = 1e-3;
+  opt.record_every = 250;
+  std::vector<double> xe(12 * n), xq(13 * n), rec(5 * 13 * n);
+  const qb::RolloutReport euler = qb::rollout<double>(b.problem(), opt, xe.data(), std::vector<double>(5 * 12 * n).data());
+  CHECK(euler.failed() == n);
+  for (int i = 0; i < n; ++i) {
+    CHECK(euler.status[i] == qb::DroneStatus::singular);
+    CHECK(std::abs(euler.fail_step[i] - 250) <= 1);  // theta = pi/2 at t = 0.25 s
+  }
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.x0 = q0.data();
+  const qb::RolloutReport quat = qb::rollout<NewtonEulerQuaternion>(pb, opt, xq.data(), rec.data());
+  REQUIRE(quat.ok());
+  double worst = 0;
+  for (int r = 0; r < 5; ++r)
+    for (int i = 0; i < n; ++i) {
+      const double t = r * 0.25;
+      const QState<double> x = Eigen::Map<const QState<double>>(&rec[(r * n + i) * 13]);
+      worst = std::max({worst, std::abs(x[quadcopter::qidx::qw] - std::cos(M_PI * t)), std::abs(x[quadcopter::qidx::qx]),
+                        std::abs(x[quadcopter::qidx::qy] - std::sin(M_PI * t)), std::abs(x[quadcopter::qidx::qz])});
+      CHECK(x[quadcopter::qidx::q] == 2 * M_PI);
+    }
+  std::printf("quaternion flip: max |q - (cos pi t, 0, sin pi t, 0)| = %.3g at t = 0, 0.25, ..., 1 s\n", worst);
+  CHECK(worst <= 1e-10);
+}
+
+TEST_CASE("quaternion batch keeps |q| = 1 to rounding over 10^4 steps", "[batch][quaternion]") {
+  // A tumble on every axis with unequal rotors: the projection after every step holds |q| within
+  // a few ULP of 1 (double: 1e-15; float: 1e-6).
+  const int n = 37, steps = 10000;
+  auto run = [&](auto zero) {
+    using T = decltype(zero);
+    Batch<T> b(n, 41);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 9; j < 12; ++j) b.x0[12 * i + j] = T(10) * b.x0[12 * i + j];  // up to 3 rad/s
+      for (int j = 0; j < 4; ++j) b.omega[4 * i + j] *= T(1 + 0.02 * ((i + j) % 3 - 1));
+    }
+    const std::vector<T> q0 = quaternion_x0(b);
+    qb::RolloutProblem<T> pb = b.problem();
+    pb.x0 = q0.data();
+    qb::RolloutOptions opt;
+    opt.steps = steps;
+    opt.record_every = 100;
+    std::vector<T> xf(13 * n), rec(static_cast<std::size_t>(qb::recorded_count(steps, 100)) * 13 * n);
+    REQUIRE(qb::rollout<NewtonEulerQuaternion>(pb, opt, xf.data(), rec.data()).ok());
+    double worst = 0, moved = 0;
+    for (std::size_t r = 0; r < rec.size() / 13; ++r) {
+      const Eigen::Map<const QState<T>> x(&rec[13 * r]);
+      worst = std::max(worst, std::abs(static_cast<double>(x.template segment<4>(6).template cast<double>().norm()) - 1.0));
+    }
+    for (int i = 0; i < n; ++i)
+      moved = std::max(moved, static_cast<double>((Eigen::Map<const QState<T>>(&xf[13 * i]).template segment<4>(6) -
+                                                   Eigen::Map<const QState<T>>(&q0[13 * i]).template segment<4>(6))
+                                                      .norm()));
+    CHECK(moved > 0.5);  // the drones did tumble
+    return worst;
+  };
+  const double d = run(0.0), f = run(0.0f);
+  std::printf("quaternion batch, 10^4 steps: max | |q| - 1 | double %.3g, float %.3g\n", d, f);
+  CHECK(d <= 1e-15);
+  CHECK(f <= 1e-6);
+}
+
+TEST_CASE("quaternion batch: bad x0 and the Euler-state feedback laws are refused, naming the drone", "[batch][quaternion]") {
+  const Batch<double> b(6, 4);
+  std::vector<double> q0 = quaternion_x0(b), xf(13 * 6);
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.x0 = q0.data();
+  qb::RolloutOptions opt;
+  opt.steps = 10;
+  auto throws_with = [&](const qb::RolloutProblem<double>& p, const char* what) {
+    INFO(what);
+    CHECK_THROWS_WITH(qb::rollout<NewtonEulerQuaternion>(p, opt, xf.data()), Catch::Contains(what));
+  };
+  for (int j = 6; j < 10; ++j) q0[13 * 3 + j] *= 1.1;
+  throws_with(pb, "x0[3] (drone 3): the attitude quaternion");
+  for (int j = 6; j < 10; ++j) q0[13 * 3 + j] = 0.0;
+  throws_with(pb, "(no attitude)");
+  q0[13 * 3 + 6] = 1.0 + 5e-7;  // within kNormTolerance = 1e-6: accepted (projected at the first step)
+  CHECK(qb::rollout<NewtonEulerQuaternion>(pb, opt, xf.data()).ok());
+  q0[13 * 2 + 8] = std::numeric_limits<double>::quiet_NaN();
+  throws_with(pb, "x0[2, 8] = nan must be finite");
+  q0 = quaternion_x0(b);
+  qb::LinearFeedback<double> fb;
+  qb::RolloutProblem<double> pf = pb;
+  pf.omega = nullptr;
+  pf.feedback = &fb;
+  throws_with(pf, "take the 12-component Euler-angle state");
+  const quadcopter::PdController pdc{Params<double>{}};
+  pf.feedback = nullptr;
+  pf.pd = &pdc;
+  throws_with(pf, "this model's state has 13 components");
+}
+
+TEST_CASE("quaternion batch: a failed drone in lane 0 leaves its neighbours' projection alone", "[batch][quaternion]") {
+  // normalize_state's guard reads lane 0 (value_of); the batch makes a finite lane stand in for a
+  // failed one, so drones 1..7 are bit-identical to a batch without drone 0 (other lanes: lane
+  // positions never matter).
+  const int n = 8, steps = 200;
+  const Batch<double> b(n, 23);
+  std::vector<double> q0 = quaternion_x0(b);
+  for (int j = 10; j < 13; ++j) q0[j] = 1e300;  // drone 0: its rates overflow in the first step
+  qb::RolloutProblem<double> pb = b.problem();
+  pb.x0 = q0.data();
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.block_steps = 50;
+  std::vector<double> xf(13 * n), rest(13 * (n - 1));
+  const qb::RolloutReport rep = qb::rollout<NewtonEulerQuaternion>(pb, opt, xf.data());
+  CHECK(rep.failed() == 1);
+  CHECK(rep.status[0] == qb::DroneStatus::non_finite);
+  CHECK(rep.fail_step[0] == 50);  // detected at the end of the first block
+  qb::RolloutProblem<double> pr = pb;
+  pr.n = n - 1;
+  pr.x0 = q0.data() + 13;
+  pr.omega = b.omega.data() + 4;
+  pr.params = b.params.data() + 1;
+  pr.n_params = n - 1;
+  REQUIRE(qb::rollout<NewtonEulerQuaternion>(pr, opt, rest.data()).ok());
+  CHECK(std::memcmp(xf.data() + 13, rest.data(), rest.size() * sizeof(double)) == 0);
 }

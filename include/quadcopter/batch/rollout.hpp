@@ -1,11 +1,23 @@
 #pragma once
-// Batched fixed-step simulation of N Newton-Euler quadrotors: quadcopter::batch::rollout.
+// Batched fixed-step simulation of N quadrotors: quadcopter::batch::rollout.
+//
+// Models. rollout<T>(...) flies NewtonEuler (12 states, ZYX Euler angles); rollout<Model>(...)
+// any model template of the same family, Model<Lanes<T, W>>: NewtonEuler or NewtonEulerQuaternion
+// (13 states, unit quaternion). One stepping loop serves both; what differs is asked of the model
+// through the concept traits (models/concept.hpp), never by name:
+//   has_singularity_v   the per-lane ZYX singularity check after every step (NewtonEuler);
+//   has_normalize_state_v  the model's normalize_state after every step, as simulate()'s fixed-step
+//                       loop does (sim/fixed_loop.hpp): the quaternion back onto |q| = 1;
+//   has_validate_state_v   every drone's x0 checked by the model's own validate_state;
+//   the in-loop feedback laws (LinearFeedback, PdController) take the 12-component Euler state:
+//   a model with another state refuses them (std::invalid_argument).
 //
 // Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: 4 doubles or 8
-// floats); a chunk's state is one StateVector<Lanes<T, W>>, i.e. 12 components x W lanes, so the
-// batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
-// rk4_step / euler_step (integrate/fixed_step.hpp) on NewtonEuler<Lanes<T, W>> (models/newton_euler.hpp),
-// with per-drone parameters in the lanes of Params<Lanes>. Nothing is a second copy of the equations.
+// floats); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
+// the batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
+// rk4_step / euler_step (integrate/fixed_step.hpp) on Model<Lanes<T, W>> (models/newton_euler.hpp,
+// models/newton_euler_quaternion.hpp), with per-drone parameters in the lanes of Params<Lanes>.
+// Nothing is a second copy of the equations.
 //
 // Threads. Chunks are split into `threads` contiguous ranges (a static partition, run_shares in
 // batch/parallel.hpp); each thread runs its chunks block by block (a block = a run of steps), the
@@ -20,9 +32,9 @@
 //
 // Errors. Bad arguments throw std::invalid_argument before anything runs (shapes are the caller's
 // business: the pointers must address the documented number of values). Trouble during the run is
-// reported per drone in RolloutReport: `singular` (pitch reached or crossed theta = +-90 deg; checked
-// after every step) or `non_finite` (checked at the end of every block and at every recorded
-// state); the other drones are unaffected.
+// reported per drone in RolloutReport: `singular` (NewtonEuler: pitch reached or crossed
+// theta = +-90 deg; checked after every step) or `non_finite` (checked at the end of every block and
+// at every recorded state); the other drones are unaffected.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -34,13 +46,16 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
 #include "../integrate/fixed_step.hpp"
 #include "../rotation.hpp"
+#include "../models/concept.hpp"
 #include "../models/newton_euler.hpp"
+#include "../models/newton_euler_quaternion.hpp"
 #include "../params.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
@@ -88,17 +103,17 @@ struct LinearFeedback {
 template <class T>
 struct RolloutProblem {
   std::int64_t n = 0;            ///< number of drones
-  const T* x0 = nullptr;         ///< n x 12, row-major
+  const T* x0 = nullptr;         ///< n x Model::kStates (12: NewtonEuler, 13: NewtonEulerQuaternion), row-major
   /// Rotor speeds [rad/s]: n x 4 (constant), or steps x n x 4 when omega_per_step. May be null
   /// only with `feedback` (the feedforward is then each drone's hover speed).
   const T* omega = nullptr;
   bool omega_per_step = false;
   const Params<double>* params = nullptr;  ///< n_params = 1 (shared) or n (per drone); null = defaults
   std::int64_t n_params = 1;
-  const LinearFeedback<T>* feedback = nullptr;
+  const LinearFeedback<T>* feedback = nullptr;  ///< 12-state (Euler-angle) models only
   /// In-loop PD: the law of this PdController (control/pd.hpp, pd_rotor_speeds: eq. 23 and the
   /// best-feasible allocation) with its gains and set point and each drone's own Params (when
-  /// `params` is null, the controller's). Excludes `omega` and `feedback`.
+  /// `params` is null, the controller's). Excludes `omega` and `feedback`. 12-state models only.
   const PdController* pd = nullptr;
 
   /// Parameters of drone i.
@@ -156,8 +171,19 @@ inline int resolve_threads(int threads) noexcept {
   return hc == 0 ? 1 : static_cast<int>(hc);
 }
 
-template <class T>
+/// The in-loop feedback laws (linear_feedback, pd_rotor_speeds) read the 12-component Euler state
+/// x y z vx vy vz phi theta psi p q r: a model whose State is StateVector takes them.
+template <class M>
+inline constexpr bool takes_euler_laws_v = std::is_same_v<typename M::State, StateVector<typename M::Scalar>>;
+
+/// The per-lane singularity check reads theta at idx::theta: the ZYX Euler models (has_singularity_v).
+template <class M>
+inline constexpr bool checks_euler_singularity_v = has_singularity_v<M>;
+
+template <template <class> class Model, class T>
 void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
+  using S = Model<double>;  // the single-drone model: its own state checks
+  constexpr int kN = S::kStates;
   auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::rollout: " + s); };
   if (pb.n <= 0) fail("the batch needs at least one drone (n = " + std::to_string(pb.n) + ")");
   if (!pb.x0) fail("x0 is null");
@@ -169,6 +195,10 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   if (opt.steps < 0) fail("steps = " + std::to_string(opt.steps) + " must be >= 0");
   if (opt.record_every < 0) fail("record_every = " + std::to_string(opt.record_every) + " must be >= 0");
   if (opt.block_steps < 0) fail("block_steps must be >= 0");
+  if (!takes_euler_laws_v<S> && (pb.feedback || pb.pd))
+    fail("the in-loop feedback and PD laws take the 12-component Euler-angle state (x y z vx vy vz phi theta psi "
+         "p q r); this model's state has " + std::to_string(kN) + " components: give rotor speeds (omega, "
+         "constant or per step) instead");
   if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
   if (!pb.omega && !pb.feedback && !pb.pd) fail("omega is null and there is no controller");
   if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
@@ -181,16 +211,34 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       fail("params[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  for (std::int64_t i = 0; i < pb.n; ++i) {
-    const T* x = pb.x0 + 12 * i;
-    for (int j = 0; j < 12; ++j)
+  auto check_state = [&](const S& model, std::int64_t i) {
+    const T* x = pb.x0 + kN * i;
+    for (int j = 0; j < kN; ++j)
       if (!std::isfinite(x[j])) {
         std::ostringstream os;
         os << "x0[" << i << ", " << j << "] = " << x[j] << " must be finite";
         fail(os.str());
       }
-    if (!(std::abs(std::cos(static_cast<double>(x[idx::theta]))) > kEulerSingularityCos))
-      fail("x0[" + std::to_string(i) + "] is at the ZYX Euler singularity (theta = +-90 deg)");
+    if constexpr (checks_euler_singularity_v<S>) {
+      if (!(std::abs(std::cos(static_cast<double>(x[idx::theta]))) > kEulerSingularityCos))
+        fail("x0[" + std::to_string(i) + "] is at the ZYX Euler singularity (theta = +-90 deg)");
+    }
+    if constexpr (has_validate_state_v<S>) {  // e.g. a unit quaternion within the model's tolerance
+      typename S::State xs;
+      for (int j = 0; j < kN; ++j) xs[j] = static_cast<double>(x[j]);
+      try {
+        model.validate_state(xs);
+      } catch (const std::invalid_argument& e) {
+        fail("x0[" + std::to_string(i) + "] (drone " + std::to_string(i) + "): " + e.what());
+      }
+    }
+    static_cast<void>(model);
+  };
+  if (pb.params && pb.n_params == pb.n && pb.n > 1) {
+    for (std::int64_t i = 0; i < pb.n; ++i) check_state(S(pb.params_of(i)), i);
+  } else {
+    const S shared(pb.params_of(0));
+    for (std::int64_t i = 0; i < pb.n; ++i) check_state(shared, i);
   }
   if (pb.omega) {
     const std::int64_t rows = pb.omega_per_step ? opt.steps * pb.n : pb.n;
@@ -219,15 +267,45 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   }
 }
 
+/// True when every component of lane l is finite.
+template <class State>
+QUADCOPTER_LANE_INLINE bool lane_finite(const State& x, int l) noexcept {
+  bool finite = true;
+  for (int j = 0; j < State::RowsAtCompileTime; ++j) finite = finite && std::isfinite(x[j][l]);
+  return finite;
+}
+
+/// The model's normalize_state on every lane of a chunk: the single-drone code (sim/fixed_loop.hpp
+/// applies it after every step) run on the lanes. Its guard against a zero or non-finite norm reads
+/// one plain value, value_of, i.e. lane 0 (lanes.hpp): were lane 0 a failed (non-finite) drone, the
+/// chunk's other drones would go unprojected. A finite lane then stands in for lane 0 during the
+/// call (the failed drone stays non-finite and is reported at the end of the block). Not covered:
+/// a lane-0 quaternion that is finite and exactly zero (the next step makes it non-finite anyway).
+template <class M>
+QUADCOPTER_LANE_INLINE void normalize_lanes(const M& model, typename M::State& x) noexcept {
+  using L = typename M::Scalar;
+  if (lane_finite(x, 0)) {  // every step but the rare ones after a failure in lane 0
+    model.normalize_state(x);
+    return;
+  }
+  for (int l = 1; l < L::width; ++l)
+    if (lane_finite(x, l)) {
+      for (int j = 0; j < M::kStates; ++j) std::swap(x[j][0], x[j][l]);
+      model.normalize_state(x);
+      for (int j = 0; j < M::kStates; ++j) std::swap(x[j][0], x[j][l]);
+      return;
+    }
+}
+
 /// Everything one chunk of W drones needs, set up once before the threads start.
-template <class T, int W>
+template <class M>
 struct Chunk {
-  using L = Lanes<T, W>;
-  StateVector<L> x;
+  using L = typename M::Scalar;
+  typename M::State x;
   RotorSpeeds<L> u;        ///< constant input, or the feedforward of the feedback law
-  StateVector<L> x_ref;    ///< feedback only
+  StateVector<L> x_ref;    ///< feedback only (an Euler-angle state, as the law takes)
   L theta_center;          ///< k pi with theta0 in (k pi - pi/2, k pi + pi/2): the singularity-free interval
-  NewtonEuler<L> model;
+  M model;
   std::int64_t first;      ///< index of the first drone in this chunk
   int count;               ///< real drones in it (the rest of the lanes repeat the last one)
   explicit Chunk(const Params<L>& p) : model(p) {}
@@ -236,14 +314,22 @@ struct Chunk {
 
 }  // namespace detail
 
-/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones. Writes the final states to
-/// x_final (n x 12) and, when opt.record_every > 0, the states 0, k, 2k, ... to `recorded`
-/// (recorded_count(steps, k) x n x 12). Throws std::invalid_argument on bad input.
-template <class T, int W = kDefaultWidth<T>>
+/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
+/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
+/// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
+/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
+/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
+template <template <class> class Model, class T, int W = kDefaultWidth<T>>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
   using L = Lanes<T, W>;
-  using ChunkT = detail::Chunk<T, W>;
-  detail::validate_problem(pb, opt);
+  using M = Model<L>;
+  using ChunkT = detail::Chunk<M>;
+  constexpr int kN = M::kStates;
+  constexpr bool kSingular = detail::checks_euler_singularity_v<M>;
+  constexpr bool kLaws = detail::takes_euler_laws_v<M>;
+  static_assert(is_model_v<M> && M::kInputs == kInputSize, "batch::rollout: Model<Lanes> must be a rotor-speed model");
+  static_assert(!kSingular || kN == kStateSize, "batch::rollout: the singularity check is the 12-state ZYX one");
+  detail::validate_problem<Model>(pb, opt);
   if (!x_final) throw std::invalid_argument("quadcopter::batch::rollout: x_final is null");
   if (opt.record_every > 0 && !recorded)
     throw std::invalid_argument("quadcopter::batch::rollout: record_every > 0 needs a `recorded` buffer");
@@ -267,8 +353,10 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     ch.count = count;
     for (int l = 0; l < W; ++l) {
       const std::int64_t i = drone(l);
-      for (int j = 0; j < 12; ++j) ch.x[j][l] = pb.x0[12 * i + j];
-      ch.theta_center[l] = T(kPi * std::nearbyint(static_cast<double>(pb.x0[12 * i + idx::theta]) / kPi));
+      for (int j = 0; j < kN; ++j) ch.x[j][l] = pb.x0[kN * i + j];
+      ch.theta_center[l] = T(0);
+      if constexpr (kSingular)
+        ch.theta_center[l] = T(kPi * std::nearbyint(static_cast<double>(pb.x0[kN * i + idx::theta]) / kPi));
       for (int j = 0; j < 4; ++j) {
         if (pb.omega && !pb.omega_per_step)
           ch.u[j][l] = pb.omega[4 * i + j];
@@ -299,16 +387,14 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
 
   auto write_state = [&](const ChunkT& ch, T* out) {
     for (int l = 0; l < ch.count; ++l)
-      for (int j = 0; j < 12; ++j) out[12 * (ch.first + l) + j] = ch.x[j][l];
+      for (int j = 0; j < kN; ++j) out[kN * (ch.first + l) + j] = ch.x[j][l];
   };
   // Marks non-finite drones (each lane's first failure only; every drone has its own status slot,
   // so threads never write the same element).
   auto check_finite = [&](const ChunkT& ch, std::int64_t step) {
     for (int l = 0; l < ch.count; ++l) {
-      bool finite = true;
-      for (int j = 0; j < 12; ++j) finite = finite && std::isfinite(ch.x[j][l]);
       const auto i = static_cast<std::size_t>(ch.first + l);
-      if (!finite && report.status[i] == DroneStatus::ok) {
+      if (!detail::lane_finite(ch.x, l) && report.status[i] == DroneStatus::ok) {
         report.status[i] = DroneStatus::non_finite;
         report.fail_step[i] = step;
       }
@@ -327,7 +413,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
 
   // One chunk, steps [s0, s1). The loop body is the single-drone code on lanes.
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
-    StateVector<L> x = ch.x;
+    typename M::State x = ch.x;
     RotorSpeeds<L> u = ch.u;
     for (std::int64_t s = s0; s < s1; ++s) {
       if (per_step) {
@@ -337,29 +423,37 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
           for (int j = 0; j < 4; ++j) u[j][l] = w[4 * src + j];
         }
       }
-      // The control laws are the single-drone ones (control/lqr.hpp, control/pd.hpp) on lanes.
-      RotorSpeeds<L> cmd;
-      if (feedback)
-        cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
-      if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
-      const RotorSpeeds<L>& w_in = feedback || pd ? cmd : u;
-      x = opt.method == Step::rk4 ? rk4_step(ch.model, x, w_in, h) : euler_step(ch.model, x, w_in, h);
-      // Singularity: theta must stay inside its starting interval (k pi - pi/2, k pi + pi/2).
-      const L dist = abs(x[idx::theta] - ch.theta_center);
-      bool bad = false;
-      for (int l = 0; l < W; ++l) bad |= !(dist[l] < half_pi_margin[l]);
-      if (bad) {  // rare: find the lanes
-        for (int l = 0; l < ch.count; ++l) {
-          const auto i = static_cast<std::size_t>(ch.first + l);
-          if (!(dist[l] < half_pi_margin[l]) && report.status[i] == DroneStatus::ok) {
-            report.status[i] = std::isfinite(x[idx::theta][l]) ? DroneStatus::singular : DroneStatus::non_finite;
-            report.fail_step[i] = s + 1;
+      if constexpr (kLaws) {
+        // The control laws are the single-drone ones (control/lqr.hpp, control/pd.hpp) on lanes.
+        RotorSpeeds<L> cmd;
+        if (feedback)
+          cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
+        if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
+        const RotorSpeeds<L>& w_in = feedback || pd ? cmd : u;
+        x = opt.method == Step::rk4 ? rk4_step(ch.model, x, w_in, h) : euler_step(ch.model, x, w_in, h);
+      } else {  // validate_problem refused the feedback laws: rotor speeds only
+        x = opt.method == Step::rk4 ? rk4_step(ch.model, x, u, h) : euler_step(ch.model, x, u, h);
+      }
+      // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
+      if constexpr (has_normalize_state_v<M>) detail::normalize_lanes(ch.model, x);
+      if constexpr (kSingular) {
+        // Singularity: theta must stay inside its starting interval (k pi - pi/2, k pi + pi/2).
+        const L dist = abs(x[idx::theta] - ch.theta_center);
+        bool bad = false;
+        for (int l = 0; l < W; ++l) bad |= !(dist[l] < half_pi_margin[l]);
+        if (bad) {  // rare: find the lanes
+          for (int l = 0; l < ch.count; ++l) {
+            const auto i = static_cast<std::size_t>(ch.first + l);
+            if (!(dist[l] < half_pi_margin[l]) && report.status[i] == DroneStatus::ok) {
+              report.status[i] = std::isfinite(x[idx::theta][l]) ? DroneStatus::singular : DroneStatus::non_finite;
+              report.fail_step[i] = s + 1;
+            }
           }
         }
       }
       if (k_rec > 0 && (s + 1) % k_rec == 0) {
         ch.x = x;
-        write_state(ch, recorded + ((s + 1) / k_rec) * n * 12);
+        write_state(ch, recorded + ((s + 1) / k_rec) * n * kN);
         check_finite(ch, s + 1);
       }
     }
@@ -402,6 +496,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   if (opt.progress && !report.cancelled) opt.progress(done.load(), total);
   for (const ChunkT& ch : chunks) write_state(ch, x_final);
   return report;
+}
+
+/// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.
+template <class T, int W = kDefaultWidth<T>>
+RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+  return rollout<NewtonEuler, T, W>(pb, opt, x_final, recorded);
 }
 
 }  // namespace quadcopter::batch

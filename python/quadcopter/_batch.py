@@ -2,7 +2,9 @@
 
 The work is done by ``quadcopter::batch::rollout`` (C++): the drones are packed into SIMD lanes
 (4 float64 or 8 float32 per lane vector) and split over threads with a static partition, so the
-results are bit-identical whatever the thread count. The GIL is released while it runs; Ctrl-C
+results are bit-identical whatever the thread count. The width of ``x0`` picks the model: 12 columns
+``NewtonEuler`` (ZYX Euler angles), 13 columns ``NewtonEulerQuaternion`` (unit quaternion, projected
+back onto ``|q| = 1`` after every step, as ``simulate`` does). The GIL is released while it runs; Ctrl-C
 interrupts it (``KeyboardInterrupt``) within about 20 ms of the end of a block.
 """
 from __future__ import annotations
@@ -36,12 +38,14 @@ class RolloutResult:
 
     Attributes
     ----------
-    final : numpy.ndarray, shape (N, 12)
-        The states after the last step, in the dtype of x0.
-    recorded : numpy.ndarray, shape (steps // record_every + 1, N, 12), or None
+    final : numpy.ndarray, shape (N, S)
+        The states after the last step, in the dtype of x0; S = 12 (NewtonEuler) or 13
+        (NewtonEulerQuaternion), as x0.
+    recorded : numpy.ndarray, shape (steps // record_every + 1, N, S), or None
         The states at steps 0, k, 2k, ... (``record_every=k``); None without recording.
     status : numpy.ndarray of uint8, shape (N,)
-        0 for a good drone, 1 non-finite state, 2 the Euler singularity (``STATUS_NAMES``).
+        0 for a good drone, 1 non-finite state, 2 the Euler singularity (``STATUS_NAMES``; never for
+        the quaternion model, which has none).
     fail_step : numpy.ndarray of int64, shape (N,)
         The step by which each failure was detected, -1 if none.
     message : str
@@ -205,9 +209,14 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
 
     Parameters
     ----------
-    x0 : array_like, shape (N, 12)
-        Initial states (``quadcopter.STATE_NAMES``). float32 and float64 are computed in that
-        precision; float16 becomes float32 and integers float64; anything else is a ValueError.
+    x0 : array_like, shape (N, 12) or (N, 13)
+        Initial states. Their width picks the model: (N, 12) flies ``NewtonEuler``
+        (``quadcopter.STATE_NAMES``: x y z vx vy vz phi theta psi p q r); (N, 13) flies
+        ``NewtonEulerQuaternion`` (``NewtonEulerQuaternion.STATE_NAMES``: x y z vx vy vz qw qx qy qz
+        p q r; each quaternion of unit norm within 1e-6, projected back onto ``|q| = 1`` after every
+        step as ``simulate`` does; no singularity; rotor speeds only, no ``controller``). Convert
+        with ``euler_to_quaternion_state``. float32 and float64 are computed in that precision;
+        float16 becomes float32 and integers float64; anything else is a ValueError.
     omega : array_like, shape (N, 4), (4,) or (steps, N, 4), optional
         Rotor speeds [rad/s] held over the whole rollout (``(4,)`` is shared by every drone) or one
         set per step. Converted to the dtype of x0. With a ``controller`` it is the feedforward
@@ -222,7 +231,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         defaults. Array columns follow ``PARAM_FIELDS``.
     method : {'rk4', 'euler'}
     record_every : int, optional
-        Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, 12).
+        Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, S), S the width
+        of x0.
     threads : int, optional
         Worker threads; None uses every core. Results do not depend on it. At most one per
         chunk of lanes and 4 per core; threads the system refuses to start leave their share to
@@ -235,7 +245,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         Luukkonen's altitude and attitude PD, eq. (23), with the best-feasible allocation within the
         rotor limits (``allocate``), with each drone's own parameters (when ``params`` is None: the
         controller's); ``"pd"`` or a mapping of ``PD_FIELDS`` builds one (defaults: the paper's
-        Table 2, set point z_d = 0, level). With a PD, omega and x_ref must be None.
+        Table 2, set point z_d = 0, level). With a PD, omega and x_ref must be None. The in-loop laws
+        take the 12-state: with a 13-column x0 any controller is a ValueError.
     x_ref : array_like, shape (12,) or (N, 12), optional
         Reference state of the feedback (default: the controller's, else hover at the origin).
     progress : bool or callable(done, total), optional
@@ -248,14 +259,15 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     Returns
     -------
     RolloutResult
-        ``final`` (N, 12) in the dtype of x0, ``recorded`` with ``record_every`` (else None), and
-        each drone's ``status``.
+        ``final`` (N, 12) or (N, 13) as x0, in its dtype, ``recorded`` with ``record_every`` (else
+        None), and each drone's ``status``.
 
     Raises
     ------
     ValueError
         Wrong shapes or dtypes, non-finite values, rotor speeds outside [0, omega_max], a
-        non-positive dt, non-physical parameters, x0 at the Euler singularity.
+        non-positive dt, non-physical parameters, x0 at the Euler singularity (12 columns), a
+        quaternion whose norm is not 1 within 1e-6 (13 columns), a controller with 13 columns.
     RolloutError
         A drone's state became non-finite or reached theta = +-90 deg during the run.
     KeyboardInterrupt

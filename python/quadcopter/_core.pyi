@@ -1866,7 +1866,7 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
     
     Parameters
     ----------
-    x0 : numpy.ndarray, float32 or float64, shape (N, 12)
+    x0 : numpy.ndarray, float32 or float64, shape (N, 12) (NewtonEuler) or (N, 13) (NewtonEulerQuaternion)
     omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
     dt : float
     steps : int
@@ -1874,20 +1874,20 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
     method : {'rk4', 'euler'}
     record_every : int >= 1, or None: no recording
     threads : int >= 1, or None: every core
-    gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
+    gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)`` (12-state x0 only)
     x_ref : array (12,) or (N, 12) or None
     squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
     progress : callable(done, total) or None, called with the GIL held
     progress_interval : float, seconds between progress calls
     block_steps : int, steps per block (0 = automatic)
     pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
-        drones' own params (default: the controller's)
+        drones' own params (default: the controller's); 12-state x0 only
     
     Returns
     -------
     tuple
-        (final (N, 12), recorded (steps // record_every + 1, N, 12) or None, status (N,) uint8,
-        fail_step (N,) int64, message str, threads used int)
+        (final (N, S), recorded (steps // record_every + 1, N, S) or None, status (N,) uint8,
+        fail_step (N,) int64, message str, threads used int), S = 12 or 13 as x0
     """
 def _run_scenario(name: str, *, method: typing.Any = None, dt: typing.Any = None, t_final: typing.Any = None, record_every: typing.Any = None, control: typing.Any = None) -> tuple:
     """

@@ -1,6 +1,7 @@
 // Batched rollouts (include/quadcopter/batch/rollout.hpp): quadcopter._core._rollout, wrapped by
 // quadcopter.rollout (python/quadcopter/_batch.py), which applies the dtype policy and builds the
-// parameter table. Here: shape checks (ValueError), the GIL released for the whole run, Ctrl-C
+// parameter table. The width of x0 picks the model (12: NewtonEuler, 13: NewtonEulerQuaternion).
+// Here: shape checks (ValueError), the GIL released for the whole run, Ctrl-C
 // (PyErr_CheckSignals) and the Python progress callback from the calling thread between blocks.
 #include <chrono>
 #include <cstdint>
@@ -36,6 +37,33 @@ std::vector<Params> params_table(const py::handle& obj, py::ssize_t n) {
   return out;
 }
 
+/// Runs the rollout of Model (its state has Model<double>::kStates columns) with the GIL released
+/// and packs the outputs.
+template <template <class> class Model, class T>
+py::tuple run_model(const qb::RolloutProblem<T>& pb, const qb::RolloutOptions& opt) {
+  constexpr auto kN = static_cast<py::ssize_t>(Model<double>::kStates);
+  const auto n = static_cast<py::ssize_t>(pb.n);
+  const std::int64_t nrec = qb::recorded_count(opt.steps, opt.record_every);
+  py::array_t<T> final_states({n, kN});
+  py::array_t<T> recorded;
+  if (nrec > 0) recorded = py::array_t<T>({py::ssize_t(nrec), n, kN});
+  T* rec_ptr = nrec > 0 ? recorded.mutable_data() : nullptr;
+  T* out_ptr = final_states.mutable_data();
+  qb::RolloutReport report;
+  {
+    py::gil_scoped_release release;
+    report = qb::rollout<Model, T>(pb, opt, out_ptr, rec_ptr);
+  }
+  py::array_t<std::uint8_t> status(n);
+  py::array_t<std::int64_t> fail_step(n);
+  for (py::ssize_t i = 0; i < n; ++i) {
+    status.mutable_data()[i] = static_cast<std::uint8_t>(report.status[static_cast<std::size_t>(i)]);
+    fail_step.mutable_data()[i] = report.fail_step[static_cast<std::size_t>(i)];
+  }
+  py::object rec_out = nrec > 0 ? py::object(recorded) : py::object(py::none());
+  return py::make_tuple(final_states, rec_out, status, fail_step, report.message(), report.threads);
+}
+
 template <class T>
 py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, double dt, std::int64_t steps,
                        const py::object& params_obj, const std::string& method, std::int64_t record_every,
@@ -44,8 +72,11 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
                        std::int64_t block_steps, const quadcopter::PdController* pd) {
   using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
   const Arr x0 = Arr::ensure(x0_obj);
-  if (!x0 || x0.ndim() != 2 || x0.shape(1) != 12 || x0.shape(0) < 1)
-    throw py::value_error("x0 must have shape (N, 12) with N >= 1, got " + shape_of(x0_obj));
+  // The state length picks the model: 12 NewtonEuler (ZYX Euler angles), 13 NewtonEulerQuaternion.
+  if (!x0 || x0.ndim() != 2 || !(x0.shape(1) == 12 || x0.shape(1) == 13) || x0.shape(0) < 1)
+    throw py::value_error("x0 must have shape (N, 12) (NewtonEuler) or (N, 13) (NewtonEulerQuaternion) with N >= 1, got " +
+                          shape_of(x0_obj));
+  const bool quaternion = x0.shape(1) == 13;
   const py::ssize_t n = x0.shape(0);
   if (steps < 0) throw py::value_error("steps = " + std::to_string(steps) + " must be >= 0");
   if (record_every < 0) throw py::value_error("record_every must be >= 0");
@@ -76,6 +107,10 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
   }
   qb::LinearFeedback<T> fb;
   Arr x_ref;
+  if (quaternion && (!gain_obj.is_none() || pd))
+    throw py::value_error(
+        "controller: the in-loop LQR and PD laws take the 12-state Euler-angle state; x0 of shape (N, 13) "
+        "(NewtonEulerQuaternion) flies rotor speeds only (omega, constant or per step)");
   if (!gain_obj.is_none()) {
     const DoubleArray K = as_double_array(gain_obj, "controller gain K");
     if (K.ndim() != 2 || K.shape(0) != 4 || K.shape(1) != 12)
@@ -140,25 +175,7 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
     return true;
   };
 
-  const std::int64_t nrec = qb::recorded_count(steps, record_every);
-  py::array_t<T> final_states({n, py::ssize_t(12)});
-  py::array_t<T> recorded;
-  if (nrec > 0) recorded = py::array_t<T>({py::ssize_t(nrec), n, py::ssize_t(12)});
-  T* rec_ptr = nrec > 0 ? recorded.mutable_data() : nullptr;
-  T* out_ptr = final_states.mutable_data();
-  qb::RolloutReport report;
-  {
-    py::gil_scoped_release release;
-    report = qb::rollout<T>(pb, opt, out_ptr, rec_ptr);
-  }
-  py::array_t<std::uint8_t> status(n);
-  py::array_t<std::int64_t> fail_step(n);
-  for (py::ssize_t i = 0; i < n; ++i) {
-    status.mutable_data()[i] = static_cast<std::uint8_t>(report.status[static_cast<std::size_t>(i)]);
-    fail_step.mutable_data()[i] = report.fail_step[static_cast<std::size_t>(i)];
-  }
-  py::object rec_out = nrec > 0 ? py::object(recorded) : py::object(py::none());
-  return py::make_tuple(final_states, rec_out, status, fail_step, report.message(), report.threads);
+  return quaternion ? run_model<quadcopter::NewtonEulerQuaternion>(pb, opt) : run_model<quadcopter::NewtonEuler>(pb, opt);
 }
 
 }  // namespace
@@ -198,7 +215,7 @@ Low-level batched rollout; use ``quadcopter.rollout``.
 
 Parameters
 ----------
-x0 : numpy.ndarray, float32 or float64, shape (N, 12)
+x0 : numpy.ndarray, float32 or float64, shape (N, 12) (NewtonEuler) or (N, 13) (NewtonEulerQuaternion)
 omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
 dt : float
 steps : int
@@ -206,20 +223,20 @@ params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in t
 method : {'rk4', 'euler'}
 record_every : int >= 1, or None: no recording
 threads : int >= 1, or None: every core
-gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)``
+gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)`` (12-state x0 only)
 x_ref : array (12,) or (N, 12) or None
 squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
 progress : callable(done, total) or None, called with the GIL held
 progress_interval : float, seconds between progress calls
 block_steps : int, steps per block (0 = automatic)
 pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
-    drones' own params (default: the controller's)
+    drones' own params (default: the controller's); 12-state x0 only
 
 Returns
 -------
 tuple
-    (final (N, 12), recorded (steps // record_every + 1, N, 12) or None, status (N,) uint8,
-    fail_step (N,) int64, message str, threads used int)
+    (final (N, S), recorded (steps // record_every + 1, N, S) or None, status (N,) uint8,
+    fail_step (N,) int64, message str, threads used int), S = 12 or 13 as x0
 )doc");
 }
 

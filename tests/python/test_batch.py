@@ -314,3 +314,113 @@ def test_controller_types_are_checked():
     assert qc.PD_FIELDS[:8] == qc.PdGains.FIELDS
     with pytest.raises(TypeError, match="unknown keyword"):
         qc.PdGains(kp=1.0)
+
+
+# ---- the quaternion model on the lanes: x0 of shape (N, 13) ----
+
+def quaternion_batch(n, seed=0, spread=0.3, dtype=np.float64):
+    x0, omega = batch(n, seed, spread)
+    return qc.euler_to_quaternion_state(x0).astype(dtype), omega.astype(dtype)
+
+
+def quaternion_single(x0, omega, dt, steps, params=None, method="rk4"):
+    model = qc.NewtonEulerQuaternion(params or qc.Params())
+    traj = qc.simulate(model, np.asarray(x0, np.float64), np.asarray(omega, np.float64), t_final=steps * dt, dt=dt,
+                       method=method)
+    assert traj.ok and len(traj.t) == steps + 1
+    return traj.x[-1]
+
+
+@pytest.mark.parametrize("method", ["rk4", "euler"])
+def test_quaternion_float64_equals_simulate(method):
+    # dt = 2^-10: simulate's steps t_{k+1} - t_k are then exactly dt. Not bit-identical: the
+    # projection's |q|^2 sums its four squares in another order for double than for the lanes.
+    dt = 1.0 / 1024
+    x0, omega = quaternion_batch(13, seed=1)
+    masses = np.linspace(0.42, 0.52, 13)
+    res = qc.rollout(x0, omega, dt, 256, method=method, params={"m": masses}, threads=2)
+    assert res.ok and res.final.shape == (13, 13) and res.final.dtype == np.float64
+    for i in range(13):
+        assert rel(res.final[i], quaternion_single(x0[i], omega[i], dt, 256, qc.Params(m=masses[i]), method)) <= 1e-14
+
+
+def test_quaternion_float32_keeps_dtype_and_13_columns():
+    x0, omega = quaternion_batch(10, seed=2, dtype=np.float32)
+    res = qc.rollout(x0, omega, 1e-3, 200, record_every=50)
+    assert res.final.dtype == np.float32 and res.final.shape == (10, 13) and res.recorded.shape == (5, 10, 13)
+    for i in range(10):
+        assert rel(res.final[i], quaternion_single(x0[i], omega[i], 1e-3, 200)) <= 1e-5
+    assert np.abs(np.linalg.norm(res.recorded[..., 6:10], axis=-1) - 1).max() <= 1e-6
+
+
+def test_quaternion_threads_and_per_step_inputs():
+    x0, _ = quaternion_batch(37, seed=3)
+    w = np.random.default_rng(1).uniform(590, 650, (60, 37, 4))
+    ref = qc.rollout(x0, w, 1e-3, 60, threads=1, record_every=7)
+    for threads in (2, 3, 8):
+        out = qc.rollout(x0, w, 1e-3, 60, threads=threads, record_every=7)
+        assert np.array_equal(out.final, ref.final) and np.array_equal(out.recorded, ref.recorded)
+    assert np.array_equal(qc._core._rollout(x0, w, 1e-3, 60, threads=2, block_steps=7)[0], ref.final)
+    model = qc.NewtonEulerQuaternion()
+    for i in (0, 17, 36):  # the single-drone fixed-step loop: rk4_step, then the projection
+        x = x0[i].copy()
+        for s in range(60):
+            x = qc.rk4_step(model, x, w[s, i], 1e-3)
+            x[6:10] /= np.linalg.norm(x[6:10])
+        assert rel(ref.final[i], x) <= 1e-13
+
+
+def test_quaternion_equals_newton_euler_away_from_the_singularity():
+    x0, omega = batch(16, seed=4)
+    e = qc.rollout(x0, omega, 1e-3, 1000).final
+    q = qc.rollout(qc.euler_to_quaternion_state(x0), omega, 1e-3, 1000).final
+    assert np.abs(e[:, 7]).max() < 1.2
+    conv = qc.euler_to_quaternion_state(e)
+    sign = np.sign(np.sum(conv[:, 6:10] * q[:, 6:10], axis=1))  # q and -q are one attitude
+    conv[:, 6:10] *= sign[:, None]
+    assert rel(q, conv) <= 1e-11  # RK4 at 1 ms over 1 s in two coordinates: O(h^4) apart (C++: 2.2e-13)
+
+
+def test_quaternion_flip_through_90_degrees():
+    n = 4
+    omega = np.full((n, 4), qc.hover_speed(qc.Params()))
+    x12 = np.zeros((n, 12))
+    x12[:, 10] = 2 * np.pi  # pitch rate: one back flip in 1 s
+    with pytest.raises(qc.RolloutError, match="singularity") as info:
+        qc.rollout(x12, omega, 1e-3, 1000)
+    assert np.all(info.value.status == 2) and np.all(np.abs(info.value.fail_step - 250) <= 1)
+    res = qc.rollout(qc.euler_to_quaternion_state(x12), omega, 1e-3, 1000, record_every=250)
+    assert res.ok
+    t = np.arange(5) * 0.25
+    expected = np.stack([np.cos(np.pi * t), 0 * t, np.sin(np.pi * t), 0 * t], axis=1)
+    assert np.abs(res.recorded[:, :, 6:10] - expected[:, None, :]).max() <= 1e-10
+
+
+def test_quaternion_norm_stays_one_over_ten_thousand_steps():
+    x0, omega = quaternion_batch(16, seed=5)
+    x0[:, 10:13] *= 10  # tumbling, up to 3 rad/s
+    res = qc.rollout(x0, omega * (1 + 0.02 * np.array([1, -1, 1, 0.5])), 1e-3, 10_000, record_every=500)
+    assert np.abs(res.final[:, 6:10] - x0[:, 6:10]).max() > 0.5
+    assert np.abs(np.linalg.norm(res.recorded[..., 6:10], axis=-1) - 1).max() <= 1e-15
+
+
+def test_quaternion_errors():
+    x0, omega = quaternion_batch(4, seed=6)
+    with pytest.raises(ValueError, match=r"x0 must have shape \(N, 12\) \(NewtonEuler\) or \(N, 13\)"):
+        qc.rollout(x0[:, :11], omega, 1e-3, 1)
+    with pytest.raises(ValueError, match=r"or \(N, 13\) \(NewtonEulerQuaternion\).*got \(4, 14\)"):
+        qc.rollout(np.hstack([x0, x0[:, :1]]), omega, 1e-3, 1)
+    bad = x0.copy()
+    bad[2, 6:10] *= 1.01
+    with pytest.raises(ValueError, match=r"x0\[2\] \(drone 2\): the attitude quaternion .* has norm 1.01"):
+        qc.rollout(bad, omega, 1e-3, 1)
+    bad[2, 6:10] = 0.0
+    with pytest.raises(ValueError, match="no attitude"):
+        qc.rollout(bad, omega, 1e-3, 1)
+    bad[2, 6] = np.inf
+    with pytest.raises(ValueError, match=r"x0\[2, 6\] = inf must be finite"):
+        qc.rollout(bad, omega, 1e-3, 1)
+    ctrl, _, _ = qc.design_hover_lqr(qc.NewtonEuler(qc.Params()), np.eye(12), np.eye(4))
+    for controller in (ctrl, "pd", np.asarray(ctrl.K)):
+        with pytest.raises(ValueError, match="12-state Euler-angle state"):
+            qc.rollout(x0, None, 1e-3, 1, controller=controller)

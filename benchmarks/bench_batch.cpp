@@ -3,7 +3,8 @@
 // (CARE solve on the exact hover linearisation). One benchmark sample is one rollout of
 // steps = max(kMinSteps, kWork / N) steps (kWork = 2^18 drone-steps), named "... N=<n> steps=<s>",
 // so every figure is mean / (N steps); benchmarks/run.sh turns them into ns per drone-step and
-// M drone-steps/s. Set-up (validating and packing the drones, starting the threads) is inside the
+// M drone-steps/s. "batch rk4 euler|quaternion<T> N=16384 steps=200 threads=2" compare the two
+// models on the lanes. Set-up (validating and packing the drones, starting the threads) is inside the
 // sample, as a user of rollout() pays it; kMinSteps keeps it a small part of the large batches.
 #define CATCH_CONFIG_ENABLE_BENCHMARKING
 #include <catch2/catch.hpp>
@@ -26,32 +27,42 @@ constexpr std::int64_t kMinSteps = 64;
 
 std::int64_t steps_for(std::int64_t n) { return std::max(kMinSteps, kWork / n); }
 
-template <class T>
+/// N drones of Model (NewtonEuler: 12 states; NewtonEulerQuaternion: the same initial states
+/// converted by euler_to_quaternion_state, 13), constant rotor speeds near hover.
+template <class T, template <class> class Model = quadcopter::NewtonEuler>
 struct Problem {
+  static constexpr int kN = Model<double>::kStates;
   std::vector<T> x0, omega, xf;
   std::int64_t n;
-  explicit Problem(std::int64_t n_) : x0(12 * n_), omega(4 * n_), xf(12 * n_), n(n_) {
+  explicit Problem(std::int64_t n_) : x0(kN * n_), omega(4 * n_), xf(kN * n_), n(n_) {
     const double wh = quadcopter::hover_speed(quadcopter::Params<double>{});
     for (std::int64_t i = 0; i < n; ++i) {
       const double a = 0.1 * std::sin(0.37 * double(i));
       const double s[12] = {0.3, -0.2, 1.5, 0.4, -0.7, 0.2, 0.15 + a, -0.25, 0.6, 0.8, -0.5, 1.2};
-      for (int j = 0; j < 12; ++j) x0[12 * i + j] = T(s[j]);
+      const quadcopter::StateVector<double> x12 = Eigen::Map<const quadcopter::StateVector<double>>(s);
+      Eigen::Matrix<double, kN, 1> x;
+      if constexpr (kN == 13)
+        x = quadcopter::euler_to_quaternion_state(x12);
+      else
+        x = x12;
+      for (int j = 0; j < kN; ++j) x0[kN * i + j] = T(x[j]);
       const double w[4] = {wh * 1.002, wh * 0.999, wh * 1.001, wh * 0.997};
       for (int j = 0; j < 4; ++j) omega[4 * i + j] = T(w[j]);
     }
   }
-  double run(int threads) {
+  double run(int threads, std::int64_t steps) {
     qb::RolloutProblem<T> pb;
     pb.n = n;
     pb.x0 = x0.data();
     pb.omega = omega.data();
     qb::RolloutOptions opt;
     opt.dt = 1e-3;
-    opt.steps = steps_for(n);
+    opt.steps = steps;
     opt.threads = threads;
-    qb::rollout<T>(pb, opt, xf.data());
-    return double(xf[0] + xf[12 * (n - 1) + 8]);
+    qb::rollout<Model>(pb, opt, xf.data());
+    return double(xf[0] + xf[kN * (n - 1) + 8]);
   }
+  double run(int threads) { return run(threads, steps_for(n)); }
 };
 
 template <class T>
@@ -73,6 +84,24 @@ void bench_sizes(const char* type) {
 TEST_CASE("batched RK4 per drone-step", "[benchmark][batch]") {
   bench_sizes<float>("float");
   bench_sizes<double>("double");
+}
+
+// The quaternion model on the lanes against NewtonEuler: N = 16,384 drones, 200 steps, 2 threads,
+// float and double (the figures of benchmarks/README.md). The quaternion right-hand side has no
+// sine or cosine; it has 13 states instead of 12 and a projection (sqrt, 4 divisions) per step.
+template <class T>
+void bench_models(const char* type) {
+  constexpr std::int64_t n = 16384, steps = 200;
+  Problem<T, quadcopter::NewtonEuler> euler(n);
+  Problem<T, quadcopter::NewtonEulerQuaternion> quat(n);
+  const std::string tail = std::string("<") + type + "> N=16384 steps=200 threads=2";
+  BENCHMARK(("batch rk4 euler" + tail).c_str()) { return euler.run(2, steps); };
+  BENCHMARK(("batch rk4 quaternion" + tail).c_str()) { return quat.run(2, steps); };
+}
+
+TEST_CASE("batched RK4: quaternion vs NewtonEuler", "[benchmark][batch][quaternion]") {
+  bench_models<float>("float");
+  bench_models<double>("double");
 }
 
 TEST_CASE("LQR design", "[benchmark][lqr]") {

@@ -139,11 +139,15 @@ import xml.etree.ElementTree as ET
 
 res = {}
 other = {}
+models = {}
 for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults"):
     mean = float(b.find("mean").get("value"))
     m = re.match(r"batch rk4<(\w+)> N=(\d+) steps=(\d+) threads=(\d+)", b.get("name"))
+    mm = re.match(r"batch rk4 (euler|quaternion)<(\w+)> N=(\d+) steps=(\d+) threads=(\d+)", b.get("name"))
     if m:  # one sample = one rollout of N x steps drone-steps
         res[(m.group(1), int(m.group(2)), int(m.group(4)))] = mean / (int(m.group(2)) * int(m.group(3)))
+    elif mm:
+        models[(mm.group(1), mm.group(2))] = (mean / (int(mm.group(3)) * int(mm.group(4))), mm.group(3), mm.group(5))
     else:
         other[b.get("name")] = mean
 threads = sorted({k[2] for k in res})
@@ -156,6 +160,13 @@ for n in sorted({k[1] for k in res}):
         v = res.get((t, n, th))
         cells.append(f"{v:8.2f} ({1e3 / v:7.1f})" if v else f"{'n/a':>20s}")
     print(f"{n:7d} " + " ".join(f"{c:>20s}" for c in cells))
+if models:
+    print("quaternion vs NewtonEuler on the lanes, ns per drone-step (M drone-steps/s)")
+    for t in ("float", "double"):
+        if ("euler", t) in models and ("quaternion", t) in models:
+            e, q = models[("euler", t)], models[("quaternion", t)]
+            print(f"  {t:6s} N={e[1]} threads={e[2]}: NewtonEuler {e[0]:7.2f} ({1e3 / e[0]:6.1f}), "
+                  f"quaternion {q[0]:7.2f} ({1e3 / q[0]:6.1f}), quaternion/NewtonEuler time {q[0] / e[0]:.2f}")
 for name, mean in other.items():
     print(f"{name:44s} {mean / 1e3:10.1f} us")
 PY

@@ -211,7 +211,7 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       fail("params[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  auto check_state = [&](const S& model, std::int64_t i) {
+  auto check_state = [&](const S* model, std::int64_t i) {  // model: only with has_validate_state_v
     const T* x = pb.x0 + kN * i;
     for (int j = 0; j < kN; ++j)
       if (!std::isfinite(x[j])) {
@@ -227,18 +227,25 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       typename S::State xs;
       for (int j = 0; j < kN; ++j) xs[j] = static_cast<double>(x[j]);
       try {
-        model.validate_state(xs);
+        model->validate_state(xs);
       } catch (const std::invalid_argument& e) {
         fail("x0[" + std::to_string(i) + "] (drone " + std::to_string(i) + "): " + e.what());
       }
     }
     static_cast<void>(model);
   };
-  if (pb.params && pb.n_params == pb.n && pb.n > 1) {
-    for (std::int64_t i = 0; i < pb.n; ++i) check_state(S(pb.params_of(i)), i);
+  if constexpr (has_validate_state_v<S>) {  // the model's own check, with each drone's parameters
+    if (pb.params && pb.n_params == pb.n && pb.n > 1) {
+      for (std::int64_t i = 0; i < pb.n; ++i) {
+        const S model(pb.params_of(i));
+        check_state(&model, i);
+      }
+    } else {
+      const S shared(pb.params_of(0));
+      for (std::int64_t i = 0; i < pb.n; ++i) check_state(&shared, i);
+    }
   } else {
-    const S shared(pb.params_of(0));
-    for (std::int64_t i = 0; i < pb.n; ++i) check_state(shared, i);
+    for (std::int64_t i = 0; i < pb.n; ++i) check_state(nullptr, i);
   }
   if (pb.omega) {
     const std::int64_t rows = pb.omega_per_step ? opt.steps * pb.n : pb.n;

@@ -252,12 +252,19 @@ TEST_CASE("concept: simulate checks a minimal model's initial state without name
   } catch (const std::invalid_argument& e) {
     CHECK(std::string(e.what()) == "simulate: initial state component x[1] is not finite");
   }
-  // A state that runs away is stopped as non-finite (the only state check such a model has).
+  // A run that blows up is stopped: here the input overflows first, and a model without a rotor
+  // limit still refuses a non-finite input (InputCheck), naming it.
   auto blow_up = [](double, const Eigen::Vector2d& x) { return MinimalOscillator::Input(1e300 * (1.0 + x[0] * x[0])); };
   opt.t_final = 1.0;
   const auto tr = simulate(model, Eigen::Vector2d(1.0, 0.0), blow_up, opt);
-  CHECK(tr.status == Status::non_finite_state);
-  CHECK(tr.message.find("the state is no longer finite") != std::string::npos);
+  CHECK(tr.status == Status::infeasible_input);
+  CHECK(tr.message.find("non-finite input") != std::string::npos);
+  // A state that runs away under a finite input is stopped as non-finite (the only state check such
+  // a model has): x'' = -w^2 x + u with u = 1e308 overflows within the first steps.
+  auto huge = [](double, const Eigen::Vector2d&) { return MinimalOscillator::Input(1e308); };
+  const auto ts = simulate(model, Eigen::Vector2d(1.0, 1e308), huge, opt);
+  CHECK(ts.status == Status::non_finite_state);
+  CHECK(ts.message.find("the state is no longer finite") != std::string::npos);
 }
 
 TEST_CASE("concept: a differentiable toy model is linearised exactly", "[concept][linearize]") {

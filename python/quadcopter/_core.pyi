@@ -43,6 +43,64 @@ class Params:
         Lowest rotor speed of a motor (models with motors). [rad/s]
     tau_m : float
         Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors). [s]
+    Ixy : float
+        Inertia tensor entry I[0][1] = I[1][0] (body frame). [kg m^2]
+    Ixz : float
+        Inertia tensor entry I[0][2] = I[2][0] (body frame). [kg m^2]
+    Iyz : float
+        Inertia tensor entry I[1][2] = I[2][1] (body frame). [kg m^2]
+    r1x : float
+        Rotor hub position along x_B, in arm lengths l. [l]
+    r1y : float
+        Rotor hub position along y_B, in arm lengths l. [l]
+    r1z : float
+        Rotor hub position along z_B, in arm lengths l. [l]
+    r2x : float
+        Rotor hub position along x_B, in arm lengths l. [l]
+    r2y : float
+        Rotor hub position along y_B, in arm lengths l. [l]
+    r2z : float
+        Rotor hub position along z_B, in arm lengths l. [l]
+    r3x : float
+        Rotor hub position along x_B, in arm lengths l. [l]
+    r3y : float
+        Rotor hub position along y_B, in arm lengths l. [l]
+    r3z : float
+        Rotor hub position along z_B, in arm lengths l. [l]
+    r4x : float
+        Rotor hub position along x_B, in arm lengths l. [l]
+    r4y : float
+        Rotor hub position along y_B, in arm lengths l. [l]
+    r4z : float
+        Rotor hub position along z_B, in arm lengths l. [l]
+    s1 : float
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+    s2 : float
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+    s3 : float
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+    s4 : float
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+    c_Dx : float
+        Parasitic drag coefficient along x_B (quadratic in airspeed). [N s^2/m^2]
+    c_Dy : float
+        Parasitic drag coefficient along y_B. [N s^2/m^2]
+    c_Dz : float
+        Parasitic drag coefficient along z_B. [N s^2/m^2]
+    k_d : float
+        Rotor drag (H-force) in the rotor plane, per rotor speed. [N s^2/(m rad)]
+    k_z : float
+        Rotor drag along the rotor axis (induced inflow). [N s^2/(m rad)]
+    k_h : float
+        Translational lift, k_h (v_ix^2 + v_iy^2) per rotor. [N s^2/m^2]
+    k_flap : float
+        Blade-flapping moment, -k_flap w_i (v_i x e3) per rotor. [N s^2/rad]
+    wind_x : float
+        Constant wind velocity along x_W. [m/s]
+    wind_y : float
+        Constant wind velocity along y_W. [m/s]
+    wind_z : float
+        Constant wind velocity along z_W. [m/s]
     
     Attributes
     ----------
@@ -54,7 +112,8 @@ class Params:
     ValueError
         If a value is not physical (checked on construction, on assignment of a field, and by ``validate()``).
     """
-    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max', 'omega_min', 'tau_m')
+    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max', 'omega_min', 'tau_m', 'Ixy', 'Ixz', 'Iyz', 'r1x', 'r1y', 'r1z', 'r2x', 'r2y', 'r2z', 'r3x', 'r3y', 'r3z', 'r4x', 'r4y', 'r4z', 's1', 's2', 's3', 's4', 'c_Dx', 'c_Dy', 'c_Dz', 'k_d', 'k_z', 'k_h', 'k_flap', 'wind_x', 'wind_y', 'wind_z')
+    LAYOUTS: typing.ClassVar[tuple] = ('+', 'x')
     __hash__: typing.ClassVar[None] = None
     def __copy__(self) -> Params:
         ...
@@ -64,15 +123,21 @@ class Params:
         ...
     def __getstate__(self) -> tuple:
         ...
-    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ..., omega_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, tau_m: typing.SupportsFloat | typing.SupportsIndex = 0.05) -> None:
+    @typing.overload
+    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ..., omega_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, tau_m: typing.SupportsFloat | typing.SupportsIndex = 0.05, Ixy: typing.SupportsFloat | typing.SupportsIndex = 0.0, Ixz: typing.SupportsFloat | typing.SupportsIndex = 0.0, Iyz: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1x: typing.SupportsFloat | typing.SupportsIndex = 1.0, r1y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2y: typing.SupportsFloat | typing.SupportsIndex = -1.0, r2z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3x: typing.SupportsFloat | typing.SupportsIndex = -1.0, r3y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4y: typing.SupportsFloat | typing.SupportsIndex = 1.0, r4z: typing.SupportsFloat | typing.SupportsIndex = 0.0, s1: typing.SupportsFloat | typing.SupportsIndex = -1.0, s2: typing.SupportsFloat | typing.SupportsIndex = 1.0, s3: typing.SupportsFloat | typing.SupportsIndex = -1.0, s4: typing.SupportsFloat | typing.SupportsIndex = 1.0, c_Dx: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dy: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dz: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_z: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_flap: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_x: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_y: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_z: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
+    @typing.overload
+    def __init__(self, **kwargs) -> None:
+        """
+        Params from fields and the group keywords layout ("+" or "x"), rotor_positions ((4, 3) [m], stored in arm lengths of l), rotor_spins ((4,)), inertia ((3, 3), symmetric), c_D ((3,)) and wind ((3,)).
+        """
     def __repr__(self) -> str:
         ...
     def __setstate__(self, arg0: tuple) -> None:
         ...
     def replace(self, **kwargs) -> Params:
         """
-        A new (editable) Params with the given fields changed, validated: ``model.params.replace(m=0.5)``.
+        A new (editable) Params with the given fields and groups (layout, rotor_positions, rotor_spins, inertia, c_D, wind) changed, validated: ``model.params.replace(m=0.5, layout="x")``.
         """
     def to_dict(self) -> dict:
         """
@@ -127,12 +192,36 @@ class Params:
     def Ixx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def Ixy(self) -> float:
+        """
+        Inertia tensor entry I[0][1] = I[1][0] (body frame). [kg m^2]
+        """
+    @Ixy.setter
+    def Ixy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ixz(self) -> float:
+        """
+        Inertia tensor entry I[0][2] = I[2][0] (body frame). [kg m^2]
+        """
+    @Ixz.setter
+    def Ixz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def Iyy(self) -> float:
         """
         Body principal inertia about y_B. [kg m^2]
         """
     @Iyy.setter
     def Iyy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Iyz(self) -> float:
+        """
+        Inertia tensor entry I[1][2] = I[2][1] (body frame). [kg m^2]
+        """
+    @Iyz.setter
+    def Iyz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Izz(self) -> float:
@@ -151,6 +240,35 @@ class Params:
     def b(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def c_D(self) -> numpy.ndarray:
+        """
+        Parasitic drag coefficients along x_B, y_B, z_B [N s^2/m^2], shape (3,).
+        """
+    @property
+    def c_Dx(self) -> float:
+        """
+        Parasitic drag coefficient along x_B (quadratic in airspeed). [N s^2/m^2]
+        """
+    @c_Dx.setter
+    def c_Dx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c_Dy(self) -> float:
+        """
+        Parasitic drag coefficient along y_B. [N s^2/m^2]
+        """
+    @c_Dy.setter
+    def c_Dy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c_Dz(self) -> float:
+        """
+        Parasitic drag coefficient along z_B. [N s^2/m^2]
+        """
+    @c_Dz.setter
+    def c_Dz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def g(self) -> float:
         """
         Gravitational acceleration; 0 turns gravity off. [m/s^2]
@@ -159,12 +277,49 @@ class Params:
     def g(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def inertia(self) -> numpy.ndarray:
+        """
+        The body-frame inertia tensor [kg m^2], shape (3, 3).
+        """
+    @property
     def k(self) -> float:
         """
         Lift constant, f_i = k w_i^2. [N s^2/rad^2]
         """
     @k.setter
     def k(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_d(self) -> float:
+        """
+        Rotor drag (H-force) in the rotor plane, per rotor speed. [N s^2/(m rad)]
+        """
+    @k_d.setter
+    def k_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_flap(self) -> float:
+        """
+        Blade-flapping moment, -k_flap w_i (v_i x e3) per rotor. [N s^2/rad]
+        """
+    @k_flap.setter
+    def k_flap(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_h(self) -> float:
+        """
+        Translational lift, k_h (v_ix^2 + v_iy^2) per rotor. [N s^2/m^2]
+        """
+    @k_h.setter
+    def k_h(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_z(self) -> float:
+        """
+        Rotor drag along the rotor axis (induced inflow). [N s^2/(m rad)]
+        """
+    @k_z.setter
+    def k_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def l(self) -> float:
@@ -199,12 +354,179 @@ class Params:
     def omega_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def r1x(self) -> float:
+        """
+        Rotor hub position along x_B, in arm lengths l. [l]
+        """
+    @r1x.setter
+    def r1x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r1y(self) -> float:
+        """
+        Rotor hub position along y_B, in arm lengths l. [l]
+        """
+    @r1y.setter
+    def r1y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r1z(self) -> float:
+        """
+        Rotor hub position along z_B, in arm lengths l. [l]
+        """
+    @r1z.setter
+    def r1z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2x(self) -> float:
+        """
+        Rotor hub position along x_B, in arm lengths l. [l]
+        """
+    @r2x.setter
+    def r2x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2y(self) -> float:
+        """
+        Rotor hub position along y_B, in arm lengths l. [l]
+        """
+    @r2y.setter
+    def r2y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2z(self) -> float:
+        """
+        Rotor hub position along z_B, in arm lengths l. [l]
+        """
+    @r2z.setter
+    def r2z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3x(self) -> float:
+        """
+        Rotor hub position along x_B, in arm lengths l. [l]
+        """
+    @r3x.setter
+    def r3x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3y(self) -> float:
+        """
+        Rotor hub position along y_B, in arm lengths l. [l]
+        """
+    @r3y.setter
+    def r3y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3z(self) -> float:
+        """
+        Rotor hub position along z_B, in arm lengths l. [l]
+        """
+    @r3z.setter
+    def r3z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4x(self) -> float:
+        """
+        Rotor hub position along x_B, in arm lengths l. [l]
+        """
+    @r4x.setter
+    def r4x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4y(self) -> float:
+        """
+        Rotor hub position along y_B, in arm lengths l. [l]
+        """
+    @r4y.setter
+    def r4y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4z(self) -> float:
+        """
+        Rotor hub position along z_B, in arm lengths l. [l]
+        """
+    @r4z.setter
+    def r4z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rotor_positions(self) -> numpy.ndarray:
+        """
+        Rotor hub positions in the body frame [m], shape (4, 3): l (r<i>x, r<i>y, r<i>z).
+        """
+    @property
+    def rotor_spins(self) -> numpy.ndarray:
+        """
+        Spin of each rotor about +z_B, shape (4,): +1 counter-clockwise seen from above, -1 clockwise.
+        """
+    @property
+    def s1(self) -> float:
+        """
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+        """
+    @s1.setter
+    def s1(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s2(self) -> float:
+        """
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+        """
+    @s2.setter
+    def s2(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s3(self) -> float:
+        """
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+        """
+    @s3.setter
+    def s3(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s4(self) -> float:
+        """
+        Rotor spin about +z_B: +1 counter-clockwise seen from above, -1 clockwise. [1]
+        """
+    @s4.setter
+    def s4(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def tau_m(self) -> float:
         """
         Motor time constant, w_dot = (w_cmd - w) / tau_m (models with motors). [s]
         """
     @tau_m.setter
     def tau_m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind(self) -> numpy.ndarray:
+        """
+        Constant wind velocity in the world frame [m/s], shape (3,).
+        """
+    @property
+    def wind_x(self) -> float:
+        """
+        Constant wind velocity along x_W. [m/s]
+        """
+    @wind_x.setter
+    def wind_x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind_y(self) -> float:
+        """
+        Constant wind velocity along y_W. [m/s]
+        """
+    @wind_y.setter
+    def wind_y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind_z(self) -> float:
+        """
+        Constant wind velocity along z_W. [m/s]
+        """
+    @wind_z.setter
+    def wind_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class FrozenParams(Params):
     """
@@ -247,10 +569,28 @@ class FrozenParams(Params):
     def Ixx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def Ixy(self) -> float:
+        ...
+    @Ixy.setter
+    def Ixy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Ixz(self) -> float:
+        ...
+    @Ixz.setter
+    def Ixz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def Iyy(self) -> float:
         ...
     @Iyy.setter
     def Iyy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def Iyz(self) -> float:
+        ...
+    @Iyz.setter
+    def Iyz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def Izz(self) -> float:
@@ -265,6 +605,24 @@ class FrozenParams(Params):
     def b(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def c_Dx(self) -> float:
+        ...
+    @c_Dx.setter
+    def c_Dx(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c_Dy(self) -> float:
+        ...
+    @c_Dy.setter
+    def c_Dy(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c_Dz(self) -> float:
+        ...
+    @c_Dz.setter
+    def c_Dz(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def g(self) -> float:
         ...
     @g.setter
@@ -275,6 +633,30 @@ class FrozenParams(Params):
         ...
     @k.setter
     def k(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_d(self) -> float:
+        ...
+    @k_d.setter
+    def k_d(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_flap(self) -> float:
+        ...
+    @k_flap.setter
+    def k_flap(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_h(self) -> float:
+        ...
+    @k_h.setter
+    def k_h(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def k_z(self) -> float:
+        ...
+    @k_z.setter
+    def k_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def l(self) -> float:
@@ -301,10 +683,124 @@ class FrozenParams(Params):
     def omega_min(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def r1x(self) -> float:
+        ...
+    @r1x.setter
+    def r1x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r1y(self) -> float:
+        ...
+    @r1y.setter
+    def r1y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r1z(self) -> float:
+        ...
+    @r1z.setter
+    def r1z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2x(self) -> float:
+        ...
+    @r2x.setter
+    def r2x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2y(self) -> float:
+        ...
+    @r2y.setter
+    def r2y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r2z(self) -> float:
+        ...
+    @r2z.setter
+    def r2z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3x(self) -> float:
+        ...
+    @r3x.setter
+    def r3x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3y(self) -> float:
+        ...
+    @r3y.setter
+    def r3y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r3z(self) -> float:
+        ...
+    @r3z.setter
+    def r3z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4x(self) -> float:
+        ...
+    @r4x.setter
+    def r4x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4y(self) -> float:
+        ...
+    @r4y.setter
+    def r4y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def r4z(self) -> float:
+        ...
+    @r4z.setter
+    def r4z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s1(self) -> float:
+        ...
+    @s1.setter
+    def s1(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s2(self) -> float:
+        ...
+    @s2.setter
+    def s2(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s3(self) -> float:
+        ...
+    @s3.setter
+    def s3(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def s4(self) -> float:
+        ...
+    @s4.setter
+    def s4(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def tau_m(self) -> float:
         ...
     @tau_m.setter
     def tau_m(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind_x(self) -> float:
+        ...
+    @wind_x.setter
+    def wind_x(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind_y(self) -> float:
+        ...
+    @wind_y.setter
+    def wind_y(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def wind_z(self) -> float:
+        ...
+    @wind_z.setter
+    def wind_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class NewtonEuler:
     """

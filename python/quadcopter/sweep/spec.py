@@ -14,19 +14,17 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+
 from .. import _core, scenarios
 from .._batch import PARAM_FIELDS, PD_FIELDS
 from .._sim import FIXED_STEP_METHODS, METHODS
+from .dimensions import DISTRIBUTIONS, _dimensions, _number
 
 
 #: Controllers a spec can name in ``[controller] type``: Luukkonen's altitude-attitude PD (eq. 23,
 #: the fields of ``qc.PD_FIELDS``), an LQR designed at hover on the nominal parameters
 #: (``design_hover_lqr``), or open loop at the nominal hover speed.
 CONTROLLERS = ("pd", "lqr", "hover")
-
-#: How a swept quantity is given: ``{uniform = [low, high]}``, ``{normal = [mean, std]}``, ``{grid =
-#: [v1, v2, ...]}`` or ``{linspace = [start, stop, num]}``; a plain number keeps it fixed.
-DISTRIBUTIONS = ("uniform", "normal", "grid", "linspace")
 
 #: The per-flight metrics (``metrics = [...]`` keeps a subset; ``diverged`` and ``failed`` are always
 #: kept). They are evaluated on the samples every ``record_every`` steps (``sample_dt``).
@@ -48,64 +46,6 @@ _TOP_KEYS = ("name", "seed", "samples", "duration", "dt", "method", "record_ever
              "params", "initial", "wind", "metrics", "settle_tolerance", "target", "failure", "rtol", "atol")
 _FAILURE_KEYS = ("floor", "max_final_error", "max_attitude")
 _LQR_KEYS = ("Q", "R", "position", "psi", "squared_inputs")
-
-
-def _number(v, what: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ValueError(f"{what} must be a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {v}")
-    return v
-
-
-def _dimension(name: str, v) -> Tuple[str, tuple]:
-    """A swept quantity in canonical form: ("fixed", (v,)), ("uniform", (lo, hi)), ("normal", (mu, sd))
-    or ("grid", (v1, ...)); ValueError on a malformed, empty or inverted range."""
-    if not isinstance(v, Mapping):
-        return "fixed", (_number(v, name),)
-    if len(v) != 1 or next(iter(v)) not in DISTRIBUTIONS:
-        raise ValueError(f"{name}: give a number or exactly one of {{{', '.join(DISTRIBUTIONS)}}} = [...], "
-                         f"got {dict(v)!r}")
-    kind, args = next(iter(v.items()))
-    if not isinstance(args, (list, tuple)):
-        raise ValueError(f"{name}: {kind} takes a list, got {args!r}")
-    if kind == "grid":
-        if len(args) == 0:
-            raise ValueError(f"{name}: grid is empty")
-        return "grid", tuple(_number(a, f"{name}: grid value") for a in args)
-    if kind == "linspace":
-        if len(args) != 3:
-            raise ValueError(f"{name}: linspace = [start, stop, num], got {list(args)!r}")
-        start, stop = _number(args[0], f"{name}: start"), _number(args[1], f"{name}: stop")
-        num = args[2]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise ValueError(f"{name}: linspace num must be an integer >= 1, got {num!r}")
-        if num > 1 and not start < stop:
-            raise ValueError(f"{name}: linspace range [{start:g}, {stop:g}] is "
-                             f"{'empty' if start == stop else 'inverted'} (need start < stop)")
-        return "grid", tuple(float(a) for a in np.linspace(start, stop, num))
-    if len(args) != 2:
-        raise ValueError(f"{name}: {kind} = [{'low, high' if kind == 'uniform' else 'mean, std'}], got {list(args)!r}")
-    a, b = _number(args[0], f"{name}: {kind}[0]"), _number(args[1], f"{name}: {kind}[1]")
-    if kind == "uniform" and not a < b:
-        raise ValueError(f"{name}: uniform range [{a:g}, {b:g}] is {'empty' if a == b else 'inverted'} "
-                         f"(need low < high)")
-    if kind == "normal" and not b > 0:
-        raise ValueError(f"{name}: normal std must be > 0, got {b:g}")
-    return kind, (a, b)
-
-
-def _dimensions(section: str, given, names: Sequence[str]) -> Dict[str, Tuple[str, tuple]]:
-    if given is None:
-        return {}
-    if not isinstance(given, Mapping):
-        raise ValueError(f"[{section}] must be a table of name = value, got {given!r}")
-    unknown = sorted(set(given) - set(names))
-    if unknown:
-        raise ValueError(f"[{section}]: unknown name(s) {unknown}; valid: {', '.join(names)}")
-    # Canonical order (the list's): the draws and the grid do not depend on the order of the file.
-    return {n: _dimension(f"{section}.{n}", given[n]) for n in names if n in given}
 
 
 def _check_physical(params: Mapping[str, Tuple[str, tuple]]) -> None:

@@ -1,0 +1,236 @@
+#pragma once
+// The batched engine's problem, options and report (quadcopter::batch::rollout, rollout.hpp): what
+// a caller fills in, what comes back, and the check of every argument before anything runs.
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#include "../control/lqr.hpp"
+#include "../control/pd.hpp"
+#include "../models/concept.hpp"
+#include "../params.hpp"
+#include "../rotation.hpp"
+#include "../state.hpp"
+#include "parallel.hpp"
+
+namespace quadcopter::batch {
+
+enum class Step { euler, rk4 };
+
+enum class DroneStatus : std::uint8_t { ok = 0, non_finite = 1, singular = 2 };
+
+inline const char* to_string(DroneStatus s) noexcept {
+  switch (s) {
+    case DroneStatus::ok: return "ok";
+    case DroneStatus::non_finite: return "non-finite state";
+    case DroneStatus::singular: return "pitch reached the ZYX Euler singularity (theta = +-90 deg)";
+  }
+  return "?";
+}
+
+/// In-loop linear state feedback: the law of LqrController (control/lqr.hpp, linear_feedback) on
+/// every drone, recomputed at the start of every step (zero-order hold, like simulate() with
+/// control_dt = dt): omega = omega_ff - K (x - x_ref) (or its squared-speed form), the yaw error
+/// wrapped, clipped to [0, omega_max] of each drone. omega_ff is the rollout's `omega` when given,
+/// else each drone's hover speed sqrt(m g / 4 k).
+template <class T>
+struct LinearFeedback {
+  Eigen::Matrix<double, 4, 12> K = Eigen::Matrix<double, 4, 12>::Zero();
+  InputKind kind = InputKind::rotor_speeds;
+  StateVector<double> x_ref = StateVector<double>::Zero();  ///< shared reference state
+  const T* x_ref_per_drone = nullptr;  ///< n x 12, row-major: one reference per drone (overrides x_ref)
+
+  /// The gain, input kind and reference of an LqrController.
+  template <class Model>
+  static LinearFeedback from(const LqrController<Model>& c) {
+    LinearFeedback f;
+    f.K = c.gain();
+    f.kind = c.input_kind();
+    f.x_ref = c.reference_state();
+    return f;
+  }
+};
+
+template <class T>
+struct RolloutProblem {
+  std::int64_t n = 0;            ///< number of drones
+  const T* x0 = nullptr;         ///< n x Model::kStates (12: NewtonEuler, 13: NewtonEulerQuaternion), row-major
+  /// Rotor speeds [rad/s]: n x 4 (constant), or steps x n x 4 when omega_per_step. May be null
+  /// only with `feedback` (the feedforward is then each drone's hover speed).
+  const T* omega = nullptr;
+  bool omega_per_step = false;
+  const Params<double>* params = nullptr;  ///< n_params = 1 (shared) or n (per drone); null = defaults
+  std::int64_t n_params = 1;
+  const LinearFeedback<T>* feedback = nullptr;  ///< 12-state (Euler-angle) models only
+  /// In-loop PD: the law of this PdController (control/pd.hpp, pd_rotor_speeds: eq. 23 and the
+  /// best-feasible allocation) with its gains and set point and each drone's own Params (when
+  /// `params` is null, the controller's). Excludes `omega` and `feedback`. 12-state models only.
+  const PdController* pd = nullptr;
+
+  /// Parameters of drone i.
+  Params<double> params_of(std::int64_t i) const {
+    if (params) return params[n_params == 1 ? 0 : i];
+    return pd ? pd->params() : Params<double>{};
+  }
+};
+
+struct RolloutOptions {
+  double dt = 1e-3;             ///< step [s], > 0
+  std::int64_t steps = 0;       ///< number of steps, >= 0
+  Step method = Step::rk4;
+  std::int64_t record_every = 0;  ///< > 0: record states 0, k, 2k, ... (steps / k + 1 of them)
+  /// <= 0: std::thread::hardware_concurrency(). Capped at the number of chunks (W drones each)
+  /// and at max_threads() (batch/parallel.hpp: 4 per hardware thread); RolloutReport::threads
+  /// says how many ran (fewer if the system refused some: their shares ran on the caller).
+  int threads = 0;
+  std::int64_t block_steps = 0;  ///< steps per block; 0 = about 2^18 drone-steps per thread and block
+  std::function<bool(std::int64_t done, std::int64_t total)> progress;
+};
+
+struct RolloutReport {
+  bool cancelled = false;
+  int threads = 1;                       ///< threads actually used
+  std::vector<DroneStatus> status;       ///< per drone
+  std::vector<std::int64_t> fail_step;   ///< per drone: the step by which the failure was detected, -1 if none
+  std::int64_t failed() const noexcept {
+    return std::count_if(status.begin(), status.end(), [](DroneStatus s) { return s != DroneStatus::ok; });
+  }
+  bool ok() const noexcept { return !cancelled && failed() == 0; }
+  /// One line naming the first failed drone (empty when all are fine).
+  std::string message() const {
+    for (std::size_t i = 0; i < status.size(); ++i)
+      if (status[i] != DroneStatus::ok) {
+        std::ostringstream os;
+        os << failed() << " of " << status.size() << " drones failed; first: drone " << i << ", "
+           << to_string(status[i]) << " by step " << fail_step[i];
+        return os.str();
+      }
+    return cancelled ? "cancelled" : "";
+  }
+};
+
+/// Number of recorded states for `steps` and `record_every` (0 when not recording).
+inline std::int64_t recorded_count(std::int64_t steps, std::int64_t record_every) noexcept {
+  return record_every > 0 ? steps / record_every + 1 : 0;
+}
+
+namespace detail {
+
+inline int resolve_threads(int threads) noexcept {
+  if (threads > 0) return threads;
+  const unsigned hc = std::thread::hardware_concurrency();
+  return hc == 0 ? 1 : static_cast<int>(hc);
+}
+
+/// The in-loop feedback laws (linear_feedback, pd_rotor_speeds) read the 12-component Euler state
+/// x y z vx vy vz phi theta psi p q r: a model whose State is StateVector takes them.
+template <class M>
+inline constexpr bool takes_euler_laws_v = std::is_same_v<typename M::State, StateVector<typename M::Scalar>>;
+
+/// The per-lane singularity check reads theta at idx::theta: the ZYX Euler models (has_singularity_v).
+template <class M>
+inline constexpr bool checks_euler_singularity_v = has_singularity_v<M>;
+
+template <template <class> class Model, class T>
+void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
+  using S = Model<double>;  // the single-drone model: its own state checks
+  constexpr int kN = S::kStates;
+  auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::rollout: " + s); };
+  if (pb.n <= 0) fail("the batch needs at least one drone (n = " + std::to_string(pb.n) + ")");
+  if (!pb.x0) fail("x0 is null");
+  if (!(std::isfinite(opt.dt) && opt.dt > 0.0)) {
+    std::ostringstream os;
+    os << "dt = " << opt.dt << " must be finite and > 0";
+    fail(os.str());
+  }
+  if (opt.steps < 0) fail("steps = " + std::to_string(opt.steps) + " must be >= 0");
+  if (opt.record_every < 0) fail("record_every = " + std::to_string(opt.record_every) + " must be >= 0");
+  if (opt.block_steps < 0) fail("block_steps must be >= 0");
+  if (!takes_euler_laws_v<S> && (pb.feedback || pb.pd))
+    fail("the in-loop feedback and PD laws take the 12-component Euler-angle state (x y z vx vy vz phi theta psi "
+         "p q r); this model's state has " + std::to_string(kN) + " components: give rotor speeds (omega, "
+         "constant or per step) instead");
+  if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
+  if (!pb.omega && !pb.feedback && !pb.pd) fail("omega is null and there is no controller");
+  if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
+    fail("n_params = " + std::to_string(pb.n_params) + " must be 1 or n = " + std::to_string(pb.n));
+  const std::int64_t np = pb.params ? pb.n_params : 0;
+  for (std::int64_t i = 0; i < np; ++i) {
+    try {
+      pb.params[i].validate();
+    } catch (const std::invalid_argument& e) {
+      fail("params[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  auto check_state = [&](const S* model, std::int64_t i) {  // model: only with has_validate_state_v
+    const T* x = pb.x0 + kN * i;
+    for (int j = 0; j < kN; ++j)
+      if (!std::isfinite(x[j])) {
+        std::ostringstream os;
+        os << "x0[" << i << ", " << j << "] = " << x[j] << " must be finite";
+        fail(os.str());
+      }
+    if constexpr (checks_euler_singularity_v<S>) {
+      if (!(std::abs(std::cos(static_cast<double>(x[idx::theta]))) > kEulerSingularityCos))
+        fail("x0[" + std::to_string(i) + "] is at the ZYX Euler singularity (theta = +-90 deg)");
+    }
+    if constexpr (has_validate_state_v<S>) {  // e.g. a unit quaternion within the model's tolerance
+      typename S::State xs;
+      for (int j = 0; j < kN; ++j) xs[j] = static_cast<double>(x[j]);
+      try {
+        model->validate_state(xs);
+      } catch (const std::invalid_argument& e) {
+        fail("x0[" + std::to_string(i) + "] (drone " + std::to_string(i) + "): " + e.what());
+      }
+    }
+    static_cast<void>(model);
+  };
+  if constexpr (has_validate_state_v<S>) {  // the model's own check, with each drone's parameters
+    if (pb.params && pb.n_params == pb.n && pb.n > 1) {
+      for (std::int64_t i = 0; i < pb.n; ++i) {
+        const S model(pb.params_of(i));
+        check_state(&model, i);
+      }
+    } else {
+      const S shared(pb.params_of(0));
+      for (std::int64_t i = 0; i < pb.n; ++i) check_state(&shared, i);
+    }
+  } else {
+    for (std::int64_t i = 0; i < pb.n; ++i) check_state(nullptr, i);
+  }
+  if (pb.omega) {
+    const std::int64_t rows = pb.omega_per_step ? opt.steps * pb.n : pb.n;
+    for (std::int64_t r = 0; r < rows; ++r) {
+      const std::int64_t drone = r % pb.n;
+      const double wmax = pb.params_of(drone).omega_max;
+      for (int j = 0; j < 4; ++j) {
+        const double w = static_cast<double>(pb.omega[4 * r + j]);
+        // finite too: with the default omega_max = inf, w = inf would pass the range check
+        if (!(std::isfinite(w) && w >= 0.0 && w <= wmax)) {
+          std::ostringstream os;
+          os << "omega: rotor " << (j + 1) << " of drone " << drone;
+          if (pb.omega_per_step) os << " at step " << r / pb.n;
+          os << " is " << w << " rad/s, it must be finite and in [0, " << wmax << "] (Params.omega_max)";
+          fail(os.str());
+        }
+      }
+    }
+  }
+  if (pb.feedback) {
+    if (!pb.feedback->K.allFinite()) fail("the feedback gain K must be finite");
+    if (!pb.feedback->x_ref.allFinite()) fail("x_ref must be finite");
+    if (pb.feedback->x_ref_per_drone)
+      for (std::int64_t i = 0; i < 12 * pb.n; ++i)
+        if (!std::isfinite(pb.feedback->x_ref_per_drone[i])) fail("x_ref must be finite");
+  }
+}
+
+}  // namespace detail
+
+}  // namespace quadcopter::batch

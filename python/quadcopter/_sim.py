@@ -236,10 +236,10 @@ def simulate(
         the right-hand side, at every stage of every method (as the papers do), so that the closed
         loop is one ODE integrated to rtol/atol by rk45 and CVODE (which still restart at a
         Schedule's breakpoints); the controller must be a pure function of (t, x), and there is no
-        ``control_dt``. ``stats.input_updates`` then counts every evaluation. An exception the
-        controller raises propagates unchanged (a non-finite or wrongly shaped return value of a
-        callable is a ValueError, as when sampled); a command outside [0, omega_max] on the
-        trajectory ends the run with status "infeasible_input" and the samples so far.
+        ``control_dt``, but rk45 and CVODE stop and restart at the controller's ``stop_times()``
+        (the kinks of its plan in t) instead of stepping across them. ``stats.input_updates`` then
+        counts every evaluation. A command outside [0, omega_max] on the trajectory ends the run
+        with status "infeasible_input" and the samples so far.
 
     Returns
     -------
@@ -247,6 +247,11 @@ def simulate(
 
     Raises
     ------
+    Exception
+        Whatever the controller (or callable) raised, in either control mode, raised again once the
+        run has stopped: its ``.trajectory`` holds the samples up to the last state reached
+        (status "input_error"), and a note says at which t it was raised. A non-finite or wrongly
+        shaped return value of a callable is a ValueError.
     ValueError
         Bad shapes, non-finite values, a non-positive step, an unknown method, tolerances out of
         range, options that do not apply to the method.
@@ -268,11 +273,16 @@ def simulate(
                                     atol=atol, max_steps=max_steps, max_step=max_step, first_step=first_step,
                                     t_eval=t_eval, events=events, jacobian=jacobian, control_dt=control_dt,
                                     control=control)
-    t, x, u, status, message, steps, stats, hits = _core._simulate(model, x0, omega, options)
+    t, x, u, status, message, steps, stats, hits, error = _core._simulate(model, x0, omega, options)
     found = tuple(EventHit(name=n, index=i, t=te, x=xe, direction=d) for i, n, te, d, xe in hits)
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=options.method,
                       dt=options.dt, stats=stats, events=found, control=options.control,
                       state_names=tuple(type(model).STATE_NAMES))
+    if error is not None:  # the controller raised: its own exception, with the samples so far
+        error.trajectory = traj
+        error.add_note(f"raised inside quadcopter.simulate, which stopped there: the samples up to t = "
+                       f"{traj.t[-1]:g} s are in this exception's .trajectory (status 'input_error')")
+        raise error
     if not traj.ok:
         raise SimulationError(message, traj)
     return traj

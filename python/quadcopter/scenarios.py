@@ -162,7 +162,7 @@ def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] =
     """The same scenario run by the C++ ``quadcopter::run_scenario`` (GIL released throughout)."""
     if name not in _SPECS:
         raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_SPECS)}")
-    t, x, u, status, message, steps, stats, _ = _core._run_scenario(
+    t, x, u, status, message, steps, stats, _, _ = _core._run_scenario(
         name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
     spec = _SPECS[name]
     model = _core._scenario_setup(name, _core.Params())[0]

@@ -27,6 +27,7 @@ class PyController : public Controller {
   }
   void reset() override { PYBIND11_OVERRIDE(void, Controller, reset, ); }
   bool is_stateless() const override { PYBIND11_OVERRIDE(bool, Controller, is_stateless, ); }
+  std::vector<double> stop_times() const override { PYBIND11_OVERRIDE(std::vector<double>, Controller, stop_times, ); }
   /// A Python jacobian(t, x) returning du/dx (4, 12), or None (then simulate differences compute).
   bool python_jacobian(double t, const State& x, InputJacobian& du_dx) const {
     py::gil_scoped_acquire gil;
@@ -87,6 +88,13 @@ subclass ``Controller`` and call one of them from ``compute`` instead.
       .def("reset", &Controller::reset, "Back to the initial internal state (controllers with memory).")
       .def("is_stateless", &Controller::is_stateless,
            "True when compute depends only on (t, x), so that it may run with control='continuous'.")
+      .def("stop_times", &Controller::stop_times, R"doc(
+Times [s] where ``compute`` is not smooth in t: the piece boundaries of a ``FeedforwardController``'s
+or ``IntegratedPdController``'s plan, the breakpoints of an ``Se3Controller``'s reference (a flip's
+start and end). With ``control="continuous"`` the variable-step methods stop and restart there
+instead of stepping across a kink. A Python subclass may override it (a list of floats); the
+default has none.
+)doc")
       .def("accepts_quaternion_state", &Controller::accepts_quaternion_state,
            "True when the controller also flies quaternion-attitude states (NewtonEulerQuaternion, 13 states; "
            "Se3Controller); the others take the 12-state (Euler-angle) layout only.")

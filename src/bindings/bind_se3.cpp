@@ -73,6 +73,7 @@ class PyFlatReference : public FlatReference {
     cmd.w_c_dot = d.contains("w_c_dot") ? to_vector<3>(d["w_c_dot"], "w_c_dot") : Vec3::Zero();
     return true;
   }
+  std::vector<double> breakpoints() const override { PYBIND11_OVERRIDE(std::vector<double>, FlatReference, breakpoints, ); }
 };
 
 py::object attitude_dict(const FlatReference& r, double t) {
@@ -136,7 +137,10 @@ the attitude directly (a flip). The library's references: ``HoverReference``,
              if (dynamic_cast<const PyFlatReference*>(&r)) return py::none();  // the base: position mode
              return attitude_dict(r, t);
            }, py::arg("t"),
-           "None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).");
+           "None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).")
+      .def("breakpoints", &FlatReference::breakpoints,
+           "Times [s] where the reference is not smooth (a mode switch; FlipReference: its start and end); "
+           "Se3Controller.stop_times() returns them. A subclass may override it; none by default.");
 
   py::class_<quadcopter::HoverReference, FlatReference, std::shared_ptr<quadcopter::HoverReference>>(
       m, "HoverReference", py::is_final(), "Hold ``position`` (3,) [m] at yaw ``yaw`` [rad].")

@@ -1,5 +1,7 @@
 #include <cstddef>
+#include <exception>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -79,6 +81,32 @@ nonlin_iters, nonlin_conv_fails, lin_setups, root_evals, input_updates, reinits 
 }  // namespace
 
 namespace {
+/// The Python exception of what an input threw (Status::input_error): a Python one as raised, a
+/// pybind11 or standard C++ one as pybind11 would translate it (ValueError, IndexError,
+/// RuntimeError); None without one. GIL held.
+py::object python_exception(const std::exception_ptr& e) {
+  if (!e) return py::none();
+  try {
+    std::rethrow_exception(e);
+  } catch (const py::error_already_set& err) {
+    return err.value();
+  } catch (const py::builtin_exception& err) {
+    err.set_error();
+  } catch (const std::invalid_argument& err) {
+    PyErr_SetString(PyExc_ValueError, err.what());
+  } catch (const std::domain_error& err) {
+    PyErr_SetString(PyExc_ValueError, err.what());
+  } catch (const std::out_of_range& err) {
+    PyErr_SetString(PyExc_IndexError, err.what());
+  } catch (const std::exception& err) {
+    PyErr_SetString(PyExc_RuntimeError, err.what());
+  } catch (...) {
+    PyErr_SetString(PyExc_RuntimeError, "the input threw an exception not derived from std::exception");
+  }
+  const py::error_already_set fetched;  // takes the error just set
+  return fetched.value();
+}
+
 template <int N>
 py::tuple pack_trajectory(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr) {
   const std::string status = quadcopter::to_string(tr.status);
@@ -86,7 +114,7 @@ py::tuple pack_trajectory(quadcopter::Trajectory<double, N, quadcopter::kInputSi
   for (const auto& e : tr.events)
     events.append(py::make_tuple(e.index, e.name, e.t, e.direction, Eigen::Matrix<double, N, 1>(e.x)));
   return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
-                        status, tr.message, tr.steps, py::cast(tr.stats), events);
+                        status, tr.message, tr.steps, py::cast(tr.stats), events, python_exception(tr.error));
 }
 }  // namespace
 

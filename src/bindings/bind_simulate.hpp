@@ -4,6 +4,7 @@
 // callable, constant speeds) and so every method (euler, rk4, rk45, CVODE): the heaviest code of the
 // module. It is compiled in bind_simulate_<k>.cpp, each for a contiguous part of BoundModels, so
 // that the parts build in parallel; bind_sim.cpp registers them in list order (the overload order).
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
@@ -46,7 +47,8 @@ struct PySimulateOptions {
   std::vector<std::pair<std::string, double>> crossing_names;
 };
 
-/// (t, x, u, status, message, steps, stats, events) of a finished run; defined in bind_sim.cpp.
+/// (t, x, u, status, message, steps, stats, events, error) of a finished run, error the Python
+/// exception an input threw (status "input_error") or None; defined in bind_sim.cpp.
 py::tuple pack(quadcopter::Trajectory<double>&& tr);
 py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr);
 py::tuple pack(quadcopter::Trajectory<double, quadcopter::kStateSize + 4, quadcopter::kInputSize>&& tr);
@@ -76,7 +78,10 @@ struct ErasedInput {
   /// du/dx for a continuous closed loop's Newton matrix (a C++ or Python Controller's jacobian());
   /// nullptr or false: simulate differences the input (sim/closed_loop.hpp).
   bool (*jac)(const void* ctx, double t, const MState& x, InputJacobian& du_dx) = nullptr;
+  /// A Controller's stop_times(), taken once before the run (a continuous closed loop restarts there).
+  const std::vector<double>* stops = nullptr;
   Input operator()(double t, const MState& x) { return fn(ctx, t, x); }
+  std::vector<double> stop_times() const { return stops ? *stops : std::vector<double>{}; }
   bool jacobian(double t, const MState& x, InputJacobian& du_dx) const { return jac != nullptr && jac(ctx, t, x, du_dx); }
 };
 
@@ -219,10 +224,14 @@ void def_simulate(py::module_& m) {
           const bool python = static_cast<bool>(py::get_override(&c, "compute"));
           std::optional<ExclusiveUse> exclusive;
           if (!c.is_stateless()) exclusive.emplace(&c);
-          return run(Feedback{fn, &c, jac}, python);
+          const std::vector<double> stops = c.stop_times();  // a Python override runs here, GIL held
+          for (const double ts : stops)
+            if (!std::isfinite(ts)) throw py::value_error("Controller.stop_times() must return finite times [s]");
+          return run(Feedback{fn, &c, jac, &stops}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
-          // The callable runs with the GIL held; its exceptions propagate unchanged.
+          // The callable runs with the GIL held; what it raises ends the run (status "input_error") and
+          // is raised again by quadcopter.simulate with the samples so far attached.
           auto fn = [](const void* ctx, double t, const MState& x) -> Input {
             const py::object& f = *static_cast<const py::object*>(ctx);
             py::object r = f(t, to_numpy(MState(x)));

@@ -60,6 +60,8 @@ t0, p0 : float
       .def_property_readonly("c", &JounceAxis::c)
       .def_property_readonly("t0", &JounceAxis::t0)
       .def_property_readonly("t_end", &JounceAxis::t_end)
+      .def_property_readonly("breakpoints", &JounceAxis::breakpoints,
+                             "Piece boundaries [s] (where the snap's derivative jumps); empty if it does not move.")
       .def_property_readonly("displacement", &JounceAxis::displacement)
       .def_property_readonly("cruise_velocity", &JounceAxis::cruise_velocity);
 
@@ -81,6 +83,8 @@ A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant
       .def("at", [](const JounceTrajectory& j, double t) { return flat_dict(j.at(t)); }, py::arg("t"),
            "Planned pos, vel, acc, jerk, snap (each (3,)) and psi at time t.")
       .def_property_readonly("t_end", &JounceTrajectory::t_end)
+      .def_property_readonly("breakpoints", &JounceTrajectory::breakpoints,
+                             "Every axis's piece boundaries [s], sorted (the controllers' stop_times()).")
       .def_property_readonly("final_position", [](const JounceTrajectory& j) { return Vec3(j.final_position()); })
       .def_property_readonly("axes", [](const JounceTrajectory& j) {
         return py::make_tuple(j.axes()[0], j.axes()[1], j.axes()[2]);

@@ -4,9 +4,13 @@
 // controller's du/dx against central differences; the difference-quotient fallback for a
 // controller without one; a saturated closed loop; and what stops a closed-loop run.
 #include <cmath>
+#include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <quadcopter/control/se3.hpp>
 #include <quadcopter/cvode.hpp>
 
 #include "test_support.hpp"
@@ -230,13 +234,43 @@ TEST_CASE("What stops a closed-loop run", "[closed_loop][cvode]") {
       CHECK(tr.t[static_cast<int>(tr.t.size()) - 1] <= 0.5 + 1e-12);
       CHECK(tr.x.allFinite());
     }
-    SECTION(std::string("an exception from the controller propagates: ") + quadcopter::to_string(m)) {
-      auto boom = [](double t, const State&) -> Input {
-        if (t > 0.25) throw std::runtime_error("controller failed");
-        return Input::Constant(620.0);
-      };
-      CHECK_THROWS_WITH(quadcopter::simulate(model, x0, boom, closed_loop(m, 1.0, 1e-8)), "controller failed");
-    }
+  }
+  SECTION("an exception from the controller ends the run with the samples so far") {
+    // Every method and both control modes: Status::input_error, the trajectory up to the last state
+    // reached before the throw (continuous: before t = 0.25 s; sampled every 0.01 s: the state at
+    // the sample t = 0.26 s that threw), and the exception itself in Trajectory::error.
+    for (Method m : {Method::rk4, Method::rk45, Method::cvode_bdf, Method::cvode_adams})
+      for (ControlMode mode : {ControlMode::continuous, ControlMode::sampled}) {
+        CAPTURE(quadcopter::to_string(m), mode == ControlMode::continuous);
+        long calls = 0;
+        auto boom = [&](double t, const State& x) -> Input {
+          ++calls;
+          if (t > 0.25) throw std::runtime_error("controller failed");
+          return PdController(p).compute(t, x);
+        };
+        SimulateOptions opt = closed_loop(m, 1.0, 1e-8);
+        opt.control = mode;
+        const auto tr = quadcopter::simulate(model, x0, boom, opt);
+        CHECK(tr.status == Status::input_error);
+        CHECK_THAT(tr.message, Contains("the input threw at t = ") && Contains("controller failed"));
+        REQUIRE(tr.t.size() >= 2);
+        const double t_last = tr.t[tr.t.size() - 1];
+        CHECK(t_last > 0.2);
+        CHECK(t_last <= 0.26 + 1e-9);
+        for (Eigen::Index i = 1; i < tr.t.size(); ++i) CHECK(tr.t[i] > tr.t[i - 1]);
+        CHECK(tr.x.allFinite());
+        CHECK(tr.u.allFinite());
+        REQUIRE(tr.error);
+        CHECK_THROWS_WITH(std::rethrow_exception(tr.error), "controller failed");
+        CHECK(calls > 1);
+      }
+    // Thrown by the very first sample: one sample, at t = 0, with no input applied (NaN).
+    auto at_once = [](double, const State&) -> Input { throw std::invalid_argument("no"); };
+    const auto tr = quadcopter::simulate(model, x0, at_once, closed_loop(Method::rk45, 1.0));
+    CHECK(tr.status == Status::input_error);
+    REQUIRE(tr.t.size() == 1);
+    CHECK(tr.t[0] == 0.0);
+    CHECK(tr.u.array().isNaN().all());
   }
   SECTION("a controller with memory must be sampled") {
     quadcopter::CheckpointController c(p, quadcopter::luukkonen_checkpoints());
@@ -256,6 +290,41 @@ TEST_CASE("A continuous schedule still restarts at its breakpoints", "[closed_lo
   REQUIRE((cont.ok() && held.ok()));
   CHECK(rel_err(State(cont.x.row(static_cast<int>(cont.t.size()) - 1).transpose()), State(held.x.row(static_cast<int>(held.t.size()) - 1).transpose())) < 1e-7);
   CHECK(cont.stats.reinits >= 1);
+}
+
+TEST_CASE("A continuous closed loop stops at the controller's stop times", "[closed_loop][cvode]") {
+  // Section 5.1's plan: pieces of b, 2b, b, c, b, 2b, b (b = 0.5 s, c = 2 s) from t = 0.
+  const Params<double> p;
+  const NewtonEuler<double> model(p);
+  const auto plan = quadcopter::luukkonen_feedforward_plan();
+  const std::vector<double> expected{0.0, 0.5, 1.5, 2.0, 4.0, 4.5, 5.5, 6.0};
+  REQUIRE(plan.breakpoints().size() == expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) CHECK(plan.breakpoints()[i] == Approx(expected[i]).margin(1e-15));
+  quadcopter::FeedforwardController ff(p, plan);
+  quadcopter::IntegratedPdController ipd(p, plan);
+  CHECK(ff.stop_times() == plan.breakpoints());
+  CHECK(ipd.stop_times() == plan.breakpoints());
+  CHECK(PdController(p).stop_times().empty());
+
+  for (Method m : {Method::rk45, Method::cvode_bdf, Method::cvode_adams}) {
+    CAPTURE(quadcopter::to_string(m));
+    SimulateOptions opt = closed_loop(m, 5.0, 1e-10);
+    opt.dt = 0.0;  // one sample per step: the steps end at every stop time in (0, t_final)
+    const auto tr = quadcopter::simulate(model, State::Zero(), ipd, opt);
+    REQUIRE(tr.ok());
+    CHECK(tr.stats.reinits == 5);  // 0.5, 1.5, 2, 4, 4.5
+    for (double tb : {0.5, 1.5, 2.0, 4.0, 4.5}) {
+      bool hit = false;
+      for (Eigen::Index i = 0; i < tr.t.size(); ++i) hit = hit || tr.t[i] == tb;
+      CHECK(hit);
+    }
+  }
+  // The flip's command jumps at its start and end: the attitude mode holds on [t_start, t_end).
+  const auto flip = std::make_shared<quadcopter::FlipReference>(quadcopter::Vector3<double>(0, 0, 1), 1.0, 0.5, 2 * p.m * p.g);
+  quadcopter::AttitudeCommand<double> cmd;
+  CHECK(flip->attitude(1.0, cmd));
+  CHECK_FALSE(flip->attitude(1.5, cmd));
+  CHECK(quadcopter::Se3Controller(p, flip).stop_times() == std::vector<double>{1.0, 1.5});
 }
 
 TEST_CASE("Continuous rk45 on a float model", "[closed_loop]") {

@@ -15,7 +15,8 @@ VARIABLE = [m for m in ("rk45", "cvode-bdf", "cvode-adams") if m == "rk45" or qc
 # The breakpoints of section 5's jounce plan (eq. 28, a = 1, b = 0.5 s, c = 2 s): its pieces last
 # b, 2b, b, c, b, 2b, b, and the plan's higher derivatives have kinks where they meet. DOP853 run
 # straight across them is only good to ~1e-6 at rtol 1e-12 (measured: 9e-7 between rtol 1e-12 and
-# 1e-13, against 1e-11 when it stops at each breakpoint), too coarse for a 1e-6 test.
+# 1e-13, against 1e-11 when it stops at each breakpoint), too coarse for a 1e-6 test. Written out
+# here, not taken from the controller, so that the reference does not depend on what it checks.
 _PLAN_BREAKS = (0.5, 1.5, 2.0, 4.0, 4.5, 5.5, 6.0)
 
 
@@ -44,9 +45,12 @@ def test_the_papers_continuous_controllers_to_1e_6_of_dop853(name, t_final, brea
     for method in VARIABLE:
         tr = sc.run(method=method, rtol=1e-10, atol=1e-12, dt=0.01, t_final=t_final)
         assert tr.control == "continuous" and tr.status == "success"
-        assert tr.stats.reinits == 0, method  # one smooth ODE, no zero-order-hold restarts
+        # One smooth ODE, no zero-order-hold restarts: only the stops at the plan's kinks.
+        assert tr.stats.reinits == len([b for b in breaks if b < t_final]), method
         err = np.abs(tr.x[-1] - ref).max()
         assert err < 1e-6, (name, method, err)
+    if breaks:
+        assert tuple(sc.omega.stop_times()) == (0.0,) + breaks
 
 
 def test_sampling_a_continuous_scenario_is_explicit():
@@ -136,8 +140,12 @@ def test_what_stops_a_closed_loop_run(method):
             raise Boom("controller failed")
         return pd.compute(t, x)
 
-    with pytest.raises(Boom, match="controller failed"):
+    with pytest.raises(Boom, match="controller failed") as info:  # its own exception, with the samples so far
         qc.simulate(model, x0, raises, **kw)
+    tr = info.value.trajectory
+    assert tr.status == "input_error" and "controller failed" in tr.message
+    assert 0.2 < tr.t[-1] <= 0.3 + 1e-12 and np.all(np.diff(tr.t) > 0) and np.isfinite(tr.x).all()
+    assert any("input_error" in n for n in info.value.__notes__)
 
     def too_fast_after(t, x):
         u = pd.compute(t, x)
@@ -168,3 +176,28 @@ def test_what_stops_a_closed_loop_run(method):
     sc = qc.scenarios.get("luukkonen-checkpoints")
     with pytest.raises(ValueError, match="memory"):
         qc.simulate(sc.model, sc.x0, sc.omega, t_final=0.1, dt=0.01, method=method, control="continuous")
+
+
+@pytest.mark.parametrize("method", VARIABLE)
+def test_a_continuous_closed_loop_stops_at_the_controllers_stop_times(method):
+    p = qc.Params()
+    pd = qc.PdController(p)
+
+    class Kinked(qc.Controller):  # a PD whose set point steps up at t = 0.3 s
+        def compute(self, t, x):
+            z = 0.0 if t < 0.3 else 0.5
+            return qc.PdController(p, z_d=z).compute(t, x) if z else pd.compute(t, x)
+
+        def stop_times(self):
+            return [0.3]
+
+    x0 = qc.NewtonEuler(p).hover_state()
+    tr = qc.simulate(qc.NewtonEuler(p), x0, Kinked(), t_final=1.0, method=method, rtol=1e-8,
+                     control="continuous")
+    assert tr.stats.reinits == 1 and 0.3 in tr.t  # a step ends exactly there, and one restart
+    plan = qc.scenarios.get("luukkonen-feedforward").omega.plan
+    assert tuple(plan.breakpoints) == (0.0,) + _PLAN_BREAKS
+    flip = qc.FlipReference(position=(0, 0, 1), t_start=1.0, duration=0.5, thrust=1.0)
+    assert flip.breakpoints() == [1.0, 1.5] and qc.Se3Controller(p, flip).stop_times() == [1.0, 1.5]
+    assert flip.attitude(1.0) is not None and flip.attitude(1.5) is None  # [t_start, t_end)
+    assert pd.stop_times() == []

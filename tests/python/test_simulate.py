@@ -98,8 +98,10 @@ def test_callable_exceptions_propagate(model):
     def boom(t, x):
         raise KeyError("from the controller")
 
-    with pytest.raises(KeyError, match="from the controller"):
+    with pytest.raises(KeyError, match="from the controller") as info:
         qc.simulate(model, np.zeros(12), boom, 0.1, 0.01)
+    tr = info.value.trajectory  # raised by the first sample: the initial state, no input applied
+    assert tr.status == "input_error" and tr.t.tolist() == [0.0] and np.isnan(tr.u).all()
 
 
 def test_schedule_validation():

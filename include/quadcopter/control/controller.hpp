@@ -15,6 +15,7 @@
 // other input is differenced by the caller (sim/closed_loop.hpp). A controller passed as a plain
 // Controller& has no static type to dispatch on and is differenced too.
 #include <stdexcept>
+#include <vector>
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
@@ -34,6 +35,10 @@ class Controller {
   virtual void reset() {}
   /// True when compute() depends only on (t, x): such a controller may be evaluated continuously.
   virtual bool is_stateless() const { return true; }
+  /// Times [s] where compute() is not smooth in t (its plan's piece boundaries, a flip's start and
+  /// end): a continuous closed loop's variable-step solver stops and restarts there instead of
+  /// stepping across (sim/input.hpp, input_stop_times). None by default.
+  virtual std::vector<double> stop_times() const { return {}; }
   /// du/dx of compute(): 4 rotor speeds by 12 states (input_jacobian below).
   using InputJacobian = Eigen::Matrix<double, 4, kStateSize>;
   /// The quaternion-attitude state of NewtonEulerQuaternion (13: x y z vx vy vz qw qx qy qz p q r).

@@ -12,10 +12,12 @@
 // 4ab/pi (docs/errata.md, E9); with the half sine the jerk and acceleration return to zero at 4b,
 // and the mirror image brings the vehicle to rest at 8b + c. The displacement is linear in a, so a
 // plan for a given distance scales a (JounceAxis::for_displacement).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "../state.hpp"
 
@@ -67,6 +69,17 @@ class JounceAxis {
   double displacement() const noexcept { return end_.pos - p0_; }
   /// Speed of the coasting phase [m/s].
   double cruise_velocity() const noexcept { return start_[3].vel; }
+  /// The piece boundaries t0, t0 + b, t0 + 3b, ..., t_end [s], where the snap's derivative jumps
+  /// (the snap itself is continuous: every piece starts and ends at phase 0 or pi); none for an
+  /// axis that does not move.
+  std::vector<double> breakpoints() const {
+    std::vector<double> out;
+    if (a_ == 0.0) return out;
+    double t = t0_;
+    out.push_back(t);
+    for (int i = 0; i < kPieces; ++i) out.push_back(t += piece_length(i));
+    return out;
+  }
 
   /// Position and derivatives at time t (before t0: at rest at p0; after the end: at rest).
   AxisDerivatives at(double t) const noexcept {
@@ -152,6 +165,17 @@ class JounceTrajectory {
     double t = 0.0;
     for (const auto& a : axes_) t = std::max(t, a.t_end());
     return t;
+  }
+  /// Every axis's piece boundaries, sorted, without repeats [s].
+  std::vector<double> breakpoints() const {
+    std::vector<double> out;
+    for (const auto& a : axes_) {
+      const std::vector<double> b = a.breakpoints();
+      out.insert(out.end(), b.begin(), b.end());
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
   }
   Vector3<double> final_position() const noexcept {
     Vector3<double> p = start_;

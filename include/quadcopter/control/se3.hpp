@@ -31,6 +31,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -226,6 +227,9 @@ class FlatReference {
   /// Attitude mode: true and `cmd` (R_c, thrust, w_c, w_c_dot) when the reference commands the
   /// attitude itself at t (a flip), replacing the position loop; false (the default) otherwise.
   virtual bool attitude(double /*t*/, AttitudeCommand<double>& /*cmd*/) const { return false; }
+  /// Times [s] where the reference is not smooth (switches between the modes); none by default.
+  /// Se3Controller::stop_times passes them to the solver.
+  virtual std::vector<double> breakpoints() const { return {}; }
 };
 
 /// Hold a position and a yaw [m, rad]: every derivative zero.
@@ -277,7 +281,9 @@ class LemniscateReference final : public FlatReference {
 /// about the body axis `axis` (unit, body frame) in attitude mode, at thrust `thrust` [N]:
 ///   R_c(t) = Rz(yaw) Rot(axis, phi(s)),  phi = 2 pi (10 s^3 - 15 s^4 + 6 s^5),  s = (t - t_start) / duration
 /// (rest to rest: phi_dot and phi_ddot vanish at both ends), w_c = phi_dot axis, w_c_dot = phi_ddot axis.
-/// Then the position loop brings the drone back to `position`. About y_B it goes through
+/// Then the position loop brings the drone back to `position`. The command jumps at both ends (the
+/// flip's thrust against the position loop's): the attitude mode holds on [t_start, t_end), so that
+/// a solver restarted at either end sees the command that follows it. About y_B it goes through
 /// theta = 90 deg, where ZYX Euler angles are singular: a quaternion-attitude maneuver.
 class FlipReference final : public FlatReference {
  public:
@@ -292,7 +298,7 @@ class FlipReference final : public FlatReference {
   FlatOutput at(double t) const override { return hold_.at(t); }
   bool attitude(double t, AttitudeCommand<double>& cmd) const override {
     const double s = (t - t0_) / T_;
-    if (!(s >= 0.0 && s <= 1.0)) return false;
+    if (!(s >= 0.0 && s < 1.0)) return false;
     const double k = 2.0 * M_PI;
     const double phi = k * s * s * s * (10.0 + s * (-15.0 + 6.0 * s));
     const double phi_d = k * 30.0 * s * s * (1.0 - s) * (1.0 - s) / T_;
@@ -306,6 +312,7 @@ class FlipReference final : public FlatReference {
   }
   double t_start() const noexcept { return t0_; }
   double duration() const noexcept { return T_; }
+  std::vector<double> breakpoints() const override { return {t0_, t0_ + T_}; }
 
  private:
   HoverReference hold_;
@@ -354,6 +361,7 @@ class Se3Controller final : public Controller {
   using Controller::operator();
   Input operator()(double t, const QuaternionState& x) { return rotor_speeds(t, x); }
   bool accepts_quaternion_state() const override { return true; }
+  std::vector<double> stop_times() const override { return ref_->breakpoints(); }
   Input compute_quaternion(double t, const QuaternionState& x) override { return rotor_speeds(t, x); }
 
   const Params<double>& params() const noexcept { return p_; }

@@ -30,6 +30,7 @@ class FeedforwardController final : public Controller {
   FeedforwardController(const Params<double>& p, JounceTrajectory plan) : p_(p), plan_(std::move(plan)) { p_.validate(); }
   InversionResult command(double t, const State& /*x*/) const { return invert_flat_output(p_, plan_.at(t)); }
   Input compute(double t, const State& x) override { return command(t, x).allocation.omega; }
+  std::vector<double> stop_times() const override { return plan_.breakpoints(); }
   const JounceTrajectory& plan() const noexcept { return plan_; }
 
  private:
@@ -70,6 +71,7 @@ class IntegratedPdController final : public Controller {
     return r;
   }
   Input compute(double t, const State& x) override { return command(t, x).allocation.omega; }
+  std::vector<double> stop_times() const override { return plan_.breakpoints(); }
   const JounceTrajectory& plan() const noexcept { return plan_; }
   const Params<double>& params() const noexcept { return p_; }
 

@@ -124,6 +124,10 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
           "method: set control_dt > 0 or dt > 0 (control_dt = inf holds the first sample; wrap a constant in "
           "ConstantInput)");
   }
+  // A continuous closed loop is not integrated across the law's own kinks in t (input_stop_times).
+  if (continuous)
+    for (const double ts : input_stop_times(input))
+      if (ts > 0.0 && ts < t_final) bps.push_back(ts);
   UpdateClock clock(period, std::move(bps), t_final);
 
   TrajectoryOf<Model> tr;
@@ -157,8 +161,13 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     return std::move(rec.finish(s, std::move(msg)));
   };
   // A sample (ts, xs): the held input, or for a continuous closed loop the input at (ts, xs).
+  // The input's exceptions outside the solver end the run too (Status::input_error, below).
+  std::exception_ptr error;
+  detail::GuardedInput<InputFn> sample{input, error};
+  auto closed_loop_at = [&](double ts, const State& xs) { return sys.input_at(ts, xs); };
+  detail::GuardedInput<decltype(closed_loop_at)> closed{closed_loop_at, error};
   auto push = [&](double ts, const State& xs, const Input& u) {
-    if (continuous) record(ts, xs, sys.input_at(ts, xs));
+    if (continuous) record(ts, xs, closed(ts, xs));
     else record(ts, xs, u);
   };
   // A failed advance: the closed loop's own failure (an infeasible input, an exception, which is
@@ -171,7 +180,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       }
       return;
     }
-    if (std::exception_ptr e = sys.exception()) std::rethrow_exception(e);
+    tr.error = sys.exception();
     a.status = sys.failure_status();
     a.message = sys.failure_message();
   };
@@ -192,150 +201,157 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   };
 
   double t_stop = t_final > 0.0 ? clock.next_after(0.0) : 0.0;
-  Input u = input(Scalar(clock.sample_time()), x);
-  tr.stats.input_updates = 1;
-  if (std::string msg = check_input(u, 0.0); !msg.empty()) {
-    record(0.0, x, u);
-    return finish(Status::infeasible_input, std::move(msg));
-  }
-  if (Advance a = st.start(0.0, x, u); a.kind == Advance::failed) {
-    cause(a);
-    record(0.0, x, u);
-    return finish(a.status, std::move(a.message));
-  }
-  if (natural) push(0.0, x, u);
-  emit_due(u);
-  for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
-
-  StopPoll stop(opt, 8);
-  while (t < t_final) {
-    if (stop()) {
-      if (rec.last_t() != t) push(t, x, u);
-      return finish(Status::cancelled, cancelled_message(t));
+  Input u = Input::Constant(Scalar(std::numeric_limits<double>::quiet_NaN()));  // none applied yet
+  try {
+    u = sample(Scalar(clock.sample_time()), x);
+    tr.stats.input_updates = 1;
+    if (std::string msg = check_input(u, 0.0); !msg.empty()) {
+      record(0.0, x, u);
+      return finish(Status::infeasible_input, std::move(msg));
     }
-    const long budget = opt.max_steps - st.steps();
-    if (budget <= 0) {
-      if (rec.last_t() != t) push(t, x, u);
-      std::ostringstream os;
-      os << "simulate: too much work" << st.too_much_work_tag() << ": max_steps = " << opt.max_steps
-         << " steps taken, stopped at t = " << t << " s of t_final = " << t_final << " s";
-      return finish(Status::too_much_work, os.str());
-    }
-    const double t_target = natural ? std::numeric_limits<double>::infinity()
-                                    : std::min(io < out.size() ? out[io] : t_final, t_stop);
-    const double measure_before = singularity_measure_of<Model>(x);
-    // With a stop hook, one CVODE call takes at most kStepsPerCall steps, so that the hook is
-    // polled between calls even when the next output is far; running out of them is no failure
-    // (CVODE goes on from where it stopped). RK45 takes one step per call anyway.
-    constexpr long kStepsPerCall = 512;
-    const long per_call = opt.should_stop ? std::min(budget, kStepsPerCall) : budget;
-    Advance a = st.advance(t_target, t_stop, per_call);
-    if (a.kind == Advance::failed && a.status == Status::too_much_work && per_call < budget) a = Advance{};
-    if (a.kind == Advance::failed) {
+    if (Advance a = st.start(0.0, x, u); a.kind == Advance::failed) {
       cause(a);
-      // The samples up to where the solver stopped (the closed loop's input there is not
-      // evaluated again: it may be what failed).
-      if (!sys.failed()) emit_outputs(st.t(), false, u);
-      if (rec.last_t() != st.t()) record(st.t(), st.x(), u);
+      record(0.0, x, u);
       return finish(a.status, std::move(a.message));
     }
-    const double t_new = st.t();
-    const State& x_new = st.x();
-    if (const Status s = check_state<Model>(x_new, measure_before); s != Status::success) {
-      emit_outputs(t_new, false, u);
-      record(t_new, x_new, u);
-      return finish(s, state_message<Model>(s, t_new));
-    }
-    if (continuous) {  // the command on the accepted state: what the closed loop applies there
-      Input u_acc = sys.input_at(t_new, x_new);
-      if (std::string msg = check_input(u_acc, t_new); !msg.empty()) {
+    if (natural) push(0.0, x, u);
+    emit_due(u);
+    for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
+
+    StopPoll stop(opt, 8);
+    while (t < t_final) {
+      if (stop()) {
+        if (rec.last_t() != t) push(t, x, u);
+        return finish(Status::cancelled, cancelled_message(t));
+      }
+      const long budget = opt.max_steps - st.steps();
+      if (budget <= 0) {
+        if (rec.last_t() != t) push(t, x, u);
+        std::ostringstream os;
+        os << "simulate: too much work" << st.too_much_work_tag() << ": max_steps = " << opt.max_steps
+           << " steps taken, stopped at t = " << t << " s of t_final = " << t_final << " s";
+        return finish(Status::too_much_work, os.str());
+      }
+      const double t_target = natural ? std::numeric_limits<double>::infinity()
+                                      : std::min(io < out.size() ? out[io] : t_final, t_stop);
+      const double measure_before = singularity_measure_of<Model>(x);
+      // With a stop hook, one CVODE call takes at most kStepsPerCall steps, so that the hook is
+      // polled between calls even when the next output is far; running out of them is no failure
+      // (CVODE goes on from where it stopped). RK45 takes one step per call anyway.
+      constexpr long kStepsPerCall = 512;
+      const long per_call = opt.should_stop ? std::min(budget, kStepsPerCall) : budget;
+      Advance a = st.advance(t_target, t_stop, per_call);
+      if (a.kind == Advance::failed && a.status == Status::too_much_work && per_call < budget) a = Advance{};
+      if (a.kind == Advance::failed) {
+        cause(a);
+        // The samples up to where the solver stopped (the closed loop's input there is not
+        // evaluated again: it may be what failed).
+        if (!sys.failed()) emit_outputs(st.t(), false, u);
+        if (rec.last_t() != st.t()) record(st.t(), st.x(), u);
+        return finish(a.status, std::move(a.message));
+      }
+      const double t_new = st.t();
+      const State& x_new = st.x();
+      if (const Status s = check_state<Model>(x_new, measure_before); s != Status::success) {
         emit_outputs(t_new, false, u);
-        record(t_new, x_new, u_acc);
-        return finish(Status::infeasible_input, std::move(msg));
+        record(t_new, x_new, u);
+        return finish(s, state_message<Model>(s, t_new));
       }
-      u = u_acc;  // recorded with a failure at the next step
-    }
-
-    // Events in (t, t_new].
-    if (n_events > 0) {
-      hits.clear();
-      if constexpr (Stepper::kNativeRoots) {
-        if (a.kind == Advance::root) {
-          st.roots_found(found.data());
-          for (int i = 0; i < n_events; ++i)
-            if (found[static_cast<std::size_t>(i)] != 0) hits.push_back({i, t_new, found[static_cast<std::size_t>(i)]});
+      if (continuous) {  // the command on the accepted state: what the closed loop applies there
+        Input u_acc = closed(t_new, x_new);
+        if (std::string msg = check_input(u_acc, t_new); !msg.empty()) {
+          emit_outputs(t_new, false, u);
+          record(t_new, x_new, u_acc);
+          return finish(Status::infeasible_input, std::move(msg));
         }
-      } else {
-        const double t0 = st.t_prev();
-        const double tol = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t_new));
-        for (int i = 0; i < n_events; ++i) {
-          const std::size_t k = static_cast<std::size_t>(i);
-          g_new[k] = ev.eval(i, t_new, x_new);
-          const double ga = g_prev[k], gb = g_new[k];
-          const int dir = (*ev.events)[k].direction;
-          const bool rising = ga < 0.0 && gb >= 0.0, falling = ga > 0.0 && gb <= 0.0;
-          if ((rising && dir >= 0) || (falling && dir <= 0)) {
-            const double tr_ = find_root([&](double tt) { return ev.eval(i, tt, st.dense(tt)); }, t0, t_new, ga, gb, tol);
-            hits.push_back({i, tr_, rising ? 1 : -1});
+        u = u_acc;  // recorded with a failure at the next step
+      }
+
+      // Events in (t, t_new].
+      if (n_events > 0) {
+        hits.clear();
+        if constexpr (Stepper::kNativeRoots) {
+          if (a.kind == Advance::root) {
+            st.roots_found(found.data());
+            for (int i = 0; i < n_events; ++i)
+              if (found[static_cast<std::size_t>(i)] != 0) hits.push_back({i, t_new, found[static_cast<std::size_t>(i)]});
           }
-          g_prev[k] = gb;
+        } else {
+          const double t0 = st.t_prev();
+          const double tol = 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t_new));
+          for (int i = 0; i < n_events; ++i) {
+            const std::size_t k = static_cast<std::size_t>(i);
+            g_new[k] = ev.eval(i, t_new, x_new);
+            const double ga = g_prev[k], gb = g_new[k];
+            const int dir = (*ev.events)[k].direction;
+            const bool rising = ga < 0.0 && gb >= 0.0, falling = ga > 0.0 && gb <= 0.0;
+            if ((rising && dir >= 0) || (falling && dir <= 0)) {
+              const double tr_ = find_root([&](double tt) { return ev.eval(i, tt, st.dense(tt)); }, t0, t_new, ga, gb, tol);
+              hits.push_back({i, tr_, rising ? 1 : -1});
+            }
+            g_prev[k] = gb;
+          }
+          std::sort(hits.begin(), hits.end(), [](const Pending& p, const Pending& q) { return p.t < q.t; });
         }
-        std::sort(hits.begin(), hits.end(), [](const Pending& p, const Pending& q) { return p.t < q.t; });
+        for (const Pending& h : hits) {
+          const Event& e = (*ev.events)[static_cast<std::size_t>(h.index)];
+          BasicEventHit<Model::kStates> hit;
+          hit.index = h.index;
+          hit.name = e.name;
+          hit.t = h.t;
+          hit.direction = h.direction;
+          State xh = h.t == t_new ? x_new : st.dense(h.t);
+          normalize_if_any(model, xh);
+          for (int j = 0; j < Model::kStates; ++j) hit.x[j] = value_of(xh[j]);
+          tr.events.push_back(std::move(hit));
+          if (e.terminal) {
+            emit_outputs(h.t, true, u);
+            if (rec.last_t() != h.t) push(h.t, xh, u);
+            std::ostringstream os;
+            os << "stopped at event '" << e.name << "' at t = " << h.t << " s";
+            return finish(Status::event, os.str());
+          }
+        }
       }
-      for (const Pending& h : hits) {
-        const Event& e = (*ev.events)[static_cast<std::size_t>(h.index)];
-        BasicEventHit<Model::kStates> hit;
-        hit.index = h.index;
-        hit.name = e.name;
-        hit.t = h.t;
-        hit.direction = h.direction;
-        State xh = h.t == t_new ? x_new : st.dense(h.t);
-        normalize_if_any(model, xh);
-        for (int j = 0; j < Model::kStates; ++j) hit.x[j] = value_of(xh[j]);
-        tr.events.push_back(std::move(hit));
-        if (e.terminal) {
-          emit_outputs(h.t, true, u);
-          if (rec.last_t() != h.t) push(h.t, xh, u);
-          std::ostringstream os;
-          os << "stopped at event '" << e.name << "' at t = " << h.t << " s";
-          return finish(Status::event, os.str());
+
+      // Samples in (t, t_new]; one exactly at an update time waits for the new input.
+      const bool at_update = t_new >= t_stop && t_stop < t_final;
+      emit_outputs(t_new, !at_update, u);
+      const bool keep_step =
+          natural && a.kind != Advance::root && (++natural_count % opt.record_every == 0 || t_new >= t_final);
+      if (keep_step && !at_update) push(t_new, x_new, u);
+      t = t_new;
+      x = x_new;
+      normalize_if_any(model, x);  // what a restart hands back to the solver (CVodeReInit)
+
+      if (at_update) {  // zero-order-hold update
+        t_stop = clock.next_after(t);
+        const Input u_new = sample(Scalar(clock.sample_time()), x);
+        ++tr.stats.input_updates;
+        if (std::string msg = check_input(u_new, t); !msg.empty()) {
+          record(t, x, u_new);
+          return finish(Status::infeasible_input, std::move(msg));
         }
+        // A closed loop restarts at every breakpoint of its input (it may jump there).
+        if (u_new != u || continuous) {
+          u = u_new;
+          if (Advance r = st.restart(t, x, u); r.kind == Advance::failed) {
+            cause(r);
+            record(t, x, u);
+            return finish(r.status, std::move(r.message));
+          }
+        }
+        if (keep_step) push(t, x, u);
+        emit_due(u);
       }
     }
-
-    // Samples in (t, t_new]; one exactly at an update time waits for the new input.
-    const bool at_update = t_new >= t_stop && t_stop < t_final;
-    emit_outputs(t_new, !at_update, u);
-    const bool keep_step =
-        natural && a.kind != Advance::root && (++natural_count % opt.record_every == 0 || t_new >= t_final);
-    if (keep_step && !at_update) push(t_new, x_new, u);
-    t = t_new;
-    x = x_new;
-    normalize_if_any(model, x);  // what a restart hands back to the solver (CVodeReInit)
-
-    if (at_update) {  // zero-order-hold update
-      t_stop = clock.next_after(t);
-      const Input u_new = input(Scalar(clock.sample_time()), x);
-      ++tr.stats.input_updates;
-      if (std::string msg = check_input(u_new, t); !msg.empty()) {
-        record(t, x, u_new);
-        return finish(Status::infeasible_input, std::move(msg));
-      }
-      // A closed loop restarts at every breakpoint of its input (it may jump there).
-      if (u_new != u || continuous) {
-        u = u_new;
-        if (Advance r = st.restart(t, x, u); r.kind == Advance::failed) {
-          cause(r);
-          record(t, x, u);
-          return finish(r.status, std::move(r.message));
-        }
-      }
-      if (keep_step) push(t, x, u);
-      emit_due(u);
-    }
+    if (natural && rec.last_t() != t) push(t, x, u);
+    emit_outputs(t_final, true, u);
+  } catch (const InputThrew&) {  // the samples so far, the last at the last state reached
+    if (rec.last_t() < t) record(t, x, u);
+    tr.error = error;
+    return finish(Status::input_error, input_error_message(std::max(sample.t_error, closed.t_error), error));
   }
-  if (natural && rec.last_t() != t) push(t, x, u);
-  emit_outputs(t_final, true, u);
   return finish(Status::success, "");
 }
 

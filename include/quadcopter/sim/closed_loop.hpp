@@ -20,7 +20,8 @@
 // retries smaller), while the driver (sim/adaptive_loop.hpp) checks the command on every accepted
 // state and ends the run there with Status::infeasible_input. An exception the input throws is kept,
 // every later evaluation returns NaN at once, failed() tells the solver to stop (no retries), and the
-// driver rethrows it; the solver's memory is freed as it unwinds.
+// driver ends the run with Status::input_error, the samples so far and the exception in
+// Trajectory::error; the solver's memory is freed by its owner as usual.
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -35,6 +36,7 @@
 #include "../control/controller.hpp"
 #include "../scalar.hpp"
 #include "checks.hpp"
+#include "input.hpp"
 #include "trajectory.hpp"
 
 namespace quadcopter {
@@ -101,7 +103,7 @@ class InputRhs {
         else if constexpr (has_input_jacobian<InputFn, State, InputJacobian>::value)
           own = input_.jacobian(t, x, du) && du.allFinite();
       } catch (...) {  // a failing jacobian() is the input's failure, not a reason to guess
-        fail(Status::solver_error, "simulate: the input's jacobian() threw", std::current_exception());
+        fail(t, "the input's jacobian()", std::current_exception());
         return false;
       }
       if (!own && !difference_input(t, x, du)) return false;
@@ -154,7 +156,7 @@ class InputRhs {
       if (msg.empty()) return &u_;
       infeasible_ = std::move(msg);
     } catch (...) {
-      fail(Status::solver_error, "simulate: the input threw inside the right-hand side", std::current_exception());
+      fail(t, "the input", std::current_exception());
     }
     return nullptr;
   }
@@ -180,15 +182,15 @@ class InputRhs {
     return du.allFinite();
   }
 
-  void fail(Status s, std::string msg, std::exception_ptr e) const noexcept {
+  void fail(double t, const char* who, std::exception_ptr e) const noexcept {
     if (failed_) return;
     failed_ = true;
-    status_ = s;
-    exception_ = std::move(e);
+    status_ = Status::input_error;
     try {
-      message_ = std::move(msg);
+      message_ = input_error_message(t, e, who);
     } catch (...) {
     }
+    exception_ = std::move(e);
   }
 
   const Model& model_;

@@ -3,6 +3,7 @@
 // shortened to land on t_final, the input sampled at the start of every step (or every control_dt)
 // and held, or evaluated at every RK4 stage (ControlMode::continuous).
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 #include <utility>
@@ -10,6 +11,7 @@
 #include "../integrate/fixed_step.hpp"
 #include "../scalar.hpp"
 #include "checks.hpp"
+#include "input.hpp"
 #include "options.hpp"
 #include "trajectory.hpp"
 
@@ -42,36 +44,48 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
   };
 
   StopPoll stop(opt, 64);
-  Input u = input(Scalar(0), x);
-  tr.stats.input_updates = 1;
-  for (long k = 0; k < n_steps; ++k) {
-    const double t = static_cast<double>(k) * opt.dt;
-    if (stop()) {
-      rec.push(t, x, u);
-      return finish(Status::cancelled, cancelled_message(t));
+  // An exception of the input ends the run with the samples so far (Status::input_error).
+  std::exception_ptr error;
+  detail::GuardedInput<InputFn> guarded{input, error};
+  Input u = Input::Constant(Scalar(std::numeric_limits<double>::quiet_NaN()));  // none applied yet
+  double t_now = 0.0;
+  try {
+    u = guarded(Scalar(0), x);
+    tr.stats.input_updates = 1;
+    for (long k = 0; k < n_steps; ++k) {
+      const double t = static_cast<double>(k) * opt.dt;
+      t_now = t;
+      if (stop()) {
+        rec.push(t, x, u);
+        return finish(Status::cancelled, cancelled_message(t));
+      }
+      if (k > 0 && k % every == 0) {
+        u = guarded(Scalar(t), x);
+        ++tr.stats.input_updates;
+      }
+      if (std::string msg = check_input(u, t); !msg.empty()) {
+        rec.push(t, x, u);
+        return finish(Status::infeasible_input, std::move(msg));
+      }
+      if (k % opt.record_every == 0) rec.push(t, x, u);
+      const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
+      const Scalar h = Scalar(t_next - t);
+      const double measure_before = singularity_measure_of<Model>(x);
+      if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
+        x = rk4_step_closed_loop(model, guarded, Scalar(t), x, u, h);  // u is the first stage's input
+      else
+        x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
+      normalize_if_any(model, x);  // back onto the state manifold after every step (concept.hpp)
+      tr.steps = k + 1;
+      if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {
+        rec.push(t_next, x, u);
+        return finish(s, state_message<Model>(s, t_next));
+      }
     }
-    if (k > 0 && k % every == 0) {
-      u = input(Scalar(t), x);
-      ++tr.stats.input_updates;
-    }
-    if (std::string msg = check_input(u, t); !msg.empty()) {
-      rec.push(t, x, u);
-      return finish(Status::infeasible_input, std::move(msg));
-    }
-    if (k % opt.record_every == 0) rec.push(t, x, u);
-    const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
-    const Scalar h = Scalar(t_next - t);
-    const double measure_before = singularity_measure_of<Model>(x);
-    if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
-      x = rk4_step_closed_loop(model, input, Scalar(t), x, u, h);  // u is the first stage's input
-    else
-      x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
-    normalize_if_any(model, x);  // back onto the state manifold after every step (concept.hpp)
-    tr.steps = k + 1;
-    if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {
-      rec.push(t_next, x, u);
-      return finish(s, state_message<Model>(s, t_next));
-    }
+  } catch (const InputThrew&) {  // the samples up to the last state reached
+    if (rec.last_t() != t_now) rec.push(t_now, x, u);
+    tr.error = error;
+    return finish(Status::input_error, input_error_message(guarded.t_error, error));
   }
   rec.push(opt.t_final, x, u);
   return finish(Status::success, "");

@@ -4,6 +4,7 @@
 // loops append samples with. Sized by the model (kStates, kInputs); the defaults are the 12
 // states and 4 rotor speeds of the quadrotor models, so Trajectory<double> is theirs.
 #include <algorithm>
+#include <exception>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,7 @@ enum class Status {
   step_too_small,     ///< the step size underflowed (RK45)
   solver_error,       ///< CVODE failed (error-test or convergence failures, ...); message names the flag
   cancelled,          ///< SimulateOptions::should_stop returned true
+  input_error,        ///< the input (a controller) threw; Trajectory::error holds the exception
 };
 
 inline const char* to_string(Status s) noexcept {
@@ -38,6 +40,7 @@ inline const char* to_string(Status s) noexcept {
     case Status::step_too_small: return "step_too_small";
     case Status::solver_error: return "solver_error";
     case Status::cancelled: return "cancelled";
+    case Status::input_error: return "input_error";
   }
   return "?";
 }
@@ -106,6 +109,8 @@ struct Trajectory {
   long steps = 0;  ///< integration steps taken (accepted)
   SolverStats stats;
   std::vector<BasicEventHit<N>> events;
+  /// Status::input_error: what the input threw (std::rethrow_exception(tr.error) to handle it as such).
+  std::exception_ptr error;
   /// Reached t_final, or stopped at a terminal event.
   bool ok() const noexcept { return status == Status::success || status == Status::event; }
 };

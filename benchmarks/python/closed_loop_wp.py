@@ -11,7 +11,8 @@ Scenarios (Luukkonen 2011):
   checkpoints     Fig. 14, first 3 s, a controller with memory sampled at 1 kHz (zero-order hold): ours
                   restarts at each sample; SciPy integrates segment by segment between samples.
 For each rtol (atol = 1e-3 rtol) the table gives the error of the final state against a reference
-(SciPy DOP853 at rtol 1e-13 on the same right-hand side), steps, rhs and Jacobian evaluations, time
+(SciPy DOP853 at rtol 1e-13 on the same right-hand side, restarted at the controller's stop_times() as
+ours is), steps, rhs and Jacobian evaluations, time
 (best of --repeat), and the time ratio against SciPy's fastest method *at equal achieved error*: SciPy
 is run over a finer rtol sweep, and its time at our error is interpolated (log-log) between the two
 runs that bracket it; "n/r" when no SciPy run reached that error.
@@ -68,11 +69,16 @@ def numpy_pd(p: qc.Params, gains: qc.PdGains = qc.PdGains()):
     return law
 
 
-def scipy_closed(f, x0, t_final, method, rtol):
-    sol = solve_ivp(f, (0.0, t_final), x0, method=method, rtol=rtol, atol=1e-3 * rtol)
-    if not sol.success:
-        raise RuntimeError(f"solve_ivp {method}: {sol.message}")
-    return sol.y[:, -1], sol.nfev
+def scipy_closed(f, x0, t_final, method, rtol, stops=()):
+    """The continuous closed loop, restarted at the controller's stop times (the kinks of its plan in t,
+    where ours restart too: a step across one is only first-order accurate there)."""
+    x, t0, nfev = np.array(x0, dtype=float), 0.0, 0
+    for t1 in [s for s in stops if 0.0 < s < t_final] + [t_final]:
+        sol = solve_ivp(f, (t0, t1), x, method=method, rtol=rtol, atol=1e-3 * rtol)
+        if not sol.success:
+            raise RuntimeError(f"solve_ivp {method}: {sol.message}")
+        x, t0, nfev = sol.y[:, -1], t1, nfev + sol.nfev
+    return x, nfev
 
 
 def scipy_sampled(f, make_ctrl, x0, t_final, period, method, rtol):
@@ -135,8 +141,9 @@ def main(argv=None) -> int:
     for name, sc, t_final, f, make_ctrl in cases():
         period = 1e-3
         if make_ctrl is None:
-            ref, _ = scipy_closed(f, sc.x0, t_final, "DOP853", 1e-13)
-            run_scipy = lambda m, r: scipy_closed(f, sc.x0, t_final, m, r)  # noqa: E731
+            stops = tuple(sc.omega.stop_times())
+            ref, _ = scipy_closed(f, sc.x0, t_final, "DOP853", 1e-13, stops)
+            run_scipy = lambda m, r: scipy_closed(f, sc.x0, t_final, m, r, stops)  # noqa: E731
         else:
             ref, _ = scipy_sampled(f, make_ctrl, sc.x0, t_final, period, "DOP853", 1e-13)
             run_scipy = lambda m, r: scipy_sampled(f, make_ctrl, sc.x0, t_final, period, m, r)  # noqa: E731

@@ -82,6 +82,20 @@ Matrix3<typename D1::Scalar> body_to_euler_rates_dot(const Eigen::MatrixBase<D1>
   return D;
 }
 
+/// d/dt W_eta (euler_rates_to_body): w_B_dot = W eta_ddot + W_dot eta_dot.
+template <class D1, class D2>
+Matrix3<typename D1::Scalar> euler_rates_to_body_dot(const Eigen::MatrixBase<D1>& eta,
+                                                     const Eigen::MatrixBase<D2>& eta_dot) noexcept {
+  using Scalar = typename D1::Scalar;
+  const EulerTrig<Scalar> c(eta);
+  const Scalar pd = eta_dot[0], td = eta_dot[1];
+  Matrix3<Scalar> D;
+  D << Scalar(0), Scalar(0), -c.cth * td,
+      Scalar(0), -c.sphi * pd, -c.sth * c.sphi * td + c.cth * c.cphi * pd,
+      Scalar(0), -c.cphi * pd, -c.sth * c.cphi * td - c.cth * c.sphi * pd;
+  return D;
+}
+
 /// Closest |cos(theta)| accepted at the API boundary before the ZYX angles are declared singular.
 inline constexpr double kEulerSingularityCos = 1e-6;
 

@@ -21,7 +21,7 @@
 //   counter-clockwise, so tau_psi = b (w1^2 - w2^2 + w3^2 - w4^2): raising 1 and 3 yaws positively
 //   (Luukkonen section 3). The "x" layout is the "+" turned by -45 deg about z_B (rotor 1 front
 //   right, 2 back right, 3 back left, 4 front left), same spins. Derivation and tests:
-//   docs/aerodynamics.md (layouts), tests/cpp/test_layout.cpp.
+//   docs/aerodynamics.md (layouts), tests/cpp/test_aerodynamics.cpp.
 #include <algorithm>
 #include <cmath>
 #include <limits>

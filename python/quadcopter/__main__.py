@@ -122,8 +122,7 @@ def main(argv=None) -> int:
     run.add_argument("--atol", type=float, help="absolute tolerance (variable-step methods; default 1e-9)")
     run.add_argument("--t-final", type=float, help="end time [s]")
     run.add_argument("--max-step", type=float,
-                     help="largest step of a variable-step method [s] (a flip that starts from an exact hover "
-                          "needs one: CVODE's steps grow over the equilibrium and may step over the manoeuvre)")
+                     help="largest step of a variable-step method [s] (default: no limit)")
     run.add_argument("--control", choices=CONTROL_MODES,
                      help="controller evaluation: sampled (zero-order hold) or continuous (inside the right-hand "
                           "side, every method); default: the scenario's")

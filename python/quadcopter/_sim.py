@@ -278,11 +278,19 @@ def simulate(
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps, method=options.method,
                       dt=options.dt, stats=stats, events=found, control=options.control,
                       state_names=tuple(type(model).STATE_NAMES))
-    if error is not None:  # the controller raised: its own exception, with the samples so far
+    return _checked(traj, error)
+
+
+def _checked(traj: Trajectory, error) -> Trajectory:
+    """traj if the run succeeded; else what the controller raised (``error``: its own exception, with
+    the samples so far as ``.trajectory`` and a note) or a SimulationError."""
+    if error is not None:
         error.trajectory = traj
-        error.add_note(f"raised inside quadcopter.simulate, which stopped there: the samples up to t = "
-                       f"{traj.t[-1]:g} s are in this exception's .trajectory (status 'input_error')")
+        note = (f"raised inside quadcopter.simulate, which stopped there: the samples up to t = "
+                f"{traj.t[-1]:g} s are in this exception's .trajectory (status 'input_error')")
+        if hasattr(error, "add_note"):  # Python 3.11+
+            error.add_note(note)
         raise error
     if not traj.ok:
-        raise SimulationError(message, traj)
+        raise SimulationError(traj.message, traj)
     return traj

@@ -17,7 +17,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import _core
-from ._sim import SimulationError, Trajectory, simulate
+from ._sim import Trajectory, _checked, simulate
 
 __all__ = ["MODELS", "EulerAngleView", "Scenario", "get", "names", "run_in_cpp"]
 
@@ -42,6 +42,10 @@ class EulerAngleView:
 
     def __call__(self, t, x):
         return self.controller.compute(t, _core.quaternion_to_euler_state(x[:13]))
+
+    def stop_times(self):
+        """The wrapped controller's (simulate reads a callable's ``stop_times()`` too)."""
+        return self.controller.stop_times()
 
 
 @dataclass
@@ -162,13 +166,11 @@ def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] =
     """The same scenario run by the C++ ``quadcopter::run_scenario`` (GIL released throughout)."""
     if name not in _SPECS:
         raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_SPECS)}")
-    t, x, u, status, message, steps, stats, _, _ = _core._run_scenario(
+    t, x, u, status, message, steps, stats, _, error = _core._run_scenario(
         name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
     spec = _SPECS[name]
     model = _core._scenario_setup(name, _core.Params())[0]
     traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps,
                       method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=(),
                       control=control or spec["control"], state_names=tuple(type(model).STATE_NAMES))
-    if not traj.ok:
-        raise SimulationError(message, traj)
-    return traj
+    return _checked(traj, error)

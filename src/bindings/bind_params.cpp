@@ -36,6 +36,14 @@ std::string class_doc() {
   os << "Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.\n\n"
         "Parameters\n----------\n";
   for (const ParamInfo& f : kParamInfos) os << f.name << " : float\n    " << f.doc << " [" << f.unit << "]\n";
+  os << "layout : {\"+\", \"x\"}, optional\n    Rotor layout preset (sets r1x..r4z and s1..s4; default \"+\").\n"
+        "rotor_positions : array_like (4, 3), optional\n    Hub positions [m] (stored in arm lengths of l).\n"
+        "rotor_spins : array_like (4,), optional\n    Spin directions, +1 or -1 each.\n"
+        "inertia : array_like (3, 3), optional\n    Symmetric inertia tensor [kg m^2] (Ixx..Izz, Ixy, Ixz, Iyz).\n"
+        "c_D : array_like (3,), optional\n    Parasitic drag coefficients (c_Dx, c_Dy, c_Dz) [N s^2/m^2].\n"
+        "wind : array_like (3,), optional\n    Constant wind in the world frame [m/s] (wind_x, wind_y, wind_z).\n"
+        "    The groups are keywords of Params(...) and replace(...); single fields given as well are applied\n"
+        "    after them.\n";
   os << "\nAttributes\n----------\nFIELDS : tuple of str\n    The field names in order (the columns of a "
         "parameter table).\n\nRaises\n------\nValueError\n    If a value is not physical (checked on "
         "construction, on assignment of a field, and by ``validate()``).\n";

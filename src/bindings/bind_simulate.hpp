@@ -115,6 +115,13 @@ struct ErasedTimedInput : ErasedInput<MState> {
   const std::vector<double>& breakpoints() const noexcept { return *times; }
 };
 
+/// The stop_times() of a controller or callable, checked: finite times [s].
+inline std::vector<double> checked_stop_times(std::vector<double> times) {
+  for (const double ts : times)
+    if (!std::isfinite(ts)) throw py::value_error("stop_times() must return finite times [s]");
+  return times;
+}
+
 /// Event.crossing events made from a state name, re-resolved against model M's kStateNames (the
 /// index was the 12-state one, or the quaternion model's for its own names): ValueError for a
 /// name M does not have.
@@ -224,9 +231,7 @@ void def_simulate(py::module_& m) {
           const bool python = static_cast<bool>(py::get_override(&c, "compute"));
           std::optional<ExclusiveUse> exclusive;
           if (!c.is_stateless()) exclusive.emplace(&c);
-          const std::vector<double> stops = c.stop_times();  // a Python override runs here, GIL held
-          for (const double ts : stops)
-            if (!std::isfinite(ts)) throw py::value_error("Controller.stop_times() must return finite times [s]");
+          const std::vector<double> stops = checked_stop_times(c.stop_times());  // a Python override runs here
           return run(Feedback{fn, &c, jac, &stops}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
@@ -237,7 +242,11 @@ void def_simulate(py::module_& m) {
             py::object r = f(t, to_numpy(MState(x)));
             return to_vector<4>(r, "omega(t, x) return value");
           };
-          return run(Feedback{fn, &omega}, true);
+          // A callable may declare where it is not smooth in t, as a Controller does.
+          std::vector<double> stops;
+          if (py::hasattr(omega, "stop_times"))
+            stops = checked_stop_times(omega.attr("stop_times")().cast<std::vector<double>>());
+          return run(Feedback{fn, &omega, nullptr, &stops}, true);
         }
         const Input w = to_model_input(omega, model);
         static const std::vector<double> no_breakpoints;

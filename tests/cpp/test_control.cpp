@@ -126,6 +126,54 @@ TEST_CASE("Inversion torques of eq. (20) give the planned angular accelerations"
   CHECK((xd.segment<3>(9) - eta_ddot).norm() < 1e-9);
 }
 
+TEST_CASE("Inversion torques solve Euler's equation with the full inertia tensor", "[control]") {
+  Params<double> p;
+  p.I_M = 0.0;
+  p.Ixy = 2e-4, p.Ixz = -1e-4, p.Iyz = 5e-5;
+  p.validate();
+  const Vector3<double> eta(0.2, -0.3, 0.5), eta_dot(0.4, -0.6, 0.9), eta_ddot(-1.1, 0.7, 0.3);
+  // W_dot against central differences of W along eta_dot.
+  const double h = 1e-6;
+  const quadcopter::Matrix3<double> Wd = (quadcopter::euler_rates_to_body(Vector3<double>(eta + h * eta_dot)) -
+                                          quadcopter::euler_rates_to_body(Vector3<double>(eta - h * eta_dot))) /
+                                         (2 * h);
+  CHECK((Wd - quadcopter::euler_rates_to_body_dot(eta, eta_dot)).cwiseAbs().maxCoeff() < 1e-9);
+  // The model's body-rate equation given those torques returns the planned w_dot.
+  const quadcopter::Matrix3<double> W = quadcopter::euler_rates_to_body(eta);
+  const Vector3<double> w = W * eta_dot;
+  const Vector3<double> w_dot = W * eta_ddot + quadcopter::euler_rates_to_body_dot(eta, eta_dot) * eta_dot;
+  const Vector3<double> tau = quadcopter::rigid_body_torques(p, eta, eta_dot, eta_ddot);
+  const auto wd = quadcopter::body_rate_derivative(p, w[0], w[1], w[2], tau, 0.0, true);
+  CHECK((Vector3<double>(wd.x, wd.y, wd.z) - w_dot).norm() < 1e-12 * w_dot.norm());
+}
+
+TEST_CASE("The inverted plan flies open loop in wind, with products of inertia", "[control][scenarios]") {
+  // The inversion compensates the drag on the airspeed (eq. 27 with the wind) and solves Euler's
+  // equation with the full tensor: the section 5.1 outcome holds as without them.
+  Params<double> p;
+  p.wind_x = 2.0, p.wind_y = -1.0, p.wind_z = 0.5;
+  p.Ixy = 2e-4, p.Ixz = -1e-4, p.Iyz = 5e-5;
+  p.validate();
+  const NewtonEuler<double> model(p);
+  quadcopter::FeedforwardController ff(p, quadcopter::luukkonen_feedforward_plan());
+  quadcopter::SimulateOptions opt;
+  opt.t_final = 8.0;
+  opt.dt = 1e-3;
+  opt.control = quadcopter::ControlMode::continuous;
+  // At rest in wind the drone must already lean into it: start on the inversion's attitude (open
+  // loop, nothing would correct a level start).
+  State x0 = State::Zero();
+  const quadcopter::InversionResult r0 = ff.command(0.0, x0);
+  x0.segment<3>(idx::euler) = r0.eta;
+  x0.segment<3>(idx::body_rates) = quadcopter::euler_rates_to_body(r0.eta) * r0.eta_dot;
+  CHECK(r0.eta[1] < -0.05);  // pitched against the +x wind
+  const auto tr = quadcopter::simulate(model, x0, ff, opt);
+  REQUIRE(tr.ok());
+  CHECK(tracking_error(tr, quadcopter::luukkonen_feedforward_plan(), 6.0).first < 1e-6);
+  CHECK(tr.x.col(idx::y).cwiseAbs().maxCoeff() < 1e-6);
+  CHECK(tr.x.col(idx::z).cwiseAbs().maxCoeff() < 1e-6);
+}
+
 TEST_CASE("Allocation: exact when feasible, within the bounds always, yaw given up first", "[control]") {
   Params<double> p;
   p.omega_max = 800.0;

@@ -90,32 +90,40 @@ TEST_CASE("se3: recovers hover at the set point from a large tilt and an offset"
 }
 
 TEST_CASE("se3: tracks a figure-eight exactly from its reference state and converges from off it", "[se3]") {
-  // No rotor inertia: the law does not compensate the gyroscopic torque (the drag it does).
+  // No rotor inertia: the law does not compensate the gyroscopic torque (the drag it does, on the
+  // airspeed, and Euler's equation with the full inertia tensor: exact in wind with products too).
   Params<double> p;
   p.I_M = 0.0;
-  const NewtonEuler<double> model(p);
-  auto fig8 = std::make_shared<quadcopter::LemniscateReference>(Vector3<double>(0, 0, 1), 1.5, 1.0, 4.0, 0.3);
-  quadcopter::Se3Controller c(model.params(), fig8);
-  // On the reference: position, velocity, the reference's attitude and rates (ZYX angles of R_ff).
-  const FlatOutput r0 = fig8->at(0.0);
-  const auto ff = quadcopter::reference_attitude(model.params(), r0);
-  const Matrix3<double>& R = ff.R_c;
-  State x0 = State::Zero();
-  x0.head<3>() = r0.pos;
-  x0.segment<3>(3) = r0.vel;
-  x0[quadcopter::idx::phi] = std::atan2(R(2, 1), R(2, 2));
-  x0[quadcopter::idx::theta] = -std::asin(R(2, 0));
-  x0[quadcopter::idx::psi] = std::atan2(R(1, 0), R(0, 0));
-  x0.segment<3>(9) = ff.w_c;
-  const auto tr = quadcopter::simulate(model, x0, c, continuous_rk4(4.0));
-  REQUIRE(tr.status == quadcopter::Status::success);
-  double worst = 0.0;
-  for (Eigen::Index i = 0; i < tr.t.size(); ++i) worst = std::max(worst, (tr.x.row(i).head<3>().transpose() - fig8->at(tr.t[i]).pos).norm());
-  CHECK(worst < 1e-6);  // the feed-forward is exact: only the integration error remains
-  // From hover at the centre, 1.5 m off the curve: the error decays.
-  const auto tr2 = quadcopter::simulate(model, model.hover_state(Vector3<double>(0, 0, 1)), c, continuous_rk4(8.0));
-  REQUIRE(tr2.status == quadcopter::Status::success);
-  CHECK((tr2.x.row(tr2.x.rows() - 1).transpose().head<3>() - fig8->at(8.0).pos).norm() < 1e-3);
+  Params<double> windy = p;
+  windy.wind_x = 2.0, windy.wind_y = -1.0, windy.wind_z = 0.3;
+  windy.Ixy = 1e-4, windy.Ixz = -5e-5, windy.Iyz = 2e-5;
+  windy.validate();
+  for (const Params<double>& pc : {p, windy}) {
+    CAPTURE(pc.wind_x);
+    const NewtonEuler<double> model(pc);
+    auto fig8 = std::make_shared<quadcopter::LemniscateReference>(Vector3<double>(0, 0, 1), 1.5, 1.0, 4.0, 0.3);
+    quadcopter::Se3Controller c(model.params(), fig8);
+    // On the reference: position, velocity, the reference's attitude and rates (ZYX angles of R_ff).
+    const FlatOutput r0 = fig8->at(0.0);
+    const auto ff = quadcopter::reference_attitude(model.params(), r0);
+    const Matrix3<double>& R = ff.R_c;
+    State x0 = State::Zero();
+    x0.head<3>() = r0.pos;
+    x0.segment<3>(3) = r0.vel;
+    x0[quadcopter::idx::phi] = std::atan2(R(2, 1), R(2, 2));
+    x0[quadcopter::idx::theta] = -std::asin(R(2, 0));
+    x0[quadcopter::idx::psi] = std::atan2(R(1, 0), R(0, 0));
+    x0.segment<3>(9) = ff.w_c;
+    const auto tr = quadcopter::simulate(model, x0, c, continuous_rk4(4.0));
+    REQUIRE(tr.status == quadcopter::Status::success);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < tr.t.size(); ++i) worst = std::max(worst, (tr.x.row(i).head<3>().transpose() - fig8->at(tr.t[i]).pos).norm());
+    CHECK(worst < 1e-6);  // the feed-forward is exact: only the integration error remains
+    // From hover at the centre, 1.5 m off the curve: the error decays.
+    const auto tr2 = quadcopter::simulate(model, model.hover_state(Vector3<double>(0, 0, 1)), c, continuous_rk4(8.0));
+    REQUIRE(tr2.status == quadcopter::Status::success);
+    CHECK((tr2.x.row(tr2.x.rows() - 1).transpose().head<3>() - fig8->at(8.0).pos).norm() < 1e-3);
+  }
 }
 
 TEST_CASE("se3: du/dx by AutoDiff of the law matches central differences", "[se3]") {

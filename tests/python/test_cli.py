@@ -115,15 +115,19 @@ def test_run_on_another_model(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
-def test_variable_step_flip_needs_max_step(tmp_path):
-    # From an exact hover CVODE's steps grow past the flip's start and step over it (no breakpoint
-    # tells it the attitude command starts at t = 1 s); --max-step bounds the step and the flip flies.
+def test_variable_step_flip_stops_at_its_start(tmp_path):
+    # From an exact hover CVODE's steps grow over the equilibrium; the flip's start and end are the
+    # controller's stop_times(), so the solver stops there and cannot step over it (before they
+    # existed it took 6 steps over 5 s and never flipped unless --max-step bounded the step).
     csv = tmp_path / "f.csv"
-    for extra, turned in (((), False), (("--max-step", "0.01"), True)):
+    finals = []
+    for extra in ((), ("--max-step", "0.01")):
         r = run_cli("run", "se3-flip", "--method", "cvode", "--dt", "0.01", *extra, "--csv", str(csv))
         assert r.returncode == 0, r.stderr
         x = np.loadtxt(csv, delimiter=",", skiprows=1)
-        assert (x[:, 3].min() < 1.9) == turned  # z: the flip loses altitude
+        assert x[:, 3].min() < 1.9  # z: the flip loses altitude
+        finals.append(x[-1, 1:4])
+    assert np.abs(finals[0] - finals[1]).max() < 1e-2  # back at the hover point either way
 
 
 def test_unsupported_model_combinations_exit_2():

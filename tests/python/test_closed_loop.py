@@ -195,6 +195,18 @@ def test_a_continuous_closed_loop_stops_at_the_controllers_stop_times(method):
     tr = qc.simulate(qc.NewtonEuler(p), x0, Kinked(), t_final=1.0, method=method, rtol=1e-8,
                      control="continuous")
     assert tr.stats.reinits == 1 and 0.3 in tr.t  # a step ends exactly there, and one restart
+    kinked = Kinked()
+
+    def as_callable(t, x):  # a plain callable declares them the same way
+        return kinked.compute(t, x)
+
+    as_callable.stop_times = kinked.stop_times
+    tc = qc.simulate(qc.NewtonEuler(p), x0, as_callable, t_final=1.0, method=method, rtol=1e-8,
+                     control="continuous")
+    assert tc.stats.reinits == 1 and np.array_equal(tc.x, tr.x)
+    as_callable.stop_times = lambda: [math.nan]
+    with pytest.raises(ValueError, match="finite"):
+        qc.simulate(qc.NewtonEuler(p), x0, as_callable, t_final=1.0, method=method, control="continuous")
     plan = qc.scenarios.get("luukkonen-feedforward").omega.plan
     assert tuple(plan.breakpoints) == (0.0,) + _PLAN_BREAKS
     flip = qc.FlipReference(position=(0, 0, 1), t_start=1.0, duration=0.5, thrust=1.0)

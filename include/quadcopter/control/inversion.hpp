@@ -3,11 +3,11 @@
 // velocity and yaw to roll, pitch and thrust; from the angles' derivatives to the body torques of
 // the Euler-Lagrange equations (20); then rotor speeds by allocation (eq. 24 within the limits).
 //
-//   d = xi_ddot + A xi_dot / m                                              eq. (27), world frame
+//   d = xi_ddot + A (xi_dot - wind) / m                                     eq. (27), world frame
 //   phi   = asin((d_x S_psi - d_y C_psi) / |d + g e3|)                      eq. (26), erratum E7
 //   theta = atan((d_x C_psi + d_y S_psi) / (d_z + g))
 //   T     = m (d + g e3) . R_WB(phi, theta, psi) e3
-//   tau_B = W_eta^-T (J eta_ddot + C eta_dot) + w_B x h_B                   eq. (20), erratum E8
+//   tau_B = I w_dot + w x (I w) + w_B x h_B,  w = W eta_dot               eq. (11); = eq. (20), E8
 // tilt_thrust is templated on the scalar: on Jet2 it yields the angles' first and second time
 // derivatives exactly. The rotor gyroscopic torque w_B x h_B depends on the rotor speeds being
 // solved for; a short fixed-point iteration resolves it (I_M w is ~1e-4 of I w_B for these rates).
@@ -15,7 +15,7 @@
 
 #include <unsupported/Eigen/AutoDiff>
 
-#include "../models/euler_lagrange.hpp"
+#include "../models/rigid_body.hpp"
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "allocation.hpp"
@@ -61,14 +61,18 @@ TiltThrust<S> tilt_thrust(const Params<double>& p, const S& dx, const S& dy, con
   return out;
 }
 
-/// Rigid-body torques tau_B [N m] that give the Euler-angle rates and accelerations (eq. 20 with
-/// the generalised torques W^T tau_B of erratum E8), without the rotor gyroscopic term.
+/// Rigid-body torques tau_B [N m] that give the Euler-angle rates and accelerations, without the
+/// rotor gyroscopic term: Euler's equation (11) solved for the torque, tau_B = I w_dot + w x (I w),
+/// with w = W eta_dot and w_dot = W eta_ddot + W_dot eta_dot (body frame; the full inertia tensor).
+/// For a diagonal I it equals eq. (20)'s W^-T (J eta_ddot + C eta_dot) with the generalised torques of
+/// erratum E8 (tests/cpp/test_control.cpp checks both against the models).
 inline Vector3<double> rigid_body_torques(const Params<double>& p, const Vector3<double>& eta,
                                           const Vector3<double>& eta_dot, const Vector3<double>& eta_ddot) {
-  const EulerLagrange<double> el(p);
-  const EulerTrig<double> c(eta);
-  const Vector3<double> gen = el.inertia_matrix(c) * eta_ddot + el.coriolis_matrix(c, eta_dot) * eta_dot;
-  return euler_rates_to_body(eta).transpose().partialPivLu().solve(gen);  // W^-T (J eta_ddot + C eta_dot)
+  const Matrix3<double> W = euler_rates_to_body(eta);
+  const Vector3<double> w = W * eta_dot;
+  const Vector3<double> w_dot = W * eta_ddot + euler_rates_to_body_dot(eta, eta_dot) * eta_dot;
+  const Matrix3<double> I = inertia_tensor(p);
+  return I * w_dot + w.cross(I * w);
 }
 
 /// The command of a trajectory-following controller: attitude, rates, thrust and the allocation.
@@ -87,8 +91,9 @@ inline TiltThrust<Jet2<double>> tilt_thrust_jet(const Params<double>& p, const F
   using J = Jet2<double>;
   J d[3];
   const double A[3] = {p.Ax, p.Ay, p.Az};
+  const Vector3<double> drag = linear_drag_W(p, f.vel);  // on the airspeed; the wind is constant
   for (int i = 0; i < 3; ++i)
-    d[i] = J(f.acc[i] + A[i] * f.vel[i] / p.m, f.jerk[i] + A[i] * f.acc[i] / p.m, f.snap[i] + A[i] * f.jerk[i] / p.m);
+    d[i] = J(f.acc[i] + drag[i] / p.m, f.jerk[i] + A[i] * f.acc[i] / p.m, f.snap[i] + A[i] * f.jerk[i] / p.m);
   return tilt_thrust(p, d[0], d[1], d[2], J(f.psi, f.psi_dot, f.psi_ddot));
 }
 

@@ -35,6 +35,7 @@
 
 #include <Eigen/Geometry>
 
+#include "../models/rigid_body.hpp"
 #include "../params.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
@@ -139,10 +140,10 @@ Matrix3<Scalar> frame_from_thrust_direction(const Vector3<Scalar>& F, const Vect
 /// desired-frame rates and accelerations: hat(w) = R^T R_dot, hat(w_dot) = R^T R_ddot - hat(w)^2.
 /// Needs a nonzero F_ff (not free fall) and b3 not parallel to the heading.
 inline AttitudeCommand<double> reference_attitude(const Params<double>& p, const FlatOutput& ref) {
-  // F_ff = m (a_d + g e3) + A v_d: the force that flies the reference exactly, drag included.
+  // F_ff = m (a_d + g e3) + A (v_d - wind): the force that flies the reference exactly, drag included.
   const Vector3<double> A(p.Ax, p.Ay, p.Az);
   detail::VecJet F;
-  F.v = p.m * (ref.acc + Vector3<double>(0, 0, p.g)) + A.cwiseProduct(ref.vel);
+  F.v = p.m * (ref.acc + Vector3<double>(0, 0, p.g)) + linear_drag_W(p, ref.vel);
   F.d = p.m * ref.jerk + A.cwiseProduct(ref.acc);
   F.dd = p.m * ref.snap + A.cwiseProduct(ref.jerk);
   AttitudeCommand<double> out;
@@ -178,12 +179,11 @@ Vector3<Scalar> se3_attitude_torques(const Params<Scalar>& p, const Se3Gains& k,
   const Vector3<Scalar> e_R = Scalar(0.5) * vee<Scalar>(Matrix3<Scalar>(RtRc.transpose() - RtRc));
   const Vector3<Scalar> w_ref = RtRc * cmd.w_c.template cast<Scalar>();  // w_c in the body frame
   const Vector3<Scalar> e_w = w_B - w_ref;
-  const Vector3<Scalar> J(p.Ixx, p.Iyy, p.Izz);
-  const Vector3<Scalar> Jw = J.cwiseProduct(w_B);
+  const Matrix3<Scalar> J = inertia_tensor(p);  // the full tensor (diagonal in the papers)
   const Vector3<Scalar> acc = -k.k_R.template cast<Scalar>().cwiseProduct(e_R) -
                               k.k_w.template cast<Scalar>().cwiseProduct(e_w) -
                               (w_B.cross(w_ref) - RtRc * cmd.w_c_dot.template cast<Scalar>());
-  return J.cwiseProduct(acc) + w_B.cross(Jw);
+  return J * acc + w_B.cross(Vector3<Scalar>(J * w_B));
 }
 
 /// Position mode: thrust and R_c from the position and velocity errors against `ref`, with the
@@ -197,8 +197,8 @@ AttitudeCommand<Scalar> se3_position_command(const Params<Scalar>& p, const Se3G
   const Vector3<Scalar> a = ref.acc.template cast<Scalar>() + Vector3<Scalar>(Scalar(0), Scalar(0), p.g) -
                             k.k_x.template cast<Scalar>().cwiseProduct(e_x) -
                             k.k_v.template cast<Scalar>().cwiseProduct(e_v);
-  // + the model's linear drag (eq. 21) on the actual velocity, cancelled exactly (0 without drag).
-  const Vector3<Scalar> F = p.m * a + Vector3<Scalar>(p.Ax, p.Ay, p.Az).cwiseProduct(v);
+  // + the model's linear drag (eq. 21) on the actual airspeed, cancelled exactly (0 without drag).
+  const Vector3<Scalar> F = p.m * a + linear_drag_W(p, v);
   AttitudeCommand<Scalar> cmd;
   cmd.thrust = F.dot(R.col(2));
   cmd.R_c = detail::frame_from_thrust_direction<Scalar>(F, R.col(2), Scalar(ref.psi));

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "../models/rigid_body.hpp"
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "allocation.hpp"
@@ -46,10 +47,12 @@ struct IntegratedPdGains {
 
 /// eq. (29)-(30). The printed eq. (29), d = K_P e + K_D e_dot + K_DD (xi_ddot_d - xi_ddot), feeds back
 /// the measured acceleration xi_ddot, which is not part of the 12-state model and depends on the
-/// very d being computed (an algebraic loop). With eq. (27)'s own relation xi_ddot = d - A xi_dot / m
-/// the loop solves exactly, per axis:
-///   d = (K_P e + K_D e_dot + K_DD (xi_ddot_d + A xi_dot / m)) / (1 + K_DD)
-/// On the plan (e = 0) this is the section 5.1 inversion's d; K_DD = 0 gives the printed PD. Simply
+/// very d being computed (an algebraic loop). With eq. (27)'s own relation xi_ddot = d - A v_a / m
+/// (v_a = xi_dot - wind, the airspeed) the loop solves exactly, per axis:
+///   d = (K_P e + K_D e_dot + K_DD (xi_ddot_d + A v_a / m)) / (1 + K_DD)
+/// On the plan (e = 0) this is K_DD / (1 + K_DD) times the section 5.1 inversion's d (half of it with
+/// Table 3's K_DD = 1), so the loop does not fly the plan exactly (centimetres, as the paper reports);
+/// K_DD -> inf would recover the inversion and K_DD = 0 gives the printed PD. Simply
 /// dropping xi_ddot (d = K_DD xi_ddot_d + ...) makes Table 3's gains unstable (docs/errata.md, E10).
 /// The commanded angle rates of eq. (30) are those of the plan (from the jets of the inversion), the
 /// yaw error is wrapped.
@@ -86,12 +89,12 @@ class IntegratedPdController final : public Controller {
   };
   template <class S>
   Command<S> law(const FlatOutput& f, const StateVector<S>& x) const noexcept {
-    const double A[3] = {p_.Ax, p_.Ay, p_.Az};
+    const double A[3] = {p_.Ax, p_.Ay, p_.Az}, wind[3] = {p_.wind_x, p_.wind_y, p_.wind_z};
     Vector3<S> d;
     for (int i = 0; i < 3; ++i) {
       const S pos = x[idx::x + i], vel = x[idx::vx + i];
       d[i] = (S(k_.kp[i]) * (S(f.pos[i]) - pos) + S(k_.kd[i]) * (S(f.vel[i]) - vel) +
-              S(k_.kdd[i]) * (S(f.acc[i]) + S(A[i]) * vel / S(p_.m))) /
+              S(k_.kdd[i]) * (S(f.acc[i]) + linear_drag(S(A[i]), vel, S(wind[i])) / S(p_.m))) /  // eq. (27)
              S(1.0 + k_.kdd[i]);
     }
     const TiltThrust<S> tt = tilt_thrust(p_, d[0], d[1], d[2], S(f.psi));

@@ -22,6 +22,7 @@
 #include "../rotors.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
+#include "rigid_body.hpp"
 
 namespace quadcopter {
 
@@ -97,7 +98,7 @@ AeroLoads<Scalar> aerodynamic_loads(const Params<Scalar>& p, const Matrix3<Scala
 template <class Scalar>
 void require_papers_physics(const Params<Scalar>& p, const char* model, bool fixed_layout, bool no_wind) {
   std::string what;
-  if (!(is_zero(p.Ixy) && is_zero(p.Ixz) && is_zero(p.Iyz))) what = "products of inertia (Ixy, Ixz, Iyz)";
+  if (has_inertia_products(p)) what = "products of inertia (Ixy, Ixz, Iyz)";
   else if (has_aerodynamics(p)) what = "aerodynamics (c_Dx, c_Dy, c_Dz, k_d, k_z, k_h, k_flap)";
   else if (no_wind && !(is_zero(p.wind_x) && is_zero(p.wind_y) && is_zero(p.wind_z))) what = "wind (wind_x, wind_y, wind_z)";
   else if (fixed_layout) {
@@ -105,7 +106,7 @@ void require_papers_physics(const Params<Scalar>& p, const char* model, bool fix
     for (std::size_t i = 0; i < 4; ++i)
       if (value_of(p.rx[i]) != d.rx[i] || value_of(p.ry[i]) != d.ry[i] || value_of(p.rz[i]) != d.rz[i] ||
           value_of(p.spin[i]) != d.spin[i])
-        what = "a rotor layout other than its own (r1..r4, s1..s4)";
+        what = "rotor layouts other than its own (r1..r4, s1..s4)";
   }
   if (!what.empty())
     throw std::invalid_argument(std::string(model) + " is the paper's model and has no " + what +

@@ -32,8 +32,30 @@ struct Triple {
   Scalar x, y, z;
 };
 
+/// The linear drag of eq. (21) along one world axis [N]: A_i (v_i - wind_i), on the airspeed. The
+/// one definition of the law: the models' translational_acceleration, the SE(3) law and the
+/// trajectory inversions (which compensate it) all call it or linear_drag_W.
+template <class Scalar>
+Scalar linear_drag(const Scalar& A, const ScalarArg<Scalar>& v, const ScalarArg<Scalar>& wind) noexcept {
+  return A * (v - wind);
+}
+/// The linear drag force [N] at world-frame velocity v_W (world frame; it acts as -linear_drag_W).
+template <class Scalar>
+Vector3<Scalar> linear_drag_W(const Params<Scalar>& p, const Vector3<Scalar>& v_W) noexcept {
+  return Vector3<Scalar>(linear_drag(p.Ax, v_W[0], p.wind_x), linear_drag(p.Ay, v_W[1], p.wind_y),
+                         linear_drag(p.Az, v_W[2], p.wind_z));
+}
+
+/// The body-frame inertia tensor [kg m^2] (symmetric: Ixy, Ixz, Iyz off the diagonal).
+template <class Scalar>
+Matrix3<Scalar> inertia_tensor(const Params<Scalar>& p) {
+  Matrix3<Scalar> I;
+  I << p.Ixx, p.Ixy, p.Ixz, p.Ixy, p.Iyy, p.Iyz, p.Ixz, p.Iyz, p.Izz;
+  return I;
+}
+
 /// Linear acceleration in the world frame [m/s^2]: thrust T [N] along z_B^W (a unit vector,
-/// world frame), gravity along -z_W, linear drag on the world-frame velocity v_W.
+/// world frame), gravity along -z_W, linear drag on the airspeed v_W - wind_W (linear_drag).
 /// Written component by component in NewtonEuler's historical operation order (bit-identical).
 template <class Scalar>
 Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
@@ -41,8 +63,8 @@ Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarA
                                            const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
                                            const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W) noexcept {
   const Scalar Tm = thrust / p.m;
-  return {Tm * zBx_W - p.Ax * (vx_W - p.wind_x) / p.m, Tm * zBy_W - p.Ay * (vy_W - p.wind_y) / p.m,
-          Tm * zBz_W - p.g - p.Az * (vz_W - p.wind_z) / p.m};
+  return {Tm * zBx_W - linear_drag(p.Ax, vx_W, p.wind_x) / p.m, Tm * zBy_W - linear_drag(p.Ay, vy_W, p.wind_y) / p.m,
+          Tm * zBz_W - p.g - linear_drag(p.Az, vz_W, p.wind_z) / p.m};
 }
 
 /// True when the inertia tensor has a non-zero product of inertia (in any batch lane).

@@ -163,15 +163,17 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   // A sample (ts, xs): the held input, or for a continuous closed loop the input at (ts, xs).
   // The input's exceptions outside the solver end the run too (Status::input_error, below).
   std::exception_ptr error;
-  detail::GuardedInput<InputFn> sample{input, error};
+  double t_error = 0.0;
+  detail::GuardedInput<InputFn> sample{input, error, t_error};
   auto closed_loop_at = [&](double ts, const State& xs) { return sys.input_at(ts, xs); };
-  detail::GuardedInput<decltype(closed_loop_at)> closed{closed_loop_at, error};
+  detail::GuardedInput<decltype(closed_loop_at)> closed{closed_loop_at, error, t_error};
+  bool started = false;  // the stepper holds a state (st.t(), st.x())
   auto push = [&](double ts, const State& xs, const Input& u) {
     if (continuous) record(ts, xs, closed(ts, xs));
     else record(ts, xs, u);
   };
-  // A failed advance: the closed loop's own failure (an infeasible input, an exception, which is
-  // rethrown here, after the solver has stopped) takes precedence over what the solver made of it.
+  // A failed advance: the closed loop's own failure (an infeasible input; an exception, kept in
+  // Trajectory::error) takes precedence over what the solver made of it.
   auto cause = [&](Advance& a) {
     if (!sys.failed()) {  // a solver that gave up where the command was infeasible: that is why
       if (continuous && !sys.infeasible_message().empty()) {
@@ -214,6 +216,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       record(0.0, x, u);
       return finish(a.status, std::move(a.message));
     }
+    started = true;
     if (natural) push(0.0, x, u);
     emit_due(u);
     for (int i = 0; i < n_events; ++i) g_prev[static_cast<std::size_t>(i)] = ev.eval(i, 0.0, x);
@@ -348,9 +351,11 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
     if (natural && rec.last_t() != t) push(t, x, u);
     emit_outputs(t_final, true, u);
   } catch (const InputThrew&) {  // the samples so far, the last at the last state reached
-    if (rec.last_t() < t) record(t, x, u);
+    // The stepper's state is the latest accepted one (it may be ahead of t: the input threw on it).
+    if (started && rec.last_t() < st.t()) record(st.t(), st.x(), u);
+    else if (rec.last_t() < t) record(t, x, u);
     tr.error = error;
-    return finish(Status::input_error, input_error_message(std::max(sample.t_error, closed.t_error), error));
+    return finish(Status::input_error, input_error_message(t_error, error));
   }
   return finish(Status::success, "");
 }

@@ -46,7 +46,8 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
   StopPoll stop(opt, 64);
   // An exception of the input ends the run with the samples so far (Status::input_error).
   std::exception_ptr error;
-  detail::GuardedInput<InputFn> guarded{input, error};
+  double t_error = 0.0;
+  detail::GuardedInput<InputFn> guarded{input, error, t_error};
   Input u = Input::Constant(Scalar(std::numeric_limits<double>::quiet_NaN()));  // none applied yet
   double t_now = 0.0;
   try {
@@ -85,7 +86,7 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
   } catch (const InputThrew&) {  // the samples up to the last state reached
     if (rec.last_t() != t_now) rec.push(t_now, x, u);
     tr.error = error;
-    return finish(Status::input_error, input_error_message(guarded.t_error, error));
+    return finish(Status::input_error, input_error_message(t_error, error));
   }
   rec.push(opt.t_final, x, u);
   return finish(Status::success, "");

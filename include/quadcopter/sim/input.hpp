@@ -79,12 +79,12 @@ namespace detail {
 struct InputThrew {};
 
 /// The input of a run, with its first exception kept in `error` (and the time it was asked at in
-/// `t_error`) and replaced by InputThrew.
+/// `t_error`) and replaced by InputThrew. Several may share the two.
 template <class InputFn>
 struct GuardedInput {
   InputFn& fn;
   std::exception_ptr& error;
-  double t_error = 0.0;
+  double& t_error;
   template <class T, class X>
   auto operator()(const T& t, const X& x) -> decltype(fn(t, x)) {
     try {

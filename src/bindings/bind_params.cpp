@@ -66,8 +66,31 @@ Eigen::Matrix<double, 3, 3, Eigen::RowMajor> inertia_of(const Params& p) {
 /// The group keywords Params(...) and replace(...) accept besides the fields, in the order they apply.
 constexpr const char* kGroups[] = {"layout", "rotor_positions", "rotor_spins", "inertia", "c_D", "wind"};
 
-/// Applies the group keywords of kw to p; returns how many keywords it used.
+/// True when group keyword `g` sets field `f` (rotor_positions: r1x..r4z; rotor_spins: s1..s4; layout:
+/// both; inertia: Ixx..Iyz; c_D: c_Dx..; wind: wind_x..).
+bool group_sets(const std::string& g, const std::string& f) {
+  const bool position = f.size() == 3 && f[0] == 'r' && f[1] >= '1' && f[1] <= '4';
+  const bool spin = f.size() == 2 && f[0] == 's' && f[1] >= '1' && f[1] <= '4';
+  if (g == "layout") return position || spin || f == "rotor_positions" || f == "rotor_spins";
+  if (g == "rotor_positions") return position;
+  if (g == "rotor_spins") return spin;
+  if (g == "inertia") return f.size() == 3 && f[0] == 'I';
+  if (g == "c_D") return f.rfind("c_D", 0) == 0 && f != "c_D";
+  if (g == "wind") return f.rfind("wind_", 0) == 0;
+  return false;
+}
+
+/// Applies the group keywords of kw to p; returns how many keywords it used. A group given with a
+/// field (or another group) it sets is ambiguous: TypeError.
 std::size_t apply_groups(Params& p, const py::kwargs& kw) {
+  for (const char* g : kGroups) {
+    if (!kw.contains(g)) continue;
+    for (const auto& item : kw) {
+      const std::string k = item.first.cast<std::string>();
+      if (group_sets(g, k))
+        throw py::type_error(std::string("Params: ") + g + " and " + k + " set the same fields; give one of them");
+    }
+  }
   std::size_t used = 0;
   if (kw.contains("layout")) {
     if (!py::isinstance<py::str>(kw["layout"]))

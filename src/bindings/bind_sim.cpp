@@ -1,7 +1,6 @@
 #include <cstddef>
 #include <exception>
 #include <limits>
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -81,27 +80,17 @@ nonlin_iters, nonlin_conv_fails, lin_setups, root_evals, input_updates, reinits 
 }  // namespace
 
 namespace {
-/// The Python exception of what an input threw (Status::input_error): a Python one as raised, a
-/// pybind11 or standard C++ one as pybind11 would translate it (ValueError, IndexError,
-/// RuntimeError); None without one. GIL held.
+/// The Python exception of what an input threw (Status::input_error): a Python one as raised, a C++
+/// one as pybind11 translates it when it leaves a bound function (its translators and the module's:
+/// ValueError for std::invalid_argument, ...); None without one. GIL held.
 py::object python_exception(const std::exception_ptr& e) {
   if (!e) return py::none();
   try {
     std::rethrow_exception(e);
   } catch (const py::error_already_set& err) {
     return err.value();
-  } catch (const py::builtin_exception& err) {
-    err.set_error();
-  } catch (const std::invalid_argument& err) {
-    PyErr_SetString(PyExc_ValueError, err.what());
-  } catch (const std::domain_error& err) {
-    PyErr_SetString(PyExc_ValueError, err.what());
-  } catch (const std::out_of_range& err) {
-    PyErr_SetString(PyExc_IndexError, err.what());
-  } catch (const std::exception& err) {
-    PyErr_SetString(PyExc_RuntimeError, err.what());
   } catch (...) {
-    PyErr_SetString(PyExc_RuntimeError, "the input threw an exception not derived from std::exception");
+    py::detail::try_translate_exceptions();  // sets the Python error, as for any bound call
   }
   const py::error_already_set fetched;  // takes the error just set
   return fetched.value();

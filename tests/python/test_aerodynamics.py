@@ -133,6 +133,13 @@ def test_params_groups_layouts_and_bad_layouts():
         qc.Params(rotor_positions=np.zeros((3, 3)))
     with pytest.raises(TypeError, match="unknown keyword colour"):
         qc.Params(colour="red")
+    # A group and a field (or group) it sets, given together, are ambiguous.
+    with pytest.raises(TypeError, match="inertia and Ixy set the same fields"):
+        qc.Params(inertia=np.diag([5e-3, 5e-3, 9e-3]), Ixy=1e-4)
+    with pytest.raises(TypeError, match="layout and rotor_spins set the same fields"):
+        qc.Params(layout="x", rotor_spins=[1, -1, 1, -1])
+    with pytest.raises(TypeError, match="wind and wind_z"):
+        qc.Params().replace(wind=[1, 0, 0], wind_z=1.0)
     # Inertia tensor and the vector groups round-trip; pickling keeps every field.
     I = [[5e-3, 1e-4, -2e-4], [1e-4, 5e-3, 3e-4], [-2e-4, 3e-4, 9e-3]]
     s = qc.Params(inertia=I, c_D=[0.1, 0.2, 0.3], wind=[1, 2, 3])

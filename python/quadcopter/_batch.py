@@ -202,7 +202,7 @@ def _pd_controller(controller) -> PdController:
 def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
             params: Union[None, Params, Sequence[Params], Mapping, np.ndarray] = None,
             method: str = "rk4", record_every: Optional[int] = None, threads: Optional[int] = None,
-            controller=None, x_ref=None,
+            controller=None, x_ref=None, ctbr=None, rate_gains=None,
             progress: Union[bool, Callable[[int, int], None], None] = False,
             check: bool = True) -> RolloutResult:
     """Simulate N Newton-Euler quadrotors at once with fixed steps.
@@ -249,6 +249,15 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         take the 12-state: with a 13-column x0 any controller is a ValueError.
     x_ref : array_like, shape (12,) or (N, 12), optional
         Reference state of the feedback (default: the controller's, else hover at the origin).
+    ctbr : array_like, shape (N, 4) or (4,), optional
+        Collective thrust [N] and body rates p q r [rad/s], held over the rollout and flown by the
+        in-loop body-rate controller (``include/quadcopter/control/rate.hpp``) recomputed every step
+        with each drone's own parameters: ``tau = I k_w o (w_cmd - w) + w x I w``, then the
+        best-feasible allocation (``allocate``; the thrust is clipped to [0, 4 k omega_max^2]).
+        Either model (12 or 13 columns). Excludes omega and controller.
+    rate_gains : array_like, shape (3,), optional
+        The rate loop's gains k_w [1/s], each finite and > 0 (default 20, 20, 10): without
+        saturation or rotor gyroscopic torque each rate error decays as exp(-k_w t).
     progress : bool or callable(done, total), optional
         True draws a text progress bar on stderr; a callable receives the drone-steps done and
         the total about every 0.1 s (from the calling thread, GIL held; an exception stops the run).
@@ -307,13 +316,19 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         gain = _real_array(controller, "controller", np.float64)
     if x_ref is not None:
         x_ref = _real_array(x_ref, "x_ref", dtype)
+    if ctbr is not None:
+        ctbr = _real_array(ctbr, "ctbr", dtype)
+        if ctbr.shape == (4,):
+            ctbr = np.ascontiguousarray(np.broadcast_to(ctbr, (n, 4)))
+    if rate_gains is not None:
+        rate_gains = _real_array(rate_gains, "rate_gains", np.float64)
 
     cb = _progress_callback(progress)
 
     final, recorded, status, fail_step, message, used_threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,
         threads=threads, gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
-        progress=cb, pd=pd)
+        progress=cb, pd=pd, ctbr=ctbr, rate_gains=rate_gains)
     result = RolloutResult(final, recorded, status, fail_step, message, int(used_threads))
     if check and not result.ok:
         raise RolloutError(message, result)

@@ -2360,7 +2360,7 @@ class SimulateOptions:
     @property
     def variable_step(self) -> bool:
         ...
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -2382,6 +2382,10 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
     block_steps : int, steps per block (0 = automatic)
     pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
         drones' own params (default: the controller's); 12-state x0 only
+    ctbr : array (N, 4) in the dtype of x0, or None: collective thrust [N] and body rates p q r [rad/s]
+        held, flown by the in-loop rate controller (control/rate.hpp) with each drone's params; either
+        model; excludes omega, gain and pd
+    rate_gains : array (3,) or None: the rate loop's k_w [1/s] (default 20, 20, 10)
     
     Returns
     -------

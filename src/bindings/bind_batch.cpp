@@ -69,7 +69,8 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
                        const py::object& params_obj, const std::string& method, std::int64_t record_every,
                        int threads, const py::object& gain_obj, const py::object& x_ref_obj,
                        bool squared_inputs, const py::object& progress, double progress_interval,
-                       std::int64_t block_steps, const quadcopter::PdController* pd) {
+                       std::int64_t block_steps, const quadcopter::PdController* pd, const py::object& rate_obj,
+                       const py::object& rate_gains_obj) {
   using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
   const Arr x0 = Arr::ensure(x0_obj);
   // The state length picks the model: 12 NewtonEuler (ZYX Euler angles), 13 NewtonEulerQuaternion.
@@ -136,7 +137,28 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
     if (pb.omega || pb.feedback) throw py::value_error("the PD controller sets every rotor: omega must be None");
     pb.pd = pd;
   }
-  if (!pb.omega && !pb.feedback && !pb.pd) throw py::value_error("omega is required unless a controller is given");
+  // The body-rate loop (CTBR, control/rate.hpp): either model, every rotor set by the law.
+  qb::RateLoop<T> rate;
+  Arr rate_cmd;
+  if (!rate_obj.is_none()) {
+    if (pb.omega || pb.feedback || pb.pd)
+      throw py::value_error("ctbr: the rate loop sets every rotor: omega and controller must be None");
+    rate_cmd = Arr::ensure(rate_obj);
+    if (!rate_cmd || rate_cmd.ndim() != 2 || rate_cmd.shape(0) != n || rate_cmd.shape(1) != 4)
+      throw py::value_error("ctbr (collective thrust [N], body rates p q r [rad/s]) must have shape (N, 4) = (" +
+                            std::to_string(n) + ", 4), got " + shape_of(rate_obj));
+    rate.command = rate_cmd.data();
+    if (!rate_gains_obj.is_none()) {
+      const DoubleArray k = as_double_array(rate_gains_obj, "rate_gains");
+      if (k.ndim() != 1 || k.shape(0) != 3) throw py::value_error("rate_gains must have shape (3,), got " + shape_of(k));
+      rate.gains.k_w = Eigen::Map<const Eigen::Vector3d>(k.data());
+    }
+    pb.rate = &rate;
+  } else if (!rate_gains_obj.is_none()) {
+    throw py::value_error("rate_gains needs a ctbr command");
+  }
+  if (!pb.omega && !pb.feedback && !pb.pd && !pb.rate)
+    throw py::value_error("omega is required unless a controller or a ctbr command is given");
 
   qb::RolloutOptions opt;
   opt.dt = dt;
@@ -189,7 +211,7 @@ void bind_batch(py::module_& m) {
          const py::object& params, const std::string& method, const py::object& record_every_obj,
          const py::object& threads_obj, const py::object& gain, const py::object& x_ref, bool squared_inputs,
          const py::object& progress, double progress_interval, std::int64_t block_steps,
-         const quadcopter::PdController* pd) {
+         const quadcopter::PdController* pd, const py::object& ctbr, const py::object& rate_gains) {
         // The options are converted and checked here (and by batch::validate_problem), not in Python.
         const double dt = real_number(dt_obj, "dt");
         const std::int64_t steps = integer_at_least(steps_obj, "steps", 0);
@@ -200,17 +222,17 @@ void bind_batch(py::module_& m) {
                                                         threads_obj, "threads", 1, std::numeric_limits<int>::max()));
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                     squared_inputs, progress, progress_interval, block_steps, pd);
+                                     squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains);
         if (x0.dtype().is(py::dtype::of<double>()))
           return rollout_impl<double>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                      squared_inputs, progress, progress_interval, block_steps, pd);
+                                      squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains);
         throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
       },
       py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
       py::arg("method") = "rk4", py::arg("record_every") = py::none(), py::arg("threads") = py::none(),
       py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("squared_inputs") = false,
       py::arg("progress") = py::none(), py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0,
-      py::arg("pd") = py::none(), R"doc(
+      py::arg("pd") = py::none(), py::arg("ctbr") = py::none(), py::arg("rate_gains") = py::none(), R"doc(
 Low-level batched rollout; use ``quadcopter.rollout``.
 
 Parameters
@@ -231,6 +253,10 @@ progress_interval : float, seconds between progress calls
 block_steps : int, steps per block (0 = automatic)
 pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
     drones' own params (default: the controller's); 12-state x0 only
+ctbr : array (N, 4) in the dtype of x0, or None: collective thrust [N] and body rates p q r [rad/s]
+    held, flown by the in-loop rate controller (control/rate.hpp) with each drone's params; either
+    model; excludes omega, gain and pd
+rate_gains : array (3,) or None: the rate loop's k_w [1/s] (default 20, 20, 10)
 
 Returns
 -------

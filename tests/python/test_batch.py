@@ -424,3 +424,38 @@ def test_quaternion_errors():
     for controller in (ctrl, "pd", np.asarray(ctrl.K)):
         with pytest.raises(ValueError, match="12-state Euler-angle state"):
             qc.rollout(x0, None, 1e-3, 1, controller=controller)
+
+
+# The in-loop body-rate controller (collective thrust and body rates, control/rate.hpp): ctbr=...
+
+def test_rollout_ctbr_holds_hover_and_tracks_a_rate_step():
+    p = qc.Params(I_M=0.0)  # no rotor gyroscopic torque: the closed loop is then exactly first order
+    model = qc.NewtonEulerQuaternion(p)
+    x0 = np.asarray(model.hover_state())[None, :] + 0.0
+    x0[0, 2] = 1.0
+    hover = qc.rollout(x0, dt=1e-3, steps=500, params=p, ctbr=[p.m * p.g, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(hover.final, x0, atol=1e-12)
+    # Rate step p_cmd = 0.5 rad/s: the torque is held over each step and, with w = (p, 0, 0), Euler's
+    # equation has no gyroscopic term, so p_{n+1} = p_n + dt k (p_cmd - p_n) exactly.
+    k, dt, n = 20.0, 1e-3, 100
+    res = qc.rollout(x0, dt=dt, steps=n, params=p, ctbr=[p.m * p.g, 0.5, 0.0, 0.0],
+                     rate_gains=[k, 20.0, 10.0], record_every=1)
+    expected = 0.5 * (1.0 - (1.0 - k * dt) ** np.arange(n + 1))
+    np.testing.assert_allclose(res.recorded[:, 0, 10], expected, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(res.recorded[:, 0, 11:13], 0.0, atol=1e-12)
+    # The 12-state model flies the same law on its body rates.
+    x12 = qc.quaternion_to_euler_state(x0[0])[None, :]
+    r12 = qc.rollout(x12, dt=dt, steps=n, params=p, ctbr=[p.m * p.g, 0.5, 0.0, 0.0], rate_gains=[k, 20.0, 10.0])
+    np.testing.assert_allclose(r12.final[0, 9], expected[-1], rtol=0, atol=1e-12)
+
+
+def test_rollout_ctbr_bad_input():
+    x0 = np.asarray(qc.NewtonEulerQuaternion(qc.Params()).hover_state())[None, :]
+    with pytest.raises(ValueError, match="shape"):
+        qc.rollout(x0, ctbr=np.zeros((2, 4)))
+    with pytest.raises(ValueError, match="finite"):
+        qc.rollout(x0, ctbr=[np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match="omega"):
+        qc.rollout(x0, np.zeros(4), ctbr=[1.0, 0, 0, 0])
+    with pytest.raises(ValueError, match="k_w"):
+        qc.rollout(x0, ctbr=[1.0, 0, 0, 0], rate_gains=[1.0, 0.0, 1.0])

@@ -13,6 +13,7 @@
 
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
+#include "../control/rate.hpp"
 #include "../models/concept.hpp"
 #include "../params.hpp"
 #include "../rotation.hpp"
@@ -57,6 +58,17 @@ struct LinearFeedback {
   }
 };
 
+/// In-loop body-rate control (collective thrust and body rates, CTBR): the law of control/rate.hpp
+/// (rate_rotor_speeds: feedback linearisation of Euler's equation, then the best-feasible
+/// allocation) on every drone with its own Params, recomputed at the start of every step from the
+/// drone's body rates; the command is held over the whole rollout. Any model of the batch: both
+/// end their state with the body rates p q r.
+template <class T>
+struct RateLoop {
+  RateGains gains;
+  const T* command = nullptr;  ///< n x 4, row-major: collective thrust [N] (clipped to [0, 4 k omega_max^2]), p q r [rad/s]
+};
+
 template <class T>
 struct RolloutProblem {
   std::int64_t n = 0;            ///< number of drones
@@ -72,6 +84,8 @@ struct RolloutProblem {
   /// best-feasible allocation) with its gains and set point and each drone's own Params (when
   /// `params` is null, the controller's). Excludes `omega` and `feedback`. 12-state models only.
   const PdController* pd = nullptr;
+  /// In-loop body-rate control (RateLoop). Excludes `omega`, `feedback` and `pd`. Any model.
+  const RateLoop<T>* rate = nullptr;
 
   /// Parameters of drone i.
   Params<double> params_of(std::int64_t i) const {
@@ -133,6 +147,11 @@ inline int resolve_threads(int threads) noexcept {
 template <class M>
 inline constexpr bool takes_euler_laws_v = std::is_same_v<typename M::State, StateVector<typename M::Scalar>>;
 
+/// Where the body rates p q r start in M's state: both rotor-speed models of the batch end their
+/// state with them (NewtonEuler idx::body_rates = 9, NewtonEulerQuaternion qidx::body_rates = 10).
+template <class M>
+inline constexpr int body_rates_index_v = M::kStates - 3;
+
 /// The per-lane singularity check reads theta at idx::theta: the ZYX Euler models (has_singularity_v).
 template <class M>
 inline constexpr bool checks_euler_singularity_v = has_singularity_v<M>;
@@ -157,7 +176,24 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
          "p q r); this model's state has " + std::to_string(kN) + " components: give rotor speeds (omega, "
          "constant or per step) instead");
   if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
-  if (!pb.omega && !pb.feedback && !pb.pd) fail("omega is null and there is no controller");
+  if (pb.rate && (pb.omega || pb.feedback || pb.pd))
+    fail("the rate loop sets every rotor: omega, feedback and pd must be null");
+  if (!pb.omega && !pb.feedback && !pb.pd && !pb.rate) fail("omega is null and there is no controller");
+  if (pb.rate) {
+    try {
+      pb.rate->gains.validate();
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    if (!pb.rate->command) fail("the rate loop's command is null");
+    for (std::int64_t i = 0; i < 4 * pb.n; ++i)
+      if (!std::isfinite(static_cast<double>(pb.rate->command[i]))) {
+        std::ostringstream os;
+        os << "rate command of drone " << i / 4 << ": " << (i % 4 == 0 ? "thrust" : "body rate") << " = "
+           << pb.rate->command[i] << " must be finite";
+        fail(os.str());
+      }
+  }
   if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
     fail("n_params = " + std::to_string(pb.n_params) + " must be 1 or n = " + std::to_string(pb.n));
   const std::int64_t np = pb.params ? pb.n_params : 0;

@@ -10,7 +10,8 @@
 //                       loop does (sim/fixed_loop.hpp): the quaternion back onto |q| = 1;
 //   has_validate_state_v   every drone's x0 checked by the model's own validate_state;
 //   the in-loop feedback laws (LinearFeedback, PdController) take the 12-component Euler state:
-//   a model with another state refuses them (std::invalid_argument).
+//   a model with another state refuses them (std::invalid_argument); the body-rate loop
+//   (RateLoop, control/rate.hpp) reads only the body rates, which both models' states end with.
 //
 // Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: 4 doubles or 8
 // floats); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
@@ -51,6 +52,7 @@
 
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
+#include "../control/rate.hpp"
 #include "../integrate/fixed_step.hpp"
 #include "../rotation.hpp"
 #include "../models/concept.hpp"
@@ -105,6 +107,8 @@ struct Chunk {
   typename M::State x;
   RotorSpeeds<L> u;        ///< constant input, or the feedforward of the feedback law
   StateVector<L> x_ref;    ///< feedback only (an Euler-angle state, as the law takes)
+  L rate_thrust;           ///< rate loop only: commanded collective thrust [N]
+  Vector3<L> rate_w;       ///< rate loop only: commanded body rates [rad/s]
   L theta_center;          ///< k pi with theta0 in (k pi - pi/2, k pi + pi/2): the singularity-free interval
   M model;
   std::int64_t first;      ///< index of the first drone in this chunk
@@ -164,6 +168,8 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
         else  // per-step inputs are gathered in the loop; without omega the feedforward is hover
           ch.u[j][l] = T(hover_speed(pb.params_of(i)));
       }
+      ch.rate_thrust[l] = pb.rate ? pb.rate->command[4 * i] : T(0);
+      for (int j = 0; j < 3; ++j) ch.rate_w[j][l] = pb.rate ? pb.rate->command[4 * i + 1 + j] : T(0);
       for (int j = 0; j < 12; ++j) {
         T r = T(0);
         if (pb.feedback)
@@ -211,6 +217,9 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   const bool pd = pb.pd != nullptr;
   const PdGains pd_gains = pd ? pb.pd->gains() : PdGains{};
   const PdSetpoint pd_setpoint = pd ? pb.pd->setpoint() : PdSetpoint{};
+  const bool rate = pb.rate != nullptr;
+  const RateGains rate_gains = rate ? pb.rate->gains : RateGains{};
+  constexpr int kRates = detail::body_rates_index_v<M>;
 
   // One chunk, steps [s0, s1). The loop body is the single-drone code on lanes.
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
@@ -224,17 +233,18 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
           for (int j = 0; j < 4; ++j) u[j][l] = w[4 * src + j];
         }
       }
-      if constexpr (kLaws) {
-        // The control laws are the single-drone ones (control/lqr.hpp, control/pd.hpp) on lanes.
-        RotorSpeeds<L> cmd;
+      // The control laws are the single-drone ones (control/lqr.hpp, pd.hpp, rate.hpp) on lanes.
+      RotorSpeeds<L> cmd = u;
+      if (rate) {  // any model: the law reads the body rates only
+        const Vector3<L> w_B = x.template segment<3>(kRates);
+        cmd = rate_rotor_speeds(ch.model.params(), rate_gains, ch.rate_thrust, ch.rate_w, w_B);
+      }
+      if constexpr (kLaws) {  // validate_problem refused the Euler-state laws for other models
         if (feedback)
           cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
         if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
-        const RotorSpeeds<L>& w_in = feedback || pd ? cmd : u;
-        x = opt.method == Step::rk4 ? rk4_step(ch.model, x, w_in, h) : euler_step(ch.model, x, w_in, h);
-      } else {  // validate_problem refused the feedback laws: rotor speeds only
-        x = opt.method == Step::rk4 ? rk4_step(ch.model, x, u, h) : euler_step(ch.model, x, u, h);
       }
+      x = opt.method == Step::rk4 ? rk4_step(ch.model, x, cmd, h) : euler_step(ch.model, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
       if constexpr (has_normalize_state_v<M>) detail::normalize_lanes(ch.model, x);
       if constexpr (kSingular) {

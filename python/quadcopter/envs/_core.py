@@ -1,0 +1,355 @@
+"""The shared core of ``quadcopter.envs``: tasks, actions, observations, rewards and termination.
+
+Everything here works on N drones at once (NumPy over rows, the physics in one ``qc.rollout`` call),
+and both environments use it: ``QuadcopterEnv`` is this core at N = 1 and ``QuadcopterVectorEnv`` at
+any N, so each definition exists once and the two agree step for step. Every random draw of an
+episode (domain randomisation, reference, start state) is made by ``_EnvCore.reset_one`` from the
+environment's own generator, in one fixed order.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
+
+import numpy as np
+
+from .._batch import PARAM_FIELDS, rollout
+from .._core import Params, hover_speed
+
+ACTIONS = ("rotor_speeds", "ctbr")
+ROTATIONS = ("quaternion", "matrix")
+REFERENCES = ("hover", "waypoint", "figure-eight", "random")
+#: Sinusoids per axis of a reference: pos = c + sum_k A_k sin(w_k t + phi_k).
+_TERMS = 2
+_COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
+
+
+@dataclass(frozen=True)
+class Randomization:
+    """Per-episode domain randomisation, drawn at every reset from the environment's own generator.
+
+    Each relative spread ``s`` scales the nominal value by ``U(1 - s, 1 + s)``.
+
+    Attributes
+    ----------
+    mass : float
+        Spread of ``m``, in [0, 1).
+    inertia : float
+        Spread of ``Ixx``, ``Iyy`` and ``Izz`` (drawn independently), in [0, 1); ``Izz`` is then capped
+        at ``Ixx + Iyy`` (a rigid body's limit, which a flat quadrotor is near).
+    motor : float
+        Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
+        in [0, 1).
+    wind : float
+        Each component of the constant wind ``wind_x, wind_y, wind_z`` is ``U(-wind, wind)`` [m/s];
+        it acts through the linear drag ``Ax, Ay, Az``.
+    """
+
+    mass: float = 0.0
+    inertia: float = 0.0
+    motor: float = 0.0
+    wind: float = 0.0
+
+    def __post_init__(self):
+        for name in ("mass", "inertia", "motor"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0.0 <= v < 1.0):
+                raise ValueError(f"Randomization.{name} = {v!r} must be in [0, 1)")
+        if not (np.isfinite(self.wind) and self.wind >= 0.0):
+            raise ValueError(f"Randomization.wind = {self.wind!r} must be finite and >= 0 [m/s]")
+
+
+@dataclass(frozen=True)
+class Task:
+    """What an environment asks of the drone; the registered ids differ only in this.
+
+    Attributes
+    ----------
+    reference : {'hover', 'waypoint', 'figure-eight', 'random'}
+        Hover holds ``home``; waypoint flies to a goal drawn uniformly in ``goal_low``..``goal_high``;
+        figure-eight tracks ``LemniscateReference(home, a, b, period)``'s curve; random tracks a
+        smooth random curve (per axis two sinusoids, any smooth curve being differentially flat).
+    episode_seconds : float
+        Time limit: the episode is truncated after ``episode_seconds * control_hz`` actions.
+    home : tuple of 3 floats
+        Hover point, centre of the figure-eight and of the random curves [m].
+    start_noise : tuple of 4 floats
+        Half-widths of the uniform start perturbation: position [m], velocity [m/s], roll, pitch
+        and yaw [rad], body rates [rad/s]. Hover and waypoint start at rest at ``home``, the
+        tracking tasks on the reference at t = 0 with its velocity.
+    arena_low, arena_high : tuple of 3 floats
+        The flight box [m]; leaving it terminates the episode (below ``arena_low[2]``: a crash).
+    """
+
+    reference: str = "hover"
+    episode_seconds: float = 5.0
+    home: tuple = (0.0, 0.0, 1.0)
+    start_noise: tuple = (0.3, 0.2, 0.2, 0.2)
+    arena_low: tuple = (-3.0, -3.0, 0.0)
+    arena_high: tuple = (3.0, 3.0, 4.0)
+    goal_low: tuple = (-2.0, -2.0, 0.5)
+    goal_high: tuple = (2.0, 2.0, 3.0)
+    figure_eight: tuple = (1.5, 1.0, 8.0)  # a [m], b [m], period [s] of LemniscateReference
+    random_amplitude: tuple = (1.0, 1.0, 0.3)  # per-axis bound of each sinusoid's amplitude [m]
+    random_frequency: tuple = (0.05, 0.2)  # [Hz]
+
+    def __post_init__(self):
+        if self.reference not in REFERENCES:
+            raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")
+        if not (np.isfinite(self.episode_seconds) and self.episode_seconds > 0):
+            raise ValueError(f"episode_seconds = {self.episode_seconds!r} must be finite and > 0")
+
+
+@dataclass(frozen=True)
+class Reward:
+    """Reward per action: ``exp(-|e_p| / position_scale) - velocity_weight |e_v| - rate_weight |w_B|``,
+    and ``-crash_penalty`` instead on a terminating step (crash, out of bounds, diverged).
+
+    ``e_p``, ``e_v`` are the reference's position and velocity minus the drone's, ``w_B`` the body
+    rates. The first term is in (0, 1], so staying alive pays and ending an episode early never does.
+    """
+
+    position_scale: float = 0.5
+    velocity_weight: float = 0.05
+    rate_weight: float = 0.01
+    crash_penalty: float = 10.0
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything that defines an environment (the keywords of QuadcopterEnv / QuadcopterVectorEnv)."""
+
+    task: Task = field(default_factory=Task)
+    action: str = "rotor_speeds"
+    rotation: str = "quaternion"
+    control_hz: float = 100.0
+    physics_hz: float = 1000.0
+    params: Optional[Params] = None
+    thrust_to_weight: float = 2.5
+    max_rates: tuple = (10.0, 10.0, 5.0)
+    rate_gains: tuple = (20.0, 20.0, 10.0)
+    randomization: Randomization = field(default_factory=Randomization)
+    reward: Reward = field(default_factory=Reward)
+
+    def __post_init__(self):
+        if self.action not in ACTIONS:
+            raise ValueError(f"action must be one of {ACTIONS}, got {self.action!r}")
+        if self.rotation not in ROTATIONS:
+            raise ValueError(f"rotation must be one of {ROTATIONS}, got {self.rotation!r}")
+        for name in ("control_hz", "physics_hz"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} = {v!r} must be finite and > 0")
+        ratio = self.physics_hz / self.control_hz
+        if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+            raise ValueError(f"physics_hz / control_hz = {ratio!r} must be a whole number >= 1")
+        if not (np.isfinite(self.thrust_to_weight) and self.thrust_to_weight > 1.0):
+            raise ValueError(f"thrust_to_weight = {self.thrust_to_weight!r} must be finite and > 1")
+        if len(self.max_rates) != 3 or not all(np.isfinite(r) and r > 0 for r in self.max_rates):
+            raise ValueError(f"max_rates must be 3 finite rates > 0 [rad/s], got {self.max_rates!r}")
+
+    @property
+    def physics_per_action(self) -> int:
+        return int(round(self.physics_hz / self.control_hz))
+
+    @property
+    def obs_size(self) -> int:
+        """x y z, vx vy vz, rotation (4 or 9), p q r, position and velocity errors (6)."""
+        return 3 + 3 + (4 if self.rotation == "quaternion" else 9) + 3 + 6
+
+
+#: Observation bounds: position, velocity and the errors [m, m/s], body rates [rad/s]. An
+#: observation is clipped to them (only a drone far outside every task's arena reaches them).
+OBS_LIMITS = {"position": 100.0, "velocity": 100.0, "rate": 1000.0}
+
+
+def observation_bounds(config: EnvConfig) -> np.ndarray:
+    """The upper bounds (obs_size,) of the observation, float32; the lower ones are their negatives."""
+    L = OBS_LIMITS
+    n_rot = 4 if config.rotation == "quaternion" else 9
+    return np.concatenate([np.full(3, L["position"]), np.full(3, L["velocity"]), np.ones(n_rot),
+                           np.full(3, L["rate"]), np.full(3, 2 * L["position"]),
+                           np.full(3, 2 * L["velocity"])]).astype(np.float32)
+
+
+def nominal_params(config: EnvConfig) -> Params:
+    """The drone of every episode before randomisation: ``config.params`` (default ``Params()``), with
+    ``omega_max`` set from ``thrust_to_weight`` when it is unbounded."""
+    p = Params() if config.params is None else params_from_row(config.params.values())
+    if not np.isfinite(p.omega_max):
+        p.omega_max = hover_speed(p) * np.sqrt(config.thrust_to_weight)
+    return p
+
+
+def params_from_row(row) -> Params:
+    """A new, editable Params from its values in PARAM_FIELDS order (a row of the parameter table)."""
+    return Params(**{f: float(v) for f, v in zip(PARAM_FIELDS, row)})
+
+
+def rotation_matrix_rows(q: np.ndarray) -> np.ndarray:
+    """R_WB of unit quaternions (N, 4) (qw qx qy qz, Hamilton, scalar first), row-major (N, 9)."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                     2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                     2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
+
+
+def _euler_quaternion(phi, theta, psi) -> np.ndarray:
+    """Unit quaternion of ZYX Euler angles (R = Rz(psi) Ry(theta) Rx(phi)), as euler_to_quaternion."""
+    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
+    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
+    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
+    return np.array([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                     cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
+
+
+class _EnvCore:
+    """State of N environments and the one definition of their step, observation, reward and end."""
+
+    def __init__(self, config: EnvConfig, n: int):
+        self.config = config
+        self.n = int(n)
+        self.dt_physics = 1.0 / config.physics_hz
+        self.max_steps = int(round(config.task.episode_seconds * config.control_hz))
+        self.nominal = nominal_params(config)
+        row = np.asarray(self.nominal.values(), dtype=np.float64)
+        self.params = np.tile(row, (self.n, 1))
+        self.x = np.zeros((self.n, 13))
+        self.x[:, 6] = 1.0
+        self.center = np.zeros((self.n, 3))
+        self.amp = np.zeros((self.n, 3, _TERMS))
+        self.freq = np.zeros((self.n, 3, _TERMS))
+        self.phase = np.zeros((self.n, 3, _TERMS))
+        self.steps = np.zeros(self.n, dtype=np.int64)
+        self.max_rates = np.asarray(config.max_rates, dtype=np.float64)
+        self.obs_high = observation_bounds(config)
+
+    # ---- episodes ----
+    def reset_one(self, i: int, rng: np.random.Generator) -> None:
+        """Draw env i's episode from its generator: parameters, reference, then start state."""
+        task, rnd = self.config.task, self.config.randomization
+        row = np.asarray(self.nominal.values(), dtype=np.float64)
+        row[_COL["m"]] *= rng.uniform(1 - rnd.mass, 1 + rnd.mass)
+        for f in ("Ixx", "Iyy", "Izz"):
+            row[_COL[f]] *= rng.uniform(1 - rnd.inertia, 1 + rnd.inertia)
+        # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
+        row[_COL["Izz"]] = min(row[_COL["Izz"]], row[_COL["Ixx"]] + row[_COL["Iyy"]])
+        for f in ("k", "b"):
+            row[_COL[f]] *= rng.uniform(1 - rnd.motor, 1 + rnd.motor)
+        for f, w in zip(("wind_x", "wind_y", "wind_z"), rng.uniform(-rnd.wind, rnd.wind, 3)):
+            row[_COL[f]] = w
+        self.params[i] = row
+
+        home = np.asarray(task.home, dtype=np.float64)
+        self.amp[i] = self.freq[i] = self.phase[i] = 0.0
+        self.center[i] = home
+        if task.reference == "waypoint":
+            self.center[i] = rng.uniform(task.goal_low, task.goal_high)
+        elif task.reference == "figure-eight":  # LemniscateReference: (a sin wt, b/2 sin 2wt, 0)
+            a, b, period = task.figure_eight
+            w = 2 * np.pi / period
+            self.amp[i, 0, 0], self.freq[i, 0, 0] = a, w
+            self.amp[i, 1, 0], self.freq[i, 1, 0] = 0.5 * b, 2 * w
+        elif task.reference == "random":
+            self.amp[i] = rng.uniform(0.0, 1.0, (3, _TERMS)) * np.asarray(task.random_amplitude)[:, None]
+            self.freq[i] = 2 * np.pi * rng.uniform(*task.random_frequency, (3, _TERMS))
+            self.phase[i] = rng.uniform(0.0, 2 * np.pi, (3, _TERMS))
+
+        dp, dv, da, dw = task.start_noise
+        ref_p, ref_v = self.reference(np.array([i]), np.zeros(1))
+        noise = rng.uniform(-1.0, 1.0, 12)
+        self.x[i, 0:3] = ref_p[0] if task.reference != "waypoint" else home
+        self.x[i, 0:3] += dp * noise[0:3]
+        self.x[i, 3:6] = (ref_v[0] if task.reference in ("figure-eight", "random") else 0.0) + dv * noise[3:6]
+        self.x[i, 6:10] = _euler_quaternion(da * noise[6], da * noise[7], da * noise[8])
+        self.x[i, 10:13] = dw * noise[9:12]
+        self.steps[i] = 0
+
+    def reference(self, rows: np.ndarray, t: np.ndarray):
+        """Reference position and velocity (len(rows), 3) of the given envs at times t [s]."""
+        arg = self.freq[rows] * t[:, None, None] + self.phase[rows]
+        a = self.amp[rows]
+        return self.center[rows] + (a * np.sin(arg)).sum(-1), (a * self.freq[rows] * np.cos(arg)).sum(-1)
+
+    # ---- one action ----
+    def check_actions(self, actions, shape) -> np.ndarray:
+        """Actions as float64 of `shape`, clipped to [-1, 1]; ValueError for a wrong shape or non-finite values."""
+        a = np.asarray(actions)
+        if a.dtype.kind not in "fiu" or a.shape != shape:
+            raise ValueError(f"action must be a real array of shape {shape} (normalised {self.config.action} in "
+                             f"[-1, 1]), got shape {a.shape} and dtype {a.dtype}")
+        a = a.astype(np.float64)
+        if not np.isfinite(a).all():
+            bad = np.argwhere(~np.isfinite(a))[0]
+            raise ValueError(f"action must be finite, got {a[tuple(bad)]} at index {tuple(int(b) for b in bad)}")
+        return np.clip(a, -1.0, 1.0)  # documented: values outside the space are clipped
+
+    def physics(self, a: np.ndarray, hold: np.ndarray) -> np.ndarray:
+        """Fly every drone for one action (one qc.rollout call); rows in `hold` keep their state.
+
+        Returns the per-drone 'diverged' flags (a failed rollout row keeps its pre-step state)."""
+        k = self.config.physics_per_action
+        p = self.params
+        if self.config.action == "rotor_speeds":
+            omega = 0.5 * (a + 1.0) * p[:, _COL["omega_max"], None]
+            omega[hold] = 0.0
+            res = rollout(self.x, omega, self.dt_physics, k, params=p, check=False)
+        else:
+            t_max = 4.0 * p[:, _COL["k"]] * p[:, _COL["omega_max"]] ** 2
+            cmd = np.empty((self.n, 4))
+            cmd[:, 0] = 0.5 * (a[:, 0] + 1.0) * t_max
+            cmd[:, 1:] = a[:, 1:] * self.max_rates
+            cmd[hold] = 0.0
+            res = rollout(self.x, dt=self.dt_physics, steps=k, params=p, ctbr=cmd,
+                          rate_gains=self.config.rate_gains, check=False)
+        diverged = (res.status != 0) & ~hold
+        keep = hold | diverged
+        self.x = np.where(keep[:, None], self.x, res.final)
+        return diverged
+
+    def observe(self, rows: Optional[np.ndarray] = None) -> np.ndarray:
+        """Observations (len(rows), obs_size) float32 (see EnvConfig.obs_size), clipped to the bounds."""
+        rows = np.arange(self.n) if rows is None else rows
+        x = self.x[rows]
+        ref_p, ref_v = self.reference(rows, self.steps[rows] / self.config.control_hz)
+        rot = x[:, 6:10] if self.config.rotation == "quaternion" else rotation_matrix_rows(x[:, 6:10])
+        obs = np.concatenate([x[:, 0:6], rot, x[:, 10:13], ref_p - x[:, 0:3], ref_v - x[:, 3:6]],
+                             axis=1).astype(np.float32)
+        return np.clip(obs, -self.obs_high, self.obs_high)
+
+    def outcome(self, diverged: np.ndarray):
+        """Reward, terminated, truncated and info arrays after a step of every env."""
+        cfg, task, w = self.config, self.config.task, self.config.reward
+        rows = np.arange(self.n)
+        ref_p, ref_v = self.reference(rows, self.steps / cfg.control_hz)
+        e_p = np.linalg.norm(ref_p - self.x[:, 0:3], axis=1)
+        e_v = np.linalg.norm(ref_v - self.x[:, 3:6], axis=1)
+        rate = np.linalg.norm(self.x[:, 10:13], axis=1)
+        pos = self.x[:, 0:3]
+        crashed = pos[:, 2] < task.arena_low[2]
+        out = ((pos < np.asarray(task.arena_low)) | (pos > np.asarray(task.arena_high))).any(axis=1) & ~crashed
+        terminated = crashed | out | diverged
+        reward = np.exp(-e_p / w.position_scale) - w.velocity_weight * e_v - w.rate_weight * rate
+        reward = np.where(terminated, -w.crash_penalty, reward)
+        truncated = (self.steps >= self.max_steps) & ~terminated
+        info = {"position_error": e_p, "crashed": crashed, "out_of_bounds": out, "diverged": diverged}
+        return reward, terminated, truncated, info
+
+    def reset_info(self, rows: np.ndarray) -> dict:
+        """The info of freshly reset envs: the same keys as a step's (so vector infos keep one layout)."""
+        ref_p, _ = self.reference(rows, np.zeros(len(rows)))
+        false = np.zeros(len(rows), dtype=bool)
+        return {"position_error": np.linalg.norm(ref_p - self.x[rows, 0:3], axis=1), "crashed": false,
+                "out_of_bounds": false.copy(), "diverged": false.copy()}
+
+
+def seeds_for(seed, n: int) -> Sequence:
+    """Per-env seeds as SyncVectorEnv makes them: None -> [None]*n, int s -> [s, s+1, ...], a list as is."""
+    if seed is None:
+        return [None] * n
+    if isinstance(seed, (int, np.integer)):
+        return [int(seed) + i for i in range(n)]
+    seeds = list(seed)
+    if len(seeds) != n:
+        raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries, got {len(seeds)}")
+    return seeds

@@ -1,0 +1,144 @@
+"""``QuadcopterEnv``: one drone as a ``gymnasium.Env`` (the shared core at N = 1)."""
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any, Optional
+
+import gymnasium as gym
+import numpy as np
+
+from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, observation_bounds, params_from_row
+
+
+def make_config(task: Task, *, action: str = "rotor_speeds", rotation: str = "quaternion",
+                control_hz: float = 100.0, physics_hz: float = 1000.0, params=None,
+                thrust_to_weight: float = 2.5, max_rates=(10.0, 10.0, 5.0), rate_gains=(20.0, 20.0, 10.0),
+                randomization: Optional[Randomization] = None, reward: Optional[Reward] = None,
+                episode_seconds: Optional[float] = None, reference: Optional[str] = None) -> EnvConfig:
+    """The EnvConfig of the environments' keywords (shared by the single and the vector env)."""
+    if episode_seconds is not None:
+        task = replace(task, episode_seconds=float(episode_seconds))
+    if reference is not None:
+        task = replace(task, reference=reference)
+    return EnvConfig(task=task, action=action, rotation=rotation, control_hz=float(control_hz),
+                     physics_hz=float(physics_hz), params=params, thrust_to_weight=float(thrust_to_weight),
+                     max_rates=tuple(float(r) for r in max_rates), rate_gains=tuple(float(k) for k in rate_gains),
+                     randomization=randomization or Randomization(), reward=reward or Reward())
+
+
+def spaces(config: EnvConfig):
+    """(observation_space, action_space) of one environment: Box(-high, high, (D,)) float32
+    (``observation_bounds``) and Box(-1, 1, (4,)) float32."""
+    high = observation_bounds(config)
+    obs = gym.spaces.Box(-high, high, dtype=np.float32)
+    act = gym.spaces.Box(-1.0, 1.0, (4,), dtype=np.float32)
+    return obs, act
+
+
+class QuadcopterEnv(gym.Env):
+    """A quadrotor (``NewtonEulerQuaternion``, RK4) as a Gymnasium environment.
+
+    Made by ``gymnasium.make("quadcopter/Hover-v0")`` (or ``Waypoint-v0``, ``Track-v0``) with the
+    keywords below; docs/envs.md describes observations, actions, rewards and episode ends.
+
+    Parameters
+    ----------
+    task : Task
+        What to fly (the registered ids set it).
+    action : {'rotor_speeds', 'ctbr'}
+        ``rotor_speeds``: a in [-1, 1]^4 -> omega_i = (a_i + 1) / 2 * omega_max. ``ctbr``: collective
+        thrust (a_0 + 1) / 2 * 4 k omega_max^2 [N] and body rates a_1..3 * max_rates [rad/s], flown by
+        the C++ rate loop at the physics rate (``qc.rollout(ctbr=...)``). Actions outside [-1, 1] are
+        clipped; a wrong shape or a non-finite entry is a ValueError.
+    rotation : {'quaternion', 'matrix'}
+        Attitude in the observation: qw qx qy qz, or the 9 entries of R_WB row by row.
+    control_hz, physics_hz : float
+        Action rate and RK4 rate (physics_hz / control_hz a whole number; default 100 Hz over 1 kHz).
+    params : Params, optional
+        The nominal drone (default ``Params()``); an unbounded ``omega_max`` is set so that the
+        thrust-to-weight ratio is ``thrust_to_weight``.
+    max_rates, rate_gains : 3 floats
+        CTBR only: the body rates [rad/s] at |a| = 1 and the rate loop's gains k_w [1/s].
+    randomization : Randomization, optional
+        Per-episode spreads of mass, inertia, motor constants and wind (default none).
+    reward : Reward, optional
+        Reward weights.
+    episode_seconds : float, optional
+        Time limit (default: the task's).
+    reference : str, optional
+        Replaces the task's reference (Track-v0: ``'figure-eight'``, the default, or ``'random'``).
+    render_mode : {'rgb_array'}, optional
+        ``render()`` returns an (H, W, 3) uint8 frame: a matplotlib 3-D view of the drone and its path.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}
+
+    def __init__(self, task: Optional[Task] = None, *, render_mode: Optional[str] = None, **keywords: Any):
+        self.config = make_config(task or Task(), **keywords)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        self.render_mode = render_mode
+        self._core = _EnvCore(self.config, 1)
+        self.observation_space, self.action_space = spaces(self.config)
+        self._needs_reset = True
+        self._path: list = []
+        self._renderer = None
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Start an episode; ``seed`` reseeds ``np_random`` (the episode's only source of randomness)."""
+        super().reset(seed=seed)
+        self._core.reset_one(0, self.np_random)
+        self._needs_reset = False
+        self._path = [self._core.x[0, 0:3].copy()]
+        info = {k: _scalar(v[0]) for k, v in self._core.reset_info(np.array([0])).items()}
+        return self._core.observe()[0], info
+
+    def step(self, action):
+        """One action: ``physics_hz / control_hz`` RK4 steps. Returns (obs, reward, terminated,
+        truncated, info); after the episode ended, ``gymnasium.error.ResetNeeded`` until reset()."""
+        if self._needs_reset:
+            raise gym.error.ResetNeeded("step() called before reset() or after the episode ended "
+                                        "(terminated or truncated): call reset() first")
+        a = self._core.check_actions(action, (4,))[None, :]
+        diverged = self._core.physics(a, np.zeros(1, dtype=bool))
+        self._core.steps += 1
+        reward, terminated, truncated, info = self._core.outcome(diverged)
+        self._needs_reset = bool(terminated[0] or truncated[0])
+        self._path.append(self._core.x[0, 0:3].copy())
+        return (self._core.observe()[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
+                {k: _scalar(v[0]) for k, v in info.items()})
+
+    @property
+    def state(self) -> np.ndarray:
+        """The drone's 13-state (x y z vx vy vz qw qx qy qz p q r), a copy."""
+        return self._core.x[0].copy()
+
+    @property
+    def drone_params(self):
+        """This episode's (randomised) Params."""
+        return params_from_row(self._core.params[0])
+
+    def reference(self) -> tuple:
+        """The reference position and velocity [m, m/s] at the current time."""
+        p, v = self._core.reference(np.array([0]), self._core.steps[:1] / self.config.control_hz)
+        return p[0], v[0]
+
+    def render(self):
+        """An (H, W, 3) uint8 frame with render_mode='rgb_array'; None otherwise."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            from .render import Renderer
+            self._renderer = Renderer(self.config.task)
+        return self._renderer.frame(self._core.x[0], np.asarray(self._path), self.reference()[0],
+                                    self._core.steps[0] / self.config.control_hz)
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _scalar(v):
+    """A NumPy scalar as the Python bool/float a single env's info holds."""
+    return bool(v) if isinstance(v, (bool, np.bool_)) else float(v)

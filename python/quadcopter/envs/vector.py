@@ -1,0 +1,104 @@
+"""``QuadcopterVectorEnv``: N drones as one ``gymnasium.vector.VectorEnv``, stepped in one C++ call."""
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from ._core import Task, _EnvCore, seeds_for
+from .single import make_config, spaces
+
+
+class QuadcopterVectorEnv(gym.vector.VectorEnv):
+    """N independent quadrotor environments; every action is one ``qc.rollout`` of all N drones.
+
+    Made by ``gymnasium.make_vec("quadcopter/Hover-v0", num_envs=N, vectorization_mode=
+    "vector_entry_point")``. Takes the keywords of ``QuadcopterEnv`` (no rendering) and behaves as
+    ``gymnasium.vector.SyncVectorEnv`` of N such environments with the same seeds: next-step
+    autoreset (the step after an env terminated or was truncated resets it and returns its reset
+    observation with reward 0, terminated and truncated False; its action is ignored), env i has its
+    own generator (``reset(seed=s)`` seeds it with s + i, a list gives one seed per env), and infos
+    carry every key of the single env with its ``_key`` mask.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, num_envs: int = 1, task: Optional[Task] = None, *, render_mode: Optional[str] = None,
+                 **keywords: Any):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        if render_mode is not None:
+            raise ValueError("QuadcopterVectorEnv does not render; render a single QuadcopterEnv "
+                             "(gymnasium.make(..., render_mode='rgb_array'))")
+        self.num_envs = int(num_envs)
+        self.config = make_config(task or Task(), **keywords)
+        self._core = _EnvCore(self.config, self.num_envs)
+        self.single_observation_space, self.single_action_space = spaces(self.config)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.render_mode = None
+        self._rngs: list = [None] * self.num_envs
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._reset_done = False
+
+    @property
+    def np_random(self) -> tuple:
+        """The per-env generators (as SyncVectorEnv.np_random)."""
+        return tuple(self._rngs)
+
+    def reset(self, *, seed=None, options: Optional[dict] = None):
+        """Reset every env (or those of ``options['reset_mask']``, a bool array (num_envs,))."""
+        seeds = seeds_for(seed, self.num_envs)
+        mask = np.ones(self.num_envs, dtype=bool)
+        if options is not None and "reset_mask" in options:
+            mask = np.asarray(options["reset_mask"])
+            if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
+                raise ValueError(f"options['reset_mask'] must be a bool array of shape ({self.num_envs},)")
+        for i in np.flatnonzero(mask):
+            if seeds[i] is not None or self._rngs[i] is None:
+                self._rngs[i], _ = seeding.np_random(seeds[i])
+            self._core.reset_one(int(i), self._rngs[i])
+        self._autoreset[mask] = False
+        self._reset_done = True
+        info = self._core.reset_info(np.arange(self.num_envs))
+        return self._core.observe(), _with_masks({k: v for k, v in info.items()}, mask)
+
+    def step(self, actions):
+        """One action for every env; returns (obs, rewards, terminations, truncations, infos)."""
+        if not self._reset_done:
+            raise gym.error.ResetNeeded("step() called before reset(): call reset() first")
+        a = self._core.check_actions(actions, (self.num_envs, 4))
+        resetting = self._autoreset.copy()
+        for i in np.flatnonzero(resetting):
+            self._core.reset_one(int(i), self._rngs[i])
+        diverged = self._core.physics(a, resetting)
+        self._core.steps[~resetting] += 1
+        reward, terminated, truncated, info = self._core.outcome(diverged)
+        reward[resetting] = 0.0
+        terminated[resetting] = False
+        truncated[resetting] = False
+        if resetting.any():
+            rows = np.flatnonzero(resetting)
+            for k, v in self._core.reset_info(rows).items():
+                info[k][rows] = v
+        self._autoreset = terminated | truncated
+        return self._core.observe(), reward, terminated, truncated, _with_masks(info, None)
+
+    @property
+    def states(self) -> np.ndarray:
+        """Every drone's 13-state, (num_envs, 13), a copy."""
+        return self._core.x.copy()
+
+
+def _with_masks(info: dict, mask: Optional[np.ndarray]) -> dict:
+    """Gymnasium's vector info layout: each key with a ``_key`` bool mask (rows not in `mask` zeroed)."""
+    out = {}
+    for k, v in info.items():
+        m = np.ones(len(v), dtype=bool) if mask is None else mask.copy()
+        out[k] = np.where(m, v, np.zeros_like(v))
+        out["_" + k] = m
+    return out

@@ -1,0 +1,240 @@
+"""quadcopter.envs: Gymnasium's checks, the vector env against SyncVectorEnv step for step, seeds,
+bad input, an LQR policy, the CI example and rendering (the CTBR rate loop itself: test_batch.py)."""
+import warnings
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+import quadcopter as qc  # noqa: E402
+import quadcopter.envs as qe  # noqa: E402
+from quadcopter.envs.policies import LqrPolicy  # noqa: E402
+
+IDS = ("quadcopter/Hover-v0", "quadcopter/Waypoint-v0", "quadcopter/Track-v0")
+
+
+# ---- Gymnasium's own checks and registration ----
+
+@pytest.mark.parametrize("env_id,kw", [(i, {}) for i in IDS] + [
+    ("quadcopter/Hover-v0", {"action": "ctbr"}),
+    ("quadcopter/Hover-v0", {"rotation": "matrix"}),
+    ("quadcopter/Track-v0", {"reference": "random", "action": "ctbr"}),
+    ("quadcopter/Waypoint-v0", {"randomization": qe.Randomization(mass=0.2, inertia=0.2, motor=0.1, wind=2.0)}),
+])
+def test_check_env_passes_without_warnings(env_id, kw):
+    env = gym.make(env_id, **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any complaint of the checker fails the test
+        check_env(env.unwrapped)  # also renders (rgb_array) and closes a fresh copy
+    assert isinstance(env.unwrapped, qe.QuadcopterEnv)
+    assert env.observation_space.shape == (19 if kw.get("rotation") != "matrix" else 24,)
+
+
+def test_make_vec_vector_entry_point_returns_the_vector_env():
+    envs = gym.make_vec("quadcopter/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    assert isinstance(envs, qe.QuadcopterVectorEnv)
+    assert envs.num_envs == 3 and envs.observation_space.shape == (3, 19) and envs.action_space.shape == (3, 4)
+    assert envs.metadata["autoreset_mode"] == gym.vector.AutoresetMode.NEXT_STEP
+
+
+# ---- the vector env is SyncVectorEnv of the single ones ----
+
+def _compare_vector_to_sync(env_id, n, steps, seed, **kw):
+    vec = gym.make_vec(env_id, num_envs=n, vectorization_mode="vector_entry_point", **kw)
+    sync = gym.vector.SyncVectorEnv([lambda: gym.make(env_id, **kw) for _ in range(n)])
+    o1, i1 = vec.reset(seed=seed)
+    o2, i2 = sync.reset(seed=seed)
+    np.testing.assert_array_equal(o1, o2)
+    rng = np.random.default_rng(seed)
+    ends = np.zeros(2, dtype=int)  # terminations, truncations
+    for s in range(steps):
+        a = rng.uniform(-1.0, 1.0, (n, 4)).astype(np.float32)
+        a[:, :] += 0.4  # biased up: some drones leave the arena, others time out
+        r1 = vec.step(a)
+        r2 = sync.step(a)
+        # Bit for bit: the rollout of a drone does not depend on its batch neighbours, and the
+        # NumPy definitions are row by row.
+        for name, x, y in zip(("obs", "reward", "terminated", "truncated"), r1[:4], r2[:4]):
+            np.testing.assert_array_equal(x, y, err_msg=f"{name} differs at step {s}")
+        for k in r2[4]:
+            np.testing.assert_array_equal(r1[4][k], r2[4][k], err_msg=f"info[{k!r}] differs at step {s}")
+        ends += [np.count_nonzero(r1[2]), np.count_nonzero(r1[3])]
+    return ends
+
+
+def test_vector_equals_sync_vector_env_step_for_step_over_autoresets():
+    ends = _compare_vector_to_sync("quadcopter/Hover-v0", 6, 120, 7, episode_seconds=0.4,
+                                   randomization=qe.Randomization(mass=0.2, inertia=0.2, motor=0.1, wind=1.0))
+    assert ends[1] >= 12  # the comparison crossed many autoresets (each env truncates every 40 steps)
+
+
+_SMALL_ARENA = qe.Task(reference="waypoint", start_noise=(0.1, 0.1, 0.1, 0.1), arena_low=(-1.0, -1.0, 0.5),
+                      arena_high=(1.0, 1.0, 1.5), goal_low=(-0.5, -0.5, 0.8), goal_high=(0.5, 0.5, 1.2))
+
+
+@pytest.mark.parametrize("env_id,kw,end", [("quadcopter/Waypoint-v0", {"action": "ctbr", "rotation": "matrix",
+                                                                   "task": _SMALL_ARENA}, 0),
+                                       ("quadcopter/Track-v0", {"reference": "random", "episode_seconds": 0.3}, 1)])
+def test_vector_equals_sync_other_tasks(env_id, kw, end):
+    ends = _compare_vector_to_sync(env_id, 4, 80, 3, **kw)
+    assert ends[end] >= 2  # the small arena: terminations (out of bounds); the short episodes: truncations
+
+
+def test_vector_seeds_per_env_and_list_of_seeds():
+    vec = qe.QuadcopterVectorEnv(3, qe.TASKS["quadcopter/Waypoint-v0"])
+    o_int, _ = vec.reset(seed=10)
+    o_list, _ = vec.reset(seed=[10, 11, 12])
+    np.testing.assert_array_equal(o_int, o_list)
+    single = qe.QuadcopterEnv(qe.TASKS["quadcopter/Waypoint-v0"])
+    np.testing.assert_array_equal(single.reset(seed=11)[0], o_int[1])
+    assert not np.array_equal(o_int[0], o_int[1])
+    with pytest.raises(ValueError, match="num_envs = 3"):
+        vec.reset(seed=[1, 2])
+
+
+# ---- seeds, bad input, episode ends ----
+
+def test_reset_seed_is_reproducible():
+    env = gym.make("quadcopter/Track-v0", reference="random",
+                   randomization=qe.Randomization(mass=0.1, wind=1.0))
+    runs = []
+    for _ in range(2):
+        obs, _ = env.reset(seed=123)
+        seq = [obs]
+        for _ in range(20):
+            seq.append(env.step(np.full(4, 0.3, dtype=np.float32))[0])
+        runs.append(np.array(seq))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.array_equal(env.reset(seed=124)[0], runs[0][0])
+
+
+def test_bad_actions_raise_and_out_of_range_is_clipped():
+    env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Hover-v0"])
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(4,\)"):
+        env.step(np.zeros(3))
+    with pytest.raises(ValueError, match="finite"):
+        env.step(np.array([0.0, np.nan, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="real array"):
+        env.step(np.array(["a", "b", "c", "d"]))
+    # outside [-1, 1]: clipped (docs/envs.md), so 5 flies as 1
+    env.reset(seed=1)
+    far = env.step(np.full(4, 5.0))[0]
+    env.reset(seed=1)
+    edge = env.step(np.ones(4))[0]
+    np.testing.assert_array_equal(far, edge)
+    vec = qe.QuadcopterVectorEnv(2)
+    vec.reset(seed=0)
+    with pytest.raises(ValueError, match=r"shape \(2, 4\)"):
+        vec.step(np.zeros(4))
+
+
+def test_step_after_the_episode_ended_needs_reset():
+    env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Hover-v0"], episode_seconds=0.05)
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(4))
+    env.reset(seed=0)
+    for k in range(5):
+        _, _, terminated, truncated, _ = env.step(np.zeros(4))
+    assert truncated and not terminated  # 0.05 s at 100 Hz: truncated at the 5th action
+    with pytest.raises(gym.error.ResetNeeded):
+        env.step(np.zeros(4))
+    env.reset()
+    env.step(np.zeros(4))
+
+
+def test_falling_drone_crashes_with_the_penalty():
+    env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Hover-v0"])
+    env.reset(seed=0)
+    for k in range(200):  # rotors off: free fall from z ~ 1 m reaches the ground in ~0.45 s
+        _, reward, terminated, truncated, info = env.step(-np.ones(4))
+        if terminated:
+            break
+    assert terminated and info["crashed"] and reward == -qe.Reward().crash_penalty
+    assert 35 <= k <= 60
+
+
+# ---- definitions checked against the engine ----
+
+def test_figure_eight_is_the_lemniscate_reference():
+    env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Track-v0"])
+    env.reset(seed=0)
+    task = env.config.task
+    a, b, period = task.figure_eight
+    ref = qc.LemniscateReference(list(task.home), a, b, period)
+    for k in range(30):
+        p, v = env.reference()
+        out = ref.at(k / env.config.control_hz)
+        np.testing.assert_allclose(p, np.asarray(out["pos"]), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(v, np.asarray(out["vel"]), rtol=0, atol=1e-12)
+        env.step(np.zeros(4))
+
+
+def test_matrix_observation_is_R_WB():
+    env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Waypoint-v0"], rotation="matrix")
+    obs, _ = env.reset(seed=5)
+    x12 = qc.quaternion_to_euler_state(env.state)
+    R = np.asarray(qc.rotation_WB(x12[6:9]))
+    np.testing.assert_allclose(obs[6:15].reshape(3, 3), R, atol=1e-7)  # float32 observation
+
+
+def test_domain_randomisation_draws_within_the_spreads():
+    rnd = qe.Randomization(mass=0.2, inertia=0.1, motor=0.05, wind=1.5)
+    env = qe.QuadcopterEnv(randomization=rnd)
+    nominal = qe._core.nominal_params(env.config)
+    masses = []
+    for s in range(20):
+        env.reset(seed=s)
+        p = env.drone_params
+        masses.append(p.m)
+        assert abs(p.m / nominal.m - 1) <= 0.2 and abs(p.Ixx / nominal.Ixx - 1) <= 0.1
+        assert abs(p.k / nominal.k - 1) <= 0.05 and max(abs(p.wind_x), abs(p.wind_y), abs(p.wind_z)) <= 1.5
+    assert np.ptp(masses) > 0.05 * nominal.m  # they do vary
+
+
+# ---- a model-based policy flies the task ----
+
+def test_lqr_policy_holds_hover():
+    env = gym.make("quadcopter/Hover-v0")
+    policy = LqrPolicy(env)
+    obs, _ = env.reset(seed=3)
+    rewards, errors = [], []
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, reward, terminated, truncated, info = env.step(policy(obs))
+        rewards.append(reward)
+        errors.append(info["position_error"])
+    assert truncated and not terminated and len(rewards) == 500
+    assert errors[-1] < 0.02  # m, after 5 s from up to 0.3 m per axis away
+    assert np.mean(rewards) > 0.8  # bounded above by 1
+
+
+def test_example_lqr_policy_earns_the_reward():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[2] / "examples" / "python" / "envs_lqr_policy.py"
+    spec = importlib.util.spec_from_file_location("envs_lqr_policy", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    out = example.main(num_envs=16, seed=0)
+    # Measured (seed 0): 413.7 of at most 500 (500 actions); the randomised envs 270.8 on average,
+    # lower because the LQR knows only the nominal drone (no integral action against the mass
+    # error and the wind): it still crashes none of them.
+    assert not out["single_terminated"] and out["single_return"] > 380
+    assert out["terminations"] == 0 and out["returns"].mean() > 220
+
+
+# ---- rendering ----
+
+def test_render_rgb_array():
+    pytest.importorskip("matplotlib")
+    env = gym.make("quadcopter/Hover-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    env.step(np.zeros(4, dtype=np.float32))
+    frame = env.render()
+    assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
+    assert frame.min() < 100 < frame.max()  # something is drawn on the white background
+    env.close()

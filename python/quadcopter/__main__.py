@@ -1,4 +1,4 @@
-"""Command line: ``python -m quadcopter {list, run, demo, sweep}``."""
+"""Command line: ``python -m quadcopter {list, run, demo, sweep, env}``."""
 from __future__ import annotations
 
 import argparse
@@ -108,6 +108,35 @@ def _sweep(args) -> int:
     return 0
 
 
+def _env(args) -> int:
+    """``env ID --out FILE``: one episode of a quadcopter.envs environment written as a GIF or MP4."""
+    try:
+        import gymnasium as gym
+    except ImportError:
+        raise RuntimeError("the env command needs gymnasium (pip install gymnasium)") from None
+    from . import envs
+    from .envs.policies import LqrPolicy
+    from .envs.render import record_episode
+
+    if args.id not in envs.TASKS:
+        raise ValueError(f"unknown environment {args.id!r}; the ids are {', '.join(envs.TASKS)}")
+    _check_output_file(args.out, "--out")
+    kw = {"render_mode": "rgb_array"}
+    if args.seconds is not None:
+        kw["episode_seconds"] = args.seconds
+    env = gym.make(args.id, **kw)
+    policy = None
+    if args.policy == "lqr":
+        lqr = LqrPolicy(env)
+        policy = lambda obs, env: lqr(obs)  # noqa: E731
+    result = record_episode(env, args.out, policy=policy, seed=args.seed, every=args.every)
+    env.close()
+    end = "terminated" if result["terminated"] else "truncated (time limit)"
+    print(f"{args.id} ({args.policy} policy, seed {args.seed}): {result['steps']} steps, return "
+          f"{result['return']:.2f}, {end}; wrote {result['frames']} frames to {args.out}")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadcopter", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -149,6 +178,15 @@ def main(argv=None) -> int:
     sw.add_argument("--timeout", type=float, default=30.0, help="seconds to wait for the scheduler (default 30)")
     sw.add_argument("--no-progress", action="store_true", help="no progress bar")
     sw.add_argument("--no-plot", action="store_true", help="no summary.png")
+    ev = sub.add_parser("env", help="fly one episode of a quadcopter.envs environment, write it as a GIF or MP4")
+    ev.add_argument("id", nargs="?", default="quadcopter/Hover-v0",
+                    help="environment id (quadcopter/Hover-v0, quadcopter/Waypoint-v0, quadcopter/Track-v0)")
+    ev.add_argument("--out", required=True, help="output file: .gif (needs pillow) or .mp4 (needs ffmpeg)")
+    ev.add_argument("--policy", choices=("lqr", "random"), default="lqr",
+                    help="the hover LQR on the observation (default) or random actions")
+    ev.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
+    ev.add_argument("--seconds", type=float, help="episode length [s] (default: the task's)")
+    ev.add_argument("--every", type=int, default=4, help="render every EVERY-th action (default 4: 25 frames/s)")
     args = parser.parse_args(argv)
 
     try:
@@ -158,6 +196,8 @@ def main(argv=None) -> int:
             return 0
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "env":
+            return _env(args)
         if args.command == "run":
             if args.csv:
                 _check_output_file(args.csv, "--csv")

@@ -238,3 +238,20 @@ def test_render_rgb_array():
     assert frame.ndim == 3 and frame.shape[2] == 3 and frame.dtype == np.uint8
     assert frame.min() < 100 < frame.max()  # something is drawn on the white background
     env.close()
+
+
+def test_cli_env_writes_a_gif(tmp_path, capsys):
+    pytest.importorskip("PIL")
+    from quadcopter.__main__ import main
+
+    out = tmp_path / "hover.gif"
+    assert main(["env", "quadcopter/Hover-v0", "--out", str(out), "--seconds", "0.2", "--every", "10"]) == 0
+    from PIL import Image
+
+    with Image.open(out) as im:
+        assert im.n_frames == 3  # the reset, then every 10th of the 20 actions
+    assert "wrote 3 frames" in capsys.readouterr().out
+    assert main(["env", "quadcopter/Nope-v0", "--out", str(out)]) == 2
+    assert "unknown environment" in capsys.readouterr().err
+    assert main(["env", "--out", str(tmp_path / "x.avi"), "--seconds", "0.02"]) == 2
+    assert ".gif or .mp4" in capsys.readouterr().err

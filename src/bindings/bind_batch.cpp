@@ -31,8 +31,10 @@ std::vector<Params> params_table(const py::handle& obj, py::ssize_t n) {
   out.resize(static_cast<std::size_t>(a.shape(0)));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     const double* r = a.data() + kParamFields * i;
-    Params& p = out[static_cast<std::size_t>(i)];
-    for (py::ssize_t j = 0; j < kParamFields; ++j) quadcopter::param_at(p, static_cast<std::size_t>(j)) = r[j];
+    // One pass over the field list per row (param_at per column would walk it once per field).
+    std::size_t j = 0;
+    quadcopter::for_each_param([&](const quadcopter::ParamInfo&, double& v) { v = r[j++]; },
+                               out[static_cast<std::size_t>(i)]);
   }
   return out;
 }

@@ -10,7 +10,9 @@
 // (through `cancel`) and is rethrown once every thread has joined.
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <exception>
+#include <mutex>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -34,7 +36,9 @@ inline int max_threads() noexcept {
 
 /// Runs work(share, on_caller) for share = 0 .. n_shares - 1 and returns how many threads ran
 /// them (the calling thread included). `poll()` is called every 2 ms once the calling thread has
-/// done its shares, until the others finish; `cancel()` must make the other shares stop soon.
+/// done its shares, until the others finish; the calling thread wakes as soon as the last one
+/// finishes (a condition variable, not a sleep: short batches stepped often, as an RL environment
+/// does, would otherwise wait up to 2 ms a call). `cancel()` must make the other shares stop soon.
 /// work on the other threads must not throw. `spawn(fn)` starts a thread running fn.
 template <class Work, class Poll, class Cancel, class Spawn = SpawnThread>
 int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel, Spawn&& spawn = Spawn{}) {
@@ -42,12 +46,18 @@ int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel, Spawn&& 
   std::vector<int> orphaned;  // shares whose thread could not be started
   pool.reserve(static_cast<std::size_t>(n_shares > 1 ? n_shares - 1 : 0));      // may throw: nothing runs yet
   orphaned.reserve(static_cast<std::size_t>(n_shares > 1 ? n_shares - 1 : 0));
-  std::atomic<int> finished{0};
+  std::mutex mutex;
+  std::condition_variable done;
+  int finished = 0;  // guarded by mutex
   for (int s = 1; s < n_shares; ++s) {
     try {
-      pool.push_back(spawn([&work, &finished, s] {
+      pool.push_back(spawn([&work, &finished, &mutex, &done, s] {
         work(s, false);
-        finished.fetch_add(1, std::memory_order_release);
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          ++finished;
+        }
+        done.notify_one();
       }));  // reserved: only spawn can throw, and then nothing was added
     } catch (...) {
       orphaned.push_back(s);  // reserved: cannot throw
@@ -57,9 +67,12 @@ int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel, Spawn&& 
   try {
     work(0, true);
     for (int s : orphaned) work(s, true);
-    while (finished.load(std::memory_order_acquire) < static_cast<int>(pool.size())) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const int others = static_cast<int>(pool.size());
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!done.wait_for(lock, std::chrono::milliseconds(2), [&] { return finished >= others; })) {
+      lock.unlock();  // poll without the lock: it may take the GIL or throw
       poll();
+      lock.lock();
     }
   } catch (...) {
     cancel();

@@ -20,6 +20,7 @@ IDS = ("quadcopter/Hover-v0", "quadcopter/Waypoint-v0", "quadcopter/Track-v0")
 @pytest.mark.parametrize("env_id,kw", [(i, {}) for i in IDS] + [
     ("quadcopter/Hover-v0", {"action": "ctbr"}),
     ("quadcopter/Hover-v0", {"rotation": "matrix"}),
+    ("quadcopter/Hover-v0", {"physics_dtype": "float32"}),
     ("quadcopter/Track-v0", {"reference": "random", "action": "ctbr"}),
     ("quadcopter/Waypoint-v0", {"randomization": qe.Randomization(mass=0.2, inertia=0.2, motor=0.1, wind=2.0)}),
 ])
@@ -76,7 +77,9 @@ _SMALL_ARENA = qe.Task(reference="waypoint", start_noise=(0.1, 0.1, 0.1, 0.1), a
 
 @pytest.mark.parametrize("env_id,kw,end", [("quadcopter/Waypoint-v0", {"action": "ctbr", "rotation": "matrix",
                                                                    "task": _SMALL_ARENA}, 0),
-                                       ("quadcopter/Track-v0", {"reference": "random", "episode_seconds": 0.3}, 1)])
+                                       ("quadcopter/Track-v0", {"reference": "random", "episode_seconds": 0.3}, 1),
+                                       ("quadcopter/Hover-v0", {"physics_dtype": "float32", "episode_seconds": 0.3,
+                                                                "randomization": qe.Randomization(mass=0.2)}, 1)])
 def test_vector_equals_sync_other_tasks(env_id, kw, end):
     ends = _compare_vector_to_sync(env_id, 4, 80, 3, **kw)
     assert ends[end] >= 2  # the small arena: terminations (out of bounds); the short episodes: truncations
@@ -220,7 +223,7 @@ def test_example_lqr_policy_earns_the_reward():
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
     out = example.main(num_envs=16, seed=0)
-    # Measured (seed 0): 413.7 of at most 500 (500 actions); the randomised envs 270.8 on average,
+    # Measured (seed 0): 427.8 of at most 500 (500 actions); the 16 randomised envs 273.1 on average,
     # lower because the LQR knows only the nominal drone (no integral action against the mass
     # error and the wind): it still crashes none of them.
     assert not out["single_terminated"] and out["single_return"] > 380

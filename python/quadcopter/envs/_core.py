@@ -3,8 +3,8 @@
 Everything here works on N drones at once (NumPy over rows, the physics in one ``qc.rollout`` call),
 and both environments use it: ``QuadcopterEnv`` is this core at N = 1 and ``QuadcopterVectorEnv`` at
 any N, so each definition exists once and the two agree step for step. Every random draw of an
-episode (domain randomisation, reference, start state) is made by ``_EnvCore.reset_one`` from the
-environment's own generator, in one fixed order.
+episode (domain randomisation, reference, start state) comes from one draw of the environment's
+own generator (``_EnvCore.reset``).
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from .._batch import PARAM_FIELDS, rollout
-from .._core import Params, hover_speed
+from .._core import Params, euler_to_quaternion_state, hover_speed
 
 ACTIONS = ("rotor_speeds", "ctbr")
 ROTATIONS = ("quaternion", "matrix")
@@ -22,6 +22,8 @@ REFERENCES = ("hover", "waypoint", "figure-eight", "random")
 #: Sinusoids per axis of a reference: pos = c + sum_k A_k sin(w_k t + phi_k).
 _TERMS = 2
 _COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
+#: Uniforms drawn per episode: parameters 0-8, goal 9-11, random curve 12-29, start state 30-41.
+_DRAWS = 42
 
 
 @dataclass(frozen=True)
@@ -130,8 +132,11 @@ class EnvConfig:
     rate_gains: tuple = (20.0, 20.0, 10.0)
     randomization: Randomization = field(default_factory=Randomization)
     reward: Reward = field(default_factory=Reward)
+    physics_dtype: str = "float64"
 
     def __post_init__(self):
+        if self.physics_dtype not in ("float64", "float32"):
+            raise ValueError(f"physics_dtype must be 'float64' or 'float32', got {self.physics_dtype!r}")
         if self.action not in ACTIONS:
             raise ValueError(f"action must be one of {ACTIONS}, got {self.action!r}")
         if self.rotation not in ROTATIONS:
@@ -194,15 +199,6 @@ def rotation_matrix_rows(q: np.ndarray) -> np.ndarray:
                      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
 
 
-def _euler_quaternion(phi, theta, psi) -> np.ndarray:
-    """Unit quaternion of ZYX Euler angles (R = Rz(psi) Ry(theta) Rx(phi)), as euler_to_quaternion."""
-    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
-    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
-    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
-    return np.array([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
-                     cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
-
-
 class _EnvCore:
     """State of N environments and the one definition of their step, observation, reward and end."""
 
@@ -214,7 +210,8 @@ class _EnvCore:
         self.nominal = nominal_params(config)
         row = np.asarray(self.nominal.values(), dtype=np.float64)
         self.params = np.tile(row, (self.n, 1))
-        self.x = np.zeros((self.n, 13))
+        # The state in the physics precision: float32 flies 8 drones per SIMD lane vector, not 4.
+        self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
         self.x[:, 6] = 1.0
         self.center = np.zeros((self.n, 3))
         self.amp = np.zeros((self.n, 3, _TERMS))
@@ -223,53 +220,77 @@ class _EnvCore:
         self.steps = np.zeros(self.n, dtype=np.int64)
         self.max_rates = np.asarray(config.max_rates, dtype=np.float64)
         self.obs_high = observation_bounds(config)
+        # Only the tracking tasks have a moving reference; only randomised drones need a table.
+        self.moving = config.task.reference in ("figure-eight", "random")
+        self.randomized = config.randomization != Randomization()
 
     # ---- episodes ----
-    def reset_one(self, i: int, rng: np.random.Generator) -> None:
-        """Draw env i's episode from its generator: parameters, reference, then start state."""
+    def reset(self, rows: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
+        """Start new episodes in envs `rows`, env rows[j] drawing from rngs[j]: ONE draw of
+        _DRAWS uniforms per env (whatever the task uses of them), then the same transforms for
+        every row, so an env's episode depends only on its own generator."""
+        rows = np.asarray(rows, dtype=np.int64)
+        if rows.size == 0:
+            return
+        u = np.stack([rng.random(_DRAWS) for rng in rngs])  # (R, _DRAWS) in [0, 1)
         task, rnd = self.config.task, self.config.randomization
-        row = np.asarray(self.nominal.values(), dtype=np.float64)
-        row[_COL["m"]] *= rng.uniform(1 - rnd.mass, 1 + rnd.mass)
-        for f in ("Ixx", "Iyy", "Izz"):
-            row[_COL[f]] *= rng.uniform(1 - rnd.inertia, 1 + rnd.inertia)
+
+        def spread(cols, s):  # U(1 - s, 1 + s)
+            return 1.0 + s * (2.0 * u[:, cols] - 1.0)
+
+        p = np.tile(np.asarray(self.nominal.values(), dtype=np.float64), (len(rows), 1))
+        p[:, _COL["m"]] *= spread(0, rnd.mass)
+        for j, f in enumerate(("Ixx", "Iyy", "Izz")):
+            p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
         # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
-        row[_COL["Izz"]] = min(row[_COL["Izz"]], row[_COL["Ixx"]] + row[_COL["Iyy"]])
-        for f in ("k", "b"):
-            row[_COL[f]] *= rng.uniform(1 - rnd.motor, 1 + rnd.motor)
-        for f, w in zip(("wind_x", "wind_y", "wind_z"), rng.uniform(-rnd.wind, rnd.wind, 3)):
-            row[_COL[f]] = w
-        self.params[i] = row
+        p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]])
+        for j, f in enumerate(("k", "b")):
+            p[:, _COL[f]] *= spread(4 + j, rnd.motor)
+        for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
+            p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
+        self.params[rows] = p
 
         home = np.asarray(task.home, dtype=np.float64)
-        self.amp[i] = self.freq[i] = self.phase[i] = 0.0
-        self.center[i] = home
+        self.center[rows] = home
+        self.amp[rows] = self.freq[rows] = self.phase[rows] = 0.0
         if task.reference == "waypoint":
-            self.center[i] = rng.uniform(task.goal_low, task.goal_high)
+            lo, hi = np.asarray(task.goal_low), np.asarray(task.goal_high)
+            self.center[rows] = lo + (hi - lo) * u[:, 9:12]
         elif task.reference == "figure-eight":  # LemniscateReference: (a sin wt, b/2 sin 2wt, 0)
             a, b, period = task.figure_eight
             w = 2 * np.pi / period
-            self.amp[i, 0, 0], self.freq[i, 0, 0] = a, w
-            self.amp[i, 1, 0], self.freq[i, 1, 0] = 0.5 * b, 2 * w
+            self.amp[rows, 0, 0], self.freq[rows, 0, 0] = a, w
+            self.amp[rows, 1, 0], self.freq[rows, 1, 0] = 0.5 * b, 2 * w
         elif task.reference == "random":
-            self.amp[i] = rng.uniform(0.0, 1.0, (3, _TERMS)) * np.asarray(task.random_amplitude)[:, None]
-            self.freq[i] = 2 * np.pi * rng.uniform(*task.random_frequency, (3, _TERMS))
-            self.phase[i] = rng.uniform(0.0, 2 * np.pi, (3, _TERMS))
+            f_lo, f_hi = task.random_frequency
+            self.amp[rows] = u[:, 12:18].reshape(-1, 3, _TERMS) * np.asarray(task.random_amplitude)[:, None]
+            self.freq[rows] = 2 * np.pi * (f_lo + (f_hi - f_lo) * u[:, 18:24].reshape(-1, 3, _TERMS))
+            self.phase[rows] = 2 * np.pi * u[:, 24:30].reshape(-1, 3, _TERMS)
 
+        self.steps[rows] = 0
         dp, dv, da, dw = task.start_noise
-        ref_p, ref_v = self.reference(np.array([i]), np.zeros(1))
-        noise = rng.uniform(-1.0, 1.0, 12)
-        self.x[i, 0:3] = ref_p[0] if task.reference != "waypoint" else home
-        self.x[i, 0:3] += dp * noise[0:3]
-        self.x[i, 3:6] = (ref_v[0] if task.reference in ("figure-eight", "random") else 0.0) + dv * noise[3:6]
-        self.x[i, 6:10] = _euler_quaternion(da * noise[6], da * noise[7], da * noise[8])
-        self.x[i, 10:13] = dw * noise[9:12]
-        self.steps[i] = 0
+        noise = 2.0 * u[:, 30:42] - 1.0
+        ref_p, ref_v = self.reference(rows)  # at t = 0
+        self.x[rows, 0:3] = (home if task.reference == "waypoint" else ref_p) + dp * noise[:, 0:3]
+        self.x[rows, 3:6] = (ref_v if self.moving else 0.0) + dv * noise[:, 3:6]
+        x12 = np.zeros((len(rows), 12))
+        x12[:, 6:9] = da * noise[:, 6:9]  # roll, pitch, yaw -> the engine's own quaternion
+        self.x[rows, 6:10] = euler_to_quaternion_state(x12)[:, 6:10]
+        self.x[rows, 10:13] = dw * noise[:, 9:12]
 
-    def reference(self, rows: np.ndarray, t: np.ndarray):
-        """Reference position and velocity (len(rows), 3) of the given envs at times t [s]."""
-        arg = self.freq[rows] * t[:, None, None] + self.phase[rows]
-        a = self.amp[rows]
-        return self.center[rows] + (a * np.sin(arg)).sum(-1), (a * self.freq[rows] * np.cos(arg)).sum(-1)
+    def reference(self, rows: Optional[np.ndarray] = None, t: Optional[np.ndarray] = None):
+        """Reference position and velocity (len(rows), 3) of the given envs (default all) at times t
+        [s] (default: each env's current time)."""
+        sel = slice(None) if rows is None else rows
+        if not self.moving:
+            c = self.center[sel]
+            return c, np.zeros_like(c)
+        if t is None:
+            t = self.steps[sel] / self.config.control_hz
+        freq = self.freq[sel]
+        arg = freq * t[:, None, None] + self.phase[sel]
+        a = self.amp[sel]
+        return self.center[sel] + (a * np.sin(arg)).sum(-1), (a * freq * np.cos(arg)).sum(-1)
 
     # ---- one action ----
     def check_actions(self, actions, shape) -> np.ndarray:
@@ -290,38 +311,42 @@ class _EnvCore:
         Returns the per-drone 'diverged' flags (a failed rollout row keeps its pre-step state)."""
         k = self.config.physics_per_action
         p = self.params
+        # Without randomisation every row is the nominal drone: one shared Params, not a table to check.
+        shared = p if self.randomized else self.nominal
         if self.config.action == "rotor_speeds":
             omega = 0.5 * (a + 1.0) * p[:, _COL["omega_max"], None]
             omega[hold] = 0.0
-            res = rollout(self.x, omega, self.dt_physics, k, params=p, check=False)
+            if self.x.dtype == np.float32:  # rounded to float32, omega must not pass omega_max
+                w32 = omega.astype(np.float32)
+                omega = np.where(w32 > omega, np.nextafter(w32, np.float32(0)), w32)
+            res = rollout(self.x, omega, self.dt_physics, k, params=shared, check=False)
         else:
             t_max = 4.0 * p[:, _COL["k"]] * p[:, _COL["omega_max"]] ** 2
             cmd = np.empty((self.n, 4))
             cmd[:, 0] = 0.5 * (a[:, 0] + 1.0) * t_max
             cmd[:, 1:] = a[:, 1:] * self.max_rates
             cmd[hold] = 0.0
-            res = rollout(self.x, dt=self.dt_physics, steps=k, params=p, ctbr=cmd,
+            res = rollout(self.x, dt=self.dt_physics, steps=k, params=shared, ctbr=cmd,
                           rate_gains=self.config.rate_gains, check=False)
         diverged = (res.status != 0) & ~hold
         keep = hold | diverged
         self.x = np.where(keep[:, None], self.x, res.final)
         return diverged
 
-    def observe(self, rows: Optional[np.ndarray] = None) -> np.ndarray:
-        """Observations (len(rows), obs_size) float32 (see EnvConfig.obs_size), clipped to the bounds."""
-        rows = np.arange(self.n) if rows is None else rows
-        x = self.x[rows]
-        ref_p, ref_v = self.reference(rows, self.steps[rows] / self.config.control_hz)
+    def observe(self, ref: Optional[tuple] = None) -> np.ndarray:
+        """Observations (n, obs_size) float32 (see EnvConfig.obs_size), clipped to the bounds; `ref`
+        is the current reference when already computed (outcome returns it)."""
+        x = self.x
+        ref_p, ref_v = self.reference() if ref is None else ref
         rot = x[:, 6:10] if self.config.rotation == "quaternion" else rotation_matrix_rows(x[:, 6:10])
         obs = np.concatenate([x[:, 0:6], rot, x[:, 10:13], ref_p - x[:, 0:3], ref_v - x[:, 3:6]],
                              axis=1).astype(np.float32)
         return np.clip(obs, -self.obs_high, self.obs_high)
 
     def outcome(self, diverged: np.ndarray):
-        """Reward, terminated, truncated and info arrays after a step of every env."""
-        cfg, task, w = self.config, self.config.task, self.config.reward
-        rows = np.arange(self.n)
-        ref_p, ref_v = self.reference(rows, self.steps / cfg.control_hz)
+        """Reward, terminated, truncated, info arrays and the reference after a step of every env."""
+        task, w = self.config.task, self.config.reward
+        ref_p, ref_v = self.reference()
         e_p = np.linalg.norm(ref_p - self.x[:, 0:3], axis=1)
         e_v = np.linalg.norm(ref_v - self.x[:, 3:6], axis=1)
         rate = np.linalg.norm(self.x[:, 10:13], axis=1)
@@ -333,7 +358,7 @@ class _EnvCore:
         reward = np.where(terminated, -w.crash_penalty, reward)
         truncated = (self.steps >= self.max_steps) & ~terminated
         info = {"position_error": e_p, "crashed": crashed, "out_of_bounds": out, "diverged": diverged}
-        return reward, terminated, truncated, info
+        return reward, terminated, truncated, info, (ref_p, ref_v)
 
     def reset_info(self, rows: np.ndarray) -> dict:
         """The info of freshly reset envs: the same keys as a step's (so vector infos keep one layout)."""

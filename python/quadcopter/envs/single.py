@@ -14,7 +14,8 @@ def make_config(task: Task, *, action: str = "rotor_speeds", rotation: str = "qu
                 control_hz: float = 100.0, physics_hz: float = 1000.0, params=None,
                 thrust_to_weight: float = 2.5, max_rates=(10.0, 10.0, 5.0), rate_gains=(20.0, 20.0, 10.0),
                 randomization: Optional[Randomization] = None, reward: Optional[Reward] = None,
-                episode_seconds: Optional[float] = None, reference: Optional[str] = None) -> EnvConfig:
+                episode_seconds: Optional[float] = None, reference: Optional[str] = None,
+                physics_dtype: str = "float64") -> EnvConfig:
     """The EnvConfig of the environments' keywords (shared by the single and the vector env)."""
     if episode_seconds is not None:
         task = replace(task, episode_seconds=float(episode_seconds))
@@ -23,7 +24,8 @@ def make_config(task: Task, *, action: str = "rotor_speeds", rotation: str = "qu
     return EnvConfig(task=task, action=action, rotation=rotation, control_hz=float(control_hz),
                      physics_hz=float(physics_hz), params=params, thrust_to_weight=float(thrust_to_weight),
                      max_rates=tuple(float(r) for r in max_rates), rate_gains=tuple(float(k) for k in rate_gains),
-                     randomization=randomization or Randomization(), reward=reward or Reward())
+                     randomization=randomization or Randomization(), reward=reward or Reward(),
+                     physics_dtype=physics_dtype)
 
 
 def spaces(config: EnvConfig):
@@ -67,6 +69,9 @@ class QuadcopterEnv(gym.Env):
         Time limit (default: the task's).
     reference : str, optional
         Replaces the task's reference (Track-v0: ``'figure-eight'``, the default, or ``'random'``).
+    physics_dtype : {'float64', 'float32'}
+        Precision of the state and the RK4 steps (float32: 8 drones per SIMD lane vector instead of
+        4, about 1.7x faster physics; the observation is float32 either way).
     render_mode : {'rgb_array'}, optional
         ``render()`` returns an (H, W, 3) uint8 frame: a matplotlib 3-D view of the drone and its path.
     """
@@ -87,7 +92,7 @@ class QuadcopterEnv(gym.Env):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """Start an episode; ``seed`` reseeds ``np_random`` (the episode's only source of randomness)."""
         super().reset(seed=seed)
-        self._core.reset_one(0, self.np_random)
+        self._core.reset([0], [self.np_random])
         self._needs_reset = False
         self._path = [self._core.x[0, 0:3].copy()]
         info = {k: _scalar(v[0]) for k, v in self._core.reset_info(np.array([0])).items()}
@@ -102,10 +107,10 @@ class QuadcopterEnv(gym.Env):
         a = self._core.check_actions(action, (4,))[None, :]
         diverged = self._core.physics(a, np.zeros(1, dtype=bool))
         self._core.steps += 1
-        reward, terminated, truncated, info = self._core.outcome(diverged)
+        reward, terminated, truncated, info, ref = self._core.outcome(diverged)
         self._needs_reset = bool(terminated[0] or truncated[0])
         self._path.append(self._core.x[0, 0:3].copy())
-        return (self._core.observe()[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
+        return (self._core.observe(ref)[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
                 {k: _scalar(v[0]) for k, v in info.items()})
 
     @property
@@ -120,7 +125,7 @@ class QuadcopterEnv(gym.Env):
 
     def reference(self) -> tuple:
         """The reference position and velocity [m, m/s] at the current time."""
-        p, v = self._core.reference(np.array([0]), self._core.steps[:1] / self.config.control_hz)
+        p, v = self._core.reference()
         return p[0], v[0]
 
     def render(self):

@@ -58,10 +58,11 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
             mask = np.asarray(options["reset_mask"])
             if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
                 raise ValueError(f"options['reset_mask'] must be a bool array of shape ({self.num_envs},)")
-        for i in np.flatnonzero(mask):
+        rows = np.flatnonzero(mask)
+        for i in rows:
             if seeds[i] is not None or self._rngs[i] is None:
                 self._rngs[i], _ = seeding.np_random(seeds[i])
-            self._core.reset_one(int(i), self._rngs[i])
+        self._core.reset(rows, [self._rngs[i] for i in rows])
         self._autoreset[mask] = False
         self._reset_done = True
         info = self._core.reset_info(np.arange(self.num_envs))
@@ -73,11 +74,10 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
             raise gym.error.ResetNeeded("step() called before reset(): call reset() first")
         a = self._core.check_actions(actions, (self.num_envs, 4))
         resetting = self._autoreset.copy()
-        for i in np.flatnonzero(resetting):
-            self._core.reset_one(int(i), self._rngs[i])
+        self._core.reset(np.flatnonzero(resetting), [self._rngs[i] for i in np.flatnonzero(resetting)])
         diverged = self._core.physics(a, resetting)
         self._core.steps[~resetting] += 1
-        reward, terminated, truncated, info = self._core.outcome(diverged)
+        reward, terminated, truncated, info, ref = self._core.outcome(diverged)
         reward[resetting] = 0.0
         terminated[resetting] = False
         truncated[resetting] = False
@@ -86,7 +86,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
             for k, v in self._core.reset_info(rows).items():
                 info[k][rows] = v
         self._autoreset = terminated | truncated
-        return self._core.observe(), reward, terminated, truncated, _with_masks(info, None)
+        return self._core.observe(ref), reward, terminated, truncated, _with_masks(info, None)
 
     @property
     def states(self) -> np.ndarray:

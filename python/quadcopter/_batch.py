@@ -214,7 +214,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         (``quadcopter.STATE_NAMES``: x y z vx vy vz phi theta psi p q r); (N, 13) flies
         ``NewtonEulerQuaternion`` (``NewtonEulerQuaternion.STATE_NAMES``: x y z vx vy vz qw qx qy qz
         p q r; each quaternion of unit norm within 1e-6, projected back onto ``|q| = 1`` after every
-        step as ``simulate`` does; no singularity; rotor speeds only, no ``controller``). Convert
+        step as ``simulate`` does; no singularity; rotor speeds or ``ctbr``, no ``controller``). Convert
         with ``euler_to_quaternion_state``. float32 and float64 are computed in that precision;
         float16 becomes float32 and integers float64; anything else is a ValueError.
     omega : array_like, shape (N, 4), (4,) or (steps, N, 4), optional

@@ -930,3 +930,55 @@ TEST_CASE("quaternion batch: a failed drone in lane 0 leaves its neighbours' pro
   REQUIRE(qb::rollout<NewtonEulerQuaternion>(pr, opt, rest.data()).ok());
   CHECK(std::memcmp(xf.data() + 13, rest.data(), rest.size() * sizeof(double)) == 0);
 }
+
+TEST_CASE("in-loop body-rate loop (CTBR) equals rate_rotor_speeds on the double engine (both models)", "[batch][rate]") {
+  // Per-drone params (mass, a product of inertia, a rotor limit), 4 threads, blocks of 7 steps: the
+  // lanes run the templated law of control/rate.hpp with each drone's own Params.
+  using quadcopter::NewtonEulerQuaternion;
+  using quadcopter::Vector3;
+  const int n = 37, steps = 300;
+  const double dt = 1e-3;
+  std::vector<Params<double>> ps(n);
+  std::vector<double> x0(13 * n), x12(12 * n), cmd(4 * n), xf(13 * n), xf12(12 * n);
+  for (int i = 0; i < n; ++i) {
+    ps[i].m = 0.4 + 0.005 * i;
+    ps[i].Ixy = 1e-4 * (i % 3);
+    ps[i].omega_max = 1000.0;
+    QState<double> x = NewtonEulerQuaternion<double>(ps[i]).hover_state();
+    x[2] = 1.0, x[10] = 0.1 * (i % 5), x[12] = -0.2;
+    for (int j = 0; j < 13; ++j) x0[13 * i + j] = x[j];
+    const StateVector<double> e = quadcopter::quaternion_to_euler_state(x);
+    for (int j = 0; j < 12; ++j) x12[12 * i + j] = e[j];
+    cmd[4 * i] = ps[i].m * 9.81 * (1.0 + 0.01 * i);  // thrust [N], then p q r [rad/s]
+    cmd[4 * i + 1] = 0.5, cmd[4 * i + 2] = -0.3 * (i % 2), cmd[4 * i + 3] = 1.0;
+  }
+  qb::RateLoop<double> rate;
+  rate.command = cmd.data();
+  qb::RolloutProblem<double> pb;
+  pb.n = n, pb.x0 = x0.data(), pb.params = ps.data(), pb.n_params = n, pb.rate = &rate;
+  qb::RolloutOptions opt;
+  opt.dt = dt, opt.steps = steps, opt.threads = 4, opt.block_steps = 7;
+  REQUIRE(qb::rollout<NewtonEulerQuaternion, double>(pb, opt, xf.data()).ok());
+  pb.x0 = x12.data();
+  REQUIRE(qb::rollout<NewtonEuler, double>(pb, opt, xf12.data()).ok());
+  double worst = 0.0, worst12 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const NewtonEulerQuaternion<double> mq(ps[i]);
+    const NewtonEuler<double> me(ps[i]);
+    QState<double> x = Eigen::Map<const QState<double>>(&x0[13 * i]);
+    StateVector<double> y = Eigen::Map<const StateVector<double>>(&x12[12 * i]);
+    const Vector3<double> w_cmd(cmd[4 * i + 1], cmd[4 * i + 2], cmd[4 * i + 3]);
+    for (int s = 0; s < steps; ++s) {
+      x = quadcopter::rk4_step(mq, x, quadcopter::rate_rotor_speeds(ps[i], quadcopter::RateGains{}, cmd[4 * i], w_cmd,
+                                                                    Vector3<double>(x.tail<3>())), dt);
+      mq.normalize_state(x);
+      y = quadcopter::rk4_step(me, y, quadcopter::rate_rotor_speeds(ps[i], quadcopter::RateGains{}, cmd[4 * i], w_cmd,
+                                                                    Vector3<double>(y.tail<3>())), dt);
+    }
+    worst = std::max(worst, rel_diff13<double>(Eigen::Map<const QState<double>>(&xf[13 * i]), x));
+    worst12 = std::max(worst12, rel_diff<double>(Eigen::Map<const StateVector<double>>(&xf12[12 * i]), y));
+  }
+  // Standalone run of this comparison (quaternion model): 2.2e-16 (the projection's sum order, above).
+  CHECK(worst <= 1e-14);
+  CHECK(worst12 <= 1e-14);
+}

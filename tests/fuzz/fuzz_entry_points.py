@@ -215,6 +215,10 @@ def fuzz_rollout(g: Gen):
     if g.chance(0.2):
         kw["controller"] = g.pick(("pd", {"kp_z": g.float()}, qc.PdController(qc.Params()), g.array((4, 12), -1, 1),
                                    g.hostile()))
+    if g.chance(0.15):  # the in-loop body-rate controller: collective thrust and body rates
+        kw["ctbr"] = g.pick((g.array((n_, 4), -10.0, 10.0), g.array((4,), -10.0, 10.0), g.hostile()))
+        if g.chance(0.5):
+            kw["rate_gains"] = g.pick((g.array((3,), -1.0, 50.0), g.hostile()))
     if g.chance(0.2):
         kw["check"] = False
     dt = g.float(1e-4, 1e-2)

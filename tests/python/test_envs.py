@@ -85,6 +85,29 @@ def test_vector_equals_sync_other_tasks(env_id, kw, end):
     assert ends[end] >= 2  # the small arena: terminations (out of bounds); the short episodes: truncations
 
 
+def test_vector_partial_reset_mask_equals_sync_vector_env():
+    kw = {"episode_seconds": 0.5}
+    vec = gym.make_vec("quadcopter/Waypoint-v0", num_envs=3, vectorization_mode="vector_entry_point", **kw)
+    sync = gym.vector.SyncVectorEnv([lambda: gym.make("quadcopter/Waypoint-v0", **kw) for _ in range(3)])
+    np.testing.assert_array_equal(vec.reset(seed=5)[0], sync.reset(seed=5)[0])
+    a = np.full((3, 4), 0.3, dtype=np.float32)
+    for _ in range(3):
+        vec.step(a), sync.step(a)
+    mask = np.array([True, False, True])
+    o1, _ = vec.reset(seed=[20, None, 22], options={"reset_mask": mask.copy()})
+    o2, _ = sync.reset(seed=[20, None, 22], options={"reset_mask": mask.copy()})  # (pops the key)
+    np.testing.assert_array_equal(o1, o2)
+    for _ in range(5):
+        np.testing.assert_array_equal(vec.step(a)[0], sync.step(a)[0])
+
+
+def test_vector_step_before_reset_and_bad_num_envs():
+    with pytest.raises(gym.error.ResetNeeded):
+        qe.QuadcopterVectorEnv(2).step(np.zeros((2, 4)))
+    with pytest.raises(ValueError, match="num_envs"):
+        qe.QuadcopterVectorEnv(0)
+
+
 def test_vector_seeds_per_env_and_list_of_seeds():
     vec = qe.QuadcopterVectorEnv(3, qe.TASKS["quadcopter/Waypoint-v0"])
     o_int, _ = vec.reset(seed=10)

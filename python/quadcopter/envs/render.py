@@ -24,7 +24,10 @@ class Renderer:
         self.canvas = FigureCanvasAgg(self.fig)
         self.ax = self.fig.add_subplot(projection="3d")
 
-    def frame(self, x: np.ndarray, path: np.ndarray, ref: np.ndarray, t: float) -> np.ndarray:
+    def frame(self, x: np.ndarray, path: np.ndarray, ref: np.ndarray, t: float,
+              curve: Optional[np.ndarray] = None) -> np.ndarray:
+        """The drone at state x (13,), the path flown (K, 3), the reference point (3,) at time t and,
+        for the tracking tasks, the whole reference curve (M, 3) (dashed)."""
         ax, task = self.ax, self.task
         ax.cla()
         ax.set_xlim(task.arena_low[0], task.arena_high[0])
@@ -32,6 +35,8 @@ class Renderer:
         ax.set_zlim(task.arena_low[2], task.arena_high[2])
         ax.set_xlabel("x [m]"), ax.set_ylabel("y [m]"), ax.set_zlabel("z [m]")
         ax.set_title(f"t = {t:5.2f} s")
+        if curve is not None:
+            ax.plot(curve[:, 0], curve[:, 1], curve[:, 2], color="tab:red", lw=0.8, ls="--")
         if len(path) > 1:
             ax.plot(path[:, 0], path[:, 1], path[:, 2], color="tab:blue", lw=1)
         ax.scatter(*ref, color="tab:red", marker="x", s=40)

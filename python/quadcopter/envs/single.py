@@ -135,8 +135,12 @@ class QuadcopterEnv(gym.Env):
         if self._renderer is None:
             from .render import Renderer
             self._renderer = Renderer(self.config.task)
+        curve = None
+        if self._core.moving:  # the episode's reference curve, env 0 evaluated at 200 times
+            t = np.linspace(0.0, self.config.task.episode_seconds, 200)
+            curve = self._core.reference(np.zeros(t.size, dtype=np.int64), t)[0]
         return self._renderer.frame(self._core.x[0], np.asarray(self._path), self.reference()[0],
-                                    self._core.steps[0] / self.config.control_hz)
+                                    self._core.steps[0] / self.config.control_hz, curve)
 
     def close(self):
         if self._renderer is not None:

@@ -115,7 +115,7 @@ def _env(args) -> int:
     except ImportError:
         raise RuntimeError("the env command needs gymnasium (pip install gymnasium)") from None
     from . import envs
-    from .envs.policies import LqrPolicy
+    from .envs.policies import LqrPolicy, Se3Policy
     from .envs.render import record_episode
 
     if args.id not in envs.TASKS:
@@ -126,9 +126,9 @@ def _env(args) -> int:
         kw["episode_seconds"] = args.seconds
     env = gym.make(args.id, **kw)
     policy = None
-    if args.policy == "lqr":
-        lqr = LqrPolicy(env)
-        policy = lambda obs, env: lqr(obs)  # noqa: E731
+    if args.policy in ("lqr", "se3"):
+        model_based = (LqrPolicy if args.policy == "lqr" else Se3Policy)(env)
+        policy = lambda obs, env: model_based(obs)  # noqa: E731
     result = record_episode(env, args.out, policy=policy, seed=args.seed, every=args.every)
     env.close()
     end = "terminated" if result["terminated"] else "truncated (time limit)"
@@ -182,8 +182,8 @@ def main(argv=None) -> int:
     ev.add_argument("id", nargs="?", default="quadcopter/Hover-v0",
                     help="environment id (quadcopter/Hover-v0, quadcopter/Waypoint-v0, quadcopter/Track-v0)")
     ev.add_argument("--out", required=True, help="output file: .gif (needs pillow) or .mp4 (needs ffmpeg)")
-    ev.add_argument("--policy", choices=("lqr", "random"), default="lqr",
-                    help="the hover LQR on the observation (default) or random actions")
+    ev.add_argument("--policy", choices=("lqr", "se3", "random"), default="lqr",
+                    help="the hover LQR on the observation (default), the SE(3) tracking controller, or random actions")
     ev.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
     ev.add_argument("--seconds", type=float, help="episode length [s] (default: the task's)")
     ev.add_argument("--every", type=int, default=4, help="render every EVERY-th action (default 4: 25 frames/s)")

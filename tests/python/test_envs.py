@@ -10,7 +10,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import quadcopter as qc  # noqa: E402
 import quadcopter.envs as qe  # noqa: E402
-from quadcopter.envs.policies import LqrPolicy  # noqa: E402
+from quadcopter.envs.policies import LqrPolicy, Se3Policy  # noqa: E402
 
 IDS = ("quadcopter/Hover-v0", "quadcopter/Waypoint-v0", "quadcopter/Track-v0")
 
@@ -237,6 +237,26 @@ def test_lqr_policy_holds_hover():
     assert np.mean(rewards) > 0.8  # bounded above by 1
 
 
+def test_se3_policy_tracks_the_figure_eight_better_than_the_hover_lqr():
+    env = gym.make("quadcopter/Track-v0")
+    results = {}
+    for name, policy in (("se3", Se3Policy(env)), ("lqr", LqrPolicy(env))):
+        obs, _ = env.reset(seed=0)
+        errors, rewards, done = [], [], False
+        while not done:
+            obs, reward, terminated, truncated, info = env.step(policy(obs))
+            errors.append(info["position_error"])
+            rewards.append(reward)
+            done = terminated or truncated
+        assert truncated and not terminated
+        results[name] = (np.mean(errors[200:]), np.mean(rewards))  # after the first 2 s
+    # Measured (seed 0): SE(3) 0.155 m mean error after 2 s, mean reward 0.717; LQR 0.330 m, 0.517.
+    assert results["se3"][0] < 0.25 and results["se3"][1] > 0.6
+    assert results["se3"][0] < 0.6 * results["lqr"][0]
+    with pytest.raises(ValueError, match="rotor_speeds"):
+        Se3Policy(gym.make("quadcopter/Track-v0", action="ctbr"))
+
+
 def test_example_lqr_policy_earns_the_reward():
     import importlib.util
     from pathlib import Path
@@ -271,7 +291,8 @@ def test_cli_env_writes_a_gif(tmp_path, capsys):
     from quadcopter.__main__ import main
 
     out = tmp_path / "hover.gif"
-    assert main(["env", "quadcopter/Hover-v0", "--out", str(out), "--seconds", "0.2", "--every", "10"]) == 0
+    assert main(["env", "quadcopter/Hover-v0", "--out", str(out), "--seconds", "0.2", "--every", "10",
+                 "--policy", "se3"]) == 0
     from PIL import Image
 
     with Image.open(out) as im:

@@ -330,7 +330,10 @@ class _EnvCore:
                           rate_gains=self.config.rate_gains, check=False)
         diverged = (res.status != 0) & ~hold
         keep = hold | diverged
-        self.x = np.where(keep[:, None], self.x, res.final)
+        final = res.final
+        if keep.any():
+            final[keep] = self.x[keep]
+        self.x = final
         return diverged
 
     def observe(self, ref: Optional[tuple] = None) -> np.ndarray:
@@ -338,10 +341,14 @@ class _EnvCore:
         is the current reference when already computed (outcome returns it)."""
         x = self.x
         ref_p, ref_v = self.reference() if ref is None else ref
-        rot = x[:, 6:10] if self.config.rotation == "quaternion" else rotation_matrix_rows(x[:, 6:10])
-        obs = np.concatenate([x[:, 0:6], rot, x[:, 10:13], ref_p - x[:, 0:3], ref_v - x[:, 3:6]],
-                             axis=1).astype(np.float32)
-        return np.clip(obs, -self.obs_high, self.obs_high)
+        r = 4 if self.config.rotation == "quaternion" else 9
+        obs = np.empty((self.n, self.config.obs_size), dtype=np.float32)
+        obs[:, 0:6] = x[:, 0:6]
+        obs[:, 6:6 + r] = x[:, 6:10] if r == 4 else rotation_matrix_rows(x[:, 6:10])
+        obs[:, 6 + r:9 + r] = x[:, 10:13]
+        obs[:, 9 + r:12 + r] = ref_p - x[:, 0:3]
+        obs[:, 12 + r:15 + r] = ref_v - x[:, 3:6]
+        return np.clip(obs, -self.obs_high, self.obs_high, out=obs)
 
     def outcome(self, diverged: np.ndarray):
         """Reward, terminated, truncated, info arrays and the reference after a step of every env."""

@@ -98,7 +98,6 @@ def _with_masks(info: dict, mask: Optional[np.ndarray]) -> dict:
     """Gymnasium's vector info layout: each key with a ``_key`` bool mask (rows not in `mask` zeroed)."""
     out = {}
     for k, v in info.items():
-        m = np.ones(len(v), dtype=bool) if mask is None else mask.copy()
-        out[k] = np.where(m, v, np.zeros_like(v))
-        out["_" + k] = m
+        out[k] = v if mask is None else np.where(mask, v, np.zeros_like(v))
+        out["_" + k] = np.ones(len(v), dtype=bool) if mask is None else mask.copy()
     return out

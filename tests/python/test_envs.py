@@ -157,6 +157,18 @@ def test_bad_actions_raise_and_out_of_range_is_clipped():
         vec.step(np.zeros(4))
 
 
+@pytest.mark.parametrize("kw,match", [({"action": "rpm"}, "action"), ({"rotation": "euler"}, "rotation"),
+                                      ({"physics_hz": 150.0}, "whole number"), ({"rate_gains": (1, 0, 1)}, "rate_gains"),
+                                      ({"max_rates": (1, 1)}, "max_rates"), ({"thrust_to_weight": 0.9}, "thrust_to_weight"),
+                                      ({"randomization": None, "reference": "circle"}, "reference"),
+                                      ({"physics_dtype": "float16"}, "physics_dtype")])
+def test_bad_keywords_are_refused(kw, match):
+    with pytest.raises(ValueError, match=match):
+        qe.QuadcopterEnv(**kw)
+    with pytest.raises(ValueError, match="mass"):
+        qe.Randomization(mass=1.5)
+
+
 def test_step_after_the_episode_ended_needs_reset():
     env = qe.QuadcopterEnv(qe.TASKS["quadcopter/Hover-v0"], episode_seconds=0.05)
     with pytest.raises(gym.error.ResetNeeded):

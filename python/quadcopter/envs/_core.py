@@ -152,6 +152,8 @@ class EnvConfig:
             raise ValueError(f"thrust_to_weight = {self.thrust_to_weight!r} must be finite and > 1")
         if len(self.max_rates) != 3 or not all(np.isfinite(r) and r > 0 for r in self.max_rates):
             raise ValueError(f"max_rates must be 3 finite rates > 0 [rad/s], got {self.max_rates!r}")
+        if len(self.rate_gains) != 3 or not all(np.isfinite(k) and k > 0 for k in self.rate_gains):
+            raise ValueError(f"rate_gains must be 3 finite gains > 0 [1/s], got {self.rate_gains!r}")
 
     @property
     def physics_per_action(self) -> int:

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -2638,6 +2638,23 @@ def quaternion_to_euler_state(x: numpy.typing.ArrayLike) -> numpy.ndarray:
     angles phi, psi in [-pi, pi], theta in [-pi/2, pi/2]; q and -q give the same state. At theta = +-90
     deg the angles are one valid split (NewtonEuler itself is singular there). Each quaternion must be
     of unit norm (NewtonEulerQuaternion.NORM_TOLERANCE).
+    """
+def rate_control(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, w_cmd: numpy.typing.ArrayLike, w_B: numpy.typing.ArrayLike, k_w: numpy.typing.ArrayLike = (20.0, 20.0, 10.0)) -> Allocation:
+    """
+    The body-rate loop (collective thrust and body rates, CTBR; include/quadcopter/control/rate.hpp) of
+    one drone: torques ``tau_B = I k_w o (w_cmd - w_B) + w_B x I w_B`` for thrust [N], commanded rates
+    w_cmd (3,) and body rates w_B (3,) [rad/s], then their best-feasible allocation (``allocate``). The
+    same law ``rollout(ctbr=...)`` runs in the loop of every drone.
+    
+    Returns
+    -------
+    Allocation
+        ``omega`` (4,) [rad/s] and what was delivered (see ``allocate``).
+    
+    Raises
+    ------
+    ValueError
+        A non-finite input, or a gain k_w (3,) that is not finite and > 0.
     """
 @typing.overload
 def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:

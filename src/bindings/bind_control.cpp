@@ -1,6 +1,7 @@
 // Controllers (Luukkonen 2011 sections 4-5; the LQR is in bind_lqr.cpp), their commands, allocation
 // and the tilt/thrust inversion. The Controller base is in bind_controller.cpp, the plans the
 // controllers follow in bind_trajectory.cpp; both are registered first.
+#include <quadcopter/control/rate.hpp>
 #include <quadcopter/control/trajectory.hpp>
 
 #include "bind_params.hpp"
@@ -256,6 +257,38 @@ at a time: a second concurrent ``simulate`` with it (another thread) raises Runt
       .def_property_readonly("checkpoints_reached", &CC::checkpoints_reached)
       .def_property_readonly("arrival_time", &CC::arrival_time, "When the destination was found reached [s] (NaN before).")
       .def_property_readonly("arrival_position", [](const CC& c) { return Vec3(c.arrival_position()); });
+
+  m.def(
+      "rate_control",
+      [](const Params& p, double thrust, const ArrayLike& w_cmd, const ArrayLike& w_B, const ArrayLike& k_w) {
+        quadcopter::RateGains gains;
+        gains.k_w = to_vector<3>(k_w, "k_w");
+        try {
+          gains.validate();
+        } catch (const std::invalid_argument& e) {
+          throw py::value_error(e.what());
+        }
+        const quadcopter::ThrustTorques<double> r = quadcopter::rate_law(
+            p, gains, to_finite(thrust, "thrust"), Vec3(to_vector<3>(w_cmd, "w_cmd")), Vec3(to_vector<3>(w_B, "w_B")));
+        return quadcopter::allocate(p, r);
+      },
+      py::arg("params"), py::arg("thrust"), py::arg("w_cmd"), py::arg("w_B"),
+      py::arg("k_w") = py::make_tuple(20.0, 20.0, 10.0), R"doc(
+The body-rate loop (collective thrust and body rates, CTBR; include/quadcopter/control/rate.hpp) of
+one drone: torques ``tau_B = I k_w o (w_cmd - w_B) + w_B x I w_B`` for thrust [N], commanded rates
+w_cmd (3,) and body rates w_B (3,) [rad/s], then their best-feasible allocation (``allocate``). The
+same law ``rollout(ctbr=...)`` runs in the loop of every drone.
+
+Returns
+-------
+Allocation
+    ``omega`` (4,) [rad/s] and what was delivered (see ``allocate``).
+
+Raises
+------
+ValueError
+    A non-finite input, or a gain k_w (3,) that is not finite and > 0.
+)doc");
 
   m.def(
       "allocate",

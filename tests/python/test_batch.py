@@ -459,3 +459,28 @@ def test_rollout_ctbr_bad_input():
         qc.rollout(x0, np.zeros(4), ctbr=[1.0, 0, 0, 0])
     with pytest.raises(ValueError, match="k_w"):
         qc.rollout(x0, ctbr=[1.0, 0, 0, 0], rate_gains=[1.0, 0.0, 1.0])
+
+
+def test_rate_control_is_the_law_rollout_flies():
+    p = qc.Params(omega_max=900.0, Ixy=2e-4)
+    rng = np.random.default_rng(4)
+    cmd = np.array([1.1 * p.m * p.g, 0.5, -0.4, 0.2])
+    for model in (qc.NewtonEulerQuaternion(p), qc.NewtonEuler(p)):
+        x = np.asarray(model.hover_state(), dtype=float)
+        x[-3:] = rng.uniform(-2.0, 2.0, 3)  # both states end with the body rates
+        omega = qc.rate_control(p, cmd[0], cmd[1:], x[-3:]).omega
+        ref = np.asarray(qc.rk4_step(model, x, omega, 1e-3))
+        if ref.size == 13:
+            ref[6:10] /= np.linalg.norm(ref[6:10])  # rollout projects q after every step
+        one = qc.rollout(x[None, :], dt=1e-3, steps=1, params=p, ctbr=cmd)
+        np.testing.assert_allclose(one.final[0], ref, rtol=0, atol=1e-14)
+    # At w_B = w_cmd the torque only cancels the gyroscopic term w x I w (unsaturated here).
+    w = np.array([1.0, -2.0, 0.5])
+    I = np.asarray(p.inertia)
+    a = qc.rate_control(p, p.m * p.g, w, w)
+    assert a.feasible
+    np.testing.assert_allclose(a.tau_B, np.cross(w, I @ w), rtol=1e-9, atol=1e-15)
+    with pytest.raises(ValueError, match="k_w"):
+        qc.rate_control(p, 1.0, w, w, k_w=[1.0, -1.0, 1.0])
+    with pytest.raises(ValueError, match="finite"):
+        qc.rate_control(p, np.nan, w, w)

@@ -2654,7 +2654,8 @@ def rate_control(params: Params, thrust: typing.SupportsFloat | typing.SupportsI
     Raises
     ------
     ValueError
-        A non-finite input, or a gain k_w (3,) that is not finite and > 0.
+        A non-finite input, a gain k_w (3,) that is not finite and > 0, or rates so large that the
+        torques or their squared rotor speeds overflow a double.
     """
 @typing.overload
 def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:

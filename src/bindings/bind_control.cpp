@@ -270,7 +270,13 @@ at a time: a second concurrent ``simulate`` with it (another thread) raises Runt
         }
         const quadcopter::ThrustTorques<double> r = quadcopter::rate_law(
             p, gains, to_finite(thrust, "thrust"), Vec3(to_vector<3>(w_cmd, "w_cmd")), Vec3(to_vector<3>(w_B, "w_B")));
-        return quadcopter::allocate(p, r);
+        const quadcopter::Allocation a = quadcopter::allocate(p, r);
+        // Finite rates can still overflow the torques (w x I w) or their squared rotor speeds: refuse
+        // them, as allocate does, rather than return the zero speeds of a non-finite request.
+        if (!r.tau_B.allFinite() || !a.omega.allFinite())
+          throw py::value_error("rate_control: the rates overflow the torques or the squared rotor speeds (eq. 24) "
+                                "in double precision; command rates the rotors can follow");
+        return a;
       },
       py::arg("params"), py::arg("thrust"), py::arg("w_cmd"), py::arg("w_B"),
       py::arg("k_w") = py::make_tuple(20.0, 20.0, 10.0), R"doc(
@@ -287,7 +293,8 @@ Allocation
 Raises
 ------
 ValueError
-    A non-finite input, or a gain k_w (3,) that is not finite and > 0.
+    A non-finite input, a gain k_w (3,) that is not finite and > 0, or rates so large that the
+    torques or their squared rotor speeds overflow a double.
 )doc");
 
   m.def(

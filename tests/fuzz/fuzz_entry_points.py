@@ -1,5 +1,5 @@
 """Coverage-guided fuzzing (atheris) of the Python entry points: simulate (every method, every input
-kind), rollout, Params, Schedule, Event, lqr, allocate and the CLI's argument parsing.
+kind), rollout, Params, Schedule, Event, lqr, allocate, rate_control and the CLI's argument parsing.
 
 Run by ``make fuzz`` (libFuzzer flags: ``-max_total_time``, ``-timeout`` for hangs, corpus folders).
 A documented error (ValueError, TypeError, KeyError, SimulationError, RolloutError; SystemExit(2)
@@ -273,6 +273,14 @@ def fuzz_allocate(g: Gen):
     assert np.all(np.isfinite(w)) and np.all(w >= 0) and np.all(w <= p.omega_max), w
 
 
+def fuzz_rate_control(g: Gen):
+    p = g.params()
+    k_w = g.pick(((20.0, 20.0, 10.0), g.array((3,), -1.0, 100.0), g.hostile()))
+    a = qc.rate_control(p, g.float(0.0, 20.0), g.array((3,), -50.0, 50.0), g.array((3,), -50.0, 50.0), k_w)
+    w = np.asarray(a.omega)
+    assert np.all(np.isfinite(w)) and np.all(w >= 0) and np.all(w <= p.omega_max), w
+
+
 _CLI_WORDS = ("list", "run", "demo", "luukkonen-open-loop", "luukkonen-pd", "tang-phelps-lqr", "nope", "--method",
               "rk4", "rk45", "cvode", "euler", "cvode-adams", "bogus", "--dt", "0.01", "1e-3", "0", "-1", "nan",
               "inf", "x", "--rtol", "1e-6", "--atol", "1e-9", "--t-final", "0.05", "0.2", "--control", "sampled",
@@ -310,7 +318,7 @@ def fuzz_cli(g: Gen):
 
 
 ENTRY_POINTS = (fuzz_simulate, fuzz_simulate, fuzz_simulate, fuzz_rollout, fuzz_params, fuzz_schedule, fuzz_event,
-                fuzz_lqr, fuzz_allocate, fuzz_cli)
+                fuzz_lqr, fuzz_allocate, fuzz_rate_control, fuzz_cli)
 
 
 def test_one_input(data: bytes) -> None:

@@ -484,3 +484,5 @@ def test_rate_control_is_the_law_rollout_flies():
         qc.rate_control(p, 1.0, w, w, k_w=[1.0, -1.0, 1.0])
     with pytest.raises(ValueError, match="finite"):
         qc.rate_control(p, np.nan, w, w)
+    with pytest.raises(ValueError, match="overflow"):  # finite rates, torques beyond a double
+        qc.rate_control(p, 1.0, [1e200, 0.0, 0.0], [0.0, 1e200, 1e200])

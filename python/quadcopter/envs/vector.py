@@ -66,7 +66,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
         self._autoreset[mask] = False
         self._reset_done = True
         info = self._core.reset_info(np.arange(self.num_envs))
-        return self._core.observe(), _with_masks({k: v for k, v in info.items()}, mask)
+        return self._core.observe(), _with_masks(info, mask)
 
     def step(self, actions):
         """One action for every env; returns (obs, rewards, terminations, truncations, infos)."""
@@ -74,15 +74,15 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
             raise gym.error.ResetNeeded("step() called before reset(): call reset() first")
         a = self._core.check_actions(actions, (self.num_envs, 4))
         resetting = self._autoreset.copy()
-        self._core.reset(np.flatnonzero(resetting), [self._rngs[i] for i in np.flatnonzero(resetting)])
+        rows = np.flatnonzero(resetting)
+        self._core.reset(rows, [self._rngs[i] for i in rows])
         diverged = self._core.physics(a, resetting)
         self._core.steps[~resetting] += 1
         reward, terminated, truncated, info, ref = self._core.outcome(diverged)
         reward[resetting] = 0.0
         terminated[resetting] = False
         truncated[resetting] = False
-        if resetting.any():
-            rows = np.flatnonzero(resetting)
+        if rows.size:
             for k, v in self._core.reset_info(rows).items():
                 info[k][rows] = v
         self._autoreset = terminated | truncated

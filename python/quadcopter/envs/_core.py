@@ -1,0 +1,389 @@
+"""The shared core of ``quadcopter.envs``: tasks, actions, observations, rewards and termination.
+
+Everything here works on N drones at once (NumPy over rows, the physics in one ``qc.rollout`` call),
+and both environments use it: ``QuadcopterEnv`` is this core at N = 1 and ``QuadcopterVectorEnv`` at
+any N, so each definition exists once and the two agree step for step. Every random draw of an
+episode (domain randomisation, reference, start state) comes from one draw of the environment's
+own generator (``_EnvCore.reset``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
+
+import numpy as np
+
+from .._batch import PARAM_FIELDS, rollout
+from .._core import Params, euler_to_quaternion_state, hover_speed
+
+ACTIONS = ("rotor_speeds", "ctbr")
+ROTATIONS = ("quaternion", "matrix")
+REFERENCES = ("hover", "waypoint", "figure-eight", "random")
+#: Sinusoids per axis of a reference: pos = c + sum_k A_k sin(w_k t + phi_k).
+_TERMS = 2
+_COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
+#: Uniforms drawn per episode: parameters 0-8, goal 9-11, random curve 12-29, start state 30-41.
+_DRAWS = 42
+
+
+@dataclass(frozen=True)
+class Randomization:
+    """Per-episode domain randomisation, drawn at every reset from the environment's own generator.
+
+    Each relative spread ``s`` scales the nominal value by ``U(1 - s, 1 + s)``.
+
+    Attributes
+    ----------
+    mass : float
+        Spread of ``m``, in [0, 1).
+    inertia : float
+        Spread of ``Ixx``, ``Iyy`` and ``Izz`` (drawn independently), in [0, 1); ``Izz`` is then capped
+        at ``Ixx + Iyy`` (a rigid body's limit, which a flat quadrotor is near).
+    motor : float
+        Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
+        in [0, 1).
+    wind : float
+        Each component of the constant wind ``wind_x, wind_y, wind_z`` is ``U(-wind, wind)`` [m/s];
+        it acts through the linear drag ``Ax, Ay, Az``.
+    """
+
+    mass: float = 0.0
+    inertia: float = 0.0
+    motor: float = 0.0
+    wind: float = 0.0
+
+    def __post_init__(self):
+        for name in ("mass", "inertia", "motor"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0.0 <= v < 1.0):
+                raise ValueError(f"Randomization.{name} = {v!r} must be in [0, 1)")
+        if not (np.isfinite(self.wind) and self.wind >= 0.0):
+            raise ValueError(f"Randomization.wind = {self.wind!r} must be finite and >= 0 [m/s]")
+
+
+@dataclass(frozen=True)
+class Task:
+    """What an environment asks of the drone; the registered ids differ only in this.
+
+    Attributes
+    ----------
+    reference : {'hover', 'waypoint', 'figure-eight', 'random'}
+        Hover holds ``home``; waypoint flies to a goal drawn uniformly in ``goal_low``..``goal_high``;
+        figure-eight tracks ``LemniscateReference(home, a, b, period)``'s curve; random tracks a
+        smooth random curve (per axis two sinusoids, any smooth curve being differentially flat).
+    episode_seconds : float
+        Time limit: the episode is truncated after ``episode_seconds * control_hz`` actions.
+    home : tuple of 3 floats
+        Hover point, centre of the figure-eight and of the random curves [m].
+    start_noise : tuple of 4 floats
+        Half-widths of the uniform start perturbation: position [m], velocity [m/s], roll, pitch
+        and yaw [rad], body rates [rad/s]. Hover and waypoint start at rest at ``home``, the
+        tracking tasks on the reference at t = 0 with its velocity.
+    arena_low, arena_high : tuple of 3 floats
+        The flight box [m]; leaving it terminates the episode (below ``arena_low[2]``: a crash).
+    """
+
+    reference: str = "hover"
+    episode_seconds: float = 5.0
+    home: tuple = (0.0, 0.0, 1.0)
+    start_noise: tuple = (0.3, 0.2, 0.2, 0.2)
+    arena_low: tuple = (-3.0, -3.0, 0.0)
+    arena_high: tuple = (3.0, 3.0, 4.0)
+    goal_low: tuple = (-2.0, -2.0, 0.5)
+    goal_high: tuple = (2.0, 2.0, 3.0)
+    figure_eight: tuple = (1.5, 1.0, 8.0)  # a [m], b [m], period [s] of LemniscateReference
+    random_amplitude: tuple = (1.0, 1.0, 0.3)  # per-axis bound of each sinusoid's amplitude [m]
+    random_frequency: tuple = (0.05, 0.2)  # [Hz]
+
+    def __post_init__(self):
+        if self.reference not in REFERENCES:
+            raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")
+        if not (np.isfinite(self.episode_seconds) and self.episode_seconds > 0):
+            raise ValueError(f"episode_seconds = {self.episode_seconds!r} must be finite and > 0")
+
+
+@dataclass(frozen=True)
+class Reward:
+    """Reward per action: ``exp(-|e_p| / position_scale) - velocity_weight |e_v| - rate_weight |w_B|``,
+    and ``-crash_penalty`` instead on a terminating step (crash, out of bounds, diverged).
+
+    ``e_p``, ``e_v`` are the reference's position and velocity minus the drone's, ``w_B`` the body
+    rates. The first term is in (0, 1], so staying alive pays and ending an episode early never does.
+    """
+
+    position_scale: float = 0.5
+    velocity_weight: float = 0.05
+    rate_weight: float = 0.01
+    crash_penalty: float = 10.0
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """Everything that defines an environment (the keywords of QuadcopterEnv / QuadcopterVectorEnv)."""
+
+    task: Task = field(default_factory=Task)
+    action: str = "rotor_speeds"
+    rotation: str = "quaternion"
+    control_hz: float = 100.0
+    physics_hz: float = 1000.0
+    params: Optional[Params] = None
+    thrust_to_weight: float = 2.5
+    max_rates: tuple = (10.0, 10.0, 5.0)
+    rate_gains: tuple = (20.0, 20.0, 10.0)
+    randomization: Randomization = field(default_factory=Randomization)
+    reward: Reward = field(default_factory=Reward)
+    physics_dtype: str = "float64"
+
+    def __post_init__(self):
+        if self.physics_dtype not in ("float64", "float32"):
+            raise ValueError(f"physics_dtype must be 'float64' or 'float32', got {self.physics_dtype!r}")
+        if self.action not in ACTIONS:
+            raise ValueError(f"action must be one of {ACTIONS}, got {self.action!r}")
+        if self.rotation not in ROTATIONS:
+            raise ValueError(f"rotation must be one of {ROTATIONS}, got {self.rotation!r}")
+        for name in ("control_hz", "physics_hz"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} = {v!r} must be finite and > 0")
+        ratio = self.physics_hz / self.control_hz
+        if abs(ratio - round(ratio)) > 1e-9 * ratio or round(ratio) < 1:
+            raise ValueError(f"physics_hz / control_hz = {ratio!r} must be a whole number >= 1")
+        if not (np.isfinite(self.thrust_to_weight) and self.thrust_to_weight > 1.0):
+            raise ValueError(f"thrust_to_weight = {self.thrust_to_weight!r} must be finite and > 1")
+        if len(self.max_rates) != 3 or not all(np.isfinite(r) and r > 0 for r in self.max_rates):
+            raise ValueError(f"max_rates must be 3 finite rates > 0 [rad/s], got {self.max_rates!r}")
+        if len(self.rate_gains) != 3 or not all(np.isfinite(k) and k > 0 for k in self.rate_gains):
+            raise ValueError(f"rate_gains must be 3 finite gains > 0 [1/s], got {self.rate_gains!r}")
+
+    @property
+    def physics_per_action(self) -> int:
+        return int(round(self.physics_hz / self.control_hz))
+
+    @property
+    def obs_size(self) -> int:
+        """x y z, vx vy vz, rotation (4 or 9), p q r, position and velocity errors (6)."""
+        return 3 + 3 + (4 if self.rotation == "quaternion" else 9) + 3 + 6
+
+
+#: Observation bounds: position, velocity and the errors [m, m/s], body rates [rad/s]. An
+#: observation is clipped to them (only a drone far outside every task's arena reaches them).
+OBS_LIMITS = {"position": 100.0, "velocity": 100.0, "rate": 1000.0}
+
+
+def observation_bounds(config: EnvConfig) -> np.ndarray:
+    """The upper bounds (obs_size,) of the observation, float32; the lower ones are their negatives."""
+    L = OBS_LIMITS
+    n_rot = 4 if config.rotation == "quaternion" else 9
+    return np.concatenate([np.full(3, L["position"]), np.full(3, L["velocity"]), np.ones(n_rot),
+                           np.full(3, L["rate"]), np.full(3, 2 * L["position"]),
+                           np.full(3, 2 * L["velocity"])]).astype(np.float32)
+
+
+def nominal_params(config: EnvConfig) -> Params:
+    """The drone of every episode before randomisation: ``config.params`` (default ``Params()``), with
+    ``omega_max`` set from ``thrust_to_weight`` when it is unbounded."""
+    p = Params() if config.params is None else params_from_row(config.params.values())
+    if not np.isfinite(p.omega_max):
+        p.omega_max = hover_speed(p) * np.sqrt(config.thrust_to_weight)
+    return p
+
+
+def params_from_row(row) -> Params:
+    """A new, editable Params from its values in PARAM_FIELDS order (a row of the parameter table)."""
+    return Params(**{f: float(v) for f, v in zip(PARAM_FIELDS, row)})
+
+
+def rotation_matrix_rows(q: np.ndarray) -> np.ndarray:
+    """R_WB of unit quaternions (N, 4) (qw qx qy qz, Hamilton, scalar first), row-major (N, 9)."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                     2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                     2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
+
+
+class _EnvCore:
+    """State of N environments and the one definition of their step, observation, reward and end."""
+
+    def __init__(self, config: EnvConfig, n: int):
+        self.config = config
+        self.n = int(n)
+        self.dt_physics = 1.0 / config.physics_hz
+        self.max_steps = int(round(config.task.episode_seconds * config.control_hz))
+        self.nominal = nominal_params(config)
+        row = np.asarray(self.nominal.values(), dtype=np.float64)
+        self.params = np.tile(row, (self.n, 1))
+        # The state in the physics precision: float32 flies 8 drones per SIMD lane vector, not 4.
+        self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
+        self.x[:, 6] = 1.0
+        self.center = np.zeros((self.n, 3))
+        self.amp = np.zeros((self.n, 3, _TERMS))
+        self.freq = np.zeros((self.n, 3, _TERMS))
+        self.phase = np.zeros((self.n, 3, _TERMS))
+        self.steps = np.zeros(self.n, dtype=np.int64)
+        self.max_rates = np.asarray(config.max_rates, dtype=np.float64)
+        self.obs_high = observation_bounds(config)
+        # Only the tracking tasks have a moving reference; only randomised drones need a table.
+        self.moving = config.task.reference in ("figure-eight", "random")
+        self.randomized = config.randomization != Randomization()
+
+    # ---- episodes ----
+    def reset(self, rows: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
+        """Start new episodes in envs `rows`, env rows[j] drawing from rngs[j]: ONE draw of
+        _DRAWS uniforms per env (whatever the task uses of them), then the same transforms for
+        every row, so an env's episode depends only on its own generator."""
+        rows = np.asarray(rows, dtype=np.int64)
+        if rows.size == 0:
+            return
+        u = np.stack([rng.random(_DRAWS) for rng in rngs])  # (R, _DRAWS) in [0, 1)
+        task, rnd = self.config.task, self.config.randomization
+
+        def spread(cols, s):  # U(1 - s, 1 + s)
+            return 1.0 + s * (2.0 * u[:, cols] - 1.0)
+
+        p = np.tile(np.asarray(self.nominal.values(), dtype=np.float64), (len(rows), 1))
+        p[:, _COL["m"]] *= spread(0, rnd.mass)
+        for j, f in enumerate(("Ixx", "Iyy", "Izz")):
+            p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
+        # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
+        p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]])
+        for j, f in enumerate(("k", "b")):
+            p[:, _COL[f]] *= spread(4 + j, rnd.motor)
+        for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
+            p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
+        self.params[rows] = p
+
+        home = np.asarray(task.home, dtype=np.float64)
+        self.center[rows] = home
+        self.amp[rows] = self.freq[rows] = self.phase[rows] = 0.0
+        if task.reference == "waypoint":
+            lo, hi = np.asarray(task.goal_low), np.asarray(task.goal_high)
+            self.center[rows] = lo + (hi - lo) * u[:, 9:12]
+        elif task.reference == "figure-eight":  # LemniscateReference: (a sin wt, b/2 sin 2wt, 0)
+            a, b, period = task.figure_eight
+            w = 2 * np.pi / period
+            self.amp[rows, 0, 0], self.freq[rows, 0, 0] = a, w
+            self.amp[rows, 1, 0], self.freq[rows, 1, 0] = 0.5 * b, 2 * w
+        elif task.reference == "random":
+            f_lo, f_hi = task.random_frequency
+            self.amp[rows] = u[:, 12:18].reshape(-1, 3, _TERMS) * np.asarray(task.random_amplitude)[:, None]
+            self.freq[rows] = 2 * np.pi * (f_lo + (f_hi - f_lo) * u[:, 18:24].reshape(-1, 3, _TERMS))
+            self.phase[rows] = 2 * np.pi * u[:, 24:30].reshape(-1, 3, _TERMS)
+
+        self.steps[rows] = 0
+        dp, dv, da, dw = task.start_noise
+        noise = 2.0 * u[:, 30:42] - 1.0
+        ref_p, ref_v = self.reference(rows)  # at t = 0
+        self.x[rows, 0:3] = (home if task.reference == "waypoint" else ref_p) + dp * noise[:, 0:3]
+        self.x[rows, 3:6] = (ref_v if self.moving else 0.0) + dv * noise[:, 3:6]
+        x12 = np.zeros((len(rows), 12))
+        x12[:, 6:9] = da * noise[:, 6:9]  # roll, pitch, yaw -> the engine's own quaternion
+        self.x[rows, 6:10] = euler_to_quaternion_state(x12)[:, 6:10]
+        self.x[rows, 10:13] = dw * noise[:, 9:12]
+
+    def reference(self, rows: Optional[np.ndarray] = None, t: Optional[np.ndarray] = None):
+        """Reference position and velocity (len(rows), 3) of the given envs (default all) at times t
+        [s] (default: each env's current time)."""
+        sel = slice(None) if rows is None else rows
+        if not self.moving:
+            c = self.center[sel]
+            return c, np.zeros_like(c)
+        if t is None:
+            t = self.steps[sel] / self.config.control_hz
+        freq = self.freq[sel]
+        arg = freq * t[:, None, None] + self.phase[sel]
+        a = self.amp[sel]
+        return self.center[sel] + (a * np.sin(arg)).sum(-1), (a * freq * np.cos(arg)).sum(-1)
+
+    # ---- one action ----
+    def check_actions(self, actions, shape) -> np.ndarray:
+        """Actions as float64 of `shape`, clipped to [-1, 1]; ValueError for a wrong shape or non-finite values."""
+        a = np.asarray(actions)
+        if a.dtype.kind not in "fiu" or a.shape != shape:
+            raise ValueError(f"action must be a real array of shape {shape} (normalised {self.config.action} in "
+                             f"[-1, 1]), got shape {a.shape} and dtype {a.dtype}")
+        a = a.astype(np.float64)
+        if not np.isfinite(a).all():
+            bad = np.argwhere(~np.isfinite(a))[0]
+            raise ValueError(f"action must be finite, got {a[tuple(bad)]} at index {tuple(int(b) for b in bad)}")
+        return np.clip(a, -1.0, 1.0)  # documented: values outside the space are clipped
+
+    def physics(self, a: np.ndarray, hold: np.ndarray) -> np.ndarray:
+        """Fly every drone for one action (one qc.rollout call); rows in `hold` keep their state.
+
+        Returns the per-drone 'diverged' flags (a failed rollout row keeps its pre-step state)."""
+        k = self.config.physics_per_action
+        p = self.params
+        # Without randomisation every row is the nominal drone: one shared Params, not a table to check.
+        shared = p if self.randomized else self.nominal
+        if self.config.action == "rotor_speeds":
+            omega = 0.5 * (a + 1.0) * p[:, _COL["omega_max"], None]
+            omega[hold] = 0.0
+            if self.x.dtype == np.float32:  # rounded to float32, omega must not pass omega_max
+                w32 = omega.astype(np.float32)
+                omega = np.where(w32 > omega, np.nextafter(w32, np.float32(0)), w32)
+            res = rollout(self.x, omega, self.dt_physics, k, params=shared, check=False)
+        else:
+            t_max = 4.0 * p[:, _COL["k"]] * p[:, _COL["omega_max"]] ** 2
+            cmd = np.empty((self.n, 4))
+            cmd[:, 0] = 0.5 * (a[:, 0] + 1.0) * t_max
+            cmd[:, 1:] = a[:, 1:] * self.max_rates
+            cmd[hold] = 0.0
+            res = rollout(self.x, dt=self.dt_physics, steps=k, params=shared, ctbr=cmd,
+                          rate_gains=self.config.rate_gains, check=False)
+        diverged = (res.status != 0) & ~hold
+        keep = hold | diverged
+        final = res.final
+        if keep.any():
+            final[keep] = self.x[keep]
+        self.x = final
+        return diverged
+
+    def observe(self, ref: Optional[tuple] = None) -> np.ndarray:
+        """Observations (n, obs_size) float32 (see EnvConfig.obs_size), clipped to the bounds; `ref`
+        is the current reference when already computed (outcome returns it)."""
+        x = self.x
+        ref_p, ref_v = self.reference() if ref is None else ref
+        r = 4 if self.config.rotation == "quaternion" else 9
+        obs = np.empty((self.n, self.config.obs_size), dtype=np.float32)
+        obs[:, 0:6] = x[:, 0:6]
+        obs[:, 6:6 + r] = x[:, 6:10] if r == 4 else rotation_matrix_rows(x[:, 6:10])
+        obs[:, 6 + r:9 + r] = x[:, 10:13]
+        obs[:, 9 + r:12 + r] = ref_p - x[:, 0:3]
+        obs[:, 12 + r:15 + r] = ref_v - x[:, 3:6]
+        return np.clip(obs, -self.obs_high, self.obs_high, out=obs)
+
+    def outcome(self, diverged: np.ndarray):
+        """Reward, terminated, truncated, info arrays and the reference after a step of every env."""
+        task, w = self.config.task, self.config.reward
+        ref_p, ref_v = self.reference()
+        e_p = np.linalg.norm(ref_p - self.x[:, 0:3], axis=1)
+        e_v = np.linalg.norm(ref_v - self.x[:, 3:6], axis=1)
+        rate = np.linalg.norm(self.x[:, 10:13], axis=1)
+        pos = self.x[:, 0:3]
+        crashed = pos[:, 2] < task.arena_low[2]
+        out = ((pos < np.asarray(task.arena_low)) | (pos > np.asarray(task.arena_high))).any(axis=1) & ~crashed
+        terminated = crashed | out | diverged
+        reward = np.exp(-e_p / w.position_scale) - w.velocity_weight * e_v - w.rate_weight * rate
+        reward = np.where(terminated, -w.crash_penalty, reward)
+        truncated = (self.steps >= self.max_steps) & ~terminated
+        info = {"position_error": e_p, "crashed": crashed, "out_of_bounds": out, "diverged": diverged}
+        return reward, terminated, truncated, info, (ref_p, ref_v)
+
+    def reset_info(self, rows: np.ndarray) -> dict:
+        """The info of freshly reset envs: the same keys as a step's (so vector infos keep one layout)."""
+        ref_p, _ = self.reference(rows, np.zeros(len(rows)))
+        false = np.zeros(len(rows), dtype=bool)
+        return {"position_error": np.linalg.norm(ref_p - self.x[rows, 0:3], axis=1), "crashed": false,
+                "out_of_bounds": false.copy(), "diverged": false.copy()}
+
+
+def seeds_for(seed, n: int) -> Sequence:
+    """Per-env seeds as SyncVectorEnv makes them: None -> [None]*n, int s -> [s, s+1, ...], a list as is."""
+    if seed is None:
+        return [None] * n
+    if isinstance(seed, (int, np.integer)):
+        return [int(seed) + i for i in range(n)]
+    seeds = list(seed)
+    if len(seeds) != n:
+        raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries, got {len(seeds)}")
+    return seeds

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../models/rigid_body.hpp"
 #include "../params.hpp"
 #include "../state.hpp"
 #include "allocation.hpp"
@@ -36,8 +37,7 @@ struct RateGains {
 template <class Scalar>
 ThrustTorques<Scalar> rate_law(const Params<Scalar>& p, const RateGains& k, const Scalar& thrust,
                                const Vector3<Scalar>& w_cmd, const Vector3<Scalar>& w_B) noexcept {
-  Matrix3<Scalar> I;
-  I << p.Ixx, p.Ixy, p.Ixz, p.Ixy, p.Iyy, p.Iyz, p.Ixz, p.Iyz, p.Izz;
+  const Matrix3<Scalar> I = inertia_tensor(p);
   const Vector3<Scalar> acc = k.k_w.template cast<Scalar>().cwiseProduct(Vector3<Scalar>(w_cmd - w_B));
   const Vector3<Scalar> Iw = I.lazyProduct(w_B);
   ThrustTorques<Scalar> r;

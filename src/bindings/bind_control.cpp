@@ -198,10 +198,12 @@ eta_d : array_like (3,)
   def_compute(pd);
 
   py::class_<quadcopter::FeedforwardController, Controller> ff(m, "FeedforwardController", py::is_final(), R"doc(
-Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
-eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a function of time.
+Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, the drag on
+the airspeed; torques from Euler's equation with the full inertia tensor, eq. 20 with erratum E8 for a
+diagonal one; the rotor gyroscopic term included) -- rotor speeds as a function of time.
 )doc");
   ff.def(py::init<const Params&, JounceTrajectory>(), py::arg("params"), py::arg("plan"));
+  ff.def_property_readonly("plan", &quadcopter::FeedforwardController::plan, "The plan it inverts.");
   def_compute(ff);
 
   using IG = quadcopter::IntegratedPdGains;
@@ -225,6 +227,7 @@ eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a
 Luukkonen (2011) section 5.2: the trajectory inversion with d from a PD on position, eq. (29) (the
 measured acceleration eliminated through eq. 27: erratum E10), and the attitude PD of eq. (30).
 )doc");
+  ipd.def_property_readonly("plan", &quadcopter::IntegratedPdController::plan, "The plan it follows.");
   ipd.def(py::init<const Params&, JounceTrajectory, const IG&>(), py::arg("params"), py::arg("plan"),
           py::arg("gains") = IG{});
   def_compute(ipd);

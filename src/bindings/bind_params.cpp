@@ -74,7 +74,7 @@ bool group_sets(const std::string& g, const std::string& f) {
   if (g == "layout") return position || spin || f == "rotor_positions" || f == "rotor_spins";
   if (g == "rotor_positions") return position;
   if (g == "rotor_spins") return spin;
-  if (g == "inertia") return f.size() == 3 && f[0] == 'I';
+  if (g == "inertia") return f.size() == 3 && f[0] == 'I' && f != "I_M";
   if (g == "c_D") return f.rfind("c_D", 0) == 0 && f != "c_D";
   if (g == "wind") return f.rfind("wind_", 0) == 0;
   return false;

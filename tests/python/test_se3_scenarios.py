@@ -45,7 +45,8 @@ def test_flip_turns_a_full_roll_and_returns_to_hover(flip):
     assert z_body_up.min() < -0.999
     # Attitude mode follows R_c(t); the drone is back at (0, 0, 2), level, at the end.
     _, err = flip_attitude_error(tr, ref)
-    assert err.size == round(ref.duration / sc.dt) + 1 and np.degrees(err.max()) < 10.0
+    # Attitude mode on [t_start, t_end): right-continuous at both ends, where the solver restarts.
+    assert err.size == round(ref.duration / sc.dt) and np.degrees(err.max()) < 10.0
     np.testing.assert_allclose(tr.x[-1, :3], [0, 0, 2], atol=5e-3)
     assert np.abs(tr.x[after, 2] - 2.0).max() < 0.3
     assert abs(abs(tr.x[-1, 6]) - 1.0) < 1e-6

@@ -1,6 +1,7 @@
 #pragma once
 // The batched engine's problem, options and report (quadcopter::batch::rollout, rollout.hpp): what
 // a caller fills in, what comes back, and the check of every argument before anything runs.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>

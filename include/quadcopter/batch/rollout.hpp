@@ -78,28 +78,6 @@ QUADCOPTER_LANE_INLINE bool lane_finite(const State& x, int l) noexcept {
   return finite;
 }
 
-/// The model's normalize_state on every lane of a chunk: the single-drone code (sim/fixed_loop.hpp
-/// applies it after every step) run on the lanes. Its guard against a zero or non-finite norm reads
-/// one plain value, value_of, i.e. lane 0 (lanes.hpp): were lane 0 a failed (non-finite) drone, the
-/// chunk's other drones would go unprojected. A finite lane then stands in for lane 0 during the
-/// call (the failed drone stays non-finite and is reported at the end of the block). Not covered:
-/// a lane-0 quaternion that is finite and exactly zero (the next step makes it non-finite anyway).
-template <class M>
-QUADCOPTER_LANE_INLINE void normalize_lanes(const M& model, typename M::State& x) noexcept {
-  using L = typename M::Scalar;
-  if (lane_finite(x, 0)) {  // every step but the rare ones after a failure in lane 0
-    model.normalize_state(x);
-    return;
-  }
-  for (int l = 1; l < L::width; ++l)
-    if (lane_finite(x, l)) {
-      for (int j = 0; j < M::kStates; ++j) std::swap(x[j][0], x[j][l]);
-      model.normalize_state(x);
-      for (int j = 0; j < M::kStates; ++j) std::swap(x[j][0], x[j][l]);
-      return;
-    }
-}
-
 /// Everything one chunk of W drones needs, set up once before the threads start.
 template <class M>
 struct Chunk {
@@ -246,7 +224,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
       }
       x = opt.method == Step::rk4 ? rk4_step(ch.model, x, cmd, h) : euler_step(ch.model, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
-      if constexpr (has_normalize_state_v<M>) detail::normalize_lanes(ch.model, x);
+      if constexpr (has_normalize_state_v<M>) ch.model.normalize_state(x);  // lane-wise (branch-free)
       if constexpr (kSingular) {
         // Singularity: theta must stay inside its starting interval (k pi - pi/2, k pi + pi/2).
         const L dist = abs(x[idx::theta] - ch.theta_center);

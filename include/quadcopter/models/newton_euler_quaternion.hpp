@@ -15,6 +15,7 @@
 // so the forces see the attitude q / |q| even before a projection (normalize_state).
 #include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -165,12 +166,13 @@ class NewtonEulerQuaternion {
   }
 
   /// Projects the quaternion onto the unit sphere, q <- q / |q| (a zero or non-finite q is left
-  /// as it is: check_state stops a run on a non-finite state).
+  /// as it is: check_state stops a run on a non-finite state). Branch-free (if_less), so that on
+  /// the batch lanes every drone decides for itself.
   void normalize_state(State& x) const noexcept {
     using std::sqrt;
     const Scalar n = sqrt(x.template segment<4>(qidx::quaternion).squaredNorm());
-    const double nv = static_cast<double>(value_of(n));
-    if (nv > 0.0 && std::isfinite(nv)) x.template segment<4>(qidx::quaternion) /= n;
+    const Scalar one(1), inf(std::numeric_limits<double>::infinity());
+    x.template segment<4>(qidx::quaternion) /= if_less(Scalar(0), n, if_less(n, inf, n, one), one);
   }
 
   /// Hover equilibrium at position xi: every rate zero, attitude level, yaw psi (a rotation about z_W).

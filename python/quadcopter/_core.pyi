@@ -101,6 +101,20 @@ class Params:
         Constant wind velocity along y_W. [m/s]
     wind_z : float
         Constant wind velocity along z_W. [m/s]
+    layout : {"+", "x"}, optional
+        Rotor layout preset (sets r1x..r4z and s1..s4; default "+").
+    rotor_positions : array_like (4, 3), optional
+        Hub positions [m] (stored in arm lengths of l).
+    rotor_spins : array_like (4,), optional
+        Spin directions, +1 or -1 each.
+    inertia : array_like (3, 3), optional
+        Symmetric inertia tensor [kg m^2] (Ixx..Izz, Ixy, Ixz, Iyz).
+    c_D : array_like (3,), optional
+        Parasitic drag coefficients (c_Dx, c_Dy, c_Dz) [N s^2/m^2].
+    wind : array_like (3,), optional
+        Constant wind in the world frame [m/s] (wind_x, wind_y, wind_z).
+        The groups are keywords of Params(...) and replace(...); single fields given as well are applied
+        after them.
     
     Attributes
     ----------
@@ -1403,6 +1417,14 @@ class Controller:
         """
         Back to the initial internal state (controllers with memory).
         """
+    def stop_times(self) -> list[float]:
+        """
+        Times [s] where ``compute`` is not smooth in t: the piece boundaries of a ``FeedforwardController``'s
+        or ``IntegratedPdController``'s plan, the breakpoints of an ``Se3Controller``'s reference (a flip's
+        start and end). With ``control="continuous"`` the variable-step methods stop and restart there
+        instead of stepping across a kink. A Python subclass may override it (a list of floats); the
+        default has none.
+        """
 class JounceAxis:
     """
     One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
@@ -1437,6 +1459,11 @@ class JounceAxis:
     def b(self) -> float:
         ...
     @property
+    def breakpoints(self) -> list[float]:
+        """
+        Piece boundaries [s] (where the snap's derivative jumps); empty if it does not move.
+        """
+    @property
     def c(self) -> float:
         ...
     @property
@@ -1469,6 +1496,11 @@ class JounceTrajectory:
     @property
     def axes(self) -> tuple[JounceAxis, JounceAxis, JounceAxis]:
         ...
+    @property
+    def breakpoints(self) -> list[float]:
+        """
+        Every axis's piece boundaries [s], sorted (the controllers' stop_times()).
+        """
     @property
     def final_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
@@ -1750,14 +1782,20 @@ class PdController(Controller):
         """
 class FeedforwardController(Controller):
     """
-    Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, torques by
-    eq. 20 with erratum E8, the rotor gyroscopic term included) -- rotor speeds as a function of time.
+    Luukkonen (2011) section 5.1: open-loop inversion of a plan (eq. 25-27 with erratum E7, the drag on
+    the airspeed; torques from Euler's equation with the full inertia tensor, eq. 20 with erratum E8 for a
+    diagonal one; the rotor gyroscopic term included) -- rotor speeds as a function of time.
     """
     def __init__(self, params: Params, plan: JounceTrajectory) -> None:
         ...
     def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
         The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+    @property
+    def plan(self) -> JounceTrajectory:
+        """
+        The plan it inverts.
         """
 class IntegratedPdGains:
     """
@@ -1807,6 +1845,11 @@ class IntegratedPdController(Controller):
     def command(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike) -> ControllerCommand:
         """
         The full command at (t, x) as a ControllerCommand: commanded angles ``eta``, rates, ``thrust``, ``tau_B`` and the ``allocation`` (rotor speeds, delivered thrust and torques, which commands ``saturated``).
+        """
+    @property
+    def plan(self) -> JounceTrajectory:
+        """
+        The plan it follows.
         """
 class CheckpointController(Controller):
     """
@@ -1887,6 +1930,10 @@ class FlatReference:
     def attitude(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Any:
         """
         None (position mode) or the attitude command at t, as a dict (R_c, thrust, w_c, w_c_dot).
+        """
+    def breakpoints(self) -> list[float]:
+        """
+        Times [s] where the reference is not smooth (a mode switch; FlipReference: its start and end); Se3Controller.stop_times() returns them. A subclass may override it; none by default.
         """
 class HoverReference(FlatReference):
     """

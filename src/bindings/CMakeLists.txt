@@ -25,6 +25,7 @@ pybind11_add_module(_core
   bind_batch.cpp
   bind_integrate.cpp
   bind_params.cpp
+  bind_results.cpp
   module.cpp)
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()

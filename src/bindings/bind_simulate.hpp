@@ -48,11 +48,12 @@ struct PySimulateOptions {
 };
 
 /// (t, x, u, status, message, steps, stats, events, error) of a finished run, error the Python
-/// exception an input threw (status "input_error") or None; defined in bind_sim.cpp.
-py::tuple pack(quadcopter::Trajectory<double>&& tr);
-py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&& tr);
-py::tuple pack(quadcopter::Trajectory<double, quadcopter::kStateSize + 4, quadcopter::kInputSize>&& tr);
-py::tuple pack(quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize + 4, quadcopter::kInputSize>&& tr);
+/// exception an input threw (status "input_error") or None; defined (for the bound state sizes) in
+/// bind_results.cpp.
+template <int N>
+py::tuple pack(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr);
+/// quadcopter.SolverStats; defined in bind_results.cpp.
+void bind_solver_stats(py::module_& m);
 
 /// How many bind_simulate_<k>.cpp there are: part k binds the models of index
 /// [k n / kSimulateParts, (k + 1) n / kSimulateParts) of the n in BoundModels.

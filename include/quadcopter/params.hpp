@@ -196,14 +196,20 @@ inline void check_param(const ParamInfo& info, double v) {
   throw std::invalid_argument(os.str());
 }
 
+/// The body-frame inertia tensor [kg m^2] (symmetric: Ixy, Ixz, Iyz off the diagonal), in the
+/// scalar of p: the models' Euler equation, the SE(3) and rate laws and the inversion use it.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> inertia_tensor(const Params<Scalar>& p) {
+  Eigen::Matrix<Scalar, 3, 3> I;
+  I << p.Ixx, p.Ixy, p.Ixz, p.Ixy, p.Iyy, p.Iyz, p.Ixz, p.Iyz, p.Izz;
+  return I;
+}
+
 namespace params_detail {
-/// The inertia tensor of plain values (body frame).
+/// The inertia tensor of plain values (validate's checks; lane 0 of a batch's lanes).
 template <class Scalar>
 Eigen::Matrix3d inertia_values(const Params<Scalar>& p) {
-  Eigen::Matrix3d I;
-  I << value_of(p.Ixx), value_of(p.Ixy), value_of(p.Ixz), value_of(p.Ixy), value_of(p.Iyy), value_of(p.Iyz),
-      value_of(p.Ixz), value_of(p.Iyz), value_of(p.Izz);
-  return I;
+  return inertia_tensor(p).unaryExpr([](const Scalar& s) { return static_cast<double>(value_of(s)); });
 }
 /// The layout's dimensionless mixer: rows thrust, roll, pitch, yaw of (T, tau) per unit k w_i^2
 /// (k = l = 1, b = k): (1, ry_i, -rx_i, -s_i). Invertible iff thrust and the three torques can

@@ -46,14 +46,6 @@ Vector3<Scalar> linear_drag_W(const Params<Scalar>& p, const Vector3<Scalar>& v_
                          linear_drag(p.Az, v_W[2], p.wind_z));
 }
 
-/// The body-frame inertia tensor [kg m^2] (symmetric: Ixy, Ixz, Iyz off the diagonal).
-template <class Scalar>
-Matrix3<Scalar> inertia_tensor(const Params<Scalar>& p) {
-  Matrix3<Scalar> I;
-  I << p.Ixx, p.Ixy, p.Ixz, p.Ixy, p.Iyy, p.Iyz, p.Ixz, p.Iyz, p.Izz;
-  return I;
-}
-
 /// Linear acceleration in the world frame [m/s^2]: thrust T [N] along z_B^W (a unit vector,
 /// world frame), gravity along -z_W, linear drag on the airspeed v_W - wind_W (linear_drag).
 /// Written component by component in NewtonEuler's historical operation order (bit-identical).

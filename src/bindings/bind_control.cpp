@@ -266,11 +266,7 @@ at a time: a second concurrent ``simulate`` with it (another thread) raises Runt
       [](const Params& p, double thrust, const ArrayLike& w_cmd, const ArrayLike& w_B, const ArrayLike& k_w) {
         quadcopter::RateGains gains;
         gains.k_w = to_vector<3>(k_w, "k_w");
-        try {
-          gains.validate();
-        } catch (const std::invalid_argument& e) {
-          throw py::value_error(e.what());
-        }
+        gains.validate();  // std::invalid_argument: ValueError
         const quadcopter::ThrustTorques<double> r = quadcopter::rate_law(
             p, gains, to_finite(thrust, "thrust"), Vec3(to_vector<3>(w_cmd, "w_cmd")), Vec3(to_vector<3>(w_B, "w_B")));
         const quadcopter::Allocation a = quadcopter::allocate(p, r);
@@ -282,7 +278,9 @@ at a time: a second concurrent ``simulate`` with it (another thread) raises Runt
         return a;
       },
       py::arg("params"), py::arg("thrust"), py::arg("w_cmd"), py::arg("w_B"),
-      py::arg("k_w") = py::make_tuple(20.0, 20.0, 10.0), R"doc(
+      py::arg("k_w") = py::make_tuple(quadcopter::RateGains{}.k_w[0], quadcopter::RateGains{}.k_w[1],
+                                      quadcopter::RateGains{}.k_w[2]),  // the C++ default, one definition
+      R"doc(
 The body-rate loop (collective thrust and body rates, CTBR; include/quadcopter/control/rate.hpp) of
 one drone: torques ``tau_B = I k_w o (w_cmd - w_B) + w_B x I w_B`` for thrust [N], commanded rates
 w_cmd (3,) and body rates w_B (3,) [rad/s], then their best-feasible allocation (``allocate``). The

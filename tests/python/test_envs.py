@@ -167,6 +167,8 @@ def test_bad_keywords_are_refused(kw, match):
         qe.QuadcopterEnv(**kw)
     with pytest.raises(ValueError, match="mass"):
         qe.Randomization(mass=1.5)
+    with pytest.raises(TypeError, match="unknown keyword 'colour'"):
+        qe.QuadcopterEnv(colour="red")
 
 
 def test_step_after_the_episode_ended_needs_reset():

@@ -129,7 +129,7 @@ class EnvConfig:
     params: Optional[Params] = None
     thrust_to_weight: float = 2.5
     max_rates: tuple = (10.0, 10.0, 5.0)
-    rate_gains: tuple = (20.0, 20.0, 10.0)
+    rate_gains: Optional[tuple] = None  # None: the C++ rate law's own default (RateGains, 20, 20, 10)
     randomization: Randomization = field(default_factory=Randomization)
     reward: Reward = field(default_factory=Reward)
     physics_dtype: str = "float64"
@@ -152,7 +152,8 @@ class EnvConfig:
             raise ValueError(f"thrust_to_weight = {self.thrust_to_weight!r} must be finite and > 1")
         if len(self.max_rates) != 3 or not all(np.isfinite(r) and r > 0 for r in self.max_rates):
             raise ValueError(f"max_rates must be 3 finite rates > 0 [rad/s], got {self.max_rates!r}")
-        if len(self.rate_gains) != 3 or not all(np.isfinite(k) and k > 0 for k in self.rate_gains):
+        if self.rate_gains is not None and (len(self.rate_gains) != 3 or
+                                            not all(np.isfinite(k) and k > 0 for k in self.rate_gains)):
             raise ValueError(f"rate_gains must be 3 finite gains > 0 [1/s], got {self.rate_gains!r}")
 
     @property

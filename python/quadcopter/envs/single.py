@@ -1,7 +1,7 @@
 """``QuadcopterEnv``: one drone as a ``gymnasium.Env`` (the shared core at N = 1)."""
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any, Optional
 
 import gymnasium as gym
@@ -10,22 +10,35 @@ import numpy as np
 from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, observation_bounds, params_from_row
 
 
-def make_config(task: Task, *, action: str = "rotor_speeds", rotation: str = "quaternion",
-                control_hz: float = 100.0, physics_hz: float = 1000.0, params=None,
-                thrust_to_weight: float = 2.5, max_rates=(10.0, 10.0, 5.0), rate_gains=(20.0, 20.0, 10.0),
-                randomization: Optional[Randomization] = None, reward: Optional[Reward] = None,
+# The keywords make_config converts (the rest pass to EnvConfig as given); EnvConfig's own defaults
+# are the only ones.
+_FLOATS = ("control_hz", "physics_hz", "thrust_to_weight")
+_TRIPLES = ("max_rates", "rate_gains")
+
+
+def make_config(task: Task, *, randomization: Optional[Randomization] = None, reward: Optional[Reward] = None,
                 episode_seconds: Optional[float] = None, reference: Optional[str] = None,
-                physics_dtype: str = "float64") -> EnvConfig:
-    """The EnvConfig of the environments' keywords (shared by the single and the vector env)."""
+                **settings: Any) -> EnvConfig:
+    """The EnvConfig of the environments' keywords (shared by the single and the vector env): the
+    task's episode_seconds and reference, and any EnvConfig field (action, rotation, control_hz,
+    physics_hz, params, thrust_to_weight, max_rates, rate_gains, physics_dtype)."""
     if episode_seconds is not None:
         task = replace(task, episode_seconds=float(episode_seconds))
     if reference is not None:
         task = replace(task, reference=reference)
-    return EnvConfig(task=task, action=action, rotation=rotation, control_hz=float(control_hz),
-                     physics_hz=float(physics_hz), params=params, thrust_to_weight=float(thrust_to_weight),
-                     max_rates=tuple(float(r) for r in max_rates), rate_gains=tuple(float(k) for k in rate_gains),
-                     randomization=randomization or Randomization(), reward=reward or Reward(),
-                     physics_dtype=physics_dtype)
+    known = {f.name for f in fields(EnvConfig)} - {"task", "randomization", "reward"}
+    unknown = sorted(set(settings) - known)
+    if unknown:
+        raise TypeError(f"unknown keyword {unknown[0]!r}; the keywords are {sorted(known)}, task, randomization, "
+                        "reward, episode_seconds, reference")
+    for name in _FLOATS:
+        if name in settings:
+            settings[name] = float(settings[name])
+    for name in _TRIPLES:
+        if settings.get(name) is not None:
+            settings[name] = tuple(float(v) for v in settings[name])
+    return EnvConfig(task=task, randomization=randomization or Randomization(), reward=reward or Reward(),
+                     **settings)
 
 
 def spaces(config: EnvConfig):
@@ -60,7 +73,8 @@ class QuadcopterEnv(gym.Env):
         The nominal drone (default ``Params()``); an unbounded ``omega_max`` is set so that the
         thrust-to-weight ratio is ``thrust_to_weight``.
     max_rates, rate_gains : 3 floats
-        CTBR only: the body rates [rad/s] at |a| = 1 and the rate loop's gains k_w [1/s].
+        CTBR only: the body rates [rad/s] at |a| = 1 (default 10, 10, 5) and the rate loop's gains
+        k_w [1/s] (default: the C++ rate law's, 20, 20, 10).
     randomization : Randomization, optional
         Per-episode spreads of mass, inertia, motor constants and wind (default none).
     reward : Reward, optional

@@ -3,24 +3,21 @@
 // R_WB maps body-frame vectors to the world frame: v_W = R_WB v_B, R_WB = Rz(psi) Ry(theta) Rx(phi).
 #include <cmath>
 
+#include "scalar.hpp"
 #include "state.hpp"
 
 namespace quadcopter {
 
-/// Sines and cosines of the three Euler angles, computed once per evaluation.
+/// Sines and cosines of the three Euler angles, computed once per evaluation, each pair by one
+/// sin_cos (scalar.hpp): one joint evaluation per angle where the scalar has one (batch lanes).
 template <class Scalar>
 struct EulerTrig {
   Scalar sphi, cphi, sth, cth, spsi, cpsi;
   template <class Derived>
   explicit EulerTrig(const Eigen::MatrixBase<Derived>& eta) noexcept {
-    using std::cos;
-    using std::sin;
-    sphi = sin(eta[0]);
-    cphi = cos(eta[0]);
-    sth = sin(eta[1]);
-    cth = cos(eta[1]);
-    spsi = sin(eta[2]);
-    cpsi = cos(eta[2]);
+    sin_cos(Scalar(eta[0]), sphi, cphi);
+    sin_cos(Scalar(eta[1]), sth, cth);
+    sin_cos(Scalar(eta[2]), spsi, cpsi);
   }
 };
 

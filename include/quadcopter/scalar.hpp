@@ -21,6 +21,18 @@ constexpr double value_of(const Scalar& s) noexcept(noexcept(s.value())) {
   return value_of(s.value());
 }
 
+/// s = sin(x), c = cos(x): every sine/cosine pair of the models goes through this (EulerTrig), so that
+/// a scalar with a joint evaluation computes the pair once: the batch lanes overload it with their
+/// vectorised sincos (batch/lanes.hpp), one range reduction and one kernel pair per angle. For double
+/// and float GCC already fuses sin and cos of one argument into one sincos call.
+template <class S>
+inline void sin_cos(const S& x, S& s, S& c) {
+  using std::cos;
+  using std::sin;
+  s = sin(x);
+  c = cos(x);
+}
+
 /// `a < b ? x : y`, the one branch the control laws need. For AutoDiff the comparison is on the
 /// values and the chosen operand keeps its derivatives; for lanes it is a lane-wise select.
 template <class S>

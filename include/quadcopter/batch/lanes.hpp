@@ -2,9 +2,16 @@
 // A SIMD lane-vector scalar: Lanes<T, W> holds W independent values of T (float or double) and
 // behaves like an arithmetic scalar, so the SAME templated model code (NewtonEuler<Lanes>,
 // Params<Lanes>, EulerTrig<Lanes>, rk4_step) evaluates W drones at once. Every operator is a short
-// loop over the W lanes, always inlined; GCC vectorises those loops (SLP) with the baseline x86-64
-// ISA (SSE2) at -O2/-O3, without -march=native or -ffast-math. Lanes never interact, so a drone's
-// result does not depend on which lane or chunk it sits in (bit-identical for any thread count).
+// loop over the W lanes, always inlined; GCC vectorises those loops (SLP) at -O2/-O3 for the ISA the
+// translation unit is compiled for (batch/isa.hpp: baseline SSE2 by default; AVX2 + FMA or AVX-512
+// with -mavx2 -mfma, -march=..., or in the Python extension's per-level kernels), without
+// -ffast-math. Lanes never interact, so a drone's result does not depend on which lane or chunk it
+// sits in (bit-identical for any thread count at a given level).
+//
+// Per-level symbols: everything here (and the kernels of batch/rollout.hpp) lives in an inline
+// namespace named after the level (isa_baseline, isa_avx2, isa_avx512), so the instantiations made
+// by translation units compiled for different levels are distinct symbols and the linker can never
+// substitute one level's code for another's (the ODR hazard of mixing -mavx2 and baseline units).
 //
 // sin/cos/sqrt/abs are found by ADL (rotation.hpp writes `using std::sin; sin(x)`), and sin/cos
 // are the branch-free vectorised sincos of this file: Eigen 3.4 vectorises float sin/cos but not
@@ -18,6 +25,7 @@
 #include <Eigen/Core>
 
 #include "../scalar.hpp"
+#include "isa.hpp"
 
 #if defined(__GNUC__) || defined(__clang__)
 #define QUADCOPTER_LANE_INLINE inline __attribute__((always_inline))
@@ -26,6 +34,7 @@
 #endif
 
 namespace quadcopter::batch {
+inline namespace QUADCOPTER_BATCH_ISA_NS {
 
 // ---------------------------------------------------------------------------------------------
 // Vectorised sincos on arrays of W values.
@@ -164,8 +173,19 @@ inline void sincos_scalar(T x, T& s, T& c) noexcept {
 // ---------------------------------------------------------------------------------------------
 /// W values of T, one per drone, with the arithmetic of a scalar. Default-constructed lanes are
 /// uninitialised, like a double; construction from an arithmetic value broadcasts it.
+namespace detail {
+/// Alignment of Lanes<T, W>: the largest power of two dividing its size, at most one register of the
+/// compiled level (16 bytes at baseline) and at least alignof(T).
+constexpr std::size_t lane_alignment(std::size_t size) noexcept {
+  std::size_t a = 1;
+  while (size % (2 * a) == 0 && 2 * a <= static_cast<std::size_t>(register_bytes(kCompiledIsa))) a *= 2;
+  return a;
+}
+}  // namespace detail
+
 template <class T, int W>
-struct alignas(16) Lanes {
+struct alignas(detail::lane_alignment(sizeof(T) * W) > alignof(T) ? detail::lane_alignment(sizeof(T) * W)
+                                                                    : alignof(T)) Lanes {
   static_assert(std::is_floating_point_v<T>, "Lanes<T, W>: T must be float or double");
   static_assert(W >= 1, "Lanes<T, W>: W >= 1");
   using value_type = T;
@@ -204,10 +224,11 @@ struct alignas(16) Lanes {
   }
   friend QUADCOPTER_LANE_INLINE Lanes operator+(const Lanes& a) noexcept { return a; }
 
-  // ADL math: the model's `using std::sin; sin(x)` lands here.
+  // ADL math: the model's `using std::sin; sin(x)` lands here, and scalar.hpp's sin_cos (EulerTrig:
+  // one reduction and one kernel pair per angle, shared by the sine and the cosine) on the overload below.
   friend QUADCOPTER_LANE_INLINE Lanes sin(const Lanes& a) noexcept {
     Lanes s, c;
-    sincos_lanes<T, W>(a.v, s.v, c.v);  // inlined twice with cos(): GCC merges the common work
+    sincos_lanes<T, W>(a.v, s.v, c.v);
     return s;
   }
   friend QUADCOPTER_LANE_INLINE Lanes cos(const Lanes& a) noexcept {
@@ -215,7 +236,7 @@ struct alignas(16) Lanes {
     sincos_lanes<T, W>(a.v, s.v, c.v);
     return c;
   }
-  friend QUADCOPTER_LANE_INLINE void sincos(const Lanes& a, Lanes& s, Lanes& c) noexcept {
+  friend QUADCOPTER_LANE_INLINE void sin_cos(const Lanes& a, Lanes& s, Lanes& c) noexcept {
     sincos_lanes<T, W>(a.v, s.v, c.v);
   }
   friend QUADCOPTER_LANE_INLINE Lanes sqrt(const Lanes& a) noexcept {
@@ -263,11 +284,13 @@ constexpr double value_of(const Lanes<T, W>& s) noexcept {
   return static_cast<double>(s.v[0]);
 }
 
-/// Default lane width: two SSE registers per lane vector (4 doubles, 8 floats), which gives the
-/// out-of-order core two independent dependency chains per instruction.
+/// Default lane width: two registers of the compiled level per lane vector (baseline SSE2: 4
+/// doubles, 8 floats; AVX2: 8, 16; AVX-512: 16, 32), which gives the out-of-order core two
+/// independent dependency chains per instruction.
 template <class T>
-inline constexpr int kDefaultWidth = static_cast<int>(32 / sizeof(T));
+inline constexpr int kDefaultWidth = static_cast<int>(2 * register_bytes(kCompiledIsa) / sizeof(T));
 
+}  // namespace QUADCOPTER_BATCH_ISA_NS
 }  // namespace quadcopter::batch
 
 namespace quadcopter {

@@ -15,7 +15,10 @@
 #include <utility>
 #include <vector>
 
+#include "isa.hpp"
+
 namespace quadcopter::batch {
+inline namespace QUADCOPTER_BATCH_ISA_NS {  // per-level symbols (batch/isa.hpp)
 
 /// Starts a thread: std::thread's own constructor. A test passes one that throws instead.
 struct SpawnThread {
@@ -70,4 +73,5 @@ int run_shares(int n_shares, Work&& work, Poll&& poll, Cancel&& cancel, Spawn&& 
   return static_cast<int>(pool.size()) + 1;
 }
 
+}  // namespace QUADCOPTER_BATCH_ISA_NS
 }  // namespace quadcopter::batch

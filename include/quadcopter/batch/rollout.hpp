@@ -1,8 +1,8 @@
 #pragma once
 // Batched fixed-step simulation of N Newton-Euler quadrotors: quadcopter::batch::rollout.
 //
-// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: 4 doubles or 8
-// floats); a chunk's state is one StateVector<Lanes<T, W>>, i.e. 12 components x W lanes, so the
+// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: two registers of the
+// compiled level, batch/isa.hpp: 4 doubles or 8 floats at baseline, 8 / 16 with AVX2); a chunk's state is one StateVector<Lanes<T, W>>, i.e. 12 components x W lanes, so the
 // batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
 // rk4_step / euler_step (integrate/fixed_step.hpp) on NewtonEuler<Lanes<T, W>> (models/newton_euler.hpp),
 // with per-drone parameters in the lanes of Params<Lanes>. Nothing is a second copy of the equations.
@@ -148,6 +148,9 @@ inline std::int64_t recorded_count(std::int64_t steps, std::int64_t record_every
   return record_every > 0 ? steps / record_every + 1 : 0;
 }
 
+// The kernels: in the inline namespace of the level this unit is compiled for (batch/lanes.hpp), so
+// that units built for different levels never share a symbol; the types above are the interface.
+inline namespace QUADCOPTER_BATCH_ISA_NS {
 namespace detail {
 
 inline int resolve_threads(int threads) noexcept {
@@ -231,16 +234,14 @@ struct Chunk {
   std::int64_t first;      ///< index of the first drone in this chunk
   int count;               ///< real drones in it (the rest of the lanes repeat the last one)
   explicit Chunk(const Params<L>& p) : model(p) {}
-  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
 
 }  // namespace detail
 
-/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones. Writes the final states to
-/// x_final (n x 12) and, when opt.record_every > 0, the states 0, k, 2k, ... to `recorded`
-/// (recorded_count(steps, k) x n x 12). Throws std::invalid_argument on bad input.
-template <class T, int W = kDefaultWidth<T>>
-RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+/// rollout() with the lane width fixed at W.
+template <class T, int W>
+RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final,
+                            T* recorded = nullptr) {
   using L = Lanes<T, W>;
   using ChunkT = detail::Chunk<T, W>;
   detail::validate_problem(pb, opt);
@@ -253,7 +254,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   constexpr double kPi = 3.14159265358979323846;
 
   // ---- pack: one Chunk per W drones (padding lanes repeat the chunk's last drone) ----
-  std::vector<ChunkT, Eigen::aligned_allocator<ChunkT>> chunks;
+  std::vector<ChunkT> chunks;  // C++17 aligned new: alignof(ChunkT) is that of the lanes (up to 64 bytes)
   chunks.reserve(static_cast<std::size_t>(n_chunks));
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::int64_t first = c * W;
@@ -404,4 +405,22 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   return report;
 }
 
+/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones. Writes the final states to
+/// x_final (n x 12) and, when opt.record_every > 0, the states 0, k, 2k, ... to `recorded`
+/// (recorded_count(steps, k) x n x 12). Throws std::invalid_argument on bad input.
+///
+/// Lane width: kDefaultWidth<T>, except for batches of fewer than half of it, which run one drone per
+/// lane vector (W = 1, the single-drone code): a chunk costs about W drones, so a batch of 1 would
+/// otherwise pay W (up to 32) drone-steps per drone-step. The result of a drone can then differ by
+/// rounding between a small batch and a large one where the wide code contracts a * b + c into an
+/// FMA differently (AVX2, AVX-512; never at baseline, which has no FMA); for a given N it never
+/// depends on the thread count.
+template <class T>
+RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+  constexpr int W = kDefaultWidth<T>;
+  if (pb.n < W / 2) return rollout_lanes<T, 1>(pb, opt, x_final, recorded);
+  return rollout_lanes<T, W>(pb, opt, x_final, recorded);
+}
+
+}  // namespace QUADCOPTER_BATCH_ISA_NS
 }  // namespace quadcopter::batch

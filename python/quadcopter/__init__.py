@@ -74,7 +74,19 @@ from ._sim import (
     Trajectory,
     simulate,
 )
-from ._batch import PARAM_FIELDS, PD_FIELDS, STATUS_NAMES, RolloutError, RolloutResult, rollout
+from ._batch import (
+    BATCH_ISA,
+    PARAM_FIELDS,
+    PD_FIELDS,
+    STATUS_NAMES,
+    RolloutError,
+    RolloutResult,
+    batch_isa,
+    batch_isa_levels,
+    batch_lanes,
+    rollout,
+    set_batch_isa,
+)
 from . import claims, scenarios
 
 __all__ = [
@@ -136,6 +148,11 @@ __all__ = [
     "mixer_matrix",
     "rk4_step",
     "rollout",
+    "BATCH_ISA",
+    "batch_isa",
+    "batch_isa_levels",
+    "batch_lanes",
+    "set_batch_isa",
     "RolloutError",
     "RolloutResult",
     "STATUS_NAMES",

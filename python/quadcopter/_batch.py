@@ -1,8 +1,11 @@
 """Batched, vectorised rollouts of many quadrotors at once: ``quadcopter.rollout``.
 
 The work is done by ``quadcopter::batch::rollout`` (C++): the drones are packed into SIMD lanes
-(4 float64 or 8 float32 per lane vector) and split over threads with a static partition, so the
-results are bit-identical whatever the thread count. The GIL is released while it runs; Ctrl-C
+(two registers per lane vector: 4 float64 or 8 float32 at baseline x86-64, 8 / 16 with AVX2, 16 / 32
+with AVX-512; ``batch_lanes``) and split over threads with a static partition, so the results are
+bit-identical whatever the thread count. The kernels run at the widest x86-64 level the CPU supports
+(``batch_isa``; chosen at import, lowered by the environment variable ``QUADCOPTER_BATCH_ISA`` or by
+``set_batch_isa``); levels differ by float rounding only. The GIL is released while it runs; Ctrl-C
 interrupts it (``KeyboardInterrupt``) within about 20 ms of the end of a block.
 """
 from __future__ import annotations
@@ -14,7 +17,12 @@ from typing import Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import LqrController, Params, PdController, PdGains, _rollout
+from ._core import LqrController, Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
+from ._core import set_batch_isa
+
+#: The x86-64 level the batched kernels were set to at import ('baseline', 'avx2' or 'avx512'): the
+#: widest this CPU runs, lowered by QUADCOPTER_BATCH_ISA. ``batch_isa()`` is the current one.
+BATCH_ISA = batch_isa()
 
 #: Order of the columns of a parameter table (``params`` as an (N, len(PARAM_FIELDS)) array): the
 #: C++ field list itself (``Params.FIELDS``).

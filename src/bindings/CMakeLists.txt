@@ -18,6 +18,7 @@ pybind11_add_module(_core
   bind_simulate_0.cpp
   bind_simulate_1.cpp
   bind_models.cpp
+  batch_kernels.cpp
   bind_batch.cpp
   bind_integrate.cpp
   bind_params.cpp
@@ -29,8 +30,36 @@ target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # templates are a third of the module's compile time at -O3). Only where the build type optimises.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   target_compile_options(_core PRIVATE -O2)
-  set_source_files_properties(bind_batch.cpp PROPERTIES COMPILE_OPTIONS -O3)
+  set_source_files_properties(batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
   set_source_files_properties(bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
+endif()
+# The batched kernels once more per wide x86-64 level (include/quadcopter/batch/isa.hpp), each in a
+# shared object of its own that bind_batch.cpp opens at import only on a CPU that runs it
+# (batch_kernels.hpp). The module itself stays baseline x86-64 (its copy of batch_kernels.cpp
+# included). The ODR: a wide object is linked on its own, compiled with hidden visibility, and
+# exports only its kernel table (batch_kernels.map), so none of its inline functions can replace the
+# module's (tests/python/test_batch_isa.py checks the symbols, the disassembly and a run under qemu).
+# EIGEN_MAX_ALIGN_BYTES=16 keeps Eigen's alignment, hence the interface types' layout, the baseline's.
+find_package(Threads REQUIRED)
+target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
+if(QUADCOPTER_ISA_LEVELS)
+  foreach(level ${QUADCOPTER_ISA_LEVELS})
+    add_library(_batch_${level} MODULE batch_kernels.cpp)
+    target_link_libraries(_batch_${level} PRIVATE quadcopter::quadcopter quadcopter_warnings Threads::Threads)
+    target_compile_definitions(_batch_${level} PRIVATE QUADCOPTER_KERNEL_ENTRY=quadcopter_batch_kernels_${level}
+                               EIGEN_MAX_ALIGN_BYTES=16)
+    target_compile_options(_batch_${level} PRIVATE ${QUADCOPTER_ISA_FLAGS_${level}})
+    if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+      target_compile_options(_batch_${level} PRIVATE -O3)
+    endif()
+    set_target_properties(_batch_${level} PROPERTIES PREFIX "" SUFFIX ".so" CXX_VISIBILITY_PRESET hidden
+                          VISIBILITY_INLINES_HIDDEN ON)
+    target_link_options(_batch_${level} PRIVATE
+                        "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/batch_kernels.map" -Wl,--no-undefined)
+    add_dependencies(_core _batch_${level})
+    install(TARGETS _batch_${level} LIBRARY DESTINATION quadcopter)
+  endforeach()
+  target_compile_definitions(_core PRIVATE QUADCOPTER_BATCH_DISPATCH=1)
 endif()
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
 # source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is

@@ -1,0 +1,62 @@
+#pragma once
+// The batched kernels of one x86-64 level (batch/isa.hpp) as a table of plain function pointers:
+// batch_kernels.cpp is compiled once into the module (baseline) and once more per wider level into a
+// shared object of its own (_batch_avx2.so, _batch_avx512.so; src/bindings/CMakeLists.txt), which
+// bind_batch.cpp opens only on a CPU that runs that level. The tables are the only symbols those
+// objects export (batch_kernels.map), so no inline function compiled for a wide level can stand in
+// for the module's own (the ODR hazard of mixing -mavx2 and baseline units in one link).
+//
+// The types crossing the boundary are the batch engine's interface (RolloutProblem, RolloutOptions,
+// RolloutReport, LinearFeedback, PdController). Their layout must be the same in every unit: the
+// wide units compile with EIGEN_MAX_ALIGN_BYTES=16 (the baseline's; Eigen would otherwise align
+// 32-byte members to 32 under AVX), and `layout` fingerprints sizeof/alignof as each unit sees
+// them; a table whose fingerprint differs from the module's is refused.
+#include <cstdint>
+
+#include <quadcopter/batch/isa.hpp>
+#include <quadcopter/batch/rollout.hpp>
+
+namespace qcb {
+
+template <class T>
+using RolloutFn = quadcopter::batch::RolloutReport (*)(const quadcopter::batch::RolloutProblem<T>&,
+                                                        const quadcopter::batch::RolloutOptions&, T* x_final,
+                                                        T* recorded);
+template <class T>
+using SincosFn = void (*)(const T* x, T* s, T* c, std::int64_t n) noexcept;
+
+struct BatchKernels {
+  std::uint64_t layout;  ///< interface_layout() as compiled in the kernels' unit
+  quadcopter::batch::Isa isa;
+  int lanes_float, lanes_double;  ///< kDefaultWidth at that level
+  RolloutFn<float> rollout_float;
+  RolloutFn<double> rollout_double;
+  SincosFn<float> sincos_float;  ///< sincos_lanes over n values (the tail padded)
+  SincosFn<double> sincos_double;
+};
+
+/// sizeof and alignof of every type that crosses the boundary, folded into one number.
+inline std::uint64_t interface_layout() noexcept {
+  namespace qb = quadcopter::batch;
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+  auto add = [&mix](std::size_t size, std::size_t align) {
+    mix(size);
+    mix(align);
+  };
+  add(sizeof(qb::RolloutProblem<float>), alignof(qb::RolloutProblem<float>));
+  add(sizeof(qb::RolloutProblem<double>), alignof(qb::RolloutProblem<double>));
+  add(sizeof(qb::LinearFeedback<float>), alignof(qb::LinearFeedback<float>));
+  add(sizeof(qb::LinearFeedback<double>), alignof(qb::LinearFeedback<double>));
+  add(sizeof(qb::RolloutOptions), alignof(qb::RolloutOptions));
+  add(sizeof(qb::RolloutReport), alignof(qb::RolloutReport));
+  add(sizeof(quadcopter::Params<double>), alignof(quadcopter::Params<double>));
+  add(sizeof(quadcopter::PdController), alignof(quadcopter::PdController));
+  add(sizeof(BatchKernels), alignof(BatchKernels));
+  return h;
+}
+
+}  // namespace qcb
+
+// One entry point per level, named after it; the baseline's is linked into the module.
+extern "C" const qcb::BatchKernels* quadcopter_batch_kernels_baseline() noexcept;

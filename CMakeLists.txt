@@ -53,11 +53,15 @@ endif()
 
 # Compiler flags of the batch engine's wide x86-64 levels (include/quadcopter/batch/isa.hpp), for the
 # Python extension's per-level kernels and the per-level C++ tests; the library target sets none.
+# -ffp-contract=off: no a * b + c fused into an FMA (GCC's default for GNU C++ is to fuse), so every
+# level computes the very operations of the baseline and gives the same bits (measured: the fusion
+# did not make the kernels measurably faster; benchmarks/README.md).
 set(QUADCOPTER_ISA_LEVELS "")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(QUADCOPTER_ISA_LEVELS avx2 avx512)
-  set(QUADCOPTER_ISA_FLAGS_avx2 -mavx2 -mfma)
-  set(QUADCOPTER_ISA_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512dq -mavx512vl -mprefer-vector-width=512)
+  set(QUADCOPTER_ISA_FLAGS_avx2 -mavx2 -mfma -ffp-contract=off)
+  set(QUADCOPTER_ISA_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512dq -mavx512vl -mprefer-vector-width=512
+      -ffp-contract=off)
 endif()
 
 # Project-internal warning flags (never propagated to users of the target).

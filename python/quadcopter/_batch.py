@@ -5,7 +5,7 @@ The work is done by ``quadcopter::batch::rollout`` (C++): the drones are packed 
 with AVX-512; ``batch_lanes``) and split over threads with a static partition, so the results are
 bit-identical whatever the thread count. The kernels run at the widest x86-64 level the CPU supports
 (``batch_isa``; chosen at import, lowered by the environment variable ``QUADCOPTER_BATCH_ISA`` or by
-``set_batch_isa``); levels differ by float rounding only. The GIL is released while it runs; Ctrl-C
+``set_batch_isa``); every level gives the same bits. The GIL is released while it runs; Ctrl-C
 interrupts it (``KeyboardInterrupt``) within about 20 ms of the end of a block.
 """
 from __future__ import annotations

@@ -311,8 +311,8 @@ void bind_batch(py::module_& m) {
       },
       py::arg("level"),
       "Runs the batched kernels at ``level`` from now on (every thread); returns the previous level.\n"
-      "ValueError when this CPU or build does not have it (``batch_isa_levels``). Results differ between\n"
-      "levels by float rounding only (FMA contraction); at one level they do not depend on the thread count.");
+      "ValueError when this CPU or build does not have it (``batch_isa_levels``). Every level gives the same\n"
+      "results, bit for bit (no FMA contraction), for any thread count.");
   m.def(
       "batch_lanes",
       [](const py::object& dtype) {

@@ -24,10 +24,6 @@ CORE_SO = _core.__file__
 QEMU = shutil.which("qemu-x86_64")
 NO_AVX_CPU = "Westmere"  # qemu model: SSE4.2, no AVX
 AVX2_CPU = "Haswell"
-# Levels differ by FMA contraction and the order of the sincos kernels' operations only: after 300
-# RK4 steps of drones near hover (with per-drone parameters and an in-loop PD), relative to the
-# state's magnitude (at least 1).
-TOL = {np.float64: 1e-12, np.float32: 1e-5}
 
 
 def scenario(n, dtype, seed=3):
@@ -36,10 +32,6 @@ def scenario(n, dtype, seed=3):
     masses = qc.Params().m * (1 + 0.2 * rng.uniform(-1, 1, n))
     omega = (qc.hover_speed(qc.Params()) * (1 + 0.01 * rng.uniform(-1, 1, (n, 4)))).astype(dtype)
     return x0, omega, {"m": masses}
-
-
-def rel_diff(a, b):
-    return float(np.max(np.abs(a.astype(np.float64) - b) / np.maximum(1.0, np.abs(b).max(axis=1, keepdims=True))))
 
 
 @pytest.fixture
@@ -84,14 +76,17 @@ def test_set_batch_isa_checks_the_level(level_restored):
 
 @pytest.mark.parametrize("dtype", [np.float64, np.float32])
 @pytest.mark.parametrize("level", WIDE or ["(no wide level on this CPU)"])
-def test_each_level_equals_the_baseline_to_rounding(level, dtype, level_restored):
+def test_each_level_equals_the_baseline_bit_for_bit(level, dtype, level_restored):
+    """The wide kernels run the baseline's operations (no FMA contraction: -ffp-contract=off), so every
+    level gives the same bits: open loop, in-loop PD and LQR, and a batch small enough for W = 1."""
     if level not in LEVELS:
         pytest.skip(f"this CPU runs no level wider than baseline: {LEVELS}")
-    for controller in (None, "pd"):
-        base = run_at("baseline", dtype, controller=controller)
-        wide = run_at(level, dtype, controller=controller)
+    K = np.asarray(qc.design_hover_lqr(qc.NewtonEuler(qc.Params()), np.eye(12), np.eye(4))[0].K)
+    for controller, n in ((None, 45), ("pd", 45), (K, 45), (None, 1), ("pd", 3)):
+        base = run_at("baseline", dtype, controller=controller, n=n)
+        wide = run_at(level, dtype, controller=controller, n=n)
         assert wide.dtype == dtype
-        assert rel_diff(wide, base.astype(np.float64)) <= TOL[dtype]
+        assert np.array_equal(wide, base)
 
 
 @pytest.mark.parametrize("level", LEVELS)

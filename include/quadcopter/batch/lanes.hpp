@@ -310,9 +310,12 @@ struct NumTraits<quadcopter::batch::Lanes<T, W>> : GenericNumTraits<quadcopter::
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 0,
-    ReadCost = W,
-    AddCost = W,
-    MulCost = W
+    // The costs of one lane, as for T itself, whatever W: Eigen's unrolling decisions (and with them
+    // the association of sums such as a lazyProduct's a + (b + c) versus (a + b) + c) then do not
+    // depend on the width, so every width and level rounds alike, and like T.
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 1
   };
   static inline L epsilon() { return L(NumTraits<T>::epsilon()); }
   static inline L dummy_precision() { return L(NumTraits<T>::dummy_precision()); }

@@ -411,10 +411,9 @@ RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& o
 ///
 /// Lane width: kDefaultWidth<T>, except for batches of fewer than half of it, which run one drone per
 /// lane vector (W = 1, the single-drone code): a chunk costs about W drones, so a batch of 1 would
-/// otherwise pay W (up to 32) drone-steps per drone-step. The result of a drone can then differ by
-/// rounding between a small batch and a large one where the wide code contracts a * b + c into an
-/// FMA differently (AVX2, AVX-512; never at baseline, which has no FMA); for a given N it never
-/// depends on the thread count.
+/// otherwise pay W (up to 32) drone-steps per drone-step. Both widths run the same operations, so a
+/// drone's result does not depend on the batch it is in, unless the unit lets the compiler fuse
+/// a * b + c into FMAs (GCC's default with -mfma; the extension's kernels use -ffp-contract=off).
 template <class T>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
   constexpr int W = kDefaultWidth<T>;

@@ -1627,8 +1627,8 @@ def rotor_wrench(params: Params, omega: numpy.typing.ArrayLike) -> tuple[float, 
 def set_batch_isa(level: str) -> str:
     """
     Runs the batched kernels at ``level`` from now on (every thread); returns the previous level.
-    ValueError when this CPU or build does not have it (``batch_isa_levels``). Results differ between
-    levels by float rounding only (FMA contraction); at one level they do not depend on the thread count.
+    ValueError when this CPU or build does not have it (``batch_isa_levels``). Every level gives the same
+    results, bit for bit (no FMA contraction), for any thread count.
     """
 def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """

@@ -69,6 +69,41 @@ if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   catch_discover_tests(quadcopter_cvode_tests)
 endif()
 
+# The batch engine at each x86-64 level (test_batch_isa.cpp): one executable per level, every source
+# of it (Catch2's main included) compiled with that level's flags, started through isa_launcher
+# (baseline code), which skips it with exit code 77 where the CPU lacks the level. Plain add_test,
+# not catch_discover_tests: discovery would run a wide executable at build time. The baseline run
+# writes its results to QCT_BATCH_ISA_DIR for the wider ones to compare (fixture batch_isa_baseline).
+# Not in the ThreadSanitizer build (it only builds the threaded sources).
+if(NOT QUADCOPTER_SANITIZE MATCHES "thread")
+  find_package(Threads REQUIRED)
+  add_executable(quadcopter_isa_launcher isa_launcher.cpp)
+  target_link_libraries(quadcopter_isa_launcher PRIVATE quadcopter::quadcopter quadcopter_warnings)
+  set(qct_isa_dir ${CMAKE_CURRENT_BINARY_DIR}/batch_isa)
+  file(MAKE_DIRECTORY ${qct_isa_dir})
+  foreach(level baseline ${QUADCOPTER_ISA_LEVELS})
+    add_library(qct_isa_main_${level} OBJECT main.cpp)
+    target_link_libraries(qct_isa_main_${level} PUBLIC Catch2::Catch2 quadcopter_test_sanitize)
+    target_compile_definitions(qct_isa_main_${level} PUBLIC CATCH_CONFIG_FAST_COMPILE)
+    target_compile_options(qct_isa_main_${level} PUBLIC ${QUADCOPTER_ISA_FLAGS_${level}})
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT QUADCOPTER_SANITIZE)
+      target_compile_options(qct_isa_main_${level} PRIVATE -O0 -g0)
+    endif()
+    add_executable(quadcopter_batch_isa_${level} test_batch_isa.cpp)
+    target_link_libraries(quadcopter_batch_isa_${level} PRIVATE qct_isa_main_${level} quadcopter::quadcopter
+                          quadcopter_warnings Threads::Threads)
+    add_test(NAME batch_isa_${level}
+             COMMAND quadcopter_isa_launcher ${level} $<TARGET_FILE:quadcopter_batch_isa_${level}>)
+    set_tests_properties(batch_isa_${level} PROPERTIES SKIP_RETURN_CODE 77
+                         ENVIRONMENT "QCT_BATCH_ISA_DIR=${qct_isa_dir};QCT_EXPECTED_ISA=${level}")
+    if(level STREQUAL "baseline")
+      set_tests_properties(batch_isa_${level} PROPERTIES FIXTURES_SETUP batch_isa_baseline)
+    else()
+      set_tests_properties(batch_isa_${level} PROPERTIES FIXTURES_REQUIRED batch_isa_baseline)
+    endif()
+  endforeach()
+endif()
+
 # ctest must run every test case exactly once (a ';' in a name splits it into tests that run nothing).
 set(catch_executables "$<TARGET_FILE:quadcopter_tests>")
 if(TARGET quadcopter_cvode_tests)

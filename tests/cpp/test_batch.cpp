@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <quadcopter/batch/rollout.hpp>
 #include <quadcopter/control/lqr.hpp>
 
+#include "batch_support.hpp"
 #include "test_support.hpp"
 
 using quadcopter::batch::Lanes;
@@ -36,9 +38,9 @@ template struct quadcopter::EulerTrig<LF>;
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept;
 QUADCOPTER_INSTANTIATE_LANE_STEPS(LD)
 QUADCOPTER_INSTANTIATE_LANE_STEPS(LF)
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout<double, 4>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<double, 4>(
     const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout<float, 8>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<float, 8>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
 
 long qct_allocation_count();  // test_alloc.cpp: heap allocations so far (global operator new)
@@ -46,84 +48,12 @@ long qct_allocation_count();  // test_alloc.cpp: heap allocations so far (global
 namespace {
 
 namespace qb = quadcopter::batch;
+using qct_batch::Batch;
+using qct_batch::rel_diff;
 using quadcopter::NewtonEuler;
 using quadcopter::Params;
 using quadcopter::RotorSpeeds;
 using quadcopter::StateVector;
-
-/// |y - ref| in units of the spacing of T at ref.
-template <class T>
-double ulp_error(T y, long double ref) {
-  const T r = static_cast<T>(ref);
-  const T a = std::abs(r);
-  const T ulp = std::nextafter(a, std::numeric_limits<T>::infinity()) - a;
-  return static_cast<double>(std::abs(static_cast<long double>(y) - ref) / static_cast<long double>(ulp));
-}
-
-/// Max ULP error of sincos_lanes over `count` points: a uniform grid on [lo, hi] and as many random ones.
-template <class T>
-std::pair<double, double> max_ulp(double lo, double hi, int count) {
-  constexpr int W = qb::kDefaultWidth<T>;
-  std::mt19937_64 gen(7);
-  std::uniform_real_distribution<double> dist(lo, hi);
-  double es = 0, ec = 0;
-  T x[W], s[W], c[W];
-  for (int i = 0; i < count; i += W) {
-    for (int l = 0; l < W; ++l)
-      x[l] = static_cast<T>((i / W) % 2 ? dist(gen) : lo + (hi - lo) * (i + l) / count);
-    qb::sincos_lanes<T, W>(x, s, c);
-    for (int l = 0; l < W; ++l) {
-      // double's reference in long double (x86: 64-bit mantissa); float's in double.
-      const long double xs = x[l];
-      const long double rs = sizeof(T) == 8 ? std::sin(xs) : static_cast<long double>(std::sin(static_cast<double>(x[l])));
-      const long double rc = sizeof(T) == 8 ? std::cos(xs) : static_cast<long double>(std::cos(static_cast<double>(x[l])));
-      es = std::max(es, ulp_error(s[l], rs));
-      ec = std::max(ec, ulp_error(c[l], rc));
-    }
-  }
-  return {es, ec};
-}
-
-/// A random batch near hover with per-drone parameters (domain randomisation).
-template <class T>
-struct Batch {
-  int n;
-  std::vector<T> x0, omega;
-  std::vector<Params<double>> params;
-  Batch(int n_, unsigned seed, double spread = 0.3) : n(n_), x0(12 * n_), omega(4 * n_), params(n_) {
-    std::mt19937 gen(seed);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int i = 0; i < n; ++i) {
-      Params<double>& p = params[i];
-      p.m *= 1 + 0.2 * u(gen);
-      p.Ixx *= 1 + 0.1 * u(gen);
-      p.Iyy *= 1 + 0.1 * u(gen);
-      p.Ax *= 1 + 0.5 * u(gen);
-      p.k *= 1 + 0.05 * u(gen);
-      p.b *= 1 + 0.05 * u(gen);
-      for (int j = 0; j < 12; ++j) x0[12 * i + j] = static_cast<T>(spread * u(gen));
-      const double wh = quadcopter::hover_speed(p);
-      for (int j = 0; j < 4; ++j) omega[4 * i + j] = static_cast<T>(wh * (1 + 0.01 * u(gen)));
-    }
-  }
-  qb::RolloutProblem<T> problem() const {
-    qb::RolloutProblem<T> pb;
-    pb.n = n;
-    pb.x0 = x0.data();
-    pb.omega = omega.data();
-    pb.params = params.data();
-    pb.n_params = n;
-    return pb;
-  }
-  StateVector<T> state(int i) const { return Eigen::Map<const StateVector<T>>(&x0[12 * i]); }
-  RotorSpeeds<T> input(int i) const { return Eigen::Map<const RotorSpeeds<T>>(&omega[4 * i]); }
-};
-
-template <class T>
-double rel_diff(const StateVector<T>& a, const StateVector<T>& b) {
-  return static_cast<double>((a - b).template lpNorm<Eigen::Infinity>() /
-                             std::max(T(1), b.template lpNorm<Eigen::Infinity>()));
-}
 
 template <class T>
 void check_against_single(qb::Step method, double tol) {
@@ -187,24 +117,51 @@ TEST_CASE("NewtonEuler<Lanes> equals NewtonEuler<double> lane by lane", "[batch]
   }
 }
 
-TEST_CASE("vectorised sincos: error bound in ULP", "[batch][sincos]") {
-  // Angles met in flight: |x| <= 2 pi densely; yaw may wind, so also |x| <= 1e4 (float) / 1e5 (double).
-  const auto d_small = max_ulp<double>(-2 * M_PI, 2 * M_PI, 1 << 20);
-  const auto d_large = max_ulp<double>(-1e5, 1e5, 1 << 19);
-  const auto f_small = max_ulp<float>(-2 * M_PI, 2 * M_PI, 1 << 20);
-  const auto f_large = max_ulp<float>(-1e4, 1e4, 1 << 19);
-  std::printf("sincos max error [ULP]: double |x|<=2pi sin %.3f cos %.3f; |x|<=1e5 sin %.3f cos %.3f\n",
-              d_small.first, d_small.second, d_large.first, d_large.second);
-  std::printf("                        float  |x|<=2pi sin %.3f cos %.3f; |x|<=1e4 sin %.3f cos %.3f\n",
-              f_small.first, f_small.second, f_large.first, f_large.second);
-  CHECK(d_small.first <= 1.0);
-  CHECK(d_small.second <= 1.0);
-  CHECK(d_large.first <= 1.0);
-  CHECK(d_large.second <= 1.0);
-  CHECK(f_small.first <= 2.0);
-  CHECK(f_small.second <= 2.0);
-  CHECK(f_large.first <= 3.0);
-  CHECK(f_large.second <= 3.0);
+TEST_CASE("ISA levels: names, the CPU's levels and the QUADCOPTER_BATCH_ISA selection", "[batch][isa]") {
+  for (qb::Isa isa : qb::kIsaLevels) {
+    qb::Isa parsed = qb::Isa::avx512;
+    CHECK(qb::parse_isa(qb::isa_name(isa), parsed));
+    CHECK(parsed == isa);
+  }
+  qb::Isa ignored;
+  CHECK_FALSE(qb::parse_isa("AVX2", ignored));  // exact, lower-case names only
+  CHECK_FALSE(qb::parse_isa(nullptr, ignored));
+  // The CPU's levels nest, and the tests themselves are built for the baseline.
+  CHECK(qb::cpu_supports(qb::Isa::baseline));
+  if (qb::cpu_supports(qb::Isa::avx512)) CHECK(qb::cpu_supports(qb::Isa::avx2));
+  CHECK(qb::cpu_supports(qb::best_cpu_isa()));
+  CHECK(qb::kCompiledIsa == qb::Isa::baseline);
+  CHECK(qb::kDefaultWidth<double> == 4);
+  CHECK(qb::kDefaultWidth<float> == 8);
+  // The variable only lowers the level; a wider or unknown value keeps the best, with a warning.
+  std::string w;
+  CHECK(qb::select_isa(qb::Isa::avx2, nullptr, &w) == qb::Isa::avx2);
+  CHECK(qb::select_isa(qb::Isa::avx2, "", &w) == qb::Isa::avx2);
+  CHECK(w.empty());
+  CHECK(qb::select_isa(qb::Isa::avx512, "avx2", &w) == qb::Isa::avx2);
+  CHECK(qb::select_isa(qb::Isa::avx2, "baseline", &w) == qb::Isa::baseline);
+  CHECK(w.empty());
+  CHECK(qb::select_isa(qb::Isa::avx2, "avx512", &w) == qb::Isa::avx2);
+  CHECK(w.find("at most avx2") != std::string::npos);
+  w.clear();
+  CHECK(qb::select_isa(qb::Isa::baseline, "sse9", &w) == qb::Isa::baseline);
+  CHECK(w.find("'sse9' is not one of") != std::string::npos);
+}
+
+TEST_CASE("EulerTrig: one sin_cos per angle gives the sine and cosine of each", "[batch][sincos]") {
+  LD eta[3];
+  for (int l = 0; l < 4; ++l) eta[0][l] = 0.3 * l - 0.5, eta[1][l] = -0.2 * l + 0.1, eta[2][l] = 2.5 * l - 3.0;
+  quadcopter::Vector3<LD> e(eta[0], eta[1], eta[2]);
+  const quadcopter::EulerTrig<LD> c(e);
+  for (int l = 0; l < 4; ++l) {  // the lanes' sincos: within 1 ULP of libm, which is within 1 ULP
+    CHECK(std::abs(c.sphi[l] - std::sin(eta[0][l])) <= 4e-16);
+    CHECK(std::abs(c.cth[l] - std::cos(eta[1][l])) <= 4e-16);
+    CHECK(std::abs(c.spsi[l] - std::sin(eta[2][l])) <= 4e-16);
+    CHECK(std::abs(c.cpsi[l] - std::cos(eta[2][l])) <= 4e-16);
+  }
+  const quadcopter::EulerTrig<double> d(quadcopter::Vector3<double>(0.4, -0.3, 2.0));
+  CHECK(d.sphi == std::sin(0.4));  // double: exactly libm's
+  CHECK(d.cth == std::cos(-0.3));
 }
 
 TEST_CASE("vectorised sincos: special values", "[batch][sincos]") {

@@ -87,6 +87,12 @@ def test_each_level_equals_the_baseline_bit_for_bit(level, dtype, level_restored
         wide = run_at(level, dtype, controller=controller, n=n)
         assert wide.dtype == dtype
         assert np.array_equal(wide, base)
+    x = np.linspace(-1e4, 1e4, 100003).astype(dtype)  # the vectorised sincos alone, far beyond flight angles
+    qc.set_batch_isa("baseline")
+    base = _core._batch_sincos(x)
+    qc.set_batch_isa(level)
+    wide = _core._batch_sincos(x)
+    assert np.array_equal(wide[0], base[0]) and np.array_equal(wide[1], base[1])
 
 
 @pytest.mark.parametrize("level", LEVELS)

@@ -27,3 +27,12 @@ find_package(Threads REQUIRED)
 add_executable(quadcopter_bench_batch bench_main.cpp bench_batch.cpp)
 target_link_libraries(quadcopter_bench_batch PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2
                       Threads::Threads)
+
+# The same batch benchmark compiled for each wide x86-64 level (batch/isa.hpp): the kernels a C++ user
+# gets from the headers with those flags. benchmarks/run.sh runs the levels this CPU has.
+foreach(level ${QUADCOPTER_ISA_LEVELS})
+  add_executable(quadcopter_bench_batch_${level} bench_main.cpp bench_batch.cpp)
+  target_link_libraries(quadcopter_bench_batch_${level} PRIVATE quadcopter::quadcopter quadcopter_warnings
+                        Catch2::Catch2 Threads::Threads)
+  target_compile_options(quadcopter_bench_batch_${level} PRIVATE ${QUADCOPTER_ISA_FLAGS_${level}})
+endforeach()

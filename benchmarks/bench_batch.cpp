@@ -57,7 +57,20 @@ struct Problem {
 template <class T>
 void bench_sizes(const char* type) {
   const int all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (std::int64_t n : {std::int64_t(1), std::int64_t(16), std::int64_t(256), std::int64_t(4096), std::int64_t(65536)}) {
+  {  // the single-drone rk4_step on the same state and input: the small-N reference
+    Problem<T> p(1);
+    const quadcopter::NewtonEuler<T> model;
+    const std::string name = std::string("batch single<") + type + "> N=1 steps=" + std::to_string(steps_for(1)) +
+                             " threads=1";
+    BENCHMARK(name.c_str()) {
+      quadcopter::StateVector<T> x = Eigen::Map<const quadcopter::StateVector<T>>(p.x0.data());
+      const quadcopter::RotorSpeeds<T> u = Eigen::Map<const quadcopter::RotorSpeeds<T>>(p.omega.data());
+      for (std::int64_t s = 0; s < steps_for(1); ++s) x = quadcopter::rk4_step(model, x, u, T(1e-3));
+      return double(x[0] + x[8]);
+    };
+  }
+  for (std::int64_t n : {std::int64_t(1), std::int64_t(16), std::int64_t(64), std::int64_t(256), std::int64_t(4096),
+                         std::int64_t(65536)}) {
     Problem<T> p(n);
     for (int threads : {1, all}) {
       if (threads == all && all == 1) continue;
@@ -68,11 +81,41 @@ void bench_sizes(const char* type) {
   }
 }
 
+/// The trigonometry of one RK4 drone-step alone: 4 stages x 3 angles = 12 sincos_lanes (one per
+/// angle and stage since EulerTrig shares each angle's pair) on N drones' worth of independent
+/// angles, so that the fraction of a step spent in sin/cos is this over the rk4 figure.
+template <class T>
+void bench_trig(const char* type, std::int64_t n) {
+  constexpr int W = qb::kDefaultWidth<T>;
+  const std::int64_t chunks = (n + W - 1) / W;
+  std::vector<qb::Lanes<T, W>> angles(static_cast<std::size_t>(3 * chunks));
+  for (std::size_t i = 0; i < angles.size(); ++i)
+    for (int l = 0; l < W; ++l) angles[i][l] = T(0.1 * std::sin(0.37 * double(i * W + l)));
+  const std::string name = std::string("batch trig<") + type + "> N=" + std::to_string(chunks * W) +
+                           " steps=1 threads=1";
+  BENCHMARK(name.c_str()) {
+    qb::Lanes<T, W> acc(T(0));
+    for (int stage = 0; stage < 4; ++stage) {
+      const qb::Lanes<T, W> shift(T(1e-3) * T(stage));  // four stages, four different arguments
+      for (const auto& a : angles) {  // independent evaluations: throughput, as in the step
+        qb::Lanes<T, W> s, c;
+        sin_cos(a + shift, s, c);
+        acc += s + c;
+      }
+    }
+    return acc[0];
+  };
+}
+
 }  // namespace
 
 TEST_CASE("batched RK4 per drone-step", "[benchmark][batch]") {
+  std::printf("batch kernels compiled for %s: %d float / %d double lanes\n", qb::isa_name(qb::kCompiledIsa),
+              qb::kDefaultWidth<float>, qb::kDefaultWidth<double>);
   bench_sizes<float>("float");
   bench_sizes<double>("double");
+  bench_trig<float>("float", 4096);
+  bench_trig<double>("double", 4096);
 }
 
 TEST_CASE("LQR design", "[benchmark][lqr]") {

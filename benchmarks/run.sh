@@ -126,12 +126,23 @@ for name, (m, s) in res.items():
 PY
 # Batched rollouts (bench_batch.cpp): RK4 per drone-step for N = 1 ... 65,536, float/double, 1 and
 # all threads, and the LQR design.
+# The same per x86-64 level the CPU runs (quadcopter_bench_batch_<level>: the headers compiled with
+# that level's flags, as a C++ user gets them; batch/isa.hpp).
+flags=" $(grep -m1 '^flags' /proc/cpuinfo 2>/dev/null) "
+levels=(baseline)
+if [[ $flags == *" avx2 "* && $flags == *" fma "* ]]; then levels+=(avx2); fi
+if [[ $flags == *" avx512f "* && $flags == *" avx512dq "* && $flags == *" avx512vl "* && ${levels[*]} == *avx2* ]]; then
+  levels+=(avx512)
+fi
+for level in "${levels[@]}"; do
+target=quadcopter_bench_batch
+[ "$level" = baseline ] || target="quadcopter_bench_batch_$level"
 echo
-echo "== build quadcopter_bench_batch"
-cmake --build "$build" --target quadcopter_bench_batch -j "$jobs"
-bxml="$build/bench-batch.xml"
-echo "== batched RK4 (one sample = one rollout of N x max(64, 2^18 / N) drone-steps) and LQR design"
-"$build/benchmarks/quadcopter_bench_batch" --benchmark-samples 10 --benchmark-resamples 1000 -r xml -o "$bxml" || status=$?
+echo "== build $target"
+cmake --build "$build" --target "$target" -j "$jobs"
+bxml="$build/bench-batch-$level.xml"
+echo "== batched RK4 at $level (one sample = one rollout of N x max(64, 2^18 / N) drone-steps), the trig of a step, LQR design"
+"$build/benchmarks/$target" --benchmark-samples 10 --benchmark-resamples 1000 -r xml -o "$bxml" || status=$?
 python3 - "$bxml" <<'PY'
 import re
 import sys
@@ -139,11 +150,17 @@ import xml.etree.ElementTree as ET
 
 res = {}
 other = {}
+trig = {}
+single = {}
 for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults"):
     mean = float(b.find("mean").get("value"))
-    m = re.match(r"batch rk4<(\w+)> N=(\d+) steps=(\d+) threads=(\d+)", b.get("name"))
-    if m:  # one sample = one rollout of N x steps drone-steps
-        res[(m.group(1), int(m.group(2)), int(m.group(4)))] = mean / (int(m.group(2)) * int(m.group(3)))
+    m = re.match(r"batch (rk4|trig|single)<(\w+)> N=(\d+) steps=(\d+) threads=(\d+)", b.get("name"))
+    if m and m.group(1) == "single":  # one drone, rk4_step, per step
+        single[m.group(2)] = mean / int(m.group(4))
+    elif m and m.group(1) == "trig":  # 12 sincos_lanes per drone (4 stages x 3 angles)
+        trig[m.group(2)] = (int(m.group(3)), mean / int(m.group(3)))
+    elif m:  # one sample = one rollout of N x steps drone-steps
+        res[(m.group(2), int(m.group(3)), int(m.group(5)))] = mean / (int(m.group(3)) * int(m.group(4)))
     else:
         other[b.get("name")] = mean
 threads = sorted({k[2] for k in res})
@@ -156,9 +173,18 @@ for n in sorted({k[1] for k in res}):
         v = res.get((t, n, th))
         cells.append(f"{v:8.2f} ({1e3 / v:7.1f})" if v else f"{'n/a':>20s}")
     print(f"{n:7d} " + " ".join(f"{c:>20s}" for c in cells))
+for t, ns in single.items():
+    worst = max((v / ns, n) for (tt, n, th), v in res.items() if tt == t and n <= 64 and th == 1)
+    print(f"single-drone rk4_step<{t}>: {ns:.1f} ns; batches of N <= 64 pay at most {worst[0]:.2f}x that per "
+          f"drone-step (N = {worst[1]})")
+for t, (n, ns) in trig.items():
+    step = res.get((t, n, 1))
+    frac = f", {100 * ns / step:.0f} % of the 1-thread RK4 drone-step at N = {n}" if step else ""
+    print(f"trig of one {t} RK4 drone-step (12 sincos of the lanes): {ns:.2f} ns{frac}")
 for name, mean in other.items():
     print(f"{name:44s} {mean / 1e3:10.1f} us")
 PY
+done
 
 py="$repo/.venv/bin/python"
 echo

@@ -4,9 +4,11 @@ The same Newton-Euler model (Luukkonen 2011 with this engine's corrected convent
 and the same scenario (N drones from random states near hover, constant rotor speeds near hover,
 RK4, dt = 1 ms) in:
 
-* quadcopter.rollout, float32 and float64, one thread and every core;
+* quadcopter.rollout, float32 and float64, one thread and every core, at every x86-64 level the CPU
+  runs (quadcopter.batch_isa_levels(): baseline SSE2, AVX2 + FMA, AVX-512);
 * pure NumPy, vectorised over the drones (structure of arrays), float32 and float64;
-* numba @njit, a loop over drones and steps, serial and parallel=True (prange over drones);
+* numba @njit, a loop over drones and steps, serial and parallel=True (prange over drones), without
+  and with fastmath=True (the best numba kernel: scalar, non-allocating, contracted and reassociated);
 * SciPy solve_ivp (RK45, rtol 1e-6, atol 1e-9) on one drone, the NumPy right-hand side;
 * RotorPy's Multirotor.step (its own model and its solve_ivp integration; its step rate only).
 
@@ -94,10 +96,10 @@ def numpy_rollout(x0, omega, dt, steps, dtype):
 
 
 # ---- numba: scalar code, a loop over drones ---------------------------------------------------
-def make_numba():
+def make_numba(fastmath=False):
     import numba
 
-    @numba.njit(inline="always", fastmath=False)
+    @numba.njit(inline="always", fastmath=fastmath)
     def deriv(x, w, p, out):
         m, g, l, k, b, I_M, Ixx, Iyy, Izz, Ax, Ay, Az = (p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8],
                                                           p[9], p[10], p[11])
@@ -146,8 +148,8 @@ def make_numba():
                     x[j] = x[j] + sixth * (k1[j] + two * (k2[j] + k3[j]) + k4[j])
             out[i] = x
 
-    serial = numba.njit(body)
-    parallel = numba.njit(body, parallel=True)
+    serial = numba.njit(body, fastmath=fastmath)
+    parallel = numba.njit(body, parallel=True, fastmath=fastmath)
 
     def run(fn, x0, omega, dt, steps, dtype):
         x0c, wc = np.ascontiguousarray(x0, dtype), np.ascontiguousarray(omega, dtype)
@@ -178,21 +180,28 @@ def main():
             diff = float(np.max(np.abs(np.asarray(out, np.float64) - ref[:drones])) / np.max(np.abs(ref[:drones])))
         rows.append((name, dtype, threads, drones, nsteps, sec, diff))
 
-    for dtype in (np.float32, np.float64):
-        xd, wd = x0.astype(dtype), omega.astype(dtype)
-        for th in sorted({1, cores}):
-            add("quadcopter.rollout", dtype.__name__, th, n, steps,
-                lambda: qc.rollout(xd, wd, dt, steps, threads=th).final)
+    default_isa = qc.batch_isa()
+    for level in qc.batch_isa_levels():
+        qc.set_batch_isa(level)
+        name = "quadcopter.rollout" if level == default_isa else f"quadcopter.rollout [{level}]"
+        for dtype in (np.float32, np.float64):
+            xd, wd = x0.astype(dtype), omega.astype(dtype)
+            for th in sorted({1, cores}):
+                add(name, dtype.__name__, th, n, steps, lambda: qc.rollout(xd, wd, dt, steps, threads=th).final)
+    qc.set_batch_isa(default_isa)
     for dtype in (np.float32, np.float64):
         add("NumPy (vectorised over N)", dtype.__name__, 1, n, steps,
             lambda: numpy_rollout(x0, omega, dt, steps, dtype))
     nb_threads = cores
     try:
-        nb_serial, nb_parallel, nb_threads = make_numba()
-        for dtype in (np.float32, np.float64):
-            add("numba @njit", dtype.__name__, 1, n, steps, lambda: nb_serial(x0, omega, dt, steps, dtype))
-            add("numba @njit(parallel=True)", dtype.__name__, nb_threads, n, steps,
-                lambda: nb_parallel(x0, omega, dt, steps, dtype))
+        for fm in (False, True):
+            nb_serial, nb_parallel, nb_threads = make_numba(fastmath=fm)
+            tag = ", fastmath=True" if fm else ""
+            for dtype in (np.float32, np.float64):
+                add(f"numba @njit({tag[2:]})" if fm else "numba @njit", dtype.__name__, 1, n, steps,
+                    lambda: nb_serial(x0, omega, dt, steps, dtype))
+                add(f"numba @njit(parallel=True{tag})", dtype.__name__, nb_threads, n, steps,
+                    lambda: nb_parallel(x0, omega, dt, steps, dtype))
     except ImportError:
         print("numba not installed (pip install -r requirements-bench.txt): skipped")
 
@@ -250,9 +259,17 @@ def main():
           "single-drone tools its\n1-thread figure) divided by the row's. RotorPy: its own model; only its "
           "step rate is comparable.")
     for dtype in ("float32", "float64"):
-        q, nb = find("quadcopter.rollout", dtype, cores), find("numba @njit(parallel=True)", dtype, nb_threads)
-        if q and nb:
-            print(f"{dtype}: quadcopter.rollout ({cores} threads) / numba parallel = {rate(q) / rate(nb):.1f}x")
+        nbs = [r for r in (find("numba @njit(parallel=True)", dtype, nb_threads),
+                           find("numba @njit(parallel=True, fastmath=True)", dtype, nb_threads)) if r]
+        if not nbs:
+            continue
+        nb = max(nbs, key=rate)
+        for level in qc.batch_isa_levels():
+            q = find("quadcopter.rollout", dtype, cores) if level == qc.batch_isa() else find(
+                f"quadcopter.rollout [{level}]", dtype, cores)
+            if q:
+                print(f"{dtype} {level:8s}: quadcopter.rollout ({cores} threads) {rate(q) / 1e6:6.1f} M drone-steps/s "
+                      f"= {rate(q) / rate(nb):.1f}x the best numba parallel ({nb[0]}, {rate(nb) / 1e6:.1f} M/s)")
 
 
 if __name__ == "__main__":

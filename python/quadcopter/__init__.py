@@ -87,7 +87,19 @@ from ._sim import (
     simulate,
 )
 
-from ._batch import PARAM_FIELDS, PD_FIELDS, STATUS_NAMES, RolloutError, RolloutResult, rollout
+from ._batch import (
+    BATCH_ISA,
+    PARAM_FIELDS,
+    PD_FIELDS,
+    STATUS_NAMES,
+    RolloutError,
+    RolloutResult,
+    batch_isa,
+    batch_isa_levels,
+    batch_lanes,
+    rollout,
+    set_batch_isa,
+)
 from . import claims, scenarios, sweep  # sweep imports Dask and pandas only when run
 
 __all__ = [
@@ -161,6 +173,11 @@ __all__ = [
     "quaternion_to_euler_state",
     "rk4_step",
     "rollout",
+    "BATCH_ISA",
+    "batch_isa",
+    "batch_isa_levels",
+    "batch_lanes",
+    "set_batch_isa",
     "RolloutError",
     "RolloutResult",
     "STATUS_NAMES",

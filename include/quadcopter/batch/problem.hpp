@@ -19,6 +19,7 @@
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "../state.hpp"
+#include "isa.hpp"
 #include "parallel.hpp"
 
 namespace quadcopter::batch {
@@ -135,6 +136,8 @@ inline std::int64_t recorded_count(std::int64_t steps, std::int64_t record_every
   return record_every > 0 ? steps / record_every + 1 : 0;
 }
 
+// The helpers below are compiled into each level's kernels: per-level symbols (batch/isa.hpp).
+inline namespace QUADCOPTER_BATCH_ISA_NS {
 namespace detail {
 
 inline int resolve_threads(int threads) noexcept {
@@ -269,5 +272,6 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
 }
 
 }  // namespace detail
+}  // namespace QUADCOPTER_BATCH_ISA_NS
 
 }  // namespace quadcopter::batch

@@ -13,8 +13,9 @@
 //   a model with another state refuses them (std::invalid_argument); the body-rate loop
 //   (RateLoop, control/rate.hpp) reads only the body rates, which both models' states end with.
 //
-// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: 4 doubles or 8
-// floats); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
+// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: two registers of the
+// compiled level, batch/isa.hpp: 4 doubles or 8 floats at baseline, 8 / 16 with AVX2, 16 / 32 with
+// AVX-512); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
 // the batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
 // rk4_step / euler_step (integrate/fixed_step.hpp) on Model<Lanes<T, W>> (models/newton_euler.hpp,
 // models/newton_euler_quaternion.hpp), with per-drone parameters in the lanes of Params<Lanes>.
@@ -68,6 +69,11 @@
 
 namespace quadcopter::batch {
 
+// The kernels: in the inline namespace of the level this unit is compiled for (batch/isa.hpp), so
+// that units built for different levels never share a symbol; the types of problem.hpp are the
+// interface.
+inline namespace QUADCOPTER_BATCH_ISA_NS {
+
 namespace detail {
 
 /// True when every component of lane l is finite.
@@ -92,18 +98,14 @@ struct Chunk {
   std::int64_t first;      ///< index of the first drone in this chunk
   int count;               ///< real drones in it (the rest of the lanes repeat the last one)
   explicit Chunk(const Params<L>& p) : model(p) {}
-  EIGEN_MAKE_ALIGNED_OPERATOR_NEW
 };
 
 }  // namespace detail
 
-/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
-/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
-/// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
-/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
-/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
-template <template <class> class Model, class T, int W = kDefaultWidth<T>>
-RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+/// rollout<Model, T>() with the lane width fixed at W.
+template <template <class> class Model, class T, int W>
+RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final,
+                            T* recorded = nullptr) {
   using L = Lanes<T, W>;
   using M = Model<L>;
   using ChunkT = detail::Chunk<M>;
@@ -122,7 +124,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   constexpr double kPi = 3.14159265358979323846;
 
   // ---- pack: one Chunk per W drones (padding lanes repeat the chunk's last drone) ----
-  std::vector<ChunkT, Eigen::aligned_allocator<ChunkT>> chunks;
+  std::vector<ChunkT> chunks;  // C++17 aligned new: alignof(ChunkT) is that of the lanes (up to 64 bytes)
   chunks.reserve(static_cast<std::size_t>(n_chunks));
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::int64_t first = c * W;
@@ -287,10 +289,29 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   return report;
 }
 
-/// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.
-template <class T, int W = kDefaultWidth<T>>
+/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
+/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
+/// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
+/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
+/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
+///
+/// Lane width: kDefaultWidth<T>, except for batches of fewer than half of it, which run one drone per
+/// lane vector (W = 1, the single-drone code): a chunk costs about W drones, so a batch of 1 would
+/// otherwise pay W (up to 32) drone-steps per drone-step. Both widths run the same operations, so a
+/// drone's result does not depend on the batch it is in, unless the unit lets the compiler fuse
+/// a * b + c into FMAs (GCC's default with -mfma; the extension's kernels use -ffp-contract=off).
+template <template <class> class Model, class T>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
-  return rollout<NewtonEuler, T, W>(pb, opt, x_final, recorded);
+  constexpr int W = kDefaultWidth<T>;
+  if (pb.n < W / 2) return rollout_lanes<Model, T, 1>(pb, opt, x_final, recorded);
+  return rollout_lanes<Model, T, W>(pb, opt, x_final, recorded);
 }
 
+/// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.
+template <class T>
+RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+  return rollout<NewtonEuler, T>(pb, opt, x_final, recorded);
+}
+
+}  // namespace QUADCOPTER_BATCH_ISA_NS
 }  // namespace quadcopter::batch

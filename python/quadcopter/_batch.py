@@ -1,7 +1,7 @@
 """Batched, vectorised rollouts of many quadrotors at once: ``quadcopter.rollout``.
 
 The work is done by ``quadcopter::batch::rollout`` (C++): the drones are packed into SIMD lanes
-(two registers per lane vector: 4 float64 or 8 float32 at baseline x86-64, 8 / 16 with AVX2, 16 / 32
+(one register per lane vector: 2 float64 or 4 float32 at baseline x86-64, 4 / 8 with AVX2, 8 / 16
 with AVX-512; ``batch_lanes``) and split over threads with a static partition, so the results are
 bit-identical whatever the thread count. The kernels run at the widest x86-64 level the CPU supports
 (``batch_isa``; chosen at import, lowered by the environment variable ``QUADCOPTER_BATCH_ISA`` or by

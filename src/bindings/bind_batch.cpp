@@ -358,7 +358,7 @@ void bind_batch(py::module_& m) {
         if (dt.is(py::dtype::of<double>())) return dispatch().kernels().lanes_double;
         throw py::value_error("dtype must be float32 or float64, got " + std::string(py::str(dt)));
       },
-      py::arg("dtype"), "Drones per lane vector at the current level for float32 or float64 (two registers).");
+      py::arg("dtype"), "Drones per lane vector at the current level for float32 or float64 (one register of the level).");
   m.def(
       "_batch_sincos",
       [](const py::array& x) {

@@ -211,8 +211,8 @@ TEST_CASE("ISA levels: names, the CPU's levels and the QUADCOPTER_BATCH_ISA sele
   if (qb::cpu_supports(qb::Isa::avx512)) CHECK(qb::cpu_supports(qb::Isa::avx2));
   CHECK(qb::cpu_supports(qb::best_cpu_isa()));
   CHECK(qb::kCompiledIsa == qb::Isa::baseline);
-  CHECK(qb::kDefaultWidth<double> == 4);
-  CHECK(qb::kDefaultWidth<float> == 8);
+  CHECK(qb::kDefaultWidth<double> == 2);  // one SSE2 register
+  CHECK(qb::kDefaultWidth<float> == 4);
   // The variable only lowers the level; a wider or unknown value keeps the best, with a warning.
   std::string w;
   CHECK(qb::select_isa(qb::Isa::avx2, nullptr, &w) == qb::Isa::avx2);

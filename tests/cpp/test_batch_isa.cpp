@@ -131,7 +131,7 @@ TEST_CASE("the executable's level is the one it was built for, and the CPU runs 
   const char* expected = std::getenv("QCT_EXPECTED_ISA");
   if (expected) CHECK(std::string(qb::isa_name(qb::kCompiledIsa)) == expected);
   CHECK(qb::cpu_supports(qb::kCompiledIsa));
-  CHECK(qb::kDefaultWidth<double> == 2 * qb::register_bytes(qb::kCompiledIsa) / 8);
+  CHECK(qb::kDefaultWidth<double> == qb::register_bytes(qb::kCompiledIsa) / 8);
   CHECK(alignof(qb::Lanes<double, qb::kDefaultWidth<double>>) == static_cast<std::size_t>(qb::register_bytes(qb::kCompiledIsa)));
 }
 
@@ -155,16 +155,14 @@ TEST_CASE("vectorised sincos: error bound in ULP at this level", "[batch][sincos
   CHECK(f_large.second <= 3.0);
 }
 
-TEST_CASE("a batch smaller than half the lane width (one drone per lane vector) equals a full one", "[batch][isa]") {
-  // rollout() runs fewer than kDefaultWidth / 2 drones at W = 1: the same operations, the same bits
-  // (no FMA contraction at any level: -ffp-contract=off in QUADCOPTER_ISA_FLAGS_<level>).
+TEST_CASE("a batch of one drone equals the same drone in a full batch", "[batch][isa]") {
+  // Its chunk's other lanes repeat it; lanes never interact, so the bits are the same.
   const Batch<double> big(40, 23);
   qb::RolloutOptions opt;
   opt.steps = 300;
   std::vector<double> xf_big(12 * 40);
   REQUIRE(qb::rollout<double>(big.problem(), opt, xf_big.data()).ok());
-  const int small_n = qb::kDefaultWidth<double> / 2 - 1;
-  REQUIRE(small_n >= 1);
+  const int small_n = 1;
   qb::RolloutProblem<double> pb = big.problem();
   pb.n = small_n;  // the first drones of the same batch
   pb.n_params = small_n;

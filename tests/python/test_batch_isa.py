@@ -56,14 +56,14 @@ def test_the_level_is_reported_and_the_best_one_is_the_default():
     if not os.environ.get("QUADCOPTER_BATCH_ISA"):
         assert qc.BATCH_ISA == LEVELS[-1]
     wide = {"baseline": 16, "avx2": 32, "avx512": 64}[qc.batch_isa()]
-    assert qc.batch_lanes(np.float64) == 2 * wide // 8
-    assert qc.batch_lanes("float32") == 2 * wide // 4
+    assert qc.batch_lanes(np.float64) == wide // 8  # one register per lane vector
+    assert qc.batch_lanes("float32") == wide // 4
 
 
 def test_set_batch_isa_checks_the_level(level_restored):
     assert qc.set_batch_isa("baseline") in LEVELS
     assert qc.batch_isa() == "baseline"
-    assert qc.batch_lanes(np.float64) == 4
+    assert qc.batch_lanes(np.float64) == 2
     with pytest.raises(ValueError, match="'baseline', 'avx2' or 'avx512'"):
         qc.set_batch_isa("sse9")
     for level in ("avx2", "avx512"):
@@ -206,7 +206,8 @@ def test_control_qemu_kills_avx2_code_on_the_cpu_without_avx():
     good = subprocess.run([QEMU, "-cpu", AVX2_CPU, sys.executable, "-c", PROBE, so, "avx2"], capture_output=True,
                           text=True, timeout=300)
     assert good.returncode == 0, good.stderr[-2000:]
-    assert float(good.stdout) == pytest.approx(np.sin(2 * (0.5 + np.arange(8))).sum(), rel=1e-14, abs=1e-14)
+    lanes = 32 // 8  # one AVX2 register of doubles
+    assert float(good.stdout) == pytest.approx(np.sin(2 * (0.5 + np.arange(lanes))).sum(), rel=1e-14, abs=1e-14)
 
 
 def tool(name):

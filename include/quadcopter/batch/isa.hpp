@@ -3,7 +3,7 @@
 //
 // The batch engine is header-only and compiled for whatever the including translation unit targets:
 // `kCompiledIsa` says which level that is (from the compiler's predefined macros), and the lane type
-// then holds two registers of that level (kDefaultWidth). A C++ program gets the wide kernels by
+// then holds one register of that level (kDefaultWidth). A C++ program gets the wide kernels by
 // compiling its batch code with its own flags (-mavx2 -mfma, -march=native, ...); the library sets no
 // -march. The Python extension compiles the same kernels once per level into shared objects of their
 // own and picks one at import (src/bindings/bind_batch.cpp): cpu_supports() asks CPUID (and the OS,

@@ -183,33 +183,47 @@ constexpr std::size_t lane_alignment(std::size_t size) noexcept {
 }
 }  // namespace detail
 
+namespace detail {
+/// The lane storage: a GCC/Clang vector of W values of T, so that a copy or an operation is a
+/// register operation of the compiled level (W times T wider than a register: split into registers
+/// by the compiler). A plain array would be copied through the stack in pieces narrower than the
+/// loads that follow (store-forwarding stalls: measured 2x slower at AVX2).
 template <class T, int W>
-struct alignas(detail::lane_alignment(sizeof(T) * W) > alignof(T) ? detail::lane_alignment(sizeof(T) * W)
-                                                                    : alignof(T)) Lanes {
+struct LaneStorage {
+  static constexpr std::size_t kAlign = lane_alignment(sizeof(T) * W) > alignof(T) ? lane_alignment(sizeof(T) * W) : alignof(T);
+  typedef T type __attribute__((vector_size(sizeof(T) * W), aligned(kAlign)));
+};
+template <class T> struct LaneBits;
+template <> struct LaneBits<float> { using type = std::int32_t; };
+template <> struct LaneBits<double> { using type = std::int64_t; };
+}  // namespace detail
+
+template <class T, int W>
+struct Lanes {
   static_assert(std::is_floating_point_v<T>, "Lanes<T, W>: T must be float or double");
-  static_assert(W >= 1, "Lanes<T, W>: W >= 1");
+  static_assert(W >= 1 && (W & (W - 1)) == 0, "Lanes<T, W>: W must be a power of two");
   using value_type = T;
+  using Vec = typename detail::LaneStorage<T, W>::type;
   static constexpr int width = W;
-  T v[W];
+  Vec v;
 
   Lanes() = default;
+  QUADCOPTER_LANE_INLINE constexpr Lanes(const Vec& x) noexcept : v(x) {}
   template <class S, std::enable_if_t<std::is_arithmetic_v<S>, int> = 0>
-  QUADCOPTER_LANE_INLINE constexpr Lanes(S s) noexcept : v{} {  // NOLINT: implicit, like double
-    for (int i = 0; i < W; ++i) v[i] = static_cast<T>(s);
-  }
+  QUADCOPTER_LANE_INLINE constexpr Lanes(S s) noexcept : v(Vec{} + static_cast<T>(s)) {}  // NOLINT: implicit, like double
 
-  QUADCOPTER_LANE_INLINE T& operator[](int i) noexcept { return v[i]; }
-  QUADCOPTER_LANE_INLINE const T& operator[](int i) const noexcept { return v[i]; }
+  QUADCOPTER_LANE_INLINE T& operator[](int i) noexcept { return reinterpret_cast<T*>(&v)[i]; }
+  QUADCOPTER_LANE_INLINE const T& operator[](int i) const noexcept { return reinterpret_cast<const T*>(&v)[i]; }
+  QUADCOPTER_LANE_INLINE T* data() noexcept { return reinterpret_cast<T*>(&v); }
+  QUADCOPTER_LANE_INLINE const T* data() const noexcept { return reinterpret_cast<const T*>(&v); }
 
 #define QUADCOPTER_LANE_OP(op)                                                                  \
   QUADCOPTER_LANE_INLINE Lanes& operator op##=(const Lanes& o) noexcept {                       \
-    for (int i = 0; i < W; ++i) v[i] op## = o.v[i];                                             \
+    v op## = o.v;                                                                               \
     return *this;                                                                               \
   }                                                                                             \
   friend QUADCOPTER_LANE_INLINE Lanes operator op(const Lanes& a, const Lanes& b) noexcept {    \
-    Lanes r;                                                                                    \
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] op b.v[i];                                      \
-    return r;                                                                                   \
+    return Lanes(a.v op b.v);                                                                   \
   }
   QUADCOPTER_LANE_OP(+)
   QUADCOPTER_LANE_OP(-)
@@ -217,61 +231,39 @@ struct alignas(detail::lane_alignment(sizeof(T) * W) > alignof(T) ? detail::lane
   QUADCOPTER_LANE_OP(/)
 #undef QUADCOPTER_LANE_OP
 
-  friend QUADCOPTER_LANE_INLINE Lanes operator-(const Lanes& a) noexcept {
-    Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = -a.v[i];
-    return r;
-  }
+  friend QUADCOPTER_LANE_INLINE Lanes operator-(const Lanes& a) noexcept { return Lanes(-a.v); }
   friend QUADCOPTER_LANE_INLINE Lanes operator+(const Lanes& a) noexcept { return a; }
 
-  // ADL math: the model's `using std::sin; sin(x)` lands here, and scalar.hpp's sin_cos (EulerTrig:
-  // one reduction and one kernel pair per angle, shared by the sine and the cosine) on the overload below.
   friend QUADCOPTER_LANE_INLINE Lanes sin(const Lanes& a) noexcept {
     Lanes s, c;
-    sincos_lanes<T, W>(a.v, s.v, c.v);
+    sincos_lanes<T, W>(a.data(), s.data(), c.data());
     return s;
   }
   friend QUADCOPTER_LANE_INLINE Lanes cos(const Lanes& a) noexcept {
     Lanes s, c;
-    sincos_lanes<T, W>(a.v, s.v, c.v);
+    sincos_lanes<T, W>(a.data(), s.data(), c.data());
     return c;
   }
   friend QUADCOPTER_LANE_INLINE void sin_cos(const Lanes& a, Lanes& s, Lanes& c) noexcept {
-    sincos_lanes<T, W>(a.v, s.v, c.v);
+    sincos_lanes<T, W>(a.data(), s.data(), c.data());
   }
   friend QUADCOPTER_LANE_INLINE Lanes sqrt(const Lanes& a) noexcept {
     Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
+    for (int i = 0; i < W; ++i) r[i] = std::sqrt(a[i]);
     return r;
   }
   friend QUADCOPTER_LANE_INLINE Lanes abs(const Lanes& a) noexcept {
     Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = std::abs(a.v[i]);
+    for (int i = 0; i < W; ++i) r[i] = std::abs(a[i]);
     return r;
   }
-  /// Lane-wise min/max as `b < a ? b : a` / `a < b ? b : a`: a NaN in `a` propagates, one in `b` does not.
-  friend QUADCOPTER_LANE_INLINE Lanes min(const Lanes& a, const Lanes& b) noexcept {
-    Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
-    return r;
-  }
-  friend QUADCOPTER_LANE_INLINE Lanes max(const Lanes& a, const Lanes& b) noexcept {
-    Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
-    return r;
-  }
-  /// Lane-wise `a < b ? x : y` (scalar.hpp's if_less, which every shared control law uses).
+  friend QUADCOPTER_LANE_INLINE Lanes min(const Lanes& a, const Lanes& b) noexcept { return Lanes(b.v < a.v ? b.v : a.v); }
+  friend QUADCOPTER_LANE_INLINE Lanes max(const Lanes& a, const Lanes& b) noexcept { return Lanes(a.v < b.v ? b.v : a.v); }
   friend QUADCOPTER_LANE_INLINE Lanes if_less(const Lanes& a, const Lanes& b, const Lanes& x, const Lanes& y) noexcept {
-    Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = a.v[i] < b.v[i] ? x.v[i] : y.v[i];
-    return r;
+    return Lanes(a.v < b.v ? x.v : y.v);
   }
-  /// Lane-wise round to nearest, ties to even, by the 1.5 2^p magic addition (vectorisable; equals
-  /// std::nearbyint for |x| < 2^51 (double) or 2^22 (float), which covers every angle / 2 pi).
   friend QUADCOPTER_LANE_INLINE Lanes nearest_integer(const Lanes& a) noexcept {
-    Lanes r;
-    for (int i = 0; i < W; ++i) r.v[i] = (a.v[i] + SincosTraits<T>::kMagic) - SincosTraits<T>::kMagic;
-    return r;
+    return Lanes((a.v + SincosTraits<T>::kMagic) - SincosTraits<T>::kMagic);
   }
 };
 
@@ -281,22 +273,23 @@ struct alignas(detail::lane_alignment(sizeof(T) * W) > alignof(T) ? detail::lane
 /// exists so that the shared templated code compiles for lanes.
 template <class T, int W>
 constexpr double value_of(const Lanes<T, W>& s) noexcept {
-  return static_cast<double>(s.v[0]);
+  return static_cast<double>(s[0]);
 }
 
 /// Every lane exactly zero (models skip a term only when no drone of the chunk has it).
 template <class T, int W>
 constexpr bool is_zero(const Lanes<T, W>& s) noexcept {
   for (int i = 0; i < W; ++i)
-    if (s.v[i] != T(0)) return false;
+    if (s[i] != T(0)) return false;
   return true;
 }
 
-/// Default lane width: two registers of the compiled level per lane vector (baseline SSE2: 4
-/// doubles, 8 floats; AVX2: 8, 16; AVX-512: 16, 32), which gives the out-of-order core two
-/// independent dependency chains per instruction.
+/// Default lane width: one register of the compiled level per lane vector (baseline SSE2: 2
+/// doubles, 4 floats; AVX2: 4, 8; AVX-512: 8, 16). Measured (benchmarks/README.md): two registers per
+/// lane vector are 5-10 % slower at baseline and 1.2-1.6x slower at AVX2 (more live values than
+/// registers: the step spills).
 template <class T>
-inline constexpr int kDefaultWidth = static_cast<int>(2 * register_bytes(kCompiledIsa) / sizeof(T));
+inline constexpr int kDefaultWidth = static_cast<int>(register_bytes(kCompiledIsa) / sizeof(T));
 
 }  // namespace QUADCOPTER_BATCH_ISA_NS
 }  // namespace quadcopter::batch

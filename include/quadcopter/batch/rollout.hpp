@@ -13,8 +13,8 @@
 //   a model with another state refuses them (std::invalid_argument); the body-rate loop
 //   (RateLoop, control/rate.hpp) reads only the body rates, which both models' states end with.
 //
-// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: two registers of the
-// compiled level, batch/isa.hpp: 4 doubles or 8 floats at baseline, 8 / 16 with AVX2, 16 / 32 with
+// Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: one register of the
+// compiled level, batch/isa.hpp: 2 doubles or 4 floats at baseline, 4 / 8 with AVX2, 8 / 16 with
 // AVX-512); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
 // the batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
 // rk4_step / euler_step (integrate/fixed_step.hpp) on Model<Lanes<T, W>> (models/newton_euler.hpp,
@@ -295,16 +295,12 @@ RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& o
 /// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
 /// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
 ///
-/// Lane width: kDefaultWidth<T>, except for batches of fewer than half of it, which run one drone per
-/// lane vector (W = 1, the single-drone code): a chunk costs about W drones, so a batch of 1 would
-/// otherwise pay W (up to 32) drone-steps per drone-step. Both widths run the same operations, so a
-/// drone's result does not depend on the batch it is in, unless the unit lets the compiler fuse
-/// a * b + c into FMAs (GCC's default with -mfma; the extension's kernels use -ffp-contract=off).
+/// Lane width: kDefaultWidth<T>, one register of the compiled level. A chunk costs the instructions
+/// of one drone whatever number of its lanes are real, so a batch of 1 costs about one single-drone
+/// step (benchmarks/README.md: small batches).
 template <template <class> class Model, class T>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
-  constexpr int W = kDefaultWidth<T>;
-  if (pb.n < W / 2) return rollout_lanes<Model, T, 1>(pb, opt, x_final, recorded);
-  return rollout_lanes<Model, T, W>(pb, opt, x_final, recorded);
+  return rollout_lanes<Model, T, kDefaultWidth<T>>(pb, opt, x_final, recorded);
 }
 
 /// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.

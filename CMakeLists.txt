@@ -62,6 +62,14 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILE
   set(QUADCOPTER_ISA_FLAGS_avx2 -mavx2 -mfma -ffp-contract=off)
   set(QUADCOPTER_ISA_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512dq -mavx512vl -mprefer-vector-width=512
       -ffp-contract=off)
+  # The optimised kernels of the wide levels (the extension's _batch_<level>.so, the per-level
+  # benchmarks) also raise GCC's inliner limits: at AVX2 the model's pieces (EulerTrig, the
+  # right-hand side, Eigen's assignments) otherwise stay out-of-line calls passing whole lane states
+  # through memory (measured 1.2-1.7x; benchmarks/README.md). Not at baseline, where it measured slower.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(QUADCOPTER_ISA_KERNEL_FLAGS --param=max-inline-insns-single=8000 --param=max-inline-insns-auto=2000
+        --param=large-function-growth=5000 --param=large-function-insns=20000 --param=inline-unit-growth=1000)
+  endif()
 endif()
 
 # Project-internal warning flags (never propagated to users of the target).

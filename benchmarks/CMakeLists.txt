@@ -34,5 +34,6 @@ foreach(level ${QUADCOPTER_ISA_LEVELS})
   add_executable(quadcopter_bench_batch_${level} bench_main.cpp bench_batch.cpp)
   target_link_libraries(quadcopter_bench_batch_${level} PRIVATE quadcopter::quadcopter quadcopter_warnings
                         Catch2::Catch2 Threads::Threads)
-  target_compile_options(quadcopter_bench_batch_${level} PRIVATE ${QUADCOPTER_ISA_FLAGS_${level}})
+  target_compile_options(quadcopter_bench_batch_${level} PRIVATE ${QUADCOPTER_ISA_FLAGS_${level}}
+                         ${QUADCOPTER_ISA_KERNEL_FLAGS})
 endforeach()

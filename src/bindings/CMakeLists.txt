@@ -55,7 +55,7 @@ if(QUADCOPTER_ISA_LEVELS)
                                EIGEN_MAX_ALIGN_BYTES=16)
     target_compile_options(_batch_${level} PRIVATE ${QUADCOPTER_ISA_FLAGS_${level}})
     if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-      target_compile_options(_batch_${level} PRIVATE -O3)
+      target_compile_options(_batch_${level} PRIVATE -O3 ${QUADCOPTER_ISA_KERNEL_FLAGS})
     endif()
     set_target_properties(_batch_${level} PROPERTIES PREFIX "" SUFFIX ".so" CXX_VISIBILITY_PRESET hidden
                           VISIBILITY_INLINES_HIDDEN ON)

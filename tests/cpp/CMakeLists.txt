@@ -96,6 +96,7 @@ if(NOT QUADCOPTER_SANITIZE MATCHES "thread")
     add_executable(quadcopter_batch_isa_${level} test_batch_isa.cpp)
     target_link_libraries(quadcopter_batch_isa_${level} PRIVATE qct_isa_main_${level} quadcopter::quadcopter
                           quadcopter_warnings Threads::Threads)
+    list(APPEND qct_whole_executable_tests batch_isa_${level})
     add_test(NAME batch_isa_${level}
              COMMAND quadcopter_isa_launcher ${level} $<TARGET_FILE:quadcopter_batch_isa_${level}>)
     set_tests_properties(batch_isa_${level} PROPERTIES SKIP_RETURN_CODE 77
@@ -113,7 +114,10 @@ set(catch_executables "$<TARGET_FILE:quadcopter_tests>")
 if(TARGET quadcopter_cvode_tests)
   string(APPEND catch_executables "|$<TARGET_FILE:quadcopter_cvode_tests>")
 endif()
+# Tests that run a whole executable (the per-level batch tests) are not test cases of the list.
+string(REPLACE ";" "|" qct_whole_executable_tests_bar "${qct_whole_executable_tests}")
 add_test(NAME catch_discovery_complete
          COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
                  "-DEXECUTABLES=${catch_executables}" -DSELF=catch_discovery_complete
+                 "-DWHOLE=${qct_whole_executable_tests_bar}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_discovery.cmake)

@@ -1,7 +1,9 @@
 # Every Catch2 test case must be exactly one ctest test. catch_discover_tests splits a name at ';'
 # into tests that match nothing, print "No tests ran", exit 0 and count as passed; this compares
 # the names the executables contain with the names ctest runs.
-#   cmake -DCTEST=<ctest> -DBUILD_DIR=<dir> -DEXECUTABLES="<exe>|<exe>" -DSELF=<this test> -P check_discovery.cmake
+#   cmake -DCTEST=<ctest> -DBUILD_DIR=<dir> -DEXECUTABLES="<exe>|<exe>" -DSELF=<this test>
+#         -DWHOLE="<test>|<test>" -P check_discovery.cmake
+# WHOLE: ctest tests that run a whole executable (not a Catch2 test case each); they are not compared.
 set(semicolon "<semicolon>")  # CMake lists split at ';', so the names carry it escaped
 string(REPLACE "|" ";" exes "${EXECUTABLES}")
 set(expected "")
@@ -24,10 +26,12 @@ if(NOT rc EQUAL 0)
 endif()
 string(REPLACE ";" "${semicolon}" out "${out}")
 string(REGEX MATCHALL "Test +#[0-9]+: [^\n]+" lines "${out}")
+string(REPLACE "|" ";" whole "${WHOLE}")
 set(discovered "")
 foreach(line IN LISTS lines)
   string(REGEX REPLACE "^Test +#[0-9]+: " "" name "${line}")
-  if(NOT name STREQUAL "${SELF}")
+  list(FIND whole "${name}" whole_index)
+  if(NOT name STREQUAL "${SELF}" AND whole_index EQUAL -1)
     list(APPEND discovered "${name}")
   endif()
 endforeach()

@@ -1,11 +1,11 @@
 #pragma once
 // A SIMD lane-vector scalar: Lanes<T, W> holds W independent values of T (float or double) and
 // behaves like an arithmetic scalar, so the SAME templated model code (NewtonEuler<Lanes>,
-// Params<Lanes>, EulerTrig<Lanes>, rk4_step) evaluates W drones at once. Every operator is a short
-// loop over the W lanes, always inlined; GCC vectorises those loops (SLP) at -O2/-O3 for the ISA the
-// translation unit is compiled for (batch/isa.hpp: baseline SSE2 by default; AVX2 + FMA or AVX-512
-// with -mavx2 -mfma, -march=..., or in the Python extension's per-level kernels), without
-// -ffast-math. Lanes never interact, so a drone's result does not depend on which lane or chunk it
+// Params<Lanes>, EulerTrig<Lanes>, rk4_step) evaluates W drones at once. The W values are one GCC /
+// Clang vector (__attribute__((vector_size)), the only compilers supported), so every operator is a
+// register operation of the ISA the translation unit is compiled for (batch/isa.hpp: baseline SSE2 by
+// default; AVX2 + FMA or AVX-512 with -mavx2 -mfma, -march=..., or in the Python extension's
+// per-level kernels), always inlined, without -ffast-math. Lanes never interact, so a drone's result does not depend on which lane or chunk it
 // sits in (bit-identical for any thread count at a given level).
 //
 // Per-level symbols: everything here (and the kernels of batch/rollout.hpp) lives in an inline
@@ -30,7 +30,7 @@
 #if defined(__GNUC__) || defined(__clang__)
 #define QUADCOPTER_LANE_INLINE inline __attribute__((always_inline))
 #else
-#define QUADCOPTER_LANE_INLINE inline
+#error "quadcopter/batch/lanes.hpp needs GCC or Clang (GNU vector extensions); the single-drone headers do not"
 #endif
 
 namespace quadcopter::batch {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'BATCH_LANES_FLOAT32', 'BATCH_LANES_FLOAT64', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -2407,6 +2407,10 @@ class SimulateOptions:
     @property
     def variable_step(self) -> bool:
         ...
+def _batch_sincos(x: numpy.ndarray) -> tuple:
+    """
+    The batched kernels' vectorised sincos at the current level (tests): (sin x, cos x).
+    """
 def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
@@ -2504,6 +2508,20 @@ def allocate(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex
     ValueError
         A non-finite thrust or tau_B, or a request so large that its squared rotor speeds (eq. 24)
         overflow a double (e.g. thrust = 1e308 N): the speeds would not be finite.
+    """
+def batch_isa() -> str:
+    """
+    The x86-64 level the batched kernels (``rollout``) run at: 'baseline' (SSE2), 'avx2' (AVX2 + FMA) or
+    'avx512' (AVX-512 F/DQ/VL). At import: the widest this CPU runs, lowered by the environment variable
+    QUADCOPTER_BATCH_ISA; ``set_batch_isa`` changes it.
+    """
+def batch_isa_levels() -> list[str]:
+    """
+    The levels ``set_batch_isa`` accepts here, narrowest first: those this CPU runs and this build has.
+    """
+def batch_lanes(dtype: typing.Any) -> int:
+    """
+    Drones per lane vector at the current level for float32 or float64 (one register of the level).
     """
 def body_to_euler_rates(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
@@ -2782,6 +2800,12 @@ def rotor_wrench(params: Params, omega: numpy.typing.ArrayLike) -> tuple[float, 
     """
     Thrust T [N] and body torques tau_B (3,) [N m] from rotor speeds omega (4,) [rad/s], eq. (6)-(8).
     """
+def set_batch_isa(level: str) -> str:
+    """
+    Runs the batched kernels at ``level`` from now on (every thread); returns the previous level.
+    ValueError when this CPU or build does not have it (``batch_isa_levels``). Every level gives the same
+    results, bit for bit (no FMA contraction), for any thread count.
+    """
 def squared_rotor_speeds(params: Params, thrust: typing.SupportsFloat | typing.SupportsIndex, tau_B: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
     """
     Squared rotor speeds realising thrust and torques exactly, eq. (24) corrected; may be negative.
@@ -2823,8 +2847,6 @@ def to_newton_euler_state(x: numpy.typing.ArrayLike) -> typing.Annotated[numpy.t
     """
     Euler-Lagrange state (Euler-angle rates) -> Newton-Euler state (body rates).
     """
-BATCH_LANES_FLOAT32: int = 8
-BATCH_LANES_FLOAT64: int = 4
 CHECKPOINT_WIND_SEED: int = 2011
 CONTROL_MODES: tuple = ('sampled', 'continuous')
 FIXED_STEP_METHODS: tuple = ('euler', 'rk4')

@@ -110,6 +110,9 @@ void init_dispatch() {
   }
   std::string warning;
   d.current = qb::select_isa(best, std::getenv(qb::kIsaEnvVar), &warning);
+  // A requested level below `best` whose object did not load (avx2 missing, avx512 present): the
+  // next lower level that did; the baseline's table is always there.
+  while (!d.table[static_cast<int>(d.current)]) d.current = static_cast<qb::Isa>(static_cast<int>(d.current) - 1);
   if (!warning.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
 }
 

@@ -23,7 +23,8 @@ using quadcopter::batch::Lanes;
 using LD = Lanes<double, 4>;
 using LF = Lanes<float, 8>;
 
-// Explicit instantiation: the SAME templated model code for lane scalars.
+// Explicit instantiation: the SAME templated model code for lane scalars (LD, LF: two registers
+// of lanes, a width the arithmetic tests below use; the rollouts at the width they run at).
 template struct quadcopter::Params<LD>;
 template struct quadcopter::Params<LF>;
 template class quadcopter::NewtonEuler<LD>;
@@ -38,15 +39,15 @@ template struct quadcopter::EulerTrig<LF>;
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept;
 QUADCOPTER_INSTANTIATE_LANE_STEPS(LD)
 QUADCOPTER_INSTANTIATE_LANE_STEPS(LF)
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<quadcopter::NewtonEuler, double, 4>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEuler, double, quadcopter::batch::kDefaultWidth<double>>(
     const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<quadcopter::NewtonEuler, float, 8>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEuler, float, quadcopter::batch::kDefaultWidth<float>>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
 template class quadcopter::NewtonEulerQuaternion<LD>;
 template class quadcopter::NewtonEulerQuaternion<LF>;
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<quadcopter::NewtonEulerQuaternion, double, 4>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEulerQuaternion, double, quadcopter::batch::kDefaultWidth<double>>(
     const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
-template quadcopter::batch::RolloutReport quadcopter::batch::rollout_lanes<quadcopter::NewtonEulerQuaternion, float, 8>(
+template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEulerQuaternion, float, quadcopter::batch::kDefaultWidth<float>>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
 
 long qct_allocation_count();  // test_alloc.cpp: heap allocations so far (global operator new)

@@ -193,9 +193,6 @@ struct LaneStorage {
   static constexpr std::size_t kAlign = lane_alignment(sizeof(T) * W) > alignof(T) ? lane_alignment(sizeof(T) * W) : alignof(T);
   typedef T type __attribute__((vector_size(sizeof(T) * W), aligned(kAlign)));
 };
-template <class T> struct LaneBits;
-template <> struct LaneBits<float> { using type = std::int32_t; };
-template <> struct LaneBits<double> { using type = std::int64_t; };
 }  // namespace detail
 
 template <class T, int W>

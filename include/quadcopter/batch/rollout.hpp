@@ -102,10 +102,17 @@ struct Chunk {
 
 }  // namespace detail
 
-/// rollout<Model, T>() with the lane width fixed at W.
-template <template <class> class Model, class T, int W>
-RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final,
-                            T* recorded = nullptr) {
+/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
+/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
+/// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
+/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
+/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
+///
+/// Lane width W: by default kDefaultWidth<T>, one register of the compiled level. A chunk costs the
+/// instructions of one drone whatever number of its lanes are real, so a batch of 1 costs about one
+/// single-drone step (benchmarks/README.md: small batches).
+template <template <class> class Model, class T, int W = kDefaultWidth<T>>
+RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
   using L = Lanes<T, W>;
   using M = Model<L>;
   using ChunkT = detail::Chunk<M>;
@@ -289,24 +296,10 @@ RolloutReport rollout_lanes(const RolloutProblem<T>& pb, const RolloutOptions& o
   return report;
 }
 
-/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
-/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
-/// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
-/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
-/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
-///
-/// Lane width: kDefaultWidth<T>, one register of the compiled level. A chunk costs the instructions
-/// of one drone whatever number of its lanes are real, so a batch of 1 costs about one single-drone
-/// step (benchmarks/README.md: small batches).
-template <template <class> class Model, class T>
-RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
-  return rollout_lanes<Model, T, kDefaultWidth<T>>(pb, opt, x_final, recorded);
-}
-
 /// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.
-template <class T>
+template <class T, int W = kDefaultWidth<T>>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
-  return rollout<NewtonEuler, T>(pb, opt, x_final, recorded);
+  return rollout<NewtonEuler, T, W>(pb, opt, x_final, recorded);
 }
 
 }  // namespace QUADCOPTER_BATCH_ISA_NS

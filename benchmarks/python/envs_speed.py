@@ -6,8 +6,10 @@ the CPU when crazyflow is installed (an optional benchmark dependency, not in re
 
 Prints env-steps/s (N x actions / wall time, autoresets included) for random actions (uniform over
 the action space: most drones crash within a second, so resets are frequent) and for actions near
-hover (episodes run to the time limit), the physics call alone (``qc.rollout`` of the N drones over
-one action), and crazyflow's figure or why it is missing.
+hover (episodes run to the time limit), float32 physics, CTBR, 500 Hz physics (crazyflow's rate),
+randomised drones, the physics call alone (``qc.rollout`` of the N drones over one action, which
+the env no longer uses: its step is one ``batch::env_step`` call), and crazyflow's figure or why
+it is missing.
 """
 from __future__ import annotations
 
@@ -51,6 +53,11 @@ def quadcopter_rows(n: int, steps: int):
     rows.append(("rotor_speeds, float32 physics, random actions", _time_env(f32, steps, _random_actions(f32.action_space))))
     ctbr = make(action="ctbr")
     rows.append(("ctbr, random actions", _time_env(ctbr, steps, _random_actions(ctbr.action_space))))
+    # crazyflow's env integrates at 500 Hz: the same physics rate, for a like-for-like figure.
+    for dtype in ("float64", "float32"):
+        e500 = make(physics_hz=500.0, physics_dtype=dtype)
+        rows.append((f"rotor_speeds, {dtype}, 500 Hz physics, random actions",
+                     _time_env(e500, steps, _random_actions(e500.action_space))))
     rnd = make(randomization=qe.Randomization(mass=0.1, inertia=0.1, motor=0.05, wind=1.0))
     rows.append(("rotor_speeds, randomised drones, random actions",
                  _time_env(rnd, steps, _random_actions(rnd.action_space))))
@@ -59,7 +66,7 @@ def quadcopter_rows(n: int, steps: int):
     omega = np.full((n, 4), qc.hover_speed(core.nominal))
     t0 = time.perf_counter()
     for _ in range(steps):
-        qc.rollout(core.x, omega, core.dt_physics, core.config.physics_per_action, params=core.nominal, check=False)
+        qc.rollout(core.x, omega, 1.0 / core.config.physics_hz, core.config.physics_per_action, params=core.nominal, check=False)
     rows.append(("physics call alone (qc.rollout, 10 RK4 steps)", n * steps / (time.perf_counter() - t0)))
     return rows
 

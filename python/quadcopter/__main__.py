@@ -180,7 +180,7 @@ def main(argv=None) -> int:
     ev = sub.add_parser("env", help="fly one episode of a quadcopter.envs environment, write it as a GIF or MP4")
     ev.add_argument("id", nargs="?", default="quadcopter/Hover-v0",
                     help="environment id (quadcopter/Hover-v0, quadcopter/Waypoint-v0, quadcopter/Track-v0)")
-    ev.add_argument("--out", required=True, help="output file: .gif (needs pillow) or .mp4 (needs ffmpeg)")
+    ev.add_argument("--out", required=True, help="output file: .gif (needs pillow) or .mp4 (needs ffmpeg or imageio-ffmpeg)")
     ev.add_argument("--policy", choices=("lqr", "se3", "random"), default="lqr",
                     help="the hover LQR on the observation (default), the SE(3) tracking controller, or random actions")
     ev.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")

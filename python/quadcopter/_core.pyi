@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -2407,9 +2407,52 @@ class SimulateOptions:
     @property
     def variable_step(self) -> bool:
         ...
+class _EnvStepper:
+    """
+    The stepping of ``quadcopter.envs`` in C++ (include/quadcopter/batch/env.hpp); used by its core.
+    
+    One ``step`` is one action of N environments: the physics (RK4 of NewtonEulerQuaternion on SIMD
+    lanes, the CTBR rate loop at every physics step), then per environment the step counter, the
+    reference, the observation, the reward and the episode's end.
+    """
+    def __init__(self, ctbr: bool, matrix: bool, dt: typing.SupportsFloat | typing.SupportsIndex, physics_per_action: typing.SupportsInt | typing.SupportsIndex, control_hz: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, max_rates: typing.Any, rate_gains: typing.Any, arena_low: typing.Any, arena_high: typing.Any, position_scale: typing.SupportsFloat | typing.SupportsIndex, velocity_weight: typing.SupportsFloat | typing.SupportsIndex, rate_weight: typing.SupportsFloat | typing.SupportsIndex, crash_penalty: typing.SupportsFloat | typing.SupportsIndex, obs_high: typing.Any, terms: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def step(self, x: numpy.ndarray, params: typing.Any, steps: typing.Any, center: typing.Any, amp: typing.Any, freq: typing.Any, phase: typing.Any, actions: typing.Any, hold: typing.Any = None) -> tuple:
+        """
+        One action of every environment; x (N, 13) float32/float64 and steps (N,) int64 are updated in place.
+        
+        Parameters
+        ----------
+        x : numpy.ndarray (N, 13), float32 or float64, C-contiguous
+        params : numpy.ndarray (1, F) or (N, F) float64, F = len(Params.FIELDS), rows validated by ``_env_validate_params``
+        steps : numpy.ndarray (N,) int64, actions taken in each episode
+        center : numpy.ndarray (N, 3) float64
+        amp, freq, phase : numpy.ndarray (N, 3, terms) float64, reference = center + sum amp sin(freq t + phase)
+        actions : numpy.ndarray (N, 4) float64, finite and in [-1, 1]
+        hold : numpy.ndarray (N,) bool or None, environments not stepped (just reset): reward 0, flags False
+        
+        Returns
+        -------
+        tuple
+            (obs (N, D) float32, reward (N,), terminated (N,) bool, truncated (N,) bool, position_error (N,),
+            crashed, out_of_bounds, diverged (N,) bool)
+        """
+    @property
+    def obs_size(self) -> int:
+        """
+        Entries of one observation (19 or 24).
+        """
 def _batch_sincos(x: numpy.ndarray) -> tuple:
     """
     The batched kernels' vectorised sincos at the current level (tests): (sin x, cos x).
+    """
+def _env_reference(center: typing.Any, amp: typing.Any, freq: typing.Any, phase: typing.Any, t: typing.Any) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    Reference position and velocity (N, 3) at times t (N,) [s]: the law env steps use.
+    """
+def _env_validate_params(params: typing.Any) -> None:
+    """
+    ValueError unless every row (N, F) float64 is a valid Params (once per episode).
     """
 def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
     """
@@ -2696,6 +2739,11 @@ def matrix_rank(M: numpy.typing.ArrayLike, rtol: typing.SupportsFloat | typing.S
 def mixer_matrix(params: Params = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     Matrix M with [T, tau_phi, tau_theta, tau_psi] = M @ omega**2, eq. (7)-(8).
+    """
+def quaternion_rotation_WB(q: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    R_WB of the quaternion q = (qw, qx, qy, qz) (Hamilton, scalar first), divided by |q|^2, so any non-zero
+    q gives a rotation: maps body vectors to the world frame (NewtonEulerQuaternion's attitude).
     """
 def quaternion_to_euler_state(x: numpy.typing.ArrayLike) -> numpy.ndarray:
     """

@@ -24,6 +24,7 @@ pybind11_add_module(_core
   bind_se3.cpp
   batch_kernels.cpp
   bind_batch.cpp
+  bind_envs.cpp
   bind_integrate.cpp
   bind_params.cpp
   bind_results.cpp

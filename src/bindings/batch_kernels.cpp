@@ -25,6 +25,12 @@ qb::RolloutReport rollout_kernel(const qb::RolloutProblem<T>& pb, const qb::Roll
 }
 
 template <class T>
+void env_step_kernel(const qb::EnvSpec& spec, const qb::EnvArrays<T>& env, const double* actions,
+                     const std::uint8_t* hold, const qb::EnvOutputs& out) {
+  qb::env_step<T>(spec, env, actions, hold, out);
+}
+
+template <class T>
 void sincos_kernel(const T* x, T* s, T* c, std::int64_t n) noexcept {
   constexpr int W = qb::kDefaultWidth<T>;
   for (std::int64_t i = 0; i < n; i += W) {
@@ -64,6 +70,8 @@ extern "C" QUADCOPTER_KERNEL_EXPORT const qcb::BatchKernels* QUADCOPTER_KERNEL_E
                                        &rollout_kernel<quadcopter::NewtonEuler, double>,
                                        &rollout_kernel<quadcopter::NewtonEulerQuaternion, float>,
                                        &rollout_kernel<quadcopter::NewtonEulerQuaternion, double>,
+                                       &env_step_kernel<float>,
+                                       &env_step_kernel<double>,
                                        &sincos_kernel<float>,
                                        &sincos_kernel<double>};
   return &table;

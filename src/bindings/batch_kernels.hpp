@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include <quadcopter/batch/env.hpp>
 #include <quadcopter/batch/isa.hpp>
 #include <quadcopter/batch/rollout.hpp>
 
@@ -23,6 +24,9 @@ template <class T>
 using RolloutFn = quadcopter::batch::RolloutReport (*)(const quadcopter::batch::RolloutProblem<T>&,
                                                         const quadcopter::batch::RolloutOptions&, T* x_final,
                                                         T* recorded);
+template <class T>
+using EnvStepFn = void (*)(const quadcopter::batch::EnvSpec&, const quadcopter::batch::EnvArrays<T>&,
+                           const double* actions, const std::uint8_t* hold, const quadcopter::batch::EnvOutputs&);
 template <class T>
 using SincosFn = void (*)(const T* x, T* s, T* c, std::int64_t n) noexcept;
 
@@ -34,6 +38,8 @@ struct BatchKernels {
   RolloutFn<double> rollout_double;
   RolloutFn<float> rollout_quaternion_float;  ///< NewtonEulerQuaternion (13 states)
   RolloutFn<double> rollout_quaternion_double;
+  EnvStepFn<float> env_step_float;  ///< batch/env.hpp: one action of N RL environments
+  EnvStepFn<double> env_step_double;
   SincosFn<float> sincos_float;  ///< sincos_lanes over n values (the tail padded)
   SincosFn<double> sincos_double;
 
@@ -45,6 +51,13 @@ struct BatchKernels {
       return quaternion ? rollout_quaternion_float : rollout_float;
     else
       return quaternion ? rollout_quaternion_double : rollout_double;
+  }
+  template <class T>
+  EnvStepFn<T> env_step() const noexcept {
+    if constexpr (std::is_same_v<T, float>)
+      return env_step_float;
+    else
+      return env_step_double;
   }
 };
 
@@ -67,11 +80,21 @@ inline std::uint64_t interface_layout() noexcept {
   add(sizeof(qb::RolloutReport), alignof(qb::RolloutReport));
   add(sizeof(quadcopter::Params<double>), alignof(quadcopter::Params<double>));
   add(sizeof(quadcopter::PdController), alignof(quadcopter::PdController));
+  add(sizeof(qb::EnvSpec), alignof(qb::EnvSpec));
+  add(sizeof(qb::EnvArrays<float>), alignof(qb::EnvArrays<float>));
+  add(sizeof(qb::EnvArrays<double>), alignof(qb::EnvArrays<double>));
+  add(sizeof(qb::EnvOutputs), alignof(qb::EnvOutputs));
   add(sizeof(BatchKernels), alignof(BatchKernels));
   return h;
 }
 
 }  // namespace qcb
+
+/// The kernel table the batched calls use now (bind_batch.cpp: the dispatched level); read it with
+/// the GIL held (set_batch_isa changes it).
+namespace qcb {
+const BatchKernels& current_kernels();
+}
 
 // One entry point per level, named after it; the baseline's is linked into the module.
 extern "C" const qcb::BatchKernels* quadcopter_batch_kernels_baseline() noexcept;

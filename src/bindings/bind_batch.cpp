@@ -327,6 +327,8 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
 
 }  // namespace
 
+const BatchKernels& current_kernels() { return dispatch().kernels(); }
+
 void bind_batch(py::module_& m) {
   init_dispatch();
   m.def(

@@ -246,6 +246,16 @@ ValueError
 
   m.def("rotation_WB", [](const ArrayLike& eta) { return Eigen::Matrix3d(quadcopter::rotation_WB(to_vector<3>(eta, "eta"))); },
         py::arg("eta"), "R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (3): maps body vectors to the world frame.");
+  m.def(
+      "quaternion_rotation_WB",
+      [](const ArrayLike& q_obj) {
+        const Eigen::Vector4d q = to_vector<4>(q_obj, "q");
+        if (!(q.squaredNorm() > 0.0)) throw py::value_error("q must be a non-zero quaternion (qw, qx, qy, qz)");
+        return Eigen::Matrix3d(quadcopter::quaternion_rotation_WB(q));
+      },
+      py::arg("q"),
+      "R_WB of the quaternion q = (qw, qx, qy, qz) (Hamilton, scalar first), divided by |q|^2, so any non-zero\n"
+      "q gives a rotation: maps body vectors to the world frame (NewtonEulerQuaternion's attitude).");
   m.def("euler_rates_to_body",
         [](const ArrayLike& eta) { return Eigen::Matrix3d(quadcopter::euler_rates_to_body(to_vector<3>(eta, "eta"))); },
         py::arg("eta"), "W_eta of eq. (4): body rates = W_eta @ Euler-angle rates.");

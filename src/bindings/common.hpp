@@ -257,5 +257,6 @@ bool controller_jacobian(const quadcopter::Controller& c, double t, const quadco
                          Eigen::Matrix<double, 4, 12>& du_dx);
 void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
+void bind_envs(py::module_& m);
 
 }  // namespace qcb

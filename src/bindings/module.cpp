@@ -15,5 +15,6 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_lqr(m);
   qcb::bind_sim(m);
   qcb::bind_scenarios(m);
-  qcb::bind_batch(m);
+  qcb::bind_batch(m);  // before bind_envs: the kernel dispatch
+  qcb::bind_envs(m);
 }

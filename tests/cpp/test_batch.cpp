@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include <quadcopter/batch/env.hpp>
 #include <quadcopter/batch/rollout.hpp>
 #include <quadcopter/control/lqr.hpp>
 
@@ -43,6 +44,12 @@ template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter:
     const quadcopter::batch::RolloutProblem<double>&, const quadcopter::batch::RolloutOptions&, double*, double*);
 template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEuler, float, quadcopter::batch::kDefaultWidth<float>>(
     const quadcopter::batch::RolloutProblem<float>&, const quadcopter::batch::RolloutOptions&, float*, float*);
+template void quadcopter::batch::env_step<double, quadcopter::batch::kDefaultWidth<double>>(
+    const quadcopter::batch::EnvSpec&, const quadcopter::batch::EnvArrays<double>&, const double*, const std::uint8_t*,
+    const quadcopter::batch::EnvOutputs&);
+template void quadcopter::batch::env_step<float, quadcopter::batch::kDefaultWidth<float>>(
+    const quadcopter::batch::EnvSpec&, const quadcopter::batch::EnvArrays<float>&, const double*, const std::uint8_t*,
+    const quadcopter::batch::EnvOutputs&);
 template class quadcopter::NewtonEulerQuaternion<LD>;
 template class quadcopter::NewtonEulerQuaternion<LF>;
 template quadcopter::batch::RolloutReport quadcopter::batch::rollout<quadcopter::NewtonEulerQuaternion, double, quadcopter::batch::kDefaultWidth<double>>(
@@ -939,4 +946,186 @@ TEST_CASE("in-loop body-rate loop (CTBR) equals rate_rotor_speeds on the double 
   // Standalone run of this comparison (quaternion model): 2.2e-16 (the projection's sum order, above).
   CHECK(worst <= 1e-14);
   CHECK(worst12 <= 1e-14);
+}
+
+namespace {
+
+/// N environments' arrays for batch::env_step (batch/env.hpp), every one at rest, level, at `home`.
+template <class T>
+struct EnvFixture {
+  static constexpr int kTerms = 2;
+  int n;
+  std::vector<T> x;
+  std::vector<double> table, center, amp, freq, phase, actions, reward, pos_err;
+  std::vector<std::int64_t> steps;
+  std::vector<float> obs, high;
+  std::vector<std::uint8_t> hold, terminated, truncated, crashed, out, diverged;
+  qb::EnvSpec spec;
+  explicit EnvFixture(int n_envs, bool per_drone = true)
+      : n(n_envs), x(13 * n, T(0)), table((per_drone ? n : 1) * quadcopter::kParamCount), center(3 * n, 0.0),
+        amp(3 * kTerms * n, 0.0), freq(3 * kTerms * n, 0.0), phase(3 * kTerms * n, 0.0), actions(4 * n, 0.0),
+        reward(n), pos_err(n), steps(n, 0), hold(n, 0), terminated(n), truncated(n), crashed(n), out(n), diverged(n) {
+    for (int i = 0; i < n; ++i) x[13 * i + 2] = T(1), x[13 * i + 6] = T(1), center[3 * i + 2] = 1.0;
+    for (int i = 0; i < (per_drone ? n : 1); ++i) set_params(i, drone(i));
+    spec.terms = kTerms;
+    spec.threads = 2;
+    set_obs_size();
+  }
+  static Params<double> drone(int i) {
+    Params<double> p;
+    p.m = 0.45 + 0.01 * i;  // a different drone in every lane
+    p.omega_max = 1000.0;
+    return p;
+  }
+  void set_params(int i, const Params<double>& p) {
+    std::size_t j = 0;
+    quadcopter::for_each_param([&](const quadcopter::ParamInfo&, const double& v) { table[kParamCount() * i + j++] = v; }, p);
+  }
+  static std::size_t kParamCount() { return quadcopter::kParamCount; }
+  void set_obs_size() {
+    obs.assign(static_cast<std::size_t>(spec.obs_size()) * n, 0.0f);
+    high.assign(spec.obs_size(), 1000.0f);
+    spec.obs_high = high.data();
+  }
+  void step(bool with_hold = false) {
+    qb::EnvArrays<T> env;
+    env.n = n, env.x = x.data(), env.params = table.data(), env.n_params = static_cast<std::int64_t>(table.size() / kParamCount());
+    env.steps = steps.data(), env.center = center.data(), env.amp = amp.data(), env.freq = freq.data(), env.phase = phase.data();
+    const qb::EnvOutputs o{obs.data(), reward.data(), pos_err.data(), terminated.data(), truncated.data(),
+                           crashed.data(), out.data(), diverged.data()};
+    qb::env_step<T>(spec, env, actions.data(), with_hold ? hold.data() : nullptr, o);
+  }
+};
+
+/// env_step's physics against batch::rollout of the same drones and inputs: bit for bit.
+template <class T>
+void check_env_physics(bool ctbr) {
+  const int n = 11;  // not a multiple of any lane width: a padded chunk
+  EnvFixture<T> f(n);
+  f.spec.ctbr = ctbr;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double& a : f.actions) a = u(rng);
+  for (int i = 0; i < n; ++i) f.x[13 * i + 10] = T(0.3 * u(rng)), f.x[13 * i + 3] = T(u(rng));
+  const std::vector<T> x0 = f.x;
+  f.step();
+  std::vector<Params<double>> ps(n);
+  std::vector<T> omega(4 * n), cmd(4 * n), xr(13 * n);
+  for (int i = 0; i < n; ++i) {
+    ps[i] = EnvFixture<T>::drone(i);
+    const double* a = &f.actions[4 * i];
+    for (int j = 0; j < 4; ++j) omega[4 * i + j] = static_cast<T>(0.5 * (a[j] + 1.0) * ps[i].omega_max);
+    cmd[4 * i] = static_cast<T>(0.5 * (a[0] + 1.0) * 4.0 * ps[i].k * ps[i].omega_max * ps[i].omega_max);
+    for (int j = 0; j < 3; ++j) cmd[4 * i + 1 + j] = static_cast<T>(a[1 + j] * f.spec.max_rates[j]);
+  }
+  qb::RateLoop<T> rate;
+  rate.command = cmd.data();
+  qb::RolloutProblem<T> pb;
+  pb.n = n, pb.x0 = x0.data(), pb.params = ps.data(), pb.n_params = n;
+  if (ctbr)
+    pb.rate = &rate;
+  else
+    pb.omega = omega.data();
+  qb::RolloutOptions opt;
+  opt.dt = f.spec.dt, opt.steps = f.spec.physics_per_action, opt.threads = 1;
+  REQUIRE(qb::rollout<quadcopter::NewtonEulerQuaternion, T>(pb, opt, xr.data()).ok());
+  for (int k = 0; k < 13 * n; ++k) {
+    INFO("entry " << k);
+    CHECK(f.x[k] == xr[k]);
+  }
+  for (int i = 0; i < n; ++i) CHECK(f.steps[i] == 1);
+}
+
+}  // namespace
+
+TEST_CASE("env_step flies exactly batch::rollout's physics (rotor speeds, CTBR; float, double)", "[batch][env]") {
+  check_env_physics<double>(false);
+  check_env_physics<double>(true);
+  check_env_physics<float>(false);
+  check_env_physics<float>(true);
+}
+
+TEST_CASE("env_step's episode logic: observation, reward, crash, bounds, time limit, hold, divergence", "[batch][env]") {
+  EnvFixture<double> f(6);
+  const double hover_a = 2.0 * quadcopter::hover_speed(EnvFixture<double>::drone(0)) / 1000.0 - 1.0;
+  for (int j = 0; j < 4; ++j) f.actions[j] = hover_a;  // env 0: hovers at its reference
+  f.x[13 * 1 + 2] = -0.01;                             // env 1: below the floor: a crash
+  f.x[13 * 2 + 0] = 3.5;                               // env 2: outside the box in x
+  f.steps[3] = f.spec.max_steps - 1;                   // env 3: its last action
+  f.hold[4] = 1;                                       // env 4: just reset, not stepped
+  f.x[13 * 4 + 1] = 0.25, f.x[13 * 4 + 11] = 0.5;
+  Params<double> wild = EnvFixture<double>::drone(5);
+  wild.omega_max = 1e200;  // env 5: k omega^2 overflows: a non-finite state
+  f.set_params(5, wild);
+  for (int j = 0; j < 4; ++j) f.actions[4 * 5 + j] = 1.0;
+  // env 0 tracks a moving reference: p_ref = center + 0.5 sin(2 t + 0.3) in x
+  f.amp[0] = 0.5, f.freq[0] = 2.0, f.phase[0] = 0.3;
+  const std::vector<double> x_before = f.x;
+  f.step(true);
+
+  const qb::EnvSpec& s = f.spec;
+  // Env 0: reference at t = 1 / control_hz, observation = state and reference errors, the reward's terms.
+  const double t = 1.0 / s.control_hz, px = 0.5 * std::sin(2.0 * t + 0.3), vx = 0.5 * 2.0 * std::cos(2.0 * t + 0.3);
+  const double* x0 = &f.x[0];
+  const float* o = &f.obs[0];
+  for (int j = 0; j < 13; ++j) CHECK(o[j] == static_cast<float>(x0[j]));
+  CHECK(o[13] == static_cast<float>(px - x0[0]));
+  CHECK(o[16] == static_cast<float>(vx - x0[3]));
+  const double e_p = std::sqrt(std::pow(px - x0[0], 2) + std::pow(x0[1], 2) + std::pow(1.0 - x0[2], 2));
+  const double e_v = std::sqrt(std::pow(vx - x0[3], 2) + x0[4] * x0[4] + x0[5] * x0[5]);
+  const double w = std::sqrt(x0[10] * x0[10] + x0[11] * x0[11] + x0[12] * x0[12]);
+  CHECK(f.pos_err[0] == Approx(e_p).epsilon(1e-15));
+  CHECK(f.reward[0] == Approx(std::exp(-e_p / s.position_scale) - s.velocity_weight * e_v - s.rate_weight * w).epsilon(1e-14));
+  CHECK(std::abs(x0[2] - 1.0) < 1e-4);  // hover: the rotors at the hover speed
+  CHECK((!f.terminated[0] && !f.truncated[0] && f.steps[0] == 1));
+  // Env 1: a crash; env 2: out of bounds (and not a crash); both end with the penalty.
+  CHECK((f.crashed[1] && !f.out[1] && f.terminated[1] && f.reward[1] == -s.crash_penalty));
+  CHECK((!f.crashed[2] && f.out[2] && f.terminated[2] && f.reward[2] == -s.crash_penalty));
+  // Env 3: the time limit truncates, it does not terminate.
+  CHECK((f.truncated[3] && !f.terminated[3] && f.steps[3] == s.max_steps));
+  // Env 4: held: the same state and counter, its reset observation, reward 0 and no flags.
+  for (int j = 0; j < 13; ++j) CHECK(f.x[13 * 4 + j] == x_before[13 * 4 + j]);
+  CHECK((f.steps[4] == 0 && f.reward[4] == 0.0 && !f.terminated[4] && !f.truncated[4]));
+  CHECK(f.obs[19 * 4 + 1] == 0.25f);
+  CHECK(f.pos_err[4] == Approx(0.25));
+  // Env 5: diverged: the state keeps its pre-action value, the episode ends.
+  for (int j = 0; j < 13; ++j) CHECK(f.x[13 * 5 + j] == x_before[13 * 5 + j]);
+  CHECK((f.diverged[5] && f.terminated[5] && f.reward[5] == -s.crash_penalty));
+
+  SECTION("the rotation matrix observation and the clipping to the bounds") {
+    EnvFixture<double> g(1);
+    g.spec.matrix = true;
+    g.set_obs_size();
+    const double c = std::cos(0.2), sn = std::sin(0.2);  // 0.4 rad of yaw
+    g.x[6] = c, g.x[9] = sn;
+    g.x[0] = 50.0;
+    g.high[0] = 10.0f;
+    g.hold[0] = 1;
+    g.step(true);
+    const Eigen::Matrix3d R = quadcopter::quaternion_rotation_WB(Eigen::Vector4d(c, 0, 0, sn));
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) CHECK(g.obs[6 + 3 * a + b] == static_cast<float>(R(a, b)));
+    CHECK(g.obs[0] == 10.0f);                           // clipped
+    CHECK(g.obs[6 + 9 + 3] == static_cast<float>(-50.0));  // e_p x within its bound of 1000
+  }
+}
+
+TEST_CASE("env_step: every lane gives the same result for any thread count; no allocation on one thread", "[batch][env][alloc]") {
+  EnvFixture<float> a(21), b(21);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double& v : a.actions) v = u(rng);
+  b.actions = a.actions;
+  a.spec.threads = 1, b.spec.threads = 3;
+  const long before = qct_allocation_count();
+  for (int k = 0; k < 5; ++k) a.step();
+  CHECK(qct_allocation_count() == before);
+  for (int k = 0; k < 5; ++k) b.step();
+  CHECK(a.x == b.x);
+  CHECK(a.obs == b.obs);
+  CHECK(a.reward == b.reward);
+  qb::EnvArrays<float> bad;
+  CHECK_THROWS_AS(qb::env_step<float>(a.spec, bad, a.actions.data(), nullptr, qb::EnvOutputs{}), std::invalid_argument);
+  const std::vector<double> table(quadcopter::kParamCount, -1.0);
+  CHECK_THROWS_WITH(qb::validate_env_params(table.data(), 1), Catch::Contains("parameters of environment 0"));
 }

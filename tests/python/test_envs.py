@@ -220,6 +220,69 @@ def test_matrix_observation_is_R_WB():
     np.testing.assert_allclose(obs[6:15].reshape(3, 3), R, atol=1e-7)  # float32 observation
 
 
+@pytest.mark.parametrize("dtype,action", [("float64", "rotor_speeds"), ("float32", "rotor_speeds"),
+                                          ("float64", "ctbr"), ("float32", "ctbr")])
+def test_env_step_flies_exactly_qc_rollout(dtype, action):
+    # The episode logic moved into C++ (batch::env_step); its physics must stay the batch engine's.
+    rnd = qe.Randomization(mass=0.2, inertia=0.1, motor=0.05, wind=1.0)
+    n = 9
+    envs = qe.QuadcopterVectorEnv(n, physics_dtype=dtype, action=action, randomization=rnd)
+    envs.reset(seed=11)
+    core = envs._core
+    a = np.random.default_rng(4).uniform(-1, 1, (n, 4))
+    x0, p = envs.states, core.params.copy()
+    envs.step(a.astype(np.float32))
+    a = a.astype(np.float32).astype(np.float64)  # what the env flies: its float32 action space
+    kw = dict(dt=1.0 / core.config.physics_hz, steps=core.config.physics_per_action, params=p)
+    if action == "rotor_speeds":
+        omega = (0.5 * (a + 1.0) * p[:, [list(qc.Params.FIELDS).index("omega_max")]]).astype(dtype)
+        res = qc.rollout(x0, omega, **kw)
+    else:
+        k, w_max = (p[:, list(qc.Params.FIELDS).index(f)] for f in ("k", "omega_max"))
+        cmd = np.column_stack([0.5 * (a[:, 0] + 1.0) * 4.0 * k * w_max * w_max, a[:, 1:] * core.config.max_rates])
+        res = qc.rollout(x0, ctbr=cmd.astype(dtype), **kw)
+    np.testing.assert_array_equal(envs.states, res.final)
+
+
+def test_env_stepper_refuses_wrong_arrays():
+    envs = qe.QuadcopterVectorEnv(3)
+    envs.reset(seed=0)
+    c = envs._core
+    args = [c.x, c.params, c.steps, c.center, c.amp, c.freq, c.phase, np.zeros((3, 4))]
+    for i, bad, match in [(0, c.x[:, :12].copy(), "x must be a C-contiguous float64 array of shape"),
+                          (0, np.asfortranarray(c.x), "x must be a C-contiguous"),
+                          (2, c.steps.astype(np.int32), "steps must be a C-contiguous int64"),
+                          (1, c.params[:, :5].copy(), "params must be"),
+                          (7, np.zeros((2, 4)), "actions must be"),
+                          (4, c.amp[:, :, :1].copy(), "amp must be")]:
+        call = list(args)
+        call[i] = bad
+        with pytest.raises(ValueError, match=match):
+            c._stepper.step(*call)
+    with pytest.raises(ValueError, match="hold must be"):
+        c._stepper.step(*args, np.zeros(3, dtype=np.uint8))
+    ro = c.x.copy()
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match="x must be writable"):
+        c._stepper.step(ro, *args[1:])
+    with pytest.raises(ValueError, match="parameters of environment 1"):
+        bad = np.tile(c.params[:1], (2, 1))
+        bad[1, list(qc.Params.FIELDS).index("m")] = -1.0
+        qc._core._env_validate_params(bad)
+
+
+def test_quaternion_rotation_WB_is_the_euler_rotation():
+    rng = np.random.default_rng(2)
+    for _ in range(5):
+        eta = rng.uniform(-1.2, 1.2, 3)
+        x12 = np.zeros(12)
+        x12[6:9] = eta
+        q = qc.euler_to_quaternion_state(x12)[6:10]
+        np.testing.assert_allclose(qc.quaternion_rotation_WB(2.0 * q), qc.rotation_WB(eta), atol=1e-14)
+    with pytest.raises(ValueError, match="non-zero quaternion"):
+        qc.quaternion_rotation_WB(np.zeros(4))
+
+
 def test_domain_randomisation_draws_within_the_spreads():
     rnd = qe.Randomization(mass=0.2, inertia=0.1, motor=0.05, wind=1.5)
     env = qe.QuadcopterEnv(randomization=rnd)
@@ -316,3 +379,17 @@ def test_cli_env_writes_a_gif(tmp_path, capsys):
     assert "unknown environment" in capsys.readouterr().err
     assert main(["env", "--out", str(tmp_path / "x.avi"), "--seconds", "0.02"]) == 2
     assert ".gif or .mp4" in capsys.readouterr().err
+
+
+def test_cli_env_writes_an_mp4(tmp_path, capsys):
+    # ffmpeg from the imageio-ffmpeg wheel (requirements-dev.txt) when none is on the PATH.
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg", reason="imageio-ffmpeg (its ffmpeg) is not installed")
+    from quadcopter.__main__ import main
+
+    out = tmp_path / "hover.mp4"
+    assert main(["env", "quadcopter/Hover-v0", "--out", str(out), "--seconds", "0.4", "--every", "4",
+                 "--policy", "lqr"]) == 0
+    assert "wrote 11 frames" in capsys.readouterr().out  # the reset, then every 4th of the 40 actions
+    frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(out))  # decoded by ffmpeg itself
+    assert frames == 11
+    assert seconds == pytest.approx(11 / 25, abs=0.05)  # render_fps = 25

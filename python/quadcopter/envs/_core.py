@@ -1,10 +1,11 @@
 """The shared core of ``quadcopter.envs``: tasks, actions, observations, rewards and termination.
 
-Everything here works on N drones at once (NumPy over rows, the physics in one ``qc.rollout`` call),
-and both environments use it: ``QuadcopterEnv`` is this core at N = 1 and ``QuadcopterVectorEnv`` at
-any N, so each definition exists once and the two agree step for step. Every random draw of an
-episode (domain randomisation, reference, start state) comes from one draw of the environment's
-own generator (``_EnvCore.reset``).
+Everything here works on N drones at once, and both environments use it: ``QuadcopterEnv`` is this
+core at N = 1 and ``QuadcopterVectorEnv`` at any N, so each definition exists once and the two agree
+step for step. An action of all N is one C++ call (``_EnvStepper.step``, include/quadcopter/batch/
+env.hpp): the physics, then each drone's step counter, reference, observation, reward and episode
+end. What stays in NumPy is the start of an episode: every random draw of it (domain randomisation,
+reference, start state) comes from one draw of the environment's own generator (``_EnvCore.reset``).
 """
 from __future__ import annotations
 
@@ -13,8 +14,9 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from .._batch import PARAM_FIELDS, rollout
-from .._core import Params, euler_to_quaternion_state, hover_speed
+from .._batch import PARAM_FIELDS
+from .._core import (Params, _env_reference, _env_validate_params, _EnvStepper, euler_to_quaternion_state,
+                     hover_speed)
 
 ACTIONS = ("rotor_speeds", "ctbr")
 ROTATIONS = ("quaternion", "matrix")
@@ -194,26 +196,20 @@ def params_from_row(row) -> Params:
     return Params(**{f: float(v) for f, v in zip(PARAM_FIELDS, row)})
 
 
-def rotation_matrix_rows(q: np.ndarray) -> np.ndarray:
-    """R_WB of unit quaternions (N, 4) (qw qx qy qz, Hamilton, scalar first), row-major (N, 9)."""
-    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-                     2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-                     2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
-
-
 class _EnvCore:
-    """State of N environments and the one definition of their step, observation, reward and end."""
+    """State of N environments; their step, observation, reward and end are _EnvStepper's (C++)."""
 
     def __init__(self, config: EnvConfig, n: int):
         self.config = config
         self.n = int(n)
-        self.dt_physics = 1.0 / config.physics_hz
         self.max_steps = int(round(config.task.episode_seconds * config.control_hz))
         self.nominal = nominal_params(config)
         row = np.asarray(self.nominal.values(), dtype=np.float64)
-        self.params = np.tile(row, (self.n, 1))
-        # The state in the physics precision: float32 flies 8 drones per SIMD lane vector, not 4.
+        # Without randomisation every env flies the nominal drone: one shared row, not a table.
+        self.randomized = config.randomization != Randomization()
+        self.params = np.tile(row, (self.n, 1)) if self.randomized else row[None, :].copy()
+        _env_validate_params(self.params)
+        # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
         self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
         self.x[:, 6] = 1.0
         self.center = np.zeros((self.n, 3))
@@ -221,11 +217,19 @@ class _EnvCore:
         self.freq = np.zeros((self.n, 3, _TERMS))
         self.phase = np.zeros((self.n, 3, _TERMS))
         self.steps = np.zeros(self.n, dtype=np.int64)
-        self.max_rates = np.asarray(config.max_rates, dtype=np.float64)
         self.obs_high = observation_bounds(config)
-        # Only the tracking tasks have a moving reference; only randomised drones need a table.
+        # Only the tracking tasks have a moving reference.
         self.moving = config.task.reference in ("figure-eight", "random")
-        self.randomized = config.randomization != Randomization()
+        task, w = config.task, config.reward
+        self._stepper = _EnvStepper(
+            ctbr=config.action == "ctbr", matrix=config.rotation == "matrix", dt=1.0 / config.physics_hz,
+            physics_per_action=config.physics_per_action, control_hz=config.control_hz,
+            max_steps=self.max_steps, max_rates=config.max_rates, rate_gains=config.rate_gains,
+            arena_low=task.arena_low, arena_high=task.arena_high, position_scale=w.position_scale,
+            velocity_weight=w.velocity_weight, rate_weight=w.rate_weight, crash_penalty=w.crash_penalty,
+            obs_high=self.obs_high, terms=_TERMS)
+        self._no_action = np.zeros((self.n, 4))
+        self._all = np.ones(self.n, dtype=bool)
 
     # ---- episodes ----
     def reset(self, rows: Sequence[int], rngs: Sequence[np.random.Generator]) -> None:
@@ -241,17 +245,19 @@ class _EnvCore:
         def spread(cols, s):  # U(1 - s, 1 + s)
             return 1.0 + s * (2.0 * u[:, cols] - 1.0)
 
-        p = np.tile(np.asarray(self.nominal.values(), dtype=np.float64), (len(rows), 1))
-        p[:, _COL["m"]] *= spread(0, rnd.mass)
-        for j, f in enumerate(("Ixx", "Iyy", "Izz")):
-            p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
-        # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
-        p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]])
-        for j, f in enumerate(("k", "b")):
-            p[:, _COL[f]] *= spread(4 + j, rnd.motor)
-        for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
-            p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
-        self.params[rows] = p
+        if self.randomized:
+            p = np.tile(np.asarray(self.nominal.values(), dtype=np.float64), (len(rows), 1))
+            p[:, _COL["m"]] *= spread(0, rnd.mass)
+            for j, f in enumerate(("Ixx", "Iyy", "Izz")):
+                p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
+            # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
+            p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]])
+            for j, f in enumerate(("k", "b")):
+                p[:, _COL[f]] *= spread(4 + j, rnd.motor)
+            for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
+                p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
+            _env_validate_params(p)  # once per episode: the steps trust the table
+            self.params[rows] = p
 
         home = np.asarray(task.home, dtype=np.float64)
         self.center[rows] = home
@@ -283,17 +289,13 @@ class _EnvCore:
 
     def reference(self, rows: Optional[np.ndarray] = None, t: Optional[np.ndarray] = None):
         """Reference position and velocity (len(rows), 3) of the given envs (default all) at times t
-        [s] (default: each env's current time)."""
-        sel = slice(None) if rows is None else rows
-        if not self.moving:
-            c = self.center[sel]
-            return c, np.zeros_like(c)
+        [s] (default: each env's current time): the C++ law the steps use (batch/env.hpp)."""
+        sel = slice(None) if rows is None else np.asarray(rows, dtype=np.int64)
         if t is None:
             t = self.steps[sel] / self.config.control_hz
-        freq = self.freq[sel]
-        arg = freq * t[:, None, None] + self.phase[sel]
-        a = self.amp[sel]
-        return self.center[sel] + (a * np.sin(arg)).sum(-1), (a * freq * np.cos(arg)).sum(-1)
+        return _env_reference(np.ascontiguousarray(self.center[sel]), np.ascontiguousarray(self.amp[sel]),
+                              np.ascontiguousarray(self.freq[sel]), np.ascontiguousarray(self.phase[sel]),
+                              np.ascontiguousarray(t, dtype=np.float64))
 
     # ---- one action ----
     def check_actions(self, actions, shape) -> np.ndarray:
@@ -306,76 +308,27 @@ class _EnvCore:
         if not np.isfinite(a).all():
             bad = np.argwhere(~np.isfinite(a))[0]
             raise ValueError(f"action must be finite, got {a[tuple(bad)]} at index {tuple(int(b) for b in bad)}")
-        return np.clip(a, -1.0, 1.0)  # documented: values outside the space are clipped
+        return np.clip(a, -1.0, 1.0, out=a)  # documented: values outside the space are clipped
 
-    def physics(self, a: np.ndarray, hold: np.ndarray) -> np.ndarray:
-        """Fly every drone for one action (one qc.rollout call); rows in `hold` keep their state.
+    def step(self, a: np.ndarray, hold: Optional[np.ndarray] = None):
+        """One action of every env (a: (n, 4) float64, checked): the physics and the episode logic in
+        one C++ call. Envs in `hold` (just reset) are not stepped and report their reset observation.
 
-        Returns the per-drone 'diverged' flags (a failed rollout row keeps its pre-step state)."""
-        k = self.config.physics_per_action
-        p = self.params
-        # Without randomisation every row is the nominal drone: one shared Params, not a table to check.
-        shared = p if self.randomized else self.nominal
-        if self.config.action == "rotor_speeds":
-            omega = 0.5 * (a + 1.0) * p[:, _COL["omega_max"], None]
-            omega[hold] = 0.0
-            if self.x.dtype == np.float32:  # rounded to float32, omega must not pass omega_max
-                w32 = omega.astype(np.float32)
-                omega = np.where(w32 > omega, np.nextafter(w32, np.float32(0)), w32)
-            res = rollout(self.x, omega, self.dt_physics, k, params=shared, check=False)
-        else:
-            t_max = 4.0 * p[:, _COL["k"]] * p[:, _COL["omega_max"]] ** 2
-            cmd = np.empty((self.n, 4))
-            cmd[:, 0] = 0.5 * (a[:, 0] + 1.0) * t_max
-            cmd[:, 1:] = a[:, 1:] * self.max_rates
-            cmd[hold] = 0.0
-            res = rollout(self.x, dt=self.dt_physics, steps=k, params=shared, ctbr=cmd,
-                          rate_gains=self.config.rate_gains, check=False)
-        diverged = (res.status != 0) & ~hold
-        keep = hold | diverged
-        final = res.final
-        if keep.any():
-            final[keep] = self.x[keep]
-        self.x = final
-        return diverged
-
-    def observe(self, ref: Optional[tuple] = None) -> np.ndarray:
-        """Observations (n, obs_size) float32 (see EnvConfig.obs_size), clipped to the bounds; `ref`
-        is the current reference when already computed (outcome returns it)."""
-        x = self.x
-        ref_p, ref_v = self.reference() if ref is None else ref
-        r = 4 if self.config.rotation == "quaternion" else 9
-        obs = np.empty((self.n, self.config.obs_size), dtype=np.float32)
-        obs[:, 0:6] = x[:, 0:6]
-        obs[:, 6:6 + r] = x[:, 6:10] if r == 4 else rotation_matrix_rows(x[:, 6:10])
-        obs[:, 6 + r:9 + r] = x[:, 10:13]
-        obs[:, 9 + r:12 + r] = ref_p - x[:, 0:3]
-        obs[:, 12 + r:15 + r] = ref_v - x[:, 3:6]
-        return np.clip(obs, -self.obs_high, self.obs_high, out=obs)
-
-    def outcome(self, diverged: np.ndarray):
-        """Reward, terminated, truncated, info arrays and the reference after a step of every env."""
-        task, w = self.config.task, self.config.reward
-        ref_p, ref_v = self.reference()
-        e_p = np.linalg.norm(ref_p - self.x[:, 0:3], axis=1)
-        e_v = np.linalg.norm(ref_v - self.x[:, 3:6], axis=1)
-        rate = np.linalg.norm(self.x[:, 10:13], axis=1)
-        pos = self.x[:, 0:3]
-        crashed = pos[:, 2] < task.arena_low[2]
-        out = ((pos < np.asarray(task.arena_low)) | (pos > np.asarray(task.arena_high))).any(axis=1) & ~crashed
-        terminated = crashed | out | diverged
-        reward = np.exp(-e_p / w.position_scale) - w.velocity_weight * e_v - w.rate_weight * rate
-        reward = np.where(terminated, -w.crash_penalty, reward)
-        truncated = (self.steps >= self.max_steps) & ~terminated
+        Returns obs (n, obs_size) float32, reward, terminated, truncated and the info arrays."""
+        obs, reward, terminated, truncated, e_p, crashed, out, diverged = self._stepper.step(
+            self.x, self.params, self.steps, self.center, self.amp, self.freq, self.phase, a.reshape(self.n, 4),
+            hold)
         info = {"position_error": e_p, "crashed": crashed, "out_of_bounds": out, "diverged": diverged}
-        return reward, terminated, truncated, info, (ref_p, ref_v)
+        return obs, reward, terminated, truncated, info
 
-    def reset_info(self, rows: np.ndarray) -> dict:
-        """The info of freshly reset envs: the same keys as a step's (so vector infos keep one layout)."""
-        ref_p, _ = self.reference(rows, np.zeros(len(rows)))
-        false = np.zeros(len(rows), dtype=bool)
-        return {"position_error": np.linalg.norm(ref_p - self.x[rows, 0:3], axis=1), "crashed": false,
-                "out_of_bounds": false.copy(), "diverged": false.copy()}
+    def observe(self):
+        """The observation and info of every env as it is (no physics): after a reset."""
+        obs, _, _, _, info = self.step(self._no_action, self._all)
+        return obs, info
+
+    def drone_params(self, i: int) -> Params:
+        """Env i's (randomised) Params."""
+        return params_from_row(self.params[i if self.randomized else 0])
 
 
 def seeds_for(seed, n: int) -> Sequence:

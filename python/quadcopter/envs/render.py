@@ -6,7 +6,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from ._core import Task, rotation_matrix_rows
+from .._core import quaternion_rotation_WB
+from ._core import Task
 
 #: Arm length drawn [m]: larger than the real one (0.225 m) so the attitude reads at arena scale.
 _ARM = 0.3
@@ -40,7 +41,7 @@ class Renderer:
         if len(path) > 1:
             ax.plot(path[:, 0], path[:, 1], path[:, 2], color="tab:blue", lw=1)
         ax.scatter(*ref, color="tab:red", marker="x", s=40)
-        R = rotation_matrix_rows(x[None, 6:10])[0].reshape(3, 3)
+        R = quaternion_rotation_WB(x[6:10])
         c = x[0:3]
         for arm, color in ((np.array([1.0, 0, 0]), "tab:orange"), (np.array([0, 1.0, 0]), "k")):
             ends = np.stack([c - _ARM * R @ arm, c + _ARM * R @ arm])  # rotor 1 (front) arm in orange
@@ -54,6 +55,21 @@ class Renderer:
         self.fig.clear()
 
 
+def _use_bundled_ffmpeg() -> None:
+    """Points matplotlib at imageio-ffmpeg's ffmpeg binary when none is on the PATH and it is installed."""
+    import shutil
+
+    import matplotlib
+
+    if shutil.which(matplotlib.rcParams["animation.ffmpeg_path"]):
+        return
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        return
+    matplotlib.rcParams["animation.ffmpeg_path"] = imageio_ffmpeg.get_ffmpeg_exe()
+
+
 def record_episode(env, path: str, *, policy: Optional[Callable] = None, seed: Optional[int] = None,
                    fps: Optional[int] = None, every: int = 4) -> dict:
     """Fly one episode of `env` (render_mode='rgb_array') and write it as a GIF (pillow) or MP4 (ffmpeg).
@@ -63,7 +79,7 @@ def record_episode(env, path: str, *, policy: Optional[Callable] = None, seed: O
     env : gymnasium.Env
         Made with ``render_mode="rgb_array"``.
     path : str
-        Output file; ``.gif`` needs pillow, ``.mp4`` needs ffmpeg on the PATH.
+        Output file; ``.gif`` needs pillow, ``.mp4`` ffmpeg (on the PATH, or imageio-ffmpeg's).
     policy : callable(obs, env) -> action, optional
         Default: random actions from the action space.
     seed : int, optional
@@ -89,8 +105,10 @@ def record_episode(env, path: str, *, policy: Optional[Callable] = None, seed: O
             raise RuntimeError("writing a GIF needs pillow (pip install pillow)") from e
         writer = animation.PillowWriter(fps=fps or env.metadata.get("render_fps", 25))
     elif path.lower().endswith(".mp4"):
+        _use_bundled_ffmpeg()
         if not animation.FFMpegWriter.isAvailable():
-            raise RuntimeError("writing an MP4 needs ffmpeg on the PATH; write a .gif instead")
+            raise RuntimeError("writing an MP4 needs ffmpeg: on the PATH, or pip install imageio-ffmpeg "
+                               "(its bundled binary); or write a .gif instead")
         writer = animation.FFMpegWriter(fps=fps or env.metadata.get("render_fps", 25))
     else:
         raise ValueError(f"the output must end in .gif or .mp4, got {path!r}")

@@ -7,7 +7,7 @@ from typing import Any, Optional
 import gymnasium as gym
 import numpy as np
 
-from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, observation_bounds, params_from_row
+from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, observation_bounds
 
 
 # The keywords make_config converts (the rest pass to EnvConfig as given); EnvConfig's own defaults
@@ -109,8 +109,8 @@ class QuadcopterEnv(gym.Env):
         self._core.reset([0], [self.np_random])
         self._needs_reset = False
         self._path = [self._core.x[0, 0:3].copy()]
-        info = {k: _scalar(v[0]) for k, v in self._core.reset_info(np.array([0])).items()}
-        return self._core.observe()[0], info
+        obs, info = self._core.observe()
+        return obs[0], {k: _scalar(v[0]) for k, v in info.items()}
 
     def step(self, action):
         """One action: ``physics_hz / control_hz`` RK4 steps. Returns (obs, reward, terminated,
@@ -119,12 +119,10 @@ class QuadcopterEnv(gym.Env):
             raise gym.error.ResetNeeded("step() called before reset() or after the episode ended "
                                         "(terminated or truncated): call reset() first")
         a = self._core.check_actions(action, (4,))[None, :]
-        diverged = self._core.physics(a, np.zeros(1, dtype=bool))
-        self._core.steps += 1
-        reward, terminated, truncated, info, ref = self._core.outcome(diverged)
+        obs, reward, terminated, truncated, info = self._core.step(a)
         self._needs_reset = bool(terminated[0] or truncated[0])
         self._path.append(self._core.x[0, 0:3].copy())
-        return (self._core.observe(ref)[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
+        return (obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
                 {k: _scalar(v[0]) for k, v in info.items()})
 
     @property
@@ -135,7 +133,7 @@ class QuadcopterEnv(gym.Env):
     @property
     def drone_params(self):
         """This episode's (randomised) Params."""
-        return params_from_row(self._core.params[0])
+        return self._core.drone_params(0)
 
     def reference(self) -> tuple:
         """The reference position and velocity [m, m/s] at the current time."""

@@ -17,7 +17,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
     """N independent quadrotor environments; every action is one ``qc.rollout`` of all N drones.
 
     Made by ``gymnasium.make_vec("quadcopter/Hover-v0", num_envs=N, vectorization_mode=
-    "vector_entry_point")``. Takes the keywords of ``QuadcopterEnv`` (no rendering) and behaves as
+    "vector_entry_point")``. Each step is one C++ call for all N (physics, observation, reward, ends). Takes the keywords of ``QuadcopterEnv`` (no rendering) and behaves as
     ``gymnasium.vector.SyncVectorEnv`` of N such environments with the same seeds: next-step
     autoreset (the step after an env terminated or was truncated resets it and returns its reset
     observation with reward 0, terminated and truncated False; its action is ignored), env i has its
@@ -65,28 +65,22 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
         self._core.reset(rows, [self._rngs[i] for i in rows])
         self._autoreset[mask] = False
         self._reset_done = True
-        info = self._core.reset_info(np.arange(self.num_envs))
-        return self._core.observe(), _with_masks(info, mask)
+        obs, info = self._core.observe()
+        return obs, _with_masks(info, mask)
 
     def step(self, actions):
         """One action for every env; returns (obs, rewards, terminations, truncations, infos)."""
         if not self._reset_done:
             raise gym.error.ResetNeeded("step() called before reset(): call reset() first")
         a = self._core.check_actions(actions, (self.num_envs, 4))
-        resetting = self._autoreset.copy()
-        rows = np.flatnonzero(resetting)
-        self._core.reset(rows, [self._rngs[i] for i in rows])
-        diverged = self._core.physics(a, resetting)
-        self._core.steps[~resetting] += 1
-        reward, terminated, truncated, info, ref = self._core.outcome(diverged)
-        reward[resetting] = 0.0
-        terminated[resetting] = False
-        truncated[resetting] = False
-        if rows.size:
-            for k, v in self._core.reset_info(rows).items():
-                info[k][rows] = v
+        resetting = self._autoreset
+        if resetting.any():
+            rows = np.flatnonzero(resetting)
+            self._core.reset(rows, [self._rngs[i] for i in rows])
+        # Every env in one C++ call; the ones just reset are held: reset observation, reward 0, no flags.
+        obs, reward, terminated, truncated, info = self._core.step(a, resetting)
         self._autoreset = terminated | truncated
-        return self._core.observe(ref), reward, terminated, truncated, _with_masks(info, None)
+        return obs, reward, terminated, truncated, _with_masks(info, None)
 
     @property
     def states(self) -> np.ndarray:

@@ -1,0 +1,283 @@
+#pragma once
+// One action of N reinforcement-learning environments in one call: quadcopter::batch::env_step,
+// the stepping of quadcopter.envs (python/quadcopter/envs/_core.py; docs/envs.md).
+//
+// Per action and environment: the action mapped to rotor speeds or to a CTBR command, then
+// `physics_per_action` RK4 steps of NewtonEulerQuaternion on SIMD lanes (the batch engine's layout,
+// batch/rollout.hpp: the single-drone model on Lanes<T, W>, the quaternion projected back after
+// every step, the rate loop of control/rate.hpp at every step), then the episode logic per drone in
+// double: the step counter, the reference (a sum of sinusoids per axis), the observation, the
+// reward and the episode's end. What the caller keeps between calls (state, parameter table,
+// counters, reference coefficients) lives in its own arrays: nothing here has state.
+//
+// Trusted input: the parameter rows were validated when the episode began (validate_env_params)
+// and the actions are finite and in [-1, 1] (the Python core checks and clips them), so a call
+// checks nothing per drone and allocates nothing once its threads start.
+//
+// Rows in `hold` (environments that were just reset: Gymnasium's next-step autoreset) are not
+// stepped: their state and counter stay, and they report their reset observation with reward 0
+// and every flag false. A chunk of lanes that holds only such rows does no physics, so a call
+// with every row held is the observation of freshly reset environments.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "../control/rate.hpp"
+#include "../integrate/fixed_step.hpp"
+#include "../models/newton_euler_quaternion.hpp"
+#include "../params.hpp"
+#include "../quaternion.hpp"
+#include "lanes.hpp"
+#include "parallel.hpp"
+#include "problem.hpp"
+#include "rollout.hpp"  // detail::lane_finite
+
+namespace quadcopter::batch {
+
+/// What stays fixed over an environment's life (python: EnvConfig, Task, Reward).
+struct EnvSpec {
+  bool ctbr = false;            ///< actions: false, normalised rotor speeds; true, collective thrust and body rates
+  bool matrix = false;          ///< observed attitude: false, qw qx qy qz; true, the 9 entries of R_WB by rows
+  double dt = 1e-3;             ///< physics step [s]
+  std::int64_t physics_per_action = 10;
+  double control_hz = 100.0;    ///< actions per second: the reference's time is steps / control_hz
+  std::int64_t max_steps = 500; ///< truncation: the episode ends after this many actions
+  double max_rates[3] = {10.0, 10.0, 5.0};  ///< CTBR: body rates at |a| = 1 [rad/s]
+  RateGains rate_gains;         ///< CTBR: the rate loop's k_w [1/s]
+  double arena_low[3] = {-3.0, -3.0, 0.0}, arena_high[3] = {3.0, 3.0, 4.0};  ///< [m], world frame
+  double position_scale = 0.5, velocity_weight = 0.05, rate_weight = 0.01, crash_penalty = 10.0;
+  const float* obs_high = nullptr;  ///< obs_size() upper bounds; the observation is clipped to +-them
+  int terms = 2;                ///< sinusoids per axis of the reference
+  int threads = 0;              ///< <= 0: every hardware thread
+
+  int obs_size() const noexcept { return matrix ? 24 : 19; }
+};
+
+/// The N environments' arrays, owned by the caller (row-major).
+template <class T>
+struct EnvArrays {
+  std::int64_t n = 0;
+  T* x = nullptr;                  ///< n x 13 NewtonEulerQuaternion states, updated in place
+  const double* params = nullptr;  ///< n_params x kParamCount, the columns in for_each_param order
+  std::int64_t n_params = 1;       ///< 1 (every env the same drone) or n
+  std::int64_t* steps = nullptr;   ///< n: actions taken in the episode, updated in place
+  const double* center = nullptr;  ///< n x 3: reference = center + sum_k amp sin(freq t + phase) [m]
+  const double* amp = nullptr;     ///< n x 3 x terms [m]
+  const double* freq = nullptr;    ///< n x 3 x terms [rad/s]
+  const double* phase = nullptr;   ///< n x 3 x terms [rad]
+};
+
+/// Where env_step writes, per environment (n rows each).
+struct EnvOutputs {
+  float* obs = nullptr;            ///< n x obs_size: position, velocity, attitude, body rates, reference errors
+  double* reward = nullptr;
+  double* position_error = nullptr;  ///< |p_ref - p| [m]
+  std::uint8_t* terminated = nullptr;
+  std::uint8_t* truncated = nullptr;
+  std::uint8_t* crashed = nullptr;        ///< below the arena's floor
+  std::uint8_t* out_of_bounds = nullptr;  ///< outside the arena's box, not through its floor
+  std::uint8_t* diverged = nullptr;       ///< the state became non-finite: it keeps its pre-action value
+};
+
+/// Reference position p [m] and velocity v [m/s] (world frame) at time t [s] of an environment
+/// whose coefficients start at center (3), amp, freq, phase (3 x terms each).
+inline void env_reference(const double* center, const double* amp, const double* freq, const double* phase,
+                          int terms, double t, double* p, double* v) noexcept {
+  for (int a = 0; a < 3; ++a) {
+    p[a] = center[a];
+    v[a] = 0.0;
+    for (int k = 0; k < terms; ++k) {
+      const int j = a * terms + k;
+      if (amp[j] == 0.0) continue;  // the fixed tasks: no trigonometry
+      const double arg = freq[j] * t + phase[j];
+      p[a] += amp[j] * std::sin(arg);
+      v[a] += amp[j] * freq[j] * std::cos(arg);
+    }
+  }
+}
+
+inline namespace QUADCOPTER_BATCH_ISA_NS {  // per-level symbols (batch/isa.hpp)
+namespace detail {
+
+/// Row i of a parameter table (kParamCount columns in for_each_param order) as Params.
+inline Params<double> params_row(const double* table, std::int64_t i) noexcept {
+  const double* r = table + static_cast<std::int64_t>(kParamCount) * i;
+  Params<double> p;
+  std::size_t j = 0;
+  for_each_param([&](const ParamInfo&, double& v) { v = r[j++]; }, p);
+  return p;
+}
+
+/// The parameters of environment i (row 0 when every environment shares one row).
+template <class T>
+Params<double> env_params(const EnvArrays<T>& env, std::int64_t i) noexcept {
+  return params_row(env.params, env.n_params == 1 ? 0 : i);
+}
+
+/// The episode logic of environment i after its physics (see the file comment), in double.
+template <class T>
+void env_outcome(const EnvSpec& spec, const EnvArrays<T>& env, std::int64_t i, bool held, bool diverged,
+                 const EnvOutputs& out) noexcept {
+  using std::sqrt;
+  if (!held) ++env.steps[i];
+  double s[13];
+  for (int j = 0; j < 13; ++j) s[j] = static_cast<double>(env.x[13 * i + j]);
+  const std::int64_t c = 3 * spec.terms * i;
+  double p_ref[3], v_ref[3];
+  env_reference(env.center + 3 * i, env.amp + c, env.freq + c, env.phase + c, spec.terms,
+                static_cast<double>(env.steps[i]) / spec.control_hz, p_ref, v_ref);
+  double e_p[3], e_v[3], ep2 = 0.0, ev2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    e_p[a] = p_ref[a] - s[a];
+    e_v[a] = v_ref[a] - s[3 + a];
+    ep2 += e_p[a] * e_p[a];
+    ev2 += e_v[a] * e_v[a];
+  }
+  // Observation: x y z, vx vy vz, attitude, p q r, e_p, e_v; each entry clipped to its bound.
+  const int r = spec.matrix ? 9 : 4;
+  float* o = out.obs + static_cast<std::int64_t>(spec.obs_size()) * i;
+  double v[24];
+  for (int j = 0; j < 6; ++j) v[j] = s[j];
+  if (spec.matrix) {
+    const Matrix3<double> R = quaternion_rotation_WB(Eigen::Map<const Eigen::Vector4d>(s + 6));
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) v[6 + 3 * a + b] = R(a, b);
+  } else {
+    for (int j = 0; j < 4; ++j) v[6 + j] = s[6 + j];
+  }
+  for (int j = 0; j < 3; ++j) {
+    v[6 + r + j] = s[10 + j];
+    v[9 + r + j] = e_p[j];
+    v[12 + r + j] = e_v[j];
+  }
+  for (int j = 0; j < spec.obs_size(); ++j) {
+    const float hi = spec.obs_high[j];
+    o[j] = std::clamp(static_cast<float>(v[j]), -hi, hi);
+  }
+  const double pos_err = sqrt(ep2);
+  out.position_error[i] = pos_err;
+  if (held) {  // a fresh episode: its reset observation, nothing else happened
+    out.reward[i] = 0.0;
+    out.terminated[i] = out.truncated[i] = out.crashed[i] = out.out_of_bounds[i] = out.diverged[i] = 0;
+    return;
+  }
+  const bool crashed = s[2] < spec.arena_low[2];
+  bool outside = false;
+  for (int a = 0; a < 3; ++a) outside = outside || s[a] < spec.arena_low[a] || s[a] > spec.arena_high[a];
+  const bool out_of_bounds = outside && !crashed;
+  const bool terminated = crashed || out_of_bounds || diverged;
+  const double rate = sqrt(s[10] * s[10] + s[11] * s[11] + s[12] * s[12]);
+  out.reward[i] = terminated ? -spec.crash_penalty
+                             : std::exp(-pos_err / spec.position_scale) - spec.velocity_weight * sqrt(ev2) -
+                                   spec.rate_weight * rate;
+  out.terminated[i] = terminated;
+  out.truncated[i] = env.steps[i] >= spec.max_steps && !terminated;
+  out.crashed[i] = crashed;
+  out.out_of_bounds[i] = out_of_bounds;
+  out.diverged[i] = diverged;
+}
+
+}  // namespace detail
+
+/// Throws std::invalid_argument naming the row and field unless every row of the parameter table
+/// (rows x kParamCount) is a valid Params (Params::validate): called once per episode, not per action.
+inline void validate_env_params(const double* table, std::int64_t rows) {
+  for (std::int64_t i = 0; i < rows; ++i) {
+    try {
+      detail::params_row(table, i).validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("parameters of environment " + std::to_string(i) + ": " + e.what());
+    }
+  }
+}
+
+/// One action of every environment (see the file comment): actions n x 4 in [-1, 1], hold n flags
+/// (null: none held). Throws std::invalid_argument only for missing arrays or a bad spec.
+template <class T, int W = kDefaultWidth<T>>
+void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* actions, const std::uint8_t* hold,
+              const EnvOutputs& out) {
+  using L = Lanes<T, W>;
+  using M = NewtonEulerQuaternion<L>;
+  constexpr int kN = M::kStates;
+  static_assert(kN == 13, "env_step flies the 13-state quaternion model");
+  auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::env_step: " + s); };
+  if (env.n <= 0) fail("needs at least one environment");
+  if (!env.x || !env.params || !env.steps || !env.center || !env.amp || !env.freq || !env.phase || !actions ||
+      !spec.obs_high || !out.obs || !out.reward || !out.position_error || !out.terminated || !out.truncated ||
+      !out.crashed || !out.out_of_bounds || !out.diverged)
+    fail("an array is null");
+  if (!(env.n_params == 1 || env.n_params == env.n)) fail("n_params must be 1 or n");
+  if (!(std::isfinite(spec.dt) && spec.dt > 0.0) || spec.physics_per_action < 0 ||
+      !(std::isfinite(spec.control_hz) && spec.control_hz > 0.0) || spec.terms < 0)
+    fail("dt and control_hz must be finite and > 0, physics_per_action and terms >= 0");
+  spec.rate_gains.validate();
+
+  const std::int64_t n = env.n, n_chunks = (n + W - 1) / W;
+  const L h(static_cast<T>(spec.dt));
+  constexpr int kRates = detail::body_rates_index_v<M>;
+
+  auto run_chunk = [&](std::int64_t c) noexcept {
+    const std::int64_t first = c * W;
+    const int count = static_cast<int>(std::min<std::int64_t>(W, n - first));
+    auto drone = [&](int lane) { return first + std::min(lane, count - 1); };
+    auto held = [&](std::int64_t i) { return hold != nullptr && hold[i] != 0; };
+    bool active = false;
+    for (int l = 0; l < count; ++l) active = active || !held(first + l);
+    bool diverged[W] = {};
+    if (active && spec.physics_per_action > 0) {
+      Params<L> pl;
+      typename M::State x;
+      RotorSpeeds<L> u;
+      L thrust;
+      Vector3<L> w_cmd;
+      for (int l = 0; l < W; ++l) {  // lane l: drone(l) (the padding lanes repeat the last drone)
+        const std::int64_t i = drone(l);
+        const Params<double> p = detail::env_params(env, i);
+        for_each_param([l](const ParamInfo&, const double& v, L& dst) { dst[l] = static_cast<T>(v); }, p, pl);
+        for (int j = 0; j < kN; ++j) x[j][l] = env.x[kN * i + j];
+        const double* a = actions + 4 * i;
+        // CTBR: thrust (a0 + 1) / 2 of the most the rotors give, 4 k omega_max^2 [N], and body rates;
+        // rotor speeds: omega_j = (a_j + 1) / 2 omega_max. The other command's lanes stay 0.
+        thrust[l] = static_cast<T>(spec.ctbr ? 0.5 * (a[0] + 1.0) * 4.0 * p.k * p.omega_max * p.omega_max : 0.0);
+        for (int j = 0; j < 3; ++j) w_cmd[j][l] = static_cast<T>(spec.ctbr ? a[1 + j] * spec.max_rates[j] : 0.0);
+        for (int j = 0; j < 4; ++j) u[j][l] = static_cast<T>(spec.ctbr ? 0.0 : 0.5 * (a[j] + 1.0) * p.omega_max);
+      }
+      const M model(pl);
+      for (std::int64_t s = 0; s < spec.physics_per_action; ++s) {
+        RotorSpeeds<L> cmd = u;
+        if (spec.ctbr) {  // the rate loop at every physics step, from the current body rates
+          const Vector3<L> w_B = x.template segment<3>(kRates);
+          cmd = rate_rotor_speeds(model.params(), spec.rate_gains, thrust, w_cmd, w_B);
+        }
+        x = rk4_step(model, x, cmd, h);
+        model.normalize_state(x);  // back onto |q| = 1, as simulate()'s fixed-step loop does
+      }
+      for (int l = 0; l < count; ++l) {
+        const std::int64_t i = first + l;
+        if (held(i)) continue;
+        if (!detail::lane_finite(x, l)) {
+          diverged[l] = true;  // the state keeps its pre-action value
+          continue;
+        }
+        for (int j = 0; j < kN; ++j) env.x[kN * i + j] = x[j][l];
+      }
+    }
+    for (int l = 0; l < count; ++l) detail::env_outcome(spec, env, first + l, held(first + l), diverged[l], out);
+  };
+
+  const int n_threads = static_cast<int>(std::max<std::int64_t>(
+      1, std::min<std::int64_t>({detail::resolve_threads(spec.threads), n_chunks, max_threads()})));
+  run_shares(
+      n_threads,
+      [&](int tid, bool) {
+        const std::int64_t c0 = n_chunks * tid / n_threads, c1 = n_chunks * (tid + 1) / n_threads;
+        for (std::int64_t c = c0; c < c1; ++c) run_chunk(c);
+      },
+      [] {}, [] {});
+}
+
+}  // namespace QUADCOPTER_BATCH_ISA_NS
+}  // namespace quadcopter::batch

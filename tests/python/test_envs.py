@@ -393,3 +393,25 @@ def test_cli_env_writes_an_mp4(tmp_path, capsys):
     frames, seconds = imageio_ffmpeg.count_frames_and_secs(str(out))  # decoded by ffmpeg itself
     assert frames == 11
     assert seconds == pytest.approx(11 / 25, abs=0.05)  # render_fps = 25
+
+
+def test_vector_env_gives_the_same_bits_at_every_isa_level():
+    # batch::env_step is in every level's kernel table (baseline, avx2, avx512): the same results.
+    levels = qc.batch_isa_levels()
+    results = []
+    previous = qc.batch_isa()
+    try:
+        for level in levels:
+            qc.set_batch_isa(level)
+            for dtype in ("float64", "float32"):
+                envs = qe.QuadcopterVectorEnv(13, physics_dtype=dtype, action="ctbr", reference="random")
+                envs.reset(seed=3)
+                envs.action_space.seed(1)
+                out = [envs.step(envs.action_space.sample()) for _ in range(30)]
+                results.append((level, dtype, np.stack([o[0] for o in out]), np.stack([o[1] for o in out])))
+    finally:
+        qc.set_batch_isa(previous)
+    for level, dtype, obs, rew in results:
+        ref = next(r for r in results if r[1] == dtype)
+        np.testing.assert_array_equal(obs, ref[2], err_msg=f"{level} {dtype}")
+        np.testing.assert_array_equal(rew, ref[3], err_msg=f"{level} {dtype}")

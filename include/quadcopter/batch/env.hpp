@@ -21,9 +21,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "../control/rate.hpp"
 #include "../integrate/fixed_step.hpp"
@@ -102,6 +104,13 @@ inline void env_reference(const double* center, const double* amp, const double*
 inline namespace QUADCOPTER_BATCH_ISA_NS {  // per-level symbols (batch/isa.hpp)
 namespace detail {
 
+/// The column of field `name` in a parameter table (for_each_param order); kParamCount if none.
+constexpr std::size_t param_column(std::string_view name) noexcept {
+  for (std::size_t j = 0; j < kParamCount; ++j)
+    if (name == kParamInfos[j].name) return j;
+  return kParamCount;
+}
+
 /// Row i of a parameter table (kParamCount columns in for_each_param order) as Params.
 inline Params<double> params_row(const double* table, std::int64_t i) noexcept {
   const double* r = table + static_cast<std::int64_t>(kParamCount) * i;
@@ -109,12 +118,6 @@ inline Params<double> params_row(const double* table, std::int64_t i) noexcept {
   std::size_t j = 0;
   for_each_param([&](const ParamInfo&, double& v) { v = r[j++]; }, p);
   return p;
-}
-
-/// The parameters of environment i (row 0 when every environment shares one row).
-template <class T>
-Params<double> env_params(const EnvArrays<T>& env, std::int64_t i) noexcept {
-  return params_row(env.params, env.n_params == 1 ? 0 : i);
 }
 
 /// The episode logic of environment i after its physics (see the file comment), in double.
@@ -217,6 +220,17 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
 
   const std::int64_t n = env.n, n_chunks = (n + W - 1) / W;
   const L h(static_cast<T>(spec.dt));
+  constexpr std::size_t kColK = detail::param_column("k"), kColOmegaMax = detail::param_column("omega_max");
+  static_assert(kColK < kParamCount && kColOmegaMax < kParamCount, "Params has fields k and omega_max");
+  // A shared drone (n_params = 1, no randomisation): its lanes and model once per call, not per chunk.
+  const bool shared = env.n_params == 1;
+  std::optional<M> shared_model;
+  if (shared) {
+    Params<L> pl;
+    for_each_param([](const ParamInfo&, const double& v, L& dst) { dst = L(static_cast<T>(v)); },
+                   detail::params_row(env.params, 0), pl);
+    shared_model.emplace(pl);
+  }
   constexpr int kRates = detail::body_rates_index_v<M>;
 
   auto run_chunk = [&](std::int64_t c) noexcept {
@@ -228,24 +242,34 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
     for (int l = 0; l < count; ++l) active = active || !held(first + l);
     bool diverged[W] = {};
     if (active && spec.physics_per_action > 0) {
-      Params<L> pl;
       typename M::State x;
       RotorSpeeds<L> u;
       L thrust;
       Vector3<L> w_cmd;
       for (int l = 0; l < W; ++l) {  // lane l: drone(l) (the padding lanes repeat the last drone)
         const std::int64_t i = drone(l);
-        const Params<double> p = detail::env_params(env, i);
-        for_each_param([l](const ParamInfo&, const double& v, L& dst) { dst[l] = static_cast<T>(v); }, p, pl);
         for (int j = 0; j < kN; ++j) x[j][l] = env.x[kN * i + j];
         const double* a = actions + 4 * i;
+        const double* row = env.params + static_cast<std::int64_t>(kParamCount) * (shared ? 0 : i);
+        const double k = row[kColK], w_max = row[kColOmegaMax];
         // CTBR: thrust (a0 + 1) / 2 of the most the rotors give, 4 k omega_max^2 [N], and body rates;
         // rotor speeds: omega_j = (a_j + 1) / 2 omega_max. The other command's lanes stay 0.
-        thrust[l] = static_cast<T>(spec.ctbr ? 0.5 * (a[0] + 1.0) * 4.0 * p.k * p.omega_max * p.omega_max : 0.0);
+        thrust[l] = static_cast<T>(spec.ctbr ? 0.5 * (a[0] + 1.0) * 4.0 * k * w_max * w_max : 0.0);
         for (int j = 0; j < 3; ++j) w_cmd[j][l] = static_cast<T>(spec.ctbr ? a[1 + j] * spec.max_rates[j] : 0.0);
-        for (int j = 0; j < 4; ++j) u[j][l] = static_cast<T>(spec.ctbr ? 0.0 : 0.5 * (a[j] + 1.0) * p.omega_max);
+        for (int j = 0; j < 4; ++j) u[j][l] = static_cast<T>(spec.ctbr ? 0.0 : 0.5 * (a[j] + 1.0) * w_max);
       }
-      const M model(pl);
+      // One drone for the whole batch: its lanes were filled once per call; else each lane its row.
+      std::optional<M> own;
+      if (!shared) {
+        Params<L> pl;
+        for (int l = 0; l < W; ++l) {
+          const double* row = env.params + static_cast<std::int64_t>(kParamCount) * drone(l);
+          std::size_t j = 0;
+          for_each_param([&](const ParamInfo&, L& dst) { dst[l] = static_cast<T>(row[j++]); }, pl);
+        }
+        own.emplace(pl);
+      }
+      const M& model = shared ? *shared_model : *own;
       for (std::int64_t s = 0; s < spec.physics_per_action; ++s) {
         RotorSpeeds<L> cmd = u;
         if (spec.ctbr) {  // the rate loop at every physics step, from the current body rates

@@ -101,7 +101,7 @@ from ._batch import (
     rollout,
     set_batch_isa,
 )
-from . import claims, scenarios, sweep  # sweep imports Dask and pandas only when run
+from . import claims, scenarios, sweep, wind  # sweep imports Dask and pandas only when run
 
 __all__ = [
     "Allocation",
@@ -190,6 +190,7 @@ __all__ = [
     "rotor_speeds",
     "rotor_wrench",
     "scenarios",
+    "wind",
     "simulate",
     "squared_rotor_speeds",
     "stability",

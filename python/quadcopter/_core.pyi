@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindField', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -2441,6 +2441,135 @@ class _EnvStepper:
     def obs_size(self) -> int:
         """
         Entries of one observation (19 or 24).
+        """
+class WindConstant:
+    """
+    A constant wind v [m/s], world frame.
+    """
+    def __add__(self, arg0: typing.Any) -> ...:
+        ...
+    def __init__(self, v: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class WindGust:
+    """
+    The discrete "1 - cosine" gust of MIL-F-8785C, per world axis.
+    
+    0 before ``start``, ``amplitude / 2 (1 - cos(pi (t - start) / rise))`` while it rises, then ``amplitude``
+    (the standard's gust length d_m flown at airspeed V gives ``rise = d_m / V``). With ``hold >= 0`` it
+    stays at its peak for ``hold`` seconds and returns along the mirrored cosine (a passing gust).
+    
+    Parameters
+    ----------
+    amplitude : array_like (3,)
+        Peak wind [m/s], world frame.
+    start : float
+        Onset [s].
+    rise : float
+        Rise time [s], > 0.
+    hold : float, optional
+        Seconds at the peak before the return; negative (default): the gust stays.
+    """
+    def __add__(self, arg0: typing.Any) -> ...:
+        ...
+    def __init__(self, amplitude: typing.Any, start: typing.SupportsFloat | typing.SupportsIndex, rise: typing.SupportsFloat | typing.SupportsIndex, hold: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> None:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def amplitude(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def hold(self) -> float:
+        ...
+    @property
+    def rise(self) -> float:
+        ...
+    @property
+    def start(self) -> float:
+        ...
+class WindDryden:
+    """
+    Dryden turbulence (MIL-F-8785C spectra), one seeded realisation: u, v, w along x_W, y_W, z_W.
+    
+    Spectral synthesis on a periodic grid (include/quadcopter/disturbance/wind.hpp, docs/wind.md): the
+    sum over omega_k = 2 pi k / period of sqrt(2 Phi(omega_k) d_omega) cos(omega_k t + phi_k), phases
+    from ``seed``, sampled every ``dt`` and interpolated linearly; it repeats after ``period``.
+    
+    Parameters
+    ----------
+    sigma : array_like (3,)
+        Intensities sigma_u, sigma_v, sigma_w [m/s], >= 0.
+    scale : array_like (3,)
+        Scale lengths L_u, L_v, L_w [m], > 0 (MIL-F-8785C's; MIL-HDBK-1797's lateral and vertical
+        lengths are half of these for the same spectrum).
+    airspeed : float
+        V [m/s], > 0: the speed at which the frozen turbulence is flown through (Omega = omega / V).
+    seed : int
+        Same seed, same realisation (on every platform).
+    period : float
+        Length of the realisation [s] (default 1024); choose it longer than the flight.
+    dt : float
+        Grid step [s] (default 0.01); period / dt must be an even whole number.
+    """
+    def __add__(self, arg0: typing.Any) -> ...:
+        ...
+    def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> None:
+        ...
+    def psd(self, omega: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].
+        """
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def airspeed(self) -> float:
+        ...
+    @property
+    def dt(self) -> float:
+        ...
+    @property
+    def period(self) -> float:
+        ...
+    @property
+    def realised_variance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        sum Phi(omega_k) d_omega per axis [(m/s)^2]: sigma^2 less the spectrum off the grid.
+        """
+    @property
+    def scale(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class WindSum:
+    """
+    A sum of winds (also made by ``a + b``); itself a wind.
+    """
+    def __add__(self, arg0: typing.Any) -> WindSum:
+        ...
+    def __init__(self, parts: collections.abc.Iterable) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
         """
 def _batch_sincos(x: numpy.ndarray) -> tuple:
     """

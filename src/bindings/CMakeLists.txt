@@ -25,6 +25,7 @@ pybind11_add_module(_core
   batch_kernels.cpp
   bind_batch.cpp
   bind_envs.cpp
+  bind_wind.cpp
   bind_integrate.cpp
   bind_params.cpp
   bind_results.cpp

@@ -258,5 +258,6 @@ bool controller_jacobian(const quadcopter::Controller& c, double t, const quadco
 void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
 void bind_envs(py::module_& m);
+void bind_wind(py::module_& m);
 
 }  // namespace qcb

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_scenarios(m);
   qcb::bind_batch(m);  // before bind_envs: the kernel dispatch
   qcb::bind_envs(m);
+  qcb::bind_wind(m);
 }

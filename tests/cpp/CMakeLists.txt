@@ -54,7 +54,8 @@ set(QCT_SOURCES
   test_rotation.cpp
   test_rotors.cpp
   test_params.cpp
-  test_concept.cpp)
+  test_concept.cpp
+  test_wind.cpp)
 if(QUADCOPTER_SANITIZE MATCHES "thread")
   set(QCT_SOURCES compiled_once.cpp test_batch.cpp test_alloc.cpp)  # the threads; what test_batch links to
 endif()

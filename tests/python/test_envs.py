@@ -254,7 +254,7 @@ def test_env_stepper_refuses_wrong_arrays():
                           (2, c.steps.astype(np.int32), "steps must be a C-contiguous int64"),
                           (1, c.params[:, :5].copy(), "params must be"),
                           (7, np.zeros((2, 4)), "actions must be"),
-                          (4, c.amp[:, :, :1].copy(), "amp must be")]:
+                          (4, np.zeros((3, 3, c.amp.shape[2] + 1)), "amp must be")]:
         call = list(args)
         call[i] = bad
         with pytest.raises(ValueError, match=match):

@@ -142,23 +142,21 @@ void env_outcome(const EnvSpec& spec, const EnvArrays<T>& env, std::int64_t i, b
   // Observation: x y z, vx vy vz, attitude, p q r, e_p, e_v; each entry clipped to its bound.
   const int r = spec.matrix ? 9 : 4;
   float* o = out.obs + static_cast<std::int64_t>(spec.obs_size()) * i;
-  double v[24];
-  for (int j = 0; j < 6; ++j) v[j] = s[j];
+  const float* hi = spec.obs_high;
+  // Entry by entry, straight into the output.
+  auto put = [o, hi](int j, double value) { o[j] = std::clamp(static_cast<float>(value), -hi[j], hi[j]); };
+  for (int j = 0; j < 6; ++j) put(j, s[j]);
   if (spec.matrix) {
     const Matrix3<double> R = quaternion_rotation_WB(Eigen::Map<const Eigen::Vector4d>(s + 6));
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) v[6 + 3 * a + b] = R(a, b);
+      for (int b = 0; b < 3; ++b) put(6 + 3 * a + b, R(a, b));
   } else {
-    for (int j = 0; j < 4; ++j) v[6 + j] = s[6 + j];
+    for (int j = 0; j < 4; ++j) put(6 + j, s[6 + j]);
   }
   for (int j = 0; j < 3; ++j) {
-    v[6 + r + j] = s[10 + j];
-    v[9 + r + j] = e_p[j];
-    v[12 + r + j] = e_v[j];
-  }
-  for (int j = 0; j < spec.obs_size(); ++j) {
-    const float hi = spec.obs_high[j];
-    o[j] = std::clamp(static_cast<float>(v[j]), -hi, hi);
+    put(6 + r + j, s[10 + j]);
+    put(9 + r + j, e_p[j]);
+    put(12 + r + j, e_v[j]);
   }
   const double pos_err = sqrt(ep2);
   out.position_error[i] = pos_err;

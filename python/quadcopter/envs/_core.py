@@ -212,14 +212,15 @@ class _EnvCore:
         # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
         self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
         self.x[:, 6] = 1.0
+        # Only the tracking tasks have a moving reference; the fixed ones keep no sinusoids (terms = 0).
+        self.moving = config.task.reference in ("figure-eight", "random")
+        terms = _TERMS if self.moving else 0
         self.center = np.zeros((self.n, 3))
-        self.amp = np.zeros((self.n, 3, _TERMS))
-        self.freq = np.zeros((self.n, 3, _TERMS))
-        self.phase = np.zeros((self.n, 3, _TERMS))
+        self.amp = np.zeros((self.n, 3, terms))
+        self.freq = np.zeros((self.n, 3, terms))
+        self.phase = np.zeros((self.n, 3, terms))
         self.steps = np.zeros(self.n, dtype=np.int64)
         self.obs_high = observation_bounds(config)
-        # Only the tracking tasks have a moving reference.
-        self.moving = config.task.reference in ("figure-eight", "random")
         task, w = config.task, config.reward
         self._stepper = _EnvStepper(
             ctbr=config.action == "ctbr", matrix=config.rotation == "matrix", dt=1.0 / config.physics_hz,
@@ -227,7 +228,7 @@ class _EnvCore:
             max_steps=self.max_steps, max_rates=config.max_rates, rate_gains=config.rate_gains,
             arena_low=task.arena_low, arena_high=task.arena_high, position_scale=w.position_scale,
             velocity_weight=w.velocity_weight, rate_weight=w.rate_weight, crash_penalty=w.crash_penalty,
-            obs_high=self.obs_high, terms=_TERMS)
+            obs_high=self.obs_high, terms=terms)
         self._no_action = np.zeros((self.n, 4))
         self._all = np.ones(self.n, dtype=bool)
 

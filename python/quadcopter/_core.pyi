@@ -2417,7 +2417,7 @@ class _EnvStepper:
     """
     def __init__(self, ctbr: bool, matrix: bool, dt: typing.SupportsFloat | typing.SupportsIndex, physics_per_action: typing.SupportsInt | typing.SupportsIndex, control_hz: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, max_rates: typing.Any, rate_gains: typing.Any, arena_low: typing.Any, arena_high: typing.Any, position_scale: typing.SupportsFloat | typing.SupportsIndex, velocity_weight: typing.SupportsFloat | typing.SupportsIndex, rate_weight: typing.SupportsFloat | typing.SupportsIndex, crash_penalty: typing.SupportsFloat | typing.SupportsIndex, obs_high: typing.Any, terms: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
-    def step(self, x: numpy.ndarray, params: typing.Any, steps: typing.Any, center: typing.Any, amp: typing.Any, freq: typing.Any, phase: typing.Any, actions: typing.Any, hold: typing.Any = None) -> tuple:
+    def step(self, x: typing.Any, params: typing.Any, steps: typing.Any, center: typing.Any, amp: typing.Any, freq: typing.Any, phase: typing.Any, actions: typing.Any, hold: typing.Any = None) -> tuple:
         """
         One action of every environment; x (N, 13) float32/float64 and steps (N,) int64 are updated in place.
         
@@ -2579,9 +2579,10 @@ def _env_reference(center: typing.Any, amp: typing.Any, freq: typing.Any, phase:
     """
     Reference position and velocity (N, 3) at times t (N,) [s]: the law env steps use.
     """
-def _env_validate_params(params: typing.Any) -> None:
+def _env_validate_params(params: typing.Any, float_physics: bool = False) -> None:
     """
-    ValueError unless every row (N, F) float64 is a valid Params (once per episode).
+    ValueError unless every row (N, F) float64 is a valid Params, also rounded to float32 with
+    float_physics (once per episode: the steps trust the rows).
     """
 def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
     """

@@ -73,15 +73,19 @@ class EnvStepper {
     spec_.threads = threads;
     const auto high = exact<float>(obs_high, "obs_high", {spec_.obs_size()});
     obs_high_.assign(high.data(), high.data() + spec_.obs_size());
+    for (float h : obs_high_)  // std::clamp needs -h <= h
+      if (!(std::isfinite(h) && h > 0.0f)) throw py::value_error("obs_high must be finite and > 0 (each entry)");
     spec_.obs_high = obs_high_.data();
   }
   EnvStepper(const EnvStepper&) = delete;  // spec_.obs_high points into this object
   EnvStepper& operator=(const EnvStepper&) = delete;
 
-  py::tuple step(const py::array& x, const py::handle& params, const py::handle& steps, const py::handle& center,
+  py::tuple step(const py::handle& x, const py::handle& params, const py::handle& steps, const py::handle& center,
                  const py::handle& amp, const py::handle& freq, const py::handle& phase, const py::handle& actions,
                  const py::handle& hold) const {
-    if (x.dtype().is(py::dtype::of<float>())) return run<float>(x, params, steps, center, amp, freq, phase, actions, hold);
+    if (!py::isinstance<py::array>(x)) throw py::value_error("x must be a numpy array (N, 13) of float32 or float64");
+    if (py::reinterpret_borrow<py::array>(x).dtype().is(py::dtype::of<float>()))
+      return run<float>(x, params, steps, center, amp, freq, phase, actions, hold);
     return run<double>(x, params, steps, center, amp, freq, phase, actions, hold);
   }
 
@@ -178,15 +182,17 @@ tuple
 )doc");
   m.def(
       "_env_validate_params",
-      [](const py::handle& table) {
+      [](const py::handle& table, bool float_physics) {
         const auto t = exact<double>(table, "params", {-1, static_cast<py::ssize_t>(quadcopter::kParamCount)});
         try {
-          qb::validate_env_params(t.data(), t.shape(0));
+          qb::validate_env_params(t.data(), t.shape(0), float_physics);
         } catch (const std::invalid_argument& e) {
           throw py::value_error(e.what());
         }
       },
-      py::arg("params"), "ValueError unless every row (N, F) float64 is a valid Params (once per episode).");
+      py::arg("params"), py::arg("float_physics") = false,
+      "ValueError unless every row (N, F) float64 is a valid Params, also rounded to float32 with\n"
+      "float_physics (once per episode: the steps trust the rows).");
   m.def(
       "_env_reference",
       [](const py::handle& center_obj, const py::handle& amp_obj, const py::handle& freq_obj,

@@ -17,15 +17,10 @@ namespace qw = quadcopter::wind;
 /// velocity(t) of any wind: (3,) for a number, (n, 3) for a 1-D array of times [s].
 template <class W>
 py::object velocity_of(const W& w, const py::handle& t_obj) {
-  if (PyFloat_Check(t_obj.ptr()) || PyLong_Check(t_obj.ptr()) || (py::isinstance<py::array>(t_obj) && py::array(py::reinterpret_borrow<py::object>(t_obj)).ndim() == 0)) {
-    const double t = py::cast<double>(t_obj);
-    if (!std::isfinite(t)) throw py::value_error("t must be finite [s]");
-    const Vec3 v = w.velocity(t);
-    return py::cast(Eigen::Vector3d(v));
-  }
-  const DoubleArray t = as_double_array(t_obj, "t");
-  if (t.ndim() != 1) throw py::value_error("t must be a number or a 1-D array of times [s], got shape " + shape_of(t));
+  const DoubleArray t = as_double_array(t_obj, "t");  // numbers and NumPy scalars are 0-d
+  if (t.ndim() > 1) throw py::value_error("t must be a number or a 1-D array of times [s], got shape " + shape_of(t));
   require_finite(t.data(), t.size(), "t");
+  if (t.ndim() == 0) return py::cast(Eigen::Vector3d(w.velocity(t.data()[0])));
   py::array_t<double> out({t.shape(0), py::ssize_t(3)});
   double* o = out.mutable_data();
   {

@@ -1038,7 +1038,7 @@ void check_env_physics(bool ctbr) {
 
 }  // namespace
 
-TEST_CASE("env_step flies exactly batch::rollout's physics (rotor speeds, CTBR; float, double)", "[batch][env]") {
+TEST_CASE("env_step flies exactly batch::rollout's physics (rotor speeds and CTBR, float and double)", "[batch][env]") {
   check_env_physics<double>(false);
   check_env_physics<double>(true);
   check_env_physics<float>(false);
@@ -1110,7 +1110,7 @@ TEST_CASE("env_step's episode logic: observation, reward, crash, bounds, time li
   }
 }
 
-TEST_CASE("env_step: every lane gives the same result for any thread count; no allocation on one thread", "[batch][env][alloc]") {
+TEST_CASE("env_step: every lane gives the same result for any thread count, no allocation on one thread", "[batch][env][alloc]") {
   EnvFixture<float> a(21), b(21);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -1128,4 +1128,12 @@ TEST_CASE("env_step: every lane gives the same result for any thread count; no a
   CHECK_THROWS_AS(qb::env_step<float>(a.spec, bad, a.actions.data(), nullptr, qb::EnvOutputs{}), std::invalid_argument);
   const std::vector<double> table(quadcopter::kParamCount, -1.0);
   CHECK_THROWS_WITH(qb::validate_env_params(table.data(), 1), Catch::Contains("parameters of environment 0"));
+  // Izz = Ixx + Iyy: valid in double, not once rounded to float (these two, found by search); the
+  // float kernel reports it as an error after its threads instead of ending the process.
+  Params<double> plate = EnvFixture<float>::drone(0);
+  plate.Ixx = 0.00521327155153436, plate.Iyy = 0.005458993121967997, plate.Izz = plate.Ixx + plate.Iyy;
+  a.set_params(0, plate);
+  CHECK_NOTHROW(qb::validate_env_params(a.table.data(), 1));
+  CHECK_THROWS_WITH(qb::validate_env_params(a.table.data(), 1, true), Catch::Contains("in float32 physics"));
+  CHECK_THROWS_WITH(a.step(), Catch::Contains("not valid in this precision"));
 }

@@ -19,7 +19,7 @@ qw::Dryden::Spec spec(std::uint64_t seed) {
 }
 }  // namespace
 
-TEST_CASE("Dryden: the grid's variance is the realised spectrum's, close to sigma^2; seeded; periodic", "[wind]") {
+TEST_CASE("Dryden: the grid's variance is the realised spectrum's, close to sigma^2, seeded, periodic", "[wind]") {
   const qw::Dryden d(spec(1));
   const std::int64_t n = d.grid_size();
   REQUIRE(n == 102400);
@@ -50,7 +50,7 @@ TEST_CASE("Dryden: the grid's variance is the realised spectrum's, close to sigm
   CHECK(d.velocity(std::nan("")).allFinite());  // a non-finite t reads the grid's start, never outside it
 }
 
-TEST_CASE("Gust: 1 - cosine rise, hold and return; Sum adds its parts", "[wind]") {
+TEST_CASE("Gust: 1 - cosine rise, hold and return, and Sum adds its parts", "[wind]") {
   const qw::Gust g(Eigen::Vector3d(2.0, 0.0, -1.0), 1.0, 0.5, 0.25);
   CHECK(g.shape(0.5) == 0.0);
   CHECK(g.shape(1.25) == Approx(0.5));
@@ -75,6 +75,10 @@ TEST_CASE("wind: bad parameters throw std::invalid_argument", "[wind]") {
   CHECK_THROWS_AS(qw::Dryden(bad([](auto& s) { s.scale[2] = 0.0; })), std::invalid_argument);
   CHECK_THROWS_AS(qw::Dryden(bad([](auto& s) { s.airspeed = -1.0; })), std::invalid_argument);
   CHECK_THROWS_AS(qw::Dryden(bad([](auto& s) { s.dt = 0.3, s.period = 1.0; })), std::invalid_argument);
+  CHECK_THROWS_WITH(qw::Dryden(bad([](auto& s) { s.dt = 0.01, s.period = 200.14; })),  // 2 x 10007 points
+                    Catch::Contains("20250 is the next"));
+  CHECK(qw::Dryden::smooth(102400));
+  CHECK(!qw::Dryden::smooth(2 * 10007));
   CHECK_THROWS_AS(qw::Gust(Eigen::Vector3d::Ones(), 0.0, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(qw::Constant(Eigen::Vector3d(1.0, std::nan(""), 0.0)), std::invalid_argument);
 }

@@ -271,6 +271,41 @@ def test_env_stepper_refuses_wrong_arrays():
         qc._core._env_validate_params(bad)
 
 
+def test_float32_physics_with_randomised_inertia_steps():
+    # Izz = Ixx + Iyy in double broke the triangle inequality once rounded to float32, and the lane
+    # model's check then ended the process (found in review): the cap keeps a margin, rows are
+    # validated in the physics precision, and a refused row is a ValueError, never a crash.
+    rnd = qe.Randomization(inertia=0.3)
+    envs = qe.QuadcopterVectorEnv(64, physics_dtype="float32", randomization=rnd)
+    envs.reset(seed=46)
+    envs.action_space.seed(0)
+    for _ in range(60):  # random actions: many autoresets, new draws
+        envs.step(envs.action_space.sample())
+    p = envs._core.params
+    col = {f: list(qc.Params.FIELDS).index(f) for f in ("Ixx", "Iyy", "Izz")}
+    assert (p[:, col["Izz"]] <= (p[:, col["Ixx"]] + p[:, col["Iyy"]]) * (1 - 1e-6) * (1 + 1e-15)).all()
+    # A row that is valid in double but not in float32 (found by search): refused by the check...
+    row = p[:1].copy()
+    row[0, col["Ixx"]], row[0, col["Iyy"]] = 0.00521327155153436, 0.005458993121967997
+    row[0, col["Izz"]] = row[0, col["Ixx"]] + row[0, col["Iyy"]]
+    qc._core._env_validate_params(row)
+    with pytest.raises(ValueError, match="in float32 physics"):
+        qc._core._env_validate_params(row, True)
+    # ... and, given to a step unchecked as row 0 of a chunk, a ValueError from the kernel.
+    c = envs._core
+    bad = c.params.copy()
+    bad[0] = row[0]
+    with pytest.raises(ValueError, match="not valid in this precision"):
+        c._stepper.step(c.x, bad, c.steps, c.center, c.amp, c.freq, c.phase, np.zeros((64, 4)))
+    with pytest.raises(ValueError, match="obs_high must be finite and > 0"):
+        qc._core._EnvStepper(ctbr=False, matrix=False, dt=1e-3, physics_per_action=10, control_hz=100.0,
+                             max_steps=500, max_rates=(1, 1, 1), rate_gains=None, arena_low=(-1, -1, 0),
+                             arena_high=(1, 1, 1), position_scale=0.5, velocity_weight=0.0, rate_weight=0.0,
+                             crash_penalty=1.0, obs_high=-np.ones(19, dtype=np.float32), terms=0)
+    with pytest.raises(ValueError, match="x must be a numpy array"):
+        c._stepper.step([0.0] * 13, c.params, c.steps, c.center, c.amp, c.freq, c.phase, np.zeros((64, 4)))
+
+
 def test_quaternion_rotation_WB_is_the_euler_rotation():
     rng = np.random.default_rng(2)
     for _ in range(5):

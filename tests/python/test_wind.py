@@ -66,6 +66,9 @@ def test_dryden_is_reproducible_by_seed_and_periodic():
     # Continuous: linear between grid points, so a step of 1e-6 s moves it by O(1e-6).
     assert np.abs(a.velocity(t + 1e-6) - a.velocity(t)).max() < 1e-3
     np.testing.assert_array_equal(a.velocity(2.5), a.velocity(np.array([2.5]))[0])
+    for t0 in (np.float32(2.5), np.float64(2.5), np.array(2.5)):  # NumPy scalars and 0-d arrays are times
+        np.testing.assert_array_equal(a.velocity(t0), a.velocity(2.5))
+    np.testing.assert_array_equal(a.velocity(np.int64(3)), a.velocity(3.0))
     z = qc.wind.Dryden(sigma=(0, 0, 0), scale=SCALE, airspeed=V)
     assert not z.velocity(t).any()
 
@@ -99,6 +102,9 @@ def test_sum_is_the_sum_of_its_parts():
     (lambda: qc.wind.Dryden(sigma=SIGMA, scale=(10, 0, 5), airspeed=V), "scale"),
     (lambda: qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=0.0), "airspeed"),
     (lambda: qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, period=1.0, dt=0.3), "even whole number"),
+    # 2 x 10007: a prime factor would make the FFT slow (O(M p)); the error names the next size
+    (lambda: qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, period=200.14, dt=0.01),
+     "prime factor above 5.*20250 is the next"),
     (lambda: qc.wind.Dryden(sigma=(np.nan, 1, 1), scale=SCALE, airspeed=V), "sigma"),
     (lambda: qc.wind.Gust((1, 0, 0), 0.0, 0.0), "rise"),
     (lambda: qc.wind.Constant((np.inf, 0, 0)), "finite"),

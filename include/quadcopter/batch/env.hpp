@@ -10,15 +10,18 @@
 // reward and the episode's end. What the caller keeps between calls (state, parameter table,
 // counters, reference coefficients) lives in its own arrays: nothing here has state.
 //
-// Trusted input: the parameter rows were validated when the episode began (validate_env_params)
-// and the actions are finite and in [-1, 1] (the Python core checks and clips them), so a call
-// checks nothing per drone and allocates nothing once its threads start.
+// Trusted input: the parameter rows were validated when the episode began (validate_env_params,
+// in the physics precision) and the actions are finite and in [-1, 1] (the Python core checks and
+// clips them), so a call checks nothing per drone and allocates nothing once its threads start. (A
+// chunk's lane model still runs its constructor's check; a row that fails it is reported with
+// std::invalid_argument after the threads, never thrown through them.)
 //
 // Rows in `hold` (environments that were just reset: Gymnasium's next-step autoreset) are not
 // stepped: their state and counter stay, and they report their reset observation with reward 0
 // and every flag false. A chunk of lanes that holds only such rows does no physics, so a call
 // with every row held is the observation of freshly reset environments.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -184,13 +187,18 @@ void env_outcome(const EnvSpec& spec, const EnvArrays<T>& env, std::int64_t i, b
 }  // namespace detail
 
 /// Throws std::invalid_argument naming the row and field unless every row of the parameter table
-/// (rows x kParamCount) is a valid Params (Params::validate): called once per episode, not per action.
-inline void validate_env_params(const double* table, std::int64_t rows) {
+/// (rows x kParamCount) is a valid Params (Params::validate), in double and, with `float_physics`,
+/// also rounded to float (the lanes' models check them again in their precision: Izz = Ixx + Iyy in
+/// double can break the triangle inequality in float). Called once per episode, not per action.
+inline void validate_env_params(const double* table, std::int64_t rows, bool float_physics = false) {
   for (std::int64_t i = 0; i < rows; ++i) {
     try {
-      detail::params_row(table, i).validate();
+      const Params<double> p = detail::params_row(table, i);
+      p.validate();
+      if (float_physics) p.cast<float>().validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("parameters of environment " + std::to_string(i) + ": " + e.what());
+      throw std::invalid_argument("parameters of environment " + std::to_string(i) +
+                                  (float_physics ? " (in float32 physics)" : "") + ": " + e.what());
     }
   }
 }
@@ -231,6 +239,7 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
   }
   constexpr int kRates = detail::body_rates_index_v<M>;
 
+  std::atomic<std::int64_t> bad_row{-1};  // a chunk whose lanes' model refused its rows
   auto run_chunk = [&](std::int64_t c) noexcept {
     const std::int64_t first = c * W;
     const int count = static_cast<int>(std::min<std::int64_t>(W, n - first));
@@ -265,7 +274,12 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
           std::size_t j = 0;
           for_each_param([&](const ParamInfo&, L& dst) { dst[l] = static_cast<T>(row[j++]); }, pl);
         }
-        own.emplace(pl);
+        try {  // rows validated at the episode's start cannot fail here; a caller that skipped it can
+          own.emplace(pl);
+        } catch (const std::invalid_argument&) {
+          bad_row.store(first, std::memory_order_relaxed);
+          return;
+        }
       }
       const M& model = shared ? *shared_model : *own;
       for (std::int64_t s = 0; s < spec.physics_per_action; ++s) {
@@ -299,6 +313,10 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
         for (std::int64_t c = c0; c < c1; ++c) run_chunk(c);
       },
       [] {}, [] {});
+  const std::int64_t bad = bad_row.load();
+  if (bad >= 0)
+    fail("the parameters of environments " + std::to_string(bad) + ".." + std::to_string(std::min(n, bad + W) - 1) +
+         " are not valid in this precision (validate_env_params at the episode's start); those were not stepped");
 }
 
 }  // namespace QUADCOPTER_BATCH_ISA_NS

@@ -15,8 +15,8 @@
 //   u(t) = sum_{k=1}^{M/2 - 1} sqrt(2 Phi_u(omega_k) d_omega) cos(omega_k t + phi_k),  omega_k = k d_omega = 2 pi k / P,
 // phases phi_k uniform in [0, 2 pi) from the seed (std::mt19937_64, fully specified: the same on every
 // platform), summed once by an inverse FFT onto the grid; velocity(t) interpolates it linearly and
-// repeats with period P. Its variance is sum Phi d_omega, sigma^2 less the spectrum outside
-// [d_omega, pi / dt] (Dryden::realised_variance).
+// repeats with period P. Its variance is sum Phi d_omega (Dryden::realised_variance): sigma^2 less
+// about Phi(0) d_omega / 2 at the low end (the sum starts at k = 1) and the spectrum above pi / dt.
 #include <cmath>
 #include <algorithm>
 #include <complex>
@@ -95,7 +95,7 @@ class Dryden {
     double airspeed = 5.0;                       ///< V [m/s], > 0: turns the spatial spectrum into a temporal one
     std::uint64_t seed = 0;
     double period = 1024.0;  ///< [s], > 0: the realisation repeats after it
-    double dt = 0.01;        ///< grid step [s], > 0; period / dt must be an even whole number >= 4
+    double dt = 0.01;        ///< grid step [s], > 0; period / dt: an even whole number >= 4, no prime factor above 5
   };
 
   explicit Dryden(const Spec& spec) : spec_(spec) {
@@ -111,6 +111,16 @@ class Dryden {
     require(std::abs(m - std::round(m)) <= 1e-9 * m && m >= 4.0 && std::fmod(std::round(m), 2.0) == 0.0 && m <= 1e8,
             "wind::Dryden: period / dt must be an even whole number in [4, 1e8]");
     n_ = static_cast<std::int64_t>(std::round(m));
+    // The FFT's cost has a term in the largest prime factor of the grid size (no Bluestein fallback
+    // in Eigen's kissfft): only sizes 2^a 3^b 5^c, which the default 102400 = 2^12 5^2 is.
+    if (!smooth(n_)) {
+      std::int64_t next = n_ + 2;
+      while (!smooth(next)) next += 2;
+      std::ostringstream os;
+      os << "wind::Dryden: period / dt = " << n_ << " must have no prime factor above 5 (an FFT-friendly grid); "
+         << next << " is the next one that has none";
+      throw std::invalid_argument(os.str());
+    }
     auto grid = std::make_shared<std::vector<double>>(static_cast<std::size_t>(3 * n_));
     std::mt19937_64 rng(spec.seed);
     auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };  // [0, 1), portable
@@ -135,6 +145,13 @@ class Dryden {
       for (std::int64_t j = 0; j < n_; ++j) (*grid)[static_cast<std::size_t>(3 * j + axis)] = u[static_cast<std::size_t>(j)].real();
     }
     grid_ = std::move(grid);
+  }
+
+  /// True when n has no prime factor above 5.
+  static bool smooth(std::int64_t n) noexcept {
+    for (std::int64_t f : {2, 3, 5})
+      while (n > 1 && n % f == 0) n /= f;
+    return n == 1;
   }
 
   /// One-sided temporal PSD [(m/s)^2 / (rad/s)] of axis 0 (u), 1 (v) or 2 (w) at omega [rad/s].

@@ -40,7 +40,8 @@ class Randomization:
         Spread of ``m``, in [0, 1).
     inertia : float
         Spread of ``Ixx``, ``Iyy`` and ``Izz`` (drawn independently), in [0, 1); ``Izz`` is then capped
-        at ``Ixx + Iyy`` (a rigid body's limit, which a flat quadrotor is near).
+        a millionth below ``Ixx + Iyy`` (a rigid body's limit, which a flat quadrotor is near; the
+        margin keeps it valid in float32 physics).
     motor : float
         Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
         in [0, 1).
@@ -208,7 +209,8 @@ class _EnvCore:
         # Without randomisation every env flies the nominal drone: one shared row, not a table.
         self.randomized = config.randomization != Randomization()
         self.params = np.tile(row, (self.n, 1)) if self.randomized else row[None, :].copy()
-        _env_validate_params(self.params)
+        self._float32 = config.physics_dtype == "float32"
+        _env_validate_params(self.params, self._float32)
         # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
         self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
         self.x[:, 6] = 1.0
@@ -251,13 +253,14 @@ class _EnvCore:
             p[:, _COL["m"]] *= spread(0, rnd.mass)
             for j, f in enumerate(("Ixx", "Iyy", "Izz")):
                 p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
-            # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat.
-            p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]])
+            # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat;
+            # capped a millionth below the plate, so that the bound still holds rounded to float32.
+            p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], (p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]]) * (1 - 1e-6))
             for j, f in enumerate(("k", "b")):
                 p[:, _COL[f]] *= spread(4 + j, rnd.motor)
             for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
                 p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
-            _env_validate_params(p)  # once per episode: the steps trust the table
+            _env_validate_params(p, self._float32)  # once per episode, in the physics precision
             self.params[rows] = p
 
         home = np.asarray(task.home, dtype=np.float64)

@@ -80,9 +80,11 @@ class EnvStepper {
   EnvStepper(const EnvStepper&) = delete;  // spec_.obs_high points into this object
   EnvStepper& operator=(const EnvStepper&) = delete;
 
-  py::tuple step(const py::handle& x, const py::handle& params, const py::handle& steps, const py::handle& center,
-                 const py::handle& amp, const py::handle& freq, const py::handle& phase, const py::handle& actions,
-                 const py::handle& hold) const {
+  // ArrayLike (any object, typed numpy.typing.ArrayLike in the stub): the checks below refuse what is not
+  // an array of the exact dtype and shape (the arrays are written in place).
+  py::tuple step(const ArrayLike& x, const ArrayLike& params, const ArrayLike& steps, const ArrayLike& center,
+                 const ArrayLike& amp, const ArrayLike& freq, const ArrayLike& phase, const ArrayLike& actions,
+                 const py::object& hold) const {
     if (!py::isinstance<py::array>(x)) throw py::value_error("x must be a numpy array (N, 13) of float32 or float64");
     if (py::reinterpret_borrow<py::array>(x).dtype().is(py::dtype::of<float>()))
       return run<float>(x, params, steps, center, amp, freq, phase, actions, hold);

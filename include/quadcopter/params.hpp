@@ -81,6 +81,13 @@ struct Params {
   /// Constant wind velocity in the world frame [m/s]: the drag terms act on the airspeed v_W - wind.
   Scalar wind_x = Scalar(0), wind_y = Scalar(0), wind_z = Scalar(0);
 
+  // The ground (models/ground.hpp, docs/ground.md): the plane z_W = ground_z. Off by default.
+  Scalar rotor_radius = Scalar(0);      ///< rotor radius [m]; > 0 switches Cheeseman-Bennett ground effect on
+  Scalar ground_z = Scalar(0);          ///< height of the ground plane [m], world frame
+  Scalar ground_stiffness = Scalar(0);  ///< contact stiffness [N/m]; > 0 puts the ground plane there
+  Scalar ground_damping = Scalar(0);    ///< contact damping [N s/m]
+  Scalar ground_friction = Scalar(0);   ///< contact's Coulomb friction coefficient [1]
+
   /// Throws std::invalid_argument naming the first field that is not physical.
   void validate() const;
 
@@ -144,6 +151,16 @@ constexpr void for_each_param(Fn&& fn, P0&& p0, P&&... p) {
   fn(ParamInfo{"wind_x", "m/s", R::finite, "Constant wind velocity along x_W."}, p0.wind_x, p.wind_x...);
   fn(ParamInfo{"wind_y", "m/s", R::finite, "Constant wind velocity along y_W."}, p0.wind_y, p.wind_y...);
   fn(ParamInfo{"wind_z", "m/s", R::finite, "Constant wind velocity along z_W."}, p0.wind_z, p.wind_z...);
+  fn(ParamInfo{"rotor_radius", "m", R::non_negative, "Rotor radius; > 0 switches ground effect on (Cheeseman-Bennett)."},
+     p0.rotor_radius, p.rotor_radius...);
+  fn(ParamInfo{"ground_z", "m", R::finite, "Height of the ground plane along z_W (ground effect and contact)."},
+     p0.ground_z, p.ground_z...);
+  fn(ParamInfo{"ground_stiffness", "N/m", R::non_negative, "Ground contact stiffness; > 0 puts a ground plane at ground_z."},
+     p0.ground_stiffness, p.ground_stiffness...);
+  fn(ParamInfo{"ground_damping", "N s/m", R::non_negative, "Ground contact damping (normal direction)."},
+     p0.ground_damping, p.ground_damping...);
+  fn(ParamInfo{"ground_friction", "1", R::non_negative, "Coulomb friction coefficient of the ground contact."},
+     p0.ground_friction, p.ground_friction...);
 }
 
 /// Number of fields in the list.

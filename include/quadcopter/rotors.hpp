@@ -94,20 +94,26 @@ Eigen::Matrix<Scalar, 4, 4> mixer_matrix(const Params<Scalar>& p) {
 
 /// Rotor speeds -> thrust and torques, eq. (6)-(8) for the layout (rotor inertia term I_M w_dot
 /// omitted, as in the paper).
-template <class Scalar, class Derived>
-Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
-  const Scalar w1 = omega[0] * omega[0], w2 = omega[1] * omega[1];
-  const Scalar w3 = omega[2] * omega[2], w4 = omega[3] * omega[3];
+/// The same law on the squared speeds, with the thrust of rotor i from t_i (k t_i along z_B at hub
+/// i) and its drag torque from q_i (b q_i): rotor_wrench passes w_i^2 for both; ground effect
+/// (models/ground.hpp) passes gain_i w_i^2 for the thrust.
+template <class Scalar>
+Wrench<Scalar> rotor_wrench_of_squares(const Params<Scalar>& p, const Scalar (&t)[4], const Scalar (&q)[4]) noexcept {
   const auto& rx = p.rx;
   const auto& ry = p.ry;
   const auto& s = p.spin;
   Wrench<Scalar> out;
-  out.thrust = p.k * (w1 + w2 + w3 + w4);
+  out.thrust = p.k * (t[0] + t[1] + t[2] + t[3]);
   const Scalar lk = p.l * p.k;
-  out.tau_B << lk * (ry[0] * w1 + ry[1] * w2 + ry[2] * w3 + ry[3] * w4),
-      -lk * (rx[0] * w1 + rx[1] * w2 + rx[2] * w3 + rx[3] * w4),
-      -p.b * (s[0] * w1 + s[1] * w2 + s[2] * w3 + s[3] * w4);
+  out.tau_B << lk * (ry[0] * t[0] + ry[1] * t[1] + ry[2] * t[2] + ry[3] * t[3]),
+      -lk * (rx[0] * t[0] + rx[1] * t[1] + rx[2] * t[2] + rx[3] * t[3]),
+      -p.b * (s[0] * q[0] + s[1] * q[1] + s[2] * q[2] + s[3] * q[3]);
   return out;
+}
+template <class Scalar, class Derived>
+Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
+  const Scalar w2[4] = {omega[0] * omega[0], omega[1] * omega[1], omega[2] * omega[2], omega[3] * omega[3]};
+  return rotor_wrench_of_squares(p, w2, w2);
 }
 
 /// Net rotor angular momentum about +z_B divided by I_M: sum_i s_i w_i (= -(w1 - w2 + w3 - w4) for

@@ -42,6 +42,9 @@ from ._core import (
     NewtonEulerWithMotors,
     NewtonEulerQuaternionWithMotors,
     NewtonEulerQuaternion,
+    NewtonEulerWithWind,
+    NewtonEulerQuaternionWithWind,
+    NewtonEulerQuaternionWithMotorsWithWind,
     TangPhelps,
     Params,
     ROTOR_SPIN,
@@ -101,7 +104,7 @@ from ._batch import (
     rollout,
     set_batch_isa,
 )
-from . import claims, scenarios, sweep, wind  # sweep imports Dask and pandas only when run
+from . import claims, scenarios, sensors, sil, sweep, wind  # sweep imports Dask and pandas only when run
 
 __all__ = [
     "Allocation",
@@ -146,6 +149,9 @@ __all__ = [
     "NewtonEuler",
     "NewtonEulerWithMotors",
     "NewtonEulerQuaternionWithMotors",
+    "NewtonEulerWithWind",
+    "NewtonEulerQuaternionWithWind",
+    "NewtonEulerQuaternionWithMotorsWithWind",
     "NewtonEulerQuaternion",
     "TangPhelps",
     "Params",
@@ -190,6 +196,8 @@ __all__ = [
     "rotor_speeds",
     "rotor_wrench",
     "scenarios",
+    "sensors",
+    "sil",
     "wind",
     "simulate",
     "squared_rotor_speeds",
@@ -201,18 +209,34 @@ __all__ = [
 ]
 
 
-def _motors_keyword(cls, with_motors):
-    """``cls(params, motors=True)`` builds ``with_motors(params)``, the model with first-order motors
-    (a different class: its state has the four rotor speeds appended)."""
+def _model_keywords(cls, variants):
+    """``cls(params, motors=True)`` builds the model with first-order motors (a different class: its
+    state has the four rotor speeds appended) and ``cls(params, wind=w)`` the model flown through the
+    time-varying wind ``w`` (``quadcopter.wind``); ``variants[(motors, wind given)]`` is the class."""
     base_new = cls.__new__
 
-    def __new__(klass, *args, motors=False, **kwargs):
-        if motors:
-            return with_motors(*args, **kwargs)
-        return base_new(klass)
+    def __new__(klass, *args, motors=False, wind=None, **kwargs):
+        if not motors and wind is None:
+            return base_new(klass)
+        variant = variants.get((bool(motors), wind is not None))
+        if variant is None:
+            raise ValueError(
+                f"{cls.__name__}(motors=True, wind=...) is not available; "
+                "NewtonEulerQuaternion(params, motors=True, wind=...) is"
+            )
+        if wind is None:
+            return variant(*args, **kwargs)
+        return variant(*args, wind=wind, **kwargs)
 
     cls.__new__ = staticmethod(__new__)
 
 
-_motors_keyword(NewtonEuler, NewtonEulerWithMotors)
-_motors_keyword(NewtonEulerQuaternion, NewtonEulerQuaternionWithMotors)
+_model_keywords(NewtonEuler, {(True, False): NewtonEulerWithMotors, (False, True): NewtonEulerWithWind})
+_model_keywords(
+    NewtonEulerQuaternion,
+    {
+        (True, False): NewtonEulerQuaternionWithMotors,
+        (False, True): NewtonEulerQuaternionWithWind,
+        (True, True): NewtonEulerQuaternionWithMotorsWithWind,
+    },
+)

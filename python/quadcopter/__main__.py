@@ -230,6 +230,15 @@ def main(argv=None) -> int:
                 print(f"{n}: wrote {xy} (the x-y path, like Fig. 14)")
             for c in claims.measure(n, traj, ctrl):
                 rows.append((n, c.claim, c.source, c.paper, c.engine, c.verdict))
+        from . import sil  # beyond the registry: flown on the estimated state (sensors, issue 14)
+
+        run_sil = sil.run()
+        csv, png = out / f"{sil.NAME}.csv", out / f"{sil.NAME}.png"
+        run_sil.sensed.to_csv(csv)
+        sil.plot(run_sil, png)
+        print(f"{sil.NAME}: wrote {csv} and {png}")
+        for c in sil.measure(run_sil):
+            rows.append((sil.NAME, c.claim, c.source, c.paper, c.engine, c.verdict))
         print()
         _print_table(rows)
         return 0

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerWithMotors', 'Params', 'PdController', 'PdGains', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'ComplementaryEstimator', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'Imu', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerQuaternionWithMotorsWithWind', 'NewtonEulerQuaternionWithWind', 'NewtonEulerWithMotors', 'NewtonEulerWithWind', 'Params', 'PdController', 'PdGains', 'PositionSensor', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SensedController', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -101,6 +101,16 @@ class Params:
         Constant wind velocity along y_W. [m/s]
     wind_z : float
         Constant wind velocity along z_W. [m/s]
+    rotor_radius : float
+        Rotor radius; > 0 switches ground effect on (Cheeseman-Bennett). [m]
+    ground_z : float
+        Height of the ground plane along z_W (ground effect and contact). [m]
+    ground_stiffness : float
+        Ground contact stiffness; > 0 puts a ground plane at ground_z. [N/m]
+    ground_damping : float
+        Ground contact damping (normal direction). [N s/m]
+    ground_friction : float
+        Coulomb friction coefficient of the ground contact. [1]
     layout : {"+", "x"}, optional
         Rotor layout preset (sets r1x..r4z and s1..s4; default "+").
     rotor_positions : array_like (4, 3), optional
@@ -126,7 +136,7 @@ class Params:
     ValueError
         If a value is not physical (checked on construction, on assignment of a field, and by ``validate()``).
     """
-    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max', 'omega_min', 'tau_m', 'Ixy', 'Ixz', 'Iyz', 'r1x', 'r1y', 'r1z', 'r2x', 'r2y', 'r2z', 'r3x', 'r3y', 'r3z', 'r4x', 'r4y', 'r4z', 's1', 's2', 's3', 's4', 'c_Dx', 'c_Dy', 'c_Dz', 'k_d', 'k_z', 'k_h', 'k_flap', 'wind_x', 'wind_y', 'wind_z')
+    FIELDS: typing.ClassVar[tuple] = ('m', 'g', 'l', 'k', 'b', 'I_M', 'Ixx', 'Iyy', 'Izz', 'Ax', 'Ay', 'Az', 'omega_max', 'omega_min', 'tau_m', 'Ixy', 'Ixz', 'Iyz', 'r1x', 'r1y', 'r1z', 'r2x', 'r2y', 'r2z', 'r3x', 'r3y', 'r3z', 'r4x', 'r4y', 'r4z', 's1', 's2', 's3', 's4', 'c_Dx', 'c_Dy', 'c_Dz', 'k_d', 'k_z', 'k_h', 'k_flap', 'wind_x', 'wind_y', 'wind_z', 'rotor_radius', 'ground_z', 'ground_stiffness', 'ground_damping', 'ground_friction')
     LAYOUTS: typing.ClassVar[tuple] = ('+', 'x')
     __hash__: typing.ClassVar[None] = None
     def __copy__(self) -> Params:
@@ -138,7 +148,7 @@ class Params:
     def __getstate__(self) -> tuple:
         ...
     @typing.overload
-    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ..., omega_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, tau_m: typing.SupportsFloat | typing.SupportsIndex = 0.05, Ixy: typing.SupportsFloat | typing.SupportsIndex = 0.0, Ixz: typing.SupportsFloat | typing.SupportsIndex = 0.0, Iyz: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1x: typing.SupportsFloat | typing.SupportsIndex = 1.0, r1y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2y: typing.SupportsFloat | typing.SupportsIndex = -1.0, r2z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3x: typing.SupportsFloat | typing.SupportsIndex = -1.0, r3y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4y: typing.SupportsFloat | typing.SupportsIndex = 1.0, r4z: typing.SupportsFloat | typing.SupportsIndex = 0.0, s1: typing.SupportsFloat | typing.SupportsIndex = -1.0, s2: typing.SupportsFloat | typing.SupportsIndex = 1.0, s3: typing.SupportsFloat | typing.SupportsIndex = -1.0, s4: typing.SupportsFloat | typing.SupportsIndex = 1.0, c_Dx: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dy: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dz: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_z: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_flap: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_x: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_y: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_z: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __init__(self, *, m: typing.SupportsFloat | typing.SupportsIndex = 0.468, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, l: typing.SupportsFloat | typing.SupportsIndex = 0.225, k: typing.SupportsFloat | typing.SupportsIndex = 2.98e-06, b: typing.SupportsFloat | typing.SupportsIndex = 1.14e-07, I_M: typing.SupportsFloat | typing.SupportsIndex = 3.357e-05, Ixx: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Iyy: typing.SupportsFloat | typing.SupportsIndex = 0.004856, Izz: typing.SupportsFloat | typing.SupportsIndex = 0.008801, Ax: typing.SupportsFloat | typing.SupportsIndex = 0.25, Ay: typing.SupportsFloat | typing.SupportsIndex = 0.25, Az: typing.SupportsFloat | typing.SupportsIndex = 0.25, omega_max: typing.SupportsFloat | typing.SupportsIndex = ..., omega_min: typing.SupportsFloat | typing.SupportsIndex = 0.0, tau_m: typing.SupportsFloat | typing.SupportsIndex = 0.05, Ixy: typing.SupportsFloat | typing.SupportsIndex = 0.0, Ixz: typing.SupportsFloat | typing.SupportsIndex = 0.0, Iyz: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1x: typing.SupportsFloat | typing.SupportsIndex = 1.0, r1y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r1z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r2y: typing.SupportsFloat | typing.SupportsIndex = -1.0, r2z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3x: typing.SupportsFloat | typing.SupportsIndex = -1.0, r3y: typing.SupportsFloat | typing.SupportsIndex = 0.0, r3z: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4x: typing.SupportsFloat | typing.SupportsIndex = 0.0, r4y: typing.SupportsFloat | typing.SupportsIndex = 1.0, r4z: typing.SupportsFloat | typing.SupportsIndex = 0.0, s1: typing.SupportsFloat | typing.SupportsIndex = -1.0, s2: typing.SupportsFloat | typing.SupportsIndex = 1.0, s3: typing.SupportsFloat | typing.SupportsIndex = -1.0, s4: typing.SupportsFloat | typing.SupportsIndex = 1.0, c_Dx: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dy: typing.SupportsFloat | typing.SupportsIndex = 0.0, c_Dz: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_d: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_z: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_h: typing.SupportsFloat | typing.SupportsIndex = 0.0, k_flap: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_x: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_y: typing.SupportsFloat | typing.SupportsIndex = 0.0, wind_z: typing.SupportsFloat | typing.SupportsIndex = 0.0, rotor_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, ground_z: typing.SupportsFloat | typing.SupportsIndex = 0.0, ground_stiffness: typing.SupportsFloat | typing.SupportsIndex = 0.0, ground_damping: typing.SupportsFloat | typing.SupportsIndex = 0.0, ground_friction: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     @typing.overload
     def __init__(self, **kwargs) -> None:
@@ -289,6 +299,38 @@ class Params:
         """
     @g.setter
     def g(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_damping(self) -> float:
+        """
+        Ground contact damping (normal direction). [N s/m]
+        """
+    @ground_damping.setter
+    def ground_damping(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_friction(self) -> float:
+        """
+        Coulomb friction coefficient of the ground contact. [1]
+        """
+    @ground_friction.setter
+    def ground_friction(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_stiffness(self) -> float:
+        """
+        Ground contact stiffness; > 0 puts a ground plane at ground_z. [N/m]
+        """
+    @ground_stiffness.setter
+    def ground_stiffness(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_z(self) -> float:
+        """
+        Height of the ground plane along z_W (ground effect and contact). [m]
+        """
+    @ground_z.setter
+    def ground_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def inertia(self) -> numpy.ndarray:
@@ -469,6 +511,14 @@ class Params:
         Rotor hub positions in the body frame [m], shape (4, 3): l (r<i>x, r<i>y, r<i>z).
         """
     @property
+    def rotor_radius(self) -> float:
+        """
+        Rotor radius; > 0 switches ground effect on (Cheeseman-Bennett). [m]
+        """
+    @rotor_radius.setter
+    def rotor_radius(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def rotor_spins(self) -> numpy.ndarray:
         """
         Spin of each rotor about +z_B, shape (4,): +1 counter-clockwise seen from above, -1 clockwise.
@@ -643,6 +693,30 @@ class FrozenParams(Params):
     def g(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def ground_damping(self) -> float:
+        ...
+    @ground_damping.setter
+    def ground_damping(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_friction(self) -> float:
+        ...
+    @ground_friction.setter
+    def ground_friction(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_stiffness(self) -> float:
+        ...
+    @ground_stiffness.setter
+    def ground_stiffness(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ground_z(self) -> float:
+        ...
+    @ground_z.setter
+    def ground_z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def k(self) -> float:
         ...
     @k.setter
@@ -769,6 +843,12 @@ class FrozenParams(Params):
     def r4z(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def rotor_radius(self) -> float:
+        ...
+    @rotor_radius.setter
+    def rotor_radius(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
     def s1(self) -> float:
         ...
     @s1.setter
@@ -833,7 +913,7 @@ class NewtonEuler:
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     @staticmethod
-    def __new__(klass, *args, motors = False, **kwargs):
+    def __new__(klass, *args, motors = False, wind = None, **kwargs):
         ...
     def __getstate__(self) -> tuple[Params]:
         ...
@@ -841,7 +921,7 @@ class NewtonEuler:
     def __init__(self, params: Params = ...) -> None:
         ...
     @typing.overload
-    def __init__(self, params: Params = ..., *, motors: bool = False) -> None:
+    def __init__(self, params: Params = ..., *, motors: bool = False, wind: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -893,6 +973,8 @@ class NewtonEuler:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -973,6 +1055,8 @@ class NewtonEulerWithMotors:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1043,6 +1127,8 @@ class EulerLagrange:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1111,6 +1197,8 @@ class TangPhelps:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1147,7 +1235,7 @@ class NewtonEulerQuaternion:
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 13
     @staticmethod
-    def __new__(klass, *args, motors = False, **kwargs):
+    def __new__(klass, *args, motors = False, wind = None, **kwargs):
         ...
     def __getstate__(self) -> tuple[Params]:
         ...
@@ -1155,7 +1243,7 @@ class NewtonEulerQuaternion:
     def __init__(self, params: Params = ...) -> None:
         ...
     @typing.overload
-    def __init__(self, params: Params = ..., *, motors: bool = False) -> None:
+    def __init__(self, params: Params = ..., *, motors: bool = False, wind: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -1207,6 +1295,8 @@ class NewtonEulerQuaternion:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1291,6 +1381,8 @@ class NewtonEulerQuaternionWithMotors:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1357,6 +1449,8 @@ class LinearModel:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -1375,6 +1469,420 @@ class LinearModel:
     def params(self) -> typing.Any:
         """
         The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+class WindSum:
+    """
+    A sum of winds (also made by ``a + b``); itself a wind.
+    """
+    def __add__(self, arg0: typing.Any) -> WindSum:
+        ...
+    def __init__(self, parts: collections.abc.Iterable) -> None:
+        ...
+    def __len__(self) -> int:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+class WindConstant:
+    """
+    A constant wind v [m/s], world frame.
+    """
+    def __add__(self, arg0: typing.Any) -> WindSum:
+        ...
+    def __init__(self, v: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class WindGust:
+    """
+    The discrete "1 - cosine" gust of MIL-F-8785C, per world axis.
+    
+    0 before ``start``, ``amplitude / 2 (1 - cos(pi (t - start) / rise))`` while it rises, then ``amplitude``
+    (the standard's gust length d_m flown at airspeed V gives ``rise = d_m / V``). With ``hold >= 0`` it
+    stays at its peak for ``hold`` seconds and returns along the mirrored cosine (a passing gust).
+    
+    Parameters
+    ----------
+    amplitude : array_like (3,)
+        Peak wind [m/s], world frame.
+    start : float
+        Onset [s].
+    rise : float
+        Rise time [s], > 0.
+    hold : float, optional
+        Seconds at the peak before the return; negative (default): the gust stays.
+    """
+    def __add__(self, arg0: typing.Any) -> WindSum:
+        ...
+    def __init__(self, amplitude: typing.Any, start: typing.SupportsFloat | typing.SupportsIndex, rise: typing.SupportsFloat | typing.SupportsIndex, hold: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> None:
+        ...
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def amplitude(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def hold(self) -> float:
+        ...
+    @property
+    def rise(self) -> float:
+        ...
+    @property
+    def start(self) -> float:
+        ...
+class WindDryden:
+    """
+    Dryden turbulence (MIL-F-8785C spectra), one seeded realisation: u, v, w along x_W, y_W, z_W.
+    
+    Spectral synthesis on a periodic grid (include/quadcopter/disturbance/wind.hpp, docs/wind.md): the
+    sum over omega_k = 2 pi k / period of sqrt(2 Phi(omega_k) d_omega) cos(omega_k t + phi_k), phases
+    from ``seed``, sampled every ``dt`` and interpolated linearly; it repeats after ``period``.
+    
+    Parameters
+    ----------
+    sigma : array_like (3,)
+        Intensities sigma_u, sigma_v, sigma_w [m/s], >= 0.
+    scale : array_like (3,)
+        Scale lengths L_u, L_v, L_w [m], > 0 (MIL-F-8785C's; MIL-HDBK-1797's lateral and vertical
+        lengths are half of these for the same spectrum).
+    airspeed : float
+        V [m/s], > 0: the speed at which the frozen turbulence is flown through (Omega = omega / V).
+    seed : int
+        Same seed, same realisation (on every platform).
+    period : float
+        Length of the realisation [s] (default 1024); choose it longer than the flight.
+    dt : float
+        Grid step [s] (default 0.01); period / dt must be an even whole number.
+    """
+    def __add__(self, arg0: typing.Any) -> WindSum:
+        ...
+    def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> None:
+        ...
+    def psd(self, omega: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].
+        """
+    def velocity(self, t: typing.Any) -> typing.Any:
+        """
+        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def airspeed(self) -> float:
+        ...
+    @property
+    def dt(self) -> float:
+        ...
+    @property
+    def period(self) -> float:
+        ...
+    @property
+    def realised_variance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        sum Phi(omega_k) d_omega per axis [(m/s)^2]: sigma^2 less the spectrum off the grid.
+        """
+    @property
+    def scale(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class NewtonEulerWithWind:
+    """
+    NewtonEuler flown through a time-varying wind (models/with_wind.hpp, docs/wind.md).
+    
+    The state and the input are NewtonEuler's; the derivative depends on the time,
+    ``x_dot = f(t, x, omega)``: the drag (and the aerodynamics, when on) act on the airspeed
+    ``v_W - (params' wind + wind.velocity(t))``. ``NewtonEuler(params, wind=w)`` builds one.
+    Every integrator of ``simulate`` runs it; its Jacobians are exact at the wind of each instant.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters (their constant wind ``wind_x, wind_y, wind_z`` adds to ``wind``).
+    wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
+        The wind [m/s], world frame, as a function of time (shared, not copied: a Dryden grid is one).
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(t, x, omega)`` in the wind of time ``t`` [s].
+        
+        Parameters
+        ----------
+        t : float
+            Time [s] (the wind's argument).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s] (commanded speeds for a model with motors).
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        The base model's hover state at ``position`` with yaw ``psi`` (level, at rest; in a wind no equilibrium).
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    def wind_at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The wind the model flies in at time t [s]: params' constant wind + wind.velocity(t) [m/s].
+        """
+    @property
+    def base(self) -> NewtonEuler:
+        """
+        The same model without the time-varying wind.
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+    @property
+    def wind(self) -> WindSum:
+        """
+        The time-varying wind (a wind.Sum of the parts given).
+        """
+class NewtonEulerQuaternionWithWind:
+    """
+    NewtonEulerQuaternion flown through a time-varying wind (models/with_wind.hpp, docs/wind.md).
+    
+    The state and the input are NewtonEulerQuaternion's; the derivative depends on the time,
+    ``x_dot = f(t, x, omega)``: the drag (and the aerodynamics, when on) act on the airspeed
+    ``v_W - (params' wind + wind.velocity(t))``. ``NewtonEulerQuaternion(params, wind=w)`` builds one.
+    Every integrator of ``simulate`` runs it; its Jacobians are exact at the wind of each instant.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters (their constant wind ``wind_x, wind_y, wind_z`` adds to ``wind``).
+    wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
+        The wind [m/s], world frame, as a function of time (shared, not copied: a Dryden grid is one).
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 13
+    def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        State derivative ``x_dot = f(t, x, omega)`` in the wind of time ``t`` [s].
+        
+        Parameters
+        ----------
+        t : float
+            Time [s] (the wind's argument).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s] (commanded speeds for a model with motors).
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        The base model's hover state at ``position`` with yaw ``psi`` (level, at rest; in a wind no equilibrium).
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 13]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    def wind_at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The wind the model flies in at time t [s]: params' constant wind + wind.velocity(t) [m/s].
+        """
+    @property
+    def base(self) -> NewtonEulerQuaternion:
+        """
+        The same model without the time-varying wind.
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+    @property
+    def wind(self) -> WindSum:
+        """
+        The time-varying wind (a wind.Sum of the parts given).
+        """
+class NewtonEulerQuaternionWithMotorsWithWind:
+    """
+    NewtonEulerQuaternionWithMotors flown through a time-varying wind (models/with_wind.hpp, docs/wind.md).
+    
+    The state and the input are NewtonEulerQuaternionWithMotors's; the derivative depends on the time,
+    ``x_dot = f(t, x, omega)``: the drag (and the aerodynamics, when on) act on the airspeed
+    ``v_W - (params' wind + wind.velocity(t))``. ``NewtonEulerQuaternionWithMotors(params, wind=w)`` builds one.
+    Every integrator of ``simulate`` runs it; its Jacobians are exact at the wind of each instant.
+    
+    Parameters
+    ----------
+    params : Params, optional
+        Physical parameters (their constant wind ``wind_x, wind_y, wind_z`` adds to ``wind``).
+    wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
+        The wind [m/s], world frame, as a function of time (shared, not copied: a Dryden grid is one).
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r', 'w1', 'w2', 'w3', 'w4')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 17
+    def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+        """
+        State derivative ``x_dot = f(t, x, omega)`` in the wind of time ``t`` [s].
+        
+        Parameters
+        ----------
+        t : float
+            Time [s] (the wind's argument).
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s] (commanded speeds for a model with motors).
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def hover_state(self, position: numpy.typing.ArrayLike = (0.0, 0.0, 0.0), psi: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+        """
+        The base model's hover state at ``position`` with yaw ``psi`` (level, at rest; in a wind no equilibrium).
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 17]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    def wind_at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The wind the model flies in at time t [s]: params' constant wind + wind.velocity(t) [m/s].
+        """
+    @property
+    def base(self) -> NewtonEulerQuaternionWithMotors:
+        """
+        The same model without the time-varying wind.
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+    @property
+    def wind(self) -> WindSum:
+        """
+        The time-varying wind (a wind.Sum of the parts given).
         """
 class Controller:
     """
@@ -1575,6 +2083,8 @@ class WindyNewtonEuler:
         squared_inputs : bool
             If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
             every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
         
         Returns
         -------
@@ -2417,7 +2927,7 @@ class _EnvStepper:
     """
     def __init__(self, ctbr: bool, matrix: bool, dt: typing.SupportsFloat | typing.SupportsIndex, physics_per_action: typing.SupportsInt | typing.SupportsIndex, control_hz: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, max_rates: typing.Any, rate_gains: typing.Any, arena_low: typing.Any, arena_high: typing.Any, position_scale: typing.SupportsFloat | typing.SupportsIndex, velocity_weight: typing.SupportsFloat | typing.SupportsIndex, rate_weight: typing.SupportsFloat | typing.SupportsIndex, crash_penalty: typing.SupportsFloat | typing.SupportsIndex, obs_high: typing.Any, terms: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
-    def step(self, x: typing.Any, params: typing.Any, steps: typing.Any, center: typing.Any, amp: typing.Any, freq: typing.Any, phase: typing.Any, actions: typing.Any, hold: typing.Any = None) -> tuple:
+    def step(self, x: numpy.typing.ArrayLike, params: numpy.typing.ArrayLike, steps: numpy.typing.ArrayLike, center: numpy.typing.ArrayLike, amp: numpy.typing.ArrayLike, freq: numpy.typing.ArrayLike, phase: numpy.typing.ArrayLike, actions: numpy.typing.ArrayLike, hold: typing.Any = None) -> tuple:
         """
         One action of every environment; x (N, 13) float32/float64 and steps (N,) int64 are updated in place.
         
@@ -2442,134 +2952,174 @@ class _EnvStepper:
         """
         Entries of one observation (19 or 24).
         """
-class WindConstant:
+class Imu:
     """
-    A constant wind v [m/s], world frame.
-    """
-    def __add__(self, arg0: typing.Any) -> ...:
-        ...
-    def __init__(self, v: typing.Any) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def velocity(self, t: typing.Any) -> typing.Any:
-        """
-        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
-        """
-    @property
-    def v(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
-class WindGust:
-    """
-    The discrete "1 - cosine" gust of MIL-F-8785C, per world axis.
+    An IMU: accelerometer (specific force, body frame [m/s^2]) and gyroscope (body rates [rad/s]).
     
-    0 before ``start``, ``amplitude / 2 (1 - cos(pi (t - start) / rise))`` while it rises, then ``amplitude``
-    (the standard's gust length d_m flown at airspeed V gives ``rise = d_m / V``). With ``hold >= 0`` it
-    stays at its peak for ``hold`` seconds and returns along the mirrored cosine (a passing gust).
+    Per axis, at period ``dt = 1 / rate``: ``y = clip(truth + bias + b_k + N / sqrt(dt) n_k, -range, range)``
+    with ``b_{k+1} = b_k + K sqrt(dt) m_k`` (``b_0 = 0``) and standard normal ``n_k, m_k`` (IEEE Std 952 /
+    Kalibr's noise model; docs/sensors.md): Allan deviation ``N / sqrt(tau)`` and ``K sqrt(tau / 3)``.
+    A drone at rest, level, reads ``+g`` on z. Seeded: the same seed, the same readings on every platform.
     
     Parameters
     ----------
-    amplitude : array_like (3,)
-        Peak wind [m/s], world frame.
-    start : float
-        Onset [s].
-    rise : float
-        Rise time [s], > 0.
-    hold : float, optional
-        Seconds at the peak before the return; negative (default): the gust stays.
-    """
-    def __add__(self, arg0: typing.Any) -> ...:
-        ...
-    def __init__(self, amplitude: typing.Any, start: typing.SupportsFloat | typing.SupportsIndex, rise: typing.SupportsFloat | typing.SupportsIndex, hold: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> None:
-        ...
-    def velocity(self, t: typing.Any) -> typing.Any:
-        """
-        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
-        """
-    @property
-    def amplitude(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
-    @property
-    def hold(self) -> float:
-        ...
-    @property
-    def rise(self) -> float:
-        ...
-    @property
-    def start(self) -> float:
-        ...
-class WindDryden:
-    """
-    Dryden turbulence (MIL-F-8785C spectra), one seeded realisation: u, v, w along x_W, y_W, z_W.
-    
-    Spectral synthesis on a periodic grid (include/quadcopter/disturbance/wind.hpp, docs/wind.md): the
-    sum over omega_k = 2 pi k / period of sqrt(2 Phi(omega_k) d_omega) cos(omega_k t + phi_k), phases
-    from ``seed``, sampled every ``dt`` and interpolated linearly; it repeats after ``period``.
-    
-    Parameters
-    ----------
-    sigma : array_like (3,)
-        Intensities sigma_u, sigma_v, sigma_w [m/s], >= 0.
-    scale : array_like (3,)
-        Scale lengths L_u, L_v, L_w [m], > 0 (MIL-F-8785C's; MIL-HDBK-1797's lateral and vertical
-        lengths are half of these for the same spectrum).
-    airspeed : float
-        V [m/s], > 0: the speed at which the frozen turbulence is flown through (Omega = omega / V).
+    rate : float
+        Samples per second [Hz], > 0.
+    accel_noise_density, gyro_noise_density : float
+        N [(m/s^2)/sqrt(Hz)], [(rad/s)/sqrt(Hz)], >= 0.
+    accel_bias_random_walk, gyro_bias_random_walk : float
+        K [(m/s^3)/sqrt(Hz)], [(rad/s^2)/sqrt(Hz)], >= 0.
+    accel_bias, gyro_bias : array_like (3,), optional
+        Constant biases [m/s^2], [rad/s].
+    accel_range, gyro_range : float
+        Saturation [m/s^2], [rad/s], > 0 (inf: none).
     seed : int
-        Same seed, same realisation (on every platform).
-    period : float
-        Length of the realisation [s] (default 1024); choose it longer than the flight.
-    dt : float
-        Grid step [s] (default 0.01); period / dt must be an even whole number.
     """
-    def __add__(self, arg0: typing.Any) -> ...:
+    def __init__(self, *, rate: typing.SupportsFloat | typing.SupportsIndex = 200.0, accel_noise_density: typing.SupportsFloat | typing.SupportsIndex = 0.0, accel_bias_random_walk: typing.SupportsFloat | typing.SupportsIndex = 0.0, accel_bias: typing.Any = None, accel_range: typing.SupportsFloat | typing.SupportsIndex = ..., gyro_noise_density: typing.SupportsFloat | typing.SupportsIndex = 0.0, gyro_bias_random_walk: typing.SupportsFloat | typing.SupportsIndex = 0.0, gyro_bias: typing.Any = None, gyro_range: typing.SupportsFloat | typing.SupportsIndex = ..., seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
-    def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> None:
-        ...
-    def psd(self, omega: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def measure(self, f_B: typing.Any, w_B: typing.Any) -> tuple:
         """
-        The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].
+        The next readings of the true specific force ``f_B`` and body rates ``w_B`` (body frame): one
+        sample per row, consecutive samples ``1 / rate`` apart. Returns ``(accel, gyro)`` of the same shape.
         """
-    def velocity(self, t: typing.Any) -> typing.Any:
+    def reset(self) -> None:
         """
-        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        Back to the first sample of the seed's sequence.
         """
     @property
-    def airspeed(self) -> float:
+    def accel_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The accelerometer's total bias now (constant + walk) [m/s^2].
+        """
+    @property
+    def gyro_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        The gyroscope's total bias now (constant + walk) [rad/s].
+        """
+    @property
+    def period(self) -> float:
         ...
     @property
-    def dt(self) -> float:
+    def rate(self) -> float:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+class PositionSensor:
+    """
+    A position and velocity sensor (motion capture, GNSS-like), world frame, with latency.
+    
+    The reading at time t reports the truth of ``t - latency`` (interpolated linearly between the sensor's
+    own samples) plus independent Gaussian noise of standard deviation ``position_noise`` [m] and
+    ``velocity_noise`` [m/s] per axis. Seeded.
+    
+    Parameters
+    ----------
+    rate : float
+        [Hz], > 0.
+    position_noise, velocity_noise : float or array_like (3,)
+        Standard deviations per world axis, >= 0.
+    latency : float
+        [s], >= 0.
+    seed : int
+    """
+    def __init__(self, *, rate: typing.SupportsFloat | typing.SupportsIndex = 50.0, position_noise: typing.Any = 0.0, velocity_noise: typing.Any = 0.0, latency: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def measure(self, t: typing.Any, position: typing.Any, velocity: typing.Any) -> numpy.ndarray:
+        """
+        Stores the truth of times ``t`` (increasing) and returns the readings, shape (n, 7): the time each
+        describes (``t - latency``), position (3) and velocity (3); rows of NaN before the sensor has seen
+        ``t - latency``.
+        """
+    def reset(self) -> None:
+        """
+        Back to the start: no history, the seed's first draw.
+        """
+    @property
+    def latency(self) -> float:
         ...
     @property
     def period(self) -> float:
         ...
     @property
-    def realised_variance(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        """
-        sum Phi(omega_k) d_omega per axis [(m/s)^2]: sigma^2 less the spectrum off the grid.
-        """
-    @property
-    def scale(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    def rate(self) -> float:
         ...
     @property
     def seed(self) -> int:
         ...
-    @property
-    def sigma(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
-class WindSum:
+class ComplementaryEstimator:
     """
-    A sum of winds (also made by ``a + b``); itself a wind.
+    A complementary filter: Mahony's attitude filter with gyro-bias estimation (levelled by the
+    accelerometer, ``k_acc``, and turned by the velocity innovation, ``k_vel``) and strapdown translation
+    pulled by position and velocity readings (``k_pos``, ``k_v``). include/quadcopter/sensors/estimator.hpp,
+    docs/sensors.md. The yaw is not observable from these sensors: a gyro bias about z_B drifts it.
+    
+    Parameters
+    ----------
+    x0 : array_like (13,)
+        The starting estimate: x y z vx vy vz qw qx qy qz p q r (unit quaternion).
+    g : float
+        Gravity [m/s^2].
+    k_acc, k_vel, k_bias, k_pos, k_v : float
+        Gains, >= 0: [rad/s], [rad/m], [1/s], [1/s], [1/s].
     """
-    def __add__(self, arg0: typing.Any) -> WindSum:
+    def __init__(self, x0: numpy.typing.ArrayLike, *, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
         ...
-    def __init__(self, parts: collections.abc.Iterable) -> None:
-        ...
-    def __len__(self) -> int:
-        ...
-    def velocity(self, t: typing.Any) -> typing.Any:
+    def correct(self, position: numpy.typing.ArrayLike, velocity: numpy.typing.ArrayLike, period: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
-        Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        Fuses one position/velocity reading (world frame), period [s] after the last.
+        """
+    def predict(self, accel: numpy.typing.ArrayLike, gyro: numpy.typing.ArrayLike, dt: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Advances the estimate by one IMU sample, dt [s] after the last.
+        """
+    def state(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+        """
+        The estimate (13,): x y z vx vy vz qw qx qy qz p q r.
+        """
+    @property
+    def gyro_bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class SensedController(Controller):
+    """
+    A controller flown on the estimated state (software in the loop): at each sample it reads the IMU
+    from the model's truth, advances a ComplementaryEstimator, reads the position sensor when due and
+    fuses it, and returns the inner controller's command at the estimate. It has memory: simulate it with
+    sampled control every ``control_dt = imu.period``. The sensors start from their seeds (copies of
+    ``imu`` and ``position``'s settings, not of their state); the estimate starts at the true state of
+    the first sample. ``history()`` gives the estimate of every sample.
+    
+    Parameters
+    ----------
+    model : NewtonEuler, NewtonEulerQuaternion, or either with wind
+        The model flown (its derivative gives the accelerometer's truth).
+    controller : Controller
+        The inner controller (kept alive by this one).
+    imu : sensors.Imu
+    position : sensors.Position
+    k_acc, k_vel, k_bias, k_pos, k_v : float
+        The estimator's gains (ComplementaryEstimator).
+    """
+    @typing.overload
+    def __init__(self, model: NewtonEuler, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        ...
+    @typing.overload
+    def __init__(self, model: NewtonEulerQuaternion, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        ...
+    @typing.overload
+    def __init__(self, model: NewtonEulerWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        ...
+    @typing.overload
+    def __init__(self, model: NewtonEulerQuaternionWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+        ...
+    def history(self) -> tuple[numpy.ndarray, numpy.ndarray]:
+        """
+        (t (n,), x (n, 13)): the time and the estimate of every sample so far.
+        """
+    @property
+    def gyro_bias(self) -> typing.Any:
+        """
+        The estimator's gyro bias now [rad/s] (None before the first sample).
         """
 def _batch_sincos(x: numpy.ndarray) -> tuple:
     """
@@ -2583,6 +3133,41 @@ def _env_validate_params(params: typing.Any, float_physics: bool = False) -> Non
     """
     ValueError unless every row (N, F) float64 is a valid Params, also rounded to float32 with
     float_physics (once per episode: the steps trust the rows).
+    """
+@typing.overload
+def _imu_truth(model: NewtonEuler, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerQuaternion, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerWithMotors, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerQuaternionWithMotors, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerWithWind, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerQuaternionWithWind, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
+    """
+@typing.overload
+def _imu_truth(model: NewtonEulerQuaternionWithMotorsWithWind, t: numpy.typing.ArrayLike, x: numpy.typing.ArrayLike, u: numpy.typing.ArrayLike) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    """
+    The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
     """
 def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
     """
@@ -2662,6 +3247,21 @@ def _simulate(model: NewtonEulerWithMotors, x0: numpy.typing.ArrayLike, omega: t
     """
 @typing.overload
 def _simulate(model: NewtonEulerQuaternionWithMotors, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+@typing.overload
+def _simulate(model: NewtonEulerWithWind, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+@typing.overload
+def _simulate(model: NewtonEulerQuaternionWithWind, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+    """
+    Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
+    """
+@typing.overload
+def _simulate(model: NewtonEulerQuaternionWithMotorsWithWind, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
     """
     Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
@@ -2763,32 +3363,47 @@ def euler_rates_to_body(eta: numpy.typing.ArrayLike) -> typing.Annotated[numpy.t
 @typing.overload
 def euler_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 @typing.overload
 def euler_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 @typing.overload
 def euler_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 @typing.overload
 def euler_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 @typing.overload
 def euler_step(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 @typing.overload
 def euler_step(model: NewtonEulerQuaternionWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
     """
-    One forward-Euler step of size ``h`` [s] with rotor speeds held constant.
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
+    """
+@typing.overload
+def euler_step(model: NewtonEulerWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
+    """
+@typing.overload
+def euler_step(model: NewtonEulerQuaternionWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
+    """
+@typing.overload
+def euler_step(model: NewtonEulerQuaternionWithMotorsWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+    """
+    One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], keyword, for a model in a time-varying wind).
     """
 def euler_to_quaternion_state(x: numpy.typing.ArrayLike) -> numpy.ndarray:
     """
@@ -2904,7 +3519,8 @@ def rate_control(params: Params, thrust: typing.SupportsFloat | typing.SupportsI
 def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------
@@ -2914,7 +3530,8 @@ def rk4_step(model: NewtonEuler, x: numpy.typing.ArrayLike, omega: numpy.typing.
 def rk4_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------
@@ -2924,7 +3541,8 @@ def rk4_step(model: EulerLagrange, x: numpy.typing.ArrayLike, omega: numpy.typin
 def rk4_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------
@@ -2934,7 +3552,8 @@ def rk4_step(model: TangPhelps, x: numpy.typing.ArrayLike, omega: numpy.typing.A
 def rk4_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------
@@ -2944,7 +3563,8 @@ def rk4_step(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike, omega: num
 def rk4_step(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[16, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------
@@ -2954,7 +3574,41 @@ def rk4_step(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike, omega: num
 def rk4_step(model: NewtonEulerQuaternionWithMotors, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
     """
     One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-    it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerQuaternionWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
+    
+    Returns
+    -------
+    numpy.ndarray, shape (n_states,)
+    """
+@typing.overload
+def rk4_step(model: NewtonEulerQuaternionWithMotorsWithWind, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, h: typing.SupportsFloat | typing.SupportsIndex, *, t: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
+    """
+    One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
+    it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+    time-varying wind takes the step's start time ``t`` [s] (keyword).
     
     Returns
     -------

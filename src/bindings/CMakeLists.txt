@@ -26,6 +26,7 @@ pybind11_add_module(_core
   bind_batch.cpp
   bind_envs.cpp
   bind_wind.cpp
+  bind_sensors.cpp
   bind_integrate.cpp
   bind_params.cpp
   bind_results.cpp

@@ -13,10 +13,104 @@
 
 namespace qcb {
 
+/// derivative and linearize: (x, omega) of a time-invariant model, (t, x, omega) and a keyword t
+/// of a time-varying one (WithWind).
+/// The end of every derivative docstring.
+inline constexpr const char* kDerivativeReturns = R"doc(
+Returns
+-------
+numpy.ndarray, shape (n_states,)
+
+Raises
+------
+ValueError
+    On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+    angles) or a quaternion that is not of unit norm.
+)doc";
+
+template <class Model>
+void def_derivative_and_linearize(py::class_<Model>& c) {
+  using MState = typename Model::State;
+  constexpr bool kTimed = quadcopter::is_time_varying_v<Model>;
+  if constexpr (kTimed) {
+    c.def(
+        "derivative",
+        [](const Model& self, double t, const ArrayLike& x, const ArrayLike& omega) {
+          return MState(self.derivative(to_finite(t, "t"), to_state<Model>(x, "x", &self), to_model_input(omega, self)));
+        },
+        py::arg("t"), py::arg("x"), py::arg("omega"), (R"doc(
+State derivative ``x_dot = f(t, x, omega)`` in the wind of time ``t`` [s].
+
+Parameters
+----------
+t : float
+    Time [s] (the wind's argument).
+x : array_like, shape (n_states,)
+    State (see the class docstring and ``STATE_NAMES``).
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s] (commanded speeds for a model with motors).
+)doc" + std::string(kDerivativeReturns)).c_str());
+  } else {
+    c.def(
+        "derivative",
+        [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
+          return MState(self.derivative(to_state<Model>(x, "x", &self), to_model_input(omega, self)));
+        },
+        py::arg("x"), py::arg("omega"), (R"doc(
+State derivative ``x_dot = f(x, omega)``.
+
+Parameters
+----------
+x : array_like, shape (n_states,)
+    State (see the class docstring and ``STATE_NAMES``).
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s], each within [0, params.omega_max].
+)doc" + std::string(kDerivativeReturns)).c_str());
+  }
+  auto lin = [](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs, double t) {
+    const MState xs = to_state<Model>(x, "x", &self);
+    const Input w = to_model_input(omega, self);
+    to_finite(t, "t");
+    const auto l = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w, t) : quadcopter::linearize(self, xs, w, t);
+    return py::make_tuple(l.A, l.B);
+  };
+  const char* lin_doc = R"doc(
+Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+
+Parameters
+----------
+x : array_like, shape (n_states,)
+omega : array_like, shape (4,)
+    Rotor speeds [rad/s].
+squared_inputs : bool
+    If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+    every rotor speed must then be > 0.
+t : float
+    Time [s], keyword, models in a time-varying wind only: the wind of that instant.
+
+Returns
+-------
+A : numpy.ndarray, shape (n_states, n_states)
+    df/dx.
+B : numpy.ndarray, shape (n_states, 4)
+    df/domega (or df/du).
+)doc";
+  if constexpr (kTimed) {
+    c.def("linearize", lin, py::arg("x"), py::arg("omega"), py::arg("squared_inputs") = false, py::kw_only(),
+          py::arg("t") = 0.0, lin_doc);
+  } else {
+    c.def(
+        "linearize",
+        [lin](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs) {
+          return lin(self, x, omega, squared_inputs, 0.0);
+        },
+        py::arg("x"), py::arg("omega"), py::arg("squared_inputs") = false, lin_doc);
+  }
+}
+
 /// derivative, params, linearize, ... on the model's class.
 template <bool kParamsConstructor = true, class Model>
 void def_model_api(py::class_<Model>& c) {
-  using MState = typename Model::State;
   if constexpr (kParamsConstructor) {
     c.def(py::init<const Params&>(), py::arg("params") = Params{});
     // A model is its parameters: it pickles as them (for process pools and Dask workers).
@@ -42,61 +136,9 @@ void def_model_api(py::class_<Model>& c) {
             }
             return py::tuple(names);
           },
-          "The name of every state component, in order (the columns of a Trajectory of this model).")
-      .def(
-          "derivative",
-          [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
-            return MState(self.derivative(to_state<Model>(x, "x", &self), to_model_input(omega, self)));
-          },
-          py::arg("x"), py::arg("omega"), R"doc(
-State derivative ``x_dot = f(x, omega)``.
-
-Parameters
-----------
-x : array_like, shape (n_states,)
-    State (see the class docstring and ``STATE_NAMES``).
-omega : array_like, shape (4,)
-    Rotor speeds [rad/s], each within [0, params.omega_max].
-
-Returns
--------
-numpy.ndarray, shape (n_states,)
-
-Raises
-------
-ValueError
-    On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
-    angles) or a quaternion that is not of unit norm.
-)doc")
-      .def(
-          "linearize",
-          [](const Model& self, const ArrayLike& x, const ArrayLike& omega, bool squared_inputs) {
-            const MState xs = to_state<Model>(x, "x", &self);
-            const Input w = to_model_input(omega, self);
-            const auto lin = squared_inputs ? quadcopter::linearize_squared_inputs(self, xs, w)
-                                            : quadcopter::linearize(self, xs, w);
-            return py::make_tuple(lin.A, lin.B);
-          },
-          py::arg("x"), py::arg("omega"), py::arg("squared_inputs") = false, R"doc(
-Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
-
-Parameters
-----------
-x : array_like, shape (n_states,)
-omega : array_like, shape (4,)
-    Rotor speeds [rad/s].
-squared_inputs : bool
-    If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
-    every rotor speed must then be > 0.
-
-Returns
--------
-A : numpy.ndarray, shape (n_states, n_states)
-    df/dx.
-B : numpy.ndarray, shape (n_states, 4)
-    df/domega (or df/du).
-)doc")
-      .def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
+          "The name of every state component, in order (the columns of a Trajectory of this model).");
+  def_derivative_and_linearize(c);
+  c.def("hover_input", [](const Model& self) { return Input(self.hover_input()); },
            "Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].")
       .def("__repr__", [](const Model& self) {
         return std::string(py::str(py::type::of(py::cast(self)).attr("__name__"))) + "(" +
@@ -104,32 +146,47 @@ B : numpy.ndarray, shape (n_states, 4)
       });
 }
 
-/// rk4_step / euler_step overloads for one model type.
+/// rk4_step / euler_step overloads for one model type (with the start time t of the step, a
+/// keyword, for a time-varying model).
 template <class Model>
 void def_model_functions(py::module_& m) {
   using MState = typename Model::State;
-  m.def(
-      "rk4_step",
-      [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::rk4_step(model, to_state<Model>(x, "x", &model), to_model_input(omega, model),
-                                           to_positive(h, "h")));
-      },
-      py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), R"doc(
+  auto rk4 = [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h, double t) {
+    return MState(quadcopter::rk4_step(model, to_finite(t, "t"), to_state<Model>(x, "x", &model),
+                                       to_model_input(omega, model), to_positive(h, "h")));
+  };
+  auto euler = [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h, double t) {
+    return MState(quadcopter::euler_step(model, to_finite(t, "t"), to_state<Model>(x, "x", &model),
+                                         to_model_input(omega, model), to_positive(h, "h")));
+  };
+  const char* rk4_doc = R"doc(
 One classical Runge-Kutta step of size ``h`` [s] with rotor speeds held constant. A bare step:
-it does not project a quaternion state back onto |q| = 1 (``simulate`` does).
+it does not project a quaternion state back onto |q| = 1 (``simulate`` does). A model in a
+time-varying wind takes the step's start time ``t`` [s] (keyword).
 
 Returns
 -------
 numpy.ndarray, shape (n_states,)
-)doc");
-  m.def(
-      "euler_step",
-      [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
-        return MState(quadcopter::euler_step(model, to_state<Model>(x, "x", &model), to_model_input(omega, model),
-                                             to_positive(h, "h")));
-      },
-      py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"),
-      "One forward-Euler step of size ``h`` [s] with rotor speeds held constant.");
+)doc";
+  const char* euler_doc = "One forward-Euler step of size ``h`` [s] with rotor speeds held constant (from time ``t`` [s], "
+                          "keyword, for a model in a time-varying wind).";
+  if constexpr (quadcopter::is_time_varying_v<Model>) {
+    m.def("rk4_step", rk4, py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), py::kw_only(),
+          py::arg("t") = 0.0, rk4_doc);
+    m.def("euler_step", euler, py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), py::kw_only(),
+          py::arg("t") = 0.0, euler_doc);
+  } else {
+    m.def(
+        "rk4_step",
+        [rk4](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) { return rk4(model, x, omega, h, 0.0); },
+        py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), rk4_doc);
+    m.def(
+        "euler_step",
+        [euler](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h) {
+          return euler(model, x, omega, h, 0.0);
+        },
+        py::arg("model"), py::arg("x"), py::arg("omega"), py::arg("h"), euler_doc);
+  }
 }
 
 }  // namespace qcb

@@ -43,11 +43,14 @@ void def_with_motors(py::module_& m, py::class_<Base>& base, const char* name, i
   const std::string base_name = py::str(base.attr("__name__"));
   // Base(params, motors=True) returns the motored class: quadcopter/__init__.py gives Base a __new__
   // that builds it, so this overload only ever sees motors=False.
-  base.def(py::init([base_name](const Params& p, bool motors) {
-             if (motors) throw py::value_error(base_name + "(motors=True) is built by " + base_name + ".__new__");
+  // The same for wind=: the class flown through the wind (bind_wind.cpp).
+  base.def(py::init([base_name](const Params& p, bool motors, const py::object& wind) {
+             if (motors || !wind.is_none())
+               throw py::value_error(base_name + "(motors=True) and " + base_name + "(wind=...) are built by " +
+                                     base_name + ".__new__");
              return Base(p);
            }),
-           py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false);
+           py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false, py::arg("wind") = py::none());
   const std::string doc = base_name + R"doc( with first-order motors (models/motors.hpp): the rotor speeds are states
 and the input is the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
 

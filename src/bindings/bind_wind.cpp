@@ -1,12 +1,18 @@
 // Wind models (include/quadcopter/disturbance/wind.hpp): quadcopter._core.WindConstant, WindGust,
 // WindDryden, WindSum, which python/quadcopter/wind.py names Constant, Gust, Dryden, Sum (classes at
 // the module's top level: a submodule would need a stub package instead of _core.pyi). Every class
-// has velocity(t): (3,) for a scalar t, (n, 3) for an array of n times.
+// has velocity(t): (3,) for a scalar t, (n, 3) for an array of n times. And the models flown
+// through one (models/with_wind.hpp): NewtonEulerWithWind, NewtonEulerQuaternionWithWind,
+// NewtonEulerQuaternionWithMotorsWithWind, which `Model(params, wind=...)` builds
+// (python/quadcopter/__init__.py).
 #include <string>
 #include <vector>
 
 #include <quadcopter/disturbance/wind.hpp>
+#include <quadcopter/models/with_wind.hpp>
 
+#include "bind_model.hpp"
+#include "bound_models.hpp"
 #include "common.hpp"
 
 namespace qcb {
@@ -78,6 +84,8 @@ void add_common(C& cls) {
 }  // namespace
 
 void bind_wind(py::module_& m) {
+  // WindSum first: every wind's __add__ returns one (so the signatures name it).
+  py::class_<qw::Sum> sum(m, "WindSum", "A sum of winds (also made by ``a + b``); itself a wind.");
   py::class_<qw::Constant> constant(m, "WindConstant", "A constant wind v [m/s], world frame.");
   constant.def(py::init([](const py::object& v) { return checked([&] { return qw::Constant(to_vector<3>(v, "v")); }); }),
                py::arg("v"))
@@ -176,10 +184,67 @@ dt : float
           "The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].");
   add_common(dryden);
 
-  py::class_<qw::Sum> sum(m, "WindSum", "A sum of winds (also made by ``a + b``); itself a wind.");
   sum.def(py::init([](const py::iterable& parts) { return sum_of(parts); }), py::arg("parts"))
       .def("__len__", [](const qw::Sum& s) { return s.parts().size(); });
   add_common(sum);
+}
+
+namespace {
+
+/// Any wind object (Constant, Gust, Dryden, Sum) as the Sum a model holds.
+qw::Sum wind_sum_of(const py::handle& obj) {
+  if (py::isinstance<qw::Sum>(obj)) return obj.cast<qw::Sum>();
+  return qw::Sum({part_of(obj)});
+}
+
+/// The class `name`: the model Base flown through a wind (WithWind<Base, wind::Sum>).
+template <class Base>
+void def_with_wind(py::module_& m, const char* name, const std::string& base_name) {
+  using Windy = quadcopter::WithWind<Base, qw::Sum>;
+  const std::string doc = base_name + R"doc( flown through a time-varying wind (models/with_wind.hpp, docs/wind.md).
+
+The state and the input are )doc" + base_name + R"doc('s; the derivative depends on the time,
+``x_dot = f(t, x, omega)``: the drag (and the aerodynamics, when on) act on the airspeed
+``v_W - (params' wind + wind.velocity(t))``. ``)doc" + base_name + R"doc((params, wind=w)`` builds one.
+Every integrator of ``simulate`` runs it; its Jacobians are exact at the wind of each instant.
+
+Parameters
+----------
+params : Params, optional
+    Physical parameters (their constant wind ``wind_x, wind_y, wind_z`` adds to ``wind``).
+wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
+    The wind [m/s], world frame, as a function of time (shared, not copied: a Dryden grid is one).
+)doc";
+  py::class_<Windy> c(m, name, doc.c_str());
+  c.def(py::init([](const Params& p, const py::object& wind) { return Windy(Base(p), wind_sum_of(wind)); }),
+        py::arg("params") = Params{}, py::kw_only(), py::arg("wind"));
+  def_model_api<false>(c);
+  c.def_property_readonly("wind", [](const Windy& self) { return self.wind(); },
+                          "The time-varying wind (a wind.Sum of the parts given).")
+      .def_property_readonly("base", [](const Windy& self) { return self.base(); },
+                             "The same model without the time-varying wind.")
+      .def(
+          "wind_at", [](const Windy& self, double t) { return Eigen::Vector3d(self.wind_at(to_finite(t, "t"))); },
+          py::arg("t"), "The wind the model flies in at time t [s]: params' constant wind + wind.velocity(t) [m/s].")
+      .def(
+          "hover_state",
+          [](const Windy& self, const ArrayLike& position, double psi) {
+            return typename Windy::State(self.hover_state(to_vector<3>(position, "position"), to_finite(psi, "psi")));
+          },
+          py::arg("position") = py::make_tuple(0.0, 0.0, 0.0), py::arg("psi") = 0.0,
+          "The base model's hover state at ``position`` with yaw ``psi`` (level, at rest; in a wind no equilibrium).");
+}
+
+}  // namespace
+
+void bind_wind_models(py::module_& m) {
+  using quadcopter::NewtonEuler;
+  using quadcopter::NewtonEulerQuaternion;
+  using quadcopter::WithMotors;
+  def_with_wind<NewtonEuler<double>>(m, "NewtonEulerWithWind", "NewtonEuler");
+  def_with_wind<NewtonEulerQuaternion<double>>(m, "NewtonEulerQuaternionWithWind", "NewtonEulerQuaternion");
+  def_with_wind<WithMotors<NewtonEulerQuaternion<double>>>(m, "NewtonEulerQuaternionWithMotorsWithWind",
+                                                           "NewtonEulerQuaternionWithMotors");
 }
 
 }  // namespace qcb

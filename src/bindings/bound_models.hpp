@@ -14,6 +14,7 @@
 #include <quadcopter/models/newton_euler_quaternion.hpp>
 #include <quadcopter/models/tang_phelps.hpp>
 #include <quadcopter/models/wind.hpp>
+#include <quadcopter/models/with_wind.hpp>
 
 namespace qcb {
 
@@ -37,7 +38,8 @@ inline constexpr char kLqrEulerLagrange[] = "LqrControllerEulerLagrange";
 inline constexpr char kLqrTangPhelps[] = "LqrControllerTangPhelps";
 inline constexpr char kLqrLinear[] = "LqrControllerLinear";
 
-/// In registration order (it is the order of the overloads, and so of the stub's entries).
+/// In registration order (it is the order of the overloads, and so of the stub's entries). The
+/// WithWind classes are defined in bind_wind.cpp.
 using BoundModels = TypeList<                                      //
     Bound<quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler>,      //
     Bound<quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange>,  //
@@ -46,7 +48,10 @@ using BoundModels = TypeList<                                      //
     Bound<quadcopter::LinearModel<double>, false, kLqrLinear>,        //
     Bound<quadcopter::NewtonEulerQuaternion<double>, true, nullptr>,             //
     Bound<quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr>,  //
-    Bound<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr>>;
+    Bound<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr>,  //
+    Bound<quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr>,                 //
+    Bound<quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr>,       //
+    Bound<quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>>, true, nullptr>>;
 
 namespace detail {
 template <std::size_t I, class List>

@@ -128,9 +128,10 @@ typename Model::State to_state(const py::handle& obj, const char* name = "x", co
     try {
       if (model != nullptr) {
         model->validate_state(x);
-      } else {
-        static_assert(std::is_default_constructible_v<Model>, "to_state: pass the model to validate the state with");
+      } else if constexpr (std::is_default_constructible_v<Model>) {
         Model().validate_state(x);
+      } else {  // a model without a default (WithWind: its wind) must be passed
+        throw std::logic_error("to_state: pass the model to validate the state with");
       }
     } catch (const std::invalid_argument& e) {
       throw py::value_error(std::string(name) + ": " + e.what());
@@ -259,5 +260,8 @@ void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
 void bind_envs(py::module_& m);
 void bind_wind(py::module_& m);
+/// The models flown through a time-varying wind (bind_wind.cpp), after bind_wind and bind_models.
+void bind_wind_models(py::module_& m);
+void bind_sensors(py::module_& m);
 
 }  // namespace qcb

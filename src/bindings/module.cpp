@@ -6,6 +6,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = QUADCOPTER_VERSION_INFO;
   qcb::bind_params(m);
   qcb::bind_models(m);
+  qcb::bind_wind(m);  // the wind models, then the models flown through them (before any per-model function)
+  qcb::bind_wind_models(m);
   qcb::bind_integrate(m);
   qcb::bind_controller(m);  // before every controller class: they derive from Controller
   qcb::bind_trajectory(m);  // before bind_control: the plan-following controllers take a JounceTrajectory
@@ -17,5 +19,5 @@ PYBIND11_MODULE(_core, m) {
   qcb::bind_scenarios(m);
   qcb::bind_batch(m);  // before bind_envs: the kernel dispatch
   qcb::bind_envs(m);
-  qcb::bind_wind(m);
+  qcb::bind_sensors(m);
 }

@@ -55,7 +55,9 @@ set(QCT_SOURCES
   test_rotors.cpp
   test_params.cpp
   test_concept.cpp
-  test_wind.cpp)
+  test_wind.cpp
+  test_sensors.cpp
+  test_ground.cpp)
 if(QUADCOPTER_SANITIZE MATCHES "thread")
   set(QCT_SOURCES compiled_once.cpp test_batch.cpp test_alloc.cpp)  # the threads; what test_batch links to
 endif()
@@ -68,7 +70,8 @@ catch_discover_tests(quadcopter_tests)
 # SUNDIALS CVODE integrators: a separate executable, only when the optional target exists (the one
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
 if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
-  add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp)
+  add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp
+                 test_with_wind.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2)
   catch_discover_tests(quadcopter_cvode_tests)

@@ -25,6 +25,13 @@ template class quadcopter::WithMotors<quadcopter::NewtonEuler<AD>>;
 template class quadcopter::NewtonEulerQuaternion<double>;
 template class quadcopter::NewtonEulerQuaternion<float>;
 template class quadcopter::NewtonEulerQuaternion<AD>;
+template class quadcopter::WithWind<quadcopter::NewtonEuler<double>>;
+template class quadcopter::WithWind<quadcopter::NewtonEuler<float>>;
+template class quadcopter::WithWind<quadcopter::NewtonEuler<AD>>;
+template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>, quadcopter::wind::Dryden>;
+template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<float>, quadcopter::wind::Dryden>;
+template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<AD>, quadcopter::wind::Dryden>;
+template class quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<AD>>>;
 
 #define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
   template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \
@@ -51,7 +58,12 @@ template class quadcopter::NewtonEulerQuaternion<AD>;
   template quadcopter::Matrix3<S> quadcopter::quaternion_rotation_WB(                                  \
       const Eigen::MatrixBase<quadcopter::Quaternion<S>>&) noexcept;                                   \
   template quadcopter::Matrix3<S> quadcopter::rotation_WB(const quadcopter::EulerTrig<S>&) noexcept; \
-  template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);
+  template Eigen::Matrix<S, 4, 4> quadcopter::mixer_matrix(const quadcopter::Params<S>&);              \
+  template quadcopter::StateVector<S> quadcopter::rk4_step(const quadcopter::WithWind<NewtonEuler<S>>&, \
+      double, const quadcopter::StateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;  \
+  template quadcopter::QuaternionStateVector<S> quadcopter::euler_step(                                \
+      const quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<S>>&, double,                       \
+      const quadcopter::QuaternionStateVector<S>&, const quadcopter::RotorSpeeds<S>&, const S&) noexcept;
 using quadcopter::NewtonEuler;
 QUADCOPTER_INSTANTIATE_STEPS(double)
 QUADCOPTER_INSTANTIATE_STEPS(float)

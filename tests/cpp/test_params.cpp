@@ -68,10 +68,11 @@ TEST_CASE("Params::cast keeps every value", "[params]") {
 }
 
 TEST_CASE("Params field list: names, units, rules, param_at and equality", "[params]") {
-  CHECK(quadcopter::kParamCount == 44);
+  CHECK(quadcopter::kParamCount == 49);
   CHECK(std::string(quadcopter::kParamInfos[0].name) == "m");
   CHECK(std::string(quadcopter::kParamInfos[14].name) == "tau_m");
-  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "wind_z");
+  CHECK(std::string(quadcopter::kParamInfos[43].name) == "wind_z");
+  CHECK(std::string(quadcopter::kParamInfos[quadcopter::kParamCount - 1].name) == "ground_friction");
   Params<double> p;
   for (std::size_t i = 0; i < quadcopter::kParamCount; ++i) {
     const quadcopter::ParamInfo& info = quadcopter::kParamInfos[i];

@@ -88,6 +88,11 @@ def test_demo_writes_outputs_and_claims(tmp_path):
     assert all(line.rstrip().endswith(("yes", "-")) for line in se3_rows), se3_rows
     assert "rolls a full turn about x_B" in r.stdout and "RMS position error after 4 s" in r.stdout
     assert any(line.startswith("luukkonen-pd") and "Luukkonen 2011" in line for line in r.stdout.splitlines())
+    # Software in the loop (issue 14): flown on the estimated state through turbulence, every claim holding.
+    assert (tmp_path / "out" / "sil-turbulence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "out" / "sil-turbulence.csv").read_text().startswith("t,")
+    sil_rows = [line for line in r.stdout.splitlines() if line.startswith("sil-turbulence") and ": wrote" not in line]
+    assert len(sil_rows) == 4 and all(line.rstrip().endswith("yes") for line in sil_rows), sil_rows
 
 
 def test_run_on_another_model(tmp_path):

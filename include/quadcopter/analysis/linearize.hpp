@@ -21,11 +21,13 @@ struct Linearization {
   Eigen::Matrix<double, N, M> B;  ///< df/du at the operating point
 };
 
-/// A = df/dx (N x N) at (x, u); used for CVODE's Newton matrix.
+/// A = df/dx (N x N) at (x, u) (and time t [s], read by a time-varying model only); used for CVODE's
+/// Newton matrix.
 template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model& model,
                                                                      const typename Model::State& x,
-                                                                     const typename Model::Input& u) {
+                                                                     const typename Model::Input& u,
+                                                                     double t = 0.0) {
   constexpr int N = Model::kStates, M = Model::kInputs;
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
   const auto ad_model = model.template cast<AD>();
@@ -33,16 +35,16 @@ Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model
   Eigen::Matrix<AD, M, 1> ua;
   for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N, i);
   for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]));  // constant: zero derivatives
-  const Eigen::Matrix<AD, N, 1> f = ad_model.derivative(xa, ua);
+  const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
   Eigen::Matrix<double, N, N> A;
   for (int i = 0; i < N; ++i) A.row(i) = f[i].derivatives().transpose();
   return A;
 }
 
-/// A = df/dx and B = df/du at (x, u), exact to rounding.
+/// A = df/dx and B = df/du at (x, u) (and time t [s], for a time-varying model), exact to rounding.
 template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
-                                                        const typename Model::Input& u) {
+                                                        const typename Model::Input& u, double t = 0.0) {
   constexpr int N = Model::kStates, M = Model::kInputs;
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N + M, 1>>;
   const auto ad_model = model.template cast<AD>();
@@ -50,7 +52,7 @@ Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, cons
   Eigen::Matrix<AD, M, 1> ua;
   for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N + M, i);
   for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + M, N + j);
-  const Eigen::Matrix<AD, N, 1> f = ad_model.derivative(xa, ua);
+  const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
   Linearization<N, M> lin;
   for (int i = 0; i < N; ++i) {
     lin.A.row(i) = f[i].derivatives().template head<N>().transpose();
@@ -64,8 +66,9 @@ Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, cons
 template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize_squared_inputs(const Model& model,
                                                                        const typename Model::State& x,
-                                                                       const typename Model::Input& omega) {
-  auto lin = linearize(model, x, omega);
+                                                                       const typename Model::Input& omega,
+                                                                       double t = 0.0) {
+  auto lin = linearize(model, x, omega, t);
   for (int j = 0; j < Model::kInputs; ++j) {
     const double w = static_cast<double>(omega[j]);
     if (!(w > 0.0)) {

@@ -316,7 +316,7 @@ class CvodeIntegrator {
       if constexpr (detail::has_own_jacobian<Model>::value) {
         if (!self->model_.jacobian(t, x, self->u_, A)) return detail::rhs_failed(self->model_) ? -1 : 1;
       } else if constexpr (is_differentiable_v<Model>) {
-        A = state_jacobian(self->model_, x, self->u_);
+        A = state_jacobian(self->model_, x, self->u_, t);
       } else {
         return -1;  // not reached: CVodeSetJacFn is only called for the two cases above
       }

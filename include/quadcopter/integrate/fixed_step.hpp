@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-step explicit integrators, templated on any model (models/concept.hpp: State, Input,
-// Scalar and a const derivative(x, u)). The input is held constant over the step (zero-order
+// Scalar and a const derivative(x, u), or derivative(t, x, u) for a time-varying one, which needs
+// the overloads that take the time). The input is held constant over the step (zero-order
 // hold). Stages are fixed-size Eigen vectors on the stack: no allocation, no type erasure.
 #include <type_traits>
 
@@ -8,15 +9,36 @@
 
 namespace quadcopter {
 
-/// Forward Euler: x + h f(x, u). First order.
+/// Forward Euler from time t [s]: x + h f(t, x, u). First order.
 template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
+typename Model::State euler_step(const Model& model, double t, const typename Model::State& x,
+                                 const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
+  return x + h * detail::rhs(model, t, x, u);
+}
+
+/// Classical fourth-order Runge-Kutta from time t [s] (a time-varying model is evaluated at t,
+/// t + h/2 and t + h; value_of(h) is the step in time).
+template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
+typename Model::State rk4_step(const Model& model, double t, const typename Model::State& x,
+                               const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
+  using Scalar = typename Model::Scalar;
+  using State = typename Model::State;
+  const Scalar half = h / Scalar(2);
+  const double hd = static_cast<double>(value_of(h));
+  const State k1 = detail::rhs(model, t, x, u);
+  const State k2 = detail::rhs(model, t + 0.5 * hd, State(x + half * k1), u);
+  const State k3 = detail::rhs(model, t + 0.5 * hd, State(x + half * k2), u);
+  const State k4 = detail::rhs(model, t + hd, State(x + h * k3), u);
+  return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+}
+
+/// The same steps of a time-invariant model, derivative(x, u) (t does not matter).
+template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
 typename Model::State euler_step(const Model& model, const typename Model::State& x,
                                  const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
   return x + h * model.derivative(x, u);
 }
-
-/// Classical fourth-order Runge-Kutta.
-template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
+template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
 typename Model::State rk4_step(const Model& model, const typename Model::State& x,
                                const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
   using Scalar = typename Model::Scalar;
@@ -40,29 +62,35 @@ typename Model::State rk4_step_closed_loop(const Model& model, InputFn& input, c
   using State = typename Model::State;
   using Input = typename Model::Input;
   const Scalar half = h / Scalar(2);
-  const State k1 = model.derivative(x, u1);
+  const double td = static_cast<double>(value_of(t)), hd = static_cast<double>(value_of(h));
+  const State k1 = detail::rhs(model, td, x, u1);
   const State x2 = x + half * k1;
-  const State k2 = model.derivative(x2, Input(input(Scalar(t + half), x2)));
+  const State k2 = detail::rhs(model, td + 0.5 * hd, x2, Input(input(Scalar(t + half), x2)));
   const State x3 = x + half * k2;
-  const State k3 = model.derivative(x3, Input(input(Scalar(t + half), x3)));
+  const State k3 = detail::rhs(model, td + 0.5 * hd, x3, Input(input(Scalar(t + half), x3)));
   const State x4 = x + h * k3;
-  const State k4 = model.derivative(x4, Input(input(Scalar(t + h), x4)));
+  const State k4 = detail::rhs(model, td + hd, x4, Input(input(Scalar(t + h), x4)));
   return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
 }
 
-// Not a model: these overloads only turn the error into one readable line.
-template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model>, int> = 0>
+// Not a model, or a time-varying one called without the time: these overloads only turn the error into
+// one readable line.
+template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model> || is_time_varying_v<Model>, int> = 0>
 X euler_step(const Model&, const X& x, const U&, const H&) noexcept {
   static_assert(is_model_v<Model>,
                 "quadcopter::euler_step: Model must provide Scalar, State, Input, kStates, kInputs and a const "
                 "derivative(x, u) returning State (see quadcopter/models/concept.hpp)");
+  static_assert(!is_time_varying_v<Model>,
+                "quadcopter::euler_step: a time-varying model (derivative(t, x, u)) needs euler_step(model, t, x, u, h)");
   return x;
 }
-template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model>, int> = 0>
+template <class Model, class X, class U, class H, std::enable_if_t<!is_model_v<Model> || is_time_varying_v<Model>, int> = 0>
 X rk4_step(const Model&, const X& x, const U&, const H&) noexcept {
   static_assert(is_model_v<Model>,
                 "quadcopter::rk4_step: Model must provide Scalar, State, Input, kStates, kInputs and a const "
                 "derivative(x, u) returning State (see quadcopter/models/concept.hpp)");
+  static_assert(!is_time_varying_v<Model>,
+                "quadcopter::rk4_step: a time-varying model (derivative(t, x, u)) needs rk4_step(model, t, x, u, h)");
   return x;
 }
 

@@ -20,15 +20,13 @@
 
 #include <Eigen/Core>
 
+#include "../models/concept.hpp"
+
 namespace quadcopter {
 namespace detail {
 
-template <class Sys, class = void>
-struct has_time_derivative : std::false_type {};
 template <class Sys>
-struct has_time_derivative<Sys, std::void_t<decltype(std::declval<const Sys&>().derivative(
-                                    0.0, std::declval<const typename Sys::State&>(),
-                                    std::declval<const typename Sys::Input&>()))>> : std::true_type {};
+using has_time_derivative = concept_detail::has_time_derivative_impl<Sys>;
 
 template <class Sys, class = void>
 struct has_own_jacobian : std::false_type {};
@@ -56,12 +54,7 @@ void project(const Sys& sys, typename Sys::State& x) noexcept {
   else static_cast<void>(sys), static_cast<void>(x);
 }
 
-/// f(t, x, u): the system's derivative(t, x, u), or a model's derivative(x, u).
-template <class Sys, class X, class U>
-typename Sys::State rhs(const Sys& sys, double t, const X& x, const U& u) noexcept {
-  if constexpr (has_time_derivative<Sys>::value) return sys.derivative(t, x, u);
-  else return sys.derivative(x, u);
-}
+// rhs(sys, t, x, u): models/concept.hpp (a system is called as a time-varying model is).
 
 /// True when the system says its last evaluation failed (never for a plain model).
 template <class Sys>

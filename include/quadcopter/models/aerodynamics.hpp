@@ -83,10 +83,11 @@ struct AeroLoads {
   Vector3<Scalar> a_W;    ///< f_W / m [m/s^2], world frame
   Vector3<Scalar> tau_B;  ///< [N m], body frame
 };
+/// `wind` is the wind velocity [m/s], world frame (wind_W(p), or a time-varying wind's at this instant).
 template <class Scalar, class OM>
 AeroLoads<Scalar> aerodynamic_loads(const Params<Scalar>& p, const Matrix3<Scalar>& R_WB, const Vector3<Scalar>& v_W,
-                                     const Vector3<Scalar>& w_B, const OM* omega) noexcept {
-  const Vector3<Scalar> va_B = R_WB.transpose() * (v_W - wind_W(p));
+                                     const Vector3<Scalar>& w_B, const OM* omega, const Vector3<Scalar>& wind) noexcept {
+  const Vector3<Scalar> va_B = R_WB.transpose() * (v_W - wind);
   const BodyWrench<Scalar> a = omega ? aerodynamic_wrench(p, va_B, w_B, *omega)
                                      : BodyWrench<Scalar>{parasitic_drag(p, va_B), Vector3<Scalar>::Zero()};
   return {(R_WB * a.f_B) / p.m, a.tau_B};
@@ -101,6 +102,8 @@ void require_papers_physics(const Params<Scalar>& p, const char* model, bool fix
   if (has_inertia_products(p)) what = "products of inertia (Ixy, Ixz, Iyz)";
   else if (has_aerodynamics(p)) what = "aerodynamics (c_Dx, c_Dy, c_Dz, k_d, k_z, k_h, k_flap)";
   else if (no_wind && !(is_zero(p.wind_x) && is_zero(p.wind_y) && is_zero(p.wind_z))) what = "wind (wind_x, wind_y, wind_z)";
+  else if (!is_zero(p.rotor_radius) || !is_zero(p.ground_stiffness))
+    what = "ground (rotor_radius: ground effect, ground_stiffness: contact)";
   else if (fixed_layout) {
     const Params<double> d;
     for (std::size_t i = 0; i < 4; ++i)

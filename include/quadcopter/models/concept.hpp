@@ -9,6 +9,9 @@
 //   using Input = ...;           an Eigen column vector of kInputs Scalars
 //   static constexpr int kStates, kInputs;   > 0
 //   State derivative(const State& x, const Input& u) const;   x_dot = f(x, u): pure, no state
+//     or, for a time-varying model (is_time_varying_v<M>: WithWind, models/with_wind.hpp),
+//   State derivative(double t, const State& x, const Input& u) const;   x_dot = f(t, x, u), as pure
+//     (every integrator evaluates either through detail::rhs; t is a double in every scalar type)
 // (the quadrotor models take any Eigen expressions, template <class DX, class DU>, and are
 // noexcept; the integrators' hot paths are noexcept and assume the derivative does not throw).
 // simulate() returns Trajectory<Scalar, kStates, kInputs>: one row per sample, kStates (kInputs)
@@ -99,6 +102,16 @@ struct has_derivative : std::false_type {};
 template <class M>
 struct has_derivative<M, std::void_t<derivative_t<M>>> : std::is_convertible<derivative_t<M>, typename M::State> {};
 
+// A const derivative(t, x, u) whose result converts to State (a time-varying model, e.g. WithWind).
+template <class M>
+using time_derivative_t = decltype(std::declval<const M&>().derivative(
+    0.0, std::declval<const typename M::State&>(), std::declval<const typename M::Input&>()));
+template <class M, class = void>
+struct has_time_derivative_impl : std::false_type {};
+template <class M>
+struct has_time_derivative_impl<M, std::void_t<time_derivative_t<M>>>
+    : std::is_convertible<time_derivative_t<M>, typename M::State> {};
+
 template <class M, class = void>
 struct has_singularity : std::false_type {};
 template <class M>
@@ -150,10 +163,28 @@ struct has_hover_input<M, std::void_t<decltype(std::declval<const M&>().hover_in
 
 }  // namespace concept_detail
 
-/// M is a model: Scalar, State, Input, kStates, kInputs and a const derivative(x, u) (see above).
+/// M is time-varying: its derivative is derivative(t, x, u) (t [s], a double in every scalar type),
+/// not derivative(x, u): a model that reads a function of time (WithWind, models/with_wind.hpp).
+template <class M>
+inline constexpr bool is_time_varying_v = std::conjunction_v<concept_detail::has_types<M>,
+                                                             concept_detail::has_time_derivative_impl<M>>;
+
+/// M is a model: Scalar, State, Input, kStates, kInputs and a const derivative(x, u) or, for a
+/// time-varying model, derivative(t, x, u) (see above).
 template <class M>
 inline constexpr bool is_model_v =
-    std::conjunction_v<concept_detail::has_types<M>, concept_detail::has_derivative<M>>;
+    std::conjunction_v<concept_detail::has_types<M>,
+                       std::disjunction<concept_detail::has_derivative<M>, concept_detail::has_time_derivative_impl<M>>>;
+
+namespace detail {
+/// f(t, x, u): derivative(t, x, u) of a time-varying model or system, else derivative(x, u). The
+/// one place every integrator evaluates a right-hand side through.
+template <class M, class X, class U>
+typename M::State rhs(const M& model, double t, const X& x, const U& u) noexcept {
+  if constexpr (concept_detail::has_time_derivative_impl<M>::value) return model.derivative(t, x, u);
+  else return model.derivative(x, u);
+}
+}  // namespace detail
 
 /// M has an attitude (parametrisation) singularity: static singularity_measure(x) and kSingularityName.
 template <class M>

@@ -102,13 +102,18 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
   /// x_dot = f(x, w_cmd): the base law driven by the rotors' actual speeds, and the motor lag.
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& w_cmd) const noexcept {
-    const Params<Scalar>& p = params();
-    const Input w = x.template tail<4>();
-    State xd;
-    xd.template head<kBaseStates>() = base_.derivative(x.template head<kBaseStates>(), w);
-    for (int i = 0; i < 4; ++i)
-      xd[kRotorSpeeds + i] = (clamp_to(Scalar(w_cmd[i]), p.omega_min, p.omega_max) - w[i]) / p.tau_m;
-    return xd;
+    return with_lag(x, w_cmd, [this](const auto& x_base, const Input& w) { return base_.derivative(x_base, w); });
+  }
+
+  /// The same in the wind `wind_W` [m/s] (world frame), for a base that takes one (WithWind,
+  /// models/with_wind.hpp).
+  template <class DX, class DU, class B = Base>
+  auto derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& w_cmd,
+                  const Vector3<Scalar>& wind_W) const noexcept
+      -> decltype(std::declval<const B&>().derivative(x.template head<kBaseStates>(), Input(), wind_W), State()) {
+    return with_lag(x, w_cmd, [this, &wind_W](const auto& x_base, const Input& w) {
+      return base_.derivative(x_base, w, wind_W);
+    });
   }
 
   /// The augmented state: the base state with the rotors turning at `w`.
@@ -158,6 +163,17 @@ class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typenam
   }
 
  private:
+  // The base law base_rhs(x_base, w) at the rotors' actual speeds w, and the motor lag.
+  template <class DX, class DU, class F>
+  State with_lag(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& w_cmd, const F& base_rhs) const noexcept {
+    const Params<Scalar>& p = params();
+    const Input w = x.template tail<4>();
+    State xd;
+    xd.template head<kBaseStates>() = base_rhs(x.template head<kBaseStates>(), w);
+    for (int i = 0; i < 4; ++i)
+      xd[kRotorSpeeds + i] = (clamp_to(Scalar(w_cmd[i]), p.omega_min, p.omega_max) - w[i]) / p.tau_m;
+    return xd;
+  }
   Base base_;
 };
 

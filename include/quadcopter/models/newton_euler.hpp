@@ -17,6 +17,7 @@
 #include "../rotors.hpp"
 #include "../state.hpp"
 #include "aerodynamics.hpp"
+#include "ground.hpp"
 #include "rigid_body.hpp"
 
 namespace quadcopter {
@@ -33,7 +34,11 @@ class NewtonEuler {
 
   /// Validates the parameters (std::invalid_argument on a non-physical value).
   explicit NewtonEuler(const Params<Scalar>& params = Params<Scalar>{})
-      : p_(params), aero_(has_aerodynamics(params)), full_inertia_(has_inertia_products(params)) {
+      : p_(params),
+        aero_(has_aerodynamics(params)),
+        full_inertia_(has_inertia_products(params)),
+        ground_effect_(has_ground_effect(params)),
+        ground_contact_(has_ground_contact(params)) {
     p_.validate();
   }
 
@@ -50,8 +55,18 @@ class NewtonEuler {
   /// callers check at the API boundary (is_euler_singular).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
-    const Wrench<Scalar> u = rotor_wrench(p_, omega);
-    return rhs(x, u, rotor_spin_sum(p_, omega), &omega);
+    const Wrench<Scalar> u = wrench_of(x, omega);
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W(p_));
+  }
+
+  /// The same in the wind `wind_W` [m/s] (world frame) instead of the parameters' constant one: the
+  /// drag and the aerodynamics act on the airspeed v_W - wind_W. WithWind (models/with_wind.hpp)
+  /// calls it with a time-varying wind.
+  template <class DX, class DU>
+  State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega,
+                   const Vector3<Scalar>& wind_W) const noexcept {
+    const Wrench<Scalar> u = wrench_of(x, omega);
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W);
   }
 
   /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
@@ -60,28 +75,42 @@ class NewtonEuler {
   template <class DX>
   State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
                                const Scalar& spin_sum) const noexcept {
-    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr));
+    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr), wind_W(p_));
   }
 
  private:
+  // The rotors' wrench, in ground effect when it is on (the third row of R_WB, eq. 3, gives the hubs' heights).
+  template <class DX, class DU>
+  Wrench<Scalar> wrench_of(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
+    if (!ground_effect_) return rotor_wrench(p_, omega);
+    const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
+    return rotor_wrench_in_ground_effect(p_, omega, Scalar(x[idx::z]), -c.sth, c.cth * c.sphi, c.cth * c.cphi);
+  }
+
   template <class DX, class OM>
-  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum,
-            const OM* omega) const noexcept {
+  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum, const OM* omega,
+            const Vector3<Scalar>& wind) const noexcept {
     const EulerTrig<Scalar> c(x.template segment<3>(idx::euler));
     const Scalar vx = x[idx::vx], vy = x[idx::vy], vz = x[idx::vz];
     const Scalar p = x[idx::p], q = x[idx::q], r = x[idx::r];
     // eq. (10) + (21) (rigid_body.hpp): thrust along z_B^W, the third column of R_WB (eq. 3).
     auto a_W = translational_acceleration(
         p_, u.thrust, c.cpsi * c.sth * c.cphi + c.spsi * c.sphi, c.spsi * c.sth * c.cphi - c.cpsi * c.sphi,
-        c.cth * c.cphi, vx, vy, vz);
+        c.cth * c.cphi, vx, vy, vz, wind);
     Vector3<Scalar> tau_B = u.tau_B;
     if (aero_) {
       const AeroLoads<Scalar> a = aerodynamic_loads(p_, rotation_WB(c), Vector3<Scalar>(vx, vy, vz),
-                                                    Vector3<Scalar>(p, q, r), omega);
+                                                    Vector3<Scalar>(p, q, r), omega, wind);
       a_W.x += a.a_W[0];
       a_W.y += a.a_W[1];
       a_W.z += a.a_W[2];
       tau_B += a.tau_B;
+    }
+    if (ground_contact_) {
+      const auto g = ground_contact_acceleration(p_, Scalar(x[idx::z]), vx, vy, vz);
+      a_W.x += g.x;
+      a_W.y += g.y;
+      a_W.z += g.z;
     }
     const Scalar ax = a_W.x, ay = a_W.y, az = a_W.z;
 
@@ -131,6 +160,8 @@ class NewtonEuler {
   Params<Scalar> p_;
   bool aero_;          // some aerodynamic coefficient is non-zero (aerodynamics.hpp)
   bool full_inertia_;  // some product of inertia is non-zero
+  bool ground_effect_;   // rotor_radius > 0: Cheeseman-Bennett ground effect (ground.hpp)
+  bool ground_contact_;  // ground_stiffness > 0: the ground plane (ground.hpp)
 };
 
 }  // namespace quadcopter

@@ -26,6 +26,7 @@
 #include "../scalar.hpp"
 #include "../state.hpp"
 #include "aerodynamics.hpp"
+#include "ground.hpp"
 #include "rigid_body.hpp"
 
 namespace quadcopter {
@@ -64,7 +65,11 @@ class NewtonEulerQuaternion {
 
   /// Validates the parameters (std::invalid_argument on a non-physical value).
   explicit NewtonEulerQuaternion(const Params<Scalar>& params = Params<Scalar>{})
-      : p_(params), aero_(has_aerodynamics(params)), full_inertia_(has_inertia_products(params)) {
+      : p_(params),
+        aero_(has_aerodynamics(params)),
+        full_inertia_(has_inertia_products(params)),
+        ground_effect_(has_ground_effect(params)),
+        ground_contact_(has_ground_contact(params)) {
     p_.validate();
   }
 
@@ -81,8 +86,18 @@ class NewtonEulerQuaternion {
   /// attitude singularity).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
-    const Wrench<Scalar> u = rotor_wrench(p_, omega);
-    return rhs(x, u, rotor_spin_sum(p_, omega), &omega);
+    const Wrench<Scalar> u = wrench_of(x, omega);
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W(p_));
+  }
+
+  /// The same in the wind `wind_W` [m/s] (world frame) instead of the parameters' constant one: the
+  /// drag and the aerodynamics act on the airspeed v_W - wind_W. WithWind (models/with_wind.hpp)
+  /// calls it with a time-varying wind.
+  template <class DX, class DU>
+  State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega,
+                   const Vector3<Scalar>& wind_W) const noexcept {
+    const Wrench<Scalar> u = wrench_of(x, omega);
+    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W);
   }
 
   /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
@@ -91,13 +106,23 @@ class NewtonEulerQuaternion {
   template <class DX>
   State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
                                const Scalar& spin_sum) const noexcept {
-    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr));
+    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr), wind_W(p_));
   }
 
  private:
+  // The rotors' wrench, in ground effect when it is on (the third row of R_WB(q) gives the hubs' heights).
+  template <class DX, class DU>
+  Wrench<Scalar> wrench_of(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
+    if (!ground_effect_) return rotor_wrench(p_, omega);
+    const Scalar qw = x[qidx::qw], qx = x[qidx::qx], qy = x[qidx::qy], qz = x[qidx::qz];
+    const Scalar two = Scalar(2) / (qw * qw + qx * qx + qy * qy + qz * qz);
+    return rotor_wrench_in_ground_effect(p_, omega, Scalar(x[qidx::z]), two * (qx * qz - qw * qy),
+                                         two * (qy * qz + qw * qx), Scalar(0.5) * two * (qw * qw - qx * qx - qy * qy + qz * qz));
+  }
+
   template <class DX, class OM>
-  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum,
-            const OM* omega) const noexcept {
+  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum, const OM* omega,
+            const Vector3<Scalar>& wind) const noexcept {
     const Scalar qw = x[qidx::qw], qx = x[qidx::qx], qy = x[qidx::qy], qz = x[qidx::qz];
     const Scalar p = x[qidx::p], q = x[qidx::q], r = x[qidx::r];
     const Scalar n2 = qw * qw + qx * qx + qy * qy + qz * qz;
@@ -106,16 +131,22 @@ class NewtonEulerQuaternion {
     const Scalar zx = Scalar(2) * (qx * qz + qw * qy) * inv, zy = Scalar(2) * (qy * qz - qw * qx) * inv;
     const Scalar zz = (qw * qw - qx * qx - qy * qy + qz * qz) * inv;
     const Scalar vx = x[qidx::vx], vy = x[qidx::vy], vz = x[qidx::vz];
-    auto a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz);
+    auto a_W = translational_acceleration(p_, u.thrust, zx, zy, zz, vx, vy, vz, wind);
     Vector3<Scalar> tau_B = u.tau_B;
     if (aero_) {
       const AeroLoads<Scalar> a =
           aerodynamic_loads(p_, quaternion_rotation_WB(Quaternion<Scalar>(qw, qx, qy, qz)),
-                            Vector3<Scalar>(vx, vy, vz), Vector3<Scalar>(p, q, r), omega);
+                            Vector3<Scalar>(vx, vy, vz), Vector3<Scalar>(p, q, r), omega, wind);
       a_W.x += a.a_W[0];
       a_W.y += a.a_W[1];
       a_W.z += a.a_W[2];
       tau_B += a.tau_B;
+    }
+    if (ground_contact_) {
+      const auto g = ground_contact_acceleration(p_, Scalar(x[qidx::z]), vx, vy, vz);
+      a_W.x += g.x;
+      a_W.y += g.y;
+      a_W.z += g.z;
     }
     // q_dot = 1/2 q (x) (0, w_B) (body rates: right multiplication) + k_n (1 - |q|^2) q.
     const Scalar kn = Scalar(kNormGain) * (Scalar(1) - n2), h(0.5);
@@ -192,6 +223,8 @@ class NewtonEulerQuaternion {
   Params<Scalar> p_;
   bool aero_;          // some aerodynamic coefficient is non-zero (aerodynamics.hpp)
   bool full_inertia_;  // some product of inertia is non-zero
+  bool ground_effect_;   // rotor_radius > 0: Cheeseman-Bennett ground effect (ground.hpp)
+  bool ground_contact_;  // ground_stiffness > 0: the ground plane (ground.hpp)
 };
 
 /// NewtonEuler's state (ZYX Euler angles) -> NewtonEulerQuaternion's: the same position, velocity

@@ -49,14 +49,26 @@ Vector3<Scalar> linear_drag_W(const Params<Scalar>& p, const Vector3<Scalar>& v_
 /// Linear acceleration in the world frame [m/s^2]: thrust T [N] along z_B^W (a unit vector,
 /// world frame), gravity along -z_W, linear drag on the airspeed v_W - wind_W (linear_drag).
 /// Written component by component in NewtonEuler's historical operation order (bit-identical).
+/// `wind_W` is the wind velocity [m/s], world frame: the constant one of Params, or what a
+/// time-varying wind gives at this instant (WithWind, models/with_wind.hpp).
+template <class Scalar>
+Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
+                                           const ScalarArg<Scalar>& zBx_W, const ScalarArg<Scalar>& zBy_W,
+                                           const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
+                                           const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W,
+                                           const Vector3<Scalar>& wind_W) noexcept {
+  const Scalar Tm = thrust / p.m;
+  return {Tm * zBx_W - linear_drag(p.Ax, vx_W, wind_W[0]) / p.m, Tm * zBy_W - linear_drag(p.Ay, vy_W, wind_W[1]) / p.m,
+          Tm * zBz_W - p.g - linear_drag(p.Az, vz_W, wind_W[2]) / p.m};
+}
+/// The same in the constant wind of the parameters (wind_x, wind_y, wind_z).
 template <class Scalar>
 Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
                                            const ScalarArg<Scalar>& zBx_W, const ScalarArg<Scalar>& zBy_W,
                                            const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
                                            const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W) noexcept {
-  const Scalar Tm = thrust / p.m;
-  return {Tm * zBx_W - linear_drag(p.Ax, vx_W, p.wind_x) / p.m, Tm * zBy_W - linear_drag(p.Ay, vy_W, p.wind_y) / p.m,
-          Tm * zBz_W - p.g - linear_drag(p.Az, vz_W, p.wind_z) / p.m};
+  return translational_acceleration(p, thrust, zBx_W, zBy_W, zBz_W, vx_W, vy_W, vz_W,
+                                    Vector3<Scalar>(p.wind_x, p.wind_y, p.wind_z));
 }
 
 /// True when the inertia tensor has a non-zero product of inertia (in any batch lane).

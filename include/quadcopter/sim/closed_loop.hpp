@@ -73,11 +73,11 @@ class InputRhs {
 
   /// x_dot at (t, x): with the held u (sampled) or with u(t, x) (continuous).
   State derivative(double t, const State& x, const Input& held) const noexcept {
-    if (!continuous_) return model_.derivative(x, held);
+    if (!continuous_) return detail::rhs(model_, t, x, held);
     // A stage built from a failed one (NaN) is no state to ask the input about: the step fails anyway.
     if (failed_ || !finite(x)) return nan_state();
     const Input* u = evaluate(t, x);
-    return u ? State(model_.derivative(x, *u)) : nan_state();
+    return u ? State(detail::rhs(model_, t, x, *u)) : nan_state();
   }
 
   /// df/dx of the closed loop (see the file comment); false if not available here.
@@ -85,7 +85,7 @@ class InputRhs {
     if constexpr (is_differentiable_v<Model>) {
       if (!continuous_) {
         try {
-          A = state_jacobian(model_, x, held);
+          A = state_jacobian(model_, x, held, t);
         } catch (...) {
           return false;
         }
@@ -108,7 +108,7 @@ class InputRhs {
       }
       if (!own && !difference_input(t, x, du)) return false;
       try {
-        const auto lin = linearize(model_, x, u);
+        const auto lin = linearize(model_, x, u, t);
         A = lin.A + lin.B * du;
       } catch (...) {
         return false;

@@ -75,7 +75,7 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
       if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
         x = rk4_step_closed_loop(model, guarded, Scalar(t), x, u, h);  // u is the first stage's input
       else
-        x = opt.method == Method::rk4 ? rk4_step(model, x, u, h) : euler_step(model, x, u, h);
+        x = opt.method == Method::rk4 ? rk4_step(model, t, x, u, h) : euler_step(model, t, x, u, h);
       normalize_if_any(model, x);  // back onto the state manifold after every step (concept.hpp)
       tr.steps = k + 1;
       if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {

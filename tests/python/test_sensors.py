@@ -1,0 +1,198 @@
+"""quadcopter.sensors: the IMU's Allan deviation (white noise slope -1/2 at N / sqrt(tau), bias
+random walk slope +1/2 at K sqrt(tau / 3)), its reading at rest (+g on z), its truth against the
+trajectory differentiated numerically, the position sensor's latency and noise, seeds, bad input."""
+import numpy as np
+import pytest
+
+import quadcopter as qc
+
+S = qc.sensors
+
+
+def allan_deviation(y, dt, taus):
+    """Overlapping Allan deviation of rate samples y (n,) at averaging times taus [s] (IEEE Std 952)."""
+    theta = np.concatenate([[0.0], np.cumsum(y) * dt])
+    out = []
+    for tau in taus:
+        m = int(round(tau / dt))
+        d = theta[2 * m :] - 2.0 * theta[m:-m] + theta[: -2 * m]
+        out.append(np.sqrt(np.mean(d**2) / (2.0 * (m * dt) ** 2)))
+    return np.array(out)
+
+
+def slope(taus, adev):
+    return np.polyfit(np.log(taus), np.log(adev), 1)[0]
+
+
+RATE, HOURS = 200.0, 1.0
+
+
+def static_readings(**noise):
+    imu = S.Imu(rate=RATE, seed=5, **noise)
+    n = int(RATE * 3600 * HOURS)
+    f = np.tile([0.0, 0.0, 9.81], (n, 1))
+    w = np.zeros((n, 3))
+    return imu.measure(f, w)
+
+
+def test_allan_deviation_of_white_noise_has_slope_minus_half_at_the_density():
+    N = 0.004  # (rad/s)/sqrt(Hz), a MEMS gyro's order
+    _, gyro = static_readings(gyro_noise_density=N)
+    taus = np.array([0.05, 0.2, 1.0, 5.0, 20.0])
+    for axis in range(3):
+        adev = allan_deviation(gyro[:, axis], 1.0 / RATE, taus)
+        assert slope(taus, adev) == pytest.approx(-0.5, abs=0.05)
+        np.testing.assert_allclose(adev, N / np.sqrt(taus), rtol=0.15)  # tau = 20 s: ~5% statistical error
+
+
+def test_allan_deviation_of_the_bias_walk_has_slope_plus_half():
+    K = 2e-4  # (m/s^3)/sqrt(Hz)
+    accel, _ = static_readings(accel_bias_random_walk=K)
+    taus = np.array([2.0, 5.0, 10.0, 20.0, 50.0])
+    for axis in range(3):
+        adev = allan_deviation(accel[:, axis], 1.0 / RATE, taus)
+        assert slope(taus, adev) == pytest.approx(0.5, abs=0.12)
+        np.testing.assert_allclose(adev, K * np.sqrt(taus / 3.0), rtol=0.3)  # tau = 50 s: ~15% statistical error
+
+
+def test_both_terms_give_the_allan_minimum_near_their_crossover():
+    N, K = 0.004, 2e-4
+    _, gyro = static_readings(gyro_noise_density=N, gyro_bias_random_walk=K)
+    taus = np.geomspace(0.05, 200.0, 25)
+    adev = allan_deviation(gyro[:, 0], 1.0 / RATE, taus)
+    tau_min = taus[np.argmin(adev)]
+    assert 0.3 * np.sqrt(3.0) * N / K < tau_min < 3.0 * np.sqrt(3.0) * N / K  # N / sqrt(tau) = K sqrt(tau / 3)
+
+
+def test_a_drone_at_rest_reads_plus_g_and_no_rates():
+    model = qc.NewtonEulerQuaternion()
+    tr = qc.simulate(model, model.hover_state(position=(0, 0, 1)), model.hover_input(), t_final=1.0, dt=1e-3)
+    s = S.Imu(rate=100.0).sample(model, tr)
+    assert s.t.shape == (101,) and s.accel.shape == (101, 3)
+    np.testing.assert_allclose(s.accel, np.tile([0.0, 0.0, model.params.g], (101, 1)), atol=1e-12)
+    np.testing.assert_allclose(s.gyro, 0.0, atol=1e-15)
+    noisy = S.Imu(rate=100.0, accel_noise_density=0.01, accel_bias=(0.0, 0.0, 0.2), seed=1).sample(model, tr)
+    assert abs(noisy.accel[:, 2].mean() - (model.params.g + 0.2)) < 5 * 0.01 * np.sqrt(100.0) / np.sqrt(101)
+
+
+def test_the_truth_is_the_trajectory_differentiated():
+    # Two formulations: f_B from the model's derivative vs R^T (dv/dt + g e3) by central differences.
+    p = qc.Params()
+    model = qc.NewtonEulerQuaternion(p, wind=qc.wind.Gust((2.0, -1.0, 0.0), start=0.2, rise=0.5))
+    ctl = qc.Se3Controller(p, qc.LemniscateReference(center=(0, 0, 1), a=1.0, b=0.5, period=4.0, yaw=0.0))
+    tr = qc.simulate(model, model.hover_state(position=(0, 0, 1)), ctl, t_final=2.0, dt=1e-3, control="continuous")
+    assert tr.status == "success", tr.message
+    s = S.Imu(rate=50.0).sample(model, tr)
+    assert s.t.size == 101
+    dt = 1e-3
+    for k in range(1, s.t.size - 1):
+        i = int(round(s.t[k] / dt))
+        v = tr.x[i - 2 : i + 3, 3:6]  # the fourth-order central difference: error O(dt^4)
+        a_W = (v[0] - 8 * v[1] + 8 * v[3] - v[4]) / (12 * dt) + [0.0, 0.0, p.g]
+        R = qc.quaternion_rotation_WB(tr.x[i, 6:10])
+        np.testing.assert_allclose(s.accel[k], R.T @ a_W, atol=1e-6)
+        np.testing.assert_array_equal(s.gyro[k], tr.x[i, 10:13])
+    # It manoeuvres (the thrust varies, the drag shows sideways): not a check of hover.
+    assert np.ptp(s.accel[:, 2]) > 0.1 and np.abs(s.accel[:, :2]).max() > 1e-4
+
+
+def test_position_sensor_latency_and_noise():
+    model = qc.NewtonEuler(wind=qc.wind.Constant((1.0, 0.0, 0.0)))
+    tr = qc.simulate(model, model.hover_state(), model.hover_input(), t_final=2.0, dt=1e-3)
+    s = S.Position(rate=100.0, latency=0.02).sample(tr)
+    assert s.t[0] == pytest.approx(0.02) and s.t.size == 199
+    np.testing.assert_allclose(s.t_measured, s.t - 0.02)
+    ref = tr.x[np.round(s.t_measured / 1e-3).astype(int)]
+    np.testing.assert_allclose(s.position, ref[:, :3], atol=1e-12)
+    np.testing.assert_allclose(s.velocity, ref[:, 3:6], atol=1e-12)
+    long = qc.simulate(model, model.hover_state(), model.hover_input(), t_final=60.0, dt=0.01, record_every=1)
+    n1 = S.Position(rate=100.0, position_noise=(0.01, 0.02, 0.03), velocity_noise=0.05, seed=3).sample(long)
+    n2 = S.Position(rate=100.0, position_noise=(0.01, 0.02, 0.03), velocity_noise=0.05, seed=3).sample(long)
+    np.testing.assert_array_equal(n1.position, n2.position)
+    err = n1.position - long.x[:, :3]
+    np.testing.assert_allclose(err.std(axis=0), [0.01, 0.02, 0.03], rtol=0.05)
+    np.testing.assert_allclose((n1.velocity - long.x[:, 3:6]).std(axis=0), 0.05, rtol=0.05)
+
+
+def test_seeds_and_reset():
+    f, w = np.tile([0.0, 0.0, 9.81], (10, 1)), np.zeros((10, 3))
+    a = S.Imu(accel_noise_density=0.01, gyro_bias_random_walk=1e-3, seed=2)
+    b = S.Imu(accel_noise_density=0.01, gyro_bias_random_walk=1e-3, seed=2)
+    c = S.Imu(accel_noise_density=0.01, gyro_bias_random_walk=1e-3, seed=3)
+    ra = a.measure(f, w)
+    np.testing.assert_array_equal(ra[0], b.measure(f, w)[0])
+    assert np.abs(ra[0] - c.measure(f, w)[0]).max() > 0
+    a.reset()
+    np.testing.assert_array_equal(a.measure(f, w)[1], ra[1])
+    one = S.Imu(accel_range=4.0).measure([0.0, 0.0, 9.81], [0.0, 0.0, 0.0])
+    assert one[0].shape == (3,) and one[0][2] == 4.0  # saturated
+
+
+def test_bad_input():
+    for kw in ({"accel_noise_density": -1.0}, {"gyro_bias_random_walk": -1e-3}, {"rate": 0.0}, {"gyro_range": 0.0}):
+        with pytest.raises(ValueError):
+            S.Imu(**kw)
+    with pytest.raises(ValueError, match="latency"):
+        S.Position(latency=-0.01)
+    with pytest.raises(ValueError, match="position_noise"):
+        S.Position(position_noise=(0.0, -1.0, 0.0))
+    with pytest.raises(ValueError, match="shape"):
+        S.Imu().measure(np.zeros((4, 2)), np.zeros((4, 3)))
+    model = qc.NewtonEuler()
+    tr = qc.simulate(model, model.hover_state(), model.hover_input(), t_final=0.1, dt=0.01)
+    with pytest.raises(ValueError, match="above the trajectory"):
+        S.Imu(rate=1000.0).sample(model, tr)
+    with pytest.raises(ValueError, match="no sample"):
+        S.Imu(rate=30.0).sample(model, tr)
+
+
+def noisy_sensors(seed=7):
+    imu = S.Imu(rate=500.0, accel_noise_density=2e-3, accel_bias_random_walk=3e-4, gyro_noise_density=1.7e-4,
+                gyro_bias_random_walk=2e-5, gyro_bias=(0.01, -0.01, 0.0), seed=seed)
+    pos = S.Position(rate=100.0, position_noise=2e-3, velocity_noise=1e-2, latency=0.01, seed=seed + 1)
+    return imu, pos
+
+
+def test_se3_flies_on_the_estimate_through_turbulence():
+    p = qc.Params()
+    wind = qc.wind.Dryden(sigma=(1.5, 1.0, 0.5), scale=(40.0, 20.0, 5.0), airspeed=8.0, seed=3, period=64.0)
+    model = qc.NewtonEulerQuaternion(p, wind=wind)
+    x0 = model.hover_state(position=(0.0, 0.0, 2.0))
+    hold = qc.HoverReference(position=(0.0, 0.0, 2.0), yaw=0.0)
+    imu, pos = noisy_sensors()
+    sensed = S.SensedController(model, qc.Se3Controller(p, hold), imu, pos)
+    tr = qc.simulate(model, x0, sensed, t_final=10.0, dt=1e-3, control_dt=imu.period)
+    assert tr.status == "success", tr.message
+    truth = qc.simulate(model, x0, qc.Se3Controller(p, hold), t_final=10.0, dt=1e-3, control_dt=imu.period)
+    err = np.linalg.norm(tr.x[:, :3] - [0.0, 0.0, 2.0], axis=1)
+    err_truth = np.linalg.norm(truth.x[:, :3] - [0.0, 0.0, 2.0], axis=1)
+    assert err.max() < 0.35 and err.max() < 2.0 * err_truth.max() + 0.02  # the estimate costs little
+    t, est = sensed.history()
+    assert t.shape == (5000,) and est.shape == (5000, 13)  # one per control sample, t = 0 .. 9.998 s
+    i = np.round(t / 1e-3).astype(int)
+    assert np.linalg.norm(est[:, :3] - tr.x[i, :3], axis=1).max() < 0.02
+    assert np.linalg.norm(sensed.gyro_bias[:2] - [0.01, -0.01]) < 0.005  # the gyro bias found in flight
+    # Same seeds, same flight; a wrong control rate is refused with the reason.
+    again = S.SensedController(model, qc.Se3Controller(p, hold), *noisy_sensors())
+    np.testing.assert_array_equal(qc.simulate(model, x0, again, t_final=10.0, dt=1e-3, control_dt=imu.period).x, tr.x)
+    with pytest.raises(ValueError, match="period"):
+        qc.simulate(model, x0, S.SensedController(model, qc.Se3Controller(p, hold), imu, pos), t_final=0.1, dt=1e-3)
+
+
+def test_the_estimator_alone_and_its_bad_input():
+    x0 = np.zeros(13)
+    x0[2], x0[6] = 1.0, 1.0
+    est = S.ComplementaryEstimator(x0)
+    for k in range(200):
+        est.predict([0.0, 0.0, 9.81], [0.0, 0.0, 0.0], 0.005)
+        if k % 2:
+            est.correct([0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0.01)
+    np.testing.assert_allclose(est.state(), x0, atol=1e-12)
+    with pytest.raises(ValueError, match="gain"):
+        S.ComplementaryEstimator(x0, k_pos=-1.0)
+    with pytest.raises(ValueError, match="quaternion"):
+        S.ComplementaryEstimator(np.zeros(13))
+    with pytest.raises(ValueError, match="dt"):
+        est.predict([0.0, 0.0, 9.81], [0.0, 0.0, 0.0], 0.0)
+    with pytest.raises(TypeError):
+        S.SensedController(qc.TangPhelps(), qc.Se3Controller(qc.Params(), qc.HoverReference()), *noisy_sensors())

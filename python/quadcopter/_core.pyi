@@ -2977,7 +2977,7 @@ class Imu:
     """
     def __init__(self, *, rate: typing.SupportsFloat | typing.SupportsIndex = 200.0, accel_noise_density: typing.SupportsFloat | typing.SupportsIndex = 0.0, accel_bias_random_walk: typing.SupportsFloat | typing.SupportsIndex = 0.0, accel_bias: typing.Any = None, accel_range: typing.SupportsFloat | typing.SupportsIndex = ..., gyro_noise_density: typing.SupportsFloat | typing.SupportsIndex = 0.0, gyro_bias_random_walk: typing.SupportsFloat | typing.SupportsIndex = 0.0, gyro_bias: typing.Any = None, gyro_range: typing.SupportsFloat | typing.SupportsIndex = ..., seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
-    def measure(self, f_B: typing.Any, w_B: typing.Any) -> tuple:
+    def measure(self, f_B: numpy.typing.ArrayLike, w_B: numpy.typing.ArrayLike) -> tuple:
         """
         The next readings of the true specific force ``f_B`` and body rates ``w_B`` (body frame): one
         sample per row, consecutive samples ``1 / rate`` apart. Returns ``(accel, gyro)`` of the same shape.
@@ -3025,7 +3025,7 @@ class PositionSensor:
     """
     def __init__(self, *, rate: typing.SupportsFloat | typing.SupportsIndex = 50.0, position_noise: typing.Any = 0.0, velocity_noise: typing.Any = 0.0, latency: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
         ...
-    def measure(self, t: typing.Any, position: typing.Any, velocity: typing.Any) -> numpy.ndarray:
+    def measure(self, t: numpy.typing.ArrayLike, position: numpy.typing.ArrayLike, velocity: numpy.typing.ArrayLike) -> numpy.ndarray:
         """
         Stores the truth of times ``t`` (increasing) and returns the readings, shape (n, 7): the time each
         describes (``t - latency``), position (3) and velocity (3); rows of NaN before the sensor has seen

@@ -135,7 +135,7 @@ seed : int
       .def("reset", &qs::Imu::reset, "Back to the first sample of the seed's sequence.")
       .def(
           "measure",
-          [](qs::Imu& self, const py::object& f_obj, const py::object& w_obj) -> py::tuple {
+          [](qs::Imu& self, const ArrayLike& f_obj, const ArrayLike& w_obj) -> py::tuple {
             const auto f = rows3(f_obj, "f_B"), w = rows3(w_obj, "w_B");
             if (f.rows() != w.rows())
               throw py::value_error("f_B and w_B must have the same number of rows, got " + std::to_string(f.rows()) +
@@ -187,7 +187,7 @@ seed : int
       .def("reset", &qs::PositionSensor::reset, "Back to the start: no history, the seed's first draw.")
       .def(
           "measure",
-          [](qs::PositionSensor& self, const py::object& t_obj, const py::object& p_obj, const py::object& v_obj) {
+          [](qs::PositionSensor& self, const ArrayLike& t_obj, const ArrayLike& p_obj, const ArrayLike& v_obj) {
             const DoubleArray t = as_double_array(t_obj, "t");
             if (t.ndim() > 1) throw py::value_error("t must be a number or a 1-D array [s], got shape " + shape_of(t));
             const auto p = rows3(p_obj, "position"), v = rows3(v_obj, "velocity");

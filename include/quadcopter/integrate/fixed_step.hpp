@@ -36,19 +36,12 @@ typename Model::State rk4_step(const Model& model, double t, const typename Mode
 template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
 typename Model::State euler_step(const Model& model, const typename Model::State& x,
                                  const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
-  return x + h * model.derivative(x, u);
+  return euler_step(model, 0.0, x, u, h);
 }
 template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
 typename Model::State rk4_step(const Model& model, const typename Model::State& x,
                                const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
-  using Scalar = typename Model::Scalar;
-  using State = typename Model::State;
-  const Scalar half = h / Scalar(2);
-  const State k1 = model.derivative(x, u);
-  const State k2 = model.derivative(State(x + half * k1), u);
-  const State k3 = model.derivative(State(x + half * k2), u);
-  const State k4 = model.derivative(State(x + h * k3), u);
-  return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+  return rk4_step(model, 0.0, x, u, h);
 }
 
 /// RK4 with the input re-evaluated at every stage, u = input(t_stage, x_stage): the controller runs

@@ -55,8 +55,7 @@ class NewtonEuler {
   /// callers check at the API boundary (is_euler_singular).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
-    const Wrench<Scalar> u = wrench_of(x, omega);
-    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W(p_));
+    return derivative(x, omega, wind_W(p_));
   }
 
   /// The same in the wind `wind_W` [m/s] (world frame) instead of the parameters' constant one: the

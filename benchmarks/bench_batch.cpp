@@ -4,7 +4,7 @@
 // steps = max(kMinSteps, kWork / N) steps (kWork = 2^18 drone-steps), named "... N=<n> steps=<s>",
 // so every figure is mean / (N steps); benchmarks/run.sh turns them into ns per drone-step and
 // M drone-steps/s. "batch rk4 euler|quaternion<T> N=16384 steps=200 threads=2" compare the two
-// models on the lanes. Set-up (validating and packing the drones, starting the threads) is inside the
+// models on the lanes; "batch rk4 calm|dryden<T> N=4096" the cost of per-drone turbulence. Set-up (validating and packing the drones, starting the threads) is inside the
 // sample, as a user of rollout() pays it; kMinSteps keeps it a small part of the large batches.
 #define CATCH_CONFIG_ENABLE_BENCHMARKING
 #include <catch2/catch.hpp>
@@ -33,6 +33,7 @@ template <class T, template <class> class Model = quadcopter::NewtonEuler>
 struct Problem {
   static constexpr int kN = Model<double>::kStates;
   std::vector<T> x0, omega, xf;
+  std::vector<quadcopter::wind::Sum> winds;  ///< empty: calm; else one per drone
   std::int64_t n;
   explicit Problem(std::int64_t n_) : x0(kN * n_), omega(4 * n_), xf(kN * n_), n(n_) {
     const double wh = quadcopter::hover_speed(quadcopter::Params<double>{});
@@ -55,6 +56,10 @@ struct Problem {
     pb.n = n;
     pb.x0 = x0.data();
     pb.omega = omega.data();
+    if (!winds.empty()) {
+      pb.wind = winds.data();
+      pb.n_wind = static_cast<std::int64_t>(winds.size());
+    }
     qb::RolloutOptions opt;
     opt.dt = 1e-3;
     opt.steps = steps;
@@ -140,6 +145,32 @@ void bench_models(const char* type) {
   const std::string tail = std::string("<") + type + "> N=16384 steps=200 threads=2";
   BENCHMARK(("batch rk4 euler" + tail).c_str()) { return euler.run(2, steps); };
   BENCHMARK(("batch rk4 quaternion" + tail).c_str()) { return quat.run(2, steps); };
+}
+
+// The cost of per-drone wind (RolloutProblem::wind): N = 4096 drones, each in its own Dryden
+// realisation (16 s period at 5 ms), against the same drones calm; 1 thread and every core.
+template <class T>
+void bench_wind(const char* type) {
+  constexpr std::int64_t n = 4096;
+  const int all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Problem<T> calm(n), windy(n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    quadcopter::wind::Dryden::Spec spec;
+    spec.seed = static_cast<std::uint64_t>(i), spec.period = 16.0, spec.dt = 0.005;
+    windy.winds.emplace_back(std::vector<quadcopter::wind::Sum::Part>{quadcopter::wind::Dryden(spec)});
+  }
+  for (int threads : {1, all}) {
+    if (threads == all && all == 1) continue;
+    const std::string tail = std::string("<") + type + "> N=4096 steps=" + std::to_string(steps_for(n)) +
+                             " threads=" + std::to_string(threads);
+    BENCHMARK(("batch rk4 calm" + tail).c_str()) { return calm.run(threads); };
+    BENCHMARK(("batch rk4 dryden" + tail).c_str()) { return windy.run(threads); };
+  }
+}
+
+TEST_CASE("batched RK4 in per-drone Dryden winds", "[benchmark][batch][wind]") {
+  bench_wind<float>("float");
+  bench_wind<double>("double");
 }
 
 TEST_CASE("batched RK4: quaternion vs NewtonEuler", "[benchmark][batch][quaternion]") {

@@ -210,7 +210,7 @@ def _pd_controller(controller) -> PdController:
 def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
             params: Union[None, Params, Sequence[Params], Mapping, np.ndarray] = None,
             method: str = "rk4", record_every: Optional[int] = None, threads: Optional[int] = None,
-            controller=None, x_ref=None, ctbr=None, rate_gains=None,
+            controller=None, x_ref=None, ctbr=None, rate_gains=None, wind=None, t0: float = 0.0,
             progress: Union[bool, Callable[[int, int], None], None] = False,
             check: bool = True) -> RolloutResult:
     """Simulate N Newton-Euler quadrotors at once with fixed steps.
@@ -266,6 +266,17 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     rate_gains : array_like, shape (3,), optional
         The rate loop's gains k_w [1/s], each finite and > 0 (default 20, 20, 10): without
         saturation or rotor gyroscopic torque each rate error decays as exp(-k_w t).
+    wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum, or a list of N of them, optional
+        Time-varying wind [m/s], world frame, on top of each drone's constant ``Params`` wind
+        (``wind_x``...): one object shared by every drone, or a list (or tuple) with one per drone,
+        e.g. ``[qc.wind.Dryden(sigma, seed=i) for i in range(N)]`` for per-drone turbulence. Drone
+        i flies exactly what ``NewtonEuler(params_i, wind=wind_i)`` flies alone, every RK4 stage
+        at its own time (``t0 + s dt``, ``+ dt/2``, ``+ dt``). Each Dryden holds its realisation
+        (``period / dt`` points x 3 doubles: 2.4 MB at the defaults); for many drones give them a
+        shorter ``period`` (still longer than the run) or a coarser grid.
+    t0 : float
+        Time of x0 [s]: the wind's clock (a rollout continued from step s of another gives
+        ``t0 = s dt``).
     progress : bool or callable(done, total), optional
         True draws a text progress bar on stderr; a callable receives the drone-steps done and
         the total about every 0.1 s (from the calling thread, GIL held; an exception stops the run).
@@ -284,7 +295,10 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     ValueError
         Wrong shapes or dtypes, non-finite values, rotor speeds outside [0, omega_max], a
         non-positive dt, non-physical parameters, x0 at the Euler singularity (12 columns), a
-        quaternion whose norm is not 1 within 1e-6 (13 columns), a controller with 13 columns.
+        quaternion whose norm is not 1 within 1e-6 (13 columns), a controller with 13 columns, a
+        wind list whose length is not N, a non-finite t0.
+    TypeError
+        ``wind`` (or an entry of it) is not a wind object.
     RolloutError
         A drone's state became non-finite or reached theta = +-90 deg during the run.
     KeyboardInterrupt
@@ -336,7 +350,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     final, recorded, status, fail_step, message, used_threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,
         threads=threads, gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
-        progress=cb, pd=pd, ctbr=ctbr, rate_gains=rate_gains)
+        progress=cb, pd=pd, ctbr=ctbr, rate_gains=rate_gains, wind=wind, t0=t0)
     result = RolloutResult(final, recorded, status, fail_step, message, int(used_threads))
     if check and not result.ok:
         raise RolloutError(message, result)

@@ -7,8 +7,8 @@
 // for the module's own (the ODR hazard of mixing -mavx2 and baseline units in one link).
 //
 // The types crossing the boundary are the batch engine's interface (RolloutProblem, RolloutOptions,
-// RolloutReport, LinearFeedback, PdController). Their layout must be the same in every unit: the
-// wide units compile with EIGEN_MAX_ALIGN_BYTES=16 (the baseline's; Eigen would otherwise align
+// RolloutReport, LinearFeedback, PdController, wind::Sum). Their layout must be the same in every
+// unit: the wide units compile with EIGEN_MAX_ALIGN_BYTES=16 (the baseline's; Eigen would otherwise align
 // 32-byte members to 32 under AVX), and `layout` fingerprints sizeof/alignof as each unit sees
 // them; a table whose fingerprint differs from the module's is refused.
 #include <cstdint>
@@ -79,6 +79,8 @@ inline std::uint64_t interface_layout() noexcept {
   add(sizeof(qb::RolloutOptions), alignof(qb::RolloutOptions));
   add(sizeof(qb::RolloutReport), alignof(qb::RolloutReport));
   add(sizeof(quadcopter::Params<double>), alignof(quadcopter::Params<double>));
+  add(sizeof(quadcopter::wind::Sum), alignof(quadcopter::wind::Sum));  // RolloutProblem::wind, read in the kernels
+  add(sizeof(quadcopter::wind::Sum::Part), alignof(quadcopter::wind::Sum::Part));
   add(sizeof(quadcopter::PdController), alignof(quadcopter::PdController));
   add(sizeof(qb::EnvSpec), alignof(qb::EnvSpec));
   add(sizeof(qb::EnvArrays<float>), alignof(qb::EnvArrays<float>));

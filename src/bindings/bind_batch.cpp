@@ -193,7 +193,7 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
                        int threads, const py::object& gain_obj, const py::object& x_ref_obj,
                        bool squared_inputs, const py::object& progress, double progress_interval,
                        std::int64_t block_steps, const quadcopter::PdController* pd, const py::object& rate_obj,
-                       const py::object& rate_gains_obj) {
+                       const py::object& rate_gains_obj, const py::object& wind_obj, double t0) {
   using Arr = py::array_t<T, py::array::c_style | py::array::forcecast>;
   const Arr x0 = Arr::ensure(x0_obj);
   // The state length picks the model: 12 NewtonEuler (ZYX Euler angles), 13 NewtonEulerQuaternion.
@@ -282,6 +282,22 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
   }
   if (!pb.omega && !pb.feedback && !pb.pd && !pb.rate)
     throw py::value_error("omega is required unless a controller or a ctbr command is given");
+  // Time-varying wind: one wind object shared by every drone, or a sequence of N (one per drone).
+  std::vector<quadcopter::wind::Sum> winds;
+  if (!wind_obj.is_none()) {
+    if (py::isinstance<py::list>(wind_obj) || py::isinstance<py::tuple>(wind_obj)) {
+      const py::sequence seq = wind_obj;
+      if (static_cast<py::ssize_t>(seq.size()) != n)
+        throw py::value_error("wind: a sequence must hold one wind per drone, N = " + std::to_string(n) + ", got " +
+                              std::to_string(seq.size()));
+      winds.reserve(seq.size());
+      for (const py::handle item : seq) winds.push_back(wind_sum_of(item));
+    } else {
+      winds.push_back(wind_sum_of(wind_obj));
+    }
+    pb.wind = winds.data();
+    pb.n_wind = static_cast<std::int64_t>(winds.size());
+  }
 
   qb::RolloutOptions opt;
   opt.dt = dt;
@@ -289,6 +305,7 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
   opt.record_every = record_every;
   opt.threads = threads;
   opt.block_steps = block_steps;
+  opt.t0 = t0;
   if (method == "rk4")
     opt.method = qb::Step::rk4;
   else if (method == "euler")
@@ -377,9 +394,11 @@ void bind_batch(py::module_& m) {
          const py::object& params, const std::string& method, const py::object& record_every_obj,
          const py::object& threads_obj, const py::object& gain, const py::object& x_ref, bool squared_inputs,
          const py::object& progress, double progress_interval, std::int64_t block_steps,
-         const quadcopter::PdController* pd, const py::object& ctbr, const py::object& rate_gains) {
+         const quadcopter::PdController* pd, const py::object& ctbr, const py::object& rate_gains,
+         const py::object& wind, const py::object& t0_obj) {
         // The options are converted and checked here (and by batch::validate_problem), not in Python.
         const double dt = real_number(dt_obj, "dt");
+        const double t0 = real_number(t0_obj, "t0");
         const std::int64_t steps = integer_at_least(steps_obj, "steps", 0);
         const std::int64_t record_every =
             record_every_obj.is_none() ? 0 : integer_at_least(record_every_obj, "record_every", 1);
@@ -388,17 +407,18 @@ void bind_batch(py::module_& m) {
                                                         threads_obj, "threads", 1, std::numeric_limits<int>::max()));
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                     squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains);
+                                     squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains, wind, t0);
         if (x0.dtype().is(py::dtype::of<double>()))
           return rollout_impl<double>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
-                                      squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains);
+                                      squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains, wind, t0);
         throw py::value_error("x0 must be float32 or float64, got " + std::string(py::str(x0.dtype())));
       },
       py::arg("x0"), py::arg("omega"), py::arg("dt"), py::arg("steps"), py::arg("params") = py::none(),
       py::arg("method") = "rk4", py::arg("record_every") = py::none(), py::arg("threads") = py::none(),
       py::arg("gain") = py::none(), py::arg("x_ref") = py::none(), py::arg("squared_inputs") = false,
       py::arg("progress") = py::none(), py::arg("progress_interval") = 0.1, py::arg("block_steps") = 0,
-      py::arg("pd") = py::none(), py::arg("ctbr") = py::none(), py::arg("rate_gains") = py::none(), R"doc(
+      py::arg("pd") = py::none(), py::arg("ctbr") = py::none(), py::arg("rate_gains") = py::none(),
+      py::arg("wind") = py::none(), py::arg("t0") = 0.0, R"doc(
 Low-level batched rollout; use ``quadcopter.rollout``.
 
 Parameters
@@ -423,6 +443,9 @@ ctbr : array (N, 4) in the dtype of x0, or None: collective thrust [N] and body 
     held, flown by the in-loop rate controller (control/rate.hpp) with each drone's params; either
     model; excludes omega, gain and pd
 rate_gains : array (3,) or None: the rate loop's k_w [1/s] (default 20, 20, 10)
+wind : wind object, list or tuple of N of them, or None: time-varying wind on top of each drone's
+    params wind, shared or one per drone
+t0 : float, time of x0 [s], the wind's clock
 
 Returns
 -------

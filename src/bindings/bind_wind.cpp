@@ -189,13 +189,13 @@ dt : float
   add_common(sum);
 }
 
-namespace {
-
-/// Any wind object (Constant, Gust, Dryden, Sum) as the Sum a model holds.
+/// Any wind object (Constant, Gust, Dryden, Sum) as the Sum a model holds (common.hpp).
 qw::Sum wind_sum_of(const py::handle& obj) {
   if (py::isinstance<qw::Sum>(obj)) return obj.cast<qw::Sum>();
   return qw::Sum({part_of(obj)});
 }
+
+namespace {
 
 /// The class `name`: the model Base flown through a wind (WithWind<Base, wind::Sum>).
 template <class Base>

@@ -29,6 +29,9 @@
 
 namespace quadcopter {
 struct FlatOutput;
+namespace wind {
+class Sum;
+}  // namespace wind
 }  // namespace quadcopter
 
 namespace qcb {
@@ -260,6 +263,9 @@ void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
 void bind_envs(py::module_& m);
 void bind_wind(py::module_& m);
+/// Any wind object (wind.Constant, Gust, Dryden, Sum) as a quadcopter::wind::Sum (bind_wind.cpp);
+/// TypeError for anything else.
+quadcopter::wind::Sum wind_sum_of(const py::handle& obj);
 /// The models flown through a time-varying wind (bind_wind.cpp), after bind_wind and bind_models.
 void bind_wind_models(py::module_& m);
 void bind_sensors(py::module_& m);

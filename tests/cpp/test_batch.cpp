@@ -1137,3 +1137,138 @@ TEST_CASE("env_step: every lane gives the same result for any thread count, no a
   CHECK_THROWS_WITH(qb::validate_env_params(a.table.data(), 1, true), Catch::Contains("in float32 physics"));
   CHECK_THROWS_WITH(a.step(), Catch::Contains("not valid in this precision"));
 }
+
+// Time-varying wind in the batch (RolloutProblem::wind): each lane flies WithWind's law.
+namespace {
+using quadcopter::WithWind;
+
+/// One Dryden realisation per drone, seed seed0 + i (a 16 s period: small grids, longer than the runs).
+std::vector<quadcopter::wind::Sum> dryden_winds(int n, std::uint64_t seed0) {
+  std::vector<quadcopter::wind::Sum> winds;
+  for (int i = 0; i < n; ++i) {
+    quadcopter::wind::Dryden::Spec spec;
+    spec.sigma = Eigen::Vector3d(2.0, 1.5, 0.8);
+    spec.airspeed = 3.0;
+    spec.seed = seed0 + static_cast<std::uint64_t>(i);
+    spec.period = 16.0;
+    spec.dt = 0.005;
+    winds.emplace_back(std::vector<quadcopter::wind::Sum::Part>{quadcopter::wind::Dryden(spec)});
+  }
+  return winds;
+}
+
+/// The batch's final states (Model, T) with the winds given (n_wind winds), threads, t0.
+template <template <class> class Model, class T>
+std::vector<T> windy_rollout(qb::RolloutProblem<T> pb, const std::vector<quadcopter::wind::Sum>& winds, int steps,
+                             double dt, int threads = 2, double t0 = 0.0) {
+  pb.wind = winds.empty() ? nullptr : winds.data();
+  pb.n_wind = winds.empty() ? 1 : static_cast<std::int64_t>(winds.size());
+  qb::RolloutOptions opt;
+  opt.steps = steps;
+  opt.dt = dt;
+  opt.threads = threads;
+  opt.t0 = t0;
+  std::vector<T> xf(static_cast<std::size_t>(Model<double>::kStates * pb.n));
+  const qb::RolloutReport rep = qb::rollout<Model>(pb, opt, xf.data());
+  REQUIRE(rep.ok());
+  return xf;
+}
+
+/// Every drone of a per-drone-wind batch against the same drone alone, WithWind<Model<T>> stepped
+/// with rk4_step(model, s dt, ...) (and normalize_state): the worst relative difference, and the
+/// smallest change the wind made to a drone's final state.
+template <template <class> class Model, class T>
+std::pair<double, double> windy_against_single(const Batch<T>& b, const std::vector<T>& x0, int steps, double dt) {
+  constexpr int kN = Model<double>::kStates;
+  using State = typename Model<T>::State;
+  qb::RolloutProblem<T> pb = b.problem();
+  pb.x0 = x0.data();
+  const std::vector<quadcopter::wind::Sum> winds = dryden_winds(b.n, 100);
+  const std::vector<T> xf = windy_rollout<Model, T>(pb, winds, steps, dt);
+  CHECK(windy_rollout<Model, T>(pb, winds, steps, dt, 1) == xf);  // any thread count: the same bits
+  const std::vector<T> calm = windy_rollout<Model, T>(pb, {}, steps, dt);
+  double worst = 0, least_effect = 1e300;
+  for (int i = 0; i < b.n; ++i) {
+    const WithWind<Model<T>> model(Model<T>(b.params[i].template cast<T>()), winds[static_cast<std::size_t>(i)]);
+    State x = Eigen::Map<const State>(&x0[kN * i]);
+    for (int s = 0; s < steps; ++s) {
+      x = quadcopter::rk4_step(model, static_cast<double>(s) * dt, x, b.input(i), T(dt));
+      if constexpr (quadcopter::has_normalize_state_v<Model<T>>) model.normalize_state(x);
+    }
+    const State xb = Eigen::Map<const State>(&xf[kN * i]);
+    worst = std::max(worst, static_cast<double>((xb - x).template lpNorm<Eigen::Infinity>() /
+                                                std::max(T(1), x.template lpNorm<Eigen::Infinity>())));
+    least_effect = std::min(least_effect, static_cast<double>((xb - Eigen::Map<const State>(&calm[kN * i]))
+                                                                  .template lpNorm<Eigen::Infinity>()));
+  }
+  return {worst, least_effect};
+}
+}  // namespace
+
+TEST_CASE("per-drone winds: each drone of the batch flies its own wind as it flies alone", "[batch][wind]") {
+  // Dryden per drone (seed 100 + i), per-drone Params with drag; 37 drones: the last chunk partly padding.
+  const int n = 37, steps = 400;
+  const double dt = 1.0 / 1024;
+  SECTION("NewtonEuler, double") {
+    const Batch<double> b(n, 3);
+    const auto [worst, effect] = windy_against_single<NewtonEuler, double>(b, b.x0, steps, dt);
+    INFO("worst " << worst << ", least effect of the wind " << effect);
+    CHECK(worst <= 1e-12);
+    CHECK(effect > 1e-3);  // the wind moved every drone
+  }
+  SECTION("NewtonEuler, float") {
+    const Batch<float> b(n, 3);
+    const auto [worst, effect] = windy_against_single<NewtonEuler, float>(b, b.x0, steps, dt);
+    INFO("worst " << worst << ", least effect of the wind " << effect);
+    CHECK(worst <= 1e-5);
+    CHECK(effect > 1e-3);
+  }
+  SECTION("NewtonEulerQuaternion, double") {
+    const Batch<double> b(n, 3);
+    const auto [worst, effect] = windy_against_single<NewtonEulerQuaternion, double>(b, quaternion_x0(b), steps, dt);
+    INFO("worst " << worst << ", least effect of the wind " << effect);
+    CHECK(worst <= 1e-12);
+    CHECK(effect > 1e-3);
+  }
+}
+
+TEST_CASE("batch winds: a shared wind, seeds, the clock t0 and bad arguments", "[batch][wind]") {
+  const int n = 11, steps = 256;
+  const double dt = 1.0 / 1024;  // exact in binary: t0 + s dt is exact
+  const Batch<double> b(n, 8);
+  const qb::RolloutProblem<double> pb = b.problem();
+  const std::vector<quadcopter::wind::Sum> winds = dryden_winds(n, 7);
+  SECTION("one shared wind is the same wind given to every drone") {
+    const std::vector<quadcopter::wind::Sum> shared(1, winds[3]), each(n, winds[3]);
+    CHECK(windy_rollout<NewtonEuler, double>(pb, shared, steps, dt) == windy_rollout<NewtonEuler, double>(pb, each, steps, dt));
+  }
+  SECTION("the same seeds give the same run, other seeds another") {
+    const std::vector<double> a = windy_rollout<NewtonEuler, double>(pb, winds, steps, dt);
+    CHECK(windy_rollout<NewtonEuler, double>(pb, dryden_winds(n, 7), steps, dt) == a);
+    const std::vector<double> c = windy_rollout<NewtonEuler, double>(pb, dryden_winds(n, 8), steps, dt);
+    for (int i = 0; i < n; ++i)  // drone i now flies seed 8 + i, not 7 + i
+      CHECK((Eigen::Map<const StateVector<double>>(&a[12 * i]) - Eigen::Map<const StateVector<double>>(&c[12 * i]))
+                .lpNorm<Eigen::Infinity>() > 1e-4);
+  }
+  SECTION("a run split at step 128 with t0 = 128 dt is the whole run") {
+    const std::vector<double> whole = windy_rollout<NewtonEuler, double>(pb, winds, steps, dt);
+    const std::vector<double> first = windy_rollout<NewtonEuler, double>(pb, winds, steps / 2, dt);
+    qb::RolloutProblem<double> rest = pb;
+    rest.x0 = first.data();
+    CHECK(windy_rollout<NewtonEuler, double>(rest, winds, steps / 2, dt, 2, (steps / 2) * dt) == whole);
+    // The clock matters: the second half from t0 = 0 flies other gusts.
+    CHECK(windy_rollout<NewtonEuler, double>(rest, winds, steps / 2, dt) != whole);
+  }
+  SECTION("bad arguments") {
+    qb::RolloutProblem<double> bad = pb;
+    bad.wind = winds.data();
+    bad.n_wind = 2;
+    qb::RolloutOptions opt;
+    opt.steps = 1;
+    std::vector<double> xf(12 * n);
+    CHECK_THROWS_WITH(qb::rollout<double>(bad, opt, xf.data()), Catch::Contains("n_wind = 2 must be 1 or n = 11"));
+    bad.n_wind = 1;
+    opt.t0 = std::numeric_limits<double>::quiet_NaN();
+    CHECK_THROWS_WITH(qb::rollout<double>(bad, opt, xf.data()), Catch::Contains("t0 must be finite"));
+  }
+}

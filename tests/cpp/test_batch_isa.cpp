@@ -2,7 +2,7 @@
 // per level, the whole executable with that level's flags (quadcopter_batch_isa_<level>,
 // tests/cpp/CMakeLists.txt), and run through isa_launcher, which skips it (exit 77) on a CPU that
 // lacks the level. At every level: the vectorised sincos meets its ULP bound, a batched rollout
-// equals the single-drone engine of the same executable to rounding and is bit-identical for any
+// (each drone in its own gusty wind) equals the single-drone engine of the same executable to rounding and is bit-identical for any
 // thread count, and the level's results equal the baseline level's bit for bit: the baseline
 // executable writes its results to $QCT_BATCH_ISA_DIR, the others read and compare them (a ctest
 // fixture orders them).
@@ -64,14 +64,36 @@ std::pair<double, double> max_ulp(double lo, double hi, int count) {
   return {es, ec};
 }
 
-/// The batch of the cross-level comparison and its final states at this level (rk4, 400 steps).
+/// Per-drone winds for the cross-level comparison: a 1 - cosine gust of its own amplitude and start
+/// plus a constant, read by each lane at every stage. Not Dryden: its realisation is built in the
+/// unit that constructs it, and Eigen's FFT rounds differently where the unit has FMA (1 ulp), so
+/// each executable would fly another realisation; the extension builds it once, at baseline.
+const std::vector<quadcopter::wind::Sum>& level_winds(int n) {
+  static const std::vector<quadcopter::wind::Sum> winds = [n] {
+    std::vector<quadcopter::wind::Sum> w;
+    for (int i = 0; i < n; ++i) {
+      const double a = 0.1 * i;
+      w.emplace_back(std::vector<quadcopter::wind::Sum::Part>{
+          quadcopter::wind::Gust(Eigen::Vector3d(1.0 + a, -0.5 * a, 0.3), 0.05 + 0.003 * i, 0.2, 0.05),
+          quadcopter::wind::Constant(Eigen::Vector3d(0.2, 0.1 * a, 0.0))});
+    }
+    return w;
+  }();
+  return winds;
+}
+
+/// The batch of the cross-level comparison and its final states at this level (rk4, 400 steps,
+/// each drone in its own wind).
 template <class T>
 std::vector<T> level_rollout(const Batch<T>& b, int threads) {
   qb::RolloutOptions opt;
   opt.steps = 400;
   opt.threads = threads;
+  qb::RolloutProblem<T> pb = b.problem();
+  pb.wind = level_winds(b.n).data();
+  pb.n_wind = b.n;
   std::vector<T> xf(12 * static_cast<std::size_t>(b.n));
-  REQUIRE(qb::rollout<T>(b.problem(), opt, xf.data()).ok());
+  REQUIRE(qb::rollout<T>(pb, opt, xf.data()).ok());
   return xf;
 }
 
@@ -104,9 +126,10 @@ void check_level(double tol) {
   }
   double worst = 0;  // against the single-drone engine of this executable (same level)
   for (int i = 0; i < b.n; ++i) {
-    const NewtonEuler<T> model(b.params[i].template cast<T>());
+    const quadcopter::WithWind<NewtonEuler<T>> model(NewtonEuler<T>(b.params[i].template cast<T>()),
+                                                     level_winds(b.n)[static_cast<std::size_t>(i)]);
     StateVector<T> x = b.state(i);
-    for (int s = 0; s < 400; ++s) x = quadcopter::rk4_step(model, x, b.input(i), T(1e-3));
+    for (int s = 0; s < 400; ++s) x = quadcopter::rk4_step(model, s * 1e-3, x, b.input(i), T(1e-3));
     worst = std::max(worst, rel_diff<T>(Eigen::Map<const StateVector<T>>(&xf[12 * i]), x));
   }
   INFO("level " << qb::isa_name(qb::kCompiledIsa) << ": max relative difference batch vs single drone " << worst);

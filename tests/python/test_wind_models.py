@@ -103,3 +103,78 @@ def test_bad_input():
         m.derivative(0.0, np.zeros(13), m.hover_input())
     with pytest.raises(TypeError):
         m.derivative(m.hover_state(), m.hover_input())  # the time is not optional
+
+
+# ---- the batch engine (qc.rollout(..., wind=...)): each drone in its own wind ----
+
+def windy_batch(n, seed=0):
+    rng = np.random.default_rng(seed)
+    x0 = 0.3 * rng.uniform(-1, 1, (n, 12))
+    omega = qc.hover_speed(qc.Params()) * (1 + 0.01 * rng.uniform(-1, 1, (n, 4)))
+    masses = np.linspace(0.42, 0.52, n)
+    return x0, omega, masses
+
+
+def per_drone_turbulence(n, seed0):
+    return [W.Dryden(sigma=(2.0, 1.5, 0.8), scale=(40.0, 20.0, 5.0), airspeed=3.0, seed=seed0 + i, period=16.0,
+                     dt=0.005) for i in range(n)]
+
+
+@pytest.mark.parametrize("quaternion", [False, True])
+def test_batch_equals_each_drone_alone_in_its_own_wind(quaternion):
+    # Drone i of the batch flies Dryden seed 10 + i; alone, NewtonEuler(params_i, wind=w_i) with the
+    # same fixed RK4 steps (dt = 2^-10: simulate's steps are exactly dt) flies the same to rounding.
+    n, steps, dt = 7, 300, 1.0 / 1024
+    x0, omega, masses = windy_batch(n, seed=4)
+    if quaternion:
+        x0 = np.array([qc.euler_to_quaternion_state(x) for x in x0])
+    winds = per_drone_turbulence(n, 10)
+    res = qc.rollout(x0, omega, dt, steps, params={"m": masses}, wind=winds, threads=2)
+    calm = qc.rollout(x0, omega, dt, steps, params={"m": masses}).final
+    Model = qc.NewtonEulerQuaternion if quaternion else qc.NewtonEuler
+    for i in range(n):
+        m = Model(qc.Params(m=masses[i]), wind=winds[i])
+        tr = qc.simulate(m, x0[i], omega[i], t_final=steps * dt, dt=dt, method="rk4")
+        assert tr.status == "success"
+        np.testing.assert_allclose(res.final[i], tr.x[-1], rtol=0, atol=1e-12 * max(1.0, np.abs(tr.x[-1]).max()))
+        assert np.abs(res.final[i] - calm[i]).max() > 1e-3  # the wind moved it
+    # float32 keeps its dtype and follows the float64 run to float rounding
+    res32 = qc.rollout(x0.astype(np.float32), omega.astype(np.float32), dt, steps, params={"m": masses}, wind=winds)
+    assert res32.final.dtype == np.float32
+    np.testing.assert_allclose(res32.final, res.final, rtol=0, atol=1e-4)
+
+
+def test_batch_wind_seeds_sharing_and_clock():
+    n, steps, dt = 5, 256, 1.0 / 1024
+    x0, omega, _ = windy_batch(n, seed=5)
+    winds = per_drone_turbulence(n, 3)
+    a = qc.rollout(x0, omega, dt, steps, wind=winds).final
+    np.testing.assert_array_equal(qc.rollout(x0, omega, dt, steps, wind=per_drone_turbulence(n, 3)).final, a)
+    b = qc.rollout(x0, omega, dt, steps, wind=per_drone_turbulence(n, 4)).final
+    assert (np.abs(a - b).max(axis=1) > 1e-4).all()  # every drone: another seed, another flight
+    # one wind shared == the same wind given to each; a tuple is a list
+    np.testing.assert_array_equal(qc.rollout(x0, omega, dt, steps, wind=winds[2]).final,
+                                  qc.rollout(x0, omega, dt, steps, wind=tuple([winds[2]] * n)).final)
+    # a run continued from its midpoint with t0 = its time is the whole run, bit for bit
+    half = qc.rollout(x0, omega, dt, steps // 2, wind=winds).final
+    np.testing.assert_array_equal(qc.rollout(half, omega, dt, steps // 2, wind=winds, t0=steps // 2 * dt).final, a)
+    # the sum of winds and the params' constant wind add up as for one drone
+    gust = W.Gust((2.0, 0.0, 0.0), start=0.05, rise=0.1)
+    p = qc.Params(wind_y=-1.0)
+    r = qc.rollout(x0, omega, dt, steps, params=p, wind=[w + gust for w in winds]).final
+    tr = qc.simulate(qc.NewtonEuler(p, wind=winds[1] + gust), x0[1], omega[1], t_final=steps * dt, dt=dt,
+                     method="rk4")
+    np.testing.assert_allclose(r[1], tr.x[-1], rtol=0, atol=1e-11)
+
+
+def test_batch_wind_bad_input():
+    x0, omega, _ = windy_batch(3)
+    winds = per_drone_turbulence(3, 0)
+    with pytest.raises(ValueError, match="one wind per drone, N = 3, got 2"):
+        qc.rollout(x0, omega, 1e-3, 2, wind=winds[:2])
+    with pytest.raises(TypeError, match="wind"):
+        qc.rollout(x0, omega, 1e-3, 2, wind="gusty")
+    with pytest.raises(TypeError, match="wind"):
+        qc.rollout(x0, omega, 1e-3, 2, wind=[winds[0], None, winds[2]])
+    with pytest.raises(ValueError, match="t0"):
+        qc.rollout(x0, omega, 1e-3, 2, wind=winds, t0=float("nan"))

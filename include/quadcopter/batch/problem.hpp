@@ -15,6 +15,7 @@
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
 #include "../control/rate.hpp"
+#include "../disturbance/wind.hpp"
 #include "../models/concept.hpp"
 #include "../params.hpp"
 #include "../rotation.hpp"
@@ -88,6 +89,12 @@ struct RolloutProblem {
   const PdController* pd = nullptr;
   /// In-loop body-rate control (RateLoop). Excludes `omega`, `feedback` and `pd`. Any model.
   const RateLoop<T>* rate = nullptr;
+  /// Time-varying wind (disturbance/wind.hpp: a Sum of Constant, Gust, Dryden), world frame, on top
+  /// of each drone's constant Params wind: n_wind = 1 (shared by every drone) or n (drone i flies
+  /// wind[i], e.g. a Dryden realisation of its own seed); null: none. Evaluated at each stage's
+  /// time t = opt.t0 + s dt (+ h/2, + h), exactly as WithWind (models/with_wind.hpp) flies one drone.
+  const wind::Sum* wind = nullptr;
+  std::int64_t n_wind = 1;
 
   /// Parameters of drone i.
   Params<double> params_of(std::int64_t i) const {
@@ -101,6 +108,7 @@ struct RolloutOptions {
   std::int64_t steps = 0;       ///< number of steps, >= 0
   Step method = Step::rk4;
   std::int64_t record_every = 0;  ///< > 0: record states 0, k, 2k, ... (steps / k + 1 of them)
+  double t0 = 0.0;              ///< time of x0 [s], finite: the clock of RolloutProblem::wind (step s starts at t0 + s dt)
   /// <= 0: std::thread::hardware_concurrency(). Capped at the number of chunks (W drones each)
   /// and at max_threads() (batch/parallel.hpp: 4 per hardware thread); RolloutReport::threads
   /// says how many ran (fewer if the system refused some: their shares ran on the caller).
@@ -173,6 +181,9 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
     fail(os.str());
   }
   if (opt.steps < 0) fail("steps = " + std::to_string(opt.steps) + " must be >= 0");
+  if (!std::isfinite(opt.t0)) fail("t0 must be finite");
+  if (pb.wind && !(pb.n_wind == 1 || pb.n_wind == pb.n))
+    fail("n_wind = " + std::to_string(pb.n_wind) + " must be 1 or n = " + std::to_string(pb.n));
   if (opt.record_every < 0) fail("record_every = " + std::to_string(opt.record_every) + " must be >= 0");
   if (opt.block_steps < 0) fail("block_steps must be >= 0");
   if (!takes_euler_laws_v<S> && (pb.feedback || pb.pd))

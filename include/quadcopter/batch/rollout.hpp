@@ -38,6 +38,7 @@
 // theta = +-90 deg; checked after every step) or `non_finite` (checked at the end of every block and
 // at every recorded state); the other drones are unaffected.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -59,6 +60,7 @@
 #include "../models/concept.hpp"
 #include "../models/newton_euler.hpp"
 #include "../models/newton_euler_quaternion.hpp"
+#include "../models/with_wind.hpp"
 #include "../params.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
@@ -84,6 +86,28 @@ QUADCOPTER_LANE_INLINE bool lane_finite(const State& x, int l) noexcept {
   return finite;
 }
 
+/// The time-varying wind of each lane (RolloutProblem::wind): lane l reads its drone's wind::Sum,
+/// none where the pointer is null. The chunk's model is WithWind<Model<Lanes>, LaneWinds>, the
+/// single drone's WithWind (models/with_wind.hpp) on lanes: each lane sees its Params' constant wind
+/// plus its own wind(t), as one drone does. Without any time-varying wind it is calm(): WithWind
+/// then flies the base's own wind, so a calm rollout costs what it did before winds existed.
+template <class T, int W>
+struct LaneWinds {
+  std::array<const wind::Sum*, W> lane{};  ///< not owned: the caller's winds outlive the rollout
+  bool any = false;                        ///< some lane has one
+
+  bool calm() const noexcept { return !any; }
+  Vector3<Lanes<T, W>> velocity(double t) const noexcept {
+    Vector3<Lanes<T, W>> v = Vector3<Lanes<T, W>>::Constant(Lanes<T, W>(T(0)));
+    for (int l = 0; l < W; ++l) {
+      if (!lane[l]) continue;
+      const Eigen::Vector3d w = lane[l]->velocity(t);
+      for (int j = 0; j < 3; ++j) v[j][l] = T(w[j]);
+    }
+    return v;
+  }
+};
+
 /// Everything one chunk of W drones needs, set up once before the threads start.
 template <class M>
 struct Chunk {
@@ -97,7 +121,7 @@ struct Chunk {
   M model;
   std::int64_t first;      ///< index of the first drone in this chunk
   int count;               ///< real drones in it (the rest of the lanes repeat the last one)
-  explicit Chunk(const Params<L>& p) : model(p) {}
+  Chunk(const typename M::BaseModel& base, typename M::WindModel winds) : model(base, std::move(winds)) {}
 };
 
 }  // namespace detail
@@ -114,7 +138,7 @@ struct Chunk {
 template <template <class> class Model, class T, int W = kDefaultWidth<T>>
 RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
   using L = Lanes<T, W>;
-  using M = Model<L>;
+  using M = WithWind<Model<L>, detail::LaneWinds<T, W>>;  // each lane in its drone's wind (none: zeros)
   using ChunkT = detail::Chunk<M>;
   constexpr int kN = M::kStates;
   constexpr bool kSingular = detail::checks_euler_singularity_v<M>;
@@ -140,7 +164,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     Params<L> pl;
     for (int l = 0; l < W; ++l)  // lane l holds drone(l)'s parameters: the field list packs them
       for_each_param([l](const ParamInfo&, const double& v, L& dst) { dst[l] = T(v); }, pb.params_of(drone(l)), pl);
-    ChunkT ch(pl);
+    detail::LaneWinds<T, W> winds;
+    for (int l = 0; l < W && pb.wind; ++l) {
+      winds.lane[l] = &pb.wind[pb.n_wind == 1 ? 0 : drone(l)];
+      winds.any = true;
+    }
+    ChunkT ch(Model<L>(pl), winds);
     ch.first = first;
     ch.count = count;
     for (int l = 0; l < W; ++l) {
@@ -231,7 +260,8 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
           cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
         if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
       }
-      x = opt.method == Step::rk4 ? rk4_step(ch.model, x, cmd, h) : euler_step(ch.model, x, cmd, h);
+      const double t = opt.t0 + static_cast<double>(s) * opt.dt;  // the wind's clock, as simulate()'s k dt
+      x = opt.method == Step::rk4 ? rk4_step(ch.model, t, x, cmd, h) : euler_step(ch.model, t, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
       if constexpr (has_normalize_state_v<M>) ch.model.normalize_state(x);  // lane-wise (branch-free)
       if constexpr (kSingular) {

@@ -6,7 +6,8 @@
 // the base law with its drag and aerodynamics acting on the airspeed v_W - wind_W (world frame,
 // eq. 21 of Luukkonen on the airspeed; rigid_body.hpp, aerodynamics.hpp). `wind` is any object with
 // `Eigen::Vector3d velocity(double t) const noexcept` [m/s], world frame: a quadcopter::wind model
-// (disturbance/wind.hpp: Constant, Gust, Dryden, Sum) or the user's own. It is held by a shared
+// (disturbance/wind.hpp: Constant, Gust, Dryden, Sum) or the user's own (or one returning
+// Vector3<Scalar>: the batch engine's wind of each lane, batch::LaneWinds). It is held by a shared
 // pointer to const: copies and casts (AutoDiff Jacobians, float) share one realisation, and
 // evaluating it changes nothing, so the right-hand side stays a pure function of (t, x, u) that
 // every integrator evaluates through detail::rhs (models/concept.hpp). The wind does not depend on
@@ -21,6 +22,7 @@
 #include "../disturbance/wind.hpp"
 #include "../params.hpp"
 #include "../state.hpp"
+#include "aerodynamics.hpp"
 #include "concept.hpp"
 #include "motors.hpp"
 
@@ -42,6 +44,21 @@ template <class Base>
 struct takes_wind<Base, std::void_t<decltype(std::declval<const Base&>().derivative(
                             std::declval<const typename Base::State&>(), std::declval<const typename Base::Input&>(),
                             std::declval<const Vector3<typename Base::Scalar>&>()))>> : std::true_type {};
+// True when Wind has `bool calm() const`: no wind at all (then wind_at skips evaluating it).
+template <class Wind, class = void>
+struct has_calm : std::false_type {};
+template <class Wind>
+struct has_calm<Wind, std::void_t<decltype(bool(std::declval<const Wind&>().calm()))>> : std::true_type {};
+
+// A wind's velocity in the model's scalar: a plain Eigen::Vector3d converted component by component,
+// or already Vector3<Scalar> (the batch engine's per-lane winds, batch/rollout.hpp) as it is.
+template <class Scalar, class V>
+Vector3<Scalar> as_scalar(const V& w) noexcept {
+  if constexpr (std::is_same_v<V, Vector3<Scalar>>)
+    return w;
+  else
+    return Vector3<Scalar>(Scalar(w[0]), Scalar(w[1]), Scalar(w[2]));
+}
 }  // namespace with_wind_detail
 
 /// `Base` flown through the wind `Wind` (time-varying): derivative(t, x, u).
@@ -83,15 +100,16 @@ class WithWind : public motors_detail::Singularity<Base, typename Base::State>,
   }
 
   /// The wind the base sees at time t [s]: the parameters' constant wind plus wind(t) [m/s], world frame.
-  Vector3<Scalar> wind_at(double t) const noexcept {
-    const Eigen::Vector3d w = wind_->velocity(t);
-    const Params<Scalar>& p = params();
-    return Vector3<Scalar>(p.wind_x + Scalar(w[0]), p.wind_y + Scalar(w[1]), p.wind_z + Scalar(w[2]));
+  QUADCOPTER_ALWAYS_INLINE Vector3<Scalar> wind_at(double t) const noexcept {
+    if constexpr (with_wind_detail::has_calm<Wind>::value)
+      if (wind_->calm()) return wind_W(params());  // the base's own wind, not plus zeros: its bits and cost
+    return wind_W(params()) + with_wind_detail::as_scalar<Scalar>(wind_->velocity(t));
   }
 
   /// x_dot = f(t, x, u): the base law in the wind of time t.
   template <class DX, class DU>
-  State derivative(double t, const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& u) const noexcept {
+  QUADCOPTER_ALWAYS_INLINE State derivative(double t, const Eigen::MatrixBase<DX>& x,
+                                            const Eigen::MatrixBase<DU>& u) const noexcept {
     return base_.derivative(x, u, wind_at(t));
   }
 

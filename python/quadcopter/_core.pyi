@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'ComplementaryEstimator', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'Imu', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerQuaternionWithMotorsWithWind', 'NewtonEulerQuaternionWithWind', 'NewtonEulerWithMotors', 'NewtonEulerWithWind', 'Params', 'PdController', 'PdGains', 'PositionSensor', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SensedController', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'ComplementaryEstimator', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'Imu', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'Magnetometer', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerQuaternionWithMotorsWithWind', 'NewtonEulerQuaternionWithWind', 'NewtonEulerWithMotors', 'NewtonEulerWithWind', 'Params', 'PdController', 'PdGains', 'PositionSensor', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SensedController', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -3047,12 +3047,55 @@ class PositionSensor:
     @property
     def seed(self) -> int:
         ...
+class Magnetometer:
+    """
+    A three-axis magnetometer: the Earth's field seen from the body, ``R_WB^T field_W + bias + noise``
+    (body frame [gauss]). Its horizontal part is the heading reference that makes the yaw observable:
+    ``ComplementaryEstimator.correct_heading`` and ``SensedController(..., magnetometer=)`` fuse it. Seeded.
+    
+    Parameters
+    ----------
+    rate : float
+        [Hz], > 0.
+    field_W : array_like (3,)
+        The field, world frame [gauss] (default: 0.2 G along x_W, 0.45 G down); its horizontal part (x, y)
+        must not be zero.
+    noise : float or array_like (3,)
+        Standard deviation per body axis [gauss], >= 0.
+    bias : array_like (3,), optional
+        Constant (hard-iron) offset, body frame [gauss].
+    seed : int
+    """
+    def __init__(self, *, rate: typing.SupportsFloat | typing.SupportsIndex = 50.0, field_W: typing.Any = None, noise: typing.Any = 0.0, bias: typing.Any = None, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def measure(self, R_WB: numpy.typing.ArrayLike) -> typing.Any:
+        """
+        The next readings at the attitudes ``R_WB`` (body to world), (3, 3) or (n, 3, 3): one sample each,
+        consecutive samples ``1 / rate`` apart. Returns (3,) or (n, 3) [gauss], body frame.
+        """
+    def reset(self) -> None:
+        """
+        Back to the first sample of the seed's sequence.
+        """
+    @property
+    def field_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def period(self) -> float:
+        ...
+    @property
+    def rate(self) -> float:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
 class ComplementaryEstimator:
     """
     A complementary filter: Mahony's attitude filter with gyro-bias estimation (levelled by the
     accelerometer, ``k_acc``, and turned by the velocity innovation, ``k_vel``) and strapdown translation
     pulled by position and velocity readings (``k_pos``, ``k_v``). include/quadcopter/sensors/estimator.hpp,
-    docs/sensors.md. The yaw is not observable from these sensors: a gyro bias about z_B drifts it.
+    docs/sensors.md. The yaw is not observable from the IMU and a position sensor (a gyro bias about z_B
+    drifts it): ``correct_heading`` fuses a magnetometer's reading (``k_mag``), which makes it so.
     
     Parameters
     ----------
@@ -3060,14 +3103,19 @@ class ComplementaryEstimator:
         The starting estimate: x y z vx vy vz qw qx qy qz p q r (unit quaternion).
     g : float
         Gravity [m/s^2].
-    k_acc, k_vel, k_bias, k_pos, k_v : float
-        Gains, >= 0: [rad/s], [rad/m], [1/s], [1/s], [1/s].
+    k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
+        Gains, >= 0: [rad/s], [rad/m], [1/s], [1/s], [1/s], [rad/s].
     """
-    def __init__(self, x0: numpy.typing.ArrayLike, *, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+    def __init__(self, x0: numpy.typing.ArrayLike, *, g: typing.SupportsFloat | typing.SupportsIndex = 9.81, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_mag: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     def correct(self, position: numpy.typing.ArrayLike, velocity: numpy.typing.ArrayLike, period: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
         Fuses one position/velocity reading (world frame), period [s] after the last.
+        """
+    def correct_heading(self, m_B: numpy.typing.ArrayLike, field_W: numpy.typing.ArrayLike) -> None:
+        """
+        Fuses one magnetometer reading m_B (body frame) of the world field field_W: the heading correction
+        (about z_W only, gain k_mag) until the next reading.
         """
     def predict(self, accel: numpy.typing.ArrayLike, gyro: numpy.typing.ArrayLike, dt: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
@@ -3097,20 +3145,23 @@ class SensedController(Controller):
         The inner controller (kept alive by this one).
     imu : sensors.Imu
     position : sensors.Position
-    k_acc, k_vel, k_bias, k_pos, k_v : float
+    magnetometer : sensors.Magnetometer, optional
+        Read at its own rate and fused by ``correct_heading``: the heading (and the z gyro bias) become
+        observable.
+    k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
         The estimator's gains (ComplementaryEstimator).
     """
     @typing.overload
-    def __init__(self, model: NewtonEuler, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+    def __init__(self, model: NewtonEuler, controller: Controller, imu: Imu, position: PositionSensor, *, magnetometer: Magnetometer = None, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_mag: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     @typing.overload
-    def __init__(self, model: NewtonEulerQuaternion, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+    def __init__(self, model: NewtonEulerQuaternion, controller: Controller, imu: Imu, position: PositionSensor, *, magnetometer: Magnetometer = None, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_mag: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     @typing.overload
-    def __init__(self, model: NewtonEulerWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+    def __init__(self, model: NewtonEulerWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, magnetometer: Magnetometer = None, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_mag: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     @typing.overload
-    def __init__(self, model: NewtonEulerQuaternionWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> None:
+    def __init__(self, model: NewtonEulerQuaternionWithWind, controller: Controller, imu: Imu, position: PositionSensor, *, magnetometer: Magnetometer = None, k_acc: typing.SupportsFloat | typing.SupportsIndex = 0.05, k_vel: typing.SupportsFloat | typing.SupportsIndex = 0.5, k_bias: typing.SupportsFloat | typing.SupportsIndex = 0.2, k_pos: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_v: typing.SupportsFloat | typing.SupportsIndex = 4.0, k_mag: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> None:
         ...
     def history(self) -> tuple[numpy.ndarray, numpy.ndarray]:
         """
@@ -3121,6 +3172,41 @@ class SensedController(Controller):
         """
         The estimator's gyro bias now [rad/s] (None before the first sample).
         """
+@typing.overload
+def _attitude_truth(model: NewtonEuler, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerQuaternion, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerWithMotors, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerQuaternionWithMotors, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerWithWind, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerQuaternionWithWind, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
+@typing.overload
+def _attitude_truth(model: NewtonEulerQuaternionWithMotorsWithWind, x: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.
+    """
 def _batch_sincos(x: numpy.ndarray) -> tuple:
     """
     The batched kernels' vectorised sincos at the current level (tests): (sin x, cos x).
@@ -3169,7 +3255,7 @@ def _imu_truth(model: NewtonEulerQuaternionWithMotorsWithWind, t: numpy.typing.A
     """
     The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
     """
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None) -> tuple:
+def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None, wind: typing.Any = None, t0: typing.Any = 0.0) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``.
     
@@ -3195,6 +3281,9 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
         held, flown by the in-loop rate controller (control/rate.hpp) with each drone's params; either
         model; excludes omega, gain and pd
     rate_gains : array (3,) or None: the rate loop's k_w [1/s] (default 20, 20, 10)
+    wind : wind object, list or tuple of N of them, or None: time-varying wind on top of each drone's
+        params wind, shared or one per drone
+    t0 : float, time of x0 [s], the wind's clock
     
     Returns
     -------

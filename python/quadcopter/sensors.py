@@ -1,16 +1,19 @@
 """Sensors for software-in-the-loop tests: ``Imu`` (accelerometer: specific force, gyroscope: body
-rates, both body frame) and ``Position`` (position and velocity, world frame, with latency), seeded
-and reproducible. The C++ classes are ``quadcopter::sensors::Imu`` and ``PositionSensor``
-(include/quadcopter/sensors/sensors.hpp); docs/sensors.md has the noise model and its tests.
+rates, both body frame), ``Position`` (position and velocity, world frame, with latency) and
+``Magnetometer`` (the Earth's field in the body frame: the heading), seeded and reproducible. The C++
+classes are ``quadcopter::sensors::Imu``, ``PositionSensor`` and ``Magnetometer``
+(include/quadcopter/sensors/sensors.hpp); docs/sensors.md has the noise models and their tests.
 
-Each sensor reads a run at its own rate: ``imu.sample(model, trajectory)`` and
-``position.sample(trajectory)`` return the readings at times ``k / rate`` (the trajectory must hold
-a sample at each: record at a step that divides the sensor's period). ``measure(...)`` gives the
-next readings of truths you supply, as flight software would.
+Each sensor reads a run at its own rate: ``imu.sample(model, trajectory)``,
+``position.sample(trajectory)`` and ``magnetometer.sample(model, trajectory)`` return the readings at
+times ``k / rate`` (the trajectory must hold a sample at each: record at a step that divides the
+sensor's period). ``measure(...)`` gives the next readings of truths you supply, as flight software
+would.
 
 ``ComplementaryEstimator`` fuses them (Mahony's attitude filter with gyro-bias estimation, strapdown
-translation pulled by the position sensor); ``SensedController(model, controller, imu, position)``
-flies a controller on its estimate instead of the truth (simulate it with ``control_dt = imu.period``).
+translation pulled by the position sensor, the heading by the magnetometer);
+``SensedController(model, controller, imu, position, magnetometer=...)`` flies a controller on its
+estimate instead of the truth (simulate it with ``control_dt = imu.period``).
 """
 from __future__ import annotations
 
@@ -20,10 +23,12 @@ import numpy as np
 
 from ._core import ComplementaryEstimator, SensedController
 from ._core import Imu as _Imu
+from ._core import Magnetometer as _Magnetometer
 from ._core import PositionSensor as _PositionSensor
-from ._core import _imu_truth
+from ._core import _attitude_truth, _imu_truth
 
-__all__ = ["ComplementaryEstimator", "Imu", "ImuSamples", "Position", "PositionSamples", "SensedController"]
+__all__ = ["ComplementaryEstimator", "Imu", "ImuSamples", "Magnetometer", "MagnetometerSamples", "Position",
+           "PositionSamples", "SensedController"]
 
 
 class ImuSamples(NamedTuple):
@@ -43,6 +48,13 @@ class PositionSamples(NamedTuple):
     t_measured: np.ndarray
     position: np.ndarray
     velocity: np.ndarray
+
+
+class MagnetometerSamples(NamedTuple):
+    """Magnetometer readings at times ``t`` (n,) [s]: ``field`` (n, 3) [gauss], body frame."""
+
+    t: np.ndarray
+    field: np.ndarray
 
 
 def _sample_indices(trajectory, rate: float) -> np.ndarray:
@@ -91,3 +103,14 @@ class Position(_PositionSensor):
         out = self.measure(t, x[:, 0:3], x[:, 3:6])
         ok = ~np.isnan(out[:, 0])
         return PositionSamples(t[ok], out[ok, 0], out[ok, 1:4], out[ok, 4:7])
+
+
+class Magnetometer(_Magnetometer):
+    __doc__ = _Magnetometer.__doc__
+
+    def sample(self, model, trajectory) -> MagnetometerSamples:
+        """The readings of a run of ``model`` at times ``k / rate`` (continuing this sensor's sequence),
+        at the attitudes of its recorded states."""
+        idx = _sample_indices(trajectory, self.rate)
+        t = trajectory.t[idx]
+        return MagnetometerSamples(t, np.atleast_2d(self.measure(_attitude_truth(model, trajectory.x[idx]))))

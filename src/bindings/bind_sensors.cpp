@@ -1,9 +1,11 @@
-// Sensors (include/quadcopter/sensors/): quadcopter._core.Imu and PositionSensor, which
-// python/quadcopter/sensors.py names sensors.Imu and sensors.Position and gives sample(model,
-// trajectory); _imu_truth(model, t, x, u): the specific force and body rates along a trajectory; the
+// Sensors (include/quadcopter/sensors/): quadcopter._core.Imu, PositionSensor and Magnetometer, which
+// python/quadcopter/sensors.py names sensors.Imu, sensors.Position and sensors.Magnetometer and gives
+// sample(model, trajectory); _imu_truth(model, t, x, u): the specific force and body rates along a
+// trajectory, _attitude_truth(model, x): the attitudes R_WB; the
 // complementary filter (ComplementaryEstimator) and SensedController, a controller flown on its estimate.
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <quadcopter/sensors/estimator.hpp>
@@ -42,9 +44,9 @@ Vec3 per_axis(const py::handle& v, const char* name) {
   return to_vector<3>(v, name);
 }
 
-qs::EstimatorGains gains_of(double k_acc, double k_vel, double k_bias, double k_pos, double k_v) {
+qs::EstimatorGains gains_of(double k_acc, double k_vel, double k_bias, double k_pos, double k_v, double k_mag) {
   qs::EstimatorGains g;
-  g.k_acc = k_acc, g.k_vel = k_vel, g.k_bias = k_bias, g.k_pos = k_pos, g.k_v = k_v;
+  g.k_acc = k_acc, g.k_vel = k_vel, g.k_bias = k_bias, g.k_pos = k_pos, g.k_v = k_v, g.k_mag = k_mag;
   return g;
 }
 
@@ -52,12 +54,39 @@ qs::EstimatorGains gains_of(double k_acc, double k_vel, double k_bias, double k_
 template <class M>
 void def_sensed_init(py::class_<qs::SensedController, quadcopter::Controller>& c) {
   c.def(py::init([](const M& model, quadcopter::Controller& inner, const qs::Imu& imu, const qs::PositionSensor& pos,
-                    double k_acc, double k_vel, double k_bias, double k_pos, double k_v) {
-          return new qs::SensedController(model, inner, imu.spec(), pos.spec(), gains_of(k_acc, k_vel, k_bias, k_pos, k_v));
+                    const qs::Magnetometer* mag, double k_acc, double k_vel, double k_bias, double k_pos, double k_v,
+                    double k_mag) {
+          std::optional<qs::MagnetometerSpec> ms;
+          if (mag) ms = mag->spec();
+          return new qs::SensedController(model, inner, imu.spec(), pos.spec(),
+                                          gains_of(k_acc, k_vel, k_bias, k_pos, k_v, k_mag), ms);
         }),
         py::arg("model"), py::arg("controller"), py::arg("imu"), py::arg("position"), py::kw_only(),
-        py::arg("k_acc") = 0.05, py::arg("k_vel") = 0.5, py::arg("k_bias") = 0.2, py::arg("k_pos") = 4.0,
-        py::arg("k_v") = 4.0, py::keep_alive<1, 3>());
+        py::arg("magnetometer") = py::none(), py::arg("k_acc") = 0.05, py::arg("k_vel") = 0.5, py::arg("k_bias") = 0.2,
+        py::arg("k_pos") = 4.0, py::arg("k_v") = 4.0, py::arg("k_mag") = 1.0, py::keep_alive<1, 3>());
+}
+
+template <class M>
+void def_attitude_truth(py::module_& m) {
+  m.def(
+      "_attitude_truth",
+      [](const M&, const ArrayLike& x_obj) {
+        const DoubleArray x = as_double_array(x_obj, "x");
+        if (x.ndim() != 2 || x.shape(1) != M::kStates)
+          throw py::value_error("_attitude_truth: need x (n, " + std::to_string(M::kStates) + "), got " + shape_of(x));
+        require_finite(x.data(), x.size(), "x");
+        const py::ssize_t n = x.shape(0);
+        py::array_t<double> R({n, py::ssize_t(3), py::ssize_t(3)});
+        double* o = R.mutable_data();
+        for (py::ssize_t i = 0; i < n; ++i) {
+          const typename M::State xi = Eigen::Map<const typename M::State>(x.data() + i * M::kStates);
+          const Eigen::Matrix3d r = qs::RigidBody<M>::rotation_WB(xi);
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) o[9 * i + 3 * a + b] = r(a, b);
+        }
+        return R;
+      },
+      py::arg("model"), py::arg("x"), "The attitudes R_WB (n, 3, 3) of the states x (n, S) of the model.");
 }
 
 template <class M>
@@ -207,12 +236,68 @@ describes (``t - latency``), position (3) and velocity (3); rows of NaN before t
 ``t - latency``.
 )doc");
 
+  py::class_<qs::Magnetometer> mag(m, "Magnetometer", R"doc(
+A three-axis magnetometer: the Earth's field seen from the body, ``R_WB^T field_W + bias + noise``
+(body frame [gauss]). Its horizontal part is the heading reference that makes the yaw observable:
+``ComplementaryEstimator.correct_heading`` and ``SensedController(..., magnetometer=)`` fuse it. Seeded.
+
+Parameters
+----------
+rate : float
+    [Hz], > 0.
+field_W : array_like (3,)
+    The field, world frame [gauss] (default: 0.2 G along x_W, 0.45 G down); its horizontal part (x, y)
+    must not be zero.
+noise : float or array_like (3,)
+    Standard deviation per body axis [gauss], >= 0.
+bias : array_like (3,), optional
+    Constant (hard-iron) offset, body frame [gauss].
+seed : int
+)doc");
+  mag.def(py::init([](double rate, const py::object& field, const py::object& noise, const py::object& bias,
+                      std::uint64_t seed) {
+            qs::MagnetometerSpec s;
+            s.rate = rate, s.seed = seed;
+            if (!field.is_none()) s.field_W = to_vector<3>(field, "field_W");
+            s.noise = per_axis(noise, "noise");
+            if (!bias.is_none()) s.bias = to_vector<3>(bias, "bias");
+            return qs::Magnetometer(s);
+          }),
+          py::kw_only(), py::arg("rate") = 50.0, py::arg("field_W") = py::none(), py::arg("noise") = 0.0,
+          py::arg("bias") = py::none(), py::arg("seed") = 0)
+      .def_property_readonly("rate", [](const qs::Magnetometer& s) { return s.spec().rate; })
+      .def_property_readonly("period", &qs::Magnetometer::period)
+      .def_property_readonly("field_W", [](const qs::Magnetometer& s) { return Vec3(s.spec().field_W); })
+      .def_property_readonly("seed", [](const qs::Magnetometer& s) { return s.spec().seed; })
+      .def("reset", &qs::Magnetometer::reset, "Back to the first sample of the seed's sequence.")
+      .def(
+          "measure",
+          [](qs::Magnetometer& self, const ArrayLike& R_obj) -> py::object {
+            const DoubleArray R = as_double_array(R_obj, "R_WB");
+            if (!((R.ndim() == 2 && R.shape(0) == 3 && R.shape(1) == 3) ||
+                  (R.ndim() == 3 && R.shape(1) == 3 && R.shape(2) == 3)))
+              throw py::value_error("R_WB must have shape (3, 3) or (n, 3, 3), got " + shape_of(R));
+            require_finite(R.data(), R.size(), "R_WB");
+            const py::ssize_t n = R.ndim() == 2 ? 1 : R.shape(0);
+            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(n, 3);
+            for (py::ssize_t i = 0; i < n; ++i)
+              out.row(i) = self.measure(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data() + 9 * i))
+                               .transpose();
+            if (R.ndim() == 2) return py::cast(Vec3(out.row(0).transpose()));
+            return to_numpy(std::move(out));
+          },
+          py::arg("R_WB"), R"doc(
+The next readings at the attitudes ``R_WB`` (body to world), (3, 3) or (n, 3, 3): one sample each,
+consecutive samples ``1 / rate`` apart. Returns (3,) or (n, 3) [gauss], body frame.
+)doc");
+
   using State13 = qs::ComplementaryEstimator::State13;
   py::class_<qs::ComplementaryEstimator> est(m, "ComplementaryEstimator", R"doc(
 A complementary filter: Mahony's attitude filter with gyro-bias estimation (levelled by the
 accelerometer, ``k_acc``, and turned by the velocity innovation, ``k_vel``) and strapdown translation
 pulled by position and velocity readings (``k_pos``, ``k_v``). include/quadcopter/sensors/estimator.hpp,
-docs/sensors.md. The yaw is not observable from these sensors: a gyro bias about z_B drifts it.
+docs/sensors.md. The yaw is not observable from the IMU and a position sensor (a gyro bias about z_B
+drifts it): ``correct_heading`` fuses a magnetometer's reading (``k_mag``), which makes it so.
 
 Parameters
 ----------
@@ -220,15 +305,16 @@ x0 : array_like (13,)
     The starting estimate: x y z vx vy vz qw qx qy qz p q r (unit quaternion).
 g : float
     Gravity [m/s^2].
-k_acc, k_vel, k_bias, k_pos, k_v : float
-    Gains, >= 0: [rad/s], [rad/m], [1/s], [1/s], [1/s].
+k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
+    Gains, >= 0: [rad/s], [rad/m], [1/s], [1/s], [1/s], [rad/s].
 )doc");
-  est.def(py::init([](const ArrayLike& x0, double g, double k_acc, double k_vel, double k_bias, double k_pos, double k_v) {
+  est.def(py::init([](const ArrayLike& x0, double g, double k_acc, double k_vel, double k_bias, double k_pos, double k_v,
+                      double k_mag) {
             const State13 x = to_vector<13>(x0, "x0");
-            return qs::ComplementaryEstimator(gains_of(k_acc, k_vel, k_bias, k_pos, k_v), x, g);
+            return qs::ComplementaryEstimator(gains_of(k_acc, k_vel, k_bias, k_pos, k_v, k_mag), x, g);
           }),
           py::arg("x0"), py::kw_only(), py::arg("g") = 9.81, py::arg("k_acc") = 0.05, py::arg("k_vel") = 0.5,
-          py::arg("k_bias") = 0.2, py::arg("k_pos") = 4.0, py::arg("k_v") = 4.0)
+          py::arg("k_bias") = 0.2, py::arg("k_pos") = 4.0, py::arg("k_v") = 4.0, py::arg("k_mag") = 1.0)
       .def(
           "predict",
           [](qs::ComplementaryEstimator& self, const ArrayLike& accel, const ArrayLike& gyro, double dt) {
@@ -243,6 +329,14 @@ k_acc, k_vel, k_bias, k_pos, k_v : float
           },
           py::arg("position"), py::arg("velocity"), py::arg("period"),
           "Fuses one position/velocity reading (world frame), period [s] after the last.")
+      .def(
+          "correct_heading",
+          [](qs::ComplementaryEstimator& self, const ArrayLike& m_B, const ArrayLike& field_W) {
+            self.correct_heading(to_vector<3>(m_B, "m_B"), to_vector<3>(field_W, "field_W"));
+          },
+          py::arg("m_B"), py::arg("field_W"),
+          "Fuses one magnetometer reading m_B (body frame) of the world field field_W: the heading correction\n"
+          "(about z_W only, gain k_mag) until the next reading.")
       .def("state", [](const qs::ComplementaryEstimator& self) { return State13(self.state()); },
            "The estimate (13,): x y z vx vy vz qw qx qy qz p q r.")
       .def_property_readonly("gyro_bias", [](const qs::ComplementaryEstimator& self) { return Vec3(self.gyro_bias()); });
@@ -263,7 +357,10 @@ controller : Controller
     The inner controller (kept alive by this one).
 imu : sensors.Imu
 position : sensors.Position
-k_acc, k_vel, k_bias, k_pos, k_v : float
+magnetometer : sensors.Magnetometer, optional
+    Read at its own rate and fused by ``correct_heading``: the heading (and the z gyro bias) become
+    observable.
+k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
     The estimator's gains (ComplementaryEstimator).
 )doc");
   using namespace quadcopter;
@@ -292,6 +389,13 @@ k_acc, k_vel, k_bias, k_pos, k_v : float
       },
       "The estimator's gyro bias now [rad/s] (None before the first sample).");
 
+  def_attitude_truth<NewtonEuler<double>>(m);
+  def_attitude_truth<NewtonEulerQuaternion<double>>(m);
+  def_attitude_truth<WithMotors<NewtonEuler<double>>>(m);
+  def_attitude_truth<WithMotors<NewtonEulerQuaternion<double>>>(m);
+  def_attitude_truth<WithWind<NewtonEuler<double>>>(m);
+  def_attitude_truth<WithWind<NewtonEulerQuaternion<double>>>(m);
+  def_attitude_truth<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>(m);
   def_imu_truth<NewtonEuler<double>>(m);
   def_imu_truth<NewtonEulerQuaternion<double>>(m);
   def_imu_truth<WithMotors<NewtonEuler<double>>>(m);

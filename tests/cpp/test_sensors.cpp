@@ -228,3 +228,94 @@ TEST_CASE("sensed controller: SE(3) holds hover on the estimate through Dryden t
   wrong.compute_quaternion(0.0, x0);
   CHECK_THROWS_AS(wrong.compute_quaternion(0.001, x0), std::invalid_argument);
 }
+
+namespace {
+/// The heading (yaw) of R_WB's body x axis projected on the horizontal plane [rad].
+double heading_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+}  // namespace
+
+TEST_CASE("sensors: the magnetometer reads the world field in the body frame, with its noise and bias", "[sensors]") {
+  qs::MagnetometerSpec spec;
+  spec.noise = Vec3(0.004, 0.005, 0.006), spec.bias = Vec3(0.01, -0.02, 0.03), spec.seed = 4;
+  qs::Magnetometer mag(spec);
+  const Eigen::Matrix3d R = quadcopter::rotation_WB(Vec3(0.3, -0.2, 1.1));  // roll, pitch, yaw
+  const Vec3 truth = R.transpose() * spec.field_W + spec.bias;
+  const int n = 20000;
+  Vec3 sum = Vec3::Zero(), sum2 = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Vec3 d = mag.measure(R) - truth;
+    sum += d, sum2 += d.cwiseProduct(d);
+  }
+  for (int a = 0; a < 3; ++a) {
+    CHECK(std::abs(sum[a] / n) < 5.0 * spec.noise[a] / std::sqrt(n));  // unbiased but for b, 5 standard errors
+    CHECK(std::sqrt(sum2[a] / n) == Approx(spec.noise[a]).epsilon(0.03));  // 0.5 % standard error
+  }
+  // Noise-free: exactly R^T m_W, whose horizontal part (levelled by the true tilt) gives the heading.
+  qs::Magnetometer exact;
+  const Vec3 m = exact.measure(R);
+  CHECK((m - R.transpose() * exact.spec().field_W).norm() < 1e-15);
+  const Vec3 h = quadcopter::rotation_WB(Vec3(0.3, -0.2, 0.0)) * m;  // the body's tilt undone
+  CHECK(std::atan2(-h[1], h[0]) == Approx(1.1).margin(1e-12));
+  // Seeds, reset, bad input.
+  qs::Magnetometer a(spec), b(spec);
+  spec.seed = 5;
+  qs::Magnetometer c(spec);
+  const Vec3 a0 = a.measure(R);
+  CHECK(a0 == b.measure(R));
+  CHECK(a0 != c.measure(R));
+  a.reset();
+  CHECK(a.measure(R) == a0);
+  qs::MagnetometerSpec bad;
+  bad.field_W = Vec3(0, 0, -0.5);
+  CHECK_THROWS_WITH(qs::Magnetometer(bad), Catch::Contains("horizontal part"));
+  bad = {};
+  bad.noise[1] = -1e-3;
+  CHECK_THROWS_WITH(qs::Magnetometer(bad), Catch::Contains("noise must be finite and >= 0"));
+  bad = {};
+  bad.rate = 0.0;
+  CHECK_THROWS_WITH(qs::Magnetometer(bad), Catch::Contains("rate"));
+}
+
+TEST_CASE("estimator: a magnetometer makes the yaw observable: it holds the heading and finds the z gyro bias",
+          "[sensors]") {
+  // A drone at rest, yawed 0.7 rad, a z gyro bias of 0.02 rad/s. IMU at 200 Hz, position at 100 Hz,
+  // magnetometer at 50 Hz (noise 0.005 G). Without it the heading drifts with the bias; with it,
+  // the heading is held and the bias found; a 0.5 rad heading error at the start is corrected.
+  using Est = qs::ComplementaryEstimator;
+  const double g = 9.81, dt = 0.005, yaw = 0.7;
+  const Eigen::Matrix3d R = quadcopter::rotation_WB(Vec3(0.0, 0.0, yaw));
+  const Vec3 bias(0.0, 0.0, 0.02);
+  auto start = [&](double yaw0) {
+    Est::State13 x = Est::State13::Zero();
+    x.segment<4>(6) << std::cos(0.5 * yaw0), 0.0, 0.0, std::sin(0.5 * yaw0);
+    x[2] = 1.0;
+    return x;
+  };
+  qs::MagnetometerSpec ms;
+  ms.noise = Vec3::Constant(0.005), ms.seed = 2;
+  auto fly = [&](Est& est, bool with_mag) {
+    qs::Magnetometer mag(ms);
+    for (int k = 0; k < 12000; ++k) {  // 60 s
+      est.predict({Vec3(0, 0, g), bias}, dt);
+      if (k % 2 == 1) est.correct({0.0, Vec3(0, 0, 1), Vec3::Zero()}, 2 * dt);
+      if (with_mag && k % 4 == 3) est.correct_heading(mag.measure(R), ms.field_W);
+    }
+    return wrap(heading_of(quadcopter::quaternion_rotation_WB(Eigen::Vector4d(est.state().segment<4>(6)))) - yaw);
+  };
+  const qs::EstimatorGains gains;
+  Est blind(gains, start(yaw), g), held(gains, start(yaw), g), turned(gains, start(yaw + 0.5), g);
+  const double drift = fly(blind, false);
+  INFO("heading error without a magnetometer " << drift << " rad, z bias estimate " << blind.gyro_bias()[2]);
+  CHECK(std::abs(drift - 0.02 * 60.0) < 0.05);  // the bias integrated: 1.2 rad
+  CHECK(std::abs(blind.gyro_bias()[2]) < 1e-6);  // and not seen
+  const double err = fly(held, true);
+  INFO("with it: " << err << " rad, z bias estimate " << held.gyro_bias()[2]);
+  CHECK(std::abs(err) < 0.01);
+  CHECK(held.gyro_bias()[2] == Approx(0.02).epsilon(0.05));
+  CHECK(std::abs(fly(turned, true)) < 0.01);
+  // The heading correction turns about z_W only: a level estimate stays level.
+  const Eigen::Vector4d q = turned.state().segment<4>(6);
+  CHECK(quadcopter::quaternion_rotation_WB(q)(2, 2) > std::cos(0.1 * 3.14159265 / 180.0));
+  CHECK_THROWS_AS(held.correct_heading(Vec3(0.1, 0.0, -0.4), Vec3(0.0, 0.0, -0.45)), std::invalid_argument);
+}

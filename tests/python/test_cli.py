@@ -92,7 +92,7 @@ def test_demo_writes_outputs_and_claims(tmp_path):
     assert (tmp_path / "out" / "sil-turbulence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "out" / "sil-turbulence.csv").read_text().startswith("t,")
     sil_rows = [line for line in r.stdout.splitlines() if line.startswith("sil-turbulence") and ": wrote" not in line]
-    assert len(sil_rows) == 4 and all(line.rstrip().endswith("yes") for line in sil_rows), sil_rows
+    assert len(sil_rows) == 5 and all(line.rstrip().endswith("yes") for line in sil_rows), sil_rows
 
 
 def test_run_on_another_model(tmp_path):

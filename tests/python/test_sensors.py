@@ -196,3 +196,88 @@ def test_the_estimator_alone_and_its_bad_input():
         est.predict([0.0, 0.0, 9.81], [0.0, 0.0, 0.0], 0.0)
     with pytest.raises(TypeError):
         S.SensedController(qc.TangPhelps(), qc.Se3Controller(qc.Params(), qc.HoverReference()), *noisy_sensors())
+
+
+def yaw_of(R):
+    return np.arctan2(R[..., 1, 0], R[..., 0, 0])
+
+
+def test_magnetometer_reads_the_field_in_the_body_frame_along_a_run():
+    # A drone yawing at 0.5 rad/s, tilted: each reading is R_WB^T field_W; undoing the true tilt, its
+    # horizontal part gives the yaw. With noise: the standard deviation per axis, seeded.
+    model = qc.NewtonEulerQuaternion()
+    x0 = qc.euler_to_quaternion_state(np.array([0, 0, 1, 0, 0, 0, 0.2, -0.1, 0.3, 0, 0, 0.5]))
+    tr = qc.simulate(model, x0, model.hover_input(), t_final=2.0, dt=0.005)
+    mag = S.Magnetometer(rate=50.0)
+    t, m = mag.sample(model, tr)
+    assert t.shape == (101,) and m.shape == (101, 3)
+    R = qc._core._attitude_truth(model, tr.x[np.round(t / 0.005).astype(int)])
+    np.testing.assert_allclose(m, np.einsum("nji,j->ni", R, mag.field_W), atol=1e-15)
+    np.testing.assert_allclose(mag.field_W, [0.2, 0.0, -0.45])
+    euler = np.array([qc.quaternion_to_euler_state(x)[6:9] for x in tr.x[np.round(t / 0.005).astype(int)]])
+    tilt = np.array([qc.rotation_WB([phi, theta, 0.0]) for phi, theta, _ in euler])
+    h = np.einsum("nij,nj->ni", tilt, m)
+    np.testing.assert_allclose(np.arctan2(-h[:, 1], h[:, 0]), euler[:, 2], atol=1e-12)
+    noisy = S.Magnetometer(noise=(0.004, 0.005, 0.006), bias=(0.01, 0.0, -0.02), seed=3)
+    d = noisy.measure(np.repeat(np.eye(3)[None], 20000, axis=0)) - (np.array([0.2, 0.0, -0.45]) + [0.01, 0.0, -0.02])
+    np.testing.assert_allclose(d.std(axis=0), [0.004, 0.005, 0.006], rtol=0.03)
+    assert np.all(np.abs(d.mean(axis=0)) < 5 * np.array([0.004, 0.005, 0.006]) / np.sqrt(20000))
+    a, b = S.Magnetometer(noise=0.01, seed=1), S.Magnetometer(noise=0.01, seed=1)
+    np.testing.assert_array_equal(a.measure(np.eye(3)), b.measure(np.eye(3)))
+    assert not np.array_equal(a.measure(np.eye(3)), S.Magnetometer(noise=0.01, seed=2).measure(np.eye(3)))
+    with pytest.raises(ValueError, match="horizontal part"):
+        S.Magnetometer(field_W=(0.0, 0.0, -0.5))
+    with pytest.raises(ValueError, match="noise"):
+        S.Magnetometer(noise=-0.1)
+    with pytest.raises(ValueError, match="shape"):
+        mag.measure(np.eye(4))
+    with pytest.raises(ValueError, match="above the trajectory"):
+        S.Magnetometer(rate=500.0).sample(model, tr)
+
+
+def test_a_magnetometer_holds_the_heading_a_z_gyro_bias_would_drift():
+    # SE(3) hover on the estimate with a z gyro bias of 0.02 rad/s: without a heading sensor the
+    # estimate's yaw drifts with the bias, and the controller turns the drone to follow it; with the
+    # magnetometer the yaw stays and the estimator finds the bias.
+    p = qc.Params()
+    model = qc.NewtonEulerQuaternion(p)
+    x0 = model.hover_state(position=(0.0, 0.0, 2.0))
+    hold = qc.HoverReference(position=(0.0, 0.0, 2.0), yaw=0.0)
+
+    def fly(magnetometer):
+        imu = S.Imu(rate=500.0, gyro_noise_density=1.7e-4, gyro_bias=(0.0, 0.0, 0.02), seed=5)
+        pos = S.Position(rate=100.0, position_noise=2e-3, velocity_noise=1e-2, seed=6)
+        sensed = S.SensedController(model, qc.Se3Controller(p, hold), imu, pos, magnetometer=magnetometer)
+        tr = qc.simulate(model, x0, sensed, t_final=15.0, dt=1e-3, control_dt=imu.period)
+        assert tr.status == "success", tr.message
+        R = qc._core._attitude_truth(model, tr.x)
+        return np.abs(yaw_of(R)), sensed.gyro_bias
+
+    yaw_blind, bias_blind = fly(None)
+    yaw_held, bias_held = fly(S.Magnetometer(rate=50.0, noise=0.005, seed=7))
+    assert yaw_blind[-1] > 0.2  # ~0.02 rad/s x 15 s
+    assert abs(bias_blind[2]) < 1e-3
+    # at most b / k_mag = 1.15 deg while the bias is still unknown (measured 1.16), then held within
+    # the magnetometer noise's wander (0.4 deg over the last 5 s)
+    assert yaw_held.max() < np.radians(1.5) and yaw_held[-5000:].max() < np.radians(0.8)
+    assert bias_held[2] == pytest.approx(0.02, rel=0.1)
+
+
+def test_estimator_heading_correction_and_its_bad_input():
+    x0 = np.zeros(13)
+    x0[2], x0[6] = 1.0, 1.0
+    est = S.ComplementaryEstimator(x0, k_mag=2.0, k_bias=0.0)
+    # A reading of the field 0.3 rad further round than the estimate's heading: the estimate turns to it
+    # (first order at k_mag without the bias integrator: exp(-20) left after 10 s).
+    field = np.array([0.2, 0.0, -0.45])
+    truth = qc.rotation_WB([0.0, 0.0, 0.3])
+    for k in range(2000):
+        est.predict([0.0, 0.0, 9.81], [0.0, 0.0, 0.0], 0.005)
+        if k % 4 == 3:
+            est.correct_heading(truth.T @ field, field)
+    q = est.state()[6:10]
+    assert 2 * np.arctan2(q[3], q[0]) == pytest.approx(0.3, abs=1e-6)
+    with pytest.raises(ValueError, match="gain"):
+        S.ComplementaryEstimator(x0, k_mag=-1.0)
+    with pytest.raises(ValueError, match="horizontal"):
+        est.correct_heading(field, [0.0, 0.0, -0.45])

@@ -17,6 +17,11 @@
 // each position/velocity reading pulling the estimate: p += k_pos T (p_meas - p), v += k_v T (v_meas
 // - v) (T the reading's period). Readings are fused when they arrive; their latency is not undone
 // (keep it small against 1 / k_pos).
+// Heading (optional: a magnetometer, sensors.hpp): the measured field rotated into the world frame by
+// the estimate, h = R m_meas, and the reference field m_W, both projected onto the horizontal plane
+// and normalised, give w_c += k_mag R^T (h_xy x m_W_xy): a rotation about z_W only, so that the
+// field's inclination and a tilt error never leak into the heading (nor the heading into the tilt),
+// and the bias integrator sees it too: with it the z gyro bias is observable.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -35,6 +40,7 @@ struct EstimatorGains {
   double k_bias = 0.2;    ///< [1/s]: the gyro-bias integrator (Mahony's k_I), >= 0
   double k_pos = 4.0;     ///< [1/s]: the position reading's pull on the position
   double k_v = 4.0;       ///< [1/s]: the velocity reading's pull on the velocity
+  double k_mag = 1.0;     ///< [rad/s]: the magnetometer's heading correction (correct_heading)
 };
 
 /// The complementary filter. Not a dynamics: a stateful object the flight loop advances.
@@ -45,7 +51,7 @@ class ComplementaryEstimator {
   /// Starts at `x0` (x y z vx vy vz qw qx qy qz p q r, the quaternion of unit norm), gravity g.
   ComplementaryEstimator(const EstimatorGains& gains, const State13& x0, double g = 9.81) : k_(gains), g_(g) {
     auto ok = [](double v) { return std::isfinite(v) && v >= 0.0; };
-    if (!(ok(k_.k_acc) && ok(k_.k_vel) && ok(k_.k_bias) && ok(k_.k_pos) && ok(k_.k_v)))
+    if (!(ok(k_.k_acc) && ok(k_.k_vel) && ok(k_.k_bias) && ok(k_.k_pos) && ok(k_.k_v) && ok(k_.k_mag)))
       throw std::invalid_argument("sensors::ComplementaryEstimator: every gain must be finite and >= 0");
     if (!(std::isfinite(g) && g >= 0.0)) throw std::invalid_argument("sensors::ComplementaryEstimator: g must be >= 0");
     if (!x0.allFinite() || std::abs(x0.segment<4>(6).norm() - 1.0) > 1e-6)
@@ -60,7 +66,7 @@ class ComplementaryEstimator {
     Vector3d e = Vector3d::Zero();  // the directions' error, body frame
     const double fn = imu.accel.norm();
     if (fn > 1e-9) e += k_.k_acc * (imu.accel / fn).cross(R.transpose() * Vector3d::UnitZ());
-    e += pending_;  // the last velocity innovation's share (correct()), spread over the samples until the next
+    e += pending_ + pending_heading_;  // the last readings' shares (correct(), correct_heading()), until the next
     bias_ -= k_.k_bias * e * dt;
     w_ = imu.gyro - bias_;
     const Vector3d wc = w_ + e;
@@ -90,6 +96,22 @@ class ComplementaryEstimator {
     v_ += std::min(1.0, k_.k_v * period) * dv;
   }
 
+  /// One magnetometer reading m_B [gauss] (body frame) of the world field `field_W` (its horizontal part
+  /// not zero): the heading correction until the next reading. A reading whose horizontal part, in the
+  /// estimate's world frame, vanishes (pointing along z_W) carries no heading and is skipped.
+  void correct_heading(const Vector3d& m_B, const Vector3d& field_W) {
+    if (!(m_B.allFinite() && field_W.allFinite() && field_W.head<2>().norm() > 0.0))
+      throw std::invalid_argument("sensors::ComplementaryEstimator: the field reading and field_W must be finite, "
+                                  "field_W with a horizontal part");
+    const Matrix3d R = quaternion_rotation_WB(q_);
+    const Vector3d m_W = R * m_B;
+    const double hn = m_W.head<2>().norm();
+    if (!(hn > 1e-9 * m_B.norm())) return;
+    const Vector3d h(m_W[0] / hn, m_W[1] / hn, 0.0);
+    const Vector3d ref = Vector3d(field_W[0], field_W[1], 0.0).normalized();
+    pending_heading_ = k_.k_mag * R.transpose() * h.cross(ref);  // about z_W: the sine of the heading error
+  }
+
   /// The estimate: x y z vx vy vz qw qx qy qz p q r (body rates: the gyro less the estimated bias).
   State13 state() const {
     State13 x;
@@ -102,7 +124,7 @@ class ComplementaryEstimator {
  private:
   EstimatorGains k_;
   double g_;
-  Vector3d p_, v_, w_, bias_ = Vector3d::Zero(), pending_ = Vector3d::Zero();
+  Vector3d p_, v_, w_, bias_ = Vector3d::Zero(), pending_ = Vector3d::Zero(), pending_heading_ = Vector3d::Zero();
   Eigen::Vector4d q_;
 };
 

@@ -4,7 +4,8 @@
 //   1. reads the IMU from the truth of the model at (t, x, u_held) (imu_truth: the specific force of
 //      the model's own derivative, the body rates of x),
 //   2. advances the complementary filter (estimator.hpp) by the time since its last sample,
-//   3. reads the position sensor when its period is due and fuses the reading,
+//   3. reads the position sensor, and the magnetometer if it has one, when their periods are due and
+//      fuses the readings,
 //   4. asks the inner controller for the command at the estimate (13 states, or their Euler angles
 //      for a 12-state controller), and holds it until the next sample.
 // It has memory (is_stateless() false): simulate must sample it. The estimate of every sample is kept
@@ -31,8 +32,9 @@ class SensedController final : public Controller {
   /// `model`: the model being flown (NewtonEuler or NewtonEulerQuaternion, or either WithWind),
   /// whose derivative gives the IMU's truth. `inner` is borrowed: it must outlive this controller.
   template <class Model>
+  /// With a `magnetometer`, the heading is corrected too (the yaw is observable).
   SensedController(const Model& model, Controller& inner, const ImuSpec& imu, const PositionSpec& position,
-                   const EstimatorGains& gains)
+                   const EstimatorGains& gains, const std::optional<MagnetometerSpec>& magnetometer = std::nullopt)
       : inner_(inner), imu_(imu), position_(position), gains_(gains), g_(model.params().g),
         quaternion_state_(Model::kStates == 13), hover_(model.hover_input()), held_(hover_) {
     static_assert(Model::kStates == 12 || Model::kStates == 13,
@@ -42,6 +44,7 @@ class SensedController final : public Controller {
       return imu_truth(model, t, xs, u);
     };
     ComplementaryEstimator(gains_, unit_quaternion_state(), g_);  // refuses bad gains now, not at the first sample
+    if (magnetometer) magnetometer_.emplace(*magnetometer);
   }
 
   Input compute(double t, const State& x) override { return step(t, x.data(), euler_to_quaternion_state(x)); }
@@ -52,6 +55,7 @@ class SensedController final : public Controller {
   void reset() override {
     imu_.reset();
     position_.reset();
+    if (magnetometer_) magnetometer_->reset();
     estimator_.reset();
     history_.clear();
     held_ = hover_;
@@ -61,6 +65,7 @@ class SensedController final : public Controller {
   /// (t, the 13-state estimate) of every sample so far.
   const std::vector<std::pair<double, State13>>& history() const noexcept { return history_; }
   const Imu& imu() const noexcept { return imu_; }
+  const Magnetometer* magnetometer() const noexcept { return magnetometer_ ? &*magnetometer_ : nullptr; }
   const ComplementaryEstimator* estimator() const noexcept { return estimator_ ? &*estimator_ : nullptr; }
 
  private:
@@ -77,6 +82,7 @@ class SensedController final : public Controller {
     if (!estimator_) {  // the first sample: the estimate starts at the truth
       estimator_.emplace(gains_, x13, g_);
       next_position_ = t;
+      next_magnetometer_ = t;
     } else {
       const double dt = t - t_last_;
       if (!(std::abs(dt - imu_.period()) <= 1e-6 * imu_.period()))
@@ -91,6 +97,11 @@ class SensedController final : public Controller {
         estimator_->correct(*r, position_.period());
       next_position_ += position_.period();
     }
+    if (magnetometer_ && t >= next_magnetometer_ - 1e-9 * magnetometer_->period()) {
+      const Vector3d m_B = magnetometer_->measure(quaternion_rotation_WB(Eigen::Vector4d(x13.segment<4>(6))));
+      estimator_->correct_heading(m_B, magnetometer_->spec().field_W);
+      next_magnetometer_ += magnetometer_->period();
+    }
     const State13 est = estimator_->state();
     history_.emplace_back(t, est);
     held_ = inner_.accepts_quaternion_state() ? inner_.compute_quaternion(t, est)
@@ -102,12 +113,13 @@ class SensedController final : public Controller {
   std::function<ImuReading(double, const double*, const Input&)> truth_;
   Imu imu_;
   PositionSensor position_;
+  std::optional<Magnetometer> magnetometer_;
   EstimatorGains gains_;
   double g_;
   bool quaternion_state_;
   Input hover_, held_;
   std::optional<ComplementaryEstimator> estimator_;
-  double t_last_ = 0.0, next_position_ = 0.0;
+  double t_last_ = 0.0, next_position_ = 0.0, next_magnetometer_ = 0.0;
   std::vector<std::pair<double, State13>> history_;
 };
 

@@ -17,6 +17,10 @@
 // Position sensor: p_k = p_W(t_k - latency) + sigma_p n_k, v_k = v_W(t_k - latency) + sigma_v m_k
 // (world frame), the delayed truth interpolated linearly between the sensor's own samples of it.
 //
+// Magnetometer: m_k = R_WB^T m_W + b + sigma n_k (body frame [gauss]), the Earth's field m_W (world
+// frame) seen from the body, a constant hard-iron offset b and white noise. Its horizontal part is
+// the heading reference that makes the yaw observable (the IMU and a position sensor leave it free).
+//
 // Gaussian draws: std::mt19937_64 (fully specified) and Box-Muller on 53-bit uniforms, written here,
 // so that a seed gives the same readings on every platform (std::normal_distribution does not).
 #include <array>
@@ -233,6 +237,42 @@ class PositionSensor {
   Gaussian rng_;
   std::vector<Sample> history_;
   std::size_t head_ = 0, count_ = 0;
+};
+
+struct MagnetometerSpec {
+  double rate = 50.0;  ///< [Hz], > 0
+  /// The Earth's field, world frame [gauss]: by default a mid-latitude field, 0.2 G horizontal along
+  /// x_W and 0.45 G down (z_W is up). Its horizontal part (x, y) is the heading reference: not zero.
+  Vector3d field_W = Vector3d(0.2, 0.0, -0.45);
+  Vector3d noise = Vector3d::Zero();  ///< standard deviation per body axis [gauss], >= 0
+  Vector3d bias = Vector3d::Zero();   ///< constant (hard-iron) offset, body frame [gauss]
+  std::uint64_t seed = 0;
+};
+
+/// A three-axis magnetometer: measure(R_WB) gives the next reading (every 1 / rate seconds).
+class Magnetometer {
+ public:
+  explicit Magnetometer(const MagnetometerSpec& spec = MagnetometerSpec{}) : spec_(spec), rng_(spec.seed) {
+    detail::require(std::isfinite(spec.rate) && spec.rate > 0.0, "sensors::Magnetometer: rate must be finite and > 0 [Hz]");
+    detail::require(spec.field_W.allFinite() && spec.field_W.head<2>().norm() > 0.0,
+                    "sensors::Magnetometer: field_W must be finite with a horizontal part (x, y) that is not zero "
+                    "(the heading reference) [gauss]");
+    detail::require(spec.noise.allFinite() && spec.noise.minCoeff() >= 0.0,
+                    "sensors::Magnetometer: noise must be finite and >= 0 [gauss]");
+    detail::require(spec.bias.allFinite(), "sensors::Magnetometer: bias must be finite [gauss]");
+  }
+  const MagnetometerSpec& spec() const noexcept { return spec_; }
+  double period() const noexcept { return 1.0 / spec_.rate; }
+
+  /// The reading at the attitude R_WB (body to world): R_WB^T field_W + bias + noise, body frame [gauss].
+  Vector3d measure(const Matrix3d& R_WB) noexcept {
+    return R_WB.transpose() * spec_.field_W + spec_.bias + spec_.noise.cwiseProduct(rng_.triple());
+  }
+  void reset() noexcept { rng_ = Gaussian(spec_.seed); }
+
+ private:
+  MagnetometerSpec spec_;
+  Gaussian rng_;
 };
 
 // --- The truth a sensor reads, from a rigid-body model's state ------------------------------------

@@ -269,14 +269,15 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum, or a list of N of them, optional
         Time-varying wind [m/s], world frame, on top of each drone's constant ``Params`` wind
         (``wind_x``...): one object shared by every drone, or a list (or tuple) with one per drone,
-        e.g. ``[qc.wind.Dryden(sigma, seed=i) for i in range(N)]`` for per-drone turbulence. Drone
-        i flies exactly what ``NewtonEuler(params_i, wind=wind_i)`` flies alone, every RK4 stage
+        e.g. ``[qc.wind.Dryden(sigma, scale, airspeed, seed=i, period=16.0) for i in range(N)]``
+        for per-drone turbulence. Drone i flies the law of ``NewtonEuler(params_i, wind=wind_i)``
+        (``NewtonEulerQuaternion`` for 13 columns) alone, to rounding, every RK4 stage
         at its own time (``t0 + s dt``, ``+ dt/2``, ``+ dt``). Each Dryden holds its realisation
         (``period / dt`` points x 3 doubles: 2.4 MB at the defaults); for many drones give them a
         shorter ``period`` (still longer than the run) or a coarser grid.
     t0 : float
         Time of x0 [s]: the wind's clock (a rollout continued from step s of another gives
-        ``t0 = s dt``).
+        ``t0 = s dt``; bit for bit the whole run's times when dt is exact in binary, e.g. 2**-10).
     progress : bool or callable(done, total), optional
         True draws a text progress bar on stderr; a callable receives the drone-steps done and
         the total about every 0.1 s (from the calling thread, GIL held; an exception stops the run).

@@ -291,9 +291,21 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
         throw py::value_error("wind: a sequence must hold one wind per drone, N = " + std::to_string(n) + ", got " +
                               std::to_string(seq.size()));
       winds.reserve(seq.size());
-      for (const py::handle item : seq) winds.push_back(wind_sum_of(item));
+      std::size_t i = 0;
+      for (const py::handle item : seq) {
+        try {
+          winds.push_back(wind_sum_of(item));
+        } catch (const py::type_error& e) {
+          throw py::type_error("wind[" + std::to_string(i) + "]: " + e.what());
+        }
+        ++i;
+      }
     } else {
-      winds.push_back(wind_sum_of(wind_obj));
+      try {
+        winds.push_back(wind_sum_of(wind_obj));
+      } catch (const py::type_error& e) {
+        throw py::type_error(std::string("wind must be a wind object or a list or tuple of N of them: ") + e.what());
+      }
     }
     pb.wind = winds.data();
     pb.n_wind = static_cast<std::int64_t>(winds.size());

@@ -268,6 +268,10 @@ seed : int
       .def_property_readonly("rate", [](const qs::Magnetometer& s) { return s.spec().rate; })
       .def_property_readonly("period", &qs::Magnetometer::period)
       .def_property_readonly("field_W", [](const qs::Magnetometer& s) { return Vec3(s.spec().field_W); })
+      .def_property_readonly("noise", [](const qs::Magnetometer& s) { return Vec3(s.spec().noise); },
+                             "Standard deviation per body axis [gauss].")
+      .def_property_readonly("bias", [](const qs::Magnetometer& s) { return Vec3(s.spec().bias); },
+                             "Constant (hard-iron) offset, body frame [gauss].")
       .def_property_readonly("seed", [](const qs::Magnetometer& s) { return s.spec().seed; })
       .def("reset", &qs::Magnetometer::reset, "Back to the first sample of the seed's sequence.")
       .def(

@@ -68,18 +68,15 @@ std::pair<double, double> max_ulp(double lo, double hi, int count) {
 /// plus a constant, read by each lane at every stage. Not Dryden: its realisation is built in the
 /// unit that constructs it, and Eigen's FFT rounds differently where the unit has FMA (1 ulp), so
 /// each executable would fly another realisation; the extension builds it once, at baseline.
-const std::vector<quadcopter::wind::Sum>& level_winds(int n) {
-  static const std::vector<quadcopter::wind::Sum> winds = [n] {
-    std::vector<quadcopter::wind::Sum> w;
-    for (int i = 0; i < n; ++i) {
-      const double a = 0.1 * i;
-      w.emplace_back(std::vector<quadcopter::wind::Sum::Part>{
-          quadcopter::wind::Gust(Eigen::Vector3d(1.0 + a, -0.5 * a, 0.3), 0.05 + 0.003 * i, 0.2, 0.05),
-          quadcopter::wind::Constant(Eigen::Vector3d(0.2, 0.1 * a, 0.0))});
-    }
-    return w;
-  }();
-  return winds;
+std::vector<quadcopter::wind::Sum> level_winds(int n) {
+  std::vector<quadcopter::wind::Sum> w;
+  for (int i = 0; i < n; ++i) {
+    const double a = 0.1 * i;
+    w.emplace_back(std::vector<quadcopter::wind::Sum::Part>{
+        quadcopter::wind::Gust(Eigen::Vector3d(1.0 + a, -0.5 * a, 0.3), 0.05 + 0.003 * i, 0.2, 0.05),
+        quadcopter::wind::Constant(Eigen::Vector3d(0.2, 0.1 * a, 0.0))});
+  }
+  return w;
 }
 
 /// The batch of the cross-level comparison and its final states at this level (rk4, 400 steps,
@@ -90,7 +87,8 @@ std::vector<T> level_rollout(const Batch<T>& b, int threads) {
   opt.steps = 400;
   opt.threads = threads;
   qb::RolloutProblem<T> pb = b.problem();
-  pb.wind = level_winds(b.n).data();
+  const std::vector<quadcopter::wind::Sum> winds = level_winds(b.n);
+  pb.wind = winds.data();
   pb.n_wind = b.n;
   std::vector<T> xf(12 * static_cast<std::size_t>(b.n));
   REQUIRE(qb::rollout<T>(pb, opt, xf.data()).ok());
@@ -125,9 +123,10 @@ void check_level(double tol) {
     CHECK(level_rollout(b, threads) == xf);  // bit-identical for any thread count at this level
   }
   double worst = 0;  // against the single-drone engine of this executable (same level)
+  const std::vector<quadcopter::wind::Sum> winds = level_winds(b.n);
   for (int i = 0; i < b.n; ++i) {
     const quadcopter::WithWind<NewtonEuler<T>> model(NewtonEuler<T>(b.params[i].template cast<T>()),
-                                                     level_winds(b.n)[static_cast<std::size_t>(i)]);
+                                                     winds[static_cast<std::size_t>(i)]);
     StateVector<T> x = b.state(i);
     for (int s = 0; s < 400; ++s) x = quadcopter::rk4_step(model, s * 1e-3, x, b.input(i), T(1e-3));
     worst = std::max(worst, rel_diff<T>(Eigen::Map<const StateVector<T>>(&xf[12 * i]), x));

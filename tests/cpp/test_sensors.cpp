@@ -314,8 +314,22 @@ TEST_CASE("estimator: a magnetometer makes the yaw observable: it holds the head
   CHECK(std::abs(err) < 0.01);
   CHECK(held.gyro_bias()[2] == Approx(0.02).epsilon(0.05));
   CHECK(std::abs(fly(turned, true)) < 0.01);
-  // The heading correction turns about z_W only: a level estimate stays level.
-  const Eigen::Vector4d q = turned.state().segment<4>(6);
-  CHECK(quadcopter::quaternion_rotation_WB(q)(2, 2) > std::cos(0.1 * 3.14159265 / 180.0));
+  // The heading correction turns about z_W only: without the accelerometer's levelling (k_acc = 0)
+  // and the velocity term, a level estimate turned by 0.5 rad stays level to rounding.
+  qs::EstimatorGains heading_only;
+  heading_only.k_acc = 0.0, heading_only.k_vel = 0.0;
+  Est alone(heading_only, start(yaw + 0.5), g);
+  CHECK(std::abs(fly(alone, true)) < 0.01);
+  const Eigen::Vector4d q = alone.state().segment<4>(6);
+  CHECK(quadcopter::quaternion_rotation_WB(q)(2, 2) > 1.0 - 1e-12);
+  // A reading with no horizontal part (in the estimate's frame) carries no heading: the last
+  // correction stops instead of turning the estimate on.
+  Est stopped(heading_only, start(yaw + 0.3), g);
+  stopped.correct_heading(R.transpose() * ms.field_W, ms.field_W);  // the 0.3 rad error's correction
+  stopped.correct_heading(Vec3(0.0, 0.0, -0.45), ms.field_W);      // straight down: skipped, and it ends
+  const double before = heading_of(quadcopter::quaternion_rotation_WB(Eigen::Vector4d(stopped.state().segment<4>(6))));
+  for (int k = 0; k < 100; ++k) stopped.predict({Vec3(0, 0, g), Vec3::Zero()}, dt);
+  CHECK(heading_of(quadcopter::quaternion_rotation_WB(Eigen::Vector4d(stopped.state().segment<4>(6)))) ==
+        Approx(before).margin(1e-12));
   CHECK_THROWS_AS(held.correct_heading(Vec3(0.1, 0.0, -0.4), Vec3(0.0, 0.0, -0.45)), std::invalid_argument);
 }

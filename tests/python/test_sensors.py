@@ -219,6 +219,8 @@ def test_magnetometer_reads_the_field_in_the_body_frame_along_a_run():
     h = np.einsum("nij,nj->ni", tilt, m)
     np.testing.assert_allclose(np.arctan2(-h[:, 1], h[:, 0]), euler[:, 2], atol=1e-12)
     noisy = S.Magnetometer(noise=(0.004, 0.005, 0.006), bias=(0.01, 0.0, -0.02), seed=3)
+    np.testing.assert_array_equal(noisy.noise, [0.004, 0.005, 0.006])
+    np.testing.assert_array_equal(noisy.bias, [0.01, 0.0, -0.02])
     d = noisy.measure(np.repeat(np.eye(3)[None], 20000, axis=0)) - (np.array([0.2, 0.0, -0.45]) + [0.01, 0.0, -0.02])
     np.testing.assert_allclose(d.std(axis=0), [0.004, 0.005, 0.006], rtol=0.03)
     assert np.all(np.abs(d.mean(axis=0)) < 5 * np.array([0.004, 0.005, 0.006]) / np.sqrt(20000))
@@ -257,7 +259,8 @@ def test_a_magnetometer_holds_the_heading_a_z_gyro_bias_would_drift():
     yaw_held, bias_held = fly(S.Magnetometer(rate=50.0, noise=0.005, seed=7))
     assert yaw_blind[-1] > 0.2  # ~0.02 rad/s x 15 s
     assert abs(bias_blind[2]) < 1e-3
-    # at most b / k_mag = 1.15 deg while the bias is still unknown (measured 1.16), then held within
+    # a peak while the bias is still unknown (0.76 b / k_mag = 0.87 deg for the estimator alone, more
+    # with the controller's yaw lag: measured 1.16), then held within
     # the magnetometer noise's wander (0.4 deg over the last 5 s)
     assert yaw_held.max() < np.radians(1.5) and yaw_held[-5000:].max() < np.radians(0.8)
     assert bias_held[2] == pytest.approx(0.02, rel=0.1)

@@ -172,9 +172,11 @@ def test_batch_wind_bad_input():
     winds = per_drone_turbulence(3, 0)
     with pytest.raises(ValueError, match="one wind per drone, N = 3, got 2"):
         qc.rollout(x0, omega, 1e-3, 2, wind=winds[:2])
-    with pytest.raises(TypeError, match="wind"):
+    with pytest.raises(TypeError, match="wind must be a wind object or a list or tuple of N"):
         qc.rollout(x0, omega, 1e-3, 2, wind="gusty")
-    with pytest.raises(TypeError, match="wind"):
+    with pytest.raises(TypeError, match=r"wind\[1\]"):
         qc.rollout(x0, omega, 1e-3, 2, wind=[winds[0], None, winds[2]])
+    with pytest.raises(TypeError, match="list or tuple"):
+        qc.rollout(x0, omega, 1e-3, 2, wind=np.array(winds, dtype=object))
     with pytest.raises(ValueError, match="t0"):
         qc.rollout(x0, omega, 1e-3, 2, wind=winds, t0=float("nan"))

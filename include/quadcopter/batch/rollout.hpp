@@ -17,9 +17,11 @@
 // compiled level, batch/isa.hpp: 2 doubles or 4 floats at baseline, 4 / 8 with AVX2, 8 / 16 with
 // AVX-512); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
 // the batch is an array of structures of arrays. Each chunk is stepped by the SAME code as one drone:
-// rk4_step / euler_step (integrate/fixed_step.hpp) on Model<Lanes<T, W>> (models/newton_euler.hpp,
-// models/newton_euler_quaternion.hpp), with per-drone parameters in the lanes of Params<Lanes>.
-// Nothing is a second copy of the equations.
+// rk4_step / euler_step (integrate/fixed_step.hpp) on WithWind<Model<Lanes<T, W>>, LaneWinds>
+// (models/with_wind.hpp on models/newton_euler.hpp, models/newton_euler_quaternion.hpp), with
+// per-drone parameters in the lanes of Params<Lanes> and each lane's own time-varying wind
+// (RolloutProblem::wind; none: the Params' wind, as the bare model). Nothing is a second copy of
+// the equations.
 //
 // Threads. Chunks are split into `threads` contiguous ranges (a static partition, run_shares in
 // batch/parallel.hpp); each thread runs its chunks block by block (a block = a run of steps), the
@@ -90,7 +92,8 @@ QUADCOPTER_LANE_INLINE bool lane_finite(const State& x, int l) noexcept {
 /// none where the pointer is null. The chunk's model is WithWind<Model<Lanes>, LaneWinds>, the
 /// single drone's WithWind (models/with_wind.hpp) on lanes: each lane sees its Params' constant wind
 /// plus its own wind(t), as one drone does. Without any time-varying wind it is calm(): WithWind
-/// then flies the base's own wind, so a calm rollout costs what it did before winds existed.
+/// then flies the base's own wind (its bits; 2 % more instructions per drone-step than before winds,
+/// benchmarks/README.md).
 template <class T, int W>
 struct LaneWinds {
   std::array<const wind::Sum*, W> lane{};  ///< not owned: the caller's winds outlive the rollout

@@ -20,8 +20,10 @@
 // Heading (optional: a magnetometer, sensors.hpp): the measured field rotated into the world frame by
 // the estimate, h = R m_meas, and the reference field m_W, both projected onto the horizontal plane
 // and normalised, give w_c += k_mag R^T (h_xy x m_W_xy): a rotation about z_W only, so that the
-// field's inclination and a tilt error never leak into the heading (nor the heading into the tilt),
-// and the bias integrator sees it too: with it the z gyro bias is observable.
+// heading correction never turns the tilt (a tilt error does reach the heading, by about e tan I
+// through the field's inclination I), and the bias integrator sees it too: with it the z gyro bias
+// is observable. Each reading's correction holds until the next one (as the velocity innovation's):
+// call correct_heading at the magnetometer's rate.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -106,7 +108,10 @@ class ComplementaryEstimator {
     const Matrix3d R = quaternion_rotation_WB(q_);
     const Vector3d m_W = R * m_B;
     const double hn = m_W.head<2>().norm();
-    if (!(hn > 1e-9 * m_B.norm())) return;
+    if (!(hn > 1e-9 * m_B.norm())) {  // no heading in it: the last reading's correction must not go on
+      pending_heading_.setZero();
+      return;
+    }
     const Vector3d h(m_W[0] / hn, m_W[1] / hn, 0.0);
     const Vector3d ref = Vector3d(field_W[0], field_W[1], 0.0).normalized();
     pending_heading_ = k_.k_mag * R.transpose() * h.cross(ref);  // about z_W: the sine of the heading error

@@ -31,8 +31,8 @@ class SensedController final : public Controller {
 
   /// `model`: the model being flown (NewtonEuler or NewtonEulerQuaternion, or either WithWind),
   /// whose derivative gives the IMU's truth. `inner` is borrowed: it must outlive this controller.
-  template <class Model>
   /// With a `magnetometer`, the heading is corrected too (the yaw is observable).
+  template <class Model>
   SensedController(const Model& model, Controller& inner, const ImuSpec& imu, const PositionSpec& position,
                    const EstimatorGains& gains, const std::optional<MagnetometerSpec>& magnetometer = std::nullopt)
       : inner_(inner), imu_(imu), position_(position), gains_(gains), g_(model.params().g),

@@ -3078,8 +3078,18 @@ class Magnetometer:
         Back to the first sample of the seed's sequence.
         """
     @property
+    def bias(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Constant (hard-iron) offset, body frame [gauss].
+        """
+    @property
     def field_W(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+    @property
+    def noise(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Standard deviation per body axis [gauss].
+        """
     @property
     def period(self) -> float:
         ...

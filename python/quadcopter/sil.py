@@ -11,6 +11,7 @@ same flight on the true state beside it, its figure and its claims (``make demo`
 """
 from __future__ import annotations
 
+import textwrap
 from typing import NamedTuple, Tuple
 
 import numpy as np
@@ -124,7 +125,7 @@ def plot(r: SilRun, path=None):
     for a in ax:
         a.grid(True, alpha=0.3)
         a.legend(loc="best", fontsize="small", ncol=3)
-    fig.suptitle(DESCRIPTION)
+    fig.suptitle(textwrap.fill(DESCRIPTION, 60))
     if path is not None:
         fig.savefig(path, dpi=150)
     return fig

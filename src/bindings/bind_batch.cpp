@@ -282,31 +282,9 @@ py::tuple rollout_impl(const py::array& x0_obj, const py::object& omega_obj, dou
   }
   if (!pb.omega && !pb.feedback && !pb.pd && !pb.rate)
     throw py::value_error("omega is required unless a controller or a ctbr command is given");
-  // Time-varying wind: one wind object shared by every drone, or a sequence of N (one per drone).
-  std::vector<quadcopter::wind::Sum> winds;
-  if (!wind_obj.is_none()) {
-    if (py::isinstance<py::list>(wind_obj) || py::isinstance<py::tuple>(wind_obj)) {
-      const py::sequence seq = wind_obj;
-      if (static_cast<py::ssize_t>(seq.size()) != n)
-        throw py::value_error("wind: a sequence must hold one wind per drone, N = " + std::to_string(n) + ", got " +
-                              std::to_string(seq.size()));
-      winds.reserve(seq.size());
-      std::size_t i = 0;
-      for (const py::handle item : seq) {
-        try {
-          winds.push_back(wind_sum_of(item));
-        } catch (const py::type_error& e) {
-          throw py::type_error("wind[" + std::to_string(i) + "]: " + e.what());
-        }
-        ++i;
-      }
-    } else {
-      try {
-        winds.push_back(wind_sum_of(wind_obj));
-      } catch (const py::type_error& e) {
-        throw py::type_error(std::string("wind must be a wind object or a list or tuple of N of them: ") + e.what());
-      }
-    }
+  // Time-varying wind: one shared by every drone, or one per drone (bind_wind.cpp).
+  const std::vector<quadcopter::wind::Sum> winds = wind_list_of(wind_obj, n);
+  if (!winds.empty()) {
     pb.wind = winds.data();
     pb.n_wind = static_cast<std::int64_t>(winds.size());
   }

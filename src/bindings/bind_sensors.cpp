@@ -116,6 +116,13 @@ void def_imu_truth(py::module_& m) {
       "The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].");
 }
 
+/// What the sensors read from a model's states: _attitude_truth and _imu_truth for model type M.
+template <class M>
+void def_truths(py::module_& m) {
+  def_attitude_truth<M>(m);
+  def_imu_truth<M>(m);
+}
+
 }  // namespace
 
 void bind_sensors(py::module_& m) {
@@ -393,20 +400,13 @@ k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
       },
       "The estimator's gyro bias now [rad/s] (None before the first sample).");
 
-  def_attitude_truth<NewtonEuler<double>>(m);
-  def_attitude_truth<NewtonEulerQuaternion<double>>(m);
-  def_attitude_truth<WithMotors<NewtonEuler<double>>>(m);
-  def_attitude_truth<WithMotors<NewtonEulerQuaternion<double>>>(m);
-  def_attitude_truth<WithWind<NewtonEuler<double>>>(m);
-  def_attitude_truth<WithWind<NewtonEulerQuaternion<double>>>(m);
-  def_attitude_truth<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>(m);
-  def_imu_truth<NewtonEuler<double>>(m);
-  def_imu_truth<NewtonEulerQuaternion<double>>(m);
-  def_imu_truth<WithMotors<NewtonEuler<double>>>(m);
-  def_imu_truth<WithMotors<NewtonEulerQuaternion<double>>>(m);
-  def_imu_truth<WithWind<NewtonEuler<double>>>(m);
-  def_imu_truth<WithWind<NewtonEulerQuaternion<double>>>(m);
-  def_imu_truth<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>(m);
+  def_truths<NewtonEuler<double>>(m);
+  def_truths<NewtonEulerQuaternion<double>>(m);
+  def_truths<WithMotors<NewtonEuler<double>>>(m);
+  def_truths<WithMotors<NewtonEulerQuaternion<double>>>(m);
+  def_truths<WithWind<NewtonEuler<double>>>(m);
+  def_truths<WithWind<NewtonEulerQuaternion<double>>>(m);
+  def_truths<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>(m);
 }
 
 }  // namespace qcb

@@ -195,6 +195,32 @@ qw::Sum wind_sum_of(const py::handle& obj) {
   return qw::Sum({part_of(obj)});
 }
 
+std::vector<qw::Sum> wind_list_of(const py::object& obj, py::ssize_t n) {
+  std::vector<qw::Sum> winds;
+  if (obj.is_none()) return winds;
+  if (!(py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj))) {
+    try {
+      winds.push_back(wind_sum_of(obj));
+    } catch (const py::type_error& e) {
+      throw py::type_error(std::string("wind must be a wind object or a list or tuple of N of them: ") + e.what());
+    }
+    return winds;
+  }
+  const py::sequence seq = obj;
+  if (static_cast<py::ssize_t>(seq.size()) != n)
+    throw py::value_error("wind: a sequence must hold one wind per drone, N = " + std::to_string(n) + ", got " +
+                          std::to_string(seq.size()));
+  winds.reserve(seq.size());
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    try {
+      winds.push_back(wind_sum_of(seq[i]));
+    } catch (const py::type_error& e) {
+      throw py::type_error("wind[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return winds;
+}
+
 namespace {
 
 /// The class `name`: the model Base flown through a wind (WithWind<Base, wind::Sum>).

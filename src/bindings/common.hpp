@@ -13,6 +13,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "array_like.hpp"
 
@@ -266,6 +267,9 @@ void bind_wind(py::module_& m);
 /// Any wind object (wind.Constant, Gust, Dryden, Sum) as a quadcopter::wind::Sum (bind_wind.cpp);
 /// TypeError for anything else.
 quadcopter::wind::Sum wind_sum_of(const py::handle& obj);
+/// The `wind=` argument of a batch of n drones: None (empty), one wind object (one Sum, shared) or a
+/// list or tuple of n of them; ValueError for a wrong length, TypeError naming the entry otherwise.
+std::vector<quadcopter::wind::Sum> wind_list_of(const py::object& obj, py::ssize_t n);
 /// The models flown through a time-varying wind (bind_wind.cpp), after bind_wind and bind_models.
 void bind_wind_models(py::module_& m);
 void bind_sensors(py::module_& m);

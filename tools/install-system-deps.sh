@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian (12, bookworm) packages the project needs, only those missing. Idempotent and
 # quick when everything is present. Without root (and without password-less sudo) it prints the
-# command to run. `install-system-deps.sh core` is enough for the Python package and the demo;
-# `install-system-deps.sh test` (the default) adds Catch2 for the C++ tests, SUNDIALS for CVODE and
-# qemu-user, whose CPU models without AVX run the batched engine's baseline path in the tests.
+# command to run. `install-system-deps.sh core` is what the Python package and the demo build with
+# (Eigen, SUNDIALS for CVODE): everything that changes the extension, so that `make demo` and
+# `make test` build it once; `install-system-deps.sh test` (the default) adds Catch2 for the C++
+# tests and qemu-user, whose CPU models without AVX run the batched engine's baseline path in the tests.
 # SKIP_SYSTEM_DEPS=1 skips the check (for machines that provide the tools another way).
 set -euo pipefail
 [ "${SKIP_SYSTEM_DEPS:-0}" = 1 ] && exit 0
 
-packages=(g++ make cmake ninja-build libeigen3-dev)
-if [ "${1:-test}" != core ]; then packages+=(catch2 libsundials-dev qemu-user); fi
+packages=(g++ make cmake ninja-build libeigen3-dev libsundials-dev)
+if [ "${1:-test}" != core ]; then packages+=(catch2 qemu-user); fi
 # The virtual environment needs the venv module; Debian's own python3 ships it separately.
 if ! python3 -c 'import venv, ensurepip' >/dev/null 2>&1; then packages+=(python3-venv); fi
 

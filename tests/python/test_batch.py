@@ -3,6 +3,7 @@ does not matter, per-drone params/inputs and the in-loop LQR work, errors are cl
 import _thread
 import io
 import pickle
+import signal
 import threading
 import time
 
@@ -216,6 +217,9 @@ def test_progress_bar_and_callback(capsys):
 
 def test_ctrl_c_interrupts_a_long_run():
     x0, omega = batch(256, seed=10, spread=0.01)
+    # Python installs no SIGINT handler in a process started with SIGINT ignored (a background job,
+    # nohup), and interrupt_main then does nothing: give this test the interpreter's own handler.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     t0 = time.perf_counter()
     timer.start()
@@ -224,6 +228,7 @@ def test_ctrl_c_interrupts_a_long_run():
             qc.rollout(x0, omega, 1e-4, 10**8, threads=2)  # would take many minutes
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - t0 < 10.0
 
 

@@ -166,22 +166,61 @@ print(qc.batch_isa(), qc.batch_isa_levels())
 """
 
 
-@pytest.mark.skipif(QEMU is None, reason="qemu-user is not installed (tools/install-system-deps.sh installs it)")
-def test_the_baseline_level_runs_on_a_cpu_without_avx(tmp_path, level_restored):
-    """Import and a rollout under qemu-x86_64 -cpu Westmere (no AVX): the dispatch picks the baseline
-    even when asked for AVX2, nothing executes an AVX instruction (qemu would kill the process with
-    SIGILL, as the control below shows), and the results equal the native baseline level's bit for bit."""
+def numpy_imports_under(cpu):
+    """None if `import numpy` runs under qemu's `cpu` model in the inherited environment, else why not.
+    Some machines set OPENBLAS_CORETYPE (Haswell, say) for OpenBLAS's sake; tests must not change it,
+    and it makes NumPy's own OpenBLAS run that core's kernels whatever CPU qemu emulates, so NumPy's
+    import alone dies with SIGILL on an older model. That says nothing of this package's code."""
+    out = run_python("import numpy", prefix=(QEMU, "-cpu", cpu))
+    if out.returncode == 0:
+        return None
+    core = os.environ.get("OPENBLAS_CORETYPE")
+    forced = f"OPENBLAS_CORETYPE={core} is set, so " if core else ""
+    return (f"{forced}`import numpy` alone fails under qemu-x86_64 -cpu {cpu} (exit {out.returncode}: "
+            f"{out.stderr.strip()[-200:]}); this package's code is not reached")
+
+
+def rollout_under_qemu(tmp_path, cpu, asked):
+    """The rollout of QEMU_ROLLOUT under qemu's `cpu` model with QUADCOPTER_BATCH_ISA=`asked`: the
+    level it ran at and the levels it reported; the results must equal the native baseline's bits."""
+    reason = numpy_imports_under(cpu)
+    if reason is not None:
+        pytest.skip(reason)
     x0, _, _ = scenario(21, np.float64)
     np.save(tmp_path / "x0.npy", x0)
     code = QEMU_ROLLOUT.format(x0=tmp_path / "x0.npy", out64=tmp_path / "q64.npy", out32=tmp_path / "q32.npy")
-    out = run_python(code, {"QUADCOPTER_BATCH_ISA": "avx2"}, prefix=(QEMU, "-cpu", NO_AVX_CPU))
+    out = run_python(code, {"QUADCOPTER_BATCH_ISA": asked}, prefix=(QEMU, "-cpu", cpu))
     assert out.returncode == 0, out.stderr[-3000:]
-    assert out.stdout.split()[0] == "baseline"
-    assert "['baseline']" in out.stdout
     qc.set_batch_isa("baseline")
     assert np.array_equal(np.load(tmp_path / "q64.npy"), qc.rollout(x0, None, 1e-3, 50, controller="pd").final)
     assert np.array_equal(np.load(tmp_path / "q32.npy"),
                           qc.rollout(x0.astype(np.float32), None, 1e-3, 50, controller="pd").final)
+    level, levels = out.stdout.split(maxsplit=1)
+    return level, levels.strip()
+
+
+@pytest.mark.skipif(QEMU is None, reason="qemu-user is not installed (tools/install-system-deps.sh installs it)")
+def test_the_baseline_level_runs_on_a_cpu_without_avx(tmp_path, level_restored):
+    """Import and a rollout under qemu-x86_64 -cpu Westmere (no AVX): the dispatch picks the baseline
+    even when asked for AVX2, nothing executes an AVX instruction (qemu would kill the process with
+    SIGILL, as the control below shows), and the results equal the native baseline level's bit for bit.
+    Skipped, with the reason, where the inherited environment forces NumPy onto wider code (then the
+    test below still proves the dispatch on a CPU model without AVX-512)."""
+    level, levels = rollout_under_qemu(tmp_path, NO_AVX_CPU, "avx2")
+    assert level == "baseline"
+    assert levels == "['baseline']"
+
+
+@pytest.mark.skipif(QEMU is None, reason="qemu-user is not installed (tools/install-system-deps.sh installs it)")
+@pytest.mark.skipif(not os.path.exists(os.path.join(PKG, "_batch_avx2.so")), reason="no AVX2 kernels in this build")
+def test_the_avx2_level_runs_on_a_cpu_without_avx512(tmp_path, level_restored):
+    """Under qemu-x86_64 -cpu Haswell (AVX2, FMA, no AVX-512) the dispatch reports the levels up to AVX2,
+    refuses AVX-512 when asked for it (so its kernels never execute: qemu would end the process with
+    SIGILL) and the AVX2 kernels give the native baseline's bits. It holds on machines whose
+    OPENBLAS_CORETYPE forces Haswell kernels, where the Westmere test above cannot run."""
+    level, levels = rollout_under_qemu(tmp_path, AVX2_CPU, "avx512")
+    assert level == "avx2"
+    assert levels == "['baseline', 'avx2']"
 
 
 PROBE = """

@@ -157,8 +157,11 @@ def test_rollout_survives_threads_that_cannot_start(margin_mib):
 @pytest.mark.skipif(sys.platform.startswith("win"), reason="SIGINT to a subprocess")
 @pytest.mark.parametrize("method", ["rk4", "rk45", pytest.param("cvode", marks=needs_cvode)])
 def test_ctrl_c_interrupts_a_rarely_sampled_run(method):
+    # A child inherits SIG_IGN from a shell that ignores SIGINT (nohup, a background job), and Python
+    # then installs no handler: the child sets the interpreter's own, as a foreground process has it.
     p = run_python(f"""
-        import math, sys
+        import math, signal, sys
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         import quadcopter as qc
         model = qc.NewtonEuler(qc.Params())
         print("ready", flush=True)

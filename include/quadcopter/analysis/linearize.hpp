@@ -21,26 +21,6 @@ struct Linearization {
   Eigen::Matrix<double, N, M> B;  ///< df/du at the operating point
 };
 
-/// A = df/dx (N x N) at (x, u) (and time t [s], read by a time-varying model only); used for CVODE's
-/// Newton matrix.
-template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
-Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model& model,
-                                                                     const typename Model::State& x,
-                                                                     const typename Model::Input& u,
-                                                                     double t = 0.0) {
-  constexpr int N = Model::kStates, M = Model::kInputs;
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
-  const auto ad_model = model.template cast<AD>();
-  Eigen::Matrix<AD, N, 1> xa;
-  Eigen::Matrix<AD, M, 1> ua;
-  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N, i);
-  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]));  // constant: zero derivatives
-  const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
-  Eigen::Matrix<double, N, N> A;
-  for (int i = 0; i < N; ++i) A.row(i) = f[i].derivatives().transpose();
-  return A;
-}
-
 /// A = df/dx and B = df/du at (x, u) (and time t [s], for a time-varying model), exact to rounding.
 template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
@@ -59,6 +39,18 @@ Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, cons
     lin.B.row(i) = f[i].derivatives().template tail<M>().transpose();
   }
   return lin;
+}
+
+/// A = df/dx (N x N) at (x, u) (and time t [s], read by a time-varying model only); used for CVODE's
+/// Newton matrix. It is linearize()'s A: one AutoDiff instantiation of the model (the derivative
+/// vector of N + M entries) serves both, and each entry of A comes out of the very operations a
+/// derivative vector of N entries would run (the u entries are lanes of their own), bit for bit.
+template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
+Eigen::Matrix<double, Model::kStates, Model::kStates> state_jacobian(const Model& model,
+                                                                     const typename Model::State& x,
+                                                                     const typename Model::Input& u,
+                                                                     double t = 0.0) {
+  return linearize(model, x, u, t).A;
 }
 
 /// The same linearisation with the squared rotor speeds u_i = w_i^2 as inputs (Tang & Phelps' choice):

@@ -240,14 +240,12 @@ struct has_cast : std::false_type {};
 template <class M, class T>
 struct has_cast<M, T, std::void_t<cast_t<M, T>>> : model_on<std::decay_t<cast_t<M, T>>, T> {};
 
-// The AutoDiff scalars of state_jacobian (d/dx) and linearize (d/dx, d/du).
+// The AutoDiff scalar of linearize (d/dx, d/du), which state_jacobian (d/dx) reuses.
 template <class M, bool = is_model_v<M>>
 struct differentiable : std::false_type {};
 template <class M>
 struct differentiable<M, true>
-    : std::bool_constant<
-          std::conjunction_v<has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates, 1>>>,
-                             has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates + M::kInputs, 1>>>>> {};
+    : std::bool_constant<has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates + M::kInputs, 1>>>::value> {};
 }  // namespace concept_detail
 
 /// M has cast<T>() giving the same model (a model) in scalar T.

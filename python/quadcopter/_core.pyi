@@ -3301,10 +3301,6 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
         (final (N, S), recorded (steps // record_every + 1, N, S) or None, status (N,) uint8,
         fail_step (N,) int64, message str, threads used int), S = 12 or 13 as x0
     """
-def _run_scenario(name: str, *, method: typing.Any = None, dt: typing.Any = None, t_final: typing.Any = None, record_every: typing.Any = None, control: typing.Any = None) -> tuple:
-    """
-    A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.
-    """
 def _scenario_setup(name: str, params: Params = ...) -> tuple[typing.Any, typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Any]:
     """
     (model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.

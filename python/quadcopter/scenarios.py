@@ -1,5 +1,5 @@
 """The named scenarios: the papers' experiments and this engine's own SE(3) flights (``se3-flip``,
-``se3-figure-eight``), the C++ registry's own objects (``run_scenario``).
+``se3-figure-eight``), built from the C++ registry's own objects (``quadcopter::scenario_setup``).
 
 >>> import quadcopter as qc
 >>> qc.scenarios.names()[:2]
@@ -11,13 +11,14 @@
 from __future__ import annotations
 
 import functools
+import warnings
 from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
 
 from . import _core
-from ._sim import Trajectory, _checked, simulate
+from ._sim import Trajectory, simulate
 
 __all__ = ["MODELS", "EulerAngleView", "Scenario", "get", "names", "run_in_cpp"]
 
@@ -163,14 +164,9 @@ def get(name: str, params: Optional[_core.Params] = None) -> Scenario:
 def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] = None,
                t_final: Optional[float] = None, record_every: Optional[int] = None,
                control: Optional[str] = None) -> Trajectory:
-    """The same scenario run by the C++ ``quadcopter::run_scenario`` (GIL released throughout)."""
-    if name not in _SPECS:
-        raise ValueError(f"unknown scenario {name!r}; valid scenarios: {', '.join(_SPECS)}")
-    t, x, u, status, message, steps, stats, _, error = _core._run_scenario(
-        name, method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)
-    spec = _SPECS[name]
-    model = _core._scenario_setup(name, _core.Params())[0]
-    traj = Trajectory(t=t, x=x, u=u, status=status, message=message, steps=steps,
-                      method=method or spec["method"], dt=float(dt or spec["dt"]), stats=stats, events=(),
-                      control=control or spec["control"], state_names=tuple(type(model).STATE_NAMES))
-    return _checked(traj, error)
+    """Deprecated: ``get(name).run(...)``, which gives the same trajectory. The extension no longer
+    compiles C++'s ``run_scenario`` (eight more simulate() instantiations, a third of its build time,
+    for the trajectories the bound simulate gives); C++ programs still have it (sim/scenarios.hpp)."""
+    warnings.warn("quadcopter.scenarios.run_in_cpp is deprecated: use quadcopter.scenarios.get(name).run(...)",
+                  DeprecationWarning, stacklevel=2)
+    return get(name).run(method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)

@@ -1,17 +1,16 @@
-// The named scenarios (sim/scenarios.hpp): the papers' pieces, the registry Python builds them from
-// (_scenario_setup) and their C++ runs (_run_scenario). The only source that includes the
-// registry, which compiles simulate() for eight (model, input) pairs with every method.
-#include <limits>
-#include <optional>
+// The named scenarios (sim/scenario_registry.hpp): the papers' pieces and the registry Python builds
+// them from (_scenario_setup) and runs with its own simulate. Only the registry: the C++ runs
+// (run_scenario, sim/scenarios.hpp) would compile simulate() for eight more (model, input) pairs with
+// every method (about 300 s of g++ time) for the same trajectories the bound simulate gives.
 #include <string>
 #include <type_traits>
 #include <variant>
 
 #include "analysis_once.hpp"
 
-#include <quadcopter/sim/scenarios.hpp>
+#include <quadcopter/sim/scenario_registry.hpp>
 
-#include "bind_simulate.hpp"
+#include "common.hpp"
 
 namespace qcb {
 
@@ -65,29 +64,6 @@ void bind_scenarios(py::module_& m) {
       },
       py::arg("name"), py::arg("params") = Params{},
       "(model, x0, input) of a named scenario: the objects of its one C++ definition, a fresh input each call.");
-
-  m.def(
-      "_run_scenario",
-      [](const std::string& name, const py::object& method, const py::object& dt, const py::object& t_final,
-         const py::object& record_every, const py::object& control) {
-        quadcopter::SimulateOptions opt = quadcopter::scenario_options(name);
-        if (!method.is_none()) opt.method = quadcopter::method_from_string(method.cast<std::string>());
-        if (!dt.is_none()) opt.dt = dt.cast<double>();
-        if (!t_final.is_none()) opt.t_final = t_final.cast<double>();
-        if (!record_every.is_none())
-          opt.record_every =
-              static_cast<int>(integer_at_least(record_every, "record_every", 1, std::numeric_limits<int>::max()));
-        if (!control.is_none()) opt.control = quadcopter::control_mode_from_string(control.cast<std::string>());
-        std::optional<quadcopter::ScenarioTrajectory> tr;
-        {
-          py::gil_scoped_release nogil;
-          tr = quadcopter::run_scenario_any(name, opt);
-        }
-        return std::visit([](auto& t) { return pack(std::move(t)); }, *tr);
-      },
-      py::arg("name"), py::kw_only(), py::arg("method") = py::none(), py::arg("dt") = py::none(),
-      py::arg("t_final") = py::none(), py::arg("record_every") = py::none(), py::arg("control") = py::none(),
-      "A named scenario run entirely in C++ (quadcopter::run_scenario); quadcopter.scenarios wraps it.");
 
   const quadcopter::OpenLoopSteps d;
   m.def(

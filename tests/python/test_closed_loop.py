@@ -61,14 +61,6 @@ def test_sampling_a_continuous_scenario_is_explicit():
     assert sc.run(method="rk45", t_final=0.2, dt=0.01, control="sampled").stats.input_updates == 20  # every dt
 
 
-def test_the_cpp_scenario_runner_is_continuous_too():
-    for method in VARIABLE:
-        cpp = qc.scenarios.run_in_cpp("luukkonen-pd", method=method, t_final=1.0, dt=0.01)
-        py = qc.scenarios.get("luukkonen-pd").run(method=method, t_final=1.0, dt=0.01)
-        assert cpp.control == py.control == "continuous" and cpp.stats.reinits == 0
-        assert np.abs(cpp.x - py.x).max() < 1e-9, method
-
-
 def test_controller_jacobians_are_the_laws_derivatives():
     p = qc.Params()
     x = np.array(qc.scenarios.get("luukkonen-pd").x0, dtype=float)

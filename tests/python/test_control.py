@@ -114,13 +114,13 @@ def test_claim_verdict_strings():
         c.holds = False  # frozen
 
 
-@pytest.mark.parametrize("name", qc.scenarios.names())
-def test_python_scenario_equals_the_cpp_run_scenario(name):
-    py_run = qc.scenarios.get(name).run(t_final=3.0)
-    cpp_run = qc.scenarios.run_in_cpp(name, t_final=3.0)
-    np.testing.assert_array_equal(py_run.t, cpp_run.t)
-    np.testing.assert_array_equal(py_run.x, cpp_run.x)
-    np.testing.assert_array_equal(py_run.u, cpp_run.u)
+def test_run_in_cpp_is_deprecated_and_gives_the_scenarios_run():
+    """The extension no longer compiles C++'s run_scenario; the old name warns and runs the scenario."""
+    py_run = qc.scenarios.get("luukkonen-pd").run(t_final=0.5)
+    with pytest.warns(DeprecationWarning, match="get\\(name\\).run"):
+        old = qc.scenarios.run_in_cpp("luukkonen-pd", t_final=0.5)
+    np.testing.assert_array_equal(py_run.x, old.x)
+    np.testing.assert_array_equal(py_run.u, old.u)
 
 
 def _pd_in_python(p):

@@ -121,8 +121,8 @@ def test_on_model_refuses_what_it_cannot_move():
         qc.scenarios.get("se3-flip").on_model("tang-phelps")
 
 
-def test_cpp_run_scenario_gives_the_quaternion_trajectory():
-    tr = qc.scenarios.run_in_cpp("se3-flip", t_final=2.0)
+def test_the_flip_scenario_gives_the_quaternion_trajectory():
+    tr = qc.scenarios.get("se3-flip").run(t_final=2.0)
     assert tr.state_names == tuple(qc.NewtonEulerQuaternion.STATE_NAMES) and tr.x.shape[1] == 13
     spec = {s["name"]: s for s in qc._core.SCENARIO_SPECS}
     assert spec["se3-flip"]["states"] == 13 and spec["luukkonen-pd"]["states"] == 12

@@ -70,7 +70,10 @@ namespace detail {
 /// Python controller, a Python callable) where a template per kind compiled five, each with every
 /// method: most of the module's compile time. It costs one indirect call per input evaluation,
 /// which a controller's virtual compute() costs anyway. (Ctrl-C is polled by time from the loop
-/// itself, SimulateOptions::should_stop, not here: an input may be sampled once per run.)
+/// itself, SimulateOptions::should_stop, not here: an input may be sampled once per run.) `times`:
+/// the breakpoints of a piecewise-constant input (a Schedule's times; none for a constant), nullptr
+/// for a feedback law; simulate asks piecewise_constant() at run time (sim/input.hpp), so both kinds
+/// share the one instantiation.
 template <class MState>
 struct ErasedInput {
   using InputJacobian = Eigen::Matrix<double, 4, MState::RowsAtCompileTime>;
@@ -81,7 +84,13 @@ struct ErasedInput {
   bool (*jac)(const void* ctx, double t, const MState& x, InputJacobian& du_dx) = nullptr;
   /// A Controller's stop_times(), taken once before the run (a continuous closed loop restarts there).
   const std::vector<double>* stops = nullptr;
+  const std::vector<double>* times = nullptr;
   Input operator()(double t, const MState& x) { return fn(ctx, t, x); }
+  bool piecewise_constant() const noexcept { return times != nullptr; }
+  const std::vector<double>& breakpoints() const noexcept {
+    static const std::vector<double> none;
+    return times ? *times : none;
+  }
   std::vector<double> stop_times() const { return stops ? *stops : std::vector<double>{}; }
   bool jacobian(double t, const MState& x, InputJacobian& du_dx) const { return jac != nullptr && jac(ctx, t, x, du_dx); }
 };
@@ -108,14 +117,6 @@ class ExclusiveUse {
   }
   const void* obj_;
 };
-/// The same with breakpoints, for the piecewise-constant inputs (a Schedule's times; none for a
-/// constant): the variable-step methods restart at them instead of sampling every control_dt.
-template <class MState>
-struct ErasedTimedInput : ErasedInput<MState> {
-  const std::vector<double>* times;
-  const std::vector<double>& breakpoints() const noexcept { return *times; }
-};
-
 /// The stop_times() of a controller or callable, checked: finite times [s].
 inline std::vector<double> checked_stop_times(std::vector<double> times) {
   for (const double ts : times)
@@ -189,14 +190,13 @@ void def_simulate(py::module_& m) {
           }
           return pack(std::move(tr));
         };
-        using Feedback = ErasedInput<MState>;
-        using Timed = ErasedTimedInput<MState>;
+        using Erased = ErasedInput<MState>;
         if (py::isinstance<Schedule>(omega)) {
           const Schedule& sched = omega.cast<const Schedule&>();
           auto fn = [](const void* c, double t, const MState& x) -> Input {
             return (*static_cast<const Schedule*>(c))(t, x);
           };
-          return run(Timed{{fn, &sched}, &sched.times()}, false);
+          return run(Erased{fn, &sched, nullptr, nullptr, &sched.times()}, false);
         }
         if (py::isinstance<quadcopter::Controller>(omega)) {
           quadcopter::Controller& c = omega.cast<quadcopter::Controller&>();
@@ -217,9 +217,9 @@ void def_simulate(py::module_& m) {
             else return ctl->compute(t, x.template head<quadcopter::kStateSize>());
           };
           // du/dx: the 12-state controllers' own (zero for the motor speeds); differences otherwise.
-          bool (*jac)(const void*, double, const MState&, typename Feedback::InputJacobian&) = nullptr;
+          bool (*jac)(const void*, double, const MState&, typename Erased::InputJacobian&) = nullptr;
           if constexpr (kView == quadcopter::kStateSize)
-            jac = [](const void* ctx, double t, const MState& x, typename Feedback::InputJacobian& du) {
+            jac = [](const void* ctx, double t, const MState& x, typename Erased::InputJacobian& du) {
               quadcopter::Controller::InputJacobian d12;
               if (!controller_jacobian(*static_cast<const quadcopter::Controller*>(ctx), t,
                                        x.template head<quadcopter::kStateSize>(), d12))
@@ -233,7 +233,7 @@ void def_simulate(py::module_& m) {
           std::optional<ExclusiveUse> exclusive;
           if (!c.is_stateless()) exclusive.emplace(&c);
           const std::vector<double> stops = checked_stop_times(c.stop_times());  // a Python override runs here
-          return run(Feedback{fn, &c, jac, &stops}, python);
+          return run(Erased{fn, &c, jac, &stops}, python);
         }
         if (PyCallable_Check(omega.ptr())) {
           // The callable runs with the GIL held; what it raises ends the run (status "input_error") and
@@ -247,12 +247,12 @@ void def_simulate(py::module_& m) {
           std::vector<double> stops;
           if (py::hasattr(omega, "stop_times"))
             stops = checked_stop_times(omega.attr("stop_times")().cast<std::vector<double>>());
-          return run(Feedback{fn, &omega, nullptr, &stops}, true);
+          return run(Erased{fn, &omega, nullptr, &stops}, true);
         }
         const Input w = to_model_input(omega, model);
         static const std::vector<double> no_breakpoints;
         auto fn = [](const void* ctx, double, const MState&) -> Input { return *static_cast<const Input*>(ctx); };
-        return run(Timed{{fn, &w}, &no_breakpoints}, false);
+        return run(Erased{fn, &w, nullptr, nullptr, &no_breakpoints}, false);
       },
       py::arg("model"), py::arg("x0"), py::arg("omega"), py::arg("options"),
       "Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.");

@@ -91,6 +91,13 @@ struct ForceStep {
   const std::vector<double>& breakpoints() const noexcept { return times; }
 };
 
+/// The same step behind a run-time choice (as the bindings' type-erased input makes it): with
+/// `piecewise` it is ForceStep; without, a feedback law that happens to have breakpoints().
+struct SwitchableStep : ForceStep {
+  bool piecewise = true;
+  bool piecewise_constant() const noexcept { return piecewise; }
+};
+
 // The model types of the engine and what each provides.
 template <class M>
 constexpr bool kFullModel = is_model_v<M> && has_rotor_limit_v<M> && has_cast_v<M, float> && has_cast_v<M, AD> &&
@@ -241,6 +248,18 @@ TEST_CASE("concept: a minimal model runs with rk45, events and zero-order-hold r
   const double c = 1.0 / (kOmega * kOmega), tau = 2.0;  // at t_final = 3
   const double p3 = c + (x1[0] - c) * std::cos(kOmega * tau) + x1[1] / kOmega * std::sin(kOmega * tau);
   CHECK(std::abs(ts.x(ts.t.size() - 1, 0) - p3) < 1e-8);
+
+  // The same input whose piecewise_constant() says yes at run time is that schedule, bit for bit;
+  // saying no, it is sampled every dt like a feedback law (and never restarts at t = 1 for it).
+  const auto tp = simulate(model, x0, SwitchableStep{}, opt);
+  CHECK(tp.stats.input_updates == 2);
+  CHECK(tp.x == ts.x);
+  SwitchableStep law;
+  law.piecewise = false;
+  const auto tl = simulate(model, x0, law, opt);
+  REQUIRE(tl.status == Status::success);
+  CHECK(tl.stats.input_updates == static_cast<long>(std::lround(opt.t_final / opt.dt)));
+  CHECK(std::abs(tl.x(tl.t.size() - 1, 0) - p3) < 1e-6);
 }
 
 TEST_CASE("concept: simulate checks a minimal model's initial state without names or a singularity", "[concept]") {

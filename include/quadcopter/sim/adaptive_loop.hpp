@@ -111,12 +111,16 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
   // Zero-order-hold update times.
   double period = opt.control_dt;
   std::vector<double> bps;
+  bool piecewise = false;  // a piecewise-constant input: updated at its breakpoints only
   if constexpr (has_input_breakpoints_v<InputFn>) {
-    for (const auto& b : input_breakpoints(input)) {
-      const double tb = static_cast<double>(value_of(b));
-      if (tb > 0.0 && tb < t_final) bps.push_back(tb);
-    }
-  } else if (!continuous) {
+    piecewise = input_is_piecewise_constant(input);
+    if (piecewise)
+      for (const auto& b : input_breakpoints(input)) {
+        const double tb = static_cast<double>(value_of(b));
+        if (tb > 0.0 && tb < t_final) bps.push_back(tb);
+      }
+  }
+  if (!piecewise && !continuous) {
     if (period == 0.0) period = opt.dt;
     if (period == 0.0)
       throw std::invalid_argument(

@@ -51,6 +51,23 @@ struct has_breakpoints<Fn, std::void_t<decltype(input_breakpoints(std::declval<c
 template <class Fn>
 inline constexpr bool has_input_breakpoints_v = detail::has_breakpoints<std::decay_t<Fn>>::value;
 
+/// Whether an input with breakpoints is piecewise constant in this run: yes, unless it has a member
+/// piecewise_constant() that says otherwise at run time (a type-erased input that holds either a
+/// schedule or a feedback law, as the Python bindings' does: one simulate() for both). Only asked of
+/// inputs with breakpoints.
+namespace detail {
+template <class Fn, class = void>
+struct has_piecewise_flag : std::false_type {};
+template <class Fn>
+struct has_piecewise_flag<Fn, std::void_t<decltype(bool(std::declval<const Fn&>().piecewise_constant()))>>
+    : std::true_type {};
+}  // namespace detail
+template <class Fn>
+bool input_is_piecewise_constant(const Fn& fn) {
+  if constexpr (detail::has_piecewise_flag<Fn>::value) return fn.piecewise_constant();
+  else return static_cast<void>(fn), true;
+}
+
 /// Stop times of a feedback law: the times where u(t, x) is not smooth in t (the piece boundaries of
 /// a planned trajectory, the start and end of a flip), declared by a member stop_times() returning a
 /// sequence of times [s] (Controller::stop_times; none by default). A variable-step method stops and

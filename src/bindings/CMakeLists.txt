@@ -7,40 +7,6 @@ find_package(pybind11 2.12 CONFIG REQUIRED)
 # link of the whole module re-optimises every translation unit in one serial job (minutes on a
 # 2-core machine) for no gain here: each hot loop (batch kernels, simulate) sits in one unit.
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
-# The slowest sources first: ninja starts them in this order, so the long ones do not end up
-# alone at the end of a 2-core build.
-pybind11_add_module(_core
-  bind_sim.cpp
-  bind_control.cpp
-  bind_controller.cpp
-  bind_trajectory.cpp
-  bind_analysis.cpp
-  bind_lqr.cpp
-  bind_scenarios.cpp
-  bind_simulate_0.cpp
-  bind_simulate_1.cpp
-  bind_simulate_2.cpp
-  bind_models.cpp
-  bind_se3.cpp
-  batch_kernels.cpp
-  bind_batch.cpp
-  bind_envs.cpp
-  bind_wind.cpp
-  bind_sensors.cpp
-  bind_integrate.cpp
-  bind_params.cpp
-  bind_results.cpp
-  module.cpp)
-target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
-# Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()
-# loops lose nothing measurable to -O3: README "Build and install time"), -O3 kept for the batched
-# kernels, -O1 for the linear analysis (12 x 12 decompositions, run once per design; their Eigen
-# templates are a third of the module's compile time at -O3). Only where the build type optimises.
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-  target_compile_options(_core PRIVATE -O2)
-  set_source_files_properties(batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
-  set_source_files_properties(bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
-endif()
 # The batched kernels once more per wide x86-64 level (include/quadcopter/batch/isa.hpp), each in a
 # shared object of its own that bind_batch.cpp opens at import only on a CPU that runs it
 # (batch_kernels.hpp). The module itself stays baseline x86-64 (its copy of batch_kernels.cpp
@@ -48,8 +14,8 @@ endif()
 # exports only its kernel table (batch_kernels.map), so none of its inline functions can replace the
 # module's (tests/python/test_batch_isa.py checks the symbols, the disassembly and a run under qemu).
 # EIGEN_MAX_ALIGN_BYTES=16 keeps Eigen's alignment, hence the interface types' layout, the baseline's.
+# Defined before _core: ninja then starts these long compiles first, not last.
 find_package(Threads REQUIRED)
-target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
 if(QUADCOPTER_ISA_LEVELS)
   foreach(level ${QUADCOPTER_ISA_LEVELS})
     add_library(_batch_${level} MODULE batch_kernels.cpp)
@@ -64,9 +30,62 @@ if(QUADCOPTER_ISA_LEVELS)
                           VISIBILITY_INLINES_HIDDEN ON)
     target_link_options(_batch_${level} PRIVATE
                         "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/batch_kernels.map" -Wl,--no-undefined)
-    add_dependencies(_core _batch_${level})
     install(TARGETS _batch_${level} LIBRARY DESTINATION quadcopter)
   endforeach()
+endif()
+
+# The slowest sources first: ninja starts them in this order, so the long ones do not end up
+# alone at the end of a 2-core build.
+pybind11_add_module(_core
+  bind_simulate_1.cpp
+  bind_simulate_2.cpp
+  model_jacobians.cpp
+  bind_simulate_0.cpp
+  bind_models.cpp
+  bind_analysis.cpp
+  batch_kernels.cpp
+  bind_sim.cpp
+  bind_control.cpp
+  bind_controller.cpp
+  bind_trajectory.cpp
+  bind_lqr.cpp
+  bind_scenarios.cpp
+  bind_se3.cpp
+  bind_batch.cpp
+  bind_envs.cpp
+  bind_wind.cpp
+  bind_sensors.cpp
+  bind_integrate.cpp
+  bind_params.cpp
+  bind_results.cpp
+  module.cpp)
+# The registration sources (pybind11 glue, light engine code) compiled in two unity groups: each of
+# them alone spends most of its time parsing the same headers (pybind11, Eigen, the engine) and
+# instantiating the same casters and inline functions. The heavy sources (the simulate parts, the
+# Jacobians, the models, the analysis and kernels with their own -O) stay units of their own.
+if(NOT CMAKE_VERSION VERSION_LESS 3.18)
+  set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(bind_sim.cpp bind_control.cpp bind_controller.cpp bind_trajectory.cpp bind_lqr.cpp
+                              bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
+  set_source_files_properties(bind_se3.cpp bind_batch.cpp bind_envs.cpp bind_wind.cpp bind_sensors.cpp
+                              bind_integrate.cpp bind_params.cpp bind_results.cpp module.cpp
+                              PROPERTIES UNITY_GROUP registration_b)
+endif()
+target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
+# Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()
+# loops lose nothing measurable to -O3: README "Build and install time"), -O3 kept for the batched
+# kernels, -O1 for the linear analysis (12 x 12 decompositions, run once per design; their Eigen
+# templates are a third of the module's compile time at -O3). Only where the build type optimises.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(_core PRIVATE -O2)
+  set_source_files_properties(batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
+  set_source_files_properties(bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
+endif()
+target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
+foreach(level ${QUADCOPTER_ISA_LEVELS})
+  add_dependencies(_core _batch_${level})
+endforeach()
+if(QUADCOPTER_ISA_LEVELS)
   target_compile_definitions(_core PRIVATE QUADCOPTER_BATCH_DISPATCH=1)
 endif()
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every

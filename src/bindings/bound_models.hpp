@@ -3,10 +3,12 @@
 // type (bind_integrate.cpp: rk4_step / euler_step, bind_lqr.cpp: LqrController* and
 // design_hover_lqr, bind_simulate_<k>.cpp: _simulate) iterates over BoundModels with
 // for_each_model, so adding a model type is one line below (plus its py::class_, which
-// bind_models.cpp or bind_trajectory.cpp defines before any of these run).
+// bind_models.cpp or bind_trajectory.cpp defines before any of these run). Each model's
+// linearize() (its AutoDiff Jacobian) is compiled once, in model_jacobians.cpp.
 #include <cstddef>
 #include <utility>
 
+#include <quadcopter/analysis/linearize.hpp>
 #include <quadcopter/models/euler_lagrange.hpp>
 #include <quadcopter/models/linear.hpp>
 #include <quadcopter/models/motors.hpp>
@@ -38,20 +40,57 @@ inline constexpr char kLqrEulerLagrange[] = "LqrControllerEulerLagrange";
 inline constexpr char kLqrTangPhelps[] = "LqrControllerTangPhelps";
 inline constexpr char kLqrLinear[] = "LqrControllerLinear";
 
-/// In registration order (it is the order of the overloads, and so of the stub's entries). The
-/// WithWind classes are defined in bind_wind.cpp.
-using BoundModels = TypeList<                                      //
-    Bound<quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler>,      //
-    Bound<quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange>,  //
-    Bound<quadcopter::TangPhelps<double>, true, kLqrTangPhelps>,        //
-    Bound<quadcopter::WindyNewtonEuler<double>, false, nullptr>,        //
-    Bound<quadcopter::LinearModel<double>, false, kLqrLinear>,        //
-    Bound<quadcopter::NewtonEulerQuaternion<double>, true, nullptr>,             //
-    Bound<quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr>,  //
-    Bound<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr>,  //
-    Bound<quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr>,                 //
-    Bound<quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr>,       //
-    Bound<quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>>, true, nullptr>>;
+/// The bound model types, in registration order (it is the order of the overloads, and so of the
+/// stub's entries): X(model, Steps, LqrClass) per model. The WithWind classes are defined in
+/// bind_wind.cpp. A macro so that the one list also gives the explicit instantiations below.
+#define QCB_BOUND_MODELS(X)                                                                          \
+  X(quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler)                                          \
+  X(quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange)                                      \
+  X(quadcopter::TangPhelps<double>, true, kLqrTangPhelps)                                            \
+  X(quadcopter::WindyNewtonEuler<double>, false, nullptr)                                            \
+  X(quadcopter::LinearModel<double>, false, kLqrLinear)                                              \
+  X(quadcopter::NewtonEulerQuaternion<double>, true, nullptr)                                        \
+  X(quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr)                          \
+  X(quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr)                \
+  X(quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr)                            \
+  X(quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr)                  \
+  X(quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>>, true, nullptr)
+
+namespace detail {
+struct ListEnd {};
+template <class In, class Out>
+struct StripEnd;
+template <class... Out>
+struct StripEnd<TypeList<ListEnd>, TypeList<Out...>> {
+  using type = TypeList<Out...>;
+};
+template <class H, class... T, class... Out>
+struct StripEnd<TypeList<H, T...>, TypeList<Out...>> : StripEnd<TypeList<T...>, TypeList<Out..., H>> {};
+}  // namespace detail
+
+#define QCB_BOUND_ENTRY(M, Steps, LqrClass) Bound<M, Steps, LqrClass>,
+using BoundModels = detail::StripEnd<TypeList<QCB_BOUND_MODELS(QCB_BOUND_ENTRY) detail::ListEnd>, TypeList<>>::type;
+#undef QCB_BOUND_ENTRY
+
+}  // namespace qcb
+
+// linearize() of every bound model: its AutoDiff instantiation of the model is the heaviest code of
+// the module (the model's whole derivative on derivative vectors of N + M entries, which state_jacobian,
+// CVODE's exact Jacobians, the closed loops and the LQR designs all use). Compiled once, in
+// model_jacobians.cpp (QCB_JACOBIANS_DEFINE); every other source that includes this file calls it.
+#ifdef QCB_JACOBIANS_DEFINE
+#define QCB_JACOBIANS_INSTANTIATION template
+#else
+#define QCB_JACOBIANS_INSTANTIATION extern template
+#endif
+#define QCB_LINEARIZE(M, Steps, LqrClass)                                                                \
+  QCB_JACOBIANS_INSTANTIATION quadcopter::Linearization<M::kStates, M::kInputs> quadcopter::linearize<M, 0>( \
+      const M&, const M::State&, const M::Input&, double);
+QCB_BOUND_MODELS(QCB_LINEARIZE)
+#undef QCB_LINEARIZE
+#undef QCB_JACOBIANS_INSTANTIATION
+
+namespace qcb {
 
 namespace detail {
 template <std::size_t I, class List>

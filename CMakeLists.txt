@@ -16,7 +16,8 @@ option(QUADCOPTER_INSTALL "Generate install rules" ${QUADCOPTER_IS_TOP_LEVEL})
 option(QUADCOPTER_WITH_CVODE "Offer the SUNDIALS CVODE integrators (target quadcopter::cvode) when SUNDIALS is found" ON)
 
 include(GNUInstallDirs)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Eigen and SUNDIALS: the system's, else (pip builds) PyPI's; defines quadcopter::cvode when CVODE is found.
+include(${CMAKE_CURRENT_LIST_DIR}/cmake/dependencies.cmake)
 
 add_library(quadcopter INTERFACE)
 add_library(quadcopter::quadcopter ALIAS quadcopter)
@@ -25,31 +26,6 @@ target_include_directories(quadcopter INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(quadcopter INTERFACE Eigen3::Eigen)
 target_compile_features(quadcopter INTERFACE cxx_std_17)
-
-# Optional: SUNDIALS CVODE (>= 6). quadcopter::cvode = quadcopter::quadcopter + the SUNDIALS libraries
-# + QUADCOPTER_HAS_CVODE=1 (integrate/cvode.hpp, Method::cvode_bdf / cvode_adams). Without SUNDIALS
-# the build goes on without it and the core target stays Eigen-only.
-set(QUADCOPTER_HAS_CVODE OFF)
-if(QUADCOPTER_WITH_CVODE)
-  find_package(SUNDIALS CONFIG QUIET COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
-  if(SUNDIALS_FOUND AND SUNDIALS_VERSION VERSION_GREATER_EQUAL 6)
-    set(QUADCOPTER_HAS_CVODE ON)
-  endif()
-endif()
-if(QUADCOPTER_HAS_CVODE)
-  add_library(quadcopter_cvode INTERFACE)
-  add_library(quadcopter::cvode ALIAS quadcopter_cvode)
-  set_target_properties(quadcopter_cvode PROPERTIES EXPORT_NAME cvode)
-  target_link_libraries(quadcopter_cvode INTERFACE quadcopter SUNDIALS::cvode SUNDIALS::nvecserial
-                        SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
-  target_compile_definitions(quadcopter_cvode INTERFACE QUADCOPTER_HAS_CVODE=1)
-  message(STATUS "quadcopter: SUNDIALS ${SUNDIALS_VERSION} found: CVODE integrators enabled (target quadcopter::cvode)")
-elseif(QUADCOPTER_WITH_CVODE)
-  message(STATUS "quadcopter: SUNDIALS >= 6 (CVODE) not found: building WITHOUT the CVODE integrators; "
-                 "methods cvode-bdf / cvode-adams will raise an error (install libsundials-dev to enable them)")
-else()
-  message(STATUS "quadcopter: QUADCOPTER_WITH_CVODE=OFF: building without the CVODE integrators")
-endif()
 
 # Compiler flags of the batch engine's wide x86-64 levels (include/quadcopter/batch/isa.hpp), for the
 # Python extension's per-level kernels and the per-level C++ tests; the library target sets none.
@@ -100,7 +76,7 @@ if(QUADCOPTER_INSTALL)
   install(TARGETS quadcopter EXPORT quadcopterTargets)
   install(DIRECTORY include/quadcopter DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT quadcopterTargets NAMESPACE quadcopter:: DESTINATION ${QUADCOPTER_CMAKE_DIR})
-  if(QUADCOPTER_HAS_CVODE)  # a separate export set: loaded only where SUNDIALS is found again
+  if(QUADCOPTER_HAS_CVODE AND NOT QUADCOPTER_SUNDIALS_FROM_WHEEL)  # a separate export set: loaded only where SUNDIALS is found again
     install(TARGETS quadcopter_cvode EXPORT quadcopterCvodeTargets)
     install(EXPORT quadcopterCvodeTargets NAMESPACE quadcopter:: DESTINATION ${QUADCOPTER_CMAKE_DIR})
   endif()

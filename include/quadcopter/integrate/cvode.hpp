@@ -25,7 +25,11 @@
 
 #include <Eigen/Core>
 
+#if defined(QUADCOPTER_CVODES)  // SUNDIALS built with CVODES only (the sundials4py wheel): CVODE's API
+#include <cvodes/cvodes.h>
+#else
 #include <cvode/cvode.h>
+#endif
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
@@ -182,6 +186,9 @@ class CvodeIntegrator {
     check(CVodeInit(mem, &CvodeIntegrator::rhs, t0, y_.get()), "CVodeInit");
     check(CVodeSetUserData(mem, this), "CVodeSetUserData");
     check(CVodeSVtolerances(mem, settings.rtol, abstol_.get()), "CVodeSVtolerances");
+    // No "t + h = t" warnings on stdout (SUNDIALS 7 builds with logging print them through the logger
+    // whatever its files): a step that small ends in a status the driver reports.
+    check(CVodeSetMaxHnilWarns(mem, -1), "CVodeSetMaxHnilWarns");
     A_.reset(SUNDenseMatrix(N, N, ctx_.get()));
     if (!A_) throw std::runtime_error("CVODE: SUNDenseMatrix failed");
     ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx_.get()));

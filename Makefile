@@ -9,8 +9,8 @@ OUT ?= out
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all demo test test-cpp test-python test-install python bench stubs deps core-deps system-deps configure clean \
-        sanitize sanitize-asan sanitize-tsan fuzz
+.PHONY: all demo test test-cpp test-python test-install python wheel check-wheel bench stubs deps core-deps \
+        system-deps configure clean sanitize sanitize-asan sanitize-tsan fuzz
 
 all: test
 
@@ -52,9 +52,28 @@ test-install: configure
 	$(BUILD)/example/hover_example
 	$(BUILD)/example/flight_example
 
-## python: build the extension and install the package into .venv (incremental)
+# The extension's CVODE: on x86-64 the sundials4py wheel's static CVODES (SUNDIALS 7), which the
+# release wheel carries, so that make test tests the very wheel make wheel writes (the C++ tests
+# build against Debian's SUNDIALS 6: both versions are tested); elsewhere the system's SUNDIALS.
+SUNDIALS ?= $(if $(filter x86_64,$(shell uname -m)),wheel,auto)
+WHEEL_RAW := build/wheel-raw
+
+## python: build the extension as a wheel and install it into .venv (incremental: build/python-*)
 python: deps
-	$(PY) -m pip install -q --no-build-isolation --no-deps .
+	@rm -rf $(WHEEL_RAW)
+	$(PY) -m pip wheel -q --no-build-isolation --no-deps -w $(WHEEL_RAW) . \
+	  -Ccmake.define.QUADCOPTER_SUNDIALS=$(SUNDIALS)
+	$(PY) -m pip install -q --no-deps --force-reinstall $(WHEEL_RAW)/quadcopter-*.whl
+
+## wheel: the binary wheel in dist/, repaired by auditwheel to a manylinux tag (CVODE inside, static)
+wheel: python
+	@rm -rf dist
+	$(PY) -m auditwheel repair -w dist $(WHEEL_RAW)/quadcopter-*.whl
+	@ls dist/
+
+## check-wheel: dist/'s wheel in a fresh venv, with no compiler and no Debian Eigen/SUNDIALS (tools/check-wheel.sh)
+check-wheel: wheel
+	PYTHON=$(PYTHON) tools/check-wheel.sh
 
 test-python: python
 	$(PY) -m pytest -q tests/python
@@ -95,4 +114,4 @@ stubs: python
 	cp $(BUILD)/stubs/quadcopter/_core.pyi python/quadcopter/_core.pyi
 
 clean:
-	rm -rf $(BUILD) build-release build-asan build-tsan $(OUT)
+	rm -rf $(BUILD) build-release build-asan build-tsan $(OUT) dist

@@ -68,7 +68,7 @@ python: deps
 ## wheel: the binary wheel in dist/, repaired by auditwheel to a manylinux tag (CVODE inside, static)
 wheel: python
 	@rm -rf dist
-	$(PY) -m auditwheel repair -w dist $(WHEEL_RAW)/quadcopter-*.whl
+	PATH="$(abspath $(VENV))/bin:$$PATH" $(PY) -m auditwheel repair -w dist $(WHEEL_RAW)/quadcopter-*.whl
 	@ls dist/
 
 ## check-wheel: dist/'s wheel in a fresh venv, with no compiler and no Debian Eigen/SUNDIALS (tools/check-wheel.sh)

@@ -21,6 +21,16 @@ if(QUADCOPTER_SANITIZE)
   message(STATUS "quadcopter: C++ tests built with -fsanitize=${QUADCOPTER_SANITIZE}")
 endif()
 
+# The tests' own sources at -O1 without debug information in the optimised build types: they check
+# numbers, not speed (benchmarks/ does), and -O2 -g cost about twice the compile time (the
+# AutoDiff and simulate() templates) for runs that take seconds either way. Not in the sanitizer
+# builds, which set their own -O1 -g1.
+add_library(quadcopter_test_opt INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$"
+   AND NOT QUADCOPTER_SANITIZE)
+  target_compile_options(quadcopter_test_opt INTERFACE -O1 -g0)
+endif()
+
 add_library(quadcopter_test_main OBJECT main.cpp)
 # After the -O0 below, so a sanitizer build compiles main.cpp at -O1 too; PUBLIC: every test links it.
 target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2 quadcopter_test_sanitize)
@@ -63,7 +73,7 @@ if(QUADCOPTER_SANITIZE MATCHES "thread")
 endif()
 add_executable(quadcopter_tests ${QCT_SOURCES})
 target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
-                      Catch2::Catch2)
+                      Catch2::Catch2 quadcopter_test_opt)
 target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
 catch_discover_tests(quadcopter_tests)
 
@@ -73,7 +83,7 @@ if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp
                  test_with_wind.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
-                        Catch2::Catch2)
+                        Catch2::Catch2 quadcopter_test_opt)
   catch_discover_tests(quadcopter_cvode_tests)
 endif()
 
@@ -99,7 +109,7 @@ if(NOT QUADCOPTER_SANITIZE MATCHES "thread")
     endif()
     add_executable(quadcopter_batch_isa_${level} test_batch_isa.cpp)
     target_link_libraries(quadcopter_batch_isa_${level} PRIVATE qct_isa_main_${level} quadcopter::quadcopter
-                          quadcopter_warnings Threads::Threads)
+                          quadcopter_warnings Threads::Threads quadcopter_test_opt)
     list(APPEND qct_whole_executable_tests batch_isa_${level})
     add_test(NAME batch_isa_${level}
              COMMAND quadcopter_isa_launcher ${level} $<TARGET_FILE:quadcopter_batch_isa_${level}>)

@@ -76,7 +76,7 @@ check-wheel: wheel
 	PYTHON=$(PYTHON) tools/check-wheel.sh
 
 test-python: python
-	$(PY) -m pytest -q tests/python
+	$(PY) -m pytest -q -rs tests/python  # -rs: every skip with its reason
 
 ## sanitize: the C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/) and the
 ## threaded ones under ThreadSanitizer (build-tsan/), at -O1; any finding fails (tests/cpp/CMakeLists.txt)

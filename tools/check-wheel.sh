@@ -20,24 +20,22 @@ rm -rf "$VENV"
 "$PYTHON" -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --upgrade pip >/dev/null
 
-bare() {  # "$@" with the compilers and Debian's Eigen and SUNDIALS hidden, where that can be done
-  local rc=0
-  tools/bare-machine.sh --no-compiler "$@" || rc=$?
-  if [ "$rc" -eq 3 ]; then
-    echo "check-wheel: cannot hide the toolchain here (not root or no unshare): checking on this machine as it is"
-    "$@"
-  else
-    return "$rc"
-  fi
-}
+# With the compilers and Debian's Eigen and SUNDIALS hidden where that can be done (root, unshare).
+if tools/bare-machine.sh --no-compiler true 2>/dev/null; then
+  bare=(tools/bare-machine.sh --no-compiler)
+  where="compilers and Debian Eigen/SUNDIALS hidden"
+else
+  bare=()
+  where="on this machine as it is (not root or no unshare: nothing hidden)"
+fi
 
 start=$(date +%s.%N)
-bare "$VENV/bin/python" -m pip install -q --no-compile "${wheels[0]}"
+"${bare[@]}" "$VENV/bin/python" -m pip install -q --no-compile "${wheels[0]}"
 end=$(date +%s.%N)
 seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.1f", b - a }')
-echo "check-wheel: pip install ${wheels[0]} took ${seconds} s (limit ${LIMIT} s), compilers and Debian Eigen/SUNDIALS hidden"
+echo "check-wheel: pip install ${wheels[0]} took ${seconds} s (limit ${LIMIT} s), ${where}"
 awk -v s="$seconds" -v l="$LIMIT" 'BEGIN { exit !(s <= l) }' || { echo "check-wheel: the install took longer than ${LIMIT} s" >&2; exit 1; }
 
 # The env check needs gymnasium (the [envs] extra): installed after the timed install.
 "$VENV/bin/python" -m pip install -q "gymnasium>=1.0"
-bare "$VENV/bin/python" tools/check_wheel.py
+"${bare[@]}" "$VENV/bin/python" tools/check_wheel.py

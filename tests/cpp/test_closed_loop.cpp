@@ -233,6 +233,10 @@ TEST_CASE("What stops a closed-loop run", "[closed_loop][cvode]") {
       CHECK(tr.t[static_cast<int>(tr.t.size()) - 1] > 0.4);
       CHECK(tr.t[static_cast<int>(tr.t.size()) - 1] <= 0.5 + 1e-12);
       CHECK(tr.x.allFinite());
+      // It gives up near t = 0.5 s, not after max_steps steps that no longer move t (CVODE's floor
+      // on the step size, 16 eps t_final as RK45's: 10^6 steps and 14 s before it).
+      CAPTURE(tr.stats.steps, tr.stats.rhs_evals);
+      CHECK(tr.stats.steps < 2000);
     }
   }
   SECTION("an exception from the controller ends the run with the samples so far") {

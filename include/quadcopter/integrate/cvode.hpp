@@ -54,6 +54,7 @@ struct CvodeSettings {
   double rtol = 1e-6;                                         ///< relative tolerance, > 0
   double max_step = std::numeric_limits<double>::infinity();  ///< largest step [s]
   double first_step = 0.0;                                    ///< 0: CVODE's own estimate
+  double min_step = 0.0;  ///< smallest step [s] (CVodeSetMinStep; 0: none): below it a failing step ends the run
   bool exact_jacobian = true;  ///< AutoDiff Jacobian (true) or CVODE's difference quotients (false)
 };
 
@@ -206,6 +207,7 @@ class CvodeIntegrator {
     if (settings.max_step < std::numeric_limits<double>::infinity())
       check(CVodeSetMaxStep(mem, settings.max_step), "CVodeSetMaxStep");
     if (settings.first_step > 0.0) check(CVodeSetInitStep(mem, settings.first_step), "CVodeSetInitStep");
+    if (settings.min_step > 0.0) check(CVodeSetMinStep(mem, settings.min_step), "CVodeSetMinStep");
     if (n_roots > 0) {
       check(CVodeRootInit(mem, n_roots, &CvodeIntegrator::root), "CVodeRootInit");
       if (directions) {

@@ -3,6 +3,7 @@
 // variable-step driver (sim/stepper.hpp): Method::cvode_bdf and Method::cvode_adams. Needs SUNDIALS
 // like integrate/cvode.hpp; sim/simulate.hpp includes it only when QUADCOPTER_HAS_CVODE is defined
 // (the CMake target quadcopter::cvode).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -35,6 +36,11 @@ class CvodeStepper {
     set_.rtol = opt.rtol;
     set_.max_step = opt.max_step;
     set_.first_step = opt.first_step;
+    // RK45's floor (integrate/rk45.hpp): a step below 16 eps |t| no longer moves t. Without it, a
+    // closed loop whose command turns infeasible at t* (every trial step past t* fails) creeps up to
+    // t* in steps that round to nothing until max_steps: 10^7 input calls instead of an error.
+    set_.min_step = std::min(16.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, opt.t_final),
+                             0.5 * opt.max_step);
     set_.exact_jacobian = opt.jacobian == Jacobian::exact;
   }
   Advance start(double t, const State& x, const Input& u) {

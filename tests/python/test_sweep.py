@@ -1,6 +1,7 @@
 """quadcopter.sweep: the spec, the draws, the metrics, reproducibility, pickling of what travels to a
 worker, and real Dask runs (a LocalCluster of 2 worker processes on loopback, a worker killed
 mid-sweep, a scheduler that does not answer, the command line)."""
+import itertools
 import json
 import math
 import os
@@ -107,6 +108,9 @@ psi = { normal = [0.0, 0.2] }
     ({"scenario": "luukkonen-pd"}, "either scenario"),
     ({"wind": {"gust_force": {"uniform": [-1.0, 1.0]}}}, "wind.gust_force must be >= 0"),
     ({"rtol": 1e-6}, "variable-step methods only"),
+    ({"method": "rk45", "rtol": -1.0}, "rtol must be > 0"),  # R12: failed on a worker
+    ({"method": "cvode-bdf", "atol": 0.0}, "atol must be > 0"),
+    ({"params": {"m": {"linspace": [0.4, 0.6, 10**12]}}}, r"linspace num must be an integer in \[1, 1000000\]"),
     ({"failure": {"ceiling": 3}}, r"\[failure\] takes"),
 ])
 def test_bad_specs_are_clear_value_errors(change, message):
@@ -136,11 +140,32 @@ def test_any_spec_is_accepted_or_refused_with_a_value_error(data):
 
 
 @needs_pandas
-def test_a_normal_draw_outside_the_physical_range_names_the_flight():
+def test_a_normal_draw_outside_the_physical_range_is_a_failed_row_with_its_reason():
     spec = spec_of(params={"m": {"normal": [0.05, 0.1]}})  # some masses come out <= 0
-    bad = int(np.flatnonzero(sweep.draw(spec)["m"] <= 0)[0])
-    with pytest.raises(ValueError, match=rf"flight {bad}: the drawn parameters are not physical"):
-        sweep.run_local(spec)
+    bad = sweep.draw(spec)["m"] <= 0
+    assert bad.any() and not bad.all()
+    t = sweep.run_local(spec)
+    assert list(t.columns)[-1] == "error" and len(t) == spec.n_flights
+    assert t["error"][bad].str.contains("the drawn parameters are not physical").all()
+    assert t["failed"][bad].all() and t["final_error"][bad].isna().all() and not t["diverged"][bad].any()
+    assert (t["error"][~bad] == "").all() and t["final_error"][~bad].notna().all()
+    # the flights that flew are those of a sweep without the bad ones: row for row the same
+    good = np.flatnonzero(~bad)
+    alone = pd.concat([sweep.run_chunk(spec, int(i), int(i) + 1) for i in good], ignore_index=True)
+    pd.testing.assert_frame_equal(t.iloc[good].reset_index(drop=True), alone, check_exact=True)
+
+
+@needs_pandas
+def test_an_lqr_flight_that_cannot_hover_is_a_failed_row_not_the_end_of_the_sweep():
+    # R6 (issue 32): one such flight raised "omega_ref must be within [0, omega_max]" on the worker, and
+    # the whole LQR sweep ended with no chunk saved.
+    spec = spec_of(controller={"type": "lqr", "Q": [10, 10, 10, 1, 1, 1, 10, 10, 10, 1, 1, 1], "R": 1e-3},
+                   params={"m": {"uniform": [0.3, 1.2]}, "omega_max": 800.0}, initial=None, samples=16)
+    t = sweep.run_local(spec)
+    heavy = np.array([qc.hover_speed(qc.Params(m=m, omega_max=800.0)) > 800.0 for m in t["m"]])
+    assert heavy.any() and not heavy.all()
+    assert t["failed"][heavy].all() and t["error"][heavy].str.contains("lqr: cannot hover").all()
+    assert (t["error"][~heavy] == "").all() and t["final_error"][~heavy].notna().all()
 
 
 def test_bad_spec_files(tmp_path):
@@ -268,7 +293,7 @@ def test_scenario_sweep():
                                       "params": {"m": {"uniform": [0.45, 0.5]}}, "metrics": ["final_error"]})
     assert spec.dt == 1e-3 or spec.dt > 0
     t = sweep.run_local(spec)
-    assert list(t.columns) == ["flight", "m", "final_error", "diverged", "failed"]
+    assert list(t.columns) == ["flight", "m", "final_error", "diverged", "failed", "error"]
     assert np.isfinite(t["final_error"]).all() and not t["diverged"].any()
     # the nominal mass flies the nominal flight: error 0 from its own end
     nominal = spec_of(spec, params={"m": qc.Params().m})
@@ -417,6 +442,97 @@ def test_resume_flies_only_the_missing_chunks(client, tmp_path, monkeypatch):
 
 
 @needs_dask
+@pytest.mark.parametrize("fmt", ["csv", "parquet"])
+def test_resume_trusts_only_whole_chunks_of_this_sweep(client, tmp_path, fmt):
+    # R2 and R4 (issue 32): a chunk cut short on disk was trusted on resume (9 of 12 flights in the
+    # table, exit 0), and with spec.json gone a sweep with another seed reused every stale chunk.
+    spec = spec_of()  # 12 flights
+    local = sweep.run_local(spec)
+    out = tmp_path / "run"
+    sweep.run(spec, out, client=client, chunk_size=4, fmt=fmt, progress=False, plot=False)
+    chunks = sorted((out / "chunks").glob(f"flights-*.{fmt}"))
+    assert len(chunks) == 3 and all(spec.digest() in p.name for p in chunks)
+    data = [p.read_bytes() for p in chunks]
+    if fmt == "csv":  # header + 1 of 4 rows; a row cut in the middle
+        chunks[0].write_bytes(b"".join(data[0].splitlines(keepends=True)[:2]))
+        chunks[2].write_bytes(data[2][:-7])
+        why = ["holds 1 of its 4 flights", "cut short"]
+    else:  # the first half of the file; nothing but zeros
+        chunks[0].write_bytes(data[0][: len(data[0]) // 2])
+        chunks[2].write_bytes(bytes(len(data[2])))
+        why = ["unreadable", "unreadable"]
+    with pytest.warns(RuntimeWarning, match="set aside as .*bad, its flights are flown again"):
+        again = sweep.run(spec, out, client=client, chunk_size=4, fmt=fmt, progress=False, plot=False)
+    assert again.flown == 8 and again.chunks_reused == 1 and again.chunks_run == 2
+    assert len(again.set_aside) == 2 and all(w in a for w, a in zip(why, again.set_aside))
+    pd.testing.assert_frame_equal(again.table(), local, check_exact=True)
+    assert sorted(p.name for p in (out / "chunks").glob("*.bad")) == sorted(p.name + ".bad" for p in
+                                                                            (chunks[0], chunks[2]))
+    # Another sweep in the same folder once spec.json is gone: none of the first one's chunks is used.
+    (out / "spec.json").unlink()
+    other = spec_of(seed=8)
+    r = sweep.run(other, out, client=client, chunk_size=5, fmt=fmt, progress=False, plot=False)
+    assert r.flown == 12 and r.chunks_reused == 0
+    pd.testing.assert_frame_equal(r.table(), sweep.run_local(other), check_exact=True)
+    # Overlapping whole chunks (as two chunk sizes could leave): one kept, the other set aside.
+    (out / "spec.json").unlink()
+    extra = (out / "chunks") / chunks[1].name.replace("000000000004-000000000008", "000000000005-000000000007")
+    sub = sweep.run_chunk(spec, 5, 7)
+    sub.to_csv(extra, index=False, float_format="%.17g") if fmt == "csv" else sub.to_parquet(extra, index=False)
+    with pytest.warns(RuntimeWarning, match="overlaps the chunk of flights"):
+        r = sweep.run(spec, out, client=client, fmt=fmt, progress=False, plot=False)
+    assert r.flown == 0
+    pd.testing.assert_frame_equal(r.table(), local, check_exact=True)
+
+
+@needs_dask
+def test_one_sweep_per_output_folder_at_a_time(client, tmp_path):
+    # R3 (issue 32): two sweeps into one folder both flew everything, both failed on overlapping chunks,
+    # and every later run failed until the chunks were deleted by hand.
+    spec = spec_of()
+    out = tmp_path / "shared"
+    holder = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time, json; from quadcopter import sweep; "
+         "from quadcopter.sweep.output import OutputFolder; "
+         "spec = sweep.SweepSpec.from_dict(json.loads(sys.argv[1])); "
+         "f = OutputFolder(sys.argv[2], spec, 'csv').__enter__(); print('locked', flush=True); time.sleep(600)",
+         json.dumps(spec.to_dict()), str(out)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(RuntimeError, match=rf"output folder .* is in use by another sweep \(pid {holder.pid}\)"):
+            sweep.run(spec, out, client=client, fmt="csv", progress=False)
+        assert not list((out / "chunks").iterdir())  # refused before flying anything
+    finally:
+        holder.kill()
+        holder.wait()
+    r = sweep.run(spec, out, client=client, fmt="csv", progress=False, plot=False)  # the lock died with it
+    assert r.flown == 12
+    pd.testing.assert_frame_equal(r.table(), sweep.run_local(spec), check_exact=True)
+
+
+@needs_dask
+def test_a_sweep_of_2_to_the_36_flights_is_planned_as_it_flies(client, tmp_path):
+    # R5 (issue 32): the client built every chunk range before flying (3.5 GB, no chunk after 120 s).
+    spec = spec_of(samples=2**35, duration=0.01, record_every=10, initial=None)  # 2^36 flights
+    assert spec.n_flights == 2**36
+    assert list(itertools.islice(sweep.output.missing([(0, 5)], 2**40, 256), 2)) == [(5, 261), (261, 517)]
+
+    class Enough(Exception):
+        pass
+
+    def stop_after_a_chunk(done, total):
+        assert total == 2**36
+        if done:
+            raise Enough
+
+    t0 = time.perf_counter()
+    with pytest.raises(Enough):
+        sweep.run(spec, tmp_path / "big", client=client, chunk_size=64, progress=stop_after_a_chunk, plot=False)
+    assert time.perf_counter() - t0 < 60
+    assert len(list((tmp_path / "big" / "chunks").glob("flights-*.parquet"))) >= 1
+
+
+@needs_dask
 def test_scheduler_that_does_not_answer_is_a_clear_error_within_the_timeout(tmp_path):
     with socket.socket() as s:  # a port nobody listens on
         s.bind(("127.0.0.1", 0))
@@ -457,7 +573,7 @@ m = { uniform = [0.45, 0.5] }
     assert r.returncode == 0, r.stderr
     assert "sweep cli: 6 flights" in r.stdout and "95% CI" in r.stdout and "final_error" in r.stdout
     assert f"wrote {out / 'flights.csv'}" in r.stdout and "sweep [" in r.stderr  # the progress bar
-    table = pd.read_csv(out / "flights.csv")
+    table = pd.read_csv(out / "flights.csv", dtype={"error": str}).fillna({"error": ""})  # no error: empty
     local = sweep.run_local(spec)
     pd.testing.assert_frame_equal(table, local, check_exact=True, check_dtype=False)  # CSV: 0.0 reads as 0
     pd.testing.assert_frame_equal(sweep.read_table(out / "flights.csv"), local, check_exact=True)  # typed
@@ -498,3 +614,12 @@ def test_import_quadcopter_does_not_import_dask_or_pandas():
             "print(sorted(m for m in ('dask', 'distributed', 'pandas', 'pyarrow') if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and r.stdout.strip() == "[]", r.stderr
+
+
+@needs_dask
+def test_an_output_folder_that_cannot_be_written_is_refused_before_any_cluster_starts():
+    # R12 (issue 32): a read-only --out started the cluster and flew before failing.
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match="output folder /proc/quadcopter-sweep: cannot write there"):
+        sweep.run(spec_of(), "/proc/quadcopter-sweep", progress=False)
+    assert time.perf_counter() - t0 < 5  # no LocalCluster was started (several seconds)

@@ -17,7 +17,7 @@ import numpy as np
 
 from .._batch import _progress_callback
 from .flight import run_chunk
-from .output import FORMATS, _chunk_path, _default_format, _join, _missing, _prepare, _read_table, _write_table, read_table
+from .output import FORMATS, OutputFolder, default_format, missing, read_table
 from .spec import _ALWAYS, METRICS, load_spec
 from .summary import _plot, _summary_text, summarize
 
@@ -39,9 +39,12 @@ class SweepResult:
     flown : int
         Flights flown by this call (the rest were on disk already).
     chunks_run, chunks_reused : int
-        Chunks flown by this call, and found on disk.
+        Chunks flown by this call, and found on disk whole and reused.
     seconds : float
         Wall time of the flying (connecting to or starting the cluster included).
+    set_aside : tuple of str
+        Chunk files of this sweep found on disk but not trusted (cut short, unreadable, overlapping):
+        ``"NAME: why"`` each; renamed ``NAME.bad`` and their flights flown again.
     """
 
     table_path: Path
@@ -52,6 +55,7 @@ class SweepResult:
     chunks_run: int
     chunks_reused: int
     seconds: float
+    set_aside: Tuple[str, ...] = ()
 
     def table(self):
         """The table as a pandas DataFrame (:func:`read_table`)."""
@@ -82,8 +86,12 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
     ----------
     spec : SweepSpec, mapping or path of a TOML file
     out : path
-        Output folder (created). Holding chunks of the same sweep, it resumes: those are not flown
-        again. Holding another sweep (its ``spec.json`` differs): ValueError.
+        Output folder (created), one sweep at a time: a second run into it while this one runs is a
+        RuntimeError. Holding chunks of the same sweep, it resumes: each chunk file is checked (its
+        rows, its flight numbers) and the whole ones are not flown again; one cut short or unreadable
+        is renamed ``*.bad``, said so (``RuntimeWarning``, :attr:`SweepResult.set_aside`) and flown
+        again. Chunk files carry the spec's digest in their name, so another sweep's are never
+        used. Holding another sweep (its ``spec.json`` differs): ValueError.
     client : distributed.Client, optional
         Run on this client's cluster (left open).
     scheduler : str, optional
@@ -112,9 +120,9 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
     Raises
     ------
     ValueError
-        An invalid spec or option, an output folder holding another sweep.
+        An invalid spec or option, an output folder holding another sweep or that cannot be written.
     RuntimeError
-        No scheduler answered within ``timeout``.
+        No scheduler answered within ``timeout``; another sweep runs into ``out``.
     """
     spec = load_spec(spec)
     if chunk_size is not None and (isinstance(chunk_size, bool) or not isinstance(chunk_size, (int, np.integer))
@@ -124,27 +132,31 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     if not (isinstance(timeout, (int, float)) and timeout > 0):
         raise ValueError(f"timeout must be > 0 s, got {timeout!r}")
-    fmt = _default_format() if fmt is None else fmt
+    fmt = default_format() if fmt is None else fmt
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {FORMATS}, got {fmt!r}")
     _progress_callback(progress)  # checked now; the bar itself starts with the flying
     if scheduler is None and client is None:
         scheduler = os.environ.get("QUADCOPTER_SCHEDULER") or None
 
-    out = Path(out)
-    done = _prepare(out, spec, fmt)
-    t0 = time.perf_counter()
-    todo = []
-    if _missing(done, spec.n_flights, spec.n_flights or 1):
-        todo = _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress)
-    seconds = time.perf_counter() - t0
-    chunks = _prepare(out, spec, fmt)
-    if _missing(chunks, spec.n_flights, spec.n_flights or 1):
-        raise RuntimeError(f"{out}: flights are missing after the run")  # not expected: every task returned
-    table_path = _join(out, chunks, fmt)
+    n = spec.n_flights
+    with OutputFolder(out, spec, fmt) as folder:  # locked: no other sweep writes here until the end
+        done = folder.chunks()
+        t0 = time.perf_counter()
+        to_fly = n - sum(b - a for a, b in done)
+        chunks_run = 0
+        if to_fly:
+            chunks_run = _fly_on_dask(spec, folder, done, to_fly, chunk_size, client, scheduler, workers, timeout,
+                                      progress)
+        seconds = time.perf_counter() - t0
+        chunks = folder.chunks(verify=False)
+        if sum(b - a for a, b in chunks) != n:
+            raise RuntimeError(f"{folder.out}: flights are missing after the run")  # not expected: every task returned
+        table_path = folder.join(chunks)
+    out = folder.out
     cols = [c for c in ("failed", "diverged", *METRICS) if c in spec.metrics or c in _ALWAYS]
     cols = list(dict.fromkeys(cols))
-    table = _read_table(table_path, fmt, cols)
+    table = read_table(table_path, cols)
     summary = summarize(table)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     (out / "summary.txt").write_text(_summary_text(spec.name, summary) + "\n")
@@ -152,14 +164,15 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
     if plot:
         plot_path = out / "summary.png"
         _plot(table, summary, spec.name, plot_path)
-    return SweepResult(table_path=table_path, summary=summary, plot_path=plot_path, flights=spec.n_flights,
-                       flown=sum(b - a for a, b in todo), chunks_run=len(todo), chunks_reused=len(done),
-                       seconds=seconds)
+    return SweepResult(table_path=table_path, summary=summary, plot_path=plot_path, flights=n, flown=to_fly,
+                       chunks_run=chunks_run, chunks_reused=len(done), seconds=seconds,
+                       set_aside=tuple(folder.set_aside))
 
 
-def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, timeout, progress) -> List[Tuple[int, int]]:
-    """Fly the flights missing from ``done`` on a cluster, writing each chunk as it arrives; returns the
-    chunks flown. Default chunk size: 4 chunks per worker thread, at most 256 flights."""
+def _fly_on_dask(spec, folder, done, to_fly, chunk_size, client, scheduler, workers, timeout, progress) -> int:
+    """Fly the ``to_fly`` flights missing from ``done`` on a cluster, writing each chunk as it arrives;
+    returns the number of chunks flown. Default chunk size: 4 chunks per worker thread, at most 256
+    flights. The chunks are planned as they are submitted (a bounded window), never listed."""
     try:
         from distributed import LocalCluster, as_completed
     except ImportError:
@@ -179,23 +192,23 @@ def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, t
                                            silence_logs=40)
                 client = own_client = Client(own_cluster, timeout=timeout)
         threads = max(1, sum(client.nthreads().values()))
-        missing = sum(b - a for a, b in _missing(done, spec.n_flights, spec.n_flights or 1))
         if chunk_size is None:
-            chunk_size = max(1, min(256, math.ceil(missing / (4 * threads))))
-        todo = _missing(done, spec.n_flights, int(chunk_size))
-        total, flown = missing, 0
+            chunk_size = max(1, min(256, math.ceil(to_fly / (4 * threads))))
+        flown = submitted = 0
         bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
         if bar is not None:
-            bar(0, total)
+            bar(0, to_fly)
         digest = spec.digest()
         # A bounded window of tasks in flight (4 per worker thread): the client holds few results at once.
         window = 4 * threads
-        pending = iter(todo)
+        pending = missing(done, spec.n_flights, int(chunk_size))
         ranges: Dict[str, Tuple[int, int]] = {}
 
         def submit(a, b):
+            nonlocal submitted
             f = client.submit(run_chunk, spec, a, b, key=f"quadcopter-sweep-{digest}-{a}-{b}", pure=False)
             ranges[f.key], running[f.key] = (a, b), f
+            submitted += 1
             return f
 
         queue = as_completed([submit(a, b) for a, b in itertools.islice(pending, window)])
@@ -204,10 +217,10 @@ def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, t
             df = fut.result()  # a worker's exception is raised here (its own type and message)
             del running[fut.key]
             fut.release()
-            _write_table(df, _chunk_path(out, a, b, fmt), fmt)
+            folder.write_chunk(df, a, b)
             flown += b - a
             if bar is not None:
-                bar(flown, total)
+                bar(flown, to_fly)
             nxt = next(pending, None)
             if nxt is not None:
                 queue.add(submit(*nxt))
@@ -218,4 +231,4 @@ def _fly_on_dask(spec, out, fmt, done, chunk_size, client, scheduler, workers, t
             own_client.close()
         if own_cluster is not None:
             own_cluster.close()
-    return todo
+    return submitted

@@ -11,6 +11,8 @@ import numpy as np
 #: How a swept quantity is given: ``{uniform = [low, high]}``, ``{normal = [mean, std]}``, ``{grid =
 #: [v1, v2, ...]}`` or ``{linspace = [start, stop, num]}``; a plain number keeps it fixed.
 DISTRIBUTIONS = ("uniform", "normal", "grid", "linspace")
+#: Points of one grid dimension at most (each is held in the spec; more is a typo, not a sweep).
+_MAX_GRID = 10**6
 
 
 def _number(v, what: str) -> float:
@@ -36,14 +38,16 @@ def _dimension(name: str, v) -> Tuple[str, tuple]:
     if kind == "grid":
         if len(args) == 0:
             raise ValueError(f"{name}: grid is empty")
+        if len(args) > _MAX_GRID:
+            raise ValueError(f"{name}: grid has {len(args)} values, at most {_MAX_GRID}")
         return "grid", tuple(_number(a, f"{name}: grid value") for a in args)
     if kind == "linspace":
         if len(args) != 3:
             raise ValueError(f"{name}: linspace = [start, stop, num], got {list(args)!r}")
         start, stop = _number(args[0], f"{name}: start"), _number(args[1], f"{name}: stop")
         num = args[2]
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise ValueError(f"{name}: linspace num must be an integer >= 1, got {num!r}")
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= _MAX_GRID:
+            raise ValueError(f"{name}: linspace num must be an integer in [1, {_MAX_GRID}], got {num!r}")
         if num > 1 and not start < stop:
             raise ValueError(f"{name}: linspace range [{start:g}, {stop:g}] is "
                              f"{'empty' if start == stop else 'inverted'} (need start < stop)")

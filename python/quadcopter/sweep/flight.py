@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from typing import Dict, Mapping, Optional, Sequence
+from typing import Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -74,20 +74,24 @@ def _value(spec_dims, name, drawn, col, n, default) -> np.ndarray:
 
 
 def _flights_setup(spec: SweepSpec, drawn: Mapping[str, np.ndarray]):
-    """(parameter table (n, 13), list of n Params) of the drawn flights; ValueError naming the first
-    flight whose parameters are not physical (a normal draw can leave the physical range)."""
+    """(parameter table (n, 13), list of n Params, list of n errors) of the drawn flights: a flight
+    whose drawn parameters are not physical (a normal draw can leave the physical range) has None for
+    its Params and the reason as its error ("" for the others)."""
     n = drawn["flight"].size
     base = _core.Params()
     table = np.column_stack([_value(spec.params, f, drawn, f, n, getattr(base, f)) for f in PARAM_FIELDS]) \
         if n else np.empty((0, len(PARAM_FIELDS)))
-    plist = []
+    plist: List[Optional[_core.Params]] = []
+    errors: List[str] = []
     for j in range(n):
         try:
             plist.append(_core.Params(**dict(zip(PARAM_FIELDS, table[j].tolist()))))
+            errors.append("")
         except (ValueError, TypeError) as e:
-            raise ValueError(f"flight {int(drawn['flight'][j])}: the drawn parameters are not physical ({e}); "
-                             f"narrow the distribution or use uniform bounds") from None
-    return table, plist
+            plist.append(None)
+            errors.append(f"the drawn parameters are not physical ({e}); narrow the distribution or use "
+                          f"uniform bounds")
+    return table, plist, errors
 
 
 def _initial_states(spec: SweepSpec, drawn, base_x0: np.ndarray) -> np.ndarray:
@@ -100,22 +104,42 @@ def _initial_states(spec: SweepSpec, drawn, base_x0: np.ndarray) -> np.ndarray:
     return x0
 
 
-def _controllers(spec: SweepSpec, plist: Sequence[_core.Params]) -> list:
+def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], errors: List[str]) -> list:
     """Each flight's controller object, the law the flight runs (rollout and simulate alike): the PD
     on the flight's own parameters; the LQR's gain and reference with the flight's hover speed as
-    feedforward and its omega_max as clip (as ``qc.rollout`` does); open loop: the nominal hover."""
+    feedforward and its omega_max as clip (as ``qc.rollout`` does); open loop: the nominal hover.
+    A flight whose law cannot be built (an LQR flight that cannot hover within its omega_max) gets
+    None and the reason in ``errors``."""
     c = spec.controller
     kind = c["type"]
     if kind == "pd":
         gains = _core.PdGains(**{k: v for k, v in c.items() if k in _core.PdGains.FIELDS})
         eta_d = [c.get(k, 0.0) for k in ("phi_d", "theta_d", "psi_d")]
-        return [_core.PdController(p, gains, c.get("z_d", 0.0), eta_d) for p in plist]
-    if kind == "lqr":
+
+        def make(p):
+            return _core.PdController(p, gains, c.get("z_d", 0.0), eta_d)
+    elif kind == "lqr":
         lqr = _lqr_of(spec)
-        return [_core.LqrController(lqr.K, lqr.x_ref, [_core.hover_speed(p)] * 4, lqr.squared_inputs, p.omega_max)
-                for p in plist]
-    w = _core.NewtonEuler(_nominal(spec)).hover_input()
-    return [w] * len(plist)
+
+        def make(p):
+            w = _core.hover_speed(p)
+            if not w <= p.omega_max:
+                raise ValueError(f"cannot hover: its hover speed {w:.6g} rad/s exceeds its omega_max "
+                                 f"{p.omega_max:.6g} rad/s (the LQR's feedforward)")
+            return _core.LqrController(lqr.K, lqr.x_ref, [w] * 4, lqr.squared_inputs, p.omega_max)
+    else:
+        w = _core.NewtonEuler(_nominal(spec)).hover_input()
+        return [w] * len(plist)
+    out = []
+    for j, p in enumerate(plist):
+        law = None
+        if p is not None:
+            try:
+                law = make(p)
+            except (ValueError, RuntimeError) as e:
+                errors[j] = f"{kind}: {e}"
+        out.append(law)
+    return out
 
 
 def _reference(spec: SweepSpec, x0: np.ndarray):
@@ -266,18 +290,23 @@ def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
 
 def run_chunk(spec: SweepSpec, start: int, stop: int):
     """Fly flights ``start..stop-1`` and return their table (a pandas DataFrame, one row per flight:
-    the :func:`draw` columns then the spec's metrics). What a Dask worker runs; deterministic.
+    the :func:`draw` columns, the spec's metrics, then ``error``). What a Dask worker runs;
+    deterministic.
+
+    A flight that cannot be flown (drawn parameters that are not physical, an LQR flight that cannot
+    hover within its ``omega_max``) is a row too: ``failed`` true, its metrics NaN (flags false) and
+    the reason in ``error`` ("" for every flight that flew); the others fly as they would without it.
 
     Raises
     ------
     ValueError
-        Flights outside the sweep, or drawn parameters that are not physical.
+        Flights outside the sweep.
     """
     import pandas as pd
 
     drawn = draw(spec, start, stop)
     n = stop - start
-    table, plist = _flights_setup(spec, drawn)
+    table, plist, errors = _flights_setup(spec, drawn)
     if spec.scenario is not None:
         base_x0 = scenarios.get(spec.scenario).x0
     elif spec.controller["type"] == "lqr":
@@ -285,18 +314,29 @@ def run_chunk(spec: SweepSpec, start: int, stop: int):
     else:
         base_x0 = np.zeros(12)
     x0 = _initial_states(spec, drawn, base_x0)
-    controllers = [] if spec.scenario is not None else _controllers(spec, plist)
+    controllers = [None] * n if spec.scenario is not None else _controllers(spec, plist, errors)
+    # The flights that fly, as one batch; the others are rows of their own (no physics of theirs runs).
+    fly = np.array([not e for e in errors], dtype=bool) if n else np.empty(0, bool)
+    ok = np.flatnonzero(fly)
+    sub = {k: v[ok] for k, v in drawn.items()}
+    p_ok, c_ok = [plist[j] for j in ok], [controllers[j] for j in ok]
     t = np.arange(spec.steps // spec.record_every + 1) * spec.sample_dt
-    if n == 0:
+    if ok.size == 0:
         x, u, valid, diverged = np.empty((t.size, 0, 12)), None, np.empty((t.size, 0), bool), np.empty(0, bool)
     elif spec.uses_rollout:
-        x, valid, diverged = _fly_rollout(spec, table, plist, x0, controllers)
-        u = _commands(controllers, x, valid, t) if "saturation_time" in spec.metrics else None
+        x, valid, diverged = _fly_rollout(spec, table[ok], p_ok, x0[ok], c_ok)
+        u = _commands(c_ok, x, valid, t) if "saturation_time" in spec.metrics else None
     else:
-        x, u, valid, diverged = _fly_simulate(spec, plist, x0, controllers, drawn)
-    omega_max = table[:, PARAM_FIELDS.index("omega_max")] if n else np.empty(0)
-    metrics = _metrics(spec, x, u, valid, diverged, _reference(spec, x0), omega_max)
-    return pd.DataFrame({**drawn, **metrics})
+        x, u, valid, diverged = _fly_simulate(spec, p_ok, x0[ok], c_ok, sub)
+    omega_max = table[ok, PARAM_FIELDS.index("omega_max")] if ok.size else np.empty(0)
+    flown = _metrics(spec, x, u, valid, diverged, _reference(spec, x0[ok]), omega_max)
+    metrics = {}
+    for m, v in flown.items():
+        full = np.full(n, m == "failed") if v.dtype == bool else np.full(n, np.nan, dtype=v.dtype)
+        full[ok] = v
+        metrics[m] = full
+    # One line per row whatever the reason (a CSV chunk's rows are counted on resume).
+    return pd.DataFrame({**drawn, **metrics, "error": [" ".join(e.split()) for e in errors]})
 
 
 def run_local(spec, start: int = 0, stop: Optional[int] = None):

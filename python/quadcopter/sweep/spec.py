@@ -197,6 +197,9 @@ class SweepSpec:
         tolerances = {k: (None if d.get(k) is None else _number(d[k], k)) for k in ("rtol", "atol")}
         if method in FIXED_STEP_METHODS and any(v is not None for v in tolerances.values()):
             raise ValueError("rtol and atol apply to the variable-step methods only")
+        for k, v in tolerances.items():
+            if v is not None and not v > 0:
+                raise ValueError(f"{k} must be > 0, got {v:g}")
 
         controller: Dict[str, Any] = {}
         if scenario is None:

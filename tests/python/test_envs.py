@@ -450,3 +450,36 @@ def test_vector_env_gives_the_same_bits_at_every_isa_level():
         ref = next(r for r in results if r[1] == dtype)
         np.testing.assert_array_equal(obs, ref[2], err_msg=f"{level} {dtype}")
         np.testing.assert_array_equal(rew, ref[3], err_msg=f"{level} {dtype}")
+
+
+# ---- issue 32: defects found by review ----
+
+def test_params_as_a_mapping_sets_those_fields_by_name():
+    # R1: the mapping's values were assigned in PARAM_FIELDS order and its keys ignored ({"Ixx": 0.01}
+    # gave m = 0.01); now each key names its field and the rest are Params()'s.
+    nominal = qc.Params()
+    env = gym.make("quadcopter/Hover-v0", params={"Ixx": 0.01})
+    p = env.unwrapped.drone_params
+    assert p.Ixx == 0.01 and p.m == nominal.m and p.g == nominal.g and p.Iyy == nominal.Iyy
+    envs = qe.QuadcopterVectorEnv(3, params={"m": 1.0, "Ixx": 0.006})
+    q = envs._core.drone_params(2)
+    assert (q.m, q.Ixx, q.g) == (1.0, 0.006, nominal.g)
+    with pytest.raises(TypeError, match="unknown keyword mass"):
+        qe.QuadcopterEnv(params={"mass": 1.0})
+    with pytest.raises(TypeError, match="params must be a Params or a mapping"):
+        qe.QuadcopterEnv(params=[0.5, 9.81])
+
+
+@pytest.mark.parametrize("spread", [0.6, 0.9, 0.99])
+def test_wide_inertia_spreads_draw_valid_rigid_bodies(spread):
+    # R8: the documented range is [0, 1), but only Izz <= Ixx + Iyy was kept, and from a spread of
+    # about 0.48 on Izz < |Ixx - Iyy| made reset() raise the triangle-inequality ValueError.
+    envs = qe.QuadcopterVectorEnv(256, randomization=qe.Randomization(inertia=spread))
+    envs.reset(seed=3)
+    for _ in range(3):
+        envs.reset()
+    p = envs._core.params
+    col = {f: list(qc.Params.FIELDS).index(f) for f in ("Ixx", "Iyy", "Izz")}
+    ixx, iyy, izz = p[:, col["Ixx"]], p[:, col["Iyy"]], p[:, col["Izz"]]
+    assert (izz >= np.abs(ixx - iyy)).all() and (izz <= ixx + iyy).all()
+    assert ixx.std() > 0.2 * spread * ixx.mean()  # the spread is drawn, not clipped away

@@ -9,14 +9,15 @@ reference, start state) comes from one draw of the environment's own generator (
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Optional, Sequence
 
 import numpy as np
 
 from .._batch import PARAM_FIELDS
-from .._core import (Params, _env_reference, _env_validate_params, _EnvStepper, euler_to_quaternion_state,
-                     hover_speed)
+from .._core import (FrozenParams, Params, _env_reference, _env_validate_params, _EnvStepper,
+                     euler_to_quaternion_state, hover_speed)
 
 ACTIONS = ("rotor_speeds", "ctbr")
 ROTATIONS = ("quaternion", "matrix")
@@ -39,9 +40,10 @@ class Randomization:
     mass : float
         Spread of ``m``, in [0, 1).
     inertia : float
-        Spread of ``Ixx``, ``Iyy`` and ``Izz`` (drawn independently), in [0, 1); ``Izz`` is then capped
-        a millionth below ``Ixx + Iyy`` (a rigid body's limit, which a flat quadrotor is near; the
-        margin keeps it valid in float32 physics).
+        Spread of ``Ixx``, ``Iyy`` and ``Izz`` (drawn independently), in [0, 1); ``Izz`` is then kept
+        a millionth inside a rigid body's limits ``|Ixx - Iyy| <= Izz <= Ixx + Iyy`` (the triangle
+        inequalities; a flat quadrotor is near the upper one, and wide spreads reach the lower; the
+        margin keeps the moments valid in float32 physics).
     motor : float
         Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
         in [0, 1).
@@ -138,6 +140,10 @@ class EnvConfig:
     physics_dtype: str = "float64"
 
     def __post_init__(self):
+        if isinstance(self.params, Mapping):  # {"Ixx": 0.01}: those fields, the others Params()'s
+            object.__setattr__(self, "params", Params(**self.params))
+        elif self.params is not None and not isinstance(self.params, (Params, FrozenParams)):
+            raise TypeError(f"params must be a Params or a mapping of its fields, got {type(self.params).__name__}")
         if self.physics_dtype not in ("float64", "float32"):
             raise ValueError(f"physics_dtype must be 'float64' or 'float32', got {self.physics_dtype!r}")
         if self.action not in ACTIONS:
@@ -253,9 +259,12 @@ class _EnvCore:
             p[:, _COL["m"]] *= spread(0, rnd.mass)
             for j, f in enumerate(("Ixx", "Iyy", "Izz")):
                 p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
-            # A rigid body has Izz <= Ixx + Iyy (equality: a flat plate), and a quadrotor is nearly flat;
-            # capped a millionth below the plate, so that the bound still holds rounded to float32.
-            p[:, _COL["Izz"]] = np.minimum(p[:, _COL["Izz"]], (p[:, _COL["Ixx"]] + p[:, _COL["Iyy"]]) * (1 - 1e-6))
+            # A rigid body's moments obey the triangle inequalities; with Ixx and Iyy drawn, all three
+            # hold iff |Ixx - Iyy| <= Izz <= Ixx + Iyy (the upper equality: a flat plate, which a
+            # quadrotor is near; the lower one is reached from a spread of about 0.45 on). Izz is
+            # clipped a millionth inside, so that the bounds still hold rounded to float32.
+            ixx, iyy = p[:, _COL["Ixx"]], p[:, _COL["Iyy"]]
+            p[:, _COL["Izz"]] = np.clip(p[:, _COL["Izz"]], np.abs(ixx - iyy) * (1 + 1e-6), (ixx + iyy) * (1 - 1e-6))
             for j, f in enumerate(("k", "b")):
                 p[:, _COL[f]] *= spread(4 + j, rnd.motor)
             for j, f in enumerate(("wind_x", "wind_y", "wind_z")):

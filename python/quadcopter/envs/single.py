@@ -69,8 +69,9 @@ class QuadcopterEnv(gym.Env):
         Attitude in the observation: qw qx qy qz, or the 9 entries of R_WB row by row.
     control_hz, physics_hz : float
         Action rate and RK4 rate (physics_hz / control_hz a whole number; default 100 Hz over 1 kHz).
-    params : Params, optional
-        The nominal drone (default ``Params()``); an unbounded ``omega_max`` is set so that the
+    params : Params or mapping, optional
+        The nominal drone (default ``Params()``; a mapping such as ``{"Ixx": 0.01}`` sets those
+        fields of ``Params()``, any other key is a ``TypeError``); an unbounded ``omega_max`` is set so that the
         thrust-to-weight ratio is ``thrust_to_weight``.
     max_rates, rate_gains : 3 floats
         CTBR only: the body rates [rad/s] at |a| = 1 (default 10, 10, 5) and the rate loop's gains

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import stat
 import sys
@@ -58,6 +59,18 @@ def _plot(sc, traj, ctrl, path):
         from .plotting import plot_trajectory
 
         plot_trajectory(traj, title=sc.description, path=path)
+
+
+def _positive(text: str) -> float:
+    """An argparse type: a finite number > 0 (0 would mean something else to the API: continuous control,
+    no limit)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+    return v
 
 
 def _run(name, out_csv=None, out_png=None, method=None, dt=None, t_final=None, rtol=None, atol=None, control=None,
@@ -145,17 +158,17 @@ def main(argv=None) -> int:
     run.add_argument("name", help="scenario name (see `list`)")
     run.add_argument("--method", choices=METHODS + ("cvode",),
                      help="integration method (cvode = cvode-bdf; default: the scenario's)")
-    run.add_argument("--dt", type=float,
+    run.add_argument("--dt", type=_positive,
                      help="fixed-step methods: the step [s]; variable-step methods: the output interval [s]")
-    run.add_argument("--rtol", type=float, help="relative tolerance (variable-step methods; default 1e-6)")
-    run.add_argument("--atol", type=float, help="absolute tolerance (variable-step methods; default 1e-9)")
+    run.add_argument("--rtol", type=_positive, help="relative tolerance (variable-step methods; default 1e-6)")
+    run.add_argument("--atol", type=_positive, help="absolute tolerance (variable-step methods; default 1e-9)")
     run.add_argument("--t-final", type=float, help="end time [s]")
-    run.add_argument("--max-step", type=float,
+    run.add_argument("--max-step", type=_positive,
                      help="largest step of a variable-step method [s] (default: no limit)")
     run.add_argument("--control", choices=CONTROL_MODES,
                      help="controller evaluation: sampled (zero-order hold) or continuous (inside the right-hand "
                           "side, every method); default: the scenario's")
-    run.add_argument("--control-dt", type=float,
+    run.add_argument("--control-dt", type=_positive,
                      help="sample the controller every CONTROL_DT s and hold it (implies --control sampled)")
     run.add_argument("--model", choices=tuple(scenarios.MODELS),
                      help="fly the scenario on this model instead of its own (scenarios on NewtonEuler or "
@@ -184,7 +197,7 @@ def main(argv=None) -> int:
     ev.add_argument("--policy", choices=("lqr", "se3", "random"), default="lqr",
                     help="the hover LQR on the observation (default), the SE(3) tracking controller, or random actions")
     ev.add_argument("--seed", type=int, default=0, help="episode seed (default 0)")
-    ev.add_argument("--seconds", type=float, help="episode length [s] (default: the task's)")
+    ev.add_argument("--seconds", type=_positive, help="episode length [s] (default: the task's)")
     ev.add_argument("--every", type=int, default=4, help="render every EVERY-th action (default 4: 25 frames/s)")
     args = parser.parse_args(argv)
 

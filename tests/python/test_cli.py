@@ -70,6 +70,13 @@ def test_unknown_names_give_clear_errors():
     assert r.returncode == 2 and "invalid choice" in r.stderr
     r = run_cli("run", "luukkonen-open-loop", "--dt", "-1")
     assert r.returncode == 2 and "dt" in r.stderr
+    # R12 (issue 32): --control-dt 0 ran continuous control although the option "implies sampled"
+    r = run_cli("run", "luukkonen-pd", "--control-dt", "0")
+    assert r.returncode == 2 and "argument --control-dt: must be a finite number > 0, got 0" in r.stderr
+    # ... and a negative episode seed was a Gymnasium traceback with exit status 1
+    pytest.importorskip("gymnasium")
+    r = run_cli("env", "quadcopter/Hover-v0", "--out", "never.gif", "--seed", "-1")
+    assert r.returncode == 2 and "error: seed must be an integer >= 0 or None, got -1" in r.stderr
 
 
 def test_demo_writes_outputs_and_claims(tmp_path):

@@ -483,3 +483,41 @@ def test_wide_inertia_spreads_draw_valid_rigid_bodies(spread):
     ixx, iyy, izz = p[:, col["Ixx"]], p[:, col["Iyy"]], p[:, col["Izz"]]
     assert (izz >= np.abs(ixx - iyy)).all() and (izz <= ixx + iyy).all()
     assert ixx.std() > 0.2 * spread * ixx.mean()  # the spread is drawn, not clipped away
+
+
+@pytest.mark.parametrize("make, error, message", [
+    # R13: a Task's fields were not checked (an inverted arena ended every episode at step 1)
+    (lambda: qe.Task(arena_low=(3, 3, 4), arena_high=(-3, -3, 0)), ValueError, "must be below arena_high"),
+    (lambda: qe.Task(home=(0, 0, 9)), ValueError, r"Task.home \(0.0, 0.0, 9.0\) must be inside the arena"),
+    (lambda: qe.Task(goal_high=(2, 2, 5)), ValueError, "must be a box"),
+    (lambda: qe.Task(start_noise=(0.1, -1, 0, 0)), ValueError, "start_noise must be >= 0"),
+    (lambda: qe.Task(home=(0, 0)), ValueError, "Task.home must be 3 finite numbers"),
+    (lambda: qe.Task(home=(0, 0, float("nan"))), ValueError, r"Task.home\[2\] must be a finite number"),
+    # R12: a figure-eight period of 0 was a ZeroDivisionError at reset
+    (lambda: qe.Task(reference="figure-eight", figure_eight=(1, 1, 0)), ValueError, "period > 0"),
+    (lambda: qe.Task(reference="figure-eight", figure_eight=(4, 1, 8)), ValueError, "leaves the arena"),
+    (lambda: qe.Task(random_frequency=(0.2, 0.1)), ValueError, "0 < low <= high"),
+    # R12: messages that did not name the argument, AttributeErrors for a wrong type
+    (lambda: qe.QuadcopterEnv(reward=5), TypeError, "reward must be a Reward or a mapping of its fields, got int"),
+    (lambda: qe.QuadcopterEnv(randomization=0.1), TypeError, "randomization must be a Randomization or a mapping"),
+    (lambda: qe.QuadcopterEnv(control_hz="fast"), ValueError, "control_hz must be a finite number, got 'fast'"),
+    (lambda: qe.QuadcopterEnv(max_rates=(1, 2)), ValueError, "max_rates must be 3 finite numbers"),
+    (lambda: qe.Randomization(mass="0.1"), ValueError, "Randomization.mass must be a finite number, got '0.1'"),
+    (lambda: qe.Reward(position_scale=0), ValueError, "Reward.position_scale must be > 0"),
+    (lambda: qe.QuadcopterEnv(episode_seconds="long"), ValueError, "Task.episode_seconds must be a finite number"),
+    (lambda: qe.QuadcopterEnv().reset(seed=1.5), ValueError, r"seed must be an integer >= 0 or None, got 1.5"),
+    (lambda: qe.QuadcopterEnv().reset(seed=-1), ValueError, r"seed must be an integer >= 0 or None, got -1"),
+    (lambda: qe.QuadcopterVectorEnv(2).reset(seed=1.5), ValueError, "seed must be an integer >= 0, a list"),
+    (lambda: qe.QuadcopterVectorEnv(2).reset(seed=[1, -2]), ValueError, r"seed\[1\] must be an integer >= 0"),
+])
+def test_bad_env_settings_are_clear_errors_that_name_the_setting(make, error, message):
+    with pytest.raises(error, match=message):
+        make()
+
+
+def test_settings_as_mappings():
+    env = qe.QuadcopterEnv(randomization={"mass": 0.1}, reward={"crash_penalty": 3.0},
+                           task={"reference": "waypoint", "home": [0, 0, 1.5]})
+    c = env.config
+    assert c.randomization == qe.Randomization(mass=0.1) and c.reward.crash_penalty == 3.0
+    assert c.task.reference == "waypoint" and c.task.home == (0.0, 0.0, 1.5)

@@ -29,6 +29,29 @@ _COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
 _DRAWS = 42
 
 
+def _finite(where: str, v) -> float:
+    """``v`` as a float; ValueError naming ``where`` unless it is a finite real number."""
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not np.isfinite(v):
+        raise ValueError(f"{where} must be a finite number, got {v!r}")
+    return float(v)
+
+
+def _finite_vector(where: str, v, n: int) -> tuple:
+    """``v`` as a tuple of ``n`` floats; ValueError naming ``where`` otherwise."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != n:
+        raise ValueError(f"{where} must be {n} finite numbers, got {v!r}")
+    return tuple(_finite(f"{where}[{i}]", x) for i, x in enumerate(v))
+
+
+def _seed(where: str, s):
+    """A seed as Gymnasium takes it: None or an integer >= 0 (ValueError naming ``where`` otherwise)."""
+    if s is None:
+        return None
+    if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0:
+        raise ValueError(f"{where} must be an integer >= 0 or None, got {s!r}")
+    return int(s)
+
+
 @dataclass(frozen=True)
 class Randomization:
     """Per-episode domain randomisation, drawn at every reset from the environment's own generator.
@@ -59,10 +82,10 @@ class Randomization:
 
     def __post_init__(self):
         for name in ("mass", "inertia", "motor"):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and 0.0 <= v < 1.0):
+            v = _finite(f"Randomization.{name}", getattr(self, name))
+            if not 0.0 <= v < 1.0:
                 raise ValueError(f"Randomization.{name} = {v!r} must be in [0, 1)")
-        if not (np.isfinite(self.wind) and self.wind >= 0.0):
+        if not _finite("Randomization.wind", self.wind) >= 0.0:
             raise ValueError(f"Randomization.wind = {self.wind!r} must be finite and >= 0 [m/s]")
 
 
@@ -103,8 +126,41 @@ class Task:
     def __post_init__(self):
         if self.reference not in REFERENCES:
             raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")
-        if not (np.isfinite(self.episode_seconds) and self.episode_seconds > 0):
+        if not _finite("Task.episode_seconds", self.episode_seconds) > 0:
             raise ValueError(f"episode_seconds = {self.episode_seconds!r} must be finite and > 0")
+        sizes = {"home": 3, "start_noise": 4, "arena_low": 3, "arena_high": 3, "goal_low": 3, "goal_high": 3,
+                 "figure_eight": 3, "random_amplitude": 3, "random_frequency": 2}
+        v = {name: _finite_vector(f"Task.{name}", getattr(self, name), n) for name, n in sizes.items()}
+        for name, vec in v.items():
+            object.__setattr__(self, name, vec)  # tuples of floats, whatever sequence was given
+        lo, hi = np.array(v["arena_low"]), np.array(v["arena_high"])
+        if not (lo < hi).all():
+            raise ValueError(f"Task.arena_low {v['arena_low']} must be below arena_high {v['arena_high']} on "
+                             f"every axis (an empty arena ends every episode at its first step)")
+        home = np.array(v["home"])
+        if not ((lo < home) & (home < hi)).all():
+            raise ValueError(f"Task.home {v['home']} must be inside the arena {v['arena_low']}..{v['arena_high']}")
+        if min(v["start_noise"]) < 0:
+            raise ValueError(f"Task.start_noise must be >= 0, got {v['start_noise']}")
+        glo, ghi = np.array(v["goal_low"]), np.array(v["goal_high"])
+        if not ((lo < glo) & (glo <= ghi) & (ghi < hi)).all():
+            raise ValueError(f"Task.goal_low..goal_high {v['goal_low']}..{v['goal_high']} must be a box "
+                             f"(low <= high) inside the arena {v['arena_low']}..{v['arena_high']}")
+        a, b, period = v["figure_eight"]
+        if not (a >= 0 and b >= 0 and period > 0):
+            raise ValueError(f"Task.figure_eight (a, b, period) must have a, b >= 0 [m] and period > 0 [s], "
+                             f"got {v['figure_eight']}")
+        f_lo, f_hi = v["random_frequency"]
+        if not 0 < f_lo <= f_hi:
+            raise ValueError(f"Task.random_frequency (low, high) must have 0 < low <= high [Hz], got "
+                             f"{v['random_frequency']}")
+        if min(v["random_amplitude"]) < 0:
+            raise ValueError(f"Task.random_amplitude must be >= 0, got {v['random_amplitude']}")
+        reach = {"figure-eight": np.array([a, b, 0.0]), "random": _TERMS * np.array(v["random_amplitude"])}
+        if self.reference in reach and not ((lo < home - reach[self.reference]) &
+                                            (home + reach[self.reference] < hi)).all():
+            raise ValueError(f"Task: the {self.reference} reference around home {v['home']} (up to "
+                             f"{tuple(reach[self.reference])} away) leaves the arena {v['arena_low']}..{v['arena_high']}")
 
 
 @dataclass(frozen=True)
@@ -120,6 +176,13 @@ class Reward:
     velocity_weight: float = 0.05
     rate_weight: float = 0.01
     crash_penalty: float = 10.0
+
+    def __post_init__(self):
+        if not _finite("Reward.position_scale", self.position_scale) > 0:
+            raise ValueError(f"Reward.position_scale must be > 0 [m], got {self.position_scale!r}")
+        for name in ("velocity_weight", "rate_weight", "crash_penalty"):
+            if not _finite(f"Reward.{name}", getattr(self, name)) >= 0:
+                raise ValueError(f"Reward.{name} must be >= 0, got {getattr(self, name)!r}")
 
 
 @dataclass(frozen=True)
@@ -140,6 +203,17 @@ class EnvConfig:
     physics_dtype: str = "float64"
 
     def __post_init__(self):
+        for name, cls in (("task", Task), ("randomization", Randomization), ("reward", Reward)):
+            v = getattr(self, name)
+            if isinstance(v, Mapping):  # {"mass": 0.1}: those fields, the others the defaults
+                object.__setattr__(self, name, cls(**v))
+            elif not isinstance(v, cls):
+                raise TypeError(f"{name} must be a {cls.__name__} or a mapping of its fields, got {type(v).__name__}")
+        for name in ("control_hz", "physics_hz", "thrust_to_weight"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+        object.__setattr__(self, "max_rates", _finite_vector("max_rates", self.max_rates, 3))
+        if self.rate_gains is not None:
+            object.__setattr__(self, "rate_gains", _finite_vector("rate_gains", self.rate_gains, 3))
         if isinstance(self.params, Mapping):  # {"Ixx": 0.01}: those fields, the others Params()'s
             object.__setattr__(self, "params", Params(**self.params))
         elif self.params is not None and not isinstance(self.params, (Params, FrozenParams)):
@@ -348,9 +422,11 @@ def seeds_for(seed, n: int) -> Sequence:
     """Per-env seeds as SyncVectorEnv makes them: None -> [None]*n, int s -> [s, s+1, ...], a list as is."""
     if seed is None:
         return [None] * n
-    if isinstance(seed, (int, np.integer)):
-        return [int(seed) + i for i in range(n)]
+    if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
+        return [_seed("seed", seed) + i for i in range(n)]
+    if not isinstance(seed, (list, tuple, np.ndarray)):
+        raise ValueError(f"seed must be an integer >= 0, a list of num_envs = {n} of them, or None; got {seed!r}")
     seeds = list(seed)
     if len(seeds) != n:
         raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries, got {len(seeds)}")
-    return seeds
+    return [_seed(f"seed[{i}]", s) for i, s in enumerate(seeds)]

@@ -1,19 +1,15 @@
 """``QuadcopterEnv``: one drone as a ``gymnasium.Env`` (the shared core at N = 1)."""
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import fields, replace
 from typing import Any, Optional
 
 import gymnasium as gym
 import numpy as np
 
-from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, observation_bounds
+from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, _seed, observation_bounds
 
-
-# The keywords make_config converts (the rest pass to EnvConfig as given); EnvConfig's own defaults
-# are the only ones.
-_FLOATS = ("control_hz", "physics_hz", "thrust_to_weight")
-_TRIPLES = ("max_rates", "rate_gains")
 
 
 def make_config(task: Task, *, randomization: Optional[Randomization] = None, reward: Optional[Reward] = None,
@@ -22,8 +18,12 @@ def make_config(task: Task, *, randomization: Optional[Randomization] = None, re
     """The EnvConfig of the environments' keywords (shared by the single and the vector env): the
     task's episode_seconds and reference, and any EnvConfig field (action, rotation, control_hz,
     physics_hz, params, thrust_to_weight, max_rates, rate_gains, physics_dtype)."""
+    if isinstance(task, Mapping):
+        task = Task(**task)
+    elif not isinstance(task, Task):
+        raise TypeError(f"task must be a Task or a mapping of its fields, got {type(task).__name__}")
     if episode_seconds is not None:
-        task = replace(task, episode_seconds=float(episode_seconds))
+        task = replace(task, episode_seconds=episode_seconds)
     if reference is not None:
         task = replace(task, reference=reference)
     known = {f.name for f in fields(EnvConfig)} - {"task", "randomization", "reward"}
@@ -31,14 +31,9 @@ def make_config(task: Task, *, randomization: Optional[Randomization] = None, re
     if unknown:
         raise TypeError(f"unknown keyword {unknown[0]!r}; the keywords are {sorted(known)}, task, randomization, "
                         "reward, episode_seconds, reference")
-    for name in _FLOATS:
-        if name in settings:
-            settings[name] = float(settings[name])
-    for name in _TRIPLES:
-        if settings.get(name) is not None:
-            settings[name] = tuple(float(v) for v in settings[name])
-    return EnvConfig(task=task, randomization=randomization or Randomization(), reward=reward or Reward(),
-                     **settings)
+    # EnvConfig converts and checks every value, naming the keyword.
+    return EnvConfig(task=task, randomization=Randomization() if randomization is None else randomization,
+                     reward=Reward() if reward is None else reward, **settings)
 
 
 def spaces(config: EnvConfig):
@@ -105,8 +100,9 @@ class QuadcopterEnv(gym.Env):
         self._renderer = None
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
-        """Start an episode; ``seed`` reseeds ``np_random`` (the episode's only source of randomness)."""
-        super().reset(seed=seed)
+        """Start an episode; ``seed`` (an integer >= 0) reseeds ``np_random`` (the episode's only source
+        of randomness)."""
+        super().reset(seed=_seed("seed", seed))
         self._core.reset([0], [self.np_random])
         self._needs_reset = False
         self._path = [self._core.x[0, 0:3].copy()]

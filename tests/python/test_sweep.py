@@ -623,3 +623,21 @@ def test_an_output_folder_that_cannot_be_written_is_refused_before_any_cluster_s
     with pytest.raises(ValueError, match="output folder /proc/quadcopter-sweep: cannot write there"):
         sweep.run(spec_of(), "/proc/quadcopter-sweep", progress=False)
     assert time.perf_counter() - t0 < 5  # no LocalCluster was started (several seconds)
+
+
+@needs_pandas
+def test_the_default_lqr_weights_fly_every_drone_that_can_hover():
+    # Issue 32: the defaults Q = R = 1 failed a third of this mass sweep (README's mass.toml as LQR);
+    # Bryson's rule (LQR_BRYSON) fails only the drones that cannot hover at all, or hardly (hover
+    # within 1 % of omega_max: no authority left to level a 0.15 rad roll).
+    spec = sweep.SweepSpec.from_dict({
+        "seed": 1, "samples": 40, "duration": 5.0, "controller": {"type": "lqr"},
+        "params": {"m": {"uniform": [0.42, 0.55]}, "omega_max": {"grid": [640.0, 900.0]}},
+        "initial": {"phi": {"normal": [0.0, 0.1]}}, "failure": {"max_final_error": 0.1}})
+    assert spec.controller["Q"][:3] == [100.0] * 3 and spec.controller["R"] == [1e-4] * 4
+    t = sweep.run_local(spec)
+    cannot = t["error"].str.contains("cannot hover")
+    margin = np.array([qc.hover_speed(qc.Params(m=m)) / w for m, w in zip(t["m"], t["omega_max"])])
+    assert 0 < cannot.sum() < len(t) and (cannot == (margin > 1)).all()
+    assert (t["failed"] == (margin > 0.99)).all()
+    assert t["final_error"][margin < 0.99].max() < 1e-3

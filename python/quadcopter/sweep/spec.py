@@ -46,6 +46,13 @@ _TOP_KEYS = ("name", "seed", "samples", "duration", "dt", "method", "record_ever
              "params", "initial", "wind", "metrics", "settle_tolerance", "target", "failure", "rtol", "atol")
 _FAILURE_KEYS = ("floor", "max_final_error", "max_attitude")
 _LQR_KEYS = ("Q", "R", "position", "psi", "squared_inputs")
+#: The default LQR weights, by Bryson's rule (Q_ii = 1 / x_max_i^2, R_ii = 1 / u_max_i^2) from these
+#: largest acceptable excursions: position 0.1 m, velocity 0.5 m/s, roll/pitch/yaw 0.1 rad, body rates
+#: 1 rad/s; rotor speed 100 rad/s from hover (squared inputs: (omega_h + 100)^2 - omega_h^2 at the
+#: default Params' hover speed, 620.6 rad/s). Q = R = 1 (weights that mix metres, radians and rad/s as
+#: equals) failed a third of a mass sweep that these fly but for the drones that cannot hover.
+LQR_BRYSON = {"state": (0.1,) * 3 + (0.5,) * 3 + (0.1,) * 3 + (1.0,) * 3, "input": 100.0,
+              "input_squared": (620.6 + 100.0) ** 2 - 620.6 ** 2}
 
 
 def _check_physical(params: Mapping[str, Tuple[str, tuple]]) -> None:
@@ -74,8 +81,9 @@ class SweepSpec:
     ``atol`` (variable-step methods), ``record_every`` (metric samples every k steps, default 10),
     ``scenario`` (a name of ``qc.scenarios.names()``: its model, initial state and input on each
     flight's parameters) or ``[controller]`` (``type`` in ``CONTROLLERS``; "pd": any of
-    ``qc.PD_FIELDS``; "lqr": ``Q``, ``R`` (a number, a diagonal or a matrix), ``position``, ``psi``,
-    ``squared_inputs``), ``[params]`` (any ``Params`` field), ``[initial]`` (any of
+    ``qc.PD_FIELDS``; "lqr": ``Q`` (12 states) and ``R`` (4 inputs), each a number (times the identity),
+    a list (the diagonal) or a matrix, by default Bryson's rule ``1 / max^2`` with the largest
+    acceptable excursions of ``LQR_BRYSON``; ``position``, ``psi``, ``squared_inputs``), ``[params]`` (any ``Params`` field), ``[initial]`` (any of
     ``qc.STATE_NAMES``, replacing the base initial state's: hover at the origin, or the scenario's),
     ``[wind]`` (``mean_force``, ``gust_force``, ``wavelength`` of ``qc.WindField.random``, whose seed
     is drawn per flight), ``metrics`` (names of ``METRICS``), ``settle_tolerance`` [m] (default
@@ -339,8 +347,14 @@ def _controller(c) -> Dict[str, Any]:
         bad = sorted(set(c) - set(_LQR_KEYS))
         if bad:
             raise ValueError(f"controller: unknown LQR key(s) {bad}; keys are {', '.join(_LQR_KEYS)}")
+        sq = c.get("squared_inputs", False)
+        if not isinstance(sq, bool):
+            raise ValueError(f"controller.squared_inputs must be true or false, got {sq!r}")
+        u_max = LQR_BRYSON["input_squared" if sq else "input"]
+        bryson = {"Q": [(1.0 / v) ** 2 for v in LQR_BRYSON["state"]], "R": [(1.0 / u_max) ** 2] * 4}
         for key, n in (("Q", 12), ("R", 4)):
-            m = np.asarray(c.get(key, 1.0), dtype=float) if not isinstance(c.get(key, 1.0), str) else None
+            given = c.get(key, bryson[key])
+            m = np.asarray(given, dtype=float) if not isinstance(given, str) else None
             if m is None or m.ndim > 2 or (m.ndim == 1 and m.shape != (n,)) or (m.ndim == 2 and m.shape != (n, n)):
                 raise ValueError(f"controller.{key} must be a number, a diagonal ({n}) or a matrix ({n}x{n}), "
                                  f"got {c.get(key)!r}")
@@ -352,9 +366,6 @@ def _controller(c) -> Dict[str, Any]:
             raise ValueError(f"controller.position must be [x, y, z], got {pos!r}")
         out["position"] = [_number(v, "controller.position") for v in pos]
         out["psi"] = _number(c.get("psi", 0.0), "controller.psi")
-        sq = c.get("squared_inputs", False)
-        if not isinstance(sq, bool):
-            raise ValueError(f"controller.squared_inputs must be true or false, got {sq!r}")
         out["squared_inputs"] = sq
     elif c:
         raise ValueError(f"controller: open loop at hover takes no settings, got {sorted(c)}")

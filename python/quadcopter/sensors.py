@@ -62,6 +62,8 @@ def _sample_indices(trajectory, rate: float) -> np.ndarray:
     t = np.asarray(trajectory.t, dtype=float)
     if t.ndim != 1 or t.size < 1:
         raise ValueError("the trajectory has no samples")
+    if not np.isfinite(t).all() or (t.size > 1 and not (np.diff(t) > 0).all()):
+        raise ValueError("the trajectory's times must be finite and increasing")
     period = 1.0 / rate
     spacing = np.min(np.diff(t)) if t.size > 1 else np.inf
     if t.size > 1 and period < spacing * (1.0 - 1e-9):
@@ -79,6 +81,20 @@ def _sample_indices(trajectory, rate: float) -> np.ndarray:
     return idx
 
 
+def _truth(fn, model, *args):
+    """A sensor's truth from ``model`` (C++: the models whose state holds body rates and whose derivative
+    is the rigid body's); ValueError naming the model for any other."""
+    try:
+        return fn(model, *args)
+    except TypeError as e:
+        if "incompatible function arguments" not in str(e):
+            raise
+        why = (": its last three states are Euler-angle rates, not body rates; fly NewtonEuler (the same motion, "
+               "to_newton_euler_state converts a state)") if type(model).__name__ == "EulerLagrange" else ""
+        raise ValueError(f"the sensors read NewtonEuler or NewtonEulerQuaternion models (with motors or wind), "
+                         f"not a {type(model).__name__}{why}") from None
+
+
 class Imu(_Imu):
     __doc__ = _Imu.__doc__
 
@@ -88,7 +104,7 @@ class Imu(_Imu):
         g e3)`` from its derivative at the recorded state and input."""
         idx = _sample_indices(trajectory, self.rate)
         t, x, u = trajectory.t[idx], trajectory.x[idx], trajectory.u[idx]
-        f_B, w_B = _imu_truth(model, t, x, u)
+        f_B, w_B = _truth(_imu_truth, model, t, x, u)
         accel, gyro = self.measure(f_B, w_B)
         return ImuSamples(t, accel, gyro)
 
@@ -113,4 +129,4 @@ class Magnetometer(_Magnetometer):
         at the attitudes of its recorded states."""
         idx = _sample_indices(trajectory, self.rate)
         t = trajectory.t[idx]
-        return MagnetometerSamples(t, np.atleast_2d(self.measure(_attitude_truth(model, trajectory.x[idx]))))
+        return MagnetometerSamples(t, np.atleast_2d(self.measure(_truth(_attitude_truth, model, trajectory.x[idx]))))

@@ -108,6 +108,20 @@ B : numpy.ndarray, shape (n_states, 4)
   }
 }
 
+/// Model(params, *, motors=False, wind=None) for a model that has neither: the keywords of
+/// NewtonEuler's constructor accepted at their defaults, and otherwise a ValueError that says where
+/// motors and wind are (instead of pybind11's list of overloads).
+template <class Model>
+void def_no_extras(py::class_<Model>& c, const std::string& name, const std::string& hint) {
+  c.def(py::init([name, hint](const Params& p, bool motors, const py::object& wind) {
+          if (motors || !wind.is_none())
+            throw py::value_error(name + " has no " + (motors ? "motors" : "wind") +
+                                  ": they are NewtonEuler's and NewtonEulerQuaternion's (" + hint + ")");
+          return Model(p);
+        }),
+        py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false, py::arg("wind") = py::none());
+}
+
 /// derivative, params, linearize, ... on the model's class.
 template <bool kParamsConstructor = true, class Model>
 void def_model_api(py::class_<Model>& c) {

@@ -109,6 +109,7 @@ their rates (phi_dot, theta_dot, psi_dot) — not body rates. Same drag and gyro
 ``to_newton_euler_state``.
 )doc");
   def_model_api(el);
+  def_no_extras(el, "EulerLagrange", "the same motion; convert the state with to_newton_euler_state");
 
   using TP = quadcopter::TangPhelps<double>;
   py::class_<TP> tp(m, "TangPhelps", R"doc(
@@ -118,6 +119,7 @@ k_d = params.Ax, its rotor numbering (1 at +y, 2 at -x, 3 at -y, 4 at +x) and to
 gyroscopic term. See docs/errata.md (TP1-TP8) for the paper's inconsistencies.
 )doc");
   def_model_api(tp);
+  def_no_extras(tp, "TangPhelps", "the paper's model has neither");
 
   m.def("to_euler_lagrange_state",
         [](const ArrayLike& x) { return State(quadcopter::to_euler_lagrange_state(to_state(x))); }, py::arg("x"),

@@ -30,10 +30,10 @@ Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows3(const py::handle
   return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(a.data(), n, 3);
 }
 
-qs::TriadNoise triad(double density, double walk, const py::object& bias, double range) {
+qs::TriadNoise triad(double density, double walk, const py::object& bias, double range, const char* bias_name) {
   qs::TriadNoise n;
   n.noise_density = density, n.bias_random_walk = walk, n.range = range;
-  n.bias = bias.is_none() ? Vec3::Zero().eval() : to_vector<3>(bias, "bias");
+  n.bias = bias.is_none() ? Vec3::Zero().eval() : to_vector<3>(bias, bias_name);
   return n;
 }
 
@@ -152,8 +152,8 @@ seed : int
                       const py::object& gb, double gr, std::uint64_t seed) {
             qs::ImuSpec s;
             s.rate = rate, s.seed = seed;
-            s.accel = triad(and_d, akw, ab, ar);
-            s.gyro = triad(gnd, gkw, gb, gr);
+            s.accel = triad(and_d, akw, ab, ar, "accel_bias");
+            s.gyro = triad(gnd, gkw, gb, gr, "gyro_bias");
             return qs::Imu(s);  // std::invalid_argument: ValueError (pybind11)
           }),
           py::kw_only(), py::arg("rate") = 200.0, py::arg("accel_noise_density") = 0.0,
@@ -358,7 +358,9 @@ from the model's truth, advances a ComplementaryEstimator, reads the position se
 fuses it, and returns the inner controller's command at the estimate. It has memory: simulate it with
 sampled control every ``control_dt = imu.period``. The sensors start from their seeds (copies of
 ``imu`` and ``position``'s settings, not of their state); the estimate starts at the true state of
-the first sample. ``history()`` gives the estimate of every sample.
+the first sample. ``history()`` gives the estimate of every sample. A second run needs ``reset()``
+first (sensors, estimator, history and inner controller back to their start); without it the first
+sample is refused with a ValueError that says so.
 
 Parameters
 ----------

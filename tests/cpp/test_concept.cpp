@@ -130,6 +130,8 @@ TEST_CASE("concept: every model type of the engine satisfies the model concept",
   STATIC_REQUIRE_FALSE(has_normalize_state_v<NewtonEuler<double>>);
   STATIC_REQUIRE(NewtonEulerQuaternion<double>::kStateNames[6] == std::string_view("qw"));
   STATIC_REQUIRE(NewtonEuler<double>::kStateNames[7] == std::string_view("theta"));
+  STATIC_REQUIRE(NewtonEuler<double>::kStateNames[10] == std::string_view("q"));
+  STATIC_REQUIRE(EulerLagrange<double>::kStateNames[10] == std::string_view("theta_dot"));  // not a body rate
   // Other scalars: float (the bindings' and batch engine's casts) and AutoDiff (the Jacobians).
   STATIC_REQUIRE(is_model_v<NewtonEuler<float>>);
   STATIC_REQUIRE(is_model_v<NewtonEuler<AD>>);

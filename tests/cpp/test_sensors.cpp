@@ -133,6 +133,8 @@ TEST_CASE("sensors: the position sensor reports the truth of latency ago", "[sen
   CHECK_THROWS_AS(qs::PositionSensor(bad), std::invalid_argument);
   bad = s, bad.position_noise = Vec3(0.0, -1.0, 0.0);
   CHECK_THROWS_AS(qs::PositionSensor(bad), std::invalid_argument);
+  bad = s, bad.latency = 1e9;  // a delay line of 5e10 readings: std::bad_alloc before (issue 32, R12)
+  CHECK_THROWS_WITH(qs::PositionSensor(bad), Catch::Contains("latency * rate must be at most 1e6"));
   // Noise: the standard deviation asked for, and the seed's.
   qs::PositionSpec noisy;
   noisy.position_noise = Vec3(0.01, 0.02, 0.03), noisy.seed = 9;
@@ -226,7 +228,12 @@ TEST_CASE("sensed controller: SE(3) holds hover on the estimate through Dryden t
   // Sampled at another rate than the IMU's: refused.
   qs::SensedController wrong(m, inner, is, ps, qs::EstimatorGains{});
   wrong.compute_quaternion(0.0, x0);
-  CHECK_THROWS_AS(wrong.compute_quaternion(0.001, x0), std::invalid_argument);
+  CHECK_THROWS_WITH(wrong.compute_quaternion(0.001, x0), Catch::Contains("the IMU's period is"));
+  // Flown again without reset() (issue 32, R9): the message says so; after reset() it flies again.
+  CHECK_THROWS_WITH(c.compute_quaternion(0.0, x0), Catch::Contains("call reset() before flying it again"));
+  c.reset();
+  c.compute_quaternion(0.0, x0);
+  CHECK_NOTHROW(c.compute_quaternion(is.rate > 0 ? 1.0 / is.rate : 0.0, x0));
 }
 
 namespace {

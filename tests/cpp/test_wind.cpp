@@ -79,6 +79,16 @@ TEST_CASE("wind: bad parameters throw std::invalid_argument", "[wind]") {
                     Catch::Contains("20250 is the next"));
   CHECK(qw::Dryden::smooth(102400));
   CHECK(!qw::Dryden::smooth(2 * 10007));
+  // Finite settings whose spectrum overflows or underflows double precision (issue 32, R11): refused,
+  // not built as a NaN or infinite wind.
+  for (auto change : {+[](qw::Dryden::Spec& s) { s.sigma = Eigen::Vector3d::Constant(1e154); },
+                      +[](qw::Dryden::Spec& s) { s.scale = Eigen::Vector3d::Constant(1e155); },
+                      +[](qw::Dryden::Spec& s) { s.airspeed = 1e-100; }}) {
+    qw::Dryden::Spec s;
+    s.period = 64.0, s.dt = 0.01;
+    change(s);
+    CHECK_THROWS_WITH(qw::Dryden(s), Catch::Contains("the realisation is not finite"));
+  }
   CHECK_THROWS_AS(qw::Gust(Eigen::Vector3d::Ones(), 0.0, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(qw::Constant(Eigen::Vector3d(1.0, std::nan(""), 0.0)), std::invalid_argument);
 }

@@ -284,3 +284,72 @@ def test_estimator_heading_correction_and_its_bad_input():
         S.ComplementaryEstimator(x0, k_mag=-1.0)
     with pytest.raises(ValueError, match="horizontal"):
         est.correct_heading(field, [0.0, 0.0, -0.45])
+
+
+# ---- issue 32: defects found by review ----
+
+def test_euler_lagrange_states_are_not_read_as_body_rates():
+    # R7: EulerLagrange labelled its Euler-angle rates p, q, r, and the IMU then read them as gyro rates.
+    p = qc.Params()
+    el = qc.EulerLagrange(p)
+    assert type(el).STATE_NAMES[9:] == ("phi_dot", "theta_dot", "psi_dot")
+    assert qc.NewtonEuler.STATE_NAMES[9:] == ("p", "q", "r")
+    x0 = np.zeros(12)
+    x0[2], x0[6], x0[11] = 1.0, 0.3, 0.5  # rolled and yawing: theta_dot = 0 but the body rate q = 0.148 rad/s
+    tr = qc.simulate(el, x0, el.hover_input(), t_final=0.05, dt=0.01)
+    assert tr.state_names[9:] == ("phi_dot", "theta_dot", "psi_dot") and tr["theta_dot"][0] == 0.0
+    with pytest.raises(ValueError, match="not a EulerLagrange: its last three states are Euler-angle rates"):
+        qc.sensors.Imu(rate=100).sample(el, tr)
+    with pytest.raises(ValueError, match="not a EulerLagrange"):
+        qc.sensors.Magnetometer(rate=100).sample(el, tr)
+    # what the message says to do gives the body rates
+    ne = qc.NewtonEuler(p)
+    tr_ne = qc.simulate(ne, qc.to_newton_euler_state(x0), ne.hover_input(), t_final=0.05, dt=0.01)
+    gyro = qc.sensors.Imu(rate=100).sample(ne, tr_ne).gyro
+    assert abs(gyro[0, 1] - np.sin(0.3) * 0.5) < 1e-12  # q = sin(phi) cos(theta) psi_dot
+
+
+def test_models_without_wind_or_motors_say_where_they_are():
+    # R12: EulerLagrange(p, wind=w) gave pybind11's 1,200-character list of overloads.
+    w = qc.wind.Constant([1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="EulerLagrange has no wind: they are NewtonEuler's and Newton"):
+        qc.EulerLagrange(qc.Params(), wind=w)
+    with pytest.raises(ValueError, match="TangPhelps has no motors"):
+        qc.TangPhelps(qc.Params(), motors=True)
+    assert qc.EulerLagrange(qc.Params(), motors=False, wind=None).params.m == qc.Params().m
+
+
+def test_more_bad_sensor_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="latency \\* rate must be at most 1e6"):  # was std::bad_alloc
+        qc.sensors.Position(latency=1e9)
+    with pytest.raises(ValueError, match=r"gyro_bias must have shape \(3,\)"):  # was "bias must ..."
+        qc.sensors.Imu(gyro_bias=(0, 0))
+    ne = qc.NewtonEuler(qc.Params())
+    tr = qc.simulate(ne, ne.hover_state([0, 0, 1]), ne.hover_input(), t_final=0.05, dt=0.01)
+    tr.t[2] = np.nan  # R11: a reading stamped NaN and another dropped
+    with pytest.raises(ValueError, match="times must be finite and increasing"):
+        qc.sensors.Imu(rate=100).sample(ne, tr)
+    with pytest.raises(ValueError, match="times must be finite and increasing"):
+        qc.sensors.Position(rate=100).sample(tr)
+    # R11: finite Dryden settings that overflow were built as a NaN/inf realisation
+    base = {"sigma": (1.0, 1.0, 0.5), "scale": (40.0, 20.0, 5.0), "airspeed": 5.0, "period": 16.0}
+    for kw in ({"sigma": (1e154,) * 3}, {"scale": (1e155,) * 3}, {"airspeed": 1e-100}):
+        with pytest.raises(ValueError, match="the realisation is not finite"):
+            qc.wind.Dryden(**{**base, **kw})
+
+
+def test_a_sensed_controller_flown_twice_needs_reset_and_says_so():
+    # R9: the second run failed with "simulate with control_dt = the IMU's period" although it was.
+    p = qc.Params()
+    model = qc.NewtonEulerQuaternion(p)
+    imu, pos = qc.sensors.Imu(rate=500), qc.sensors.Position(rate=100)
+    inner = qc.Se3Controller(p, qc.HoverReference([0, 0, 1]))
+    c = qc.sensors.SensedController(model, inner, imu, pos)
+    x0 = model.hover_state([0, 0, 1])
+    first = qc.simulate(model, x0, c, t_final=0.1, dt=1e-3, control_dt=2e-3)
+    assert first.ok
+    with pytest.raises(ValueError, match=r"call reset\(\) before flying it again"):
+        qc.simulate(model, x0, c, t_final=0.1, dt=1e-3, control_dt=2e-3)
+    c.reset()
+    again = qc.simulate(model, x0, c, t_final=0.1, dt=1e-3, control_dt=2e-3)
+    assert np.array_equal(again.x, first.x)

@@ -144,6 +144,17 @@ class Dryden {
       fft.inv(u.data(), c.data(), static_cast<Eigen::Index>(n_));  // sum_k c_k e^{+2 pi i k n / N}
       for (std::int64_t j = 0; j < n_; ++j) (*grid)[static_cast<std::size_t>(3 * j + axis)] = u[static_cast<std::size_t>(j)].real();
     }
+    // Finite settings can still overflow (sigma^2 L / V beyond double's range, sigma >= 1e154) or
+    // underflow to 0 / 0: refused here rather than flown as a NaN or infinite wind.
+    bool finite = std::isfinite(variance_.sum());
+    for (double v : *grid) finite = finite && std::isfinite(v);
+    if (!finite) {
+      std::ostringstream os;
+      os << "wind::Dryden: the realisation is not finite for sigma = " << s.transpose() << " m/s, scale = "
+         << spec.scale.transpose() << " m, airspeed = " << spec.airspeed
+         << " m/s (sigma^2 scale / airspeed overflows or underflows double precision)";
+      throw std::invalid_argument(os.str());
+    }
     grid_ = std::move(grid);
   }
 

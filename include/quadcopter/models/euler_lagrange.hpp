@@ -29,7 +29,10 @@ class EulerLagrange {
   using Input = RotorSpeeds<Scalar>;
   static constexpr int kStates = kStateSize;
   static constexpr int kInputs = kInputSize;
-  static constexpr std::array<const char*, kStates> kStateNames = ::quadcopter::kStateNames;
+  // Not p, q, r: the last three states are the Euler angles' rates, not body rates (sensors and
+  // controllers that read body rates must not take them for ones).
+  static constexpr std::array<const char*, kStates> kStateNames = {
+      "x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"};
 
   /// Validates the parameters; refuses products of inertia and aerodynamics (std::invalid_argument).
   explicit EulerLagrange(const Params<Scalar>& params = Params<Scalar>{}) : p_(params) {

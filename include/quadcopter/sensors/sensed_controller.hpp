@@ -85,6 +85,11 @@ class SensedController final : public Controller {
       next_magnetometer_ = t;
     } else {
       const double dt = t - t_last_;
+      if (!(dt > 0.0))  // a second run: the sensors and the estimator still hold the first one's state
+        throw std::invalid_argument("SensedController: sampled at t = " + std::to_string(t) +
+                                    " s, not after its last sample at t = " + std::to_string(t_last_) +
+                                    " s: call reset() before flying it again (it keeps its sensors' and "
+                                    "estimator's state from one run to the next)");
       if (!(std::abs(dt - imu_.period()) <= 1e-6 * imu_.period()))
         throw std::invalid_argument("SensedController: sampled " + std::to_string(dt) + " s after the last sample; the IMU's "
                                     "period is " + std::to_string(imu_.period()) +

@@ -175,6 +175,7 @@ struct PositionReading {
 /// the reading of t - latency once the sensor has seen that time (std::nullopt before).
 class PositionSensor {
  public:
+  static constexpr double kMaxDelayedReadings = 1e6;
   explicit PositionSensor(const PositionSpec& spec = PositionSpec{}) : spec_(spec), rng_(spec.seed) {
     auto& s = spec_;
     detail::require(std::isfinite(s.rate) && s.rate > 0.0, "sensors::PositionSensor: rate must be finite and > 0 [Hz]");
@@ -184,7 +185,10 @@ class PositionSensor {
                     "sensors::PositionSensor: velocity_noise must be finite and >= 0 [m/s]");
     detail::require(std::isfinite(s.latency) && s.latency >= 0.0,
                     "sensors::PositionSensor: latency must be finite and >= 0 [s]");
-    // The delay line: enough of the sensor's own samples to reach latency back (allocated once).
+    // The delay line: enough of the sensor's own samples to reach latency back (allocated once), at
+    // most a million (56 MB; a latency of 1e9 s asked for 10^11 and ended in std::bad_alloc).
+    detail::require(s.latency * s.rate <= kMaxDelayedReadings,
+                    "sensors::PositionSensor: latency * rate must be at most 1e6 readings held back");
     history_.resize(static_cast<std::size_t>(std::ceil(s.latency * s.rate + 1e-9)) + 2);
   }
   const PositionSpec& spec() const noexcept { return spec_; }

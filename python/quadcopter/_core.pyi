@@ -1079,12 +1079,16 @@ class EulerLagrange:
     ``NewtonEuler``, so both describe the same motion; convert with ``to_euler_lagrange_state`` and
     ``to_newton_euler_state``.
     """
-    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'phi_dot', 'theta_dot', 'psi_dot')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params]:
         ...
+    @typing.overload
     def __init__(self, params: Params = ...) -> None:
+        ...
+    @typing.overload
+    def __init__(self, params: Params = ..., *, motors: bool = False, wind: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -1154,7 +1158,11 @@ class TangPhelps:
     n_states: typing.ClassVar[int] = 12
     def __getstate__(self) -> tuple[Params]:
         ...
+    @typing.overload
     def __init__(self, params: Params = ...) -> None:
+        ...
+    @typing.overload
+    def __init__(self, params: Params = ..., *, motors: bool = False, wind: typing.Any = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -1476,13 +1484,22 @@ class WindSum:
     """
     def __add__(self, arg0: typing.Any) -> WindSum:
         ...
+    def __getstate__(self) -> tuple[list]:
+        ...
     def __init__(self, parts: collections.abc.Iterable) -> None:
         ...
     def __len__(self) -> int:
         ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
     def velocity(self, t: typing.Any) -> typing.Any:
         """
         Wind velocity [m/s], world frame, at time t [s]: (3,) for a number, (n, 3) for an array of n times.
+        """
+    @property
+    def parts(self) -> list:
+        """
+        The winds summed, in order (copies).
         """
 class WindConstant:
     """
@@ -1490,9 +1507,13 @@ class WindConstant:
     """
     def __add__(self, arg0: typing.Any) -> WindSum:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
     def __init__(self, v: typing.Any) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def velocity(self, t: typing.Any) -> typing.Any:
         """
@@ -1522,7 +1543,11 @@ class WindGust:
     """
     def __add__(self, arg0: typing.Any) -> WindSum:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float, float, float]:
+        ...
     def __init__(self, amplitude: typing.Any, start: typing.SupportsFloat | typing.SupportsIndex, rise: typing.SupportsFloat | typing.SupportsIndex, hold: typing.SupportsFloat | typing.SupportsIndex = -1.0) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def velocity(self, t: typing.Any) -> typing.Any:
         """
@@ -1566,7 +1591,11 @@ class WindDryden:
     """
     def __add__(self, arg0: typing.Any) -> WindSum:
         ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float, int, float, float]:
+        ...
     def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> None:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def psd(self, omega: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -1618,9 +1647,13 @@ class NewtonEulerWithWind:
     STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params, WindSum]:
+        ...
     def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
         """
@@ -1713,9 +1746,13 @@ class NewtonEulerQuaternionWithWind:
     STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 13
+    def __getstate__(self) -> tuple[Params, WindSum]:
+        ...
     def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[13, 1]"]:
         """
@@ -1808,9 +1845,13 @@ class NewtonEulerQuaternionWithMotorsWithWind:
     STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'qw', 'qx', 'qy', 'qz', 'p', 'q', 'r', 'w1', 'w2', 'w3', 'w4')
     n_inputs: typing.ClassVar[int] = 4
     n_states: typing.ClassVar[int] = 17
+    def __getstate__(self) -> tuple[Params, WindSum]:
+        ...
     def __init__(self, params: Params = ..., *, wind: typing.Any) -> None:
         ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     def derivative(self, t: typing.SupportsFloat | typing.SupportsIndex, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[17, 1]"]:
         """
@@ -3145,7 +3186,9 @@ class SensedController(Controller):
     fuses it, and returns the inner controller's command at the estimate. It has memory: simulate it with
     sampled control every ``control_dt = imu.period``. The sensors start from their seeds (copies of
     ``imu`` and ``position``'s settings, not of their state); the estimate starts at the true state of
-    the first sample. ``history()`` gives the estimate of every sample.
+    the first sample. ``history()`` gives the estimate of every sample. A second run needs ``reset()``
+    first (sensors, estimator, history and inner controller back to their start); without it the first
+    sample is refused with a ValueError that says so.
     
     Parameters
     ----------
@@ -3278,7 +3321,7 @@ def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing
     params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
     method : {'rk4', 'euler'}
     record_every : int >= 1, or None: no recording
-    threads : int >= 1, or None: every core
+    threads : int >= 1, or 0 or None: every core
     gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)`` (12-state x0 only)
     x_ref : array (12,) or (N, 12) or None
     squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)

@@ -5,7 +5,9 @@
 // through one (models/with_wind.hpp): NewtonEulerWithWind, NewtonEulerQuaternionWithWind,
 // NewtonEulerQuaternionWithMotorsWithWind, which `Model(params, wind=...)` builds
 // (python/quadcopter/__init__.py).
+#include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <quadcopter/disturbance/wind.hpp>
@@ -48,6 +50,12 @@ auto checked(F&& f) -> decltype(f()) {
   }
 }
 
+/// A pickle's state tuple of `size` entries (anything else: the ValueError of a bad pickle).
+py::tuple pickle_state(const py::tuple& t, std::size_t size, const char* what) {
+  if (t.size() != size) throw py::value_error(std::string("bad pickle state of a ") + what);
+  return t;
+}
+
 qw::Sum::Part part_of(const py::handle& obj) {
   if (py::isinstance<qw::Constant>(obj)) return obj.cast<qw::Constant>();
   if (py::isinstance<qw::Gust>(obj)) return obj.cast<qw::Gust>();
@@ -66,6 +74,13 @@ qw::Sum sum_of(const py::iterable& items) {
     }
   }
   return s;
+}
+
+/// The parts of a Sum as Python wind objects.
+py::list parts_of(const qw::Sum& s) {
+  py::list out;
+  for (const auto& part : s.parts()) out.append(std::visit([](const auto& w) { return py::cast(w); }, part));
+  return out;
 }
 
 template <class C>
@@ -90,6 +105,11 @@ void bind_wind(py::module_& m) {
   constant.def(py::init([](const py::object& v) { return checked([&] { return qw::Constant(to_vector<3>(v, "v")); }); }),
                py::arg("v"))
       .def_property_readonly("v", [](const qw::Constant& c) { return Eigen::Vector3d(c.v_W); })
+      // Every wind pickles as its settings (a Dryden realisation is rebuilt from its seed, the same bits).
+      .def(py::pickle([](const qw::Constant& c) { return py::make_tuple(Eigen::Vector3d(c.v_W)); },
+                      [](const py::tuple& t) {
+                        return qw::Constant(pickle_state(t, 1, "wind.Constant")[0].cast<Eigen::Vector3d>());
+                      }))
       .def("__repr__", [](const qw::Constant& c) {
         std::ostringstream os;
         os << "wind.Constant(v=(" << c.v_W[0] << ", " << c.v_W[1] << ", " << c.v_W[2] << "))";
@@ -122,7 +142,15 @@ hold : float, optional
       .def_property_readonly("amplitude", [](const qw::Gust& g) { return Eigen::Vector3d(g.amplitude); })
       .def_readonly("start", &qw::Gust::start)
       .def_readonly("rise", &qw::Gust::rise)
-      .def_readonly("hold", &qw::Gust::hold);
+      .def_readonly("hold", &qw::Gust::hold)
+      .def(py::pickle(
+          [](const qw::Gust& g) { return py::make_tuple(Eigen::Vector3d(g.amplitude), g.start, g.rise, g.hold); },
+          [](const py::tuple& t) {
+            pickle_state(t, 4, "wind.Gust");
+            return checked([&] {
+              return qw::Gust(t[0].cast<Eigen::Vector3d>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>());
+            });
+          }));
   add_common(gust);
 
   py::class_<qw::Dryden> dryden(m, "WindDryden", R"doc(
@@ -181,11 +209,31 @@ dt : float
             return out;
           },
           py::arg("omega"),
-          "The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].");
+          "The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].")
+      .def(py::pickle(
+          [](const qw::Dryden& d) {
+            const auto& s = d.spec();
+            return py::make_tuple(Eigen::Vector3d(s.sigma), Eigen::Vector3d(s.scale), s.airspeed, s.seed, s.period,
+                                  s.dt);
+          },
+          [](const py::tuple& t) {
+            pickle_state(t, 6, "wind.Dryden");
+            qw::Dryden::Spec s;
+            s.sigma = t[0].cast<Eigen::Vector3d>(), s.scale = t[1].cast<Eigen::Vector3d>();
+            s.airspeed = t[2].cast<double>(), s.seed = t[3].cast<std::uint64_t>();
+            s.period = t[4].cast<double>(), s.dt = t[5].cast<double>();
+            return checked([&] {
+              py::gil_scoped_release release;
+              return qw::Dryden(s);
+            });
+          }));
   add_common(dryden);
 
   sum.def(py::init([](const py::iterable& parts) { return sum_of(parts); }), py::arg("parts"))
-      .def("__len__", [](const qw::Sum& s) { return s.parts().size(); });
+      .def("__len__", [](const qw::Sum& s) { return s.parts().size(); })
+      .def_property_readonly("parts", &parts_of, "The winds summed, in order (copies).")
+      .def(py::pickle([](const qw::Sum& s) { return py::make_tuple(parts_of(s)); },
+                      [](const py::tuple& t) { return sum_of(pickle_state(t, 1, "wind.Sum")[0].cast<py::list>()); }));
   add_common(sum);
 }
 
@@ -244,6 +292,12 @@ wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
   py::class_<Windy> c(m, name, doc.c_str());
   c.def(py::init([](const Params& p, const py::object& wind) { return Windy(Base(p), wind_sum_of(wind)); }),
         py::arg("params") = Params{}, py::kw_only(), py::arg("wind"));
+  // As its parameters and its wind (for process pools and Dask workers, as the other models).
+  c.def(py::pickle([](const Windy& self) { return py::make_tuple(Params(self.params()), self.wind()); },
+                   [](const py::tuple& t) {
+                     pickle_state(t, 2, "model flown through a wind");
+                     return Windy(Base(t[0].cast<Params>()), t[1].cast<qw::Sum>());
+                   }));
   def_model_api<false>(c);
   c.def_property_readonly("wind", [](const Windy& self) { return self.wind(); },
                           "The time-varying wind (a wind.Sum of the parts given).")

@@ -180,3 +180,31 @@ def test_batch_wind_bad_input():
         qc.rollout(x0, omega, 1e-3, 2, wind=np.array(winds, dtype=object))
     with pytest.raises(ValueError, match="t0"):
         qc.rollout(x0, omega, 1e-3, 2, wind=winds, t0=float("nan"))
+
+
+def test_winds_and_windy_models_pickle_and_copy():
+    # R10 (issue 32): the README says the models pickle for process pools; the windy ones and every
+    # wind object did not.
+    import copy
+    import pickle
+
+    parts = [W.Constant([1.0, -0.5, 0.2]), W.Gust([0.0, 2.0, 0.0], start=0.3, rise=0.2, hold=0.1), turbulence(5)]
+    t = np.linspace(0.0, 3.0, 301)
+    for w in parts + [parts[0] + parts[1] + parts[2]]:
+        for back in (pickle.loads(pickle.dumps(w)), copy.deepcopy(w), copy.copy(w)):
+            assert type(back) is type(w)
+            assert np.array_equal(back.velocity(t), w.velocity(t))  # a Dryden realisation: the same bits
+    s = parts[0] + parts[2]
+    assert [type(p) for p in s.parts] == [W.Constant, W.Dryden] and len(pickle.loads(pickle.dumps(s))) == 2
+    p = qc.Params(m=0.5, Ax=0.3, Ay=0.3, Az=0.2)
+    x13 = generic_qstate()
+    w4 = np.array([600.0, 610.0, 620.0, 630.0])
+    for model, x in ((qc.NewtonEuler(p, wind=s), x13[[0, 1, 2, 3, 4, 5, 10, 11, 12, 10, 11, 12]] * 0.1),
+                     (qc.NewtonEulerQuaternion(p, wind=s), x13),
+                     (qc.NewtonEulerQuaternion(p, motors=True, wind=s), np.concatenate([x13, w4]))):
+        back = pickle.loads(pickle.dumps(model))
+        assert type(back) is type(model) and back.params == model.params
+        for tt in (0.0, 1.7):
+            assert np.array_equal(back.derivative(tt, x, w4), model.derivative(tt, x, w4))
+    with pytest.raises(ValueError, match="bad pickle state of a wind.Gust"):
+        W.Gust.__new__(W.Gust).__setstate__((1.0,))

@@ -9,3 +9,6 @@ target_link_libraries(hover_example PRIVATE quadcopter::quadcopter)
 
 add_executable(flight_example flight_example.cpp)
 target_link_libraries(flight_example PRIVATE quadcopter::quadcopter)
+
+add_executable(sensed_wind_example sensed_wind_example.cpp)
+target_link_libraries(sensed_wind_example PRIVATE quadcopter::quadcopter)

@@ -19,6 +19,18 @@ TEST_CASE("simulate with a constant input matches a hand loop of rk4_step", "[si
   CHECK(rel_err(State(tr.x.row(500).transpose()), x) < 1e-14);
   CHECK(tr.t[500] == 0.5);
   CHECK(tr.u.row(250).transpose() == u);
+  // The constant itself as the input (issue 32: an Eigen::Vector4d did not compile), fixed and
+  // variable step; a dynamic vector of another size is refused.
+  const auto tc = quadcopter::simulate(model, generic_state(), u, opt);
+  CHECK(tc.x == tr.x);
+  opt.method = quadcopter::Method::rk45;
+  const auto ta = quadcopter::simulate(model, generic_state(), Eigen::VectorXd(u), opt);
+  const auto tb = quadcopter::simulate(model, generic_state(), quadcopter::constant_input(u), opt);
+  REQUIRE(ta.ok());
+  CHECK(ta.x == tb.x);
+  CHECK(ta.stats.input_updates == tb.stats.input_updates);
+  CHECK_THROWS_WITH(quadcopter::simulate(model, generic_state(), Eigen::VectorXd::Ones(3), opt),
+                    Contains("a constant input must have 4 entries, got 3 x 1"));
 }
 
 TEST_CASE("simulate lands exactly on t_final and thins with record_every", "[simulate]") {

@@ -66,6 +66,9 @@ struct StateNames<Base, true> {
 template <class Base>
 class WithMotors : public motors_detail::Singularity<Base, Eigen::Matrix<typename Base::Scalar, Base::kStates + 4, 1>>,
                    public motors_detail::StateNames<Base> {
+  static_assert(!is_time_varying_v<Base>,
+                "WithMotors<WithWind<M>> is the wrong order: wrap the motors first and the wind outside, "
+                "WithWind<WithMotors<M>> (the wind acts on the rigid body under the motors' states)");
   static_assert(is_model_v<Base> && Base::kInputs == 4, "WithMotors: the base must be a model driven by 4 rotor speeds");
 
  public:

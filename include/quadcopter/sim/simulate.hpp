@@ -71,12 +71,29 @@
 
 namespace quadcopter {
 
-/// Integrates `model` (any model, models/concept.hpp) from x0 over [0, opt.t_final] with the input
-/// u = input(t, x). Returns the samples with how the run ended; throws std::invalid_argument on
-/// unusable options or x0 (see the file comment).
-template <class Model, class InputFn, std::enable_if_t<is_model_v<Model>, int> = 0>
-TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0, InputFn&& input,
-                             const SimulateOptions& opt) {
+namespace detail {
+template <class T>
+inline constexpr bool is_eigen_v = std::is_base_of_v<Eigen::EigenBase<std::decay_t<T>>, std::decay_t<T>>;
+
+/// A constant input given as a vector (e.g. an Eigen::Vector4d of rotor speeds, as Python's
+/// simulate(model, x0, omega) takes) as the ConstantInput it stands for; a vector whose size is not
+/// the model's input size is refused (at compile time when it is fixed).
+template <class Model, class Vector>
+ConstantInput<typename Model::Input> constant_input_of(const Vector& u) {
+  static_assert(Vector::ColsAtCompileTime == 1 || Vector::ColsAtCompileTime == Eigen::Dynamic,
+                "quadcopter::simulate: a constant input is a column vector of the model's kInputs entries");
+  static_assert(Vector::RowsAtCompileTime == Model::kInputs || Vector::RowsAtCompileTime == Eigen::Dynamic,
+                "quadcopter::simulate: a constant input must have the model's kInputs entries");
+  if (u.rows() != Model::kInputs || u.cols() != 1)
+    throw std::invalid_argument("simulate: a constant input must have " + std::to_string(Model::kInputs) +
+                                " entries, got " + std::to_string(u.rows()) + " x " + std::to_string(u.cols()));
+  return constant_input(typename Model::Input(u.template cast<typename Model::Scalar>()));
+}
+
+/// simulate() with an input callable as u(t, x).
+template <class Model, class InputFn>
+TrajectoryOf<Model> simulate_input(const Model& model, const typename Model::State& x0, InputFn& input,
+                                   const SimulateOptions& opt) {
   validate_options(opt);
   validate_initial_state(model, x0);
   for (const Event& e : opt.events)
@@ -124,6 +141,23 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
 #else
   throw std::invalid_argument("simulate: CVODE is not available in this build");
 #endif
+}
+
+}  // namespace detail
+
+/// Integrates `model` (any model, models/concept.hpp) from x0 over [0, opt.t_final] with the input
+/// u = input(t, x). Returns the samples with how the run ended; throws std::invalid_argument on
+/// unusable options or x0 (see the file comment).
+/// The input: anything callable as u(t, x) (sim/input.hpp), or a constant vector of the model's
+/// kInputs entries.
+template <class Model, class InputFn, std::enable_if_t<is_model_v<Model>, int> = 0>
+TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0, InputFn&& input,
+                             const SimulateOptions& opt) {
+  if constexpr (detail::is_eigen_v<InputFn>) {  // a constant: flown as ConstantInput (no hold updates)
+    return simulate(model, x0, detail::constant_input_of<Model>(input), opt);
+  } else {
+    return detail::simulate_input(model, x0, input, opt);
+  }
 }
 
 /// Not a model: only here so that the error is one readable line instead of a page of template

@@ -242,7 +242,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
         Also return the states at steps 0, k, 2k, ... as an array (steps // k + 1, N, S), S the width
         of x0.
     threads : int, optional
-        Worker threads; None uses every core. Results do not depend on it. At most one per
+        Worker threads; None (or 0, as in C++) uses every core. Results do not depend on it. At most one per
         chunk of lanes and 4 per core; threads the system refuses to start leave their share to
         the calling thread (``RolloutResult.threads`` says how many ran).
     controller : LqrController, array_like (4, 12), PdController, "pd" or mapping, optional

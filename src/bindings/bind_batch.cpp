@@ -394,7 +394,7 @@ void bind_batch(py::module_& m) {
             record_every_obj.is_none() ? 0 : integer_at_least(record_every_obj, "record_every", 1);
         const int threads = threads_obj.is_none() ? 0
                                                   : static_cast<int>(integer_at_least(
-                                                        threads_obj, "threads", 1, std::numeric_limits<int>::max()));
+                                                        threads_obj, "threads", 0, std::numeric_limits<int>::max()));  // 0: every core, as C++'s RolloutOptions
         if (x0.dtype().is(py::dtype::of<float>()))
           return rollout_impl<float>(x0, omega, dt, steps, params, method, record_every, threads, gain, x_ref,
                                      squared_inputs, progress, progress_interval, block_steps, pd, ctbr, rate_gains, wind, t0);
@@ -420,7 +420,7 @@ steps : int
 params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
 method : {'rk4', 'euler'}
 record_every : int >= 1, or None: no recording
-threads : int >= 1, or None: every core
+threads : int >= 1, or 0 or None: every core
 gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)`` (12-state x0 only)
 x_ref : array (12,) or (N, 12) or None
 squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)

@@ -89,12 +89,14 @@ def test_shape_and_value_errors():
         qc.rollout(x0, omega, 1e-3, 1.5)
     with pytest.raises(ValueError, match="record_every must be an integer >= 1, got 0"):
         qc.rollout(x0, omega, 1e-3, 1, record_every=0)
-    with pytest.raises(ValueError, match=r"threads must be an integer in \[1, 2147483647\], got True"):
+    with pytest.raises(ValueError, match=r"threads must be an integer in \[0, 2147483647\], got True"):
         qc.rollout(x0, omega, 1e-3, 1, threads=True)
     with pytest.raises(ValueError, match="dt must be a number, got str"):
         qc.rollout(x0, omega, "1e-3", 1)
-    with pytest.raises(ValueError, match="threads"):
-        qc.rollout(x0, omega, 1e-3, 1, threads=0)
+    with pytest.raises(ValueError, match=r"threads must be an integer in \[0, 2147483647\], got -1"):
+        qc.rollout(x0, omega, 1e-3, 1, threads=-1)
+    # 0 is every core, as in C++ (R12 of issue 32: it was refused)
+    assert qc.rollout(x0, omega, 1e-3, 1, threads=0).threads == qc.rollout(x0, omega, 1e-3, 1).threads
     with pytest.raises(ValueError, match="method"):
         qc.rollout(x0, omega, 1e-3, 1, method="rk45")
     bad = omega.copy()

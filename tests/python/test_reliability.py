@@ -123,7 +123,7 @@ def test_rollout_integers_too_large_for_c(hover):
         qc.rollout(x0, wh, 1e-3, 2**63)
     with pytest.raises(ValueError, match=r"record_every must be an integer >= 1"):
         qc.rollout(x0, wh, 1e-3, 1, record_every=2**63)
-    with pytest.raises(ValueError, match=r"threads must be an integer in \[1, 2147483647\]"):
+    with pytest.raises(ValueError, match=r"threads must be an integer in \[0, 2147483647\]"):
         qc.rollout(x0, wh, 1e-3, 1, threads=2**31)
     with pytest.raises(ValueError, match="record_every must be an integer in"):
         qc.scenarios.get("luukkonen-pd").run(record_every=2**31)

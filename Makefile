@@ -35,13 +35,18 @@ $(VENV)/.deps-stamp: requirements-dev.txt | core-deps
 	$(PY) -m pip install -q -r requirements-dev.txt
 	@touch $@
 
+# make test builds the C++ tests once, under AddressSanitizer + UndefinedBehaviorSanitizer at -O1 with
+# UBSan trapping (tests/cpp/CMakeLists.txt: about 1.6 plain builds, where a plain build and a separate
+# reporting one cost 3.4); TEST_SANITIZE= builds them plain.
+TEST_SANITIZE ?= address,undefined,float-cast-overflow
 # Configure every time (a no-op when nothing changed) so that CMAKE_FLAGS are never silently ignored.
 configure: system-deps
-	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS) > /dev/null
+	@cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DQUADCOPTER_SANITIZE=$(TEST_SANITIZE) \
+	  -DQUADCOPTER_SANITIZE_OPT=-O1 -DQUADCOPTER_SANITIZE_TRAP=ON $(CMAKE_FLAGS) > /dev/null
 
 test-cpp: configure
 	cmake --build $(BUILD) -j$(JOBS)
-	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 ## test-install: install the headers and CMake package, then build and run examples/cpp against it
 test-install: configure
@@ -51,6 +56,7 @@ test-install: configure
 	cmake --build $(BUILD)/example -j$(JOBS)
 	$(BUILD)/example/hover_example
 	$(BUILD)/example/flight_example
+	$(BUILD)/example/sensed_wind_example
 
 # The extension's CVODE: on x86-64 the sundials4py wheel's static CVODES (SUNDIALS 7), which the
 # release wheel carries, so that make test tests the very wheel make wheel writes (the C++ tests
@@ -78,9 +84,10 @@ check-wheel: wheel
 test-python: python
 	$(PY) -m pytest -q -rs tests/python  # -rs: every skip with its reason
 
-## sanitize: the C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/) and the
-## threaded ones under ThreadSanitizer (build-tsan/), at -O1; any finding fails (tests/cpp/CMakeLists.txt)
-SANITIZE_ENV := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=1 \
+## sanitize: the C++ tests again under AddressSanitizer + UndefinedBehaviorSanitizer with UBSan's reports
+## (build-asan/; make test's build traps instead) and the threaded ones under ThreadSanitizer (build-tsan/);
+## any finding fails (tests/cpp/CMakeLists.txt). CI runs make test and sanitize-tsan.
+SANITIZE_ENV := ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=1:handle_sigill=1 \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
 sanitize: sanitize-asan sanitize-tsan
 

@@ -7,33 +7,60 @@ include(Catch)
 # Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
 # ninja starts them first.
 
-# Sanitizer builds (`make sanitize`, own build directories): the tests, never the library target, at
-# -O1 (ASan's recommendation: quick enough, and stack traces still mean something), every finding
-# fatal. With "thread" only the sources that start threads are built (ThreadSanitizer slows the rest
-# 5-15x and finds nothing in single-threaded code).
+# Sanitizer builds: the tests, never the library target, every finding fatal. `make test` builds its
+# tests once, under ASan+UBSan at -O1 with UBSan trapping (QUADCOPTER_SANITIZE_TRAP: a trap instruction
+# per check instead of a call with its report; ASan prints the trap's stack, ASAN_OPTIONS=handle_sigill=1).
+# Measured on test_lqr.cpp: plain -O1 104 s, ASan + trapping UBSan 170 s, ASan + reporting UBSan 250 s;
+# at -O0 the compile is cheaper but the tests ran 50x slower (9 min, a 1e6-step test 224 s), and an
+# object at another level does not help (the linker keeps one copy of each template, from any object).
+# `make sanitize` builds them again with UBSan's reports, in its own directories. With "thread" only
+# the sources that start threads are built (ThreadSanitizer slows the rest 5-15x and finds nothing in
+# single-threaded code). -UNDEBUG: Eigen's own index and size assertions on, whatever the build type.
 set(QUADCOPTER_SANITIZE "" CACHE STRING
-    "Build the C++ tests with -fsanitize=<value> at -O1, e.g. address,undefined or thread (empty: off)")
+    "Build the C++ tests with -fsanitize=<value>, e.g. address,undefined or thread (empty: off)")
+set(QUADCOPTER_SANITIZE_OPT "-O1" CACHE STRING "Optimisation of the sanitized tests")
+option(QUADCOPTER_SANITIZE_TRAP "UBSan traps instead of reporting (a third less compile time)" OFF)
 add_library(quadcopter_test_sanitize INTERFACE)
 if(QUADCOPTER_SANITIZE)
   target_compile_options(quadcopter_test_sanitize INTERFACE -fsanitize=${QUADCOPTER_SANITIZE}
-                         -fno-sanitize-recover=all -fno-omit-frame-pointer -O1 -g1)
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g1 -UNDEBUG
+                         $<$<BOOL:${QUADCOPTER_SANITIZE_TRAP}>:-fsanitize-undefined-trap-on-error>)
   target_link_options(quadcopter_test_sanitize INTERFACE -fsanitize=${QUADCOPTER_SANITIZE})
-  message(STATUS "quadcopter: C++ tests built with -fsanitize=${QUADCOPTER_SANITIZE}")
+  message(STATUS "quadcopter: C++ tests built with -fsanitize=${QUADCOPTER_SANITIZE} ${QUADCOPTER_SANITIZE_OPT}"
+                 " (UBSan traps: ${QUADCOPTER_SANITIZE_TRAP})")
+endif()
+# The per-level batch tests (below) are not sanitized in the quick build (make test): ASan+UBSan triple
+# their compile time, and test_batch.cpp checks the same batch engine's memory and undefined
+# behaviour there; make sanitize builds them sanitized. Catch2's main is never instrumented.
+add_library(quadcopter_test_sanitize_isa INTERFACE)
+if(QUADCOPTER_SANITIZE AND NOT QUADCOPTER_SANITIZE_TRAP)
+  target_link_libraries(quadcopter_test_sanitize_isa INTERFACE quadcopter_test_sanitize)
 endif()
 
 # The tests' own sources at -O1 without debug information in the optimised build types: they check
 # numbers, not speed (benchmarks/ does), and -O2 -g cost about twice the compile time (the
-# AutoDiff and simulate() templates) for runs that take seconds either way. Not in the sanitizer
-# builds, which set their own -O1 -g1.
+# AutoDiff and simulate() templates) for runs that take seconds either way; sanitized, at
+# QUADCOPTER_SANITIZE_OPT. The per-level batch tests are always optimised (quadcopter_test_opt_isa):
+# they check that no level's code contracts a * b + c into an FMA, and GCC contracts only when it
+# optimises.
 add_library(quadcopter_test_opt INTERFACE)
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$"
-   AND NOT QUADCOPTER_SANITIZE)
-  target_compile_options(quadcopter_test_opt INTERFACE -O1 -g0)
+add_library(quadcopter_test_opt_isa INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  if(QUADCOPTER_SANITIZE)
+    target_compile_options(quadcopter_test_opt INTERFACE ${QUADCOPTER_SANITIZE_OPT})
+    if(QUADCOPTER_SANITIZE_TRAP)  # not sanitized then (quadcopter_test_sanitize_isa)
+      target_compile_options(quadcopter_test_opt_isa INTERFACE -O1 -g0)
+    else()
+      target_compile_options(quadcopter_test_opt_isa INTERFACE -O1)
+    endif()
+  elseif(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+    target_compile_options(quadcopter_test_opt INTERFACE -O1 -g0)
+    target_compile_options(quadcopter_test_opt_isa INTERFACE -O1 -g0)
+  endif()
 endif()
 
 add_library(quadcopter_test_main OBJECT main.cpp)
-# After the -O0 below, so a sanitizer build compiles main.cpp at -O1 too; PUBLIC: every test links it.
-target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2 quadcopter_test_sanitize)
+target_link_libraries(quadcopter_test_main PUBLIC Catch2::Catch2)
 # No try/catch around each CHECK / REQUIRE (~12% of test_rk45.cpp's compile time): an unexpected
 # exception still fails the test case, it is only reported at the test case instead of at the
 # assertion. Must be the same in every source of an executable, hence PUBLIC.
@@ -73,7 +100,7 @@ if(QUADCOPTER_SANITIZE MATCHES "thread")
 endif()
 add_executable(quadcopter_tests ${QCT_SOURCES})
 target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
-                      Catch2::Catch2 quadcopter_test_opt)
+                      Catch2::Catch2 quadcopter_test_sanitize quadcopter_test_opt)
 target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
 catch_discover_tests(quadcopter_tests)
 
@@ -83,7 +110,7 @@ if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp
                  test_with_wind.cpp)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
-                        Catch2::Catch2 quadcopter_test_opt)
+                        Catch2::Catch2 quadcopter_test_sanitize quadcopter_test_opt)
   catch_discover_tests(quadcopter_cvode_tests)
 endif()
 
@@ -101,15 +128,15 @@ if(NOT QUADCOPTER_SANITIZE MATCHES "thread")
   file(MAKE_DIRECTORY ${qct_isa_dir})
   foreach(level baseline ${QUADCOPTER_ISA_LEVELS})
     add_library(qct_isa_main_${level} OBJECT main.cpp)
-    target_link_libraries(qct_isa_main_${level} PUBLIC Catch2::Catch2 quadcopter_test_sanitize)
+    target_link_libraries(qct_isa_main_${level} PUBLIC Catch2::Catch2)
     target_compile_definitions(qct_isa_main_${level} PUBLIC CATCH_CONFIG_FAST_COMPILE)
     target_compile_options(qct_isa_main_${level} PUBLIC ${QUADCOPTER_ISA_FLAGS_${level}})
-    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT QUADCOPTER_SANITIZE)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
       target_compile_options(qct_isa_main_${level} PRIVATE -O0 -g0)
     endif()
     add_executable(quadcopter_batch_isa_${level} test_batch_isa.cpp)
     target_link_libraries(quadcopter_batch_isa_${level} PRIVATE qct_isa_main_${level} quadcopter::quadcopter
-                          quadcopter_warnings Threads::Threads quadcopter_test_opt)
+                          quadcopter_warnings Threads::Threads quadcopter_test_sanitize_isa quadcopter_test_opt_isa)
     list(APPEND qct_whole_executable_tests batch_isa_${level})
     add_test(NAME batch_isa_${level}
              COMMAND quadcopter_isa_launcher ${level} $<TARGET_FILE:quadcopter_batch_isa_${level}>)
@@ -123,6 +150,19 @@ if(NOT QUADCOPTER_SANITIZE MATCHES "thread")
   endforeach()
 endif()
 
+# Misuse that must not compile and must say why: a static_assert's one line, not a page of template
+# errors (issue 32). Each source of compile_fail/ is an object never built with the rest; its test builds
+# it with the tests' own flags and passes when the build fails with the expected message.
+foreach(case motors_outside_wind)
+  add_library(qct_compile_fail_${case} OBJECT EXCLUDE_FROM_ALL compile_fail/${case}.cpp)
+  target_link_libraries(qct_compile_fail_${case} PRIVATE quadcopter::quadcopter)
+  add_test(NAME compile_fail_${case}
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target qct_compile_fail_${case})
+  list(APPEND qct_whole_executable_tests compile_fail_${case})
+endforeach()
+set_tests_properties(compile_fail_motors_outside_wind PROPERTIES
+                     PASS_REGULAR_EXPRESSION "wrong order: wrap the motors first and the wind outside")
+
 # ctest must run every test case exactly once (a ';' in a name splits it into tests that run nothing).
 set(catch_executables "$<TARGET_FILE:quadcopter_tests>")
 if(TARGET quadcopter_cvode_tests)
@@ -135,3 +175,4 @@ add_test(NAME catch_discovery_complete
                  "-DEXECUTABLES=${catch_executables}" -DSELF=catch_discovery_complete
                  "-DWHOLE=${qct_whole_executable_tests_bar}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_discovery.cmake)
+

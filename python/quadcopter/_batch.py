@@ -202,9 +202,15 @@ def _pd_controller(controller) -> PdController:
     unknown = set(controller) - set(PD_FIELDS)
     if unknown:
         raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
-    gains = PdGains(**{k: float(v) for k, v in controller.items() if k not in PD_SETPOINT_FIELDS})
-    eta_d = [float(controller.get(k, 0.0)) for k in ("phi_d", "theta_d", "psi_d")]
-    return PdController(gains=gains, z_d=float(controller.get("z_d", 0.0)), eta_d=eta_d)
+    def number(k, default=0.0):
+        v = controller.get(k, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise ValueError(f"controller[{k!r}] must be a number, got {v!r}")
+        return float(v)
+
+    gains = PdGains(**{k: number(k) for k in controller if k not in PD_SETPOINT_FIELDS})
+    eta_d = [number(k) for k in ("phi_d", "theta_d", "psi_d")]
+    return PdController(gains=gains, z_d=number("z_d"), eta_d=eta_d)
 
 
 def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,

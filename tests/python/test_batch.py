@@ -95,6 +95,8 @@ def test_shape_and_value_errors():
         qc.rollout(x0, omega, "1e-3", 1)
     with pytest.raises(ValueError, match=r"threads must be an integer in \[0, 2147483647\], got -1"):
         qc.rollout(x0, omega, 1e-3, 1, threads=-1)
+    with pytest.raises(ValueError, match="controller\\['z_d'\\] must be a number, got 'high'"):  # R12: unnamed
+        qc.rollout(x0, None, 1e-3, 1, controller={"z_d": "high"})
     # 0 is every core, as in C++ (R12 of issue 32: it was refused)
     assert qc.rollout(x0, omega, 1e-3, 1, threads=0).threads == qc.rollout(x0, omega, 1e-3, 1).threads
     with pytest.raises(ValueError, match="method"):

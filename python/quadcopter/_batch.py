@@ -19,6 +19,7 @@ from typing import Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
+from ._checks import number as _number
 from ._core import LqrController, Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
 from ._core import set_batch_isa
 
@@ -202,11 +203,8 @@ def _pd_controller(controller) -> PdController:
     unknown = set(controller) - set(PD_FIELDS)
     if unknown:
         raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
-    def number(k, default=0.0):
-        v = controller.get(k, default)
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"controller[{k!r}] must be a number, got {v!r}")
-        return float(v)
+    def number(k):
+        return _number(controller.get(k, 0.0), f"controller[{k!r}]")
 
     gains = PdGains(**{k: number(k) for k in controller if k not in PD_SETPOINT_FIELDS})
     eta_d = [number(k) for k in ("phi_d", "theta_d", "psi_d")]

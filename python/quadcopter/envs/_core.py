@@ -335,8 +335,8 @@ class _EnvCore:
                 p[:, _COL[f]] *= spread(1 + j, rnd.inertia)
             # A rigid body's moments obey the triangle inequalities; with Ixx and Iyy drawn, all three
             # hold iff |Ixx - Iyy| <= Izz <= Ixx + Iyy (the upper equality: a flat plate, which a
-            # quadrotor is near; the lower one is reached from a spread of about 0.45 on). Izz is
-            # clipped a millionth inside, so that the bounds still hold rounded to float32.
+            # quadrotor is near; the default moments reach the lower one from a spread of about 0.48
+            # on). Izz is clipped a millionth inside, so that the bounds still hold rounded to float32.
             ixx, iyy = p[:, _COL["Ixx"]], p[:, _COL["Iyy"]]
             p[:, _COL["Izz"]] = np.clip(p[:, _COL["Izz"]], np.abs(ixx - iyy) * (1 + 1e-6), (ixx + iyy) * (1 - 1e-6))
             for j, f in enumerate(("k", "b")):

@@ -198,7 +198,6 @@ def _fly_on_dask(spec, folder, done, to_fly, chunk_size, client, scheduler, work
         bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
         if bar is not None:
             bar(0, to_fly)
-        digest = spec.digest()
         # A bounded window of tasks in flight (4 per worker thread): the client holds few results at once.
         window = 4 * threads
         pending = missing(done, spec.n_flights, int(chunk_size))
@@ -206,7 +205,7 @@ def _fly_on_dask(spec, folder, done, to_fly, chunk_size, client, scheduler, work
 
         def submit(a, b):
             nonlocal submitted
-            f = client.submit(run_chunk, spec, a, b, key=f"quadcopter-sweep-{digest}-{a}-{b}", pure=False)
+            f = client.submit(run_chunk, spec, a, b, key=f"quadcopter-sweep-{folder.digest}-{a}-{b}", pure=False)
             ranges[f.key], running[f.key] = (a, b), f
             submitted += 1
             return f

@@ -3,25 +3,17 @@ distributions, parsed into a canonical ``(kind, args)`` form with every malforme
 range refused (``quadcopter.sweep.spec`` builds on it)."""
 from __future__ import annotations
 
-import math
 from typing import Dict, Mapping, Sequence, Tuple
 
 import numpy as np
+
+from .._checks import number as _number
 
 #: How a swept quantity is given: ``{uniform = [low, high]}``, ``{normal = [mean, std]}``, ``{grid =
 #: [v1, v2, ...]}`` or ``{linspace = [start, stop, num]}``; a plain number keeps it fixed.
 DISTRIBUTIONS = ("uniform", "normal", "grid", "linspace")
 #: Points of one grid dimension at most (each is held in the spec; more is a typo, not a sweep).
 _MAX_GRID = 10**6
-
-
-def _number(v, what: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ValueError(f"{what} must be a number, got {v!r}")
-    v = float(v)
-    if not math.isfinite(v):
-        raise ValueError(f"{what} must be finite, got {v}")
-    return v
 
 
 def _dimension(name: str, v) -> Tuple[str, tuple]:

@@ -49,10 +49,11 @@ _LQR_KEYS = ("Q", "R", "position", "psi", "squared_inputs")
 #: The default LQR weights, by Bryson's rule (Q_ii = 1 / x_max_i^2, R_ii = 1 / u_max_i^2) from these
 #: largest acceptable excursions: position 0.1 m, velocity 0.5 m/s, roll/pitch/yaw 0.1 rad, body rates
 #: 1 rad/s; rotor speed 100 rad/s from hover (squared inputs: (omega_h + 100)^2 - omega_h^2 at the
-#: default Params' hover speed, 620.6 rad/s). Q = R = 1 (weights that mix metres, radians and rad/s as
-#: equals) failed a third of a mass sweep that these fly but for the drones that cannot hover.
+#: default Params' hover speed). Q = R = 1 (weights that mix metres, radians and rad/s as equals)
+#: failed a third of a mass sweep that these fly but for the drones that cannot hover.
+_W_HOVER = _core.hover_speed(_core.Params())
 LQR_BRYSON = {"state": (0.1,) * 3 + (0.5,) * 3 + (0.1,) * 3 + (1.0,) * 3, "input": 100.0,
-              "input_squared": (620.6 + 100.0) ** 2 - 620.6 ** 2}
+              "input_squared": (_W_HOVER + 100.0) ** 2 - _W_HOVER ** 2}
 
 
 def _check_physical(params: Mapping[str, Tuple[str, tuple]]) -> None:

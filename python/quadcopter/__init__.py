@@ -208,35 +208,3 @@ __all__ = [
     "to_newton_euler_state",
 ]
 
-
-def _model_keywords(cls, variants):
-    """``cls(params, motors=True)`` builds the model with first-order motors (a different class: its
-    state has the four rotor speeds appended) and ``cls(params, wind=w)`` the model flown through the
-    time-varying wind ``w`` (``quadcopter.wind``); ``variants[(motors, wind given)]`` is the class."""
-    base_new = cls.__new__
-
-    def __new__(klass, *args, motors=False, wind=None, **kwargs):
-        if not motors and wind is None:
-            return base_new(klass)
-        variant = variants.get((bool(motors), wind is not None))
-        if variant is None:
-            raise ValueError(
-                f"{cls.__name__}(motors=True, wind=...) is not available; "
-                "NewtonEulerQuaternion(params, motors=True, wind=...) is"
-            )
-        if wind is None:
-            return variant(*args, **kwargs)
-        return variant(*args, wind=wind, **kwargs)
-
-    cls.__new__ = staticmethod(__new__)
-
-
-_model_keywords(NewtonEuler, {(True, False): NewtonEulerWithMotors, (False, True): NewtonEulerWithWind})
-_model_keywords(
-    NewtonEulerQuaternion,
-    {
-        (True, False): NewtonEulerQuaternionWithMotors,
-        (False, True): NewtonEulerQuaternionWithWind,
-        (True, True): NewtonEulerQuaternionWithMotorsWithWind,
-    },
-)

@@ -38,19 +38,10 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
 
 /// The model `Base` with first-order motors (models/motors.hpp) as the class `name`.
 template <class Base>
-void def_with_motors(py::module_& m, py::class_<Base>& base, const char* name, int base_states) {
+void def_with_motors(py::module_& m, const char* name) {
   using Motored = quadcopter::WithMotors<Base>;
-  const std::string base_name = py::str(base.attr("__name__"));
-  // Base(params, motors=True) returns the motored class: quadcopter/__init__.py gives Base a __new__
-  // that builds it, so this overload only ever sees motors=False.
-  // The same for wind=: the class flown through the wind (bind_wind.cpp).
-  base.def(py::init([base_name](const Params& p, bool motors, const py::object& wind) {
-             if (motors || !wind.is_none())
-               throw py::value_error(base_name + "(motors=True) and " + base_name + "(wind=...) are built by " +
-                                     base_name + ".__new__");
-             return Base(p);
-           }),
-           py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false, py::arg("wind") = py::none());
+  const std::string base_name = py::str(py::type::of<Base>().attr("__name__"));
+  const int base_states = Base::kStates;
   const std::string doc = base_name + R"doc( with first-order motors (models/motors.hpp): the rotor speeds are states
 and the input is the *commanded* speeds, ``w_dot = (clip(w_cmd, omega_min, omega_max) - w) / tau_m``.
 
@@ -96,7 +87,6 @@ params : Params, optional
     Physical parameters; Luukkonen's Table 1 by default. Copied and validated.
 )doc");
   def_model_api(ne);
-  def_with_motors<Model>(m, ne, "NewtonEulerWithMotors", 12);
   def_wrench_and_hover(ne, "Hover equilibrium state at ``position`` with yaw ``psi``.");
 
   using EL = quadcopter::EulerLagrange<double>;
@@ -160,8 +150,6 @@ params : Params, optional
             return s;
           },
           py::arg("x"), "A copy of ``x`` with its quaternion divided by its norm (the projection simulate applies).");
-
-  def_with_motors<NQ>(m, nq, "NewtonEulerQuaternionWithMotors", 13);
 
   // The conversions, for one state (n,) or a stack of them (m, n).
   m.def(
@@ -299,6 +287,84 @@ a linear(ised) model run through the same integrators, controllers and plots.
                           t[3].cast<Params>(), t[4].cast<State>());
           }));
   def_model_api<false>(lm);
+
+  // The motored variants of the registry (after their inner models; the windy ones: bind_wind.cpp).
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kMotors && !B::kWind) def_with_motors<typename Layers<typename B::Model>::Inner>(m, B::kName);
+  });
+}
+
+namespace {
+
+/// Root(params, *, motors=False, wind=None): __new__ builds the class of `variants[(motors, wind
+/// given)]` (the registry's variants of Root) and __init__ the root itself when neither is asked for.
+template <class Root>
+void def_keywords(const py::dict& variants) {
+  auto c = py::reinterpret_borrow<py::class_<Root>>(py::type::of<Root>());
+  const std::string name = py::str(c.attr("__name__"));
+  std::string offered;
+  for (auto item : variants) {
+    const auto key = py::reinterpret_borrow<py::tuple>(item.first);
+    const bool motors = key[0].cast<bool>(), wind = key[1].cast<bool>();
+    offered += std::string(offered.empty() ? "" : ", ") + name + "(params" + (motors ? ", motors=True" : "") +
+               (wind ? ", wind=w" : "") + ")";
+  }
+  // Only reached with neither keyword set: __new__ has built a variant otherwise.
+  c.def(py::init([name](const Params& p, bool motors, const py::object& wind) {
+          if (motors || !wind.is_none())
+            throw py::value_error(name + "(motors=True) and " + name + "(wind=...) are built by " + name + ".__new__");
+          return Root(p);
+        }),
+        py::arg("params") = Params{}, py::kw_only(), py::arg("motors") = false, py::arg("wind") = py::none());
+  py::object base_new = c.attr("__new__");
+  auto new_ = [base_new, variants, name, offered](const py::args& args, const py::kwargs& kwargs) -> py::object {
+    if (args.size() == 0) throw py::type_error(name + ".__new__(): the class is missing");
+    const bool motors = kwargs.contains("motors") && py::bool_(kwargs["motors"]);
+    const bool wind = kwargs.contains("wind") && !kwargs["wind"].is_none();
+    if (!motors && !wind) return base_new(args[0]);
+    const py::tuple key = py::make_tuple(motors, wind);
+    if (!variants.contains(key))
+      throw py::value_error(name + "(params" + (motors ? ", motors=True" : "") + (wind ? ", wind=w" : "") +
+                            ") is not available; " + offered + (variants.size() == 1 ? " is" : " are"));
+    py::tuple rest(args.size() - 1);
+    for (std::size_t i = 1; i < args.size(); ++i) rest[i - 1] = args[i];
+    py::dict kw;
+    for (auto item : kwargs) {
+      const std::string k = py::str(item.first);
+      if (k != "motors" && (k != "wind" || wind)) kw[item.first] = item.second;
+    }
+    return variants[key](*rest, **kw);
+  };
+  c.attr("__new__") = py::staticmethod(py::cpp_function(
+      new_, py::name("__new__"),
+      "Root(params, *, motors=False, wind=None): the model, or with motors=True / a wind the registry's variant class."));
+}
+
+}  // namespace
+
+void bind_model_keywords(py::module_& m) {
+  py::list registry;
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    registry.append(py::dict(py::arg("cls") = py::type::of<typename B::Model>(), py::arg("name") = B::kName,
+                             py::arg("root") = py::type::of<typename B::Root>(), py::arg("motors") = B::kMotors,
+                             py::arg("wind") = B::kWind, py::arg("sensors") = B::kSensors,
+                             py::arg("sensed") = B::kSensed, py::arg("steps") = B::kSteps,
+                             py::arg("lqr") = B::kLqrClass == nullptr ? py::object(py::none()) : py::object(py::str(B::kLqrClass))));
+    if constexpr (!B::kVariant && kHasVariants<typename B::Model>) {
+      py::dict variants;
+      for_each_model([&](auto v) {
+        using V = decltype(v);
+        if constexpr (V::kVariant && std::is_same_v<typename V::Root, typename B::Model>)
+          variants[py::make_tuple(V::kMotors, V::kWind)] = py::type::of<typename V::Model>();
+      });
+      def_keywords<typename B::Model>(variants);
+    }
+  });
+  // Every bound model with what the registry says of it (read by the package, e.g. to map a variant
+  // to its root model): one dict per model, in registry order.
+  m.attr("MODEL_REGISTRY") = py::tuple(registry);
 }
 
 }  // namespace qcb

@@ -99,23 +99,10 @@ py::object python_exception(const std::exception_ptr& e) {
 }
 }  // namespace
 
-template <int N>
-py::tuple pack(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr) {
-  const std::string status = quadcopter::to_string(tr.status);
-  py::list events;
-  for (const auto& e : tr.events)
-    events.append(py::make_tuple(e.index, e.name, e.t, e.direction, Eigen::Matrix<double, N, 1>(e.x)));
-  return py::make_tuple(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)),
-                        status, tr.message, tr.steps, py::cast(tr.stats), events, python_exception(tr.error));
+py::tuple pack_parts(py::array t, py::array x, py::array u, quadcopter::Status status, const std::string& message,
+                     long steps, const quadcopter::SolverStats& stats, py::list events, const std::exception_ptr& error) {
+  return py::make_tuple(std::move(t), std::move(x), std::move(u), quadcopter::to_string(status), message, steps,
+                        py::cast(stats), std::move(events), python_exception(error));
 }
-// Every state size of the bound models: 12 (Euler-angle models), 13 (quaternion), and both with the
-// four rotor speeds appended (the motored models).
-template py::tuple pack<quadcopter::kStateSize>(quadcopter::Trajectory<double>&&);
-template py::tuple pack<quadcopter::kQuaternionStateSize>(
-    quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize, quadcopter::kInputSize>&&);
-template py::tuple pack<quadcopter::kStateSize + 4>(
-    quadcopter::Trajectory<double, quadcopter::kStateSize + 4, quadcopter::kInputSize>&&);
-template py::tuple pack<quadcopter::kQuaternionStateSize + 4>(
-    quadcopter::Trajectory<double, quadcopter::kQuaternionStateSize + 4, quadcopter::kInputSize>&&);
 
 }  // namespace qcb

@@ -376,11 +376,10 @@ magnetometer : sensors.Magnetometer, optional
 k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
     The estimator's gains (ComplementaryEstimator).
 )doc");
-  using namespace quadcopter;
-  def_sensed_init<NewtonEuler<double>>(sensed);
-  def_sensed_init<NewtonEulerQuaternion<double>>(sensed);
-  def_sensed_init<WithWind<NewtonEuler<double>>>(sensed);
-  def_sensed_init<WithWind<NewtonEulerQuaternion<double>>>(sensed);
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kSensed) def_sensed_init<typename B::Model>(sensed);
+  });
   sensed.def(
       "history",
       [](const qs::SensedController& self) {
@@ -402,13 +401,10 @@ k_acc, k_vel, k_bias, k_pos, k_v, k_mag : float
       },
       "The estimator's gyro bias now [rad/s] (None before the first sample).");
 
-  def_truths<NewtonEuler<double>>(m);
-  def_truths<NewtonEulerQuaternion<double>>(m);
-  def_truths<WithMotors<NewtonEuler<double>>>(m);
-  def_truths<WithMotors<NewtonEulerQuaternion<double>>>(m);
-  def_truths<WithWind<NewtonEuler<double>>>(m);
-  def_truths<WithWind<NewtonEulerQuaternion<double>>>(m);
-  def_truths<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>(m);
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kSensors) def_truths<typename B::Model>(m);
+  });
 }
 
 }  // namespace qcb

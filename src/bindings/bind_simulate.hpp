@@ -48,10 +48,18 @@ struct PySimulateOptions {
 };
 
 /// (t, x, u, status, message, steps, stats, events, error) of a finished run, error the Python
-/// exception an input threw (status "input_error") or None; defined (for the bound state sizes) in
-/// bind_results.cpp.
+/// exception an input threw (status "input_error") or None: the state-size-free part, in bind_results.cpp.
+py::tuple pack_parts(py::array t, py::array x, py::array u, quadcopter::Status status, const std::string& message,
+                     long steps, const quadcopter::SolverStats& stats, py::list events, const std::exception_ptr& error);
+/// pack_parts of a finished run of a model with N states (any bound model).
 template <int N>
-py::tuple pack(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr);
+py::tuple pack(quadcopter::Trajectory<double, N, quadcopter::kInputSize>&& tr) {
+  py::list events;
+  for (const auto& e : tr.events)
+    events.append(py::make_tuple(e.index, e.name, e.t, e.direction, Eigen::Matrix<double, N, 1>(e.x)));
+  return pack_parts(to_numpy(std::move(tr.t)), to_numpy(std::move(tr.x)), to_numpy(std::move(tr.u)), tr.status,
+                    tr.message, tr.steps, tr.stats, std::move(events), tr.error);
+}
 /// quadcopter.SolverStats; defined in bind_results.cpp.
 void bind_solver_stats(py::module_& m);
 

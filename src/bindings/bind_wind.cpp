@@ -318,13 +318,13 @@ wind : wind.Constant, wind.Gust, wind.Dryden or wind.Sum
 }  // namespace
 
 void bind_wind_models(py::module_& m) {
-  using quadcopter::NewtonEuler;
-  using quadcopter::NewtonEulerQuaternion;
-  using quadcopter::WithMotors;
-  def_with_wind<NewtonEuler<double>>(m, "NewtonEulerWithWind", "NewtonEuler");
-  def_with_wind<NewtonEulerQuaternion<double>>(m, "NewtonEulerQuaternionWithWind", "NewtonEulerQuaternion");
-  def_with_wind<WithMotors<NewtonEulerQuaternion<double>>>(m, "NewtonEulerQuaternionWithMotorsWithWind",
-                                                           "NewtonEulerQuaternionWithMotors");
+  for_each_model([&](auto bound) {
+    using B = decltype(bound);
+    if constexpr (B::kWind) {
+      using Inner = typename Layers<typename B::Model>::Inner;
+      def_with_wind<Inner>(m, B::kName, py::str(py::type::of<Inner>().attr("__name__")));
+    }
+  });
 }
 
 }  // namespace qcb

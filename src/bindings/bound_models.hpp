@@ -6,6 +6,7 @@
 // bind_models.cpp or bind_trajectory.cpp defines before any of these run). Each model's
 // linearize() (its AutoDiff Jacobian) is compiled once, in model_jacobians.cpp.
 #include <cstddef>
+#include <type_traits>
 #include <utility>
 
 #include <quadcopter/analysis/linearize.hpp>
@@ -17,6 +18,7 @@
 #include <quadcopter/models/tang_phelps.hpp>
 #include <quadcopter/models/wind.hpp>
 #include <quadcopter/models/with_wind.hpp>
+#include <quadcopter/sensors/sensed_controller.hpp>
 
 namespace qcb {
 
@@ -25,14 +27,42 @@ struct TypeList {
   static constexpr std::size_t size = sizeof...(T);
 };
 
-/// One bound model type M: _simulate has an overload for every one; Steps: rk4_step / euler_step
-/// overloads too; LqrClass: the Python name of LqrController<M> (with a design_hover_lqr
-/// overload), nullptr for none.
-template <class M, bool Steps, const char* LqrClass>
+/// What a model type is made of, read from its type: the rigid-body model at its root and the layers
+/// around it (WithMotors, WithWind), as the Python keywords `Root(params, motors=..., wind=...)` pick.
+template <class M>
+struct Layers {
+  using Root = M;
+  static constexpr bool kMotors = false, kWind = false;
+};
+template <class B>
+struct Layers<quadcopter::WithMotors<B>> {
+  using Root = typename Layers<B>::Root;
+  using Inner = B;
+  static constexpr bool kMotors = true, kWind = Layers<B>::kWind;
+};
+template <class B, class W>
+struct Layers<quadcopter::WithWind<B, W>> {
+  using Root = typename Layers<B>::Root;
+  using Inner = B;
+  static constexpr bool kMotors = Layers<B>::kMotors, kWind = true;
+};
+
+/// One bound model type M and its Python class name. Steps: rk4_step / euler_step overloads;
+/// LqrClass: the Python name of LqrController<M> (with a design_hover_lqr overload), nullptr for none.
+/// The rest is read from the type: kVariant (a WithMotors / WithWind layer: its class is defined from
+/// the registry, bind_variants.cpp), kSensors (a rigid body whose truths the sensors read) and
+/// kSensed (a SensedController can fly it).
+template <class M, const char* Name, bool Steps, const char* LqrClass>
 struct Bound {
   using Model = M;
+  using Root = typename Layers<M>::Root;
+  static constexpr const char* kName = Name;
   static constexpr bool kSteps = Steps;
   static constexpr const char* kLqrClass = LqrClass;
+  static constexpr bool kMotors = Layers<M>::kMotors, kWind = Layers<M>::kWind;
+  static constexpr bool kVariant = kMotors || kWind;
+  static constexpr bool kSensors = quadcopter::sensors::is_rigid_body_v<M>;
+  static constexpr bool kSensed = quadcopter::sensors::SensedController::flies_v<M>;
 };
 
 inline constexpr char kLqrNewtonEuler[] = "LqrController";
@@ -41,20 +71,29 @@ inline constexpr char kLqrTangPhelps[] = "LqrControllerTangPhelps";
 inline constexpr char kLqrLinear[] = "LqrControllerLinear";
 
 /// The bound model types, in registration order (it is the order of the overloads, and so of the
-/// stub's entries): X(model, Steps, LqrClass) per model. The WithWind classes are defined in
-/// bind_wind.cpp. A macro so that the one list also gives the explicit instantiations below.
+/// stub's entries): X(PythonName, model, Steps, LqrClass) per model. A root model's class and
+/// docstring are hand-written (bind_models.cpp, bind_trajectory.cpp); a variant's (WithMotors,
+/// WithWind) come from this line alone, after its inner model's. A macro so that the one list also
+/// gives the names and the explicit instantiations below.
 #define QCB_BOUND_MODELS(X)                                                                          \
-  X(quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler)                                          \
-  X(quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange)                                      \
-  X(quadcopter::TangPhelps<double>, true, kLqrTangPhelps)                                            \
-  X(quadcopter::WindyNewtonEuler<double>, false, nullptr)                                            \
-  X(quadcopter::LinearModel<double>, false, kLqrLinear)                                              \
-  X(quadcopter::NewtonEulerQuaternion<double>, true, nullptr)                                        \
-  X(quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr)                          \
-  X(quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr)                \
-  X(quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr)                            \
-  X(quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr)                  \
-  X(quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>>, true, nullptr)
+  X(NewtonEuler, quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler)                             \
+  X(EulerLagrange, quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange)                       \
+  X(TangPhelps, quadcopter::TangPhelps<double>, true, kLqrTangPhelps)                                \
+  X(WindyNewtonEuler, quadcopter::WindyNewtonEuler<double>, false, nullptr)                          \
+  X(LinearModel, quadcopter::LinearModel<double>, false, kLqrLinear)                                 \
+  X(NewtonEulerQuaternion, quadcopter::NewtonEulerQuaternion<double>, true, nullptr)                 \
+  X(NewtonEulerWithMotors, quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr)   \
+  X(NewtonEulerQuaternionWithMotors, quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr) \
+  X(NewtonEulerWithWind, quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr)       \
+  X(NewtonEulerQuaternionWithWind, quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true, nullptr) \
+  X(NewtonEulerQuaternionWithMotorsWithWind,                                                          \
+    quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>>, true, nullptr)
+
+namespace names {
+#define QCB_NAME(Name, M, Steps, LqrClass) inline constexpr char Name[] = #Name;
+QCB_BOUND_MODELS(QCB_NAME)
+#undef QCB_NAME
+}  // namespace names
 
 namespace detail {
 struct ListEnd {};
@@ -68,7 +107,7 @@ template <class H, class... T, class... Out>
 struct StripEnd<TypeList<H, T...>, TypeList<Out...>> : StripEnd<TypeList<T...>, TypeList<Out..., H>> {};
 }  // namespace detail
 
-#define QCB_BOUND_ENTRY(M, Steps, LqrClass) Bound<M, Steps, LqrClass>,
+#define QCB_BOUND_ENTRY(Name, M, Steps, LqrClass) Bound<M, names::Name, Steps, LqrClass>,
 using BoundModels = detail::StripEnd<TypeList<QCB_BOUND_MODELS(QCB_BOUND_ENTRY) detail::ListEnd>, TypeList<>>::type;
 #undef QCB_BOUND_ENTRY
 
@@ -83,7 +122,7 @@ using BoundModels = detail::StripEnd<TypeList<QCB_BOUND_MODELS(QCB_BOUND_ENTRY) 
 #else
 #define QCB_JACOBIANS_INSTANTIATION extern template
 #endif
-#define QCB_LINEARIZE(M, Steps, LqrClass)                                                                \
+#define QCB_LINEARIZE(Name, M, Steps, LqrClass)                                                                \
   QCB_JACOBIANS_INSTANTIATION quadcopter::Linearization<M::kStates, M::kInputs> quadcopter::linearize<M, 0>( \
       const M&, const M::State&, const M::Input&, double);
 QCB_BOUND_MODELS(QCB_LINEARIZE)
@@ -113,6 +152,16 @@ void for_each_model_in(F&& f) {
   static_assert(Begin <= End && End <= BoundModels::size, "for_each_model_in: range outside BoundModels");
   detail::for_each_model_at<Begin>(f, std::make_index_sequence<End - Begin>{});
 }
+
+namespace detail {
+template <class Root, class... B>
+constexpr bool any_variant_of(TypeList<B...>) noexcept {
+  return ((B::kVariant && std::is_same_v<typename B::Root, Root>) || ...);
+}
+}  // namespace detail
+/// Whether the registry has a WithMotors / WithWind variant of the root model Root.
+template <class Root>
+inline constexpr bool kHasVariants = detail::any_variant_of<Root>(BoundModels{});
 
 /// f(Bound<M, ...>{}) for every bound model type, in list order.
 template <class F>

@@ -272,6 +272,9 @@ quadcopter::wind::Sum wind_sum_of(const py::handle& obj);
 std::vector<quadcopter::wind::Sum> wind_list_of(const py::object& obj, py::ssize_t n);
 /// The models flown through a time-varying wind (bind_wind.cpp), after bind_wind and bind_models.
 void bind_wind_models(py::module_& m);
+/// MODEL_REGISTRY, and Root(params, motors=..., wind=...) of every root model with variants
+/// (bind_models.cpp): after every model class.
+void bind_model_keywords(py::module_& m);
 void bind_sensors(py::module_& m);
 
 }  // namespace qcb

@@ -29,6 +29,11 @@ class SensedController final : public Controller {
  public:
   using State13 = ComplementaryEstimator::State13;
 
+  /// The models it flies: a rigid body (RigidBody reads its state) of 12 (Euler-angle) or 13
+  /// (quaternion) states, driven by rotor speeds (no motor states).
+  template <class Model>
+  static constexpr bool flies_v = is_rigid_body_v<Model> && (Model::kStates == 12 || Model::kStates == 13);
+
   /// `model`: the model being flown (NewtonEuler or NewtonEulerQuaternion, or either WithWind),
   /// whose derivative gives the IMU's truth. `inner` is borrowed: it must outlive this controller.
   /// With a `magnetometer`, the heading is corrected too (the yaw is observable).
@@ -37,7 +42,7 @@ class SensedController final : public Controller {
                    const EstimatorGains& gains, const std::optional<MagnetometerSpec>& magnetometer = std::nullopt)
       : inner_(inner), imu_(imu), position_(position), gains_(gains), g_(model.params().g),
         quaternion_state_(Model::kStates == 13), hover_(model.hover_input()), held_(hover_) {
-    static_assert(Model::kStates == 12 || Model::kStates == 13,
+    static_assert(flies_v<Model>,
                   "SensedController: a 12-state (Euler-angle) or 13-state (quaternion) rigid-body model");
     truth_ = [model](double t, const double* x, const Input& u) {
       const typename Model::State xs = Eigen::Map<const typename Model::State>(x);

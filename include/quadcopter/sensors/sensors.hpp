@@ -31,6 +31,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -310,6 +311,13 @@ template <class Base>
 struct RigidBody<WithMotors<Base>> : RigidBody<Base> {};
 template <class Base, class Wind>
 struct RigidBody<WithWind<Base, Wind>> : RigidBody<Base> {};
+
+/// Whether RigidBody reads Model's states (the model types above; bindings register the sensors'
+/// truths of every such model from this).
+template <class Model, class = void>
+inline constexpr bool is_rigid_body_v = false;
+template <class Model>
+inline constexpr bool is_rigid_body_v<Model, std::void_t<decltype(sizeof(RigidBody<Model>))>> = true;
 
 /// The IMU's truth at (t, x, u): the specific force f_B = R_WB^T (v_W_dot + g e3) [m/s^2] and the
 /// body rates w_B [rad/s], both body frame. v_W_dot is the model's own derivative (drag, wind and

@@ -101,7 +101,7 @@ def _print_table(rows, out=sys.stdout):
 
 def _sweep(args) -> int:
     from . import sweep
-    from .sweep.summary import _summary_text
+    from .sweep.summary import summary_text
 
     spec = sweep.SweepSpec.from_toml(args.spec)
     out = args.out or str(Path("out") / f"sweep-{spec.name}")
@@ -112,7 +112,7 @@ def _sweep(args) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: the chunks written are in {out}; the same command resumes", file=sys.stderr)
         return 130
-    print(_summary_text(spec.name, result.summary))
+    print(summary_text(spec.name, result.summary))
     reused = f", {result.chunks_reused} chunks found done" if result.chunks_reused else ""
     print(f"flew {result.flown} flights in {result.seconds:.1f} s, cluster start included ({result.chunks_run} "
           f"chunks{reused})")

@@ -126,7 +126,7 @@ class _ProgressBar:
         self.stream.flush()
 
 
-def _progress_callback(progress, **bar) -> Optional[Callable[[int, int], None]]:
+def progress_callback(progress, **bar) -> Optional[Callable[[int, int], None]]:
     """What a ``progress`` argument means: True a _ProgressBar(**bar), False/None nothing, a
     callable(done, total) itself; ValueError otherwise."""
     if progress is True:
@@ -350,7 +350,7 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     if rate_gains is not None:
         rate_gains = _real_array(rate_gains, "rate_gains", np.float64)
 
-    cb = _progress_callback(progress)
+    cb = progress_callback(progress)
 
     final, recorded, status, fail_step, message, used_threads = _rollout(
         x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,

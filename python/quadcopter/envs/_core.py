@@ -5,7 +5,7 @@ core at N = 1 and ``QuadcopterVectorEnv`` at any N, so each definition exists on
 step for step. An action of all N is one C++ call (``_EnvStepper.step``, include/quadcopter/batch/
 env.hpp): the physics, then each drone's step counter, reference, observation, reward and episode
 end. What stays in NumPy is the start of an episode: every random draw of it (domain randomisation,
-reference, start state) comes from one draw of the environment's own generator (``_EnvCore.reset``).
+reference, start state) comes from one draw of the environment's own generator (``EnvCore.reset``).
 """
 from __future__ import annotations
 
@@ -43,7 +43,7 @@ def _finite_vector(where: str, v, n: int) -> tuple:
     return tuple(_finite(f"{where}[{i}]", x) for i, x in enumerate(v))
 
 
-def _seed(where: str, s):
+def checked_seed(where: str, s):
     """A seed as Gymnasium takes it: None or an integer >= 0 (ValueError naming ``where`` otherwise)."""
     if s is None:
         return None
@@ -277,7 +277,7 @@ def params_from_row(row) -> Params:
     return Params(**{f: float(v) for f, v in zip(PARAM_FIELDS, row)})
 
 
-class _EnvCore:
+class EnvCore:
     """State of N environments; their step, observation, reward and end are _EnvStepper's (C++)."""
 
     def __init__(self, config: EnvConfig, n: int):
@@ -423,10 +423,10 @@ def seeds_for(seed, n: int) -> Sequence:
     if seed is None:
         return [None] * n
     if isinstance(seed, (int, np.integer)) and not isinstance(seed, bool):
-        return [_seed("seed", seed) + i for i in range(n)]
+        return [checked_seed("seed", seed) + i for i in range(n)]
     if not isinstance(seed, (list, tuple, np.ndarray)):
         raise ValueError(f"seed must be an integer >= 0, a list of num_envs = {n} of them, or None; got {seed!r}")
     seeds = list(seed)
     if len(seeds) != n:
         raise ValueError(f"seed: a list of seeds must have num_envs = {n} entries, got {len(seeds)}")
-    return [_seed(f"seed[{i}]", s) for i, s in enumerate(seeds)]
+    return [checked_seed(f"seed[{i}]", s) for i, s in enumerate(seeds)]

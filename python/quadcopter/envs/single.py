@@ -8,7 +8,7 @@ from typing import Any, Optional
 import gymnasium as gym
 import numpy as np
 
-from ._core import EnvConfig, Randomization, Reward, Task, _EnvCore, _seed, observation_bounds
+from ._core import EnvConfig, Randomization, Reward, Task, EnvCore, checked_seed, observation_bounds
 
 
 
@@ -93,7 +93,7 @@ class QuadcopterEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         self.render_mode = render_mode
-        self._core = _EnvCore(self.config, 1)
+        self._core = EnvCore(self.config, 1)
         self.observation_space, self.action_space = spaces(self.config)
         self._needs_reset = True
         self._path: list = []
@@ -102,7 +102,7 @@ class QuadcopterEnv(gym.Env):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """Start an episode; ``seed`` (an integer >= 0) reseeds ``np_random`` (the episode's only source
         of randomness)."""
-        super().reset(seed=_seed("seed", seed))
+        super().reset(seed=checked_seed("seed", seed))
         self._core.reset([0], [self.np_random])
         self._needs_reset = False
         self._path = [self._core.x[0, 0:3].copy()]

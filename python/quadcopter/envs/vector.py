@@ -9,7 +9,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from ._core import Task, _EnvCore, seeds_for
+from ._core import Task, EnvCore, seeds_for
 from .single import make_config, spaces
 
 
@@ -36,7 +36,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
                              "(gymnasium.make(..., render_mode='rgb_array'))")
         self.num_envs = int(num_envs)
         self.config = make_config(task or Task(), **keywords)
-        self._core = _EnvCore(self.config, self.num_envs)
+        self._core = EnvCore(self.config, self.num_envs)
         self.single_observation_space, self.single_action_space = spaces(self.config)
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)

@@ -15,11 +15,11 @@ from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
-from .._batch import _progress_callback
+from .._batch import progress_callback
 from .flight import run_chunk
 from .output import FORMATS, OutputFolder, default_format, missing, read_table
-from .spec import _ALWAYS, METRICS, load_spec
-from .summary import _plot, _summary_text, summarize
+from .spec import ALWAYS_KEPT, METRICS, load_spec
+from .summary import plot_summary, summary_text, summarize
 
 
 @dataclass(frozen=True)
@@ -135,7 +135,7 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
     fmt = default_format() if fmt is None else fmt
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {FORMATS}, got {fmt!r}")
-    _progress_callback(progress)  # checked now; the bar itself starts with the flying
+    progress_callback(progress)  # checked now; the bar itself starts with the flying
     if scheduler is None and client is None:
         scheduler = os.environ.get("QUADCOPTER_SCHEDULER") or None
 
@@ -154,16 +154,16 @@ def run(spec, out: Union[str, os.PathLike], *, client=None, scheduler: Optional[
             raise RuntimeError(f"{folder.out}: flights are missing after the run")  # not expected: every task returned
         table_path = folder.join(chunks)
     out = folder.out
-    cols = [c for c in ("failed", "diverged", *METRICS) if c in spec.metrics or c in _ALWAYS]
+    cols = [c for c in ("failed", "diverged", *METRICS) if c in spec.metrics or c in ALWAYS_KEPT]
     cols = list(dict.fromkeys(cols))
     table = read_table(table_path, cols)
     summary = summarize(table)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    (out / "summary.txt").write_text(_summary_text(spec.name, summary) + "\n")
+    (out / "summary.txt").write_text(summary_text(spec.name, summary) + "\n")
     plot_path = None
     if plot:
         plot_path = out / "summary.png"
-        _plot(table, summary, spec.name, plot_path)
+        plot_summary(table, summary, spec.name, plot_path)
     return SweepResult(table_path=table_path, summary=summary, plot_path=plot_path, flights=n, flown=to_fly,
                        chunks_run=chunks_run, chunks_reused=len(done), seconds=seconds,
                        set_aside=tuple(folder.set_aside))
@@ -195,7 +195,7 @@ def _fly_on_dask(spec, folder, done, to_fly, chunk_size, client, scheduler, work
         if chunk_size is None:
             chunk_size = max(1, min(256, math.ceil(to_fly / (4 * threads))))
         flown = submitted = 0
-        bar = _progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
+        bar = progress_callback(progress, label="sweep", unit="flights/s", scale=1.0)
         if bar is not None:
             bar(0, to_fly)
         # A bounded window of tasks in flight (4 per worker thread): the client holds few results at once.

@@ -55,7 +55,9 @@ def _dimension(name: str, v) -> Tuple[str, tuple]:
     return kind, (a, b)
 
 
-def _dimensions(section: str, given, names: Sequence[str]) -> Dict[str, Tuple[str, tuple]]:
+def parse_dimensions(section: str, given, names: Sequence[str]) -> Dict[str, Tuple[str, tuple]]:
+    """The ``[section]`` table (name = number or distribution) as name -> ``(kind, args)``, in the order
+    of ``names``; ValueError on an unknown name or a malformed value."""
     if given is None:
         return {}
     if not isinstance(given, Mapping):

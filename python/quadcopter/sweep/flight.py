@@ -13,7 +13,7 @@ import numpy as np
 from .. import _core, scenarios
 from .._batch import PARAM_FIELDS, rollout
 from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
-from .spec import _WIND_DEFAULTS, _WIND_FIELDS, SweepSpec, _lqr_of, _nominal, load_spec
+from .spec import WIND_DEFAULTS, WIND_FIELDS, SweepSpec, load_spec, lqr_of, nominal_params
 
 
 def _check_range(spec: SweepSpec, start: int, stop: int) -> None:
@@ -119,7 +119,7 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
         def make(p):
             return _core.PdController(p, gains, c.get("z_d", 0.0), eta_d)
     elif kind == "lqr":
-        lqr = _lqr_of(spec)
+        lqr = lqr_of(spec)
 
         def make(p):
             w = _core.hover_speed(p)
@@ -128,7 +128,7 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
                                  f"{p.omega_max:.6g} rad/s (the LQR's feedforward)")
             return _core.LqrController(lqr.K, lqr.x_ref, [w] * 4, lqr.squared_inputs, p.omega_max)
     else:
-        w = _core.NewtonEuler(_nominal(spec)).hover_input()
+        w = _core.NewtonEuler(nominal_params(spec)).hover_input()
         return [w] * len(plist)
     out = []
     for j, p in enumerate(plist):
@@ -240,7 +240,7 @@ def _fly_rollout(spec: SweepSpec, table, plist, x0, controllers):
     if kind == "pd":
         omega, law = None, {k: v for k, v in ctrl.items() if k != "type"}
     elif kind == "lqr":
-        omega, law = None, _lqr_of(spec)
+        omega, law = None, lqr_of(spec)
     else:
         omega, law = controllers[0] if controllers else np.zeros(4), None
     res = rollout(x0, omega, spec.dt, spec.steps, params=table, method=spec.method, record_every=spec.record_every,
@@ -269,7 +269,7 @@ def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
                 if spec.wind:
                     wind = _core.WindField.random(int(drawn["wind_seed"][j]),
                                                   *(float(_value(spec.wind, w, drawn, f"wind_{w}", n,
-                                                                 _WIND_DEFAULTS[w])[j]) for w in _WIND_FIELDS))
+                                                                 WIND_DEFAULTS[w])[j]) for w in WIND_FIELDS))
                     model = _core.WindyNewtonEuler(p, wind)
                 else:
                     model = _core.NewtonEuler(p)
@@ -310,7 +310,7 @@ def run_chunk(spec: SweepSpec, start: int, stop: int):
     if spec.scenario is not None:
         base_x0 = scenarios.get(spec.scenario).x0
     elif spec.controller["type"] == "lqr":
-        base_x0 = np.asarray(_lqr_of(spec).x_ref)
+        base_x0 = np.asarray(lqr_of(spec).x_ref)
     else:
         base_x0 = np.zeros(12)
     x0 = _initial_states(spec, drawn, base_x0)

@@ -17,8 +17,9 @@ import numpy as np
 
 from .. import _core, scenarios
 from .._batch import PARAM_FIELDS, PD_FIELDS
+from .._checks import number as _number
 from .._sim import FIXED_STEP_METHODS, METHODS
-from .dimensions import DISTRIBUTIONS, _dimensions, _number
+from .dimensions import DISTRIBUTIONS, parse_dimensions
 
 
 #: Controllers a spec can name in ``[controller] type``: Luukkonen's altitude-attitude PD (eq. 23,
@@ -39,9 +40,11 @@ METRICS = {
     "diverged": "the state became non-finite or reached the Euler singularity (the engine stopped it)",
     "failed": "diverged, crashed, or beyond a failure limit (failure.max_final_error, failure.max_attitude)",
 }
-_ALWAYS = ("diverged", "failed")
-_WIND_FIELDS = ("mean_force", "gust_force", "wavelength")
-_WIND_DEFAULTS = {"mean_force": 0.0, "gust_force": 0.0, "wavelength": 4.0}
+#: The metrics every table keeps, whatever ``metrics`` lists.
+ALWAYS_KEPT = ("diverged", "failed")
+#: The ``[wind]`` settings (``WindField.random``'s) and their values when not swept.
+WIND_FIELDS = ("mean_force", "gust_force", "wavelength")
+WIND_DEFAULTS = {"mean_force": 0.0, "gust_force": 0.0, "wavelength": 4.0}
 _TOP_KEYS = ("name", "seed", "samples", "duration", "dt", "method", "record_every", "scenario", "controller",
              "params", "initial", "wind", "metrics", "settle_tolerance", "target", "failure", "rtol", "atol")
 _FAILURE_KEYS = ("floor", "max_final_error", "max_attitude")
@@ -213,10 +216,10 @@ class SweepSpec:
         controller: Dict[str, Any] = {}
         if scenario is None:
             controller = _controller(d.get("controller", {"type": "pd"}))
-        params = _dimensions("params", d.get("params"), PARAM_FIELDS)
+        params = parse_dimensions("params", d.get("params"), PARAM_FIELDS)
         _check_physical(params)
-        initial = _dimensions("initial", d.get("initial"), _core.STATE_NAMES)
-        wind = _dimensions("wind", d.get("wind"), _WIND_FIELDS)
+        initial = parse_dimensions("initial", d.get("initial"), _core.STATE_NAMES)
+        wind = parse_dimensions("wind", d.get("wind"), WIND_FIELDS)
         for n, (kind, args) in wind.items():
             if kind == "normal":
                 raise ValueError(f"wind.{n}: a force or length must not be negative: use uniform, grid or linspace")
@@ -229,7 +232,7 @@ class SweepSpec:
         bad = sorted(set(metrics) - set(METRICS))
         if bad:
             raise ValueError(f"metrics: unknown metric(s) {bad}; valid: {', '.join(METRICS)}")
-        keep = tuple(m for m in METRICS if m in metrics or m in _ALWAYS)
+        keep = tuple(m for m in METRICS if m in metrics or m in ALWAYS_KEPT)
 
         failure = d.get("failure", {})
         if not isinstance(failure, Mapping) or set(failure) - set(_FAILURE_KEYS):
@@ -257,7 +260,7 @@ class SweepSpec:
             raise ValueError(f"{spec.n_flights} flights: too many")
         if controller.get("type") == "lqr":  # designed now, so that bad weights fail here, not on a worker
             try:
-                _lqr_of(spec)
+                lqr_of(spec)
             except (ValueError, RuntimeError) as e:
                 raise ValueError(f"controller: the LQR design on the nominal parameters failed ({e})") from None
         return spec
@@ -384,7 +387,7 @@ def load_spec(spec: Union["SweepSpec", Mapping[str, Any], str, os.PathLike]) -> 
     raise ValueError(f"a sweep spec is a SweepSpec, a mapping or a TOML path, got {type(spec).__name__}")
 
 
-def _lqr_of(spec: SweepSpec):
+def lqr_of(spec: SweepSpec):
     """The LQR designed at hover on the nominal parameters (the spec's fixed values, else defaults)."""
     fixed = {n: a[0] for n, (k, a) in spec.params.items() if k == "fixed"}
     return _design_lqr(json.dumps({"controller": dict(spec.controller), "nominal": fixed}, sort_keys=True))
@@ -403,5 +406,6 @@ def _design_lqr(key: str):
     return ctrl
 
 
-def _nominal(spec: SweepSpec) -> _core.Params:
+def nominal_params(spec: SweepSpec) -> _core.Params:
+    """The nominal parameters: the spec's fixed values, the defaults for the others."""
     return _core.Params(**{n: a[0] for n, (k, a) in spec.params.items() if k == "fixed"})

@@ -52,7 +52,7 @@ def summarize(table) -> Dict[str, Any]:
     return out
 
 
-def _summary_text(spec_name: str, s: Mapping[str, Any]) -> str:
+def summary_text(spec_name: str, s: Mapping[str, Any]) -> str:
     lo, hi = s["failure_rate_95ci"]
     lines = [f"sweep {spec_name}: {s['flights']} flights, {s['failures']} failed "
              f"(rate {s['failure_rate']:.4f}, 95% CI [{lo:.4f}, {hi:.4f}]), {s['diverged']} diverged"]
@@ -67,7 +67,7 @@ def _summary_text(spec_name: str, s: Mapping[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _plot(table, summary: Mapping[str, Any], title: str, path: Path) -> None:
+def plot_summary(table, summary: Mapping[str, Any], title: str, path: Path) -> None:
     """Histograms of each numeric metric, failed flights stacked in red: one PNG."""
     import matplotlib
 

@@ -23,6 +23,7 @@ from ._checks import number as _number
 from ._core import LqrController, Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
 from ._core import set_batch_isa
 
+
 #: The x86-64 level the batched kernels were set to at import ('baseline', 'avx2' or 'avx512'): the
 #: widest this CPU runs, lowered by QUADCOPTER_BATCH_ISA. ``batch_isa()`` is the current one.
 BATCH_ISA = batch_isa()
@@ -194,21 +195,20 @@ def _param_table(params, n: int) -> Optional[np.ndarray]:
     return np.array([p.values() for p in items], dtype=np.float64)
 
 
-def _pd_controller(controller) -> PdController:
-    """A PdController from ``"pd"`` (Table 2, hover at z = 0) or a mapping of PD_FIELDS."""
-    if isinstance(controller, str):
-        if controller != "pd":
-            raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
-        return PdController()
-    unknown = set(controller) - set(PD_FIELDS)
+def pd_controller(fields: Mapping, params: Optional[Params] = None) -> PdController:
+    """The in-loop PD of a mapping of PD_FIELDS on ``params`` (default ``Params()``): the gains given
+    (the others: Table 2) and the set point (missing entries 0); ValueError naming a field that is
+    unknown or not a number. The one reading of such a mapping (``rollout``, the sweep's flights)."""
+    unknown = set(fields) - set(PD_FIELDS)
     if unknown:
         raise ValueError(f"controller: unknown PD field(s) {sorted(unknown)}; fields are {PD_FIELDS}")
-    def number(k):
-        return _number(controller.get(k, 0.0), f"controller[{k!r}]")
 
-    gains = PdGains(**{k: number(k) for k in controller if k not in PD_SETPOINT_FIELDS})
-    eta_d = [number(k) for k in ("phi_d", "theta_d", "psi_d")]
-    return PdController(gains=gains, z_d=number("z_d"), eta_d=eta_d)
+    def number(k):
+        return _number(fields.get(k, 0.0), f"controller[{k!r}]")
+
+    gains = PdGains(**{k: number(k) for k in fields if k not in PD_SETPOINT_FIELDS})
+    z_d, *eta_d = (number(k) for k in PD_SETPOINT_FIELDS)
+    return PdController(Params() if params is None else params, gains, z_d, eta_d)
 
 
 def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
@@ -324,8 +324,12 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     gain = None
     pd = None
     squared_inputs = False
-    if isinstance(controller, (str, Mapping)):
-        controller = _pd_controller(controller)
+    if isinstance(controller, str):
+        if controller != "pd":
+            raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
+        controller = PdController()  # Table 2, hover at z = 0
+    elif isinstance(controller, Mapping):
+        controller = pd_controller(controller)
     if isinstance(controller, PdController):
         pd = controller
         if omega is not None or x_ref is not None:

@@ -11,7 +11,7 @@ from typing import Dict, List, Mapping, Optional, Sequence
 import numpy as np
 
 from .. import _core, scenarios
-from .._batch import PARAM_FIELDS, rollout
+from .._batch import PARAM_FIELDS, pd_controller, rollout
 from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
 from .spec import WIND_DEFAULTS, WIND_FIELDS, SweepSpec, load_spec, lqr_of, nominal_params
 
@@ -113,11 +113,10 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
     c = spec.controller
     kind = c["type"]
     if kind == "pd":
-        gains = _core.PdGains(**{k: v for k, v in c.items() if k in _core.PdGains.FIELDS})
-        eta_d = [c.get(k, 0.0) for k in ("phi_d", "theta_d", "psi_d")]
+        fields = _pd_fields(spec)
 
         def make(p):
-            return _core.PdController(p, gains, c.get("z_d", 0.0), eta_d)
+            return pd_controller(fields, p)
     elif kind == "lqr":
         lqr = lqr_of(spec)
 
@@ -140,6 +139,11 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
                 errors[j] = f"{kind}: {e}"
         out.append(law)
     return out
+
+
+def _pd_fields(spec: SweepSpec) -> dict:
+    """The spec's PD as a mapping of PD_FIELDS (what rollout and pd_controller read)."""
+    return {k: v for k, v in spec.controller.items() if k != "type"}
 
 
 def _reference(spec: SweepSpec, x0: np.ndarray):
@@ -238,7 +242,7 @@ def _fly_rollout(spec: SweepSpec, table, plist, x0, controllers):
     ctrl = spec.controller
     kind = ctrl["type"]
     if kind == "pd":
-        omega, law = None, {k: v for k, v in ctrl.items() if k != "type"}
+        omega, law = None, _pd_fields(spec)
     elif kind == "lqr":
         omega, law = None, lqr_of(spec)
     else:

@@ -126,12 +126,12 @@ def main(argv=None) -> int:
         np.testing.assert_allclose(law(0.0, x), pd.compute(0.0, x), rtol=1e-12, atol=1e-9)
 
     def cases():
-        sc = qc.scenarios.get("luukkonen-pd")
+        sc = qc.papers.scenarios.get("luukkonen-pd")
         yield ("pd", sc, 10.0, lambda t, x: f_model(t, x, law(t, x)), None)
-        sc = qc.scenarios.get("luukkonen-integrated-pd")
+        sc = qc.papers.scenarios.get("luukkonen-integrated-pd")
         model, ctrl = sc.model, sc.omega
         yield ("integrated-pd", sc, 12.0, lambda t, x: model.derivative(x, ctrl.compute(t, x)), None)
-        sc = qc.scenarios.get("luukkonen-checkpoints")
+        sc = qc.papers.scenarios.get("luukkonen-checkpoints")
         wind = sc.model
         yield ("checkpoints", sc, 3.0, lambda t, x, w: wind.derivative(x, w), lambda: sc.omega)
 
@@ -185,7 +185,7 @@ def main(argv=None) -> int:
     # What a zero-order-hold restart costs: the section-4 PD (2 s) sampled every control_dt; the
     # slope of time against restarts (least squares over the three rates) is the cost of one.
     print("\nper-restart cost, section-4 PD 2 s, rtol 1e-8, sampled every control_dt (10, 100, 1000 Hz):")
-    sc = qc.scenarios.get("luukkonen-pd")
+    sc = qc.papers.scenarios.get("luukkonen-pd")
     for m in ours:
         pts = []
         for cdt in (1e-1, 1e-2, 1e-3):

@@ -96,7 +96,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     t_start = time.perf_counter()
 
-    sc = qc.scenarios.get("luukkonen-open-loop")
+    sc = qc.papers.scenarios.get("luukkonen-open-loop")
     model, sched, x0, p = sc.model, sc.omega, sc.x0, sc.model.params
     f = numpy_rhs(p)
     rng = np.random.default_rng(1)

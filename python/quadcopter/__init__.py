@@ -104,7 +104,8 @@ from ._batch import (
     rollout,
     set_batch_isa,
 )
-from . import claims, scenarios, sensors, sil, sweep, wind  # sweep imports Dask and pandas only when run
+from . import sensors, sweep, wind  # sweep imports Dask and pandas only when run
+from .papers import claims, scenarios, sil  # still loaded here, under their old names too
 
 __all__ = [
     "Allocation",

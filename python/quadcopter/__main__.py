@@ -8,7 +8,7 @@ import stat
 import sys
 from pathlib import Path
 
-from . import claims, scenarios
+from .papers import claims, scenarios
 from ._sim import CONTROL_MODES, METHODS, VARIABLE_STEP_METHODS, SimulationError
 
 
@@ -243,7 +243,7 @@ def main(argv=None) -> int:
                 print(f"{n}: wrote {xy} (the x-y path, like Fig. 14)")
             for c in claims.measure(n, traj, ctrl):
                 rows.append((n, c.claim, c.source, c.paper, c.engine, c.verdict))
-        from . import sil  # beyond the registry: flown on the estimated state (sensors, issue 14)
+        from .papers import sil  # beyond the registry: flown on the estimated state (sensors, issue 14)
 
         run_sil = sil.run()
         csv, png = out / f"{sil.NAME}.csv", out / f"{sil.NAME}.png"

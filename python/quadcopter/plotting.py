@@ -80,7 +80,7 @@ def plot_se3(traj: Trajectory, controller, title: str = "", path=None):
     """
     from matplotlib.figure import Figure
 
-    from .claims import flip_attitude_error, roll_turned, tracking_error
+    from .papers.claims import flip_attitude_error, roll_turned, tracking_error
 
     ref = controller.reference
     t = traj.t

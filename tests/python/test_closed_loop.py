@@ -40,7 +40,7 @@ def _reference(sc, t_final, breaks=()):
                                                    ("luukkonen-feedforward", 8.0, _PLAN_BREAKS),
                                                    ("luukkonen-integrated-pd", 12.0, _PLAN_BREAKS)])
 def test_the_papers_continuous_controllers_to_1e_6_of_dop853(name, t_final, breaks):
-    sc = qc.scenarios.get(name)
+    sc = qc.papers.scenarios.get(name)
     ref = _reference(sc, t_final, breaks)
     for method in VARIABLE:
         tr = sc.run(method=method, rtol=1e-10, atol=1e-12, dt=0.01, t_final=t_final)
@@ -54,7 +54,7 @@ def test_the_papers_continuous_controllers_to_1e_6_of_dop853(name, t_final, brea
 
 
 def test_sampling_a_continuous_scenario_is_explicit():
-    sc = qc.scenarios.get("luukkonen-pd")
+    sc = qc.papers.scenarios.get("luukkonen-pd")
     assert sc.run(method="rk45", t_final=0.2).control == "continuous"
     held = sc.run(method="rk45", t_final=0.2, control_dt=0.01)
     assert held.control == "sampled" and held.stats.input_updates == 20
@@ -63,7 +63,7 @@ def test_sampling_a_continuous_scenario_is_explicit():
 
 def test_controller_jacobians_are_the_laws_derivatives():
     p = qc.Params()
-    x = np.array(qc.scenarios.get("luukkonen-pd").x0, dtype=float)
+    x = np.array(qc.papers.scenarios.get("luukkonen-pd").x0, dtype=float)
     x[9:12] = (0.1, -0.2, 0.05)
     for c in (qc.PdController(p), qc.IntegratedPdController(p, qc.luukkonen_integrated_pd_plan())):
         J = c.jacobian(1.0, x)
@@ -93,7 +93,7 @@ def test_controller_jacobians_are_the_laws_derivatives():
 @pytest.mark.skipif(not qc.HAS_CVODE, reason="this build has no SUNDIALS CVODE")
 def test_python_controllers_inside_cvode_match_the_cpp_one():
     p = qc.Params()
-    model, x0 = qc.NewtonEuler(p), qc.scenarios.get("luukkonen-pd").x0
+    model, x0 = qc.NewtonEuler(p), qc.papers.scenarios.get("luukkonen-pd").x0
     pd = qc.PdController(p)
     kw = dict(t_final=3.0, dt=0.01, method="cvode-bdf", rtol=1e-10, atol=1e-12, control="continuous")
     ref = qc.simulate(model, x0, pd, **kw)
@@ -120,7 +120,7 @@ def test_python_controllers_inside_cvode_match_the_cpp_one():
 @pytest.mark.parametrize("method", VARIABLE)
 def test_what_stops_a_closed_loop_run(method):
     p = qc.Params()
-    model, x0 = qc.NewtonEuler(p), qc.scenarios.get("luukkonen-pd").x0
+    model, x0 = qc.NewtonEuler(p), qc.papers.scenarios.get("luukkonen-pd").x0
     pd = qc.PdController(p)
     kw = dict(t_final=1.0, dt=0.01, method=method, rtol=1e-8, control="continuous")
 
@@ -165,7 +165,7 @@ def test_what_stops_a_closed_loop_run(method):
         with pytest.raises(ValueError, match=r"jacobian\(t, x\) return value must have shape \(4, 12\)"):
             qc.simulate(model, x0, BadJacobian(), **kw)
 
-    sc = qc.scenarios.get("luukkonen-checkpoints")
+    sc = qc.papers.scenarios.get("luukkonen-checkpoints")
     with pytest.raises(ValueError, match="memory"):
         qc.simulate(sc.model, sc.x0, sc.omega, t_final=0.1, dt=0.01, method=method, control="continuous")
 
@@ -199,7 +199,7 @@ def test_a_continuous_closed_loop_stops_at_the_controllers_stop_times(method):
     as_callable.stop_times = lambda: [math.nan]
     with pytest.raises(ValueError, match="finite"):
         qc.simulate(qc.NewtonEuler(p), x0, as_callable, t_final=1.0, method=method, control="continuous")
-    plan = qc.scenarios.get("luukkonen-feedforward").omega.plan
+    plan = qc.papers.scenarios.get("luukkonen-feedforward").omega.plan
     assert tuple(plan.breakpoints) == (0.0,) + _PLAN_BREAKS
     flip = qc.FlipReference(position=(0, 0, 1), t_start=1.0, duration=0.5, thrust=1.0)
     assert flip.breakpoints() == [1.0, 1.5] and qc.Se3Controller(p, flip).stop_times() == [1.0, 1.5]

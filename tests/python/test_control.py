@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import quadcopter as qc
-from quadcopter.claims import NAMES, Claim, measure
+from quadcopter.papers.claims import NAMES, Claim, measure
 
 ERRATA = (Path(__file__).resolve().parents[2] / "docs" / "errata.md").read_text()
 
@@ -69,14 +69,14 @@ NUMBERS = {"luukkonen-open-loop": _check_open_loop, "luukkonen-pd": _check_pd,
 
 
 def test_every_scenario_has_claims():
-    assert set(NAMES) == set(qc.scenarios.names())
+    assert set(NAMES) == set(qc.papers.scenarios.names())
     with pytest.raises(ValueError, match="no claims"):
         measure("nope", None)
 
 
-@pytest.mark.parametrize("name", qc.scenarios.names())
+@pytest.mark.parametrize("name", qc.papers.scenarios.names())
 def test_every_scenario_reproduces_its_paper_claims(name):
-    sc = qc.scenarios.get(name)
+    sc = qc.papers.scenarios.get(name)
     ctrl = sc.make_input()
     traj = qc.simulate(sc.model, sc.x0, ctrl, t_final=sc.t_final, dt=sc.dt, method=sc.method,
                        record_every=sc.record_every, control=sc.control)
@@ -116,9 +116,9 @@ def test_claim_verdict_strings():
 
 def test_run_in_cpp_is_deprecated_and_gives_the_scenarios_run():
     """The extension no longer compiles C++'s run_scenario; the old name warns and runs the scenario."""
-    py_run = qc.scenarios.get("luukkonen-pd").run(t_final=0.5)
+    py_run = qc.papers.scenarios.get("luukkonen-pd").run(t_final=0.5)
     with pytest.warns(DeprecationWarning, match="get\\(name\\).run"):
-        old = qc.scenarios.run_in_cpp("luukkonen-pd", t_final=0.5)
+        old = qc.papers.scenarios.run_in_cpp("luukkonen-pd", t_final=0.5)
     np.testing.assert_array_equal(py_run.x, old.x)
     np.testing.assert_array_equal(py_run.u, old.u)
 
@@ -175,7 +175,7 @@ def test_controller_subclass_errors(params):
 
 
 def test_continuous_needs_a_stateless_controller_and_no_control_dt(params):
-    sc = qc.scenarios.get("luukkonen-checkpoints")
+    sc = qc.papers.scenarios.get("luukkonen-checkpoints")
     with pytest.raises(ValueError, match="memory"):
         qc.simulate(sc.model, sc.x0, sc.omega, t_final=0.1, dt=1e-3, control="continuous")
     with pytest.raises(ValueError, match="no control_dt"):

@@ -126,7 +126,7 @@ def test_rollout_integers_too_large_for_c(hover):
     with pytest.raises(ValueError, match=r"threads must be an integer in \[0, 2147483647\]"):
         qc.rollout(x0, wh, 1e-3, 1, threads=2**31)
     with pytest.raises(ValueError, match="record_every must be an integer in"):
-        qc.scenarios.get("luukkonen-pd").run(record_every=2**31)
+        qc.papers.scenarios.get("luukkonen-pd").run(record_every=2**31)
 
 
 def test_empty_t_eval_is_refused(model, hover):

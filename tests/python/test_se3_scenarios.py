@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 
 import quadcopter as qc
-from quadcopter.claims import flip_attitude_error, measure, roll_turned, tracking_error
+from quadcopter.papers.claims import flip_attitude_error, measure, roll_turned, tracking_error
 
 
 @pytest.fixture(scope="module")
 def flip():
-    sc = qc.scenarios.get("se3-flip")
+    sc = qc.papers.scenarios.get("se3-flip")
     ctrl = sc.make_input()
     return sc, ctrl, qc.simulate(sc.model, sc.x0, ctrl, t_final=sc.t_final, dt=sc.dt, method=sc.method,
                                  control=sc.control)
@@ -16,7 +16,7 @@ def flip():
 
 @pytest.fixture(scope="module")
 def figure_eight():
-    sc = qc.scenarios.get("se3-figure-eight")
+    sc = qc.papers.scenarios.get("se3-figure-eight")
     ctrl = sc.make_input()
     return sc, ctrl, sc.run()
 
@@ -55,7 +55,7 @@ def test_flip_turns_a_full_roll_and_returns_to_hover(flip):
 def test_figure_eight_tracking_after_one_period(figure_eight):
     sc, ctrl, tr = figure_eight
     e = tracking_error(tr, ctrl.reference)
-    late = tr.t >= qc.claims.SE3_FIGURE_EIGHT_SETTLE
+    late = tr.t >= qc.papers.claims.SE3_FIGURE_EIGHT_SETTLE
     # Starts on the curve at rest (hover at its centre) while the reference moves at 2.8 m/s: falls behind.
     assert e[0] < 1e-12 and e[~late].max() > 0.3
     assert e[late].max() < 2e-3
@@ -72,7 +72,7 @@ def test_claims_hold_and_name_their_source(name, flip, figure_eight):
     assert all(c.holds is not False for c in rows), [c for c in rows if c.holds is False]
     assert sum(c.holds is True for c in rows) >= 4
     assert measure(name, tr) == rows  # the reference rebuilt from the scenario when no controller is given
-    assert measure("luukkonen-pd", qc.scenarios.get("luukkonen-pd").run(t_final=5.0))[0].source == "Luukkonen 2011"
+    assert measure("luukkonen-pd", qc.papers.scenarios.get("luukkonen-pd").run(t_final=5.0))[0].source == "Luukkonen 2011"
 
 
 def test_flip_claims_can_fail(flip):
@@ -86,43 +86,43 @@ def test_flip_claims_can_fail(flip):
 
 
 def test_on_model_converts_the_state_and_keeps_the_motion():
-    sc = qc.scenarios.get("luukkonen-open-loop")
+    sc = qc.papers.scenarios.get("luukkonen-open-loop")
     q = sc.on_model("newton-euler-quaternion")
     assert isinstance(q.model, qc.NewtonEulerQuaternion) and q.x0.shape == (13,)
     te, tq = sc.run(dt=1e-3), q.run(dt=1e-3)
     np.testing.assert_allclose(qc.quaternion_to_euler_state(tq.x), te.x, rtol=0, atol=1e-9)
     # Back from the quaternion scenario to the Euler model (a roll flip keeps theta near 0).
-    back = qc.scenarios.get("se3-flip").on_model("newton-euler")
+    back = qc.papers.scenarios.get("se3-flip").on_model("newton-euler")
     assert isinstance(back.model, qc.NewtonEuler) and back.x0.shape == (12,)
     tr = back.run()
     assert np.ptp(np.unwrap(tr.x[:, 6])) > 2 * np.pi - 0.05
     np.testing.assert_allclose(tr.x[-1, :3], [0, 0, 2], atol=5e-3)
     # With motors: 17 states, rotors starting at the hover speed.
-    m = qc.scenarios.get("se3-figure-eight").on_model(motors=True)
+    m = qc.papers.scenarios.get("se3-figure-eight").on_model(motors=True)
     assert isinstance(m.model, qc.NewtonEulerQuaternionWithMotors) and m.x0.shape == (17,)
     np.testing.assert_allclose(m.x0[13:], qc.hover_speed(m.model.params))
     assert m.run(t_final=1.0).status == "success"
 
 
 def test_on_model_euler_controller_sees_the_quaternion_as_euler_angles():
-    sc = qc.scenarios.get("luukkonen-pd")
+    sc = qc.papers.scenarios.get("luukkonen-pd")
     q = sc.on_model("newton-euler-quaternion")
-    assert isinstance(q.make_input(), qc.scenarios.EulerAngleView)
+    assert isinstance(q.make_input(), qc.papers.scenarios.EulerAngleView)
     te, tq = sc.run(t_final=2.0), q.run(t_final=2.0)
     np.testing.assert_allclose(qc.quaternion_to_euler_state(tq.x), te.x, rtol=0, atol=1e-6)
 
 
 def test_on_model_refuses_what_it_cannot_move():
     with pytest.raises(ValueError, match="WindyNewtonEuler.*NewtonEuler or NewtonEulerQuaternion"):
-        qc.scenarios.get("luukkonen-checkpoints").on_model("newton-euler-quaternion")
+        qc.papers.scenarios.get("luukkonen-checkpoints").on_model("newton-euler-quaternion")
     with pytest.raises(ValueError, match="LinearModel"):
-        qc.scenarios.get("tang-phelps-lqr").on_model(motors=True)
+        qc.papers.scenarios.get("tang-phelps-lqr").on_model(motors=True)
     with pytest.raises(ValueError, match="valid models: newton-euler, newton-euler-quaternion"):
-        qc.scenarios.get("se3-flip").on_model("tang-phelps")
+        qc.papers.scenarios.get("se3-flip").on_model("tang-phelps")
 
 
 def test_the_flip_scenario_gives_the_quaternion_trajectory():
-    tr = qc.scenarios.get("se3-flip").run(t_final=2.0)
+    tr = qc.papers.scenarios.get("se3-flip").run(t_final=2.0)
     assert tr.state_names == tuple(qc.NewtonEulerQuaternion.STATE_NAMES) and tr.x.shape[1] == 13
     spec = {s["name"]: s for s in qc._core.SCENARIO_SPECS}
     assert spec["se3-flip"]["states"] == 13 and spec["luukkonen-pd"]["states"] == 12

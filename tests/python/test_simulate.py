@@ -118,7 +118,7 @@ def test_schedule_validation():
 
 
 def test_luukkonen_section3_outcomes():
-    sc = qc.scenarios.get("luukkonen-open-loop")
+    sc = qc.papers.scenarios.get("luukkonen-open-loop")
     traj = sc.run()
     assert traj.t.size == 20001
 
@@ -134,7 +134,7 @@ def test_luukkonen_section3_outcomes():
     assert deg(at(2.0)[8] - at(1.5)[8]) == pytest.approx(10.0, abs=1.0)  # yaw about 10 deg
     assert at(2.0)[5] < 0  # descending
     with pytest.raises(ValueError, match="valid scenarios: luukkonen-open-loop"):
-        qc.scenarios.get("nope")
+        qc.papers.scenarios.get("nope")
 
 
 def test_trajectory_csv_and_column(tmp_path, model):

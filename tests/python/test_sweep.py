@@ -365,8 +365,8 @@ def test_controllers_and_gains_pickle():
 def test_scenarios_trajectories_and_results_pickle():
     specs = roundtrip(qc._core.SCENARIO_SPECS)
     assert specs == qc._core.SCENARIO_SPECS
-    for name in qc.scenarios.names():
-        sc = qc.scenarios.get(name, qc.Params(m=0.47))
+    for name in qc.papers.scenarios.names():
+        sc = qc.papers.scenarios.get(name, qc.Params(m=0.47))
         back = roundtrip(sc)
         a, b = sc.run(t_final=0.3), back.run(t_final=0.3)
         assert np.array_equal(a.x, b.x) and np.array_equal(a.u, b.u), name

@@ -22,7 +22,7 @@ SMOOTH_W = np.array([630.0, 605.0, 612.0, 640.0])
 
 @pytest.fixture(scope="module")
 def section3():
-    sc = qc.scenarios.get("luukkonen-open-loop")
+    sc = qc.papers.scenarios.get("luukkonen-open-loop")
     # RK4 at 1e-4 s lands on every 0.25 s breakpoint: an exact zero-order hold, error ~1e-13.
     ref = qc.simulate(sc.model, sc.x0, sc.omega, t_final=2.0, dt=1e-4, method="rk4")
     return sc, ref
@@ -87,7 +87,7 @@ def test_error_falls_with_rtol_on_section3(method, section3):
 
 @pytest.mark.parametrize("method", METHOD_PARAMS)
 def test_section3_claims_hold_with_variable_steps(method):
-    sc = qc.scenarios.get("luukkonen-open-loop")
+    sc = qc.papers.scenarios.get("luukkonen-open-loop")
     tr = sc.run(method=method, rtol=1e-8)  # output on the scenario's 1e-4 s grid
     assert tr.t.size == 20001 and tr.dt == 1e-4
 

@@ -10,7 +10,8 @@ from typing import Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
-from .. import _core, scenarios
+from .. import _core
+from ..papers import scenarios
 from .._batch import PARAM_FIELDS, pd_controller, rollout
 from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
 from .spec import WIND_DEFAULTS, WIND_FIELDS, SweepSpec, load_spec, lqr_of, nominal_params

@@ -15,7 +15,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 
-from .. import _core, scenarios
+from .. import _core
+from ..papers import scenarios
 from .._batch import PARAM_FIELDS, PD_FIELDS
 from .._checks import number as _number
 from .._sim import FIXED_STEP_METHODS, METHODS

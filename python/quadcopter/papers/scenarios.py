@@ -1,12 +1,12 @@
 """The named scenarios: the papers' experiments and this engine's own SE(3) flights (``se3-flip``,
 ``se3-figure-eight``), built from the C++ registry's own objects (``quadcopter::scenario_setup``).
 
->>> import quadcopter as qc
->>> qc.scenarios.names()[:2]
+>>> from quadcopter.papers import scenarios
+>>> scenarios.names()[:2]
 ('luukkonen-open-loop', 'luukkonen-pd')
->>> traj = qc.scenarios.get("luukkonen-pd").run()
->>> flip = qc.scenarios.get("se3-flip").run()                                   # 13 states (quaternion)
->>> quat_pd = qc.scenarios.get("luukkonen-pd").on_model("newton-euler-quaternion")  # the same flight, 13 states
+>>> traj = scenarios.get("luukkonen-pd").run()
+>>> flip = scenarios.get("se3-flip").run()                                   # 13 states (quaternion)
+>>> quat_pd = scenarios.get("luukkonen-pd").on_model("newton-euler-quaternion")  # the same flight, 13 states
 """
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from . import _core
-from ._sim import Trajectory, simulate
+from .. import _core
+from .._sim import Trajectory, simulate
 
 __all__ = ["MODELS", "EulerAngleView", "Scenario", "get", "names", "run_in_cpp"]
 
@@ -167,6 +167,6 @@ def run_in_cpp(name: str, *, method: Optional[str] = None, dt: Optional[float] =
     """Deprecated: ``get(name).run(...)``, which gives the same trajectory. The extension no longer
     compiles C++'s ``run_scenario`` (eight more simulate() instantiations, a third of its build time,
     for the trajectories the bound simulate gives); C++ programs still have it (sim/scenarios.hpp)."""
-    warnings.warn("quadcopter.scenarios.run_in_cpp is deprecated: use quadcopter.scenarios.get(name).run(...)",
-                  DeprecationWarning, stacklevel=2)
+    warnings.warn("quadcopter.papers.scenarios.run_in_cpp is deprecated: use "
+                  "quadcopter.papers.scenarios.get(name).run(...)", DeprecationWarning, stacklevel=2)
     return get(name).run(method=method, dt=dt, t_final=t_final, record_every=record_every, control=control)

@@ -4,8 +4,8 @@ turbulence, the
 same flight on the true state beside it, its figure and its claims (``make demo`` runs it as
 ``sil-turbulence``; docs/sensors.md).
 
->>> import quadcopter as qc
->>> run = qc.sil.run(t_final=2.0)
+>>> from quadcopter.papers import sil
+>>> run = sil.run(t_final=2.0)
 >>> run.sensed.status, run.truth.status
 ('success', 'success')
 """
@@ -16,9 +16,9 @@ from typing import NamedTuple, Tuple
 
 import numpy as np
 
-from . import sensors, wind
-from ._core import HoverReference, NewtonEulerQuaternion, Params, Se3Controller, quaternion_rotation_WB
-from ._sim import Trajectory, simulate
+from .. import sensors, wind
+from .._core import HoverReference, NewtonEulerQuaternion, Params, Se3Controller, quaternion_rotation_WB
+from .._sim import Trajectory, simulate
 from .claims import Claim
 
 __all__ = ["NAME", "DESCRIPTION", "BOUNDS", "SilRun", "run", "measure", "plot"]

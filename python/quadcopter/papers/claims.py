@@ -5,8 +5,8 @@ One place for the CLI's ``demo`` table and the tests. A scenario's claims are me
 trajectory (and, for the checkpoint flight, on the controller's memory; for the SE(3) scenarios, on
 the controller's reference):
 
->>> import quadcopter as qc
->>> rows = qc.claims.measure("tang-phelps-lqr", qc.scenarios.get("tang-phelps-lqr").run())
+>>> from quadcopter.papers import claims, scenarios
+>>> rows = claims.measure("tang-phelps-lqr", scenarios.get("tang-phelps-lqr").run())
 >>> rows[0].holds, rows[0].verdict
 (True, 'yes')
 
@@ -20,7 +20,8 @@ from typing import Callable, Dict, Optional, Tuple, Union
 
 import numpy as np
 
-from . import _core
+from .. import _core
+from . import scenarios
 
 __all__ = ["CLAIMS", "NAMES", "SOURCES", "Claim", "measure"]
 
@@ -184,8 +185,6 @@ def _rotations(traj):
 
 def _reference(name, ctrl):
     """The FlatReference the scenario's Se3Controller tracks (a fresh one when ``ctrl`` is None)."""
-    from . import scenarios
-
     return (ctrl if ctrl is not None else scenarios.get(name).make_input()).reference
 
 

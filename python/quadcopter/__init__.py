@@ -105,7 +105,7 @@ from ._batch import (
     set_batch_isa,
 )
 from . import sensors, sweep, wind  # sweep imports Dask and pandas only when run
-from .papers import claims, scenarios, sil  # still loaded here, under their old names too
+from ._compat import MOVED_MODULES as _MOVED
 
 __all__ = [
     "Allocation",
@@ -167,7 +167,6 @@ __all__ = [
     "VARIABLE_STEP_METHODS",
     "__version__",
     "body_to_euler_rates",
-    "claims",
     "controllability_matrix",
     "design_hover_lqr",
     "euler_rates_to_body",
@@ -196,9 +195,7 @@ __all__ = [
     "rotation_WB",
     "rotor_speeds",
     "rotor_wrench",
-    "scenarios",
     "sensors",
-    "sil",
     "wind",
     "simulate",
     "squared_rotor_speeds",
@@ -208,6 +205,20 @@ __all__ = [
     "to_euler_lagrange_state",
     "to_newton_euler_state",
 ]
+
+
+def __getattr__(name):
+    """``quadcopter.papers`` loaded on first use, and the papers' modules at their old names for one
+    release (``qc.claims`` warns and gives ``quadcopter.papers.claims``); PEP 562."""
+    import importlib
+
+    if name == "papers" or f"{__name__}.{name}" in _MOVED:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted({*globals(), "papers", *(m.rsplit(".", 1)[1] for m in _MOVED)})
 
 
 def _model_keywords(cls, variants):

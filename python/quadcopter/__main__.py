@@ -1,4 +1,5 @@
-"""Command line: ``python -m quadcopter {list, run, demo, sweep, env}``."""
+"""Command line: ``python -m quadcopter {list, run, demo, sweep, env}``; ``list``, ``run`` and ``demo``
+are the papers' reproduction (``quadcopter.papers``)."""
 from __future__ import annotations
 
 import argparse
@@ -52,7 +53,7 @@ def _plot(sc, traj, ctrl, path):
     from . import _core
 
     if isinstance(ctrl, _core.Se3Controller):
-        from .plotting import plot_se3
+        from .papers.figures import plot_se3
 
         plot_se3(traj, ctrl, title=sc.description, path=path)
     else:
@@ -236,7 +237,7 @@ def main(argv=None) -> int:
             print(f"{n}: wrote {csv} and {png}")
             if n == "luukkonen-checkpoints":
                 from . import _core
-                from .plotting import plot_path_xy
+                from .papers.figures import plot_path_xy
 
                 xy = out / f"{n}-xy.png"
                 plot_path_xy(traj, _core.luukkonen_checkpoints(), ctrl.legs, title=sc.description, path=xy)

@@ -1,12 +1,12 @@
-"""Figures in the style of the papers: positions, Euler angles (or the quaternion) and rotor speeds
-against time; for the SE(3) scenarios also the reference and the tracking and attitude errors."""
+"""Figures of a trajectory: positions, Euler angles (or the quaternion) and rotor speeds against time.
+The papers' own figures (the SE(3) flights, the checkpoint path) are in :mod:`quadcopter.papers.figures`."""
 from __future__ import annotations
 
 import numpy as np
 
 from ._sim import Trajectory
 
-__all__ = ["plot_trajectory", "plot_path_xy", "plot_se3"]
+__all__ = ["plot_trajectory", "plot_attitude", "plot_rotors"]
 
 
 def plot_trajectory(traj: Trajectory, title: str = "", path=None):
@@ -36,8 +36,8 @@ def plot_trajectory(traj: Trajectory, title: str = "", path=None):
     for i, name in enumerate(("x", "y", "z")):
         axes[0].plot(t, traj.x[:, i], label=name)
     axes[0].set_ylabel("position [m]")
-    _plot_attitude(axes[1], traj)
-    _plot_rotors(axes[2], traj)
+    plot_attitude(axes[1], traj)
+    plot_rotors(axes[2], traj)
     axes[2].set_xlabel("t [s]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
@@ -49,7 +49,9 @@ def plot_trajectory(traj: Trajectory, title: str = "", path=None):
     return fig
 
 
-def _plot_attitude(ax, traj):
+def plot_attitude(ax, traj):
+    """Draw the attitude of ``traj`` on ``ax``: the ZYX angles [deg], or the unit quaternion's components
+    for a quaternion-attitude model."""
     if "qw" in traj.state_names:  # quaternion attitude: its components (the Euler angles may jump)
         for i, name in enumerate(("qw", "qx", "qy", "qz")):
             ax.plot(traj.t, traj.x[:, 6 + i], label=rf"$q_{name[1]}$")
@@ -60,112 +62,20 @@ def _plot_attitude(ax, traj):
     ax.set_ylabel("angle [deg]")
 
 
-def _plot_rotors(ax, traj):
+def plot_rotors(ax, traj):
+    """Draw the rotor speeds of ``traj`` on ``ax`` as steps (the input is held over each step)."""
     for i, style in enumerate(("-", "--", "-.", ":")):  # styles keep coinciding rotors visible
         ax.step(traj.t, traj.u[:, i], where="post", linestyle=style, label=rf"$\omega_{i + 1}$")
     ax.set_ylabel("rotor speed [rad/s]")
 
 
-def plot_se3(traj: Trajectory, controller, title: str = "", path=None):
-    """A flight of ``Se3Controller``: positions against its reference (dashed), the attitude (the
-    quaternion, and the roll turned about x_B), the position error and, in attitude mode (a flip), the
-    attitude error against R_c(t), and the rotor speeds; for a figure-eight also the x-y path.
+def __getattr__(name):
+    # The papers' figures moved (PEP 562): one release of the old names, with a warning.
+    if name in ("plot_se3", "plot_path_xy"):
+        from ._compat import warn_moved
 
-    Parameters
-    ----------
-    traj : Trajectory
-        A run of ``controller`` (12- or 13-state model).
-    controller : Se3Controller
-        The controller that flew it (its ``reference`` is drawn).
-    """
-    from matplotlib.figure import Figure
+        warn_moved(f"quadcopter.plotting.{name}", f"quadcopter.papers.figures.{name}")
+        from .papers import figures
 
-    from .papers.claims import flip_attitude_error, roll_turned, tracking_error
-
-    ref = controller.reference
-    t = traj.t
-    pos = np.array([ref.at(float(tt))["pos"] for tt in t])
-    quat = "qw" in traj.state_names
-    fig8 = np.ptp(pos[:, :2], axis=0).min() > 0  # the reference moves in x and y
-    fig = Figure(figsize=(8, 12 if fig8 else 10), constrained_layout=True)
-    rows = 5 if fig8 else 4
-    axes = fig.subplots(rows, 1, sharex=False)
-    for i, name in enumerate(("x", "y", "z")):
-        line, = axes[0].plot(t, traj.x[:, i], label=name)
-        axes[0].plot(t, pos[:, i], "--", color=line.get_color(), linewidth=1, label=f"{name} ref")
-    axes[0].set_ylabel("position [m]")
-    _plot_attitude(axes[1], traj)
-    if quat:
-        tw = axes[1].twinx()
-        tw.plot(t, np.degrees(roll_turned(traj)), color="k", linewidth=1, label="roll turned")
-        tw.set_ylabel("roll turned about $x_B$ [deg]")
-        tw.legend(loc="lower right", fontsize="small")
-    axes[2].semilogy(t, np.maximum(tracking_error(traj, ref), 1e-9), label=r"$|\xi - \xi_d|$ [m]")
-    if quat:
-        ta, ea = flip_attitude_error(traj, ref)
-        if ta.size:
-            axes[2].semilogy(ta, np.maximum(np.degrees(ea), 1e-9), label="attitude error vs $R_c$ [deg]")
-    axes[2].set_ylabel("error")
-    _plot_rotors(axes[3], traj)
-    for ax in axes[:4]:
-        ax.set_xlabel("t [s]")
-    if fig8:
-        axes[4].plot(pos[:, 0], pos[:, 1], "--", color="0.5", label="reference")
-        axes[4].plot(traj.x[:, 0], traj.x[:, 1], color="C0", label="flown")
-        axes[4].plot(traj.x[0, 0], traj.x[0, 1], "s", color="k", label="start")
-        axes[4].set_xlabel("x [m]")
-        axes[4].set_ylabel("y [m]")
-        axes[4].set_aspect("equal", adjustable="datalim")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="best", ncol=4, fontsize="small")
-    if title:
-        import textwrap
-
-        fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
-    if path is not None:
-        fig.savefig(path, dpi=150)
-    return fig
-
-
-def plot_path_xy(traj: Trajectory, checkpoints=None, legs=(), start=None, title: str = "", path=None):
-    """The flown path in the x, y plane, like Luukkonen's Fig. 14: planned legs dashed, the realised
-    path solid, start and destination black squares, checkpoints white squares, the replanning
-    points crosses.
-
-    Parameters
-    ----------
-    traj : Trajectory
-    checkpoints : array_like (n, 3), optional
-        The last row is the destination.
-    legs : sequence of (t0, from, to, index), optional
-        ``CheckpointController.legs``.
-    start : array_like (2,), optional
-        Default: the first sample.
-    """
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(8, 5), constrained_layout=True)
-    ax = fig.subplots()
-    for i, (_, a, b, _) in enumerate(legs):
-        ax.annotate("", xy=(b[0], b[1]), xytext=(a[0], a[1]),
-                    arrowprops=dict(arrowstyle="->", linestyle="--", color="0.5"))
-        if i > 0:
-            ax.plot(a[0], a[1], "x", color="C3", markersize=8, label="replanned from" if i == 1 else None)
-    ax.plot(traj.x[:, 0], traj.x[:, 1], "-", color="C0", label="flown")
-    s = traj.x[0, :2] if start is None else np.asarray(start)
-    ax.plot(s[0], s[1], "s", color="k", markersize=10, label="start / destination")
-    if checkpoints is not None:
-        c = np.asarray(checkpoints)
-        ax.plot(c[:-1, 0], c[:-1, 1], "s", markerfacecolor="w", markeredgecolor="k", markersize=10, label="checkpoints")
-        ax.plot(c[-1, 0], c[-1, 1], "s", color="k", markersize=10)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="small")
-    if title:
-        ax.set_title(title)
-    if path is not None:
-        fig.savefig(path, dpi=150)
-    return fig
+        return getattr(figures, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -11,7 +11,6 @@ from typing import Dict, List, Mapping, Optional, Sequence
 import numpy as np
 
 from .. import _core
-from ..papers import scenarios
 from .._batch import PARAM_FIELDS, pd_controller, rollout
 from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
 from .spec import WIND_DEFAULTS, WIND_FIELDS, SweepSpec, load_spec, lqr_of, nominal_params
@@ -147,6 +146,13 @@ def _pd_fields(spec: SweepSpec) -> dict:
     return {k: v for k, v in spec.controller.items() if k != "type"}
 
 
+def _scenario(name: str, params: Optional[_core.Params] = None):
+    # The papers' package, loaded by the scenario sweeps alone (``import quadcopter`` does not load it).
+    from ..papers import scenarios
+
+    return scenarios.get(name, params)
+
+
 def _reference(spec: SweepSpec, x0: np.ndarray):
     """("z", z_d) or ("position", (n, 3)) of the error, per the class docstring of SweepSpec."""
     n = x0.shape[0]
@@ -165,7 +171,7 @@ def _reference(spec: SweepSpec, x0: np.ndarray):
 @functools.lru_cache(maxsize=8)
 def _scenario_nominal_end(name: str, duration: float, dt: float, method: str) -> np.ndarray:
     """Final position of scenario ``name`` on its own parameters (the reference of a scenario sweep)."""
-    sc = scenarios.get(name)
+    sc = _scenario(name)
     return np.asarray(_fly_scenario(sc, sc.x0, duration, dt, method, 1, None, None).x[-1, :3])
 
 
@@ -267,7 +273,7 @@ def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
     for j, p in enumerate(plist):
         try:
             if spec.scenario is not None:
-                sc = scenarios.get(spec.scenario, p)
+                sc = _scenario(spec.scenario, p)
                 traj = _fly_scenario(sc, x0[j], spec.duration, spec.dt, spec.method, spec.record_every,
                                      spec.rtol, spec.atol)
             else:
@@ -313,7 +319,7 @@ def run_chunk(spec: SweepSpec, start: int, stop: int):
     n = stop - start
     table, plist, errors = _flights_setup(spec, drawn)
     if spec.scenario is not None:
-        base_x0 = scenarios.get(spec.scenario).x0
+        base_x0 = _scenario(spec.scenario).x0
     elif spec.controller["type"] == "lqr":
         base_x0 = np.asarray(lqr_of(spec).x_ref)
     else:

@@ -16,7 +16,6 @@ import numpy as np
 
 
 from .. import _core
-from ..papers import scenarios
 from .._batch import PARAM_FIELDS, PD_FIELDS
 from .._checks import number as _number
 from .._sim import FIXED_STEP_METHODS, METHODS
@@ -46,6 +45,8 @@ ALWAYS_KEPT = ("diverged", "failed")
 #: The ``[wind]`` settings (``WindField.random``'s) and their values when not swept.
 WIND_FIELDS = ("mean_force", "gust_force", "wavelength")
 WIND_DEFAULTS = {"mean_force": 0.0, "gust_force": 0.0, "wavelength": 4.0}
+# The scenarios' specs, from the C++ registry itself (the flights load quadcopter.papers.scenarios).
+_SCENARIOS = {s["name"]: s for s in _core.SCENARIO_SPECS}
 _TOP_KEYS = ("name", "seed", "samples", "duration", "dt", "method", "record_every", "scenario", "controller",
              "params", "initial", "wind", "metrics", "settle_tolerance", "target", "failure", "rtol", "atol")
 _FAILURE_KEYS = ("floor", "max_final_error", "max_attitude")
@@ -84,7 +85,7 @@ class SweepSpec:
     ``dt`` [s] (the step of a fixed-step method; the controller's hold period of a variable-step
     one; default 1e-3, a scenario's own), ``method`` (``qc.METHODS``, default "rk4"), ``rtol``,
     ``atol`` (variable-step methods), ``record_every`` (metric samples every k steps, default 10),
-    ``scenario`` (a name of ``qc.scenarios.names()``: its model, initial state and input on each
+    ``scenario`` (a name of ``quadcopter.papers.scenarios.names()``: its model, initial state and input on each
     flight's parameters) or ``[controller]`` (``type`` in ``CONTROLLERS``; "pd": any of
     ``qc.PD_FIELDS``; "lqr": ``Q`` (12 states) and ``R`` (4 inputs), each a number (times the identity),
     a list (the diagonal) or a matrix, by default Bryson's rule ``1 / max^2`` with the largest
@@ -167,13 +168,13 @@ class SweepSpec:
         d = dict(data)
         scenario = d.get("scenario")
         if scenario is not None:
-            if scenario not in scenarios.names():
-                raise ValueError(f"scenario: unknown scenario {scenario!r}; valid: {', '.join(scenarios.names())}")
+            if not isinstance(scenario, str) or scenario not in _SCENARIOS:  # a table is not a name
+                raise ValueError(f"scenario: unknown scenario {scenario!r}; valid: {', '.join(_SCENARIOS)}")
             if "controller" in d:
                 raise ValueError("give either scenario (its own input) or [controller], not both")
             if "wind" in d:
                 raise ValueError("[wind] applies to controller sweeps; a scenario brings its own model")
-            own = _core.SCENARIO_SPECS[scenarios.names().index(scenario)]
+            own = _SCENARIOS[scenario]
             if own["states"] != len(_core.STATE_NAMES):  # the metrics and [initial] read the 12-state layout
                 raise ValueError(f"scenario: {scenario!r} flies a {own['states']}-state (quaternion) model; sweeps "
                                  f"take the 12-state scenarios")

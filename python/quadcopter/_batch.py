@@ -23,6 +23,8 @@ from ._checks import number as _number
 from ._core import LqrController, Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
 from ._core import set_batch_isa
 
+__all__ = ["BATCH_ISA", "PARAM_FIELDS", "PD_FIELDS", "STATUS_NAMES", "RolloutError", "RolloutResult", "batch_isa",
+           "batch_isa_levels", "batch_lanes", "rollout", "set_batch_isa"]
 
 #: The x86-64 level the batched kernels were set to at import ('baseline', 'avx2' or 'avx512'): the
 #: widest this CPU runs, lowered by QUADCOPTER_BATCH_ISA. ``batch_isa()`` is the current one.

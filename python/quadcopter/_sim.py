@@ -22,6 +22,7 @@ __all__ = [
     "FIXED_STEP_METHODS",
     "VARIABLE_STEP_METHODS",
     "HAS_CVODE",
+    "CONTROL_MODES",
 ]
 
 # The names come from the C++ enums (quadcopter::kMethods, ControlMode).

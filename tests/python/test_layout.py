@@ -52,6 +52,8 @@ def test_public_names_are_kept_and_listed_once():
     assert len(qc.__all__) == len(set(qc.__all__))
     assert set(qc.__all__) == PUBLIC
     assert set(dir(qc)) >= PUBLIC | set(MOVED) | {"papers"}
+    source = (PACKAGE / "__init__.py").read_text()
+    assert source.count('"Params"') == 0, "__all__ is built from the imports, not written out again"
 
 
 WARNINGS = """

@@ -78,133 +78,25 @@ from ._core import (
     to_euler_lagrange_state,
     to_newton_euler_state,
 )
-from ._sim import (
-    CONTROL_MODES,
-    FIXED_STEP_METHODS,
-    HAS_CVODE,
-    METHODS,
-    VARIABLE_STEP_METHODS,
-    Event,
-    EventHit,
-    SimulationError,
-    Trajectory,
-    simulate,
-)
+from ._sim import *  # noqa: F401,F403  (its __all__: simulate, Trajectory, the method lists, ...)
+from ._batch import *  # noqa: F401,F403  (its __all__: rollout and the batch ISA)
+from . import sensors, sweep, wind  # sweep imports Dask and pandas only when run
+from ._compat import MOVED_MODULES as _MOVED
 
-from ._batch import (
-    BATCH_ISA,
-    PARAM_FIELDS,
-    PD_FIELDS,
-    STATUS_NAMES,
-    RolloutError,
-    RolloutResult,
-    batch_isa,
-    batch_isa_levels,
-    batch_lanes,
-    rollout,
-    set_batch_isa,
-)
-from . import claims, scenarios, sensors, sil, sweep, wind  # sweep imports Dask and pandas only when run
+# Every public name above, listed once: the imports are the list.
+__all__ = sorted(name for name in globals() if not name.startswith("_")) + ["__version__"]
 
-__all__ = [
-    "Allocation",
-    "CheckpointController",
-    "ControllerCommand",
-    "FrozenParams",
-    "Controller",
-    "FeedforwardController",
-    "IntegratedPdController",
-    "IntegratedPdGains",
-    "JounceAxis",
-    "JounceTrajectory",
-    "LinearModel",
-    "PdController",
-    "PdGains",
-    "FlatReference",
-    "HoverReference",
-    "LemniscateReference",
-    "FlipReference",
-    "Se3Controller",
-    "Se3Gains",
-    "WindField",
-    "WindyNewtonEuler",
-    "allocate",
-    "rate_control",
-    "tilt_thrust",
-    "tang_phelps_printed_model",
-    "tang_phelps_lqr_controller",
-    "luukkonen_pd_initial_state",
-    "luukkonen_feedforward_plan",
-    "luukkonen_integrated_pd_plan",
-    "luukkonen_checkpoints",
-    "luukkonen_checkpoint_wind",
-    "CONTROL_MODES",
-    "EulerLagrange",
-    "LqrController",
-    "Event",
-    "EventHit",
-    "FIXED_STEP_METHODS",
-    "HAS_CVODE",
-    "METHODS",
-    "NewtonEuler",
-    "NewtonEulerWithMotors",
-    "NewtonEulerQuaternionWithMotors",
-    "NewtonEulerWithWind",
-    "NewtonEulerQuaternionWithWind",
-    "NewtonEulerQuaternionWithMotorsWithWind",
-    "NewtonEulerQuaternion",
-    "TangPhelps",
-    "Params",
-    "PARAM_FIELDS",
-    "PD_FIELDS",
-    "ROTOR_SPIN",
-    "STATE_NAMES",
-    "Schedule",
-    "SimulateOptions",
-    "SimulationError",
-    "Trajectory",
-    "VARIABLE_STEP_METHODS",
-    "__version__",
-    "body_to_euler_rates",
-    "claims",
-    "controllability_matrix",
-    "design_hover_lqr",
-    "euler_rates_to_body",
-    "euler_step",
-    "euler_to_quaternion_state",
-    "hover_speed",
-    "linear_response",
-    "lqr",
-    "matrix_rank",
-    "mixer_matrix",
-    "quaternion_to_euler_state",
-    "rk4_step",
-    "rollout",
-    "BATCH_ISA",
-    "batch_isa",
-    "batch_isa_levels",
-    "batch_lanes",
-    "set_batch_isa",
-    "RolloutError",
-    "RolloutResult",
-    "STATUS_NAMES",
-    "SolverStats",
-    "StabilityReport",
-    "EigenvalueInfo",
-    "quaternion_rotation_WB",
-    "rotation_WB",
-    "rotor_speeds",
-    "rotor_wrench",
-    "scenarios",
-    "sensors",
-    "sil",
-    "wind",
-    "simulate",
-    "squared_rotor_speeds",
-    "stability",
-    "sweep",
-    "tang_phelps_printed_linearization",
-    "to_euler_lagrange_state",
-    "to_newton_euler_state",
-]
+
+def __getattr__(name):
+    """``quadcopter.papers`` loaded on first use, and the papers' modules at their old names for one
+    release (``qc.claims`` warns and gives ``quadcopter.papers.claims``); PEP 562."""
+    import importlib
+
+    if name == "papers" or f"{__name__}.{name}" in _MOVED:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted({*globals(), "papers", *(m.rsplit(".", 1)[1] for m in _MOVED)})
 

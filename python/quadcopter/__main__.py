@@ -1,4 +1,5 @@
-"""Command line: ``python -m quadcopter {list, run, demo, sweep, env}``."""
+"""Command line: ``python -m quadcopter {list, run, demo, sweep, env}``; ``list``, ``run`` and ``demo``
+are the papers' reproduction (``quadcopter.papers``)."""
 from __future__ import annotations
 
 import argparse
@@ -8,7 +9,7 @@ import stat
 import sys
 from pathlib import Path
 
-from . import claims, scenarios
+from .papers import claims, scenarios
 from ._sim import CONTROL_MODES, METHODS, VARIABLE_STEP_METHODS, SimulationError
 
 
@@ -52,7 +53,7 @@ def _plot(sc, traj, ctrl, path):
     from . import _core
 
     if isinstance(ctrl, _core.Se3Controller):
-        from .plotting import plot_se3
+        from .papers.figures import plot_se3
 
         plot_se3(traj, ctrl, title=sc.description, path=path)
     else:
@@ -101,7 +102,7 @@ def _print_table(rows, out=sys.stdout):
 
 def _sweep(args) -> int:
     from . import sweep
-    from .sweep.summary import _summary_text
+    from .sweep.summary import summary_text
 
     spec = sweep.SweepSpec.from_toml(args.spec)
     out = args.out or str(Path("out") / f"sweep-{spec.name}")
@@ -112,7 +113,7 @@ def _sweep(args) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: the chunks written are in {out}; the same command resumes", file=sys.stderr)
         return 130
-    print(_summary_text(spec.name, result.summary))
+    print(summary_text(spec.name, result.summary))
     reused = f", {result.chunks_reused} chunks found done" if result.chunks_reused else ""
     print(f"flew {result.flown} flights in {result.seconds:.1f} s, cluster start included ({result.chunks_run} "
           f"chunks{reused})")
@@ -236,14 +237,14 @@ def main(argv=None) -> int:
             print(f"{n}: wrote {csv} and {png}")
             if n == "luukkonen-checkpoints":
                 from . import _core
-                from .plotting import plot_path_xy
+                from .papers.figures import plot_path_xy
 
                 xy = out / f"{n}-xy.png"
                 plot_path_xy(traj, _core.luukkonen_checkpoints(), ctrl.legs, title=sc.description, path=xy)
                 print(f"{n}: wrote {xy} (the x-y path, like Fig. 14)")
             for c in claims.measure(n, traj, ctrl):
                 rows.append((n, c.claim, c.source, c.paper, c.engine, c.verdict))
-        from . import sil  # beyond the registry: flown on the estimated state (sensors, issue 14)
+        from .papers import sil  # beyond the registry: flown on the estimated state (sensors, issue 14)
 
         run_sil = sil.run()
         csv, png = out / f"{sil.NAME}.csv", out / f"{sil.NAME}.png"

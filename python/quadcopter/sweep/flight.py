@@ -10,10 +10,10 @@ from typing import Dict, List, Mapping, Optional, Sequence
 
 import numpy as np
 
-from .. import _core, scenarios
-from .._batch import PARAM_FIELDS, rollout
+from .. import _core
+from .._batch import PARAM_FIELDS, pd_controller, rollout
 from .._sim import FIXED_STEP_METHODS, SimulationError, simulate
-from .spec import _WIND_DEFAULTS, _WIND_FIELDS, SweepSpec, _lqr_of, _nominal, load_spec
+from .spec import WIND_DEFAULTS, WIND_FIELDS, SweepSpec, load_spec, lqr_of, nominal_params
 
 
 def _check_range(spec: SweepSpec, start: int, stop: int) -> None:
@@ -113,13 +113,12 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
     c = spec.controller
     kind = c["type"]
     if kind == "pd":
-        gains = _core.PdGains(**{k: v for k, v in c.items() if k in _core.PdGains.FIELDS})
-        eta_d = [c.get(k, 0.0) for k in ("phi_d", "theta_d", "psi_d")]
+        fields = _pd_fields(spec)
 
         def make(p):
-            return _core.PdController(p, gains, c.get("z_d", 0.0), eta_d)
+            return pd_controller(fields, p)
     elif kind == "lqr":
-        lqr = _lqr_of(spec)
+        lqr = lqr_of(spec)
 
         def make(p):
             w = _core.hover_speed(p)
@@ -128,7 +127,7 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
                                  f"{p.omega_max:.6g} rad/s (the LQR's feedforward)")
             return _core.LqrController(lqr.K, lqr.x_ref, [w] * 4, lqr.squared_inputs, p.omega_max)
     else:
-        w = _core.NewtonEuler(_nominal(spec)).hover_input()
+        w = _core.NewtonEuler(nominal_params(spec)).hover_input()
         return [w] * len(plist)
     out = []
     for j, p in enumerate(plist):
@@ -140,6 +139,18 @@ def _controllers(spec: SweepSpec, plist: Sequence[Optional[_core.Params]], error
                 errors[j] = f"{kind}: {e}"
         out.append(law)
     return out
+
+
+def _pd_fields(spec: SweepSpec) -> dict:
+    """The spec's PD as a mapping of PD_FIELDS (what rollout and pd_controller read)."""
+    return {k: v for k, v in spec.controller.items() if k != "type"}
+
+
+def _scenario(name: str, params: Optional[_core.Params] = None):
+    # The papers' package, loaded by the scenario sweeps alone (``import quadcopter`` does not load it).
+    from ..papers import scenarios
+
+    return scenarios.get(name, params)
 
 
 def _reference(spec: SweepSpec, x0: np.ndarray):
@@ -160,7 +171,7 @@ def _reference(spec: SweepSpec, x0: np.ndarray):
 @functools.lru_cache(maxsize=8)
 def _scenario_nominal_end(name: str, duration: float, dt: float, method: str) -> np.ndarray:
     """Final position of scenario ``name`` on its own parameters (the reference of a scenario sweep)."""
-    sc = scenarios.get(name)
+    sc = _scenario(name)
     return np.asarray(_fly_scenario(sc, sc.x0, duration, dt, method, 1, None, None).x[-1, :3])
 
 
@@ -238,9 +249,9 @@ def _fly_rollout(spec: SweepSpec, table, plist, x0, controllers):
     ctrl = spec.controller
     kind = ctrl["type"]
     if kind == "pd":
-        omega, law = None, {k: v for k, v in ctrl.items() if k != "type"}
+        omega, law = None, _pd_fields(spec)
     elif kind == "lqr":
-        omega, law = None, _lqr_of(spec)
+        omega, law = None, lqr_of(spec)
     else:
         omega, law = controllers[0] if controllers else np.zeros(4), None
     res = rollout(x0, omega, spec.dt, spec.steps, params=table, method=spec.method, record_every=spec.record_every,
@@ -262,14 +273,14 @@ def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
     for j, p in enumerate(plist):
         try:
             if spec.scenario is not None:
-                sc = scenarios.get(spec.scenario, p)
+                sc = _scenario(spec.scenario, p)
                 traj = _fly_scenario(sc, x0[j], spec.duration, spec.dt, spec.method, spec.record_every,
                                      spec.rtol, spec.atol)
             else:
                 if spec.wind:
                     wind = _core.WindField.random(int(drawn["wind_seed"][j]),
                                                   *(float(_value(spec.wind, w, drawn, f"wind_{w}", n,
-                                                                 _WIND_DEFAULTS[w])[j]) for w in _WIND_FIELDS))
+                                                                 WIND_DEFAULTS[w])[j]) for w in WIND_FIELDS))
                     model = _core.WindyNewtonEuler(p, wind)
                 else:
                     model = _core.NewtonEuler(p)
@@ -308,9 +319,9 @@ def run_chunk(spec: SweepSpec, start: int, stop: int):
     n = stop - start
     table, plist, errors = _flights_setup(spec, drawn)
     if spec.scenario is not None:
-        base_x0 = scenarios.get(spec.scenario).x0
+        base_x0 = _scenario(spec.scenario).x0
     elif spec.controller["type"] == "lqr":
-        base_x0 = np.asarray(_lqr_of(spec).x_ref)
+        base_x0 = np.asarray(lqr_of(spec).x_ref)
     else:
         base_x0 = np.zeros(12)
     x0 = _initial_states(spec, drawn, base_x0)

@@ -25,7 +25,7 @@ from ._core import ComplementaryEstimator, SensedController
 from ._core import Imu as _Imu
 from ._core import Magnetometer as _Magnetometer
 from ._core import PositionSensor as _PositionSensor
-from ._core import _attitude_truth, _imu_truth
+from ._core import MODEL_REGISTRY, _attitude_truth, _imu_truth
 
 __all__ = ["ComplementaryEstimator", "Imu", "ImuSamples", "Magnetometer", "MagnetometerSamples", "Position",
            "PositionSamples", "SensedController"]
@@ -81,18 +81,20 @@ def _sample_indices(trajectory, rate: float) -> np.ndarray:
     return idx
 
 
+# The models the sensors read (C++: a rigid body whose state holds the attitude and the body rates), from
+# the model registry.
+_READ = tuple(e["cls"] for e in MODEL_REGISTRY if e["sensors"])
+_READ_ROOTS = " or ".join(dict.fromkeys(e["root"].__name__ for e in MODEL_REGISTRY if e["sensors"]))
+
+
 def _truth(fn, model, *args):
-    """A sensor's truth from ``model`` (C++: the models whose state holds body rates and whose derivative
-    is the rigid body's); ValueError naming the model for any other."""
-    try:
-        return fn(model, *args)
-    except TypeError as e:
-        if "incompatible function arguments" not in str(e):
-            raise
+    """A sensor's truth from ``model``; ValueError naming the model for one the sensors do not read."""
+    if not isinstance(model, _READ):
         why = (": its last three states are Euler-angle rates, not body rates; fly NewtonEuler (the same motion, "
                "to_newton_euler_state converts a state)") if type(model).__name__ == "EulerLagrange" else ""
-        raise ValueError(f"the sensors read NewtonEuler or NewtonEulerQuaternion models (with motors or wind), "
-                         f"not a {type(model).__name__}{why}") from None
+        raise ValueError(f"the sensors read {_READ_ROOTS} models (with motors or wind), "
+                         f"not a {type(model).__name__}{why}")
+    return fn(model, *args)
 
 
 class Imu(_Imu):

@@ -26,9 +26,8 @@ _SPECS = {s["name"]: s for s in _core.SCENARIO_SPECS}
 
 #: The models a scenario can be moved to (``Scenario.on_model``, the CLI's ``--model``).
 MODELS = {"newton-euler": _core.NewtonEuler, "newton-euler-quaternion": _core.NewtonEulerQuaternion}
-_BASE_OF = {_core.NewtonEuler: _core.NewtonEuler, _core.NewtonEulerWithMotors: _core.NewtonEuler,
-            _core.NewtonEulerQuaternion: _core.NewtonEulerQuaternion,
-            _core.NewtonEulerQuaternionWithMotors: _core.NewtonEulerQuaternion}
+# Each model a scenario's own can be (one of MODELS, or it with motors) -> that one of MODELS: the registry's.
+_BASE_OF = {e["cls"]: e["root"] for e in _core.MODEL_REGISTRY if e["root"] in MODELS.values() and not e["wind"]}
 _MODEL_NAME = {cls: name for name, cls in MODELS.items()}
 
 

@@ -25,7 +25,7 @@ from ._core import (
     Se3Controller,
     Se3Gains,
     WindField,
-    WindyNewtonEuler,
+    NewtonEulerInWindField,
     allocate,
     rate_control,
     tilt_thrust,
@@ -81,7 +81,7 @@ from ._core import (
 from ._sim import *  # noqa: F401,F403  (its __all__: simulate, Trajectory, the method lists, ...)
 from ._batch import *  # noqa: F401,F403  (its __all__: rollout and the batch ISA)
 from . import sensors, sweep, wind  # sweep imports Dask and pandas only when run
-from ._compat import MOVED_MODULES as _MOVED
+from ._compat import MOVED_MODULES as _MOVED, RENAMED as _RENAMED, warn_moved as _warn_moved
 
 # Every public name above, listed once: the imports are the list.
 __all__ = sorted(name for name in globals() if not name.startswith("_")) + ["__version__"]
@@ -89,14 +89,18 @@ __all__ = sorted(name for name in globals() if not name.startswith("_")) + ["__v
 
 def __getattr__(name):
     """``quadcopter.papers`` loaded on first use, and the papers' modules at their old names for one
-    release (``qc.claims`` warns and gives ``quadcopter.papers.claims``); PEP 562."""
+    release (``qc.claims`` warns and gives ``quadcopter.papers.claims``), and the renamed classes at
+    their old names (``RENAMED``); PEP 562."""
     import importlib
 
     if name == "papers" or f"{__name__}.{name}" in _MOVED:
         return importlib.import_module(f"{__name__}.{name}")
+    if name in _RENAMED:
+        _warn_moved(f"{__name__}.{name}", f"{__name__}.{_RENAMED[name]}")
+        return globals()[_RENAMED[name]]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def __dir__():
-    return sorted({*globals(), "papers", *(m.rsplit(".", 1)[1] for m in _MOVED)})
+    return sorted({*globals(), "papers", *(m.rsplit(".", 1)[1] for m in _MOVED), *_RENAMED})
 

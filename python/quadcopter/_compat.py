@@ -12,6 +12,11 @@ MOVED_MODULES = {
     "quadcopter.sil": "quadcopter.papers.sil",
 }
 
+#: Old public name -> its new name (same object): the names that said the wrong thing.
+RENAMED = {
+    "WindyNewtonEuler": "NewtonEulerInWindField",  # a position-dependent force field, not WithWind's wind velocity
+}
+
 
 def _caller_stacklevel() -> int:
     """The stacklevel of the first frame that is neither the import machinery nor this package's

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'ComplementaryEstimator', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'Imu', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'MODEL_REGISTRY', 'Magnetometer', 'NewtonEuler', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerQuaternionWithMotorsWithWind', 'NewtonEulerQuaternionWithWind', 'NewtonEulerWithMotors', 'NewtonEulerWithWind', 'Params', 'PdController', 'PdGains', 'PositionSensor', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SensedController', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'WindyNewtonEuler', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
+__all__: list[str] = ['Allocation', 'CHECKPOINT_WIND_SEED', 'CONTROL_MODES', 'CheckpointController', 'ComplementaryEstimator', 'Controller', 'ControllerCommand', 'EigenvalueInfo', 'EulerLagrange', 'Event', 'FIXED_STEP_METHODS', 'FeedforwardController', 'FlatReference', 'FlipReference', 'FrozenParams', 'HAS_CVODE', 'HoverReference', 'Imu', 'IntegratedPdController', 'IntegratedPdGains', 'JounceAxis', 'JounceTrajectory', 'LemniscateReference', 'LinearModel', 'LqrController', 'LqrControllerEulerLagrange', 'LqrControllerLinear', 'LqrControllerTangPhelps', 'MODEL_REGISTRY', 'Magnetometer', 'NewtonEuler', 'NewtonEulerInWindField', 'NewtonEulerQuaternion', 'NewtonEulerQuaternionWithMotors', 'NewtonEulerQuaternionWithMotorsWithWind', 'NewtonEulerQuaternionWithWind', 'NewtonEulerWithMotors', 'NewtonEulerWithWind', 'Params', 'PdController', 'PdGains', 'PositionSensor', 'ROTOR_SPIN', 'SCENARIO_SPECS', 'STATE_NAMES', 'Schedule', 'Se3Controller', 'Se3Gains', 'SensedController', 'SimulateOptions', 'SolverStats', 'StabilityReport', 'TangPhelps', 'VARIABLE_STEP_METHODS', 'WindConstant', 'WindDryden', 'WindField', 'WindGust', 'WindSum', 'allocate', 'batch_isa', 'batch_isa_levels', 'batch_lanes', 'body_to_euler_rates', 'controllability_matrix', 'design_hover_lqr', 'euler_rates_to_body', 'euler_step', 'euler_to_quaternion_state', 'hover_speed', 'linear_response', 'lqr', 'luukkonen_checkpoint_wind', 'luukkonen_checkpoints', 'luukkonen_feedforward_plan', 'luukkonen_integrated_pd_plan', 'luukkonen_open_loop_schedule', 'luukkonen_pd_initial_state', 'matrix_rank', 'mixer_matrix', 'quaternion_rotation_WB', 'quaternion_to_euler_state', 'rate_control', 'rk4_step', 'rotation_WB', 'rotor_speeds', 'rotor_wrench', 'set_batch_isa', 'squared_rotor_speeds', 'stability', 'tang_phelps_lqr_controller', 'tang_phelps_printed_linearization', 'tang_phelps_printed_model', 'tilt_thrust', 'to_euler_lagrange_state', 'to_newton_euler_state']
 class Params:
     """
     Physical parameters of the quadrotor (SI units). Defaults are Luukkonen (2011), Table 1.
@@ -1482,6 +1482,92 @@ class NewtonEulerQuaternionWithMotors:
         """
         The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
         """
+class WindField:
+    """
+    A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
+    forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
+    """
+    @staticmethod
+    def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
+        ...
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
+        """
+        Force (2,) [N] at (x, y), world frame.
+        """
+class NewtonEulerInWindField:
+    """
+    NewtonEuler with a WindField force on the translational dynamics.
+    """
+    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
+    n_inputs: typing.ClassVar[int] = 4
+    n_states: typing.ClassVar[int] = 12
+    def __getstate__(self) -> tuple[Params, WindField]:
+        ...
+    def __init__(self, params: Params, wind: WindField) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
+        """
+        State derivative ``x_dot = f(x, omega)``.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+            State (see the class docstring and ``STATE_NAMES``).
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s], each within [0, params.omega_max].
+        
+        Returns
+        -------
+        numpy.ndarray, shape (n_states,)
+        
+        Raises
+        ------
+        ValueError
+            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
+            angles) or a quaternion that is not of unit norm.
+        """
+    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
+        """
+        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
+        """
+    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
+        """
+        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
+        
+        Parameters
+        ----------
+        x : array_like, shape (n_states,)
+        omega : array_like, shape (4,)
+            Rotor speeds [rad/s].
+        squared_inputs : bool
+            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
+            every rotor speed must then be > 0.
+        t : float
+            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
+        
+        Returns
+        -------
+        A : numpy.ndarray, shape (n_states, n_states)
+            df/dx.
+        B : numpy.ndarray, shape (n_states, 4)
+            df/domega (or df/du).
+        """
+    @property
+    def params(self) -> typing.Any:
+        """
+        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
+        """
+    @property
+    def wind(self) -> WindField:
+        ...
 class WindSum:
     """
     A sum of winds (also made by ``a + b``); itself a wind.
@@ -2059,92 +2145,6 @@ class JounceTrajectory:
         ...
     @property
     def t_end(self) -> float:
-        ...
-class WindField:
-    """
-    A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
-    forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
-    """
-    @staticmethod
-    def random(seed: typing.SupportsInt | typing.SupportsIndex, mean_force: typing.SupportsFloat | typing.SupportsIndex, gust_force: typing.SupportsFloat | typing.SupportsIndex, wavelength: typing.SupportsFloat | typing.SupportsIndex = 4.0) -> WindField:
-        ...
-    def __getstate__(self) -> tuple:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
-    def force(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
-        """
-        Force (2,) [N] at (x, y), world frame.
-        """
-class WindyNewtonEuler:
-    """
-    NewtonEuler with a WindField force on the translational dynamics.
-    """
-    STATE_NAMES: typing.ClassVar[tuple] = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')
-    n_inputs: typing.ClassVar[int] = 4
-    n_states: typing.ClassVar[int] = 12
-    def __getstate__(self) -> tuple[Params, WindField]:
-        ...
-    def __init__(self, params: Params, wind: WindField) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
-    def derivative(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 1]"]:
-        """
-        State derivative ``x_dot = f(x, omega)``.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-            State (see the class docstring and ``STATE_NAMES``).
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s], each within [0, params.omega_max].
-        
-        Returns
-        -------
-        numpy.ndarray, shape (n_states,)
-        
-        Raises
-        ------
-        ValueError
-            On a wrong shape, a non-finite value, a rotor speed out of range, a singular attitude (Euler
-            angles) or a quaternion that is not of unit norm.
-        """
-    def hover_input(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 1]"]:
-        """
-        Rotor speeds that hold hover, all sqrt(m g / 4 k) [rad/s].
-        """
-    def linearize(self, x: numpy.typing.ArrayLike, omega: numpy.typing.ArrayLike, squared_inputs: bool = False) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 12]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[12, 4]"]]:
-        """
-        Exact Jacobians at (x, omega) by forward-mode automatic differentiation of the C++ model.
-        
-        Parameters
-        ----------
-        x : array_like, shape (n_states,)
-        omega : array_like, shape (4,)
-            Rotor speeds [rad/s].
-        squared_inputs : bool
-            If True, ``B`` is with respect to the squared rotor speeds ``u = omega**2`` (Tang & Phelps' input);
-            every rotor speed must then be > 0.
-        t : float
-            Time [s], keyword, models in a time-varying wind only: the wind of that instant.
-        
-        Returns
-        -------
-        A : numpy.ndarray, shape (n_states, n_states)
-            df/dx.
-        B : numpy.ndarray, shape (n_states, 4)
-            df/domega (or df/du).
-        """
-    @property
-    def params(self) -> typing.Any:
-        """
-        The model's parameters, read-only (FrozenParams): a model's parameters cannot change after construction; build a new model from ``params.replace(...)``.
-        """
-    @property
-    def wind(self) -> WindField:
         ...
 class Allocation:
     """
@@ -3368,7 +3368,7 @@ def _simulate(model: TangPhelps, x0: numpy.typing.ArrayLike, omega: typing.Any, 
     Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
 @typing.overload
-def _simulate(model: WindyNewtonEuler, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
+def _simulate(model: NewtonEulerInWindField, x0: numpy.typing.ArrayLike, omega: typing.Any, options: SimulateOptions) -> tuple:
     """
     Low-level simulation with validated SimulateOptions; use quadcopter.simulate, which wraps the result.
     """
@@ -3825,7 +3825,7 @@ CHECKPOINT_WIND_SEED: int = 2011
 CONTROL_MODES: tuple = ('sampled', 'continuous')
 FIXED_STEP_METHODS: tuple = ('euler', 'rk4')
 HAS_CVODE: bool = True
-MODEL_REGISTRY: tuple = ({'cls': NewtonEuler, 'name': 'NewtonEuler', 'root': NewtonEuler, 'motors': False, 'wind': False, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': 'LqrController'}, {'cls': EulerLagrange, 'name': 'EulerLagrange', 'root': EulerLagrange, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': True, 'lqr': 'LqrControllerEulerLagrange'}, {'cls': TangPhelps, 'name': 'TangPhelps', 'root': TangPhelps, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': True, 'lqr': 'LqrControllerTangPhelps'}, {'cls': WindyNewtonEuler, 'name': 'WindyNewtonEuler', 'root': WindyNewtonEuler, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': False, 'lqr': None}, {'cls': LinearModel, 'name': 'LinearModel', 'root': LinearModel, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': False, 'lqr': 'LqrControllerLinear'}, {'cls': NewtonEulerQuaternion, 'name': 'NewtonEulerQuaternion', 'root': NewtonEulerQuaternion, 'motors': False, 'wind': False, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerWithMotors, 'name': 'NewtonEulerWithMotors', 'root': NewtonEuler, 'motors': True, 'wind': False, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithMotors, 'name': 'NewtonEulerQuaternionWithMotors', 'root': NewtonEulerQuaternion, 'motors': True, 'wind': False, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None}, {'cls': NewtonEulerWithWind, 'name': 'NewtonEulerWithWind', 'root': NewtonEuler, 'motors': False, 'wind': True, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithWind, 'name': 'NewtonEulerQuaternionWithWind', 'root': NewtonEulerQuaternion, 'motors': False, 'wind': True, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithMotorsWithWind, 'name': 'NewtonEulerQuaternionWithMotorsWithWind', 'root': NewtonEulerQuaternion, 'motors': True, 'wind': True, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None})
+MODEL_REGISTRY: tuple = ({'cls': NewtonEuler, 'name': 'NewtonEuler', 'root': NewtonEuler, 'motors': False, 'wind': False, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': 'LqrController'}, {'cls': EulerLagrange, 'name': 'EulerLagrange', 'root': EulerLagrange, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': True, 'lqr': 'LqrControllerEulerLagrange'}, {'cls': TangPhelps, 'name': 'TangPhelps', 'root': TangPhelps, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': True, 'lqr': 'LqrControllerTangPhelps'}, {'cls': NewtonEulerInWindField, 'name': 'NewtonEulerInWindField', 'root': NewtonEulerInWindField, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': False, 'lqr': None}, {'cls': LinearModel, 'name': 'LinearModel', 'root': LinearModel, 'motors': False, 'wind': False, 'sensors': False, 'sensed': False, 'steps': False, 'lqr': 'LqrControllerLinear'}, {'cls': NewtonEulerQuaternion, 'name': 'NewtonEulerQuaternion', 'root': NewtonEulerQuaternion, 'motors': False, 'wind': False, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerWithMotors, 'name': 'NewtonEulerWithMotors', 'root': NewtonEuler, 'motors': True, 'wind': False, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithMotors, 'name': 'NewtonEulerQuaternionWithMotors', 'root': NewtonEulerQuaternion, 'motors': True, 'wind': False, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None}, {'cls': NewtonEulerWithWind, 'name': 'NewtonEulerWithWind', 'root': NewtonEuler, 'motors': False, 'wind': True, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithWind, 'name': 'NewtonEulerQuaternionWithWind', 'root': NewtonEulerQuaternion, 'motors': False, 'wind': True, 'sensors': True, 'sensed': True, 'steps': True, 'lqr': None}, {'cls': NewtonEulerQuaternionWithMotorsWithWind, 'name': 'NewtonEulerQuaternionWithMotorsWithWind', 'root': NewtonEulerQuaternion, 'motors': True, 'wind': True, 'sensors': True, 'sensed': False, 'steps': True, 'lqr': None})
 ROTOR_SPIN: tuple = (-1, 1, -1, 1)
 SCENARIO_SPECS: tuple = ({'name': 'luukkonen-open-loop', 'description': 'Luukkonen (2011) section 3: open-loop manoeuvre from hover (climb, roll, pitch, yaw)', 't_final': 2.0, 'dt': 0.0001, 'method': 'rk4', 'control': 'sampled', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-pd', 'description': 'Luukkonen (2011) section 4: PD stabilisation from z = 1 m, angles 10 deg (eq. 23, Table 2)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-feedforward', 'description': 'Luukkonen (2011) section 5.1: open-loop inversion of a jounce plan along x (a=1, b=0.5, c=2)', 't_final': 8.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-integrated-pd', 'description': 'Luukkonen (2011) section 5.2: integrated PD tracking the section 5.1 plan (eq. 29-30, Table 3)', 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 12}, {'name': 'luukkonen-checkpoints', 'description': 'Luukkonen (2011) Fig. 14: checkpoint flight through seeded random wind, replanning', 't_final': 30.0, 'dt': 0.001, 'method': 'rk4', 'control': 'sampled', 'record_every': 10, 'states': 12}, {'name': 'tang-phelps-uncontrolled', 'description': 'Tang & Phelps (2017) section 3.2.1: printed linear model from y = 1 m, psi = 45 deg, no control', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20, 'states': 12}, {'name': 'tang-phelps-lqr', 'description': 'Tang & Phelps (2017) section 3.2.2: printed linear model with their LQR (Q = I, R = I)', 't_final': 10.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 20, 'states': 12}, {'name': 'se3-flip', 'description': "This engine's own (not the papers'): a 360 deg roll flip on the quaternion model, SE(3) controller (Lee, Leok & McClamroch 2010), hover to hover", 't_final': 5.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 13}, {'name': 'se3-figure-eight', 'description': "This engine's own (not the papers'): SE(3) tracking (Lee, Leok & McClamroch 2010) of a figure-eight on the quaternion model, from hover", 't_final': 12.0, 'dt': 0.001, 'method': 'rk4', 'control': 'continuous', 'record_every': 1, 'states': 13})
 STATE_NAMES: tuple = ('x', 'y', 'z', 'vx', 'vy', 'vz', 'phi', 'theta', 'psi', 'p', 'q', 'r')

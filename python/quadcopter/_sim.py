@@ -182,7 +182,7 @@ def simulate(
 
     Parameters
     ----------
-    model : NewtonEuler, NewtonEulerQuaternion, EulerLagrange, TangPhelps, WindyNewtonEuler or LinearModel
+    model : NewtonEuler, NewtonEulerQuaternion, EulerLagrange, TangPhelps, NewtonEulerInWindField or LinearModel
         The model to integrate.
     x0 : array_like, shape (model.n_states,)
         Initial state (12 entries; 13 for NewtonEulerQuaternion, whose quaternion must be of unit

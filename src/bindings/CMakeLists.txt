@@ -37,38 +37,44 @@ endif()
 # The slowest sources first: ninja starts them in this order, so the long ones do not end up
 # alone at the end of a 2-core build.
 pybind11_add_module(_core
-  bind_simulate_1.cpp
-  bind_simulate_2.cpp
-  model_jacobians.cpp
-  bind_simulate_0.cpp
-  bind_models.cpp
-  bind_analysis.cpp
+  sim/bind_simulate_1.cpp
+  sim/bind_simulate_2.cpp
+  models/model_jacobians.cpp
+  sim/bind_simulate_0.cpp
+  models/bind_models.cpp
+  analysis/bind_analysis.cpp
   batch_kernels.cpp
-  bind_sim.cpp
-  bind_control.cpp
-  bind_controller.cpp
-  bind_trajectory.cpp
-  bind_lqr.cpp
-  bind_scenarios.cpp
-  bind_se3.cpp
+  sim/bind_sim.cpp
+  control/bind_control.cpp
+  control/bind_controller.cpp
+  control/bind_jounce.cpp
+  models/bind_wind_field.cpp
+  control/bind_lqr.cpp
+  sim/bind_scenarios.cpp
+  control/bind_se3.cpp
   bind_batch.cpp
   bind_envs.cpp
-  bind_wind.cpp
-  bind_sensors.cpp
-  bind_integrate.cpp
+  disturbance/bind_wind.cpp
+  models/bind_with_wind.cpp
+  sensors/bind_sensors.cpp
+  integrate/bind_integrate.cpp
   bind_params.cpp
-  bind_results.cpp
+  sim/bind_results.cpp
   module.cpp)
+# The bind files sit in the folders of include/quadcopter/ they bind; the shared helpers at the top.
+target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The registration sources (pybind11 glue, light engine code) compiled in two unity groups: each of
 # them alone spends most of its time parsing the same headers (pybind11, Eigen, the engine) and
 # instantiating the same casters and inline functions. The heavy sources (the simulate parts, the
 # Jacobians, the models, the analysis and kernels with their own -O) stay units of their own.
 if(NOT CMAKE_VERSION VERSION_LESS 3.18)
   set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-  set_source_files_properties(bind_sim.cpp bind_control.cpp bind_controller.cpp bind_trajectory.cpp bind_lqr.cpp
-                              bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
-  set_source_files_properties(bind_se3.cpp bind_batch.cpp bind_envs.cpp bind_wind.cpp bind_sensors.cpp
-                              bind_integrate.cpp bind_params.cpp bind_results.cpp module.cpp
+  set_source_files_properties(sim/bind_sim.cpp control/bind_control.cpp control/bind_controller.cpp
+                              control/bind_jounce.cpp models/bind_wind_field.cpp control/bind_lqr.cpp
+                              sim/bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
+  set_source_files_properties(control/bind_se3.cpp bind_batch.cpp bind_envs.cpp disturbance/bind_wind.cpp
+                              models/bind_with_wind.cpp sensors/bind_sensors.cpp integrate/bind_integrate.cpp
+                              bind_params.cpp sim/bind_results.cpp module.cpp
                               PROPERTIES UNITY_GROUP registration_b)
 endif()
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
@@ -79,7 +85,7 @@ target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   target_compile_options(_core PRIVATE -O2)
   set_source_files_properties(batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
-  set_source_files_properties(bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
+  set_source_files_properties(analysis/bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
 foreach(level ${QUADCOPTER_ISA_LEVELS})

@@ -16,7 +16,7 @@
 #include <quadcopter/models/newton_euler.hpp>
 #include <quadcopter/models/newton_euler_quaternion.hpp>
 #include <quadcopter/models/tang_phelps.hpp>
-#include <quadcopter/models/wind.hpp>
+#include <quadcopter/models/wind_field.hpp>
 #include <quadcopter/models/with_wind.hpp>
 #include <quadcopter/sensors/sensed_controller.hpp>
 
@@ -79,7 +79,7 @@ inline constexpr char kLqrLinear[] = "LqrControllerLinear";
   X(NewtonEuler, quadcopter::NewtonEuler<double>, true, kLqrNewtonEuler)                             \
   X(EulerLagrange, quadcopter::EulerLagrange<double>, true, kLqrEulerLagrange)                       \
   X(TangPhelps, quadcopter::TangPhelps<double>, true, kLqrTangPhelps)                                \
-  X(WindyNewtonEuler, quadcopter::WindyNewtonEuler<double>, false, nullptr)                          \
+  X(NewtonEulerInWindField, quadcopter::NewtonEulerInWindField<double>, false, nullptr)                          \
   X(LinearModel, quadcopter::LinearModel<double>, false, kLqrLinear)                                 \
   X(NewtonEulerQuaternion, quadcopter::NewtonEulerQuaternion<double>, true, nullptr)                 \
   X(NewtonEulerWithMotors, quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr)   \

@@ -1,5 +1,6 @@
 #pragma once
-// Conversions shared by every bind_<area>.cpp: NumPy in with shape and finiteness checks that raise
+// Conversions shared by every bind_<area>.cpp (the files mirror include/quadcopter/: models/,
+// control/, sim/, ...): NumPy in with shape and finiteness checks that raise
 // ValueError with a clear message, NumPy out without copies.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -19,7 +20,7 @@
 
 // Only the light headers: a translation unit that includes the whole engine
 // (<quadcopter/quadcopter.hpp>) pays about a minute of compile time for the inline LQR / Schur / SVD
-// code of analysis/lqr.hpp and the scenarios, so each bind file includes what it uses beyond these.
+// code of analysis/linear_analysis.hpp and the scenarios, so each bind file includes what it uses beyond these.
 #include <quadcopter/control/controller.hpp>
 #include <quadcopter/models/concept.hpp>
 #include <quadcopter/models/newton_euler.hpp>
@@ -244,17 +245,28 @@ py::array to_numpy(Matrix&& m) {
   }
 }
 
+/// A pickle's state tuple of `size` entries (anything else: the ValueError of a bad pickle of a `what`).
+inline py::tuple pickle_state(const py::tuple& t, std::size_t size, const char* what) {
+  if (t.size() != size)
+    throw py::value_error(std::string("bad pickle state of a ") + what + " (expected " + std::to_string(size) +
+                          " entries, got " + std::to_string(t.size()) + ")");
+  return t;
+}
+
+// The registration functions, one per bind file (module.cpp calls them in order).
 void bind_params(py::module_& m);
 void bind_models(py::module_& m);
+/// WindField and NewtonEulerInWindField (models/bind_wind_field.cpp).
+void bind_wind_field(py::module_& m);
 void bind_integrate(py::module_& m);
 void bind_analysis(py::module_& m);
 void bind_lqr(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_controller(py::module_& m);
-void bind_trajectory(py::module_& m);
+void bind_jounce(py::module_& m);
 void bind_control(py::module_& m);
 void bind_se3(py::module_& m);
-/// A flat output (position and derivatives, yaw and derivatives) as a dict (bind_trajectory.cpp).
+/// A flat output (position and derivatives, yaw and derivatives) as a dict (control/bind_jounce.cpp).
 py::dict flat_dict(const quadcopter::FlatOutput& f);
 /// du/dx of a bound controller (exact for the library's; a Python subclass's jacobian(t, x));
 /// false when it has none. Defined in bind_controller.cpp.
@@ -270,10 +282,10 @@ quadcopter::wind::Sum wind_sum_of(const py::handle& obj);
 /// The `wind=` argument of a batch of n drones: None (empty), one wind object (one Sum, shared) or a
 /// list or tuple of n of them; ValueError for a wrong length, TypeError naming the entry otherwise.
 std::vector<quadcopter::wind::Sum> wind_list_of(const py::object& obj, py::ssize_t n);
-/// The models flown through a time-varying wind (bind_wind.cpp), after bind_wind and bind_models.
+/// The models flown through a time-varying wind (models/bind_with_wind.cpp), after bind_wind and bind_models.
 void bind_wind_models(py::module_& m);
 /// MODEL_REGISTRY, and Root(params, motors=..., wind=...) of every root model with variants
-/// (bind_models.cpp): after every model class.
+/// (models/bind_models.cpp): after every model class.
 void bind_model_keywords(py::module_& m);
 void bind_sensors(py::module_& m);
 

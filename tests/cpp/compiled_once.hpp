@@ -1,6 +1,6 @@
 #pragma once
 // The heaviest templates of the tests, declared extern here and compiled once, in compiled_once.cpp:
-// lqr() (analysis/lqr.hpp, ~40 s of g++ time wherever it is called) and the simulate() of the eight
+// lqr() (analysis/linear_analysis.hpp, ~40 s of g++ time wherever it is called) and the simulate() of the eight
 // (model, input) pairs of the scenario registry (<quadcopter/sim/scenarios.hpp> instantiates all
 // eight, with every method, in each source that includes it; test_se3.cpp flies the quaternion
 // model with Se3Controller too, and includes this file for it). Include it before the registry. A pair the registry no longer
@@ -8,15 +8,15 @@
 // this file; a change of simulate()'s signature needs QCT_SIMULATION updated.
 #include <type_traits>
 
-#include <quadcopter/analysis/lqr.hpp>
+#include <quadcopter/analysis/linear_analysis.hpp>
 #include <quadcopter/control/lqr.hpp>
 #include <quadcopter/control/pd.hpp>
 #include <quadcopter/control/se3.hpp>
-#include <quadcopter/control/trajectory.hpp>
+#include <quadcopter/control/trajectory_tracking.hpp>
 #include <quadcopter/models/linear.hpp>
 #include <quadcopter/models/newton_euler.hpp>
 #include <quadcopter/models/newton_euler_quaternion.hpp>
-#include <quadcopter/models/wind.hpp>
+#include <quadcopter/models/wind_field.hpp>
 #include <quadcopter/sim/schedule.hpp>
 #include <quadcopter/sim/simulate.hpp>
 
@@ -38,7 +38,7 @@ QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::Schedule<double>)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::PdController)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::FeedforwardController)
 QCT_SIMULATION(quadcopter::NewtonEuler<double>, quadcopter::IntegratedPdController)
-QCT_SIMULATION(quadcopter::WindyNewtonEuler<double>, quadcopter::CheckpointController)
+QCT_SIMULATION(quadcopter::NewtonEulerInWindField<double>, quadcopter::CheckpointController)
 QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::ConstantInput<quadcopter::RotorSpeeds<double>>)
 QCT_SIMULATION(quadcopter::LinearModel<double>, quadcopter::LqrController<quadcopter::LinearModel<double>>)
 QCT_SIMULATION(quadcopter::NewtonEulerQuaternion<double>, quadcopter::Se3Controller)  // se3-flip, se3-figure-eight

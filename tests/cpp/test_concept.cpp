@@ -109,7 +109,7 @@ constexpr bool kFullModel = is_model_v<M> && has_rotor_limit_v<M> && has_cast_v<
 
 TEST_CASE("concept: every model type of the engine satisfies the model concept", "[concept]") {
   STATIC_REQUIRE(kFullModel<NewtonEuler<double>>);
-  STATIC_REQUIRE(kFullModel<WindyNewtonEuler<double>>);
+  STATIC_REQUIRE(kFullModel<NewtonEulerInWindField<double>>);
   STATIC_REQUIRE(kFullModel<EulerLagrange<double>>);
   STATIC_REQUIRE(kFullModel<TangPhelps<double>>);
   STATIC_REQUIRE(kFullModel<LinearModel<double>>);
@@ -117,7 +117,7 @@ TEST_CASE("concept: every model type of the engine satisfies the model concept",
   // The Euler-angle models have the ZYX singularity; the linear and quaternion models have none
   // and need no fake members for it (simulate and the bindings use if constexpr).
   STATIC_REQUIRE(has_singularity_v<NewtonEuler<double>>);
-  STATIC_REQUIRE(has_singularity_v<WindyNewtonEuler<double>>);
+  STATIC_REQUIRE(has_singularity_v<NewtonEulerInWindField<double>>);
   STATIC_REQUIRE(has_singularity_v<EulerLagrange<double>>);
   STATIC_REQUIRE(has_singularity_v<TangPhelps<double>>);
   STATIC_REQUIRE_FALSE(has_singularity_v<LinearModel<double>>);

@@ -16,9 +16,9 @@ using quadcopter::Vector3;
 namespace idx = quadcopter::idx;
 
 using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
-template class quadcopter::WindyNewtonEuler<double>;
-template class quadcopter::WindyNewtonEuler<float>;
-template class quadcopter::WindyNewtonEuler<AD>;
+template class quadcopter::NewtonEulerInWindField<double>;
+template class quadcopter::NewtonEulerInWindField<float>;
+template class quadcopter::NewtonEulerInWindField<AD>;
 template class quadcopter::LinearModel<double>;
 template class quadcopter::LinearModel<float>;
 template class quadcopter::LinearModel<AD>;
@@ -298,7 +298,7 @@ TEST_CASE("Luukkonen section 5.2: integrated PD (eq. 29-30, Table 3, erratum E10
 TEST_CASE("Luukkonen Fig. 14: checkpoint flight with seeded wind replans and arrives", "[control][scenarios]") {
   const Params<double> p;
   auto fly = [&](std::uint64_t seed) {
-    const quadcopter::WindyNewtonEuler<double> model(p, quadcopter::luukkonen_checkpoint_wind(seed));
+    const quadcopter::NewtonEulerInWindField<double> model(p, quadcopter::luukkonen_checkpoint_wind(seed));
     quadcopter::CheckpointController c(p, quadcopter::luukkonen_checkpoints());
     auto tr = quadcopter::simulate(model, State::Zero().eval(), c, quadcopter::scenario_options("luukkonen-checkpoints"));
     return std::make_pair(std::move(tr), c);
@@ -333,14 +333,14 @@ TEST_CASE("The wind field is a smooth function of position, differentiable by Au
   const auto f = w.force(1.0, 2.0);
   CHECK(f.norm() > 0.0);
   CHECK(f.norm() < 0.01 + 4 * 0.015);
-  const quadcopter::WindyNewtonEuler<double> model(Params<double>{}, w);
+  const quadcopter::NewtonEulerInWindField<double> model(Params<double>{}, w);
   State x = State::Zero();
   x[0] = 1.0, x[1] = 2.0;
   const auto lin = quadcopter::linearize(model, x, model.hover_input());
   const double h = 1e-6;
   const double dfx_dx = (w.force(1.0 + h, 2.0)[0] - w.force(1.0 - h, 2.0)[0]) / (2 * h);
   CHECK(lin.A(idx::vx, idx::x) == Approx(dfx_dx / Params<double>{}.m).epsilon(1e-6));
-  const quadcopter::WindyNewtonEuler<float> mf = model.cast<float>();
+  const quadcopter::NewtonEulerInWindField<float> mf = model.cast<float>();
   CHECK(mf.derivative(x.cast<float>().eval(), model.hover_input().cast<float>().eval())[idx::vx] ==
         Approx(f[0] / 0.468).epsilon(1e-4));
 }

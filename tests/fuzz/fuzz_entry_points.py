@@ -258,7 +258,7 @@ def fuzz_lqr(g: Gen):
         K, P, eigs = qc.lqr(A, B, Q, R)
     except RuntimeError as e:
         # Finding (reported on issue 17, not one of D1-D11): extreme scaling (R = 1e308) ends in this
-        # deliberate RuntimeError of analysis/lqr.hpp rather than a ValueError. Accepted, only this one.
+        # deliberate RuntimeError of analysis/linear_analysis.hpp rather than a ValueError. Accepted, only this one.
         _known_defect("too ill-conditioned" in str(e), "finding: lqr RuntimeError on ill-conditioned input")
         raise
     assert np.all(np.isfinite(K)) and np.all(np.isfinite(P)), "lqr returned non-finite gains without an error"

@@ -236,7 +236,7 @@ def test_jounce_plan_and_inversion(params):
 
 def test_checkpoint_flight_is_seeded_and_reproducible(params):
     def fly(seed):
-        model = qc.WindyNewtonEuler(params, qc.luukkonen_checkpoint_wind(seed))
+        model = qc.NewtonEulerInWindField(params, qc.luukkonen_checkpoint_wind(seed))
         ctrl = qc.CheckpointController(params, qc.luukkonen_checkpoints())
         return qc.simulate(model, np.zeros(12), ctrl, t_final=12.0, dt=1e-3, record_every=10), ctrl
 
@@ -274,7 +274,7 @@ def test_every_model_type_can_be_simulated(params):
     tp = qc.simulate(qc.TangPhelps(params), np.zeros(12) + np.eye(12)[7] * 0.1, qc.TangPhelps(params).hover_input(),
                      t_final=0.5, dt=1e-3)
     assert tp.ok
-    windy = qc.WindyNewtonEuler(params, qc.WindField.random(3, 0.05, 0.0))
+    windy = qc.NewtonEulerInWindField(params, qc.WindField.random(3, 0.05, 0.0))
     A, _ = windy.linearize(np.zeros(12), windy.hover_input())
     assert A.shape == (12, 12)
     d = windy.derivative(np.zeros(12), windy.hover_input())

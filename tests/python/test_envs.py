@@ -321,7 +321,7 @@ def test_quaternion_rotation_WB_is_the_euler_rotation():
 def test_domain_randomisation_draws_within_the_spreads():
     rnd = qe.Randomization(mass=0.2, inertia=0.1, motor=0.05, wind=1.5)
     env = qe.QuadcopterEnv(randomization=rnd)
-    nominal = qe._core.nominal_params(env.config)
+    nominal = qe._common.nominal_params(env.config)
     masses = []
     for s in range(20):
         env.reset(seed=s)

@@ -23,7 +23,7 @@ NewtonEulerQuaternionWithMotors NewtonEulerQuaternionWithMotorsWithWind NewtonEu
 NewtonEulerWithMotors NewtonEulerWithWind PARAM_FIELDS PD_FIELDS Params PdController PdGains ROTOR_SPIN
 RolloutError RolloutResult STATE_NAMES STATUS_NAMES Schedule Se3Controller Se3Gains SimulateOptions
 SimulationError SolverStats StabilityReport TangPhelps Trajectory VARIABLE_STEP_METHODS WindField
-WindyNewtonEuler __version__ allocate batch_isa batch_isa_levels batch_lanes body_to_euler_rates
+NewtonEulerInWindField __version__ allocate batch_isa batch_isa_levels batch_lanes body_to_euler_rates
 controllability_matrix design_hover_lqr euler_rates_to_body euler_step euler_to_quaternion_state hover_speed
 linear_response lqr luukkonen_checkpoint_wind luukkonen_checkpoints luukkonen_feedforward_plan
 luukkonen_integrated_pd_plan luukkonen_pd_initial_state matrix_rank mixer_matrix quaternion_rotation_WB
@@ -51,7 +51,7 @@ def test_import_quadcopter_does_not_load_the_papers():
 def test_public_names_are_kept_and_listed_once():
     assert len(qc.__all__) == len(set(qc.__all__))
     assert set(qc.__all__) == PUBLIC
-    assert set(dir(qc)) >= PUBLIC | set(MOVED) | {"papers"}
+    assert set(dir(qc)) >= PUBLIC | set(MOVED) | {"papers", "WindyNewtonEuler"}
     source = (PACKAGE / "__init__.py").read_text()
     assert source.count('"Params"') == 0, "__all__ is built from the imports, not written out again"
 
@@ -69,6 +69,8 @@ print(json.dumps([(str(w.message), w.category.__name__, w.filename) for w in see
     ("import quadcopter.claims as m", "quadcopter.claims", "quadcopter.papers.claims"),
     ("import quadcopter as qc; m = qc.scenarios", "quadcopter.scenarios", "quadcopter.papers.scenarios"),
     ("from quadcopter.sil import NAME as m", "quadcopter.sil", "quadcopter.papers.sil"),
+    ("import quadcopter as qc; m = qc.WindyNewtonEuler", "quadcopter.WindyNewtonEuler",
+     "quadcopter.NewtonEulerInWindField"),
     ("from quadcopter.plotting import plot_se3 as m", "quadcopter.plotting.plot_se3",
      "quadcopter.papers.figures.plot_se3"),
 ])

@@ -21,7 +21,7 @@ def _wind_field():
 
 # Root models whose constructor takes more than Params (the only per-model facts of this file).
 _ROOT_ARGS = {
-    "WindyNewtonEuler": lambda: (P, _wind_field()),
+    "NewtonEulerInWindField": lambda: (P, _wind_field()),
     "LinearModel": lambda: (*qc.NewtonEuler(P).linearize(qc.NewtonEuler(P).hover_state(), qc.NewtonEuler(P).hover_input()),),
 }
 

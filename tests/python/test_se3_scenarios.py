@@ -113,7 +113,7 @@ def test_on_model_euler_controller_sees_the_quaternion_as_euler_angles():
 
 
 def test_on_model_refuses_what_it_cannot_move():
-    with pytest.raises(ValueError, match="WindyNewtonEuler.*NewtonEuler or NewtonEulerQuaternion"):
+    with pytest.raises(ValueError, match="NewtonEulerInWindField.*NewtonEuler or NewtonEulerQuaternion"):
         qc.papers.scenarios.get("luukkonen-checkpoints").on_model("newton-euler-quaternion")
     with pytest.raises(ValueError, match="LinearModel"):
         qc.papers.scenarios.get("tang-phelps-lqr").on_model(motors=True)

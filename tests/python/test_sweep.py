@@ -331,7 +331,7 @@ def test_models_pickle():
     back = roundtrip(wind)
     for xy in ((0.0, 0.0), (1.5, -2.0), (10.0, 3.0)):
         assert np.array_equal(back.force(*xy), wind.force(*xy))
-    windy = qc.WindyNewtonEuler(p, wind)
+    windy = qc.NewtonEulerInWindField(p, wind)
     assert np.array_equal(roundtrip(windy).derivative(x, w), windy.derivative(x, w))
     A, B = qc.NewtonEuler(p).linearize(qc.NewtonEuler(p).hover_state(), qc.NewtonEuler(p).hover_input())
     lin = qc.LinearModel(A, B, params=p)

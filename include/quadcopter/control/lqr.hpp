@@ -14,7 +14,7 @@
 #include <type_traits>
 
 #include "../analysis/linearize.hpp"
-#include "../analysis/lqr.hpp"
+#include "../analysis/linear_analysis.hpp"
 #include "../rotors.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"

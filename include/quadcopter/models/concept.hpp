@@ -40,7 +40,7 @@
 //       The float / Lanes casts serve the bindings and the batch engine.
 //   Input hover_input() const;                                        (has_hover_input_v<M>)
 //       Rotor speeds that hold hover: design_hover_lqr, the scenarios, the bindings.
-//   State hover_state(...) const;   NewtonEuler, WindyNewtonEuler and NewtonEulerQuaternion (their bindings).
+//   State hover_state(...) const;   NewtonEuler, NewtonEulerInWindField and NewtonEulerQuaternion (their bindings).
 //   static constexpr std::array<const char*, kStates> kStateNames;    (has_state_names_v<M>)
 //       The name of every state component, in order: simulate()'s messages, the bindings'
 //       STATE_NAMES, Trajectory column names and CSV headers, Event.crossing by name. The

@@ -6,11 +6,11 @@
 #include <utility>
 #include <vector>
 
-#include "../control/trajectory.hpp"
+#include "../control/trajectory_tracking.hpp"
 #include "../models/linear.hpp"
 #include "../models/newton_euler.hpp"
 #include "../models/tang_phelps.hpp"
-#include "../models/wind.hpp"
+#include "../models/wind_field.hpp"
 #include "../params.hpp"
 #include "../rotors.hpp"
 #include "schedule.hpp"

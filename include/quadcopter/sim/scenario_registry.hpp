@@ -14,16 +14,16 @@
 #include <variant>
 #include <vector>
 
-#include "../analysis/lqr.hpp"
+#include "../analysis/linear_analysis.hpp"
 #include "../control/lqr.hpp"
 #include "../control/pd.hpp"
 #include "../control/se3.hpp"
-#include "../control/trajectory.hpp"
+#include "../control/trajectory_tracking.hpp"
 #include "../models/linear.hpp"
 #include "../models/newton_euler.hpp"
 #include "../models/newton_euler_quaternion.hpp"
 #include "../models/tang_phelps.hpp"
-#include "../models/wind.hpp"
+#include "../models/wind_field.hpp"
 #include "../params.hpp"
 #include "../rotors.hpp"
 #include "input.hpp"
@@ -64,7 +64,7 @@ inline std::shared_ptr<const LemniscateReference> se3_figure_eight_reference() {
 /// A scenario's objects, type-erased for the bindings (a fresh input on every call: the
 /// checkpoint controller has memory).
 using ScenarioModel =
-    std::variant<NewtonEuler<double>, WindyNewtonEuler<double>, LinearModel<double>, NewtonEulerQuaternion<double>>;
+    std::variant<NewtonEuler<double>, NewtonEulerInWindField<double>, LinearModel<double>, NewtonEulerQuaternion<double>>;
 using ScenarioInput = std::variant<Schedule<double>, ConstantInput<RotorSpeeds<double>>, PdController,
                                    FeedforwardController, IntegratedPdController, CheckpointController,
                                    LqrController<LinearModel<double>>, Se3Controller>;
@@ -120,7 +120,7 @@ struct LuukkonenIntegratedPd {
 struct LuukkonenCheckpoints {
   template <class Fn>
   static auto build(const Params<double>& p, Fn&& fn) {
-    return fn(WindyNewtonEuler<double>(p, luukkonen_checkpoint_wind()), StateVector<double>::Zero().eval(),
+    return fn(NewtonEulerInWindField<double>(p, luukkonen_checkpoint_wind()), StateVector<double>::Zero().eval(),
               CheckpointController(p, luukkonen_checkpoints()));
   }
 };

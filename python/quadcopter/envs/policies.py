@@ -11,7 +11,7 @@ import numpy as np
 
 from .._core import (FlatReference, NewtonEuler, Se3Controller, design_hover_lqr,
                      quaternion_to_euler_state)
-from ._core import nominal_params
+from ._common import nominal_params
 
 
 class _ObservationPolicy:

@@ -7,7 +7,7 @@ from typing import Callable, Optional
 import numpy as np
 
 from .._core import quaternion_rotation_WB
-from ._core import Task
+from ._common import Task
 
 #: Arm length drawn [m]: larger than the real one (0.225 m) so the attitude reads at arena scale.
 _ARM = 0.3

@@ -8,7 +8,7 @@ from typing import Any, Optional
 import gymnasium as gym
 import numpy as np
 
-from ._core import EnvConfig, Randomization, Reward, Task, EnvCore, checked_seed, observation_bounds
+from ._common import EnvConfig, Randomization, Reward, Task, EnvCore, checked_seed, observation_bounds
 
 
 

@@ -9,7 +9,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from ._core import Task, EnvCore, seeds_for
+from ._common import Task, EnvCore, seeds_for
 from .single import make_config, spaces
 
 

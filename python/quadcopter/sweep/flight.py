@@ -281,7 +281,7 @@ def _fly_simulate(spec: SweepSpec, plist, x0, controllers, drawn):
                     wind = _core.WindField.random(int(drawn["wind_seed"][j]),
                                                   *(float(_value(spec.wind, w, drawn, f"wind_{w}", n,
                                                                  WIND_DEFAULTS[w])[j]) for w in WIND_FIELDS))
-                    model = _core.WindyNewtonEuler(p, wind)
+                    model = _core.NewtonEulerInWindField(p, wind)
                 else:
                     model = _core.NewtonEuler(p)
                 if spec.method in FIXED_STEP_METHODS:

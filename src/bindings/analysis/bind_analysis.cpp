@@ -1,9 +1,9 @@
-// The linear analysis (analysis/lqr.hpp, analysis/linear.hpp): controllability, rank, stability,
+// The linear analysis (analysis/linear_analysis.hpp, analysis/linear_response.hpp): controllability, rank, stability,
 // the LQR and the exact linear response. The only source that compiles lqr(): analysis_once.hpp.
 #define QCB_ANALYSIS_DEFINE
-#include "analysis_once.hpp"
+#include "analysis/analysis_once.hpp"
 
-#include <quadcopter/analysis/linear.hpp>
+#include <quadcopter/analysis/linear_response.hpp>
 #include <quadcopter/models/tang_phelps.hpp>
 
 #include <pybind11/complex.h>

@@ -1,10 +1,10 @@
 #pragma once
-// lqr() (analysis/lqr.hpp) is the heaviest template of the module (~40 s of g++ time). Three
+// lqr() (analysis/linear_analysis.hpp) is the heaviest template of the module (~40 s of g++ time). Three
 // sources call it (bind_analysis.cpp, bind_lqr.cpp through design_hover_lqr, bind_scenarios.cpp
 // through Tang & Phelps' controller); declared extern here, only bind_analysis.cpp, which defines
 // QCB_ANALYSIS_DEFINE, compiles it. Include this before the headers that call lqr().
 #include <Eigen/Core>
-#include <quadcopter/analysis/lqr.hpp>
+#include <quadcopter/analysis/linear_analysis.hpp>
 
 #ifdef QCB_ANALYSIS_DEFINE
 #define QCB_ANALYSIS_INSTANTIATION template

@@ -6,7 +6,7 @@
 #include <string>
 #include <utility>
 
-#include "bind_simulate.hpp"
+#include "sim/bind_simulate.hpp"
 
 namespace qcb {
 namespace {

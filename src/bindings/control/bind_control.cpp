@@ -1,8 +1,8 @@
 // Controllers (Luukkonen 2011 sections 4-5; the LQR is in bind_lqr.cpp), their commands, allocation
 // and the tilt/thrust inversion. The Controller base is in bind_controller.cpp, the plans the
-// controllers follow in bind_trajectory.cpp; both are registered first.
+// controllers follow in bind_jounce.cpp; both are registered first.
 #include <quadcopter/control/rate.hpp>
-#include <quadcopter/control/trajectory.hpp>
+#include <quadcopter/control/trajectory_tracking.hpp>
 
 #include "bind_params.hpp"
 
@@ -22,7 +22,7 @@ py::tuple saturation_names(unsigned s) {
 }
 
 /// Allocation and ControllerCommand: typed, read-only results (numpy arrays are copies).
-void bind_results(py::module_& m) {
+void bind_commands(py::module_& m) {
   using quadcopter::Allocation;
   py::class_<Allocation>(m, "Allocation", R"doc(
 Result of ``allocate`` (and of a controller's command): best feasible rotor speeds and what they deliver.
@@ -100,7 +100,7 @@ void def_compute(py::class_<C, Controller>& c) {
 }  // namespace
 
 void bind_control(py::module_& m) {
-  bind_results(m);
+  bind_commands(m);
 
   // PdGains from its field list (control/pd.hpp, for_each_gain): keywords, properties, repr, FIELDS.
   using quadcopter::PdGains;

@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "bind_simulate.hpp"
+#include "sim/bind_simulate.hpp"
 
 namespace qcb {
 

@@ -6,7 +6,7 @@
 #include <type_traits>
 #include <variant>
 
-#include "analysis_once.hpp"
+#include "analysis/analysis_once.hpp"
 
 #include <quadcopter/sim/scenario_registry.hpp>
 

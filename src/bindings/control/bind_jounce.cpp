@@ -1,9 +1,7 @@
-// Trajectory generation (Luukkonen 2011 eq. 28: JounceAxis, JounceTrajectory) and the wind
-// (WindField, WindyNewtonEuler): what the plan-following controllers and the checkpoint flight use.
+// Trajectory generation (control/jounce.hpp, Luukkonen 2011 eq. 28): JounceAxis, JounceTrajectory, the
+// plans the plan-following controllers (bind_control.cpp) follow.
 #include <quadcopter/control/jounce.hpp>
-#include <quadcopter/models/wind.hpp>
 
-#include "bind_model.hpp"
 #include "bind_params.hpp"
 
 namespace qcb {
@@ -28,7 +26,7 @@ using quadcopter::JounceTrajectory;
 
 }  // namespace
 
-void bind_trajectory(py::module_& m) {
+void bind_jounce(py::module_& m) {
   py::class_<JounceAxis>(m, "JounceAxis", R"doc(
 One axis of Luukkonen's eq. (28) jounce plan (with erratum E9): accelerate over 4b, coast c, the
 mirror image to stop; from rest at p0 at time t0 to rest at t0 + 8b + c.
@@ -89,54 +87,6 @@ A 3-D plan: one ``JounceAxis`` per world axis (x, y, z) from ``start``, constant
       .def_property_readonly("axes", [](const JounceTrajectory& j) {
         return py::make_tuple(j.axes()[0], j.axes()[1], j.axes()[2]);
       });
-
-  py::class_<quadcopter::WindField>(m, "WindField", R"doc(
-A seeded random horizontal force field F(x, y) [N] (mean plus four spatial modes): the unmodelled
-forces of the checkpoint flight. Use ``WindField.random``; the same seed gives the same field.
-)doc")
-      .def_static("random", &quadcopter::WindField::random, py::arg("seed"), py::arg("mean_force"),
-                  py::arg("gust_force"), py::arg("wavelength") = 4.0)
-      .def("force", [](const quadcopter::WindField& w, double x, double y) { return Eigen::Vector2d(w.force(x, y)); },
-           py::arg("x"), py::arg("y"), "Force (2,) [N] at (x, y), world frame.")
-      .def(py::pickle(
-          // The field itself (mean, then each mode's amplitude, direction, wavevector, phase): 26 floats.
-          [](const quadcopter::WindField& w) {
-            py::list v;
-            v.append(w.mean[0]), v.append(w.mean[1]);
-            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
-              v.append(w.amplitude[k]);
-              v.append(w.direction[k][0]), v.append(w.direction[k][1]);
-              v.append(w.wavevector[k][0]), v.append(w.wavevector[k][1]);
-              v.append(w.phase[k]);
-            }
-            return py::tuple(v);
-          },
-          [](const py::tuple& t) {
-            constexpr std::size_t kSize = 2 + 6 * quadcopter::WindField::kModes;
-            if (t.size() != kSize) throw py::value_error("WindField: bad pickle state (expected 26 floats)");
-            std::size_t i = 0;
-            auto next = [&] { return to_finite(t[i++].cast<double>(), "WindField state"); };
-            quadcopter::WindField w;
-            w.mean[0] = next(), w.mean[1] = next();
-            for (std::size_t k = 0; k < quadcopter::WindField::kModes; ++k) {
-              w.amplitude[k] = next();
-              w.direction[k][0] = next(), w.direction[k][1] = next();
-              w.wavevector[k][0] = next(), w.wavevector[k][1] = next();
-              w.phase[k] = next();
-            }
-            return w;
-          }));
-
-  using Windy = quadcopter::WindyNewtonEuler<double>;
-  py::class_<Windy> wm(m, "WindyNewtonEuler", "NewtonEuler with a WindField force on the translational dynamics.");
-  wm.def(py::init<const Params&, const quadcopter::WindField&>(), py::arg("params"), py::arg("wind"))
-      .def_property_readonly("wind", &Windy::wind)
-      .def(py::pickle([](const Windy& w) { return py::make_tuple(Params(w.params()), w.wind()); },
-                      [](const py::tuple& t) {
-                        if (t.size() != 2) throw py::value_error("WindyNewtonEuler: bad pickle state");
-                        return Windy(t[0].cast<Params>(), t[1].cast<quadcopter::WindField>());
-                      }));
-  def_model_api<false>(wm);
 }
 
 }  // namespace qcb

@@ -1,10 +1,10 @@
 // LqrController<Model> and design_hover_lqr for every bound model type with an LQR class
 // (bound_models.hpp): the exact linearisation at hover (AutoDiff) and the controller.
-#include "analysis_once.hpp"
+#include "analysis/analysis_once.hpp"
 
 #include <quadcopter/control/lqr.hpp>
 
-#include "bind_model.hpp"
+#include "models/bind_model.hpp"
 #include "bound_models.hpp"
 
 namespace qcb {

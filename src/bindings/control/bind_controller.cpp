@@ -6,7 +6,7 @@
 #include <quadcopter/control/lqr.hpp>
 #include <quadcopter/control/pd.hpp>
 #include <quadcopter/control/se3.hpp>
-#include <quadcopter/control/trajectory.hpp>
+#include <quadcopter/control/trajectory_tracking.hpp>
 
 #include "bound_models.hpp"
 #include "common.hpp"

@@ -1,5 +1,5 @@
 // _simulate for part 2 of the bound model types (bind_simulate.hpp).
-#include "bind_simulate.hpp"
+#include "sim/bind_simulate.hpp"
 
 namespace qcb {
 

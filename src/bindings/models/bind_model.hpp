@@ -130,8 +130,7 @@ void def_model_api(py::class_<Model>& c) {
     // A model is its parameters: it pickles as them (for process pools and Dask workers).
     c.def(py::pickle([](const Model& self) { return py::make_tuple(Params(self.params())); },
                      [](const py::tuple& t) {
-                       if (t.size() != 1) throw py::value_error("bad pickle state of a model (expected (params,))");
-                       return Model(t[0].cast<Params>());
+                       return Model(pickle_state(t, 1, "model")[0].cast<Params>());
                      }));
   }
   c.def_property_readonly(

@@ -1,4 +1,4 @@
-#include "bind_model.hpp"
+#include "models/bind_model.hpp"
 #include "bound_models.hpp"
 
 namespace qcb {

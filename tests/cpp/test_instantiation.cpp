@@ -32,6 +32,14 @@ template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>, q
 template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<float>, quadcopter::wind::Dryden>;
 template class quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<AD>, quadcopter::wind::Dryden>;
 template class quadcopter::WithWind<quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<AD>>>;
+// The skeleton of both Newton-Euler models (models/rigid_body_model.hpp): a model's explicit
+// instantiation above does not instantiate the members it inherits.
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEuler<double>, quadcopter::ZyxEulerAttitude<double>>;
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEuler<float>, quadcopter::ZyxEulerAttitude<float>>;
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEuler<AD>, quadcopter::ZyxEulerAttitude<AD>>;
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEulerQuaternion<double>, quadcopter::QuaternionAttitude<double>>;
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEulerQuaternion<float>, quadcopter::QuaternionAttitude<float>>;
+template class quadcopter::RigidBodyModel<quadcopter::NewtonEulerQuaternion<AD>, quadcopter::QuaternionAttitude<AD>>;
 
 #define QUADCOPTER_INSTANTIATE_STEPS(S)                                                              \
   template quadcopter::StateVector<S> quadcopter::euler_step(const NewtonEuler<S>&,                  \

@@ -1,8 +1,8 @@
 #pragma once
 // The rigid-body laws every quadrotor model with world-frame velocity and body rates shares,
 // written once: NewtonEuler (Euler-angle attitude) and NewtonEulerQuaternion (quaternion attitude)
-// both call them, so their forces and torques cannot drift apart. Derivation and tests:
-// docs/quaternion.md.
+// both call them (through the skeleton they share, rigid_body_model.hpp), so their forces and
+// torques cannot drift apart. Derivation and tests: docs/quaternion.md.
 //   v_W_dot = -g e3 + (T/m) z_B^W - (1/m) diag(Ax, Ay, Az) (v_W - wind_W)      eq. (10), (21)
 //   I w_B_dot = tau_B - w_B x (I w_B) - w_B x h_B,  h_B = I_M sum_i s_i w_i e3  eq. (11), E2
 // z_B^W = R_WB e3 is the body z axis in world coordinates (the thrust direction): each model

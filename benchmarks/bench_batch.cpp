@@ -55,7 +55,7 @@ struct Problem {
     qb::RolloutProblem<T> pb;
     pb.n = n;
     pb.x0 = x0.data();
-    pb.omega = omega.data();
+    pb.drive = qb::ConstantSpeeds<T>{omega.data()};
     if (!winds.empty()) {
       pb.wind = winds.data();
       pb.n_wind = static_cast<std::int64_t>(winds.size());

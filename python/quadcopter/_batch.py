@@ -20,7 +20,7 @@ from typing import Callable, Mapping, Optional, Sequence, Union
 import numpy as np
 
 from ._checks import number as _number
-from ._core import LqrController, Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
+from ._core import Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
 from ._core import set_batch_isa
 
 #: The x86-64 level the batched kernels were set to at import ('baseline', 'avx2' or 'avx512'): the
@@ -136,19 +136,6 @@ def _progress_callback(progress, **bar) -> Optional[Callable[[int, int], None]]:
     if callable(progress):
         return progress
     raise ValueError("progress must be a bool or a callable(done, total)")
-
-
-def _float_dtype(x0: np.ndarray) -> np.dtype:
-    """float32/float64 are kept; float16 becomes float32, integers and bools float64 (both exact)."""
-    dt = x0.dtype
-    if dt in (np.float32, np.float64):
-        return dt
-    if dt == np.float16:
-        return np.dtype(np.float32)
-    if dt.kind in "biu":
-        return np.dtype(np.float64)
-    raise ValueError(f"x0 must be float32 or float64 (or safely convertible: float16 -> float32, "
-                     f"integers -> float64), got dtype {dt}")
 
 
 def _unmasked(a, name: str) -> np.ndarray:
@@ -309,53 +296,18 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     KeyboardInterrupt
         Ctrl-C.
     """
+    # Decoded once, in C++ (_rollout): the dtype policy, every shape, which argument excludes which.
+    # Here only what is Python's own: the parameter table from Params or a mapping (it needs N), a
+    # PdController from "pd" or a mapping, the progress bar.
     x0a = _unmasked(x0, "x0")
-    dtype = _float_dtype(x0a)
-    x0a = np.ascontiguousarray(x0a, dtype=dtype)
-    # The shapes and options (dt, steps, record_every, threads, method) are checked in C++ (_rollout).
     n = x0a.shape[0] if x0a.ndim == 2 else 0
-
-    w = None
-    if omega is not None:
-        w = _real_array(omega, "omega", dtype)
-        if w.shape == (4,):
-            w = np.ascontiguousarray(np.broadcast_to(w, (n, 4)))
-
-    gain = None
-    pd = None
-    squared_inputs = False
     if isinstance(controller, (str, Mapping)):
         controller = _pd_controller(controller)
-    if isinstance(controller, PdController):
-        pd = controller
-        if omega is not None or x_ref is not None:
-            raise ValueError("the PD controller sets every rotor and has its own set point: omega and x_ref "
-                             "must be None (use z_d, phi_d, theta_d, psi_d)")
-    elif isinstance(controller, LqrController):
-        gain = np.asarray(controller.K, dtype=np.float64)
-        squared_inputs = bool(controller.squared_inputs)
-        if x_ref is None:
-            x_ref = np.asarray(controller.x_ref)
-    elif controller is not None:
-        if not isinstance(controller, (np.ndarray, list, tuple)):
-            raise ValueError(f"controller must be an LqrController, a gain K (4, 12), a PdController, 'pd' or a "
-                             f"mapping of PD_FIELDS, got {type(controller).__name__}")
-        gain = _real_array(controller, "controller", np.float64)
-    if x_ref is not None:
-        x_ref = _real_array(x_ref, "x_ref", dtype)
-    if ctbr is not None:
-        ctbr = _real_array(ctbr, "ctbr", dtype)
-        if ctbr.shape == (4,):
-            ctbr = np.ascontiguousarray(np.broadcast_to(ctbr, (n, 4)))
-    if rate_gains is not None:
-        rate_gains = _real_array(rate_gains, "rate_gains", np.float64)
-
     cb = _progress_callback(progress)
-
     final, recorded, status, fail_step, message, used_threads = _rollout(
-        x0a, w, dt, steps, params=_param_table(params, max(n, 1)), method=method, record_every=record_every,
-        threads=threads, gain=gain, x_ref=x_ref, squared_inputs=squared_inputs,
-        progress=cb, pd=pd, ctbr=ctbr, rate_gains=rate_gains, wind=wind, t0=t0)
+        x0=x0a, omega=omega, dt=dt, steps=steps, params=_param_table(params, max(n, 1)), method=method,
+        record_every=record_every, threads=threads, controller=controller, x_ref=x_ref, ctbr=ctbr,
+        rate_gains=rate_gains, wind=wind, t0=t0, progress=cb)
     result = RolloutResult(final, recorded, status, fail_step, message, int(used_threads))
     if check and not result.ok:
         raise RolloutError(message, result)

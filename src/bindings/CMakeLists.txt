@@ -52,6 +52,7 @@ pybind11_add_module(_core
   bind_scenarios.cpp
   bind_se3.cpp
   bind_batch.cpp
+  bind_rollout.cpp
   bind_envs.cpp
   bind_wind.cpp
   bind_sensors.cpp
@@ -67,7 +68,7 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.18)
   set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   set_source_files_properties(bind_sim.cpp bind_control.cpp bind_controller.cpp bind_trajectory.cpp bind_lqr.cpp
                               bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
-  set_source_files_properties(bind_se3.cpp bind_batch.cpp bind_envs.cpp bind_wind.cpp bind_sensors.cpp
+  set_source_files_properties(bind_se3.cpp bind_batch.cpp bind_rollout.cpp bind_envs.cpp bind_wind.cpp bind_sensors.cpp
                               bind_integrate.cpp bind_params.cpp bind_results.cpp module.cpp
                               PROPERTIES UNITY_GROUP registration_b)
 endif()

@@ -262,6 +262,8 @@ bool controller_jacobian(const quadcopter::Controller& c, double t, const quadco
                          Eigen::Matrix<double, 4, 12>& du_dx);
 void bind_scenarios(py::module_& m);
 void bind_batch(py::module_& m);
+/// quadcopter._core._rollout (bind_rollout.cpp); called by bind_batch once the dispatch is set up.
+void bind_rollout(py::module_& m);
 void bind_envs(py::module_& m);
 void bind_wind(py::module_& m);
 /// Any wind object (wind.Constant, Gust, Dryden, Sum) as a quadcopter::wind::Sum (bind_wind.cpp);

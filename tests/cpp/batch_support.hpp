@@ -40,7 +40,7 @@ struct Batch {
     qb::RolloutProblem<T> pb;
     pb.n = n;
     pb.x0 = x0.data();
-    pb.omega = omega.data();
+    pb.drive = qb::ConstantSpeeds<T>{omega.data()};
     pb.params = params.data();
     pb.n_params = n;
     return pb;

@@ -277,7 +277,7 @@ TEST_CASE("Aerodynamics: the batch engine flies the same drones as the single-dr
     for (int j = 0; j < 4; ++j) om[static_cast<std::size_t>(i * 4 + j)] = ws[j];
   }
   quadcopter::batch::RolloutProblem<double> pb;
-  pb.n = n, pb.x0 = x0.data(), pb.omega = om.data(), pb.params = params.data(), pb.n_params = n;
+  pb.n = n, pb.x0 = x0.data(), pb.drive = quadcopter::batch::ConstantSpeeds<double>{om.data()}, pb.params = params.data(), pb.n_params = n;
   quadcopter::batch::RolloutOptions opt;
   opt.dt = 1e-3, opt.steps = 300, opt.threads = 1;
   const auto report = quadcopter::batch::rollout(pb, opt, xf.data());

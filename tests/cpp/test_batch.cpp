@@ -338,8 +338,7 @@ TEST_CASE("per-step rotor inputs and a shared Params (both models)", "[batch]") 
   for (float& v : w) v = u(gen);
   const Params<double> shared;
   qb::RolloutProblem<float> pb = b.problem();
-  pb.omega = w.data();
-  pb.omega_per_step = true;
+  pb.drive = qb::PerStepSpeeds<float>{w.data()};
   pb.params = &shared;
   pb.n_params = 1;
   qb::RolloutOptions opt;
@@ -386,8 +385,7 @@ TEST_CASE("in-loop linear feedback equals LqrController on the single-drone engi
   qb::LinearFeedback<double> fb;
   fb.K = ctrl.gain();
   qb::RolloutProblem<double> pb = b.problem();
-  pb.omega = nullptr;  // feedforward: each drone's hover speed
-  pb.feedback = &fb;
+  pb.drive = fb;  // no feedforward: each drone's hover speed
   qb::RolloutOptions opt;
   opt.steps = steps;
   std::vector<double> xf(12 * n);
@@ -525,7 +523,7 @@ TEST_CASE("batch::rollout does not allocate once its threads run", "[alloc][batc
   for (int i = 0; i < n; ++i) q0[13 * i + 6] = 1.0, q0[13 * i + 7] = q0[13 * i + 8] = q0[13 * i + 9] = 0.0;
   quadcopter::batch::RolloutProblem<double> pb;
   pb.n = n;
-  pb.omega = omega.data();
+  pb.drive = quadcopter::batch::ConstantSpeeds<double>{omega.data()};
   for (int threads : {1, 2}) {
     for (const bool quaternion : {false, true}) {
       quadcopter::batch::RolloutOptions opt;
@@ -569,8 +567,7 @@ StateVector<double> simulate_final(const Params<double>& p, const StateVector<do
 double batch_pd_vs_simulate(const Batch<double>& b, const quadcopter::PdController& pd, int steps,
                             std::vector<double>& xf) {
   qb::RolloutProblem<double> pb = b.problem();
-  pb.omega = nullptr;
-  pb.pd = &pd;
+  pb.drive = pd;
   qb::RolloutOptions opt;
   opt.steps = steps;
   xf.assign(12 * b.n, 0.0);
@@ -603,15 +600,13 @@ TEST_CASE("in-loop PD (Luukkonen eq. 23) stabilises section 2.4's case and equal
     CHECK(std::abs(xb[quadcopter::idx::z]) < 0.1);  // from 1 m to z_d = 0 (overdamped: about 6 cm left at 5 s) ...
     CHECK(xb.segment<3>(quadcopter::idx::euler).cwiseAbs().maxCoeff() < 0.02);  // ... and level
   }
-  // float lanes too, and the PD excludes other inputs
+  // float lanes too
   Batch<float> bf(n, 12, 0.05);
   qb::RolloutProblem<float> pf = bf.problem();
-  pf.pd = &pd;
+  pf.drive = pd;  // one drive: the PD excludes other inputs by construction
   qb::RolloutOptions opt;
   opt.steps = steps;
   std::vector<float> xff(12 * n);
-  CHECK_THROWS_WITH(qb::rollout<float>(pf, opt, xff.data()), Catch::Contains("omega and feedback must be null"));
-  pf.omega = nullptr;
   CHECK(qb::rollout<float>(pf, opt, xff.data()).ok());
 }
 
@@ -663,8 +658,7 @@ TEST_CASE("in-loop linear feedback under rotor saturation equals LqrController",
   for (int i = 0; i < n; ++i) b.params[i] = p;
   const qb::LinearFeedback<double> fb = qb::LinearFeedback<double>::from(ctrl);
   qb::RolloutProblem<double> pb = b.problem();
-  pb.omega = nullptr;  // the feedforward: hover, which is LqrController's reference input here
-  pb.feedback = &fb;
+  pb.drive = fb;  // no feedforward: hover, which is LqrController's reference input here
   qb::RolloutOptions opt;
   opt.steps = steps;
   std::vector<double> xf(12 * n);
@@ -859,12 +853,10 @@ TEST_CASE("quaternion batch: bad x0 and the Euler-state feedback laws are refuse
   q0 = quaternion_x0(b);
   qb::LinearFeedback<double> fb;
   qb::RolloutProblem<double> pf = pb;
-  pf.omega = nullptr;
-  pf.feedback = &fb;
+  pf.drive = fb;
   throws_with(pf, "take the 12-component Euler-angle state");
   const quadcopter::PdController pdc{Params<double>{}};
-  pf.feedback = nullptr;
-  pf.pd = &pdc;
+  pf.drive = pdc;
   throws_with(pf, "this model's state has 13 components");
 }
 
@@ -889,7 +881,7 @@ TEST_CASE("quaternion batch: a failed drone in lane 0 leaves its neighbours' pro
   qb::RolloutProblem<double> pr = pb;
   pr.n = n - 1;
   pr.x0 = q0.data() + 13;
-  pr.omega = b.omega.data() + 4;
+  pr.drive = qb::ConstantSpeeds<double>{b.omega.data() + 4};
   pr.params = b.params.data() + 1;
   pr.n_params = n - 1;
   REQUIRE(qb::rollout<NewtonEulerQuaternion>(pr, opt, rest.data()).ok());
@@ -920,7 +912,7 @@ TEST_CASE("in-loop body-rate loop (CTBR) equals rate_rotor_speeds on the double 
   qb::RateLoop<double> rate;
   rate.command = cmd.data();
   qb::RolloutProblem<double> pb;
-  pb.n = n, pb.x0 = x0.data(), pb.params = ps.data(), pb.n_params = n, pb.rate = &rate;
+  pb.n = n, pb.x0 = x0.data(), pb.params = ps.data(), pb.n_params = n, pb.drive = rate;
   qb::RolloutOptions opt;
   opt.dt = dt, opt.steps = steps, opt.threads = 4, opt.block_steps = 7;
   REQUIRE(qb::rollout<NewtonEulerQuaternion, double>(pb, opt, xf.data()).ok());
@@ -1023,9 +1015,9 @@ void check_env_physics(bool ctbr) {
   qb::RolloutProblem<T> pb;
   pb.n = n, pb.x0 = x0.data(), pb.params = ps.data(), pb.n_params = n;
   if (ctbr)
-    pb.rate = &rate;
+    pb.drive = rate;
   else
-    pb.omega = omega.data();
+    pb.drive = qb::ConstantSpeeds<T>{omega.data()};
   qb::RolloutOptions opt;
   opt.dt = f.spec.dt, opt.steps = f.spec.physics_per_action, opt.threads = 1;
   REQUIRE(qb::rollout<quadcopter::NewtonEulerQuaternion, T>(pb, opt, xr.data()).ok());

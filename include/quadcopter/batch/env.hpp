@@ -35,10 +35,10 @@
 #include "../models/newton_euler_quaternion.hpp"
 #include "../params.hpp"
 #include "../quaternion.hpp"
+#include "chunks.hpp"
 #include "lanes.hpp"
 #include "parallel.hpp"
 #include "problem.hpp"
-#include "rollout.hpp"  // detail::lane_finite
 
 namespace quadcopter::batch {
 
@@ -112,15 +112,6 @@ constexpr std::size_t param_column(std::string_view name) noexcept {
   for (std::size_t j = 0; j < kParamCount; ++j)
     if (name == kParamInfos[j].name) return j;
   return kParamCount;
-}
-
-/// Row i of a parameter table (kParamCount columns in for_each_param order) as Params.
-inline Params<double> params_row(const double* table, std::int64_t i) noexcept {
-  const double* r = table + static_cast<std::int64_t>(kParamCount) * i;
-  Params<double> p;
-  std::size_t j = 0;
-  for_each_param([&](const ParamInfo&, double& v) { v = r[j++]; }, p);
-  return p;
 }
 
 /// The episode logic of environment i after its physics (see the file comment), in double.
@@ -224,26 +215,22 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
     fail("dt and control_hz must be finite and > 0, physics_per_action and terms >= 0");
   spec.rate_gains.validate();
 
-  const std::int64_t n = env.n, n_chunks = (n + W - 1) / W;
+  const std::int64_t n = env.n, n_chunks = detail::chunk_count<W>(n);
   const L h(static_cast<T>(spec.dt));
   constexpr std::size_t kColK = detail::param_column("k"), kColOmegaMax = detail::param_column("omega_max");
   static_assert(kColK < kParamCount && kColOmegaMax < kParamCount, "Params has fields k and omega_max");
-  // A shared drone (n_params = 1, no randomisation): its lanes and model once per call, not per chunk.
   const bool shared = env.n_params == 1;
+  auto params_of = [&](std::int64_t i) { return detail::params_row(env.params, shared ? 0 : i); };
+  // A shared drone (n_params = 1, no randomisation): its lanes and model once per call, not per chunk.
   std::optional<M> shared_model;
-  if (shared) {
-    Params<L> pl;
-    for_each_param([](const ParamInfo&, const double& v, L& dst) { dst = L(static_cast<T>(v)); },
-                   detail::params_row(env.params, 0), pl);
-    shared_model.emplace(pl);
-  }
+  if (shared) shared_model.emplace(detail::lane_params<T, W>(detail::ChunkSpan{0, 1}, params_of));
   constexpr int kRates = detail::body_rates_index_v<M>;
 
   std::atomic<std::int64_t> bad_row{-1};  // a chunk whose lanes' model refused its rows
   auto run_chunk = [&](std::int64_t c) noexcept {
-    const std::int64_t first = c * W;
-    const int count = static_cast<int>(std::min<std::int64_t>(W, n - first));
-    auto drone = [&](int lane) { return first + std::min(lane, count - 1); };
+    const detail::ChunkSpan span = detail::chunk_span<W>(c, n);
+    const std::int64_t first = span.first;
+    const int count = span.count;
     auto held = [&](std::int64_t i) { return hold != nullptr && hold[i] != 0; };
     bool active = false;
     for (int l = 0; l < count; ++l) active = active || !held(first + l);
@@ -253,8 +240,8 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
       RotorSpeeds<L> u;
       L thrust;
       Vector3<L> w_cmd;
-      for (int l = 0; l < W; ++l) {  // lane l: drone(l) (the padding lanes repeat the last drone)
-        const std::int64_t i = drone(l);
+      for (int l = 0; l < W; ++l) {  // lane l: its drone (the padding lanes repeat the last drone)
+        const std::int64_t i = span.drone(l);
         for (int j = 0; j < kN; ++j) x[j][l] = env.x[kN * i + j];
         const double* a = actions + 4 * i;
         const double* row = env.params + static_cast<std::int64_t>(kParamCount) * (shared ? 0 : i);
@@ -268,14 +255,8 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
       // One drone for the whole batch: its lanes were filled once per call; else each lane its row.
       std::optional<M> own;
       if (!shared) {
-        Params<L> pl;
-        for (int l = 0; l < W; ++l) {
-          const double* row = env.params + static_cast<std::int64_t>(kParamCount) * drone(l);
-          std::size_t j = 0;
-          for_each_param([&](const ParamInfo&, L& dst) { dst[l] = static_cast<T>(row[j++]); }, pl);
-        }
         try {  // rows validated at the episode's start cannot fail here; a caller that skipped it can
-          own.emplace(pl);
+          own.emplace(detail::lane_params<T, W>(span, params_of));
         } catch (const std::invalid_argument&) {
           bad_row.store(first, std::memory_order_relaxed);
           return;
@@ -304,13 +285,11 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
     for (int l = 0; l < count; ++l) detail::env_outcome(spec, env, first + l, held(first + l), diverged[l], out);
   };
 
-  const int n_threads = static_cast<int>(std::max<std::int64_t>(
-      1, std::min<std::int64_t>({detail::resolve_threads(spec.threads), n_chunks, max_threads()})));
+  const detail::ThreadPlan plan(n_chunks, spec.threads);
   run_shares(
-      n_threads,
+      plan.threads,
       [&](int tid, bool) {
-        const std::int64_t c0 = n_chunks * tid / n_threads, c1 = n_chunks * (tid + 1) / n_threads;
-        for (std::int64_t c = c0; c < c1; ++c) run_chunk(c);
+        for (std::int64_t c = plan.begin(tid); c < plan.end(tid); ++c) run_chunk(c);
       },
       [] {}, [] {});
   const std::int64_t bad = bad_row.load();

@@ -8,8 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "../control/lqr.hpp"
@@ -38,17 +39,36 @@ inline const char* to_string(DroneStatus s) noexcept {
   return "?";
 }
 
+// Drive modes: what sets every drone's rotors at every step, one alternative of Drive each (the
+// arguments that exclude each other cannot be given together). Each alternative's lanes and step
+// are its overloads in rollout.hpp (detail::LaneDrive).
+
+/// Rotor speeds [rad/s] held over the whole rollout: n x 4, row-major.
+template <class T>
+struct ConstantSpeeds {
+  const T* omega = nullptr;
+};
+
+/// One set of rotor speeds [rad/s] per step: steps x n x 4, row-major.
+template <class T>
+struct PerStepSpeeds {
+  const T* omega = nullptr;
+};
+
 /// In-loop linear state feedback: the law of LqrController (control/lqr.hpp, linear_feedback) on
 /// every drone, recomputed at the start of every step (zero-order hold, like simulate() with
 /// control_dt = dt): omega = omega_ff - K (x - x_ref) (or its squared-speed form), the yaw error
-/// wrapped, clipped to [0, omega_max] of each drone. omega_ff is the rollout's `omega` when given,
-/// else each drone's hover speed sqrt(m g / 4 k).
+/// wrapped, clipped to [0, omega_max] of each drone. omega_ff is `feedforward` when given (n x 4,
+/// or steps x n x 4 with feedforward_per_step), else each drone's hover speed sqrt(m g / 4 k).
+/// 12-state (Euler-angle) models only.
 template <class T>
 struct LinearFeedback {
   Eigen::Matrix<double, 4, 12> K = Eigen::Matrix<double, 4, 12>::Zero();
   InputKind kind = InputKind::rotor_speeds;
   StateVector<double> x_ref = StateVector<double>::Zero();  ///< shared reference state
   const T* x_ref_per_drone = nullptr;  ///< n x 12, row-major: one reference per drone (overrides x_ref)
+  const T* feedforward = nullptr;      ///< rotor speeds [rad/s]; null: each drone's hover speed
+  bool feedforward_per_step = false;
 
   /// The gain, input kind and reference of an LqrController.
   template <class Model>
@@ -72,23 +92,32 @@ struct RateLoop {
   const T* command = nullptr;  ///< n x 4, row-major: collective thrust [N] (clipped to [0, 4 k omega_max^2]), p q r [rad/s]
 };
 
+/// The drive of a rollout. PdController: in-loop PD, the law of that controller (control/pd.hpp,
+/// pd_rotor_speeds: eq. 23 and the best-feasible allocation) with its gains and set point and each
+/// drone's own Params (when RolloutProblem::params is null, the controller's); 12-state models only.
+template <class T>
+using Drive = std::variant<ConstantSpeeds<T>, PerStepSpeeds<T>, LinearFeedback<T>, PdController, RateLoop<T>>;
+
+/// Drive modes whose law reads the 12-component Euler state (x y z vx vy vz phi theta psi p q r).
+template <class D>
+inline constexpr bool takes_euler_state_v = false;
+template <class T>
+inline constexpr bool takes_euler_state_v<LinearFeedback<T>> = true;
+template <>
+inline constexpr bool takes_euler_state_v<PdController> = true;
+
+template <class T>
+bool takes_euler_state(const Drive<T>& d) noexcept {
+  return std::visit([](const auto& a) { return takes_euler_state_v<std::decay_t<decltype(a)>>; }, d);
+}
+
 template <class T>
 struct RolloutProblem {
   std::int64_t n = 0;            ///< number of drones
   const T* x0 = nullptr;         ///< n x Model::kStates (12: NewtonEuler, 13: NewtonEulerQuaternion), row-major
-  /// Rotor speeds [rad/s]: n x 4 (constant), or steps x n x 4 when omega_per_step. May be null
-  /// only with `feedback` (the feedforward is then each drone's hover speed).
-  const T* omega = nullptr;
-  bool omega_per_step = false;
+  Drive<T> drive;                ///< what sets the rotors (default: ConstantSpeeds, its omega still to give)
   const Params<double>* params = nullptr;  ///< n_params = 1 (shared) or n (per drone); null = defaults
   std::int64_t n_params = 1;
-  const LinearFeedback<T>* feedback = nullptr;  ///< 12-state (Euler-angle) models only
-  /// In-loop PD: the law of this PdController (control/pd.hpp, pd_rotor_speeds: eq. 23 and the
-  /// best-feasible allocation) with its gains and set point and each drone's own Params (when
-  /// `params` is null, the controller's). Excludes `omega` and `feedback`. 12-state models only.
-  const PdController* pd = nullptr;
-  /// In-loop body-rate control (RateLoop). Excludes `omega`, `feedback` and `pd`. Any model.
-  const RateLoop<T>* rate = nullptr;
   /// Time-varying wind (disturbance/wind.hpp: a Sum of Constant, Gust, Dryden), world frame, on top
   /// of each drone's constant Params wind: n_wind = 1 (shared by every drone) or n (drone i flies
   /// wind[i], e.g. a Dryden realisation of its own seed); null: none. Evaluated at each stage's
@@ -99,6 +128,7 @@ struct RolloutProblem {
   /// Parameters of drone i.
   Params<double> params_of(std::int64_t i) const {
     if (params) return params[n_params == 1 ? 0 : i];
+    const PdController* pd = std::get_if<PdController>(&drive);
     return pd ? pd->params() : Params<double>{};
   }
 };
@@ -148,11 +178,13 @@ inline std::int64_t recorded_count(std::int64_t steps, std::int64_t record_every
 inline namespace QUADCOPTER_BATCH_ISA_NS {
 namespace detail {
 
-inline int resolve_threads(int threads) noexcept {
-  if (threads > 0) return threads;
-  const unsigned hc = std::thread::hardware_concurrency();
-  return hc == 0 ? 1 : static_cast<int>(hc);
-}
+/// One callable of several lambdas: a std::visit with one overload per drive mode.
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 /// The in-loop feedback laws (linear_feedback, pd_rotor_speeds) read the 12-component Euler state
 /// x y z vx vy vz phi theta psi p q r: a model whose State is StateVector takes them.
@@ -186,29 +218,32 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
     fail("n_wind = " + std::to_string(pb.n_wind) + " must be 1 or n = " + std::to_string(pb.n));
   if (opt.record_every < 0) fail("record_every = " + std::to_string(opt.record_every) + " must be >= 0");
   if (opt.block_steps < 0) fail("block_steps must be >= 0");
-  if (!takes_euler_laws_v<S> && (pb.feedback || pb.pd))
+  if (!takes_euler_laws_v<S> && takes_euler_state(pb.drive))
     fail("the in-loop feedback and PD laws take the 12-component Euler-angle state (x y z vx vy vz phi theta psi "
          "p q r); this model's state has " + std::to_string(kN) + " components: give rotor speeds (omega, "
          "constant or per step) instead");
-  if (pb.pd && (pb.omega || pb.feedback)) fail("the PD controller sets every rotor: omega and feedback must be null");
-  if (pb.rate && (pb.omega || pb.feedback || pb.pd))
-    fail("the rate loop sets every rotor: omega, feedback and pd must be null");
-  if (!pb.omega && !pb.feedback && !pb.pd && !pb.rate) fail("omega is null and there is no controller");
-  if (pb.rate) {
-    try {
-      pb.rate->gains.validate();
-    } catch (const std::invalid_argument& e) {
-      fail(e.what());
-    }
-    if (!pb.rate->command) fail("the rate loop's command is null");
-    for (std::int64_t i = 0; i < 4 * pb.n; ++i)
-      if (!std::isfinite(static_cast<double>(pb.rate->command[i]))) {
-        std::ostringstream os;
-        os << "rate command of drone " << i / 4 << ": " << (i % 4 == 0 ? "thrust" : "body rate") << " = "
-           << pb.rate->command[i] << " must be finite";
-        fail(os.str());
-      }
-  }
+  auto need_omega = [&](const T* omega) {
+    if (!omega) fail("omega is null and there is no controller");
+  };
+  std::visit(Overloaded{[&](const ConstantSpeeds<T>& d) { need_omega(d.omega); },
+                        [&](const PerStepSpeeds<T>& d) { need_omega(d.omega); },
+                        [](const LinearFeedback<T>&) {}, [](const PdController&) {},
+                        [&](const RateLoop<T>& d) {
+                          try {
+                            d.gains.validate();
+                          } catch (const std::invalid_argument& e) {
+                            fail(e.what());
+                          }
+                          if (!d.command) fail("the rate loop's command is null");
+                          for (std::int64_t i = 0; i < 4 * pb.n; ++i)
+                            if (!std::isfinite(static_cast<double>(d.command[i]))) {
+                              std::ostringstream os;
+                              os << "rate command of drone " << i / 4 << ": " << (i % 4 == 0 ? "thrust" : "body rate")
+                                 << " = " << d.command[i] << " must be finite";
+                              fail(os.str());
+                            }
+                        }},
+             pb.drive);
   if (pb.params && !(pb.n_params == 1 || pb.n_params == pb.n))
     fail("n_params = " + std::to_string(pb.n_params) + " must be 1 or n = " + std::to_string(pb.n));
   const std::int64_t np = pb.params ? pb.n_params : 0;
@@ -255,31 +290,36 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   } else {
     for (std::int64_t i = 0; i < pb.n; ++i) check_state(nullptr, i);
   }
-  if (pb.omega) {
-    const std::int64_t rows = pb.omega_per_step ? opt.steps * pb.n : pb.n;
+  auto check_speeds = [&](const T* omega, bool per_step) {
+    const std::int64_t rows = per_step ? opt.steps * pb.n : pb.n;
     for (std::int64_t r = 0; r < rows; ++r) {
       const std::int64_t drone = r % pb.n;
       const double wmax = pb.params_of(drone).omega_max;
       for (int j = 0; j < 4; ++j) {
-        const double w = static_cast<double>(pb.omega[4 * r + j]);
+        const double w = static_cast<double>(omega[4 * r + j]);
         // finite too: with the default omega_max = inf, w = inf would pass the range check
         if (!(std::isfinite(w) && w >= 0.0 && w <= wmax)) {
           std::ostringstream os;
           os << "omega: rotor " << (j + 1) << " of drone " << drone;
-          if (pb.omega_per_step) os << " at step " << r / pb.n;
+          if (per_step) os << " at step " << r / pb.n;
           os << " is " << w << " rad/s, it must be finite and in [0, " << wmax << "] (Params.omega_max)";
           fail(os.str());
         }
       }
     }
-  }
-  if (pb.feedback) {
-    if (!pb.feedback->K.allFinite()) fail("the feedback gain K must be finite");
-    if (!pb.feedback->x_ref.allFinite()) fail("x_ref must be finite");
-    if (pb.feedback->x_ref_per_drone)
-      for (std::int64_t i = 0; i < 12 * pb.n; ++i)
-        if (!std::isfinite(pb.feedback->x_ref_per_drone[i])) fail("x_ref must be finite");
-  }
+  };
+  std::visit(Overloaded{[&](const ConstantSpeeds<T>& d) { check_speeds(d.omega, false); },
+                        [&](const PerStepSpeeds<T>& d) { check_speeds(d.omega, true); },
+                        [&](const LinearFeedback<T>& d) {
+                          if (d.feedforward) check_speeds(d.feedforward, d.feedforward_per_step);
+                          if (!d.K.allFinite()) fail("the feedback gain K must be finite");
+                          if (!d.x_ref.allFinite()) fail("x_ref must be finite");
+                          if (d.x_ref_per_drone)
+                            for (std::int64_t i = 0; i < 12 * pb.n; ++i)
+                              if (!std::isfinite(d.x_ref_per_drone[i])) fail("x_ref must be finite");
+                        },
+                        [](const PdController&) {}, [](const RateLoop<T>&) {}},
+             pb.drive);
 }
 
 }  // namespace detail

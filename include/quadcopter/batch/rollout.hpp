@@ -13,6 +13,10 @@
 //   a model with another state refuses them (std::invalid_argument); the body-rate loop
 //   (RateLoop, control/rate.hpp) reads only the body rates, which both models' states end with.
 //
+// Drive modes. RolloutProblem::drive is one of the alternatives of Drive (problem.hpp); each has a
+// LaneDrive here: what it packs into a chunk's lanes before the threads start, and its rotor
+// command at the start of every step (one std::visit a step picks it).
+//
 // Layout. The N drones are packed W at a time into chunks (W = kDefaultWidth<T>: one register of the
 // compiled level, batch/isa.hpp: 2 doubles or 4 floats at baseline, 4 / 8 with AVX2, 8 / 16 with
 // AVX-512); a chunk's state is one Model<Lanes<T, W>>::State, i.e. kStates components x W lanes, so
@@ -23,8 +27,8 @@
 // (RolloutProblem::wind; none: the Params' wind, as the bare model). Nothing is a second copy of
 // the equations.
 //
-// Threads. Chunks are split into `threads` contiguous ranges (a static partition, run_shares in
-// batch/parallel.hpp); each thread runs its chunks block by block (a block = a run of steps), the
+// Threads. Chunks are split into `threads` contiguous ranges (a static partition: ThreadPlan in
+// batch/chunks.hpp, run_shares in batch/parallel.hpp); each thread runs its chunks block by block (a block = a run of steps), the
 // calling thread included. Lanes never interact, so every drone's result is bit-identical for any
 // thread count and any lane position. Nothing is allocated once the threads start.
 //
@@ -52,6 +56,7 @@
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "../control/lqr.hpp"
@@ -66,9 +71,9 @@
 #include "../params.hpp"
 #include "../rotors.hpp"
 #include "../state.hpp"
+#include "chunks.hpp"
 #include "lanes.hpp"
 #include "parallel.hpp"
-
 #include "problem.hpp"
 
 namespace quadcopter::batch {
@@ -79,14 +84,6 @@ namespace quadcopter::batch {
 inline namespace QUADCOPTER_BATCH_ISA_NS {
 
 namespace detail {
-
-/// True when every component of lane l is finite.
-template <class State>
-QUADCOPTER_LANE_INLINE bool lane_finite(const State& x, int l) noexcept {
-  bool finite = true;
-  for (int j = 0; j < State::RowsAtCompileTime; ++j) finite = finite && std::isfinite(x[j][l]);
-  return finite;
-}
 
 /// The time-varying wind of each lane (RolloutProblem::wind): lane l reads its drone's wind::Sum,
 /// none where the pointer is null. The chunk's model is WithWind<Model<Lanes>, LaneWinds>, the
@@ -116,15 +113,120 @@ template <class M>
 struct Chunk {
   using L = typename M::Scalar;
   typename M::State x;
-  RotorSpeeds<L> u;        ///< constant input, or the feedforward of the feedback law
-  StateVector<L> x_ref;    ///< feedback only (an Euler-angle state, as the law takes)
-  L rate_thrust;           ///< rate loop only: commanded collective thrust [N]
-  Vector3<L> rate_w;       ///< rate loop only: commanded body rates [rad/s]
+  // The drives' lanes (LaneDrive::pack; zero where the drive has none).
+  RotorSpeeds<L> u = RotorSpeeds<L>::Constant(L(0));      ///< constant input, or the feedforward of the feedback law
+  StateVector<L> x_ref = StateVector<L>::Constant(L(0));  ///< feedback only (an Euler-angle state, as the law takes)
+  L rate_thrust = L(0);                                   ///< rate loop only: commanded collective thrust [N]
+  Vector3<L> rate_w = Vector3<L>::Constant(L(0));         ///< rate loop only: commanded body rates [rad/s]
   L theta_center;          ///< k pi with theta0 in (k pi - pi/2, k pi + pi/2): the singularity-free interval
   M model;
-  std::int64_t first;      ///< index of the first drone in this chunk
-  int count;               ///< real drones in it (the rest of the lanes repeat the last one)
-  Chunk(const typename M::BaseModel& base, typename M::WindModel winds) : model(base, std::move(winds)) {}
+  ChunkSpan span;          ///< its drones (the padding lanes repeat the last one)
+  Chunk(const typename M::BaseModel& base, typename M::WindModel winds, ChunkSpan s)
+      : model(base, std::move(winds)), span(s) {}
+};
+
+/// Rotor speeds of step s from a steps x n x 4 table, lane l of the chunk reading its drone's row.
+template <class L, class T>
+RotorSpeeds<L> speeds_at_step(const T* omega, std::int64_t n, std::int64_t s, const ChunkSpan& span) noexcept {
+  RotorSpeeds<L> u;
+  const T* w = omega + 4 * (s * n + span.first);
+  for (int l = 0; l < L::width; ++l)
+    for (int j = 0; j < 4; ++j) u[j][l] = w[4 * (span.drone(l) - span.first) + j];
+  return u;
+}
+
+/// Drive D (problem.hpp) on the lanes of M: built once per rollout, pack(ch, l, i) puts drone i's
+/// inputs into lane l of chunk ch, command(ch, s, x) is the rotor speeds at the start of step s.
+/// The laws are the single-drone ones (control/lqr.hpp, pd.hpp, rate.hpp) on lanes.
+template <class M, class D>
+struct LaneDrive;
+
+template <class M, class T>
+struct LaneDrive<M, ConstantSpeeds<T>> {
+  using L = typename M::Scalar;
+  const T* omega;
+  LaneDrive(const ConstantSpeeds<T>& d, const RolloutProblem<T>&) noexcept : omega(d.omega) {}
+  void pack(Chunk<M>& ch, int l, std::int64_t i) const noexcept {
+    for (int j = 0; j < 4; ++j) ch.u[j][l] = omega[4 * i + j];
+  }
+  RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t, const typename M::State&) const noexcept { return ch.u; }
+};
+
+template <class M, class T>
+struct LaneDrive<M, PerStepSpeeds<T>> {
+  using L = typename M::Scalar;
+  const T* omega;
+  std::int64_t n;
+  LaneDrive(const PerStepSpeeds<T>& d, const RolloutProblem<T>& pb) noexcept : omega(d.omega), n(pb.n) {}
+  void pack(Chunk<M>&, int, std::int64_t) const noexcept {}
+  RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t s, const typename M::State&) const noexcept {
+    return speeds_at_step<L>(omega, n, s, ch.span);
+  }
+};
+
+template <class M, class T>
+struct LaneDrive<M, LinearFeedback<T>> {
+  using L = typename M::Scalar;
+  Eigen::Matrix<L, 4, 12> K;  ///< broadcast: shared by every drone
+  LinearFeedback<T> law;
+  const RolloutProblem<T>* pb;
+  LaneDrive(const LinearFeedback<T>& d, const RolloutProblem<T>& p) noexcept : law(d), pb(&p) {
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 12; ++j) K(i, j) = L(d.K(i, j));
+  }
+  void pack(Chunk<M>& ch, int l, std::int64_t i) const {
+    for (int j = 0; j < 4; ++j)  // per-step feedforwards are gathered in the loop; none: hover
+      ch.u[j][l] = law.feedforward && !law.feedforward_per_step ? law.feedforward[4 * i + j]
+                                                                 : T(hover_speed(pb->params_of(i)));
+    for (int j = 0; j < 12; ++j) ch.x_ref[j][l] = law.x_ref_per_drone ? law.x_ref_per_drone[12 * i + j] : T(law.x_ref[j]);
+  }
+  RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t s, const typename M::State& x) const noexcept {
+    if constexpr (takes_euler_laws_v<M>) {  // validate_problem refused the law for other models
+      const RotorSpeeds<L> ff = law.feedforward_per_step ? speeds_at_step<L>(law.feedforward, pb->n, s, ch.span) : ch.u;
+      return linear_feedback(K, ch.x_ref, ff, law.kind, ch.model.params().omega_max, x);
+    } else {
+      return ch.u;
+    }
+  }
+};
+
+template <class M>
+struct LaneDrive<M, PdController> {
+  using L = typename M::Scalar;
+  PdGains gains;
+  PdSetpoint setpoint;
+  template <class T>
+  LaneDrive(const PdController& pd, const RolloutProblem<T>&) noexcept : gains(pd.gains()), setpoint(pd.setpoint()) {}
+  void pack(Chunk<M>&, int, std::int64_t) const noexcept {}
+  RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t, const typename M::State& x) const noexcept {
+    if constexpr (takes_euler_laws_v<M>)  // validate_problem refused the law for other models
+      return pd_rotor_speeds(ch.model.params(), gains, setpoint, x);
+    else
+      return ch.u;
+  }
+};
+
+template <class M, class T>
+struct LaneDrive<M, RateLoop<T>> {
+  using L = typename M::Scalar;
+  RateLoop<T> loop;
+  LaneDrive(const RateLoop<T>& d, const RolloutProblem<T>&) noexcept : loop(d) {}
+  void pack(Chunk<M>& ch, int l, std::int64_t i) const noexcept {
+    ch.rate_thrust[l] = loop.command[4 * i];
+    for (int j = 0; j < 3; ++j) ch.rate_w[j][l] = loop.command[4 * i + 1 + j];
+  }
+  RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t, const typename M::State& x) const noexcept {
+    const Vector3<L> w_B = x.template segment<3>(body_rates_index_v<M>);  // any model: the rates only
+    return rate_rotor_speeds(ch.model.params(), loop.gains, ch.rate_thrust, ch.rate_w, w_B);
+  }
+};
+
+/// One LaneDrive per alternative of Drive<T>: a new drive mode needs its specialisation above.
+template <class M, class V>
+struct LaneDrives;
+template <class M, class... D>
+struct LaneDrives<M, std::variant<D...>> {
+  using type = std::variant<LaneDrive<M, D>...>;
 };
 
 }  // namespace detail
@@ -145,7 +247,6 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   using ChunkT = detail::Chunk<M>;
   constexpr int kN = M::kStates;
   constexpr bool kSingular = detail::checks_euler_singularity_v<M>;
-  constexpr bool kLaws = detail::takes_euler_laws_v<M>;
   static_assert(is_model_v<M> && M::kInputs == kInputSize, "batch::rollout: Model<Lanes> must be a rotor-speed model");
   static_assert(!kSingular || kN == kStateSize, "batch::rollout: the singularity check is the 12-state ZYX one");
   detail::validate_problem<Model>(pb, opt);
@@ -154,72 +255,49 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     throw std::invalid_argument("quadcopter::batch::rollout: record_every > 0 needs a `recorded` buffer");
 
   const std::int64_t n = pb.n, steps = opt.steps, k_rec = opt.record_every;
-  const std::int64_t n_chunks = (n + W - 1) / W;
+  const std::int64_t n_chunks = detail::chunk_count<W>(n);
   constexpr double kPi = 3.14159265358979323846;
+  using Drives = typename detail::LaneDrives<M, Drive<T>>::type;
+  const Drives drive = std::visit([&](const auto& d) -> Drives { return detail::LaneDrive<M, std::decay_t<decltype(d)>>(d, pb); },
+                                  pb.drive);
 
-  // ---- pack: one Chunk per W drones (padding lanes repeat the chunk's last drone) ----
+  // ---- pack: one Chunk per W drones (chunks.hpp: the padding lanes repeat the chunk's last drone) ----
   std::vector<ChunkT> chunks;  // C++17 aligned new: alignof(ChunkT) is that of the lanes (up to 64 bytes)
   chunks.reserve(static_cast<std::size_t>(n_chunks));
   for (std::int64_t c = 0; c < n_chunks; ++c) {
-    const std::int64_t first = c * W;
-    const int count = static_cast<int>(std::min<std::int64_t>(W, n - first));
-    auto drone = [&](int lane) { return first + std::min(lane, count - 1); };
-    Params<L> pl;
-    for (int l = 0; l < W; ++l)  // lane l holds drone(l)'s parameters: the field list packs them
-      for_each_param([l](const ParamInfo&, const double& v, L& dst) { dst[l] = T(v); }, pb.params_of(drone(l)), pl);
+    const detail::ChunkSpan span = detail::chunk_span<W>(c, n);
     detail::LaneWinds<T, W> winds;
     for (int l = 0; l < W && pb.wind; ++l) {
-      winds.lane[l] = &pb.wind[pb.n_wind == 1 ? 0 : drone(l)];
+      winds.lane[l] = &pb.wind[pb.n_wind == 1 ? 0 : span.drone(l)];
       winds.any = true;
     }
-    ChunkT ch(Model<L>(pl), winds);
-    ch.first = first;
-    ch.count = count;
+    ChunkT ch(Model<L>(detail::lane_params<T, W>(span, [&](std::int64_t i) { return pb.params_of(i); })), winds, span);
     for (int l = 0; l < W; ++l) {
-      const std::int64_t i = drone(l);
+      const std::int64_t i = span.drone(l);
       for (int j = 0; j < kN; ++j) ch.x[j][l] = pb.x0[kN * i + j];
       ch.theta_center[l] = T(0);
       if constexpr (kSingular)
         ch.theta_center[l] = T(kPi * std::nearbyint(static_cast<double>(pb.x0[kN * i + idx::theta]) / kPi));
-      for (int j = 0; j < 4; ++j) {
-        if (pb.omega && !pb.omega_per_step)
-          ch.u[j][l] = pb.omega[4 * i + j];
-        else  // per-step inputs are gathered in the loop; without omega the feedforward is hover
-          ch.u[j][l] = T(hover_speed(pb.params_of(i)));
-      }
-      ch.rate_thrust[l] = pb.rate ? pb.rate->command[4 * i] : T(0);
-      for (int j = 0; j < 3; ++j) ch.rate_w[j][l] = pb.rate ? pb.rate->command[4 * i + 1 + j] : T(0);
-      for (int j = 0; j < 12; ++j) {
-        T r = T(0);
-        if (pb.feedback)
-          r = pb.feedback->x_ref_per_drone ? pb.feedback->x_ref_per_drone[12 * i + j] : T(pb.feedback->x_ref[j]);
-        ch.x_ref[j][l] = r;
-      }
+      std::visit([&](const auto& d) { d.pack(ch, l, i); }, drive);
     }
     chunks.push_back(ch);
   }
-  // The gain in lanes, broadcast (shared by every drone).
-  Eigen::Matrix<L, 4, 12> K_l;
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 12; ++j) K_l(i, j) = L(pb.feedback ? pb.feedback->K(i, j) : 0.0);
-  const InputKind fb_kind = pb.feedback ? pb.feedback->kind : InputKind::rotor_speeds;
 
   RolloutReport report;
   report.status.assign(static_cast<std::size_t>(n), DroneStatus::ok);
   report.fail_step.assign(static_cast<std::size_t>(n), -1);
-  const int n_threads = static_cast<int>(std::max<std::int64_t>(
-      1, std::min<std::int64_t>({detail::resolve_threads(opt.threads), n_chunks, max_threads()})));
-  report.threads = n_threads;
+  const detail::ThreadPlan plan(n_chunks, opt.threads);
+  report.threads = plan.threads;
 
   auto write_state = [&](const ChunkT& ch, T* out) {
-    for (int l = 0; l < ch.count; ++l)
-      for (int j = 0; j < kN; ++j) out[kN * (ch.first + l) + j] = ch.x[j][l];
+    for (int l = 0; l < ch.span.count; ++l)
+      for (int j = 0; j < kN; ++j) out[kN * (ch.span.first + l) + j] = ch.x[j][l];
   };
   // Marks non-finite drones (each lane's first failure only; every drone has its own status slot,
   // so threads never write the same element).
   auto check_finite = [&](const ChunkT& ch, std::int64_t step) {
-    for (int l = 0; l < ch.count; ++l) {
-      const auto i = static_cast<std::size_t>(ch.first + l);
+    for (int l = 0; l < ch.span.count; ++l) {
+      const auto i = static_cast<std::size_t>(ch.span.first + l);
       if (!detail::lane_finite(ch.x, l) && report.status[i] == DroneStatus::ok) {
         report.status[i] = DroneStatus::non_finite;
         report.fail_step[i] = step;
@@ -231,38 +309,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
 
   const L h(static_cast<T>(opt.dt));
   const L half_pi_margin(static_cast<T>(kPi / 2 - kEulerSingularityCos));
-  const bool per_step = pb.omega && pb.omega_per_step;
-  const bool feedback = pb.feedback != nullptr;
-  const bool pd = pb.pd != nullptr;
-  const PdGains pd_gains = pd ? pb.pd->gains() : PdGains{};
-  const PdSetpoint pd_setpoint = pd ? pb.pd->setpoint() : PdSetpoint{};
-  const bool rate = pb.rate != nullptr;
-  const RateGains rate_gains = rate ? pb.rate->gains : RateGains{};
-  constexpr int kRates = detail::body_rates_index_v<M>;
 
   // One chunk, steps [s0, s1). The loop body is the single-drone code on lanes.
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
     typename M::State x = ch.x;
-    RotorSpeeds<L> u = ch.u;
     for (std::int64_t s = s0; s < s1; ++s) {
-      if (per_step) {
-        const T* w = pb.omega + 4 * (s * n + ch.first);
-        for (int l = 0; l < W; ++l) {
-          const int src = std::min(l, ch.count - 1);
-          for (int j = 0; j < 4; ++j) u[j][l] = w[4 * src + j];
-        }
-      }
-      // The control laws are the single-drone ones (control/lqr.hpp, pd.hpp, rate.hpp) on lanes.
-      RotorSpeeds<L> cmd = u;
-      if (rate) {  // any model: the law reads the body rates only
-        const Vector3<L> w_B = x.template segment<3>(kRates);
-        cmd = rate_rotor_speeds(ch.model.params(), rate_gains, ch.rate_thrust, ch.rate_w, w_B);
-      }
-      if constexpr (kLaws) {  // validate_problem refused the Euler-state laws for other models
-        if (feedback)
-          cmd = linear_feedback(K_l, ch.x_ref, per_step ? u : ch.u, fb_kind, ch.model.params().omega_max, x);
-        if (pd) cmd = pd_rotor_speeds(ch.model.params(), pd_gains, pd_setpoint, x);
-      }
+      const RotorSpeeds<L> cmd = std::visit([&](const auto& d) noexcept { return d.command(ch, s, x); }, drive);
       const double t = opt.t0 + static_cast<double>(s) * opt.dt;  // the wind's clock, as simulate()'s k dt
       x = opt.method == Step::rk4 ? rk4_step(ch.model, t, x, cmd, h) : euler_step(ch.model, t, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
@@ -273,8 +325,8 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
         bool bad = false;
         for (int l = 0; l < W; ++l) bad |= !(dist[l] < half_pi_margin[l]);
         if (bad) {  // rare: find the lanes
-          for (int l = 0; l < ch.count; ++l) {
-            const auto i = static_cast<std::size_t>(ch.first + l);
+          for (int l = 0; l < ch.span.count; ++l) {
+            const auto i = static_cast<std::size_t>(ch.span.first + l);
             if (!(dist[l] < half_pi_margin[l]) && report.status[i] == DroneStatus::ok) {
               report.status[i] = std::isfinite(x[idx::theta][l]) ? DroneStatus::singular : DroneStatus::non_finite;
               report.fail_step[i] = s + 1;
@@ -289,11 +341,10 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
       }
     }
     ch.x = x;
-    if (per_step) ch.u = u;
   };
 
   // ---- threads: static partition of the chunks, blocks of steps ----
-  const std::int64_t per_thread_drones = (n_chunks + n_threads - 1) / n_threads * W;
+  const std::int64_t per_thread_drones = (n_chunks + plan.threads - 1) / plan.threads * W;
   const std::int64_t block = opt.block_steps > 0
                                  ? opt.block_steps
                                  : std::max<std::int64_t>(1, (std::int64_t(1) << 18) / per_thread_drones);
@@ -302,9 +353,9 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   std::atomic<std::int64_t> done{0};
 
   auto work = [&](int tid, bool caller) {
-    const std::int64_t c0 = n_chunks * tid / n_threads, c1 = n_chunks * (tid + 1) / n_threads;
+    const std::int64_t c0 = plan.begin(tid), c1 = plan.end(tid);
     std::int64_t my_drones = 0;
-    for (std::int64_t c = c0; c < c1; ++c) my_drones += chunks[c].count;
+    for (std::int64_t c = c0; c < c1; ++c) my_drones += chunks[c].span.count;
     for (std::int64_t s0 = 0; s0 < steps; s0 += block) {
       if (cancel.load(std::memory_order_relaxed)) break;
       const std::int64_t s1 = std::min(steps, s0 + block);
@@ -318,7 +369,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   };
 
   report.threads = run_shares(
-      n_threads, work,
+      plan.threads, work,
       [&] {
         if (opt.progress && !cancel.load() && !opt.progress(done.load(std::memory_order_relaxed), total)) cancel = true;
       },

@@ -3308,35 +3308,15 @@ def _imu_truth(model: NewtonEulerQuaternionWithMotorsWithWind, t: numpy.typing.A
     """
     The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
     """
-def _rollout(x0: numpy.ndarray, omega: typing.Any, dt: typing.Any, steps: typing.Any, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, gain: typing.Any = None, x_ref: typing.Any = None, squared_inputs: bool = False, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0, pd: PdController = None, ctbr: typing.Any = None, rate_gains: typing.Any = None, wind: typing.Any = None, t0: typing.Any = 0.0) -> tuple:
+def _rollout(x0: typing.Any, omega: typing.Any = None, dt: typing.Any = 0.001, steps: typing.Any = 1, *, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, controller: typing.Any = None, x_ref: typing.Any = None, ctbr: typing.Any = None, rate_gains: typing.Any = None, wind: typing.Any = None, t0: typing.Any = 0.0, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
     """
-    Low-level batched rollout; use ``quadcopter.rollout``.
+    Low-level batched rollout; use ``quadcopter.rollout``, which forwards its arguments here by name.
     
-    Parameters
-    ----------
-    x0 : numpy.ndarray, float32 or float64, shape (N, 12) (NewtonEuler) or (N, 13) (NewtonEulerQuaternion)
-    omega : array (N, 4) or (steps, N, 4) in the dtype of x0, or None with a gain
-    dt : float
-    steps : int
-    params : array (1, F) or (N, F) of float64, F = len(Params.FIELDS), columns in that order, or None
-    method : {'rk4', 'euler'}
-    record_every : int >= 1, or None: no recording
-    threads : int >= 1, or 0 or None: every core
-    gain : array (4, 12) or None, in-loop feedback ``omega = omega_ff - K (x - x_ref)`` (12-state x0 only)
-    x_ref : array (12,) or (N, 12) or None
-    squared_inputs : bool, the gain acts on squared rotor speeds (LqrController with squared inputs)
-    progress : callable(done, total) or None, called with the GIL held
-    progress_interval : float, seconds between progress calls
-    block_steps : int, steps per block (0 = automatic)
-    pd : PdController or None, its law (eq. 23 and the best-feasible allocation) in the loop; the
-        drones' own params (default: the controller's); 12-state x0 only
-    ctbr : array (N, 4) in the dtype of x0, or None: collective thrust [N] and body rates p q r [rad/s]
-        held, flown by the in-loop rate controller (control/rate.hpp) with each drone's params; either
-        model; excludes omega, gain and pd
-    rate_gains : array (3,) or None: the rate loop's k_w [1/s] (default 20, 20, 10)
-    wind : wind object, list or tuple of N of them, or None: time-varying wind on top of each drone's
-        params wind, shared or one per drone
-    t0 : float, time of x0 [s], the wind's clock
+    The arguments are those of ``quadcopter.rollout`` except: ``params`` is None or an array (1, F) or
+    (N, F) of float64, F = len(Params.FIELDS), columns in that order; ``controller`` is None, an
+    LqrController, a gain K (4, 12) or a PdController (not "pd" or a mapping); ``progress`` is None or
+    a callable(done, total), called with the GIL held every ``progress_interval`` seconds;
+    ``block_steps`` is the steps per block (0 = automatic).
     
     Returns
     -------

@@ -8,7 +8,7 @@ find_package(pybind11 2.12 CONFIG REQUIRED)
 # 2-core machine) for no gain here: each hot loop (batch kernels, simulate) sits in one unit.
 set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 # The batched kernels once more per wide x86-64 level (include/quadcopter/batch/isa.hpp), each in a
-# shared object of its own that bind_batch.cpp opens at import only on a CPU that runs it
+# shared object of its own that batch/bind_batch.cpp opens at import only on a CPU that runs it
 # (batch_kernels.hpp). The module itself stays baseline x86-64 (its copy of batch_kernels.cpp
 # included). The ODR: a wide object is linked on its own, compiled with hidden visibility, and
 # exports only its kernel table (batch_kernels.map), so none of its inline functions can replace the
@@ -18,7 +18,7 @@ set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 find_package(Threads REQUIRED)
 if(QUADCOPTER_ISA_LEVELS)
   foreach(level ${QUADCOPTER_ISA_LEVELS})
-    add_library(_batch_${level} MODULE batch_kernels.cpp)
+    add_library(_batch_${level} MODULE batch/batch_kernels.cpp)
     target_link_libraries(_batch_${level} PRIVATE quadcopter::quadcopter quadcopter_warnings Threads::Threads)
     target_compile_definitions(_batch_${level} PRIVATE QUADCOPTER_KERNEL_ENTRY=quadcopter_batch_kernels_${level}
                                EIGEN_MAX_ALIGN_BYTES=16)
@@ -29,7 +29,7 @@ if(QUADCOPTER_ISA_LEVELS)
     set_target_properties(_batch_${level} PROPERTIES PREFIX "" SUFFIX ".so" CXX_VISIBILITY_PRESET hidden
                           VISIBILITY_INLINES_HIDDEN ON)
     target_link_options(_batch_${level} PRIVATE
-                        "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/batch_kernels.map" -Wl,--no-undefined)
+                        "-Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/batch/batch_kernels.map" -Wl,--no-undefined)
     install(TARGETS _batch_${level} LIBRARY DESTINATION quadcopter)
   endforeach()
 endif()
@@ -43,7 +43,7 @@ pybind11_add_module(_core
   sim/bind_simulate_0.cpp
   models/bind_models.cpp
   analysis/bind_analysis.cpp
-  batch_kernels.cpp
+  batch/batch_kernels.cpp
   sim/bind_sim.cpp
   control/bind_control.cpp
   control/bind_controller.cpp
@@ -52,8 +52,9 @@ pybind11_add_module(_core
   control/bind_lqr.cpp
   sim/bind_scenarios.cpp
   control/bind_se3.cpp
-  bind_batch.cpp
-  bind_envs.cpp
+  batch/bind_batch.cpp
+  batch/bind_rollout.cpp
+  batch/bind_envs.cpp
   disturbance/bind_wind.cpp
   models/bind_with_wind.cpp
   sensors/bind_sensors.cpp
@@ -72,9 +73,9 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.18)
   set_source_files_properties(sim/bind_sim.cpp control/bind_control.cpp control/bind_controller.cpp
                               control/bind_jounce.cpp models/bind_wind_field.cpp control/bind_lqr.cpp
                               sim/bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
-  set_source_files_properties(control/bind_se3.cpp bind_batch.cpp bind_envs.cpp disturbance/bind_wind.cpp
-                              models/bind_with_wind.cpp sensors/bind_sensors.cpp integrate/bind_integrate.cpp
-                              bind_params.cpp sim/bind_results.cpp module.cpp
+  set_source_files_properties(control/bind_se3.cpp batch/bind_batch.cpp batch/bind_rollout.cpp batch/bind_envs.cpp
+                              disturbance/bind_wind.cpp models/bind_with_wind.cpp sensors/bind_sensors.cpp
+                              integrate/bind_integrate.cpp bind_params.cpp sim/bind_results.cpp module.cpp
                               PROPERTIES UNITY_GROUP registration_b)
 endif()
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
@@ -84,7 +85,7 @@ target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
 # templates are a third of the module's compile time at -O3). Only where the build type optimises.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   target_compile_options(_core PRIVATE -O2)
-  set_source_files_properties(batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
+  set_source_files_properties(batch/batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
   set_source_files_properties(analysis/bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})

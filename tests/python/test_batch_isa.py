@@ -2,7 +2,7 @@
 every level against the baseline level, thread-count independence per level, the vectorised sincos
 bound per level, QUADCOPTER_BATCH_ISA, and the proof that the baseline path runs no wider
 instruction: a run under qemu-user with a CPU model without AVX, the disassembly of the module and
-the symbols the per-level kernel objects export (the ODR isolation, src/bindings/batch_kernels.hpp).
+the symbols the per-level kernel objects export (the ODR isolation, src/bindings/batch/batch_kernels.hpp).
 """
 import glob
 import os

@@ -6,7 +6,7 @@
 // then holds one register of that level (kDefaultWidth). A C++ program gets the wide kernels by
 // compiling its batch code with its own flags (-mavx2 -mfma, -march=native, ...); the library sets no
 // -march. The Python extension compiles the same kernels once per level into shared objects of their
-// own and picks one at import (src/bindings/bind_batch.cpp): cpu_supports() asks CPUID (and the OS,
+// own and picks one at import (src/bindings/batch/bind_batch.cpp): cpu_supports() asks CPUID (and the OS,
 // through XGETBV) which levels this machine can run, select_isa() applies QUADCOPTER_BATCH_ISA.
 //
 //   baseline  x86-64 (SSE2): every x86-64 CPU; the only level elsewhere (ARM, ...)

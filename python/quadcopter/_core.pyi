@@ -3312,7 +3312,7 @@ def _imu_truth(model: NewtonEulerQuaternionWithMotorsWithWind, t: numpy.typing.A
     """
     The IMU's truth along samples (t, x, u): specific force f_B (n, 3) [m/s^2] and body rates w_B (n, 3) [rad/s].
     """
-def _rollout(x0: typing.Any, omega: typing.Any = None, dt: typing.Any = 0.001, steps: typing.Any = 1, *, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, controller: typing.Any = None, x_ref: typing.Any = None, ctbr: typing.Any = None, rate_gains: typing.Any = None, wind: typing.Any = None, t0: typing.Any = 0.0, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
+def _rollout(x0: numpy.typing.ArrayLike, omega: typing.Any = None, dt: typing.Any = 0.001, steps: typing.Any = 1, *, params: typing.Any = None, method: str = 'rk4', record_every: typing.Any = None, threads: typing.Any = None, controller: typing.Any = None, x_ref: typing.Any = None, ctbr: typing.Any = None, rate_gains: typing.Any = None, wind: typing.Any = None, t0: typing.Any = 0.0, progress: typing.Any = None, progress_interval: typing.SupportsFloat | typing.SupportsIndex = 0.1, block_steps: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
     """
     Low-level batched rollout; use ``quadcopter.rollout``, which forwards its arguments here by name.
     

@@ -293,7 +293,7 @@ py::tuple rollout_any_dtype(RolloutArgs a) {
 void bind_rollout(py::module_& m) {
   m.def(
       "_rollout",
-      [](const py::object& x0, const py::object& omega, const py::object& dt, const py::object& steps,
+      [](const ArrayLike& x0, const py::object& omega, const py::object& dt, const py::object& steps,
          const py::object& params, const std::string& method, const py::object& record_every, const py::object& threads,
          const py::object& controller, const py::object& x_ref, const py::object& ctbr, const py::object& rate_gains,
          const py::object& wind, const py::object& t0, const py::object& progress, double progress_interval,

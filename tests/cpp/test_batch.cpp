@@ -1102,6 +1102,33 @@ TEST_CASE("env_step's episode logic: observation, reward, crash, bounds, time li
   }
 }
 
+TEST_CASE("env_step writes the observation in env_observation_layout's order, clipped to its bounds", "[batch][env]") {
+  for (const bool matrix : {false, true}) {
+    EnvFixture<double> f(1);
+    f.spec.matrix = matrix;
+    int offset = 0;
+    std::vector<float> bounds;
+    for (const qb::ObsSegment& g : qb::env_observation_layout(matrix)) {
+      for (int j = 0; j < g.size; ++j) bounds.push_back(static_cast<float>(g.bound));
+      offset += g.size;
+    }
+    REQUIRE(offset == f.spec.obs_size());
+    REQUIRE(offset == (matrix ? 24 : 19));
+    f.set_obs_size();
+    f.spec.obs_high = bounds.data();
+    // Far outside the arena and spinning: position, body rates and the errors reach their bounds.
+    f.x[0] = 1e4, f.x[1] = -1e4, f.x[2] = 1e4, f.x[10] = 1e5;
+    f.hold[0] = 1;
+    f.step(true);
+    const int a = matrix ? 9 : 4;
+    CHECK(f.obs[0] == 100.0f);
+    CHECK(f.obs[1] == -100.0f);
+    CHECK(f.obs[6 + a] == 1000.0f);  // p
+    CHECK(f.obs[9 + a] == -200.0f);  // the position error in x: reference - position
+    CHECK(f.obs[10 + a] == 200.0f);
+  }
+}
+
 TEST_CASE("env_step: every lane gives the same result for any thread count, no allocation on one thread", "[batch][env][alloc]") {
   EnvFixture<float> a(21), b(21);
   std::mt19937 rng(3);

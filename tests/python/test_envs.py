@@ -521,3 +521,35 @@ def test_settings_as_mappings():
     c = env.config
     assert c.randomization == qe.Randomization(mass=0.1) and c.reward.crash_penalty == 3.0
     assert c.task.reference == "waypoint" and c.task.home == (0.0, 0.0, 1.5)
+
+
+def test_the_task_is_defined_once_in_cpp():
+    # The dataclasses' defaults are EnvSpec's (batch/env.hpp), and the observation is its layout.
+    from quadcopter import _core
+    from quadcopter.envs import _common
+
+    d = _core._ENV_DEFAULTS
+    assert qe.Reward() == qe.Reward(**{k: d[k] for k in ("position_scale", "velocity_weight", "rate_weight",
+                                                        "crash_penalty")})
+    task, cfg = qe.Task(), qe.EnvConfig()
+    assert (task.arena_low, task.arena_high) == (d["arena_low"], d["arena_high"])
+    assert (cfg.control_hz, cfg.physics_hz, cfg.max_rates) == (d["control_hz"], d["physics_hz"], d["max_rates"])
+    for rotation, n_att in (("quaternion", 4), ("matrix", 9)):
+        cfg = qe.EnvConfig(rotation=rotation)
+        names = [name for name, _, _ in cfg.observation_layout]
+        assert names[0:2] == ["position", "velocity"] and names[3:] == ["body_rates", "position_error", "velocity_error"]
+        assert cfg.obs_size == 15 + n_att
+        stepper_size = _common.EnvCore(cfg, 1)._stepper.obs_size
+        assert stepper_size == cfg.obs_size == _common.observation_bounds(cfg).size
+    # A drone far outside the arena: each observed entry is clipped to its part's bound.
+    env = qe.QuadcopterEnv()
+    env.reset(seed=0)
+    core = env._core
+    core.x[0, 0:3] = (1e4, -1e4, 1e4)
+    core.x[0, 10:13] = (1e5, 0.0, 0.0)
+    obs, _ = core.observe()
+    bounds = {name: bound for name, _, bound in env.config.observation_layout}
+    b = np.float32([bounds["position"], -bounds["position"], bounds["position"]])
+    np.testing.assert_array_equal(obs[0, 0:3], b)
+    assert obs[0, 10] == np.float32(bounds["body_rates"])  # after x y z, vx vy vz, qw qx qy qz
+    np.testing.assert_array_equal(obs[0, 13:16], -b * 2)  # the position error: reference - position

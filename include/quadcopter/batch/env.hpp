@@ -21,6 +21,7 @@
 // and every flag false. A chunk of lanes that holds only such rows does no physics, so a call
 // with every row held is the observation of freshly reset environments.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -42,7 +43,31 @@
 
 namespace quadcopter::batch {
 
-/// What stays fixed over an environment's life (python: EnvConfig, Task, Reward).
+/// One part of the observation: its name, its number of entries and the bound every entry is
+/// clipped to (+-bound). env_observation_layout lists them in the order env_outcome writes them.
+struct ObsSegment {
+  const char* name;
+  int size;
+  double bound;
+};
+
+/// The bounds of the observation's positions, velocities [m, m/s] and body rates [rad/s]; the
+/// reference errors get twice the first two. Only a drone far outside every task's arena reaches them.
+inline constexpr double kObsPositionBound = 100.0, kObsVelocityBound = 100.0, kObsRateBound = 1000.0;
+
+/// The observation of an environment, in order (`matrix`: the attitude as R_WB's 9 entries by rows,
+/// else the quaternion qw qx qy qz). The one definition: env_outcome writes it, Python reads it.
+inline std::array<ObsSegment, 6> env_observation_layout(bool matrix) noexcept {
+  return {{{"position", 3, kObsPositionBound},
+           {"velocity", 3, kObsVelocityBound},
+           {matrix ? "rotation_matrix" : "quaternion", matrix ? 9 : 4, 1.0},
+           {"body_rates", 3, kObsRateBound},
+           {"position_error", 3, 2.0 * kObsPositionBound},
+           {"velocity_error", 3, 2.0 * kObsVelocityBound}}};
+}
+
+/// What stays fixed over an environment's life (python: EnvConfig, Task, Reward, which take their
+/// defaults from a default-constructed EnvSpec).
 struct EnvSpec {
   bool ctbr = false;            ///< actions: false, normalised rotor speeds; true, collective thrust and body rates
   bool matrix = false;          ///< observed attitude: false, qw qx qy qz; true, the 9 entries of R_WB by rows
@@ -58,7 +83,11 @@ struct EnvSpec {
   int terms = 2;                ///< sinusoids per axis of the reference
   int threads = 0;              ///< <= 0: every hardware thread
 
-  int obs_size() const noexcept { return matrix ? 24 : 19; }
+  int obs_size() const noexcept {
+    int n = 0;
+    for (const ObsSegment& g : env_observation_layout(matrix)) n += g.size;
+    return n;
+  }
 };
 
 /// The N environments' arrays, owned by the caller (row-major).

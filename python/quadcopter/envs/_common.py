@@ -16,14 +16,17 @@ from typing import Optional, Sequence
 import numpy as np
 
 from .._batch import PARAM_FIELDS
-from .._core import (FrozenParams, Params, _env_reference, _env_validate_params, _EnvStepper,
-                     euler_to_quaternion_state, hover_speed)
+from .._core import (_ENV_DEFAULTS, FrozenParams, Params, _env_observation_layout, _env_reference,
+                     _env_validate_params, _EnvStepper, euler_to_quaternion_state, hover_speed)
 
 ACTIONS = ("rotor_speeds", "ctbr")
 ROTATIONS = ("quaternion", "matrix")
 REFERENCES = ("hover", "waypoint", "figure-eight", "random")
+# The task's defaults (reward weights, arena, rates) and the observation's layout are C++'s
+# (include/quadcopter/batch/env.hpp: EnvSpec, env_observation_layout), which steps the environments.
+_D = _ENV_DEFAULTS
 #: Sinusoids per axis of a reference: pos = c + sum_k A_k sin(w_k t + phi_k).
-_TERMS = 2
+_TERMS = _D["terms"]
 _COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
 #: Uniforms drawn per episode: parameters 0-8, goal 9-11, random curve 12-29, start state 30-41.
 _DRAWS = 42
@@ -115,8 +118,8 @@ class Task:
     episode_seconds: float = 5.0
     home: tuple = (0.0, 0.0, 1.0)
     start_noise: tuple = (0.3, 0.2, 0.2, 0.2)
-    arena_low: tuple = (-3.0, -3.0, 0.0)
-    arena_high: tuple = (3.0, 3.0, 4.0)
+    arena_low: tuple = _D["arena_low"]
+    arena_high: tuple = _D["arena_high"]
     goal_low: tuple = (-2.0, -2.0, 0.5)
     goal_high: tuple = (2.0, 2.0, 3.0)
     figure_eight: tuple = (1.5, 1.0, 8.0)  # a [m], b [m], period [s] of LemniscateReference
@@ -172,10 +175,10 @@ class Reward:
     rates. The first term is in (0, 1], so staying alive pays and ending an episode early never does.
     """
 
-    position_scale: float = 0.5
-    velocity_weight: float = 0.05
-    rate_weight: float = 0.01
-    crash_penalty: float = 10.0
+    position_scale: float = _D["position_scale"]
+    velocity_weight: float = _D["velocity_weight"]
+    rate_weight: float = _D["rate_weight"]
+    crash_penalty: float = _D["crash_penalty"]
 
     def __post_init__(self):
         if not _finite("Reward.position_scale", self.position_scale) > 0:
@@ -192,12 +195,12 @@ class EnvConfig:
     task: Task = field(default_factory=Task)
     action: str = "rotor_speeds"
     rotation: str = "quaternion"
-    control_hz: float = 100.0
-    physics_hz: float = 1000.0
+    control_hz: float = _D["control_hz"]
+    physics_hz: float = _D["physics_hz"]
     params: Optional[Params] = None
     thrust_to_weight: float = 2.5
-    max_rates: tuple = (10.0, 10.0, 5.0)
-    rate_gains: Optional[tuple] = None  # None: the C++ rate law's own default (RateGains, 20, 20, 10)
+    max_rates: tuple = _D["max_rates"]
+    rate_gains: Optional[tuple] = None  # None: the C++ rate law's own default (RateGains: _D["rate_gains"])
     randomization: Randomization = field(default_factory=Randomization)
     reward: Reward = field(default_factory=Reward)
     physics_dtype: str = "float64"
@@ -244,23 +247,25 @@ class EnvConfig:
         return int(round(self.physics_hz / self.control_hz))
 
     @property
+    def observation_layout(self) -> tuple:
+        """The observation's parts in order, ``(name, entries, bound)`` each: position, velocity, the
+        attitude (quaternion or rotation matrix), body rates, position and velocity errors."""
+        return tuple(_env_observation_layout(self.rotation == "matrix"))
+
+    @property
     def obs_size(self) -> int:
-        """x y z, vx vy vz, rotation (4 or 9), p q r, position and velocity errors (6)."""
-        return 3 + 3 + (4 if self.rotation == "quaternion" else 9) + 3 + 6
+        return sum(size for _, size, _ in self.observation_layout)
 
 
-#: Observation bounds: position, velocity and the errors [m, m/s], body rates [rad/s]. An
-#: observation is clipped to them (only a drone far outside every task's arena reaches them).
-OBS_LIMITS = {"position": 100.0, "velocity": 100.0, "rate": 1000.0}
+#: Observation bounds: position, velocity [m, m/s], body rates [rad/s] (the errors: twice the first
+#: two). An observation is clipped to them (only a drone far outside every task's arena reaches them).
+_BOUNDS = {name: bound for name, _, bound in _env_observation_layout(False)}
+OBS_LIMITS = {"position": _BOUNDS["position"], "velocity": _BOUNDS["velocity"], "rate": _BOUNDS["body_rates"]}
 
 
 def observation_bounds(config: EnvConfig) -> np.ndarray:
     """The upper bounds (obs_size,) of the observation, float32; the lower ones are their negatives."""
-    L = OBS_LIMITS
-    n_rot = 4 if config.rotation == "quaternion" else 9
-    return np.concatenate([np.full(3, L["position"]), np.full(3, L["velocity"]), np.ones(n_rot),
-                           np.full(3, L["rate"]), np.full(3, 2 * L["position"]),
-                           np.full(3, 2 * L["velocity"])]).astype(np.float32)
+    return np.concatenate([np.full(size, bound) for _, size, bound in config.observation_layout]).astype(np.float32)
 
 
 def nominal_params(config: EnvConfig) -> Params:

@@ -182,6 +182,31 @@ tuple
     (obs (N, D) float32, reward (N,), terminated (N,) bool, truncated (N,) bool, position_error (N,),
     crashed, out_of_bounds, diverged (N,) bool)
 )doc");
+  // The task's defaults and the observation's layout, defined once (batch/env.hpp); envs/_common.py
+  // takes its dataclasses' defaults and its observation space from them.
+  const qb::EnvSpec d{};
+  auto triple = [](const double* v) { return py::make_tuple(v[0], v[1], v[2]); };
+  py::dict defaults;
+  defaults["physics_hz"] = 1.0 / d.dt;
+  defaults["control_hz"] = d.control_hz;
+  defaults["max_rates"] = triple(d.max_rates);
+  defaults["rate_gains"] = triple(d.rate_gains.k_w.data());
+  defaults["arena_low"] = triple(d.arena_low);
+  defaults["arena_high"] = triple(d.arena_high);
+  defaults["position_scale"] = d.position_scale;
+  defaults["velocity_weight"] = d.velocity_weight;
+  defaults["rate_weight"] = d.rate_weight;
+  defaults["crash_penalty"] = d.crash_penalty;
+  defaults["terms"] = d.terms;
+  m.attr("_ENV_DEFAULTS") = defaults;
+  m.def(
+      "_env_observation_layout",
+      [](bool matrix) {
+        py::list l;
+        for (const qb::ObsSegment& g : qb::env_observation_layout(matrix)) l.append(py::make_tuple(g.name, g.size, g.bound));
+        return l;
+      },
+      py::arg("matrix"), "The observation's parts in order: (name, entries, bound) each (batch/env.hpp).");
   m.def(
       "_env_validate_params",
       [](const py::handle& table, bool float_physics) {

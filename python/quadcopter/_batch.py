@@ -21,7 +21,7 @@ import numpy as np
 
 from ._checks import number as _number
 from ._core import Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
-from ._core import set_batch_isa
+from ._core import _DRONE_STATUS_NAMES, set_batch_isa
 
 __all__ = ["BATCH_ISA", "PARAM_FIELDS", "PD_FIELDS", "STATUS_NAMES", "RolloutError", "RolloutResult", "batch_isa",
            "batch_isa_levels", "batch_lanes", "rollout", "set_batch_isa"]
@@ -41,7 +41,7 @@ PD_SETPOINT_FIELDS = ("z_d", "phi_d", "theta_d", "psi_d")
 PD_FIELDS = tuple(PdGains.FIELDS) + PD_SETPOINT_FIELDS
 
 #: Meaning of the per-drone status codes of a RolloutResult.
-STATUS_NAMES = {0: "ok", 1: "non-finite state", 2: "pitch reached the ZYX Euler singularity (theta = +-90 deg)"}
+STATUS_NAMES = dict(_DRONE_STATUS_NAMES)  # C++'s (batch/problem.hpp, DroneStatus)
 
 
 @dataclass(frozen=True)

@@ -139,6 +139,11 @@ const BatchKernels& current_kernels() { return dispatch().kernels(); }
 
 void bind_batch(py::module_& m) {
   init_dispatch();
+  // A rollout's per-drone status codes and what each means (batch/problem.hpp: DroneStatus).
+  py::dict status;
+  for (const qb::DroneStatus s : {qb::DroneStatus::ok, qb::DroneStatus::non_finite, qb::DroneStatus::singular})
+    status[py::int_(static_cast<int>(s))] = qb::to_string(s);
+  m.attr("_DRONE_STATUS_NAMES") = status;
   m.def(
       "batch_isa", [] { return std::string(qb::isa_name(dispatch().current)); },
       "The x86-64 level the batched kernels (``rollout``) run at: 'baseline' (SSE2), 'avx2' (AVX2 + FMA) or\n"

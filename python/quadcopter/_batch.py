@@ -306,8 +306,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *,
     if isinstance(controller, str):
         if controller != "pd":
             raise ValueError(f"controller: the only named controller is 'pd', got {controller!r}")
-        controller = PdController()  # Table 2, hover at z = 0
-    elif isinstance(controller, Mapping):
+        controller = {}  # "pd": the PD of no fields given, Table 2 hovering at z = 0
+    if isinstance(controller, Mapping):
         controller = pd_controller(controller)
     cb = progress_callback(progress)
     final, recorded, status, fail_step, message, used_threads = _rollout(

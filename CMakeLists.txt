@@ -41,16 +41,17 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILE
   set(QUADCOPTER_ISA_FLAGS_avx512 -mavx2 -mfma -mavx512f -mavx512dq -mavx512vl -mprefer-vector-width=512
       -ffp-contract=off)
   # The optimised kernels of the wide levels (the extension's _batch_<level>.so, the per-level
-  # benchmarks) also raise GCC's inliner limits: at AVX2 the model's pieces (EulerTrig, the
-  # right-hand side, Eigen's assignments) otherwise stay out-of-line calls passing whole lane states
-  # through memory (measured 1.2-1.7x; benchmarks/README.md). Not at baseline, where it measured slower.
+  # benchmarks) compile their hot functions flattened (QUADCOPTER_BATCH_FLATTEN, batch/isa.hpp): at
+  # AVX2 the model's pieces (EulerTrig, the right-hand side, Eigen's assignments) otherwise stay
+  # out-of-line calls passing whole lane states through memory (measured 1.2-1.7x; benchmarks/README.md).
+  # That replaced raised inliner limits for the whole unit, as fast and a third of the compile time.
+  # Not at baseline, where more inlining measured slower.
   # -mstringop-strategy=vector_loop: the step's 12 x 32-byte state copy (Eigen's move assignment, a
   # memcpy) as vector moves instead of `rep movsq`, whose 8-byte stores the next step's 32-byte loads
   # cannot forward from (measured 5-10 % at AVX2).
+  set(QUADCOPTER_ISA_KERNEL_FLAGS -DQUADCOPTER_BATCH_FLATTEN)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    set(QUADCOPTER_ISA_KERNEL_FLAGS --param=max-inline-insns-single=8000 --param=max-inline-insns-auto=2000
-        --param=large-function-growth=5000 --param=large-function-insns=20000 --param=inline-unit-growth=1000
-        -mstringop-strategy=vector_loop)
+    list(APPEND QUADCOPTER_ISA_KERNEL_FLAGS -mstringop-strategy=vector_loop)
   endif()
 endif()
 

@@ -255,6 +255,19 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
   if (shared) shared_model.emplace(detail::lane_params<T, W>(detail::ChunkSpan{0, 1}, params_of));
   constexpr int kRates = detail::body_rates_index_v<M>;
 
+  // The physics steps of one action for one chunk: the hot loop.
+  auto fly = [&](const M& model, typename M::State& x, const RotorSpeeds<L>& u, const L& thrust,
+                 const Vector3<L>& w_cmd) noexcept QUADCOPTER_BATCH_HOT {
+    for (std::int64_t s = 0; s < spec.physics_per_action; ++s) {
+      RotorSpeeds<L> cmd = u;
+      if (spec.ctbr) {  // the rate loop at every physics step, from the current body rates
+        const Vector3<L> w_B = x.template segment<3>(kRates);
+        cmd = rate_rotor_speeds(model.params(), spec.rate_gains, thrust, w_cmd, w_B);
+      }
+      x = rk4_step(model, x, cmd, h);
+      model.normalize_state(x);  // back onto |q| = 1, as simulate()'s fixed-step loop does
+    }
+  };
   std::atomic<std::int64_t> bad_row{-1};  // a chunk whose lanes' model refused its rows
   auto run_chunk = [&](std::int64_t c) noexcept {
     const detail::ChunkSpan span = detail::chunk_span<W>(c, n);
@@ -291,16 +304,7 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
           return;
         }
       }
-      const M& model = shared ? *shared_model : *own;
-      for (std::int64_t s = 0; s < spec.physics_per_action; ++s) {
-        RotorSpeeds<L> cmd = u;
-        if (spec.ctbr) {  // the rate loop at every physics step, from the current body rates
-          const Vector3<L> w_B = x.template segment<3>(kRates);
-          cmd = rate_rotor_speeds(model.params(), spec.rate_gains, thrust, w_cmd, w_B);
-        }
-        x = rk4_step(model, x, cmd, h);
-        model.normalize_state(x);  // back onto |q| = 1, as simulate()'s fixed-step loop does
-      }
+      fly(shared ? *shared_model : *own, x, u, thrust, w_cmd);
       for (int l = 0; l < count; ++l) {
         const std::int64_t i = first + l;
         if (held(i)) continue;

@@ -58,6 +58,18 @@ inline constexpr Isa kCompiledIsa = Isa::baseline;
 #define QUADCOPTER_BATCH_ISA_NS isa_baseline
 #endif
 
+/// QUADCOPTER_BATCH_HOT marks the hot functions of the batch kernels (one fixed step of a chunk,
+/// rollout.hpp; an action's physics steps, env.hpp): with QUADCOPTER_BATCH_FLATTEN defined (the wide
+/// levels' kernels, QUADCOPTER_ISA_KERNEL_FLAGS) each is one out-of-line function with every call
+/// inside it inlined, the model's pieces and Eigen's assignments included, so that no lane state
+/// passes through memory between calls. Only there: raising the inliner's limits for the whole unit
+/// did the same and tripled its compile time on cold code (validation, packing).
+#if defined(QUADCOPTER_BATCH_FLATTEN) && (defined(__GNUC__) || defined(__clang__))
+#define QUADCOPTER_BATCH_HOT __attribute__((flatten, noinline))
+#else
+#define QUADCOPTER_BATCH_HOT
+#endif
+
 /// Bytes of one SIMD register at `isa` (16 for baseline SSE2).
 constexpr int register_bytes(Isa isa) noexcept { return isa == Isa::avx512 ? 64 : isa == Isa::avx2 ? 32 : 16; }
 

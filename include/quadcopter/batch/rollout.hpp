@@ -222,6 +222,23 @@ struct LaneDrive<M, RateLoop<T>> {
 };
 
 /// One LaneDrive per alternative of Drive<T>: a new drive mode needs its specialisation above.
+/// One step of a chunk: rk4_step / euler_step (integrate/fixed_step.hpp) as the rollout's hot
+/// functions (QUADCOPTER_BATCH_HOT, batch/isa.hpp).
+template <class M, class X, class U, class H>
+QUADCOPTER_BATCH_HOT X lane_rk4_step(const M& model, double t, const X& x, const U& u, const H& h) noexcept {
+  return rk4_step(model, t, x, u, h);
+}
+template <class M, class X, class U, class H>
+QUADCOPTER_BATCH_HOT X lane_euler_step(const M& model, double t, const X& x, const U& u, const H& h) noexcept {
+  return euler_step(model, t, x, u, h);
+}
+
+/// The drive's rotor command at the start of a step (one visit picks the drive).
+template <class Drives, class ChunkT, class X>
+QUADCOPTER_BATCH_HOT auto lane_command(const Drives& drive, const ChunkT& ch, std::int64_t s, const X& x) noexcept {
+  return std::visit([&](const auto& d) noexcept { return d.command(ch, s, x); }, drive);
+}
+
 template <class M, class V>
 struct LaneDrives;
 template <class M, class... D>
@@ -314,9 +331,9 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   auto run_chunk = [&](ChunkT& ch, std::int64_t s0, std::int64_t s1) noexcept {
     typename M::State x = ch.x;
     for (std::int64_t s = s0; s < s1; ++s) {
-      const RotorSpeeds<L> cmd = std::visit([&](const auto& d) noexcept { return d.command(ch, s, x); }, drive);
+      const RotorSpeeds<L> cmd = detail::lane_command(drive, ch, s, x);
       const double t = opt.t0 + static_cast<double>(s) * opt.dt;  // the wind's clock, as simulate()'s k dt
-      x = opt.method == Step::rk4 ? rk4_step(ch.model, t, x, cmd, h) : euler_step(ch.model, t, x, cmd, h);
+      x = opt.method == Step::rk4 ? detail::lane_rk4_step(ch.model, t, x, cmd, h) : detail::lane_euler_step(ch.model, t, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
       if constexpr (has_normalize_state_v<M>) ch.model.normalize_state(x);  // lane-wise (branch-free)
       if constexpr (kSingular) {

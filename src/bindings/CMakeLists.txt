@@ -82,6 +82,15 @@ if(NOT CMAKE_VERSION VERSION_LESS 3.18)
                               PROPERTIES UNITY_GROUP registration_b)
 endif()
 target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
+# The headers every binding source parses (pybind11, Eigen, the models, simulate()), precompiled once:
+# about 9 s of each unit's compile. Not for the units compiled with another -O (GCC refuses a
+# precompiled header built with other optimisation options) nor for model_jacobians.cpp, whose
+# QCB_JACOBIANS_DEFINE must come before bound_models.hpp, nor for the sundials4py wheel's hooks
+# (cmake/dependencies.cmake: a few C definitions).
+target_precompile_headers(_core PRIVATE common.hpp bound_models.hpp sim/bind_simulate.hpp)
+set_source_files_properties(models/model_jacobians.cpp batch/batch_kernels.cpp analysis/bind_analysis.cpp
+                            ${PROJECT_SOURCE_DIR}/src/sundials/sundials4py_hooks.cpp
+                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 # Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()
 # loops lose nothing measurable to -O3: README "Build and install time"), -O3 kept for the batched
 # kernels, -O1 for the linear analysis (12 x 12 decompositions, run once per design; their Eigen

@@ -11,6 +11,8 @@
 
 #include <unsupported/Eigen/AutoDiff>
 
+#include "compiled_once.hpp"  // the open-loop runs compiled once
+
 #include "quaternion_support.hpp"
 
 using namespace qct;

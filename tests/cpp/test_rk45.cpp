@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "section3_reference.hpp"
+#include "compiled_once.hpp"  // the open-loop and Schedule runs compiled once; first
 #include "test_support.hpp"
 
 using namespace qct;

@@ -1,5 +1,6 @@
 #include <limits>
 
+#include "compiled_once.hpp"  // the open-loop and Schedule runs compiled once; first
 #include "test_support.hpp"
 
 using namespace qct;

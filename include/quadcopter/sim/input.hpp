@@ -33,6 +33,18 @@ struct ConstantInput {
 template <class InputT>
 ConstantInput<InputT> constant_input(const InputT& u) { return ConstantInput<InputT>{u}; }
 
+/// The library's immutable inputs (ConstantInput, Schedule): their call operator is const and a run
+/// never changes them, so simulate() takes them as const whatever the caller passed (one
+/// instantiation of the run for a const and a non-const Schedule, for an lvalue and a temporary).
+template <class T>
+struct is_immutable_input : std::false_type {};
+template <class InputT>
+struct is_immutable_input<ConstantInput<InputT>> : std::true_type {};
+template <class S>
+struct is_immutable_input<Schedule<S>> : std::true_type {};
+template <class T>
+inline constexpr bool is_immutable_input_v = is_immutable_input<std::remove_cv_t<std::remove_reference_t<T>>>::value;
+
 /// Breakpoints of a piecewise-constant-in-time input: the times where it may jump. A Schedule's
 /// are its times; any input type can declare its own with a member breakpoints(). Inputs without
 /// breakpoints are treated as feedback laws (sampled every control_dt).

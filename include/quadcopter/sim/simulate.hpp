@@ -155,6 +155,10 @@ TrajectoryOf<Model> simulate(const Model& model, const typename Model::State& x0
                              const SimulateOptions& opt) {
   if constexpr (detail::is_eigen_v<InputFn>) {  // a constant: flown as ConstantInput (no hold updates)
     return simulate(model, x0, detail::constant_input_of<Model>(input), opt);
+  } else if constexpr (is_immutable_input_v<InputFn>) {
+    using In = const std::remove_cv_t<std::remove_reference_t<InputFn>>;
+    In& in = input;
+    return detail::simulate_input<Model, In>(model, x0, in, opt);
   } else {
     return detail::simulate_input(model, x0, input, opt);
   }

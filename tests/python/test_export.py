@@ -187,55 +187,17 @@ def test_sympy_default_symbols_are_the_state_names():
 
 @_needs("casadi")
 def test_a_casadi_nmpc_flies_the_quaternion_model_with_motors_to_a_set_point():
-    """The exported law in an Opti NMPC (multiple shooting, RK4 intervals, IPOPT), its first command
-    held for each control period of qc.simulate on the engine's own model."""
-    import casadi as ca
+    """examples/python/nmpc_casadi.py: the exported law in an Opti NMPC (multiple shooting, RK4
+    intervals, IPOPT), its first command held for each control period of qc.simulate on the engine's
+    own model, reaches the set point."""
+    import importlib.util
+    from pathlib import Path
 
-    model = qc.NewtonEulerQuaternion(qc.Params(omega_max=900.0), motors=True)
-    f = qc.export.casadi(model)
-    n, h, N = model.n_states, 0.05, 20
-    w_h = float(model.hover_input()[0])
-    xs, us = ca.SX.sym("x", n), ca.SX.sym("u", 4)
-    k1 = f(xs, us)
-    k2 = f(xs + h / 2 * k1, us)
-    k3 = f(xs + h / 2 * k2, us)
-    k4 = f(xs + h * k3, us)
-    step = ca.Function("step", [xs, us], [xs + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)])
-
-    target = np.array([0.5, -0.3, 0.4])
-    opti = ca.Opti()
-    # The commands relative to hover (IPOPT's scaling: the speeds are ~600 rad/s, the positions ~1 m).
-    X, V, x0 = opti.variable(n, N + 1), opti.variable(4, N), opti.parameter(n)
-    cost = 0
-    for k in range(N + 1):
-        cost += 10 * ca.sumsqr(X[0:3, k] - target) + 2 * ca.sumsqr(X[3:6, k]) + 10 * ca.sumsqr(X[7:10, k])
-        cost += ca.sumsqr(X[10:13, k])
-        if k < N:
-            cost += 0.1 * ca.sumsqr(V[:, k] - 1.0)
-            opti.subject_to(X[:, k + 1] == step(X[:, k], w_h * V[:, k]))
-    opti.subject_to(X[:, 0] == x0)
-    opti.subject_to(opti.bounded(0.0, V, 900.0 / w_h))
-    opti.minimize(cost)
-    # The last iterate is flown when IPOPT stops early (as a real-time NMPC does); the test's check
-    # is the flight's.
-    opti.solver("ipopt", {"print_time": False},
-                {"print_level": 0, "sb": "yes", "max_iter": 300, "tol": 1e-6, "acceptable_tol": 1e-4,
-                 "acceptable_iter": 3})
-    guess = {"X": np.tile(model.hover_state()[:, None], (1, N + 1)), "V": np.ones((4, N))}
-    solved = []
-
-    def nmpc(t, x):
-        opti.set_value(x0, x)
-        opti.set_initial(X, guess["X"])
-        opti.set_initial(V, guess["V"])
-        sol = opti.solve_limited()  # a stop at max_iter still gives its iterate
-        solved.append(sol.stats()["success"])
-        Xs, Vs = sol.value(X), sol.value(V)
-        # the warm start of the next period: the plan shifted by one interval
-        guess["X"], guess["V"] = np.hstack([Xs[:, 1:], Xs[:, -1:]]), np.hstack([Vs[:, 1:], Vs[:, -1:]])
-        return w_h * Vs[:, 0]
-
-    traj = qc.simulate(model, model.hover_state(), nmpc, t_final=4.0, dt=1e-3, method="rk4", control_dt=h)
-    assert np.linalg.norm(traj.x[-1, 0:3] - target) < 0.05, traj.x[-1, 0:3]
-    assert np.linalg.norm(traj.x[-1, 3:6]) < 0.05
-    assert np.mean(solved) > 0.9, f"IPOPT converged in {np.mean(solved):.0%} of the periods"
+    path = Path(__file__).resolve().parents[2] / "examples" / "python" / "nmpc_casadi.py"
+    spec = importlib.util.spec_from_file_location("nmpc_casadi", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    out = example.main()
+    assert out["error"] < 0.05, out["trajectory"].x[-1, 0:3]
+    assert out["speed"] < 0.05
+    assert out["converged"] > 0.9, f"IPOPT converged in {out['converged']:.0%} of the periods"

@@ -112,7 +112,7 @@ def _import_control():
         if e.name != "control":
             raise  # python-control is there, one of its own dependencies is not
         raise ModuleNotFoundError("Linearization.to_control needs python-control, which is not installed: "
-                                  "pip install 'quadcopter[control]' (or pip install control)",
+                                  "pip install 'quadcopter[control]' (or pip install control; it needs Python 3.10+)",
                                   name="control") from e
 
 

@@ -160,6 +160,15 @@ TEST_CASE("concept: the traits tell required from optional parts and reject non-
   STATIC_REQUIRE_FALSE(is_model_v<WrongStateSize>);
   STATIC_REQUIRE_FALSE(is_model_v<NoInput>);
   STATIC_REQUIRE_FALSE(is_differentiable_v<NoDerivative>);
+
+  // The attitude policy: the rigid-body models (a variant's is its base model's), not the papers'
+  // other forms nor a model of another skeleton.
+  STATIC_REQUIRE(has_attitude_policy_v<NewtonEuler<double>>);
+  STATIC_REQUIRE(has_attitude_policy_v<NewtonEulerQuaternion<float>>);
+  STATIC_REQUIRE_FALSE(has_attitude_policy_v<WithWind<WithMotors<NewtonEulerQuaternion<double>>>>);
+  STATIC_REQUIRE_FALSE(has_attitude_policy_v<EulerLagrange<double>>);
+  STATIC_REQUIRE_FALSE(has_attitude_policy_v<TangPhelps<double>>);
+  STATIC_REQUIRE_FALSE(has_attitude_policy_v<MinimalOscillator>);
 }
 
 TEST_CASE("concept: a minimal model runs with rk4 and euler", "[concept][simulate]") {

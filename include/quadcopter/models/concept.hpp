@@ -209,6 +209,14 @@ inline constexpr bool has_singularity_v =
 template <class M>
 inline constexpr bool saturates_input_v = concept_detail::saturates_input<M>::value;
 
+/// M reads its attitude through an attitude policy (typename M::AttitudePolicy: the models deriving
+/// from RigidBodyModel; WithMotors and WithWind do not forward it, their base model has it): the
+/// sensors' truth and the bindings' rigid-body API ask it, never the model's name.
+template <class M, class = void>
+inline constexpr bool has_attitude_policy_v = false;
+template <class M>
+inline constexpr bool has_attitude_policy_v<M, std::void_t<typename M::AttitudePolicy>> = true;
+
 /// M names its states: static constexpr std::array<const char*, kStates> kStateNames.
 template <class M>
 inline constexpr bool has_state_names_v =

@@ -288,7 +288,7 @@ class Magnetometer {
 template <class Model, class = void>
 struct RigidBody;
 template <class Model>
-struct RigidBody<Model, std::void_t<typename Model::AttitudePolicy>> {
+struct RigidBody<Model, std::enable_if_t<has_attitude_policy_v<Model>>> {
   template <class X>
   static Matrix3d rotation_WB(const X& x) {
     return typename Model::AttitudePolicy(x).R_WB();

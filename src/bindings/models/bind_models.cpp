@@ -54,11 +54,6 @@ State derivative driven directly by thrust [N] along z_B and body torques ``tau_
   }
 }
 
-template <class Model, class = void>
-inline constexpr bool is_rigid_body_model_v = false;
-template <class Model>
-inline constexpr bool is_rigid_body_model_v<Model, std::void_t<typename Model::AttitudePolicy>> = true;
-
 /// The class of a registry root model that has no hand-written one above (the test-only
 /// RegistryProbe): the shared API, a rigid body's extras, a docstring made from its type.
 template <class Model>
@@ -78,7 +73,7 @@ params : Params, optional
 )doc";
   py::class_<Model> c(m, name, doc.c_str());
   def_model_api(c);
-  if constexpr (is_rigid_body_model_v<Model>) def_rigid_body_extras(c);
+  if constexpr (quadcopter::has_attitude_policy_v<Model>) def_rigid_body_extras(c);
 }
 
 }  // namespace

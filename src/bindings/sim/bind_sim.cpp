@@ -103,11 +103,13 @@ const CrossingStates& crossing_states() {
     for_each_model([&](auto bound) {
       using M = typename decltype(bound)::Model;
       out.max_states = std::max(out.max_states, int(M::kStates));
-      for (int i = 0; i < M::kStates; ++i) {
-        const std::string name = quadcopter::detail::state_name<M>(i);
-        bool known = name.rfind("x[", 0) == 0;  // an unnamed model's "x[i]" is an index, not a name
-        for (const auto& n : out.names) known = known || n.first == name;
-        if (!known) out.names.emplace_back(name, i);
+      if constexpr (quadcopter::has_state_names_v<M>) {  // an unnamed model's states are indices only
+        for (int i = 0; i < M::kStates; ++i) {
+          const std::string name = M::kStateNames[static_cast<std::size_t>(i)];
+          bool known = false;
+          for (const auto& n : out.names) known = known || n.first == name;
+          if (!known) out.names.emplace_back(name, i);
+        }
       }
     });
     return out;

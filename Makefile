@@ -9,7 +9,7 @@ OUT ?= out
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: all demo test test-cpp test-python test-install python wheel check-wheel bench stubs deps core-deps \
+.PHONY: all demo test test-cpp test-python test-install test-sb3 python wheel check-wheel bench stubs deps core-deps \
         system-deps configure clean sanitize sanitize-asan sanitize-tsan fuzz
 
 all: test
@@ -86,6 +86,14 @@ check-wheel: wheel
 
 test-python: python
 	$(PY) -m pytest -q -rs tests/python  # -rs: every skip with its reason
+
+## test-sb3: the Stable-Baselines3 adapter's tests (tests/python/test_envs_sb3.py) with SB3 and torch installed
+## into .venv. Not part of make test: PyPI's Linux torch pulls 3-4 GB of CUDA runtime wheels (3 min 40 s to
+## install here), which CI's time budget does not hold; there the tests skip with that reason.
+SB3_REQUIREMENTS := stable-baselines3==2.9.2 torch==2.16.0
+test-sb3: python
+	$(PY) -m pip install -q $(SB3_REQUIREMENTS)
+	$(PY) -m pytest -q -rs tests/python/test_envs_sb3.py
 
 ## sanitize: the C++ tests again under AddressSanitizer + UndefinedBehaviorSanitizer with UBSan's reports
 ## (build-asan/; make test's build traps instead) and the threaded ones under ThreadSanitizer (build-tsan/);

@@ -3,7 +3,8 @@
     pip install stable-baselines3
     python examples/python/envs_train_ppo.py [--steps 1000000] [--envs 16]
 
-SB3 steps its own VecEnv (here DummyVecEnv of single environments), not a Gymnasium vector env.
+SB3 steps its own VecEnv: here quadcopter.envs.sb3.VecEnv, the C++ vector env under SB3's interface (all
+environments in one C++ call a step), in SB3's VecMonitor for the episode statistics.
 Prints the mean return of the trained policy against the hover LQR's
 (quadcopter.envs.policies.LqrPolicy) on the same seeds.
 """
@@ -37,11 +38,13 @@ def main() -> int:
     args = ap.parse_args()
     try:
         from stable_baselines3 import PPO
-        from stable_baselines3.common.env_util import make_vec_env
+        from stable_baselines3.common.vec_env import VecMonitor
+
+        from quadcopter.envs.sb3 import VecEnv
     except ImportError:
         print("stable-baselines3 is not installed: pip install stable-baselines3", file=sys.stderr)
         return 1
-    venv = make_vec_env("quadcopter/Hover-v0", n_envs=args.envs, seed=0)
+    venv = VecMonitor(VecEnv("quadcopter/Hover-v0", num_envs=args.envs, seed=0))
     model = PPO("MlpPolicy", venv, n_steps=512, batch_size=2048, gamma=0.99, verbose=1)
     model.learn(total_timesteps=args.steps)
     ppo = evaluate(lambda obs: model.predict(obs, deterministic=True)[0])

@@ -221,7 +221,6 @@ struct LaneDrive<M, RateLoop<T>> {
   }
 };
 
-/// One LaneDrive per alternative of Drive<T>: a new drive mode needs its specialisation above.
 /// One step of a chunk: rk4_step / euler_step (integrate/fixed_step.hpp) as the rollout's hot
 /// functions (QUADCOPTER_BATCH_HOT, batch/isa.hpp).
 template <class M, class X, class U, class H>
@@ -239,6 +238,7 @@ QUADCOPTER_BATCH_HOT auto lane_command(const Drives& drive, const ChunkT& ch, st
   return std::visit([&](const auto& d) noexcept { return d.command(ch, s, x); }, drive);
 }
 
+/// One LaneDrive per alternative of Drive<T>: a new drive mode needs its specialisation above.
 template <class M, class V>
 struct LaneDrives;
 template <class M, class... D>
@@ -333,7 +333,8 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
     for (std::int64_t s = s0; s < s1; ++s) {
       const RotorSpeeds<L> cmd = detail::lane_command(drive, ch, s, x);
       const double t = opt.t0 + static_cast<double>(s) * opt.dt;  // the wind's clock, as simulate()'s k dt
-      x = opt.method == Step::rk4 ? detail::lane_rk4_step(ch.model, t, x, cmd, h) : detail::lane_euler_step(ch.model, t, x, cmd, h);
+      x = opt.method == Step::rk4 ? detail::lane_rk4_step(ch.model, t, x, cmd, h)
+                                  : detail::lane_euler_step(ch.model, t, x, cmd, h);
       // Back onto the state manifold after every step, as simulate()'s fixed-step loop does.
       if constexpr (has_normalize_state_v<M>) ch.model.normalize_state(x);  // lane-wise (branch-free)
       if constexpr (kSingular) {

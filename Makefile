@@ -90,9 +90,8 @@ test-python: python
 ## test-sb3: the Stable-Baselines3 adapter's tests (tests/python/test_envs_sb3.py) with SB3 and torch installed
 ## into .venv. Not part of make test: PyPI's Linux torch pulls 3-4 GB of CUDA runtime wheels (3 min 40 s to
 ## install here), which CI's time budget does not hold; there the tests skip with that reason.
-SB3_REQUIREMENTS := stable-baselines3==2.9.2 torch==2.16.0
 test-sb3: python
-	$(PY) -m pip install -q $(SB3_REQUIREMENTS)
+	$(PY) -m pip install -q -r requirements-sb3.txt
 	$(PY) -m pytest -q -rs tests/python/test_envs_sb3.py
 
 ## sanitize: the C++ tests again under AddressSanitizer + UndefinedBehaviorSanitizer with UBSan's reports

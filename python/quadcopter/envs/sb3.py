@@ -17,7 +17,6 @@ from __future__ import annotations
 from typing import Any, Optional, Sequence
 
 import numpy as np
-from gymnasium.utils import seeding
 
 try:
     from stable_baselines3.common.vec_env.base_vec_env import VecEnv as _SB3VecEnv
@@ -25,7 +24,8 @@ except ImportError as e:  # pragma: no cover - the tests skip without stable-bas
     raise ImportError("quadcopter.envs.sb3 needs stable-baselines3 (pip install stable-baselines3)") from e
 
 from ._common import EnvCore, Task, seeds_for
-from .single import make_config, spaces
+from .single import info_row, make_config, spaces
+from .vector import checked_num_envs, reseed
 
 __all__ = ["VecEnv"]
 
@@ -50,8 +50,7 @@ class VecEnv(_SB3VecEnv):
 
     def __init__(self, env_id: Optional[str] = None, num_envs: int = 1, *, task: Optional[Task] = None,
                  seed: Optional[int] = None, **keywords: Any):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        num_envs = checked_num_envs(num_envs)
         if (env_id is None) == (task is None):
             raise ValueError("give one of env_id (a registered quadcopter/... id) and task")
         if env_id is not None:
@@ -63,10 +62,10 @@ class VecEnv(_SB3VecEnv):
         if "render_mode" in keywords:
             raise ValueError("quadcopter.envs.sb3.VecEnv does not render; render a single QuadcopterEnv")
         self.config = make_config(task, **keywords)
-        self._core = EnvCore(self.config, int(num_envs))
+        self._core = EnvCore(self.config, num_envs)
         observation_space, action_space = spaces(self.config)
         self.render_mode = None  # SB3's __init__ asks every env's (get_attr)
-        super().__init__(int(num_envs), observation_space, action_space)
+        super().__init__(num_envs, observation_space, action_space)
         self._rngs: list = [None] * self.num_envs
         self._actions: Optional[np.ndarray] = None
         if seed is not None:
@@ -75,15 +74,12 @@ class VecEnv(_SB3VecEnv):
     # ---- SB3's VecEnv interface ----
     def reset(self) -> np.ndarray:
         """Every env's new episode (the seeds of ``seed()``, then each env's own generator): observations."""
-        seeds = self._seeds if any(s is not None for s in self._seeds) else [None] * self.num_envs
-        for i, s in enumerate(seeds):
-            if s is not None or self._rngs[i] is None:
-                self._rngs[i], _ = seeding.np_random(s)
+        reseed(self._rngs, self._seeds, range(self.num_envs))
         self._core.reset(np.arange(self.num_envs), self._rngs)
         self._reset_seeds()
         self._reset_options()
         obs, info = self._core.observe()
-        self.reset_infos = [_row(info, i) for i in range(self.num_envs)]
+        self.reset_infos = [info_row(info, i) for i in range(self.num_envs)]
         return obs.copy()
 
     def step_async(self, actions: np.ndarray) -> None:
@@ -96,7 +92,7 @@ class VecEnv(_SB3VecEnv):
         a, self._actions = self._actions, None
         obs, reward, terminated, truncated, info = self._core.step(a)
         obs, dones = obs.copy(), terminated | truncated
-        infos = [_row(info, i) for i in range(self.num_envs)]
+        infos = [info_row(info, i) for i in range(self.num_envs)]
         for i in range(self.num_envs):  # every env every step, as DummyVecEnv
             infos[i]["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
         rows = np.flatnonzero(dones)
@@ -107,7 +103,7 @@ class VecEnv(_SB3VecEnv):
             first, first_info = self._core.observe()
             obs[rows] = first[rows]
             for i in rows:
-                self.reset_infos[i] = _row(first_info, i)
+                self.reset_infos[i] = info_row(first_info, i)
         return obs, reward.astype(np.float32), dones, infos
 
     def close(self) -> None:
@@ -140,9 +136,3 @@ class VecEnv(_SB3VecEnv):
     def states(self) -> np.ndarray:
         """Every drone's 13-state, (num_envs, 13), a copy."""
         return self._core.x.copy()
-
-
-def _row(info: dict, i: int) -> dict:
-    """Env i's info as the single env gives it: each key's value for that env."""
-    return {k: v[i].item() if isinstance(v[i], np.generic) else v[i] for k, v in info.items()}
-

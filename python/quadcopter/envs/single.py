@@ -107,7 +107,7 @@ class QuadcopterEnv(gym.Env):
         self._needs_reset = False
         self._path = [self._core.x[0, 0:3].copy()]
         obs, info = self._core.observe()
-        return obs[0], {k: _scalar(v[0]) for k, v in info.items()}
+        return obs[0], info_row(info, 0)
 
     def step(self, action):
         """One action: ``physics_hz / control_hz`` RK4 steps. Returns (obs, reward, terminated,
@@ -120,7 +120,7 @@ class QuadcopterEnv(gym.Env):
         self._needs_reset = bool(terminated[0] or truncated[0])
         self._path.append(self._core.x[0, 0:3].copy())
         return (obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]),
-                {k: _scalar(v[0]) for k, v in info.items()})
+                info_row(info, 0))
 
     @property
     def state(self) -> np.ndarray:
@@ -157,6 +157,6 @@ class QuadcopterEnv(gym.Env):
             self._renderer = None
 
 
-def _scalar(v):
-    """A NumPy scalar as the Python bool/float a single env's info holds."""
-    return bool(v) if isinstance(v, (bool, np.bool_)) else float(v)
+def info_row(info: dict, i: int) -> dict:
+    """Env i's info as a single env gives it: each key's value for that env as a Python bool or float."""
+    return {k: bool(v[i]) if isinstance(v[i], (bool, np.bool_)) else float(v[i]) for k, v in info.items()}

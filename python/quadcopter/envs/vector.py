@@ -29,8 +29,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
 
     def __init__(self, num_envs: int = 1, task: Optional[Task] = None, *, render_mode: Optional[str] = None,
                  **keywords: Any):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+        num_envs = checked_num_envs(num_envs)
         if render_mode is not None:
             raise ValueError("QuadcopterVectorEnv does not render; render a single QuadcopterEnv "
                              "(gymnasium.make(..., render_mode='rgb_array'))")
@@ -59,9 +58,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
             if mask.dtype != np.bool_ or mask.shape != (self.num_envs,):
                 raise ValueError(f"options['reset_mask'] must be a bool array of shape ({self.num_envs},)")
         rows = np.flatnonzero(mask)
-        for i in rows:
-            if seeds[i] is not None or self._rngs[i] is None:
-                self._rngs[i], _ = seeding.np_random(seeds[i])
+        reseed(self._rngs, seeds, rows)
         self._core.reset(rows, [self._rngs[i] for i in rows])
         self._autoreset[mask] = False
         self._reset_done = True
@@ -86,6 +83,21 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
     def states(self) -> np.ndarray:
         """Every drone's 13-state, (num_envs, 13), a copy."""
         return self._core.x.copy()
+
+
+def checked_num_envs(num_envs) -> int:
+    """num_envs as an int >= 1 (ValueError otherwise)."""
+    if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        raise ValueError(f"num_envs must be an integer >= 1, got {num_envs!r}")
+    return int(num_envs)
+
+
+def reseed(rngs: list, seeds, rows) -> None:
+    """Env i of ``rows`` gets a generator seeded with seeds[i] when that is given or it has none yet
+    (Gymnasium's rule: a reset without a seed continues the env's generator)."""
+    for i in rows:
+        if seeds[i] is not None or rngs[i] is None:
+            rngs[i], _ = seeding.np_random(seeds[i])
 
 
 def _with_masks(info: dict, mask: Optional[np.ndarray]) -> dict:

@@ -16,6 +16,11 @@ else()
   target_link_libraries(quadcopter_bench_integrators PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
 endif()
 
+# linearize() on Dual against Eigen's AutoDiffScalar (its reference lives with the tests).
+add_executable(quadcopter_bench_jacobians bench_main.cpp bench_jacobians.cpp)
+target_link_libraries(quadcopter_bench_jacobians PRIVATE quadcopter::quadcopter quadcopter_warnings Catch2::Catch2)
+target_include_directories(quadcopter_bench_jacobians PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
+
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   message(STATUS "quadcopter_bench: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release; "
                  "benchmark figures will not be representative")

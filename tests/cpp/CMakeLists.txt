@@ -82,6 +82,7 @@ set(QCT_SOURCES
   test_scenarios.cpp
   test_instantiation.cpp
   test_linearize.cpp
+  test_dual.cpp
   test_simulate.cpp
   test_integrate.cpp
   test_newton_euler.cpp

@@ -1,6 +1,6 @@
 #pragma once
 // Exact Jacobians of any model by forward-mode automatic differentiation of its own templated
-// derivative (Eigen's AutoDiffScalar with a fixed-size derivative vector: no heap allocation).
+// derivative (Dual, dual.hpp: a fixed-size derivative vector, no heap allocation).
 // A model qualifies if it is a model (models/concept.hpp) whose cast<T>() returns the same model
 // in scalar T (is_differentiable_v).
 #include <cmath>
@@ -9,7 +9,6 @@
 #include <type_traits>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
 #include "../models/concept.hpp"
 
@@ -26,17 +25,17 @@ template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
                                                         const typename Model::Input& u, double t = 0.0) {
   constexpr int N = Model::kStates, M = Model::kInputs;
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N + M, 1>>;
+  using AD = Dual<N + M>;
   const auto ad_model = model.template cast<AD>();
   Eigen::Matrix<AD, N, 1> xa;
   Eigen::Matrix<AD, M, 1> ua;
-  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), N + M, i);
-  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + M, N + j);
+  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), i);
+  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + j);
   const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
   Linearization<N, M> lin;
   for (int i = 0; i < N; ++i) {
-    lin.A.row(i) = f[i].derivatives().template head<N>().transpose();
-    lin.B.row(i) = f[i].derivatives().template tail<M>().transpose();
+    for (int j = 0; j < N; ++j) lin.A(i, j) = f[i].derivatives()[j];
+    for (int j = 0; j < M; ++j) lin.B(i, j) = f[i].derivatives()[N + j];
   }
   return lin;
 }

@@ -9,17 +9,17 @@
 // continuously inside the right-hand side of every integrator (as the papers do). A controller used
 // continuously must be a pure function of (t, x); one with memory (CheckpointController replans)
 // must be sampled. For the CVODE methods' Newton matrix of such a closed loop, input_jacobian gives
-// du/dx: the library's controllers specialise ControllerJacobian with AutoDiff of their templated
-// law (a template: the AutoDiff code is compiled where a CVODE simulate() of that controller or an
-// input_jacobian call is instantiated, not by every source that includes a controller), and any
-// other input is differenced by the caller (sim/closed_loop.hpp). A controller passed as a plain
-// Controller& has no static type to dispatch on and is differenced too.
+// du/dx: the library's controllers specialise ControllerJacobian with forward-mode differentiation
+// of their templated law (Dual, dual.hpp; a template: that code is compiled where a CVODE simulate()
+// of that controller or an input_jacobian call is instantiated, not by every source that includes a
+// controller), and any other input is differenced by the caller (sim/closed_loop.hpp). A controller
+// passed as a plain Controller& has no static type to dispatch on and is differenced too.
 #include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
+#include "../dual.hpp"
 #include "../state.hpp"
 
 namespace quadcopter {
@@ -53,20 +53,21 @@ class Controller {
 };
 
 namespace detail {
-/// The AutoDiff scalar of the controllers' input_jacobian: d/dx of the 12 states.
-using ControllerAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kStateSize, 1>>;
+/// The forward-mode scalar of the controllers' input_jacobian (Dual, dual.hpp): d/dx of the 12 states.
+using ControllerAD = Dual<kStateSize>;
 
-/// du/dx of a law written for any scalar, law(x_AD) -> RotorSpeeds<AD>, by forward AutoDiff at x
-/// for any fixed state size N (AD has N derivatives: ControllerAD for the 12 states); false if an
-/// entry is not finite (e.g. d sqrt at a stopped rotor).
+/// du/dx of a law written for any scalar, law(x_AD) -> RotorSpeeds<AD>, by forward-mode
+/// differentiation at x for any fixed state size N (AD = Dual<N>: ControllerAD for the 12 states);
+/// false if an entry is not finite (e.g. d sqrt at a stopped rotor).
 template <class Law, class X, class J>
 bool autodiff_input_jacobian(const Law& law, const X& x, J& du_dx) {
   constexpr int N = X::RowsAtCompileTime;
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, N, 1>>;
+  using AD = Dual<N>;
   Eigen::Matrix<AD, N, 1> xa;
-  for (int i = 0; i < N; ++i) xa[i] = AD(x[i], N, i);
+  for (int i = 0; i < N; ++i) xa[i] = AD(x[i], i);
   const RotorSpeeds<AD> u = law(xa);
-  for (int r = 0; r < 4; ++r) du_dx.row(r) = u[r].derivatives().transpose();
+  for (int r = 0; r < 4; ++r)
+    for (int i = 0; i < N; ++i) du_dx(r, i) = u[r].derivatives()[static_cast<std::size_t>(i)];
   return du_dx.allFinite();
 }
 }  // namespace detail

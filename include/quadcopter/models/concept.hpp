@@ -67,8 +67,8 @@
 #include <utility>
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
+#include "../dual.hpp"
 #include "../scalar.hpp"
 
 // Forces inlining of the thin forwarders around a model's derivative (detail::rhs, WithWind), which
@@ -248,12 +248,12 @@ struct has_cast : std::false_type {};
 template <class M, class T>
 struct has_cast<M, T, std::void_t<cast_t<M, T>>> : model_on<std::decay_t<cast_t<M, T>>, T> {};
 
-// The AutoDiff scalar of linearize (d/dx, d/du), which state_jacobian (d/dx) reuses.
+// The forward-mode scalar of linearize (d/dx, d/du; dual.hpp), which state_jacobian (d/dx) reuses.
 template <class M, bool = is_model_v<M>>
 struct differentiable : std::false_type {};
 template <class M>
 struct differentiable<M, true>
-    : std::bool_constant<has_cast<M, Eigen::AutoDiffScalar<Eigen::Matrix<double, M::kStates + M::kInputs, 1>>>::value> {};
+    : std::bool_constant<has_cast<M, Dual<M::kStates + M::kInputs>>::value> {};
 }  // namespace concept_detail
 
 /// M has cast<T>() giving the same model (a model) in scalar T.
@@ -261,7 +261,7 @@ template <class M, class T>
 inline constexpr bool has_cast_v = concept_detail::has_cast<M, T>::value;
 
 /// linearize / state_jacobian can differentiate M: a model whose cast<T>() takes it to the
-/// AutoDiff scalars they use (forward mode, fixed-size derivative vectors).
+/// forward-mode scalar they use (Dual, dual.hpp: fixed-size derivative vectors).
 template <class M>
 inline constexpr bool is_differentiable_v = concept_detail::differentiable<M>::value;
 

@@ -122,3 +122,7 @@ if(QUADCOPTER_REGISTRY_PROBE)
   endforeach()
 endif()
 install(TARGETS _core LIBRARY DESTINATION quadcopter)
+# The engine's headers inside the package (quadcopter/include): quadcopter.fmu compiles the very model the
+# extension was built from into an FMU (python/quadcopter/fmu), on the user's machine. A component of its own
+# so that `cmake --install ... --component python_headers` checks the rule without building anything.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/quadcopter DESTINATION quadcopter/include COMPONENT python_headers)

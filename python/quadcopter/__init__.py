@@ -84,15 +84,15 @@ from ._linearization import *  # noqa: F401,F403  (its __all__: linearize, Linea
 from . import export, sensors, sweep, wind  # sweep imports Dask and pandas only when run; export CasADi, JAX, SymPy
 from ._compat import MOVED_MODULES as _MOVED, RENAMED as _RENAMED, warn_moved as _warn_moved
 
-_LAZY = ("papers", "logs", "sysid")  # submodules imported on first use (PEP 562 below)
+_LAZY = ("papers", "logs", "sysid", "fmu")  # submodules imported on first use (PEP 562 below)
 
 # Every public name above, listed once: the imports are the list.
 __all__ = sorted(name for name in globals() if not name.startswith("_")) + ["__version__"]
 
 
 def __getattr__(name):
-    """``quadcopter.papers``, ``quadcopter.logs`` and ``quadcopter.sysid`` loaded on first use (SciPy and
-    pyulog only then), and the papers' modules at their old names for one
+    """``quadcopter.papers``, ``quadcopter.logs``, ``quadcopter.sysid`` and ``quadcopter.fmu`` loaded on first
+    use (SciPy and pyulog only then), and the papers' modules at their old names for one
     release (``qc.claims`` warns and gives ``quadcopter.papers.claims``), and the renamed classes at
     their old names (``RENAMED``); PEP 562."""
     import importlib

@@ -1,5 +1,5 @@
-"""Command line: ``python -m quadcopter {list, run, demo, sweep, env, sysid}``; ``list``, ``run`` and ``demo``
-are the papers' reproduction (``quadcopter.papers``)."""
+"""Command line: ``python -m quadcopter {list, run, demo, sweep, env, sysid, fmu}``; ``list``, ``run`` and
+``demo`` are the papers' reproduction (``quadcopter.papers``)."""
 from __future__ import annotations
 
 import argparse
@@ -202,6 +202,31 @@ def _sysid(args) -> int:
     return 0
 
 
+def _wind_triple(text: str) -> tuple:
+    """An argparse type: ``VX,VY,VZ``, three finite numbers [m/s]."""
+    parts = text.split(",")
+    try:
+        v = tuple(float(p) for p in parts)
+    except ValueError:
+        v = ()
+    if len(v) != 3 or not all(math.isfinite(c) for c in v):
+        raise argparse.ArgumentTypeError(f"expected VX,VY,VZ (three finite numbers, m/s), got {text!r}")
+    return v
+
+
+def _fmu(args) -> int:
+    """``fmu --model NAME [--motors] [--wind VX,VY,VZ] --kind cs|me [--solver rk4|cvode] --out FILE``."""
+    from . import fmu
+
+    _check_output_file(args.out, "--out")
+    path = fmu.build(args.model, kind=args.kind, solver=args.solver, out=args.out, motors=args.motors, wind=args.wind,
+                     step=args.step)
+    target = fmu.resolve(args.model, motors=args.motors, wind=args.wind)
+    inside = {"cs": f"co-simulation, {args.solver or 'rk4'} inside", "me": "model exchange"}[args.kind]
+    print(f"wrote {path}: FMI 2.0 FMU of {target.name} ({inside}), binaries/linux64/{target.name}.so")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m quadcopter", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -265,6 +290,18 @@ def main(argv=None) -> int:
     si.add_argument("--bootstrap", type=int, default=200, help="bootstrap replicates for the standard errors (default 200)")
     si.add_argument("--out", required=True, help="output folder")
     si.add_argument("--no-plot", action="store_true", help="no figures")
+    fm = sub.add_parser("fmu", help="build an FMI 2.0 FMU of a model (quadcopter.fmu): co-simulation or model exchange")
+    fm.add_argument("--model", required=True,
+                    help="NewtonEuler (the papers' model) or NewtonEulerQuaternion (also newton-euler, ...)")
+    fm.add_argument("--motors", action="store_true", help="first-order motors: the inputs are commanded speeds")
+    fm.add_argument("--wind", type=_wind_triple, metavar="VX,VY,VZ",
+                    help="a constant wind [m/s], world frame (its components are the FMU's parameters wind.x/y/z)")
+    fm.add_argument("--kind", choices=("cs", "me"), default="cs",
+                    help="cs: co-simulation, the FMU integrates (default); me: model exchange, the importer does")
+    fm.add_argument("--solver", choices=("rk4", "cvode"),
+                    help="the co-simulation FMU's integrator (default rk4; cvode needs SUNDIALS >= 6)")
+    fm.add_argument("--step", type=_positive, default=1e-3, help="RK4's internal step [s] (default 0.001)")
+    fm.add_argument("--out", required=True, help="the .fmu file to write")
     args = parser.parse_args(argv)
 
     try:
@@ -278,6 +315,8 @@ def main(argv=None) -> int:
             return _env(args)
         if args.command == "sysid":
             return _sysid(args)
+        if args.command == "fmu":
+            return _fmu(args)
         if args.command == "run":
             if args.csv:
                 _check_output_file(args.csv, "--csv")

@@ -16,7 +16,7 @@ BLOCKS = [(page, i, block) for page in PAGES
           for i, block in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.S))]
 #: What a block needs beyond the package's own dependencies, by the module it imports.
 OPTIONAL = {"gymnasium": "gymnasium", "sweep": "distributed", "pandas": "pandas", "import control": "control",
-            "casadi": "casadi", "jax": "jax", "sympy": "sympy"}
+            "casadi": "casadi", "jax": "jax", "sympy": "sympy", "fmpy": "fmpy"}
 
 
 def test_the_docs_have_python_examples():

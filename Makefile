@@ -66,11 +66,14 @@ SUNDIALS ?= $(if $(filter x86_64,$(shell uname -m)),wheel,auto)
 # flies through every layer; the module then carries the private class _core.RegistryProbe.
 REGISTRY_PROBE ?= ON
 WHEEL_RAW := build/wheel-raw
+# The CMake that builds the extension: the system's (core-deps installs it), not PyPI's cmake that fmpy pulls
+# into .venv (requirements-dev.txt), which scikit-build-core would otherwise prefer (and reconfigure with).
+WHEEL_CMAKE ?= $(firstword $(wildcard /usr/bin/cmake /usr/local/bin/cmake) cmake)
 
 ## python: build the extension as a wheel and install it into .venv (incremental: build/python-*)
 python: deps
 	@rm -rf $(WHEEL_RAW)
-	$(PY) -m pip wheel -q --no-build-isolation --no-deps -w $(WHEEL_RAW) . \
+	CMAKE_EXECUTABLE=$(WHEEL_CMAKE) $(PY) -m pip wheel -q --no-build-isolation --no-deps -w $(WHEEL_RAW) . \
 	  -Ccmake.define.QUADCOPTER_SUNDIALS=$(SUNDIALS) -Ccmake.define.QUADCOPTER_REGISTRY_PROBE=$(REGISTRY_PROBE)
 	$(PY) -m pip install -q --no-deps --force-reinstall $(WHEEL_RAW)/quadcopter-*.whl
 

@@ -74,7 +74,8 @@ WHEEL_CMAKE ?= $(firstword $(wildcard /usr/bin/cmake /usr/local/bin/cmake) cmake
 python: deps
 	@rm -rf $(WHEEL_RAW)
 	CMAKE_EXECUTABLE=$(WHEEL_CMAKE) $(PY) -m pip wheel -q --no-build-isolation --no-deps -w $(WHEEL_RAW) . \
-	  -Ccmake.define.QUADCOPTER_SUNDIALS=$(SUNDIALS) -Ccmake.define.QUADCOPTER_REGISTRY_PROBE=$(REGISTRY_PROBE)
+	  -Ccmake.define.QUADCOPTER_SUNDIALS=$(SUNDIALS) -Ccmake.define.QUADCOPTER_REGISTRY_PROBE=$(REGISTRY_PROBE) \
+	  -Ccmake.define.QUADCOPTER_KERNEL_LEVELS=all
 	$(PY) -m pip install -q --no-deps --force-reinstall $(WHEEL_RAW)/quadcopter-*.whl
 
 ## wheel: the binary wheel in dist/, repaired by auditwheel to a manylinux tag (CVODE inside, static)

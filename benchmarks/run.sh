@@ -124,6 +124,22 @@ for name, (m, s) in res.items():
     base = res.get(f"section3 rk45 {key}", (float("nan"),))[0]
     print(f"{name:44s} {m:10.1f} {s:7.1f} {m / base:7.2f}x")
 PY
+# linearize() on Dual against Eigen's AutoDiffScalar (bench_jacobians.cpp): the same Jacobians, timed.
+echo
+echo "== build quadcopter_bench_jacobians"
+cmake --build "$build" --target quadcopter_bench_jacobians -j "$jobs"
+jxml="$build/bench-jacobians.xml"
+"$build/benchmarks/quadcopter_bench_jacobians" --benchmark-samples 30 --benchmark-resamples 10000 -r xml -o "$jxml" || status=$?
+python3 - "$jxml" <<'PY'
+import sys
+import xml.etree.ElementTree as ET
+
+res = {b.get("name"): float(b.find("mean").get("value")) / 100 for b in ET.parse(sys.argv[1]).getroot().iter("BenchmarkResults")}
+print(f"{'linearize, one call':64s} {'ns':>8s} {'vs Eigen':>9s}")
+for name, ns in res.items():
+    base = res.get(name.replace("Dual", "Eigen AutoDiffScalar"), float("nan"))
+    print(f"{name.replace(' x100', ''):64s} {ns:8.0f} {ns / base:8.2f}x")
+PY
 # Batched rollouts (bench_batch.cpp): RK4 per drone-step for N = 1 ... 65,536, float/double, 1 and
 # all threads, and the LQR design.
 # The same per x86-64 level the CPU runs (quadcopter_bench_batch_<level>: the headers compiled with

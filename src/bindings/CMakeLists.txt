@@ -16,8 +16,29 @@ set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
 # EIGEN_MAX_ALIGN_BYTES=16 keeps Eigen's alignment, hence the interface types' layout, the baseline's.
 # Defined before _core: ninja then starts these long compiles first, not last.
 find_package(Threads REQUIRED)
-if(QUADCOPTER_ISA_LEVELS)
-  foreach(level ${QUADCOPTER_ISA_LEVELS})
+# Which wide levels get kernels: `all` (a wheel for any machine: make python, make wheel) or `host`,
+# those this machine's CPU runs (pyproject.toml's default for `pip install .`: a source build for
+# this machine; on an AVX2-only CPU it skips the AVX-512 kernels, about 50 s of CPU, and runs as
+# fast, the dispatch never choosing a level the CPU lacks). The baseline is always in the module.
+set(QUADCOPTER_KERNEL_LEVELS all CACHE STRING "Wide x86-64 levels of the batched kernels: all or host")
+set_property(CACHE QUADCOPTER_KERNEL_LEVELS PROPERTY STRINGS all host)
+set(qcb_kernel_levels ${QUADCOPTER_ISA_LEVELS})
+if(QUADCOPTER_KERNEL_LEVELS STREQUAL "host" AND QUADCOPTER_ISA_LEVELS)
+  try_run(qcb_levels_run qcb_levels_compiled ${CMAKE_CURRENT_BINARY_DIR}/cpu_levels
+          ${PROJECT_SOURCE_DIR}/cmake/cpu_levels.cpp
+          CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${PROJECT_SOURCE_DIR}/include" CXX_STANDARD 17
+          RUN_OUTPUT_VARIABLE qcb_host_levels)
+  if(qcb_levels_compiled AND qcb_levels_run EQUAL 0)
+    set(qcb_kernel_levels ${qcb_host_levels})
+    message(STATUS "quadcopter: batched kernels for baseline ${qcb_host_levels} (QUADCOPTER_KERNEL_LEVELS=host)")
+  else()
+    message(STATUS "quadcopter: could not ask the CPU for its levels; building every level's kernels")
+  endif()
+elseif(NOT QUADCOPTER_KERNEL_LEVELS STREQUAL "all")
+  message(FATAL_ERROR "QUADCOPTER_KERNEL_LEVELS must be all or host, got '${QUADCOPTER_KERNEL_LEVELS}'")
+endif()
+if(qcb_kernel_levels)
+  foreach(level ${qcb_kernel_levels})
     add_library(_batch_${level} MODULE batch/batch_kernels.cpp)
     target_link_libraries(_batch_${level} PRIVATE quadcopter::quadcopter quadcopter_warnings Threads::Threads)
     target_include_directories(_batch_${level} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -38,13 +59,13 @@ endif()
 # The slowest sources first: ninja starts them in this order, so the long ones do not end up
 # alone at the end of a 2-core build.
 pybind11_add_module(_core
+  analysis/bind_analysis.cpp
   sim/bind_simulate_1.cpp
   sim/bind_simulate_2.cpp
-  models/model_jacobians.cpp
   sim/bind_simulate_0.cpp
   models/bind_models.cpp
-  analysis/bind_analysis.cpp
   batch/batch_kernels.cpp
+  models/model_jacobians.cpp
   sim/bind_sim.cpp
   control/bind_control.cpp
   control/bind_controller.cpp
@@ -101,7 +122,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Rel
   set_source_files_properties(analysis/bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
-foreach(level ${QUADCOPTER_ISA_LEVELS})
+foreach(level ${qcb_kernel_levels})
   add_dependencies(_core _batch_${level})
 endforeach()
 if(QUADCOPTER_ISA_LEVELS)
@@ -117,7 +138,7 @@ target_compile_definitions(_core PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERS
 # Every unit that reads the model list sees the same one (the wide kernels' tables included).
 if(QUADCOPTER_REGISTRY_PROBE)
   target_compile_definitions(_core PRIVATE QUADCOPTER_REGISTRY_PROBE=1)
-  foreach(level ${QUADCOPTER_ISA_LEVELS})
+  foreach(level ${qcb_kernel_levels})
     target_compile_definitions(_batch_${level} PRIVATE QUADCOPTER_REGISTRY_PROBE=1)
   endforeach()
 endif()

@@ -153,6 +153,29 @@ def test_the_environment_variable_lowers_the_level():
     assert "'sse9' is not one of baseline, avx2, avx512: ignored" in out.stderr
 
 
+
+@pytest.mark.skipif(not WIDE, reason="this CPU runs no wide level (or the build has none)")
+def test_a_build_without_a_level_s_kernels_runs_the_next_lower_and_says_why(tmp_path):
+    """A source build with QUADCOPTER_KERNEL_LEVELS=host has only its CPU's levels: a copy of the package
+    without the widest level's object imports, dispatches to the next lower level and names the reason."""
+    widest = WIDE[-1]
+    pkg = tmp_path / "quadcopter"
+    shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns(f"_batch_{widest}.so", "__pycache__"))
+    code = f"""
+        import quadcopter as qc
+        print(qc.batch_isa(), ",".join(qc.batch_isa_levels()))
+        try:
+            qc.set_batch_isa("{widest}")
+        except ValueError as e:
+            print(e)
+        """
+    out = run_python(code, {"PYTHONPATH": str(tmp_path)})
+    assert out.returncode == 0, out.stderr
+    first, reason = out.stdout.splitlines()[:2]
+    lower = LEVELS[LEVELS.index(widest) - 1]
+    assert first.split() == [lower, ",".join(LEVELS[:LEVELS.index(widest)])]
+    assert f"this build has no {widest} kernels" in reason and "QUADCOPTER_KERNEL_LEVELS=host" in reason
+
 QEMU_ROLLOUT = """
 import sys
 import numpy as np

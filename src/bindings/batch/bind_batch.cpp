@@ -14,6 +14,7 @@
 
 #if defined(__linux__) || defined(__APPLE__)
 #include <dlfcn.h>
+#include <unistd.h>
 #define QUADCOPTER_HAS_DLOPEN 1
 #endif
 
@@ -53,6 +54,12 @@ const BatchKernels* load_level(qb::Isa isa, std::string& why) {
   dir = slash == std::string::npos ? std::string(".") : dir.substr(0, slash);
   const std::string name = qb::isa_name(isa);
   const std::string path = dir + "/_batch_" + name + ".so";
+  if (access(path.c_str(), F_OK) != 0) {
+    why = "this build has no " + name + " kernels (" + path +
+          " is absent: a source build with QUADCOPTER_KERNEL_LEVELS=host has only the levels of the CPU it was "
+          "built on)";
+    return nullptr;
+  }
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* err = dlerror();

@@ -114,6 +114,11 @@ TEST_CASE("lqr refuses problems without a stabilising solution and bad weights",
   CHECK_THROWS_WITH(quadcopter::lqr(A, B, Q, MatrixXd::Identity(2, 2)), Contains("R must have shape (1, 1)"));
   CHECK_THROWS_WITH(quadcopter::lqr(A, MatrixXd::Ones(3, 1), Q, R), Contains("B must have shape (2, m)"));
   CHECK_THROWS_WITH(quadcopter::lqr(MatrixXd::Ones(2, 3), B, Q, R), Contains("A must be square"));
+  // The fuzzer's find: R near DBL_MAX, Q = -DBL_MIN on an unstable scalar plant overflowed P and K to
+  // inf while A - B K still looked stable.
+  MatrixXd a1(1, 1), b1(1, 1), q1(1, 1), r1(1, 1);
+  a1 << 1.1372383865655635, b1 << 1.1372549019607843, q1 << -2.2250738585072014e-308, r1 << 9.235207869292679e+307;
+  CHECK_THROWS_WITH(quadcopter::lqr(a1, b1, q1, r1), Contains("not finite; the problem is too ill-conditioned"));
 }
 
 TEST_CASE("LQR on the exact Newton-Euler linearisation returns the nonlinear model to hover", "[lqr][newton_euler]") {

@@ -137,6 +137,14 @@ def test_lqr_refuses_bad_problems(args, match):
         qc.lqr(*args)
 
 
+
+def test_lqr_raises_where_the_riccati_solution_overflows():
+    """Found by the fuzzer (make fuzz): R near DBL_MAX with Q = -DBL_MIN (semi-definite to rounding) on an
+    unstable scalar plant overflowed P and K to inf while A - B K still looked stable; now a RuntimeError."""
+    A, B = np.array([[1.1372383865655635]]), np.array([[1.1372549019607843]])
+    with pytest.raises(RuntimeError, match="not finite; the problem is too ill-conditioned"):
+        qc.lqr(A, B, np.array([[-2.2250738585072014e-308]]), np.array([[9.235207869292679e+307]]))
+
 def test_hover_lqr_returns_nonlinear_model_to_hover():
     """Tang & Phelps' initial condition, exact Newton-Euler linearisation, flown on the nonlinear model."""
     model = qc.NewtonEuler(qc.Params())

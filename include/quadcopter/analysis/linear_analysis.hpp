@@ -379,6 +379,10 @@ LqrResult lqr(const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& A,
   }
   out.P = P;
   out.K = Rinv * B.transpose() * P;
+  // Extreme weights (e.g. R near DBL_MAX with Q near 0) can overflow P while the closed loop still
+  // looks stable (A - B K with K = inf): a result that is not finite is no design.
+  if (!out.P.allFinite() || !out.K.allFinite())
+    throw std::runtime_error("lqr: the Riccati solution is not finite; the problem is too ill-conditioned");
   out.closed_loop_eigenvalues = Eigen::ComplexEigenSolver<MatrixXd>(A - B * out.K, false).eigenvalues();
   out.residual = res / std::max(1.0, Q.norm());
   for (Eigen::Index i = 0; i < n; ++i)

@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 set(QUADCOPTER_KERNEL_LEVELS all CACHE STRING "Wide x86-64 levels of the batched kernels: all or host")
 set_property(CACHE QUADCOPTER_KERNEL_LEVELS PROPERTY STRINGS all host)
 set(qcb_kernel_levels ${QUADCOPTER_ISA_LEVELS})
+set(qcb_baseline_kernels ON)
 if(QUADCOPTER_KERNEL_LEVELS STREQUAL "host" AND QUADCOPTER_ISA_LEVELS)
   try_run(qcb_levels_run qcb_levels_compiled ${CMAKE_CURRENT_BINARY_DIR}/cpu_levels
           ${PROJECT_SOURCE_DIR}/cmake/cpu_levels.cpp
@@ -30,7 +31,14 @@ if(QUADCOPTER_KERNEL_LEVELS STREQUAL "host" AND QUADCOPTER_ISA_LEVELS)
           RUN_OUTPUT_VARIABLE qcb_host_levels)
   if(qcb_levels_compiled AND qcb_levels_run EQUAL 0)
     set(qcb_kernel_levels ${qcb_host_levels})
-    message(STATUS "quadcopter: batched kernels for baseline ${qcb_host_levels} (QUADCOPTER_KERNEL_LEVELS=host)")
+    if(qcb_host_levels)
+      # A CPU with a wider level never picks the baseline kernels (the widest it runs gives the same
+      # bits), so a build for it skips them too: set_batch_isa("baseline") names why it is absent.
+      set(qcb_baseline_kernels OFF)
+      message(STATUS "quadcopter: batched kernels for ${qcb_host_levels} (QUADCOPTER_KERNEL_LEVELS=host)")
+    else()
+      message(STATUS "quadcopter: batched kernels for baseline (QUADCOPTER_KERNEL_LEVELS=host)")
+    endif()
   else()
     message(STATUS "quadcopter: could not ask the CPU for its levels; building every level's kernels")
   endif()
@@ -56,88 +64,106 @@ if(qcb_kernel_levels)
   endforeach()
 endif()
 
-# The slowest sources first: ninja starts them in this order, so the long ones do not end up
-# alone at the end of a 2-core build.
-pybind11_add_module(_core
-  analysis/bind_analysis.cpp
+# The module in two object libraries, linked in this order: _core_hot, what runs per step of a run
+# (simulate(), the models' derivatives and Jacobians, the controllers' compute(), the sensors'
+# controller, the winds) at -O2, and _core_glue, the registration glue (arguments, classes,
+# docstrings) at -O1, about a fifth less compile time. Where a glue unit and a hot unit both compile
+# an inline function (a controller's compute(), a wind's value), the linker keeps the first copy, the
+# hot one: the closed loops run as fast (README "Build and install time": the glue at -O1 with the
+# controllers in it made them 25-45 % slower). The slowest sources first: ninja starts them in this
+# order, so the long ones do not end up alone at the end of a 2-core build.
+add_library(_core_hot OBJECT
   sim/bind_simulate_1.cpp
-  sim/bind_simulate_2.cpp
   sim/bind_simulate_0.cpp
   models/bind_models.cpp
-  batch/batch_kernels.cpp
   models/model_jacobians.cpp
-  sim/bind_sim.cpp
   control/bind_control.cpp
   control/bind_controller.cpp
+  control/bind_lqr.cpp
+  control/bind_se3.cpp
+  sensors/bind_sensors.cpp
+  disturbance/bind_wind.cpp
+  analysis/bind_analysis.cpp)
+if(qcb_baseline_kernels)
+  target_sources(_core_hot PRIVATE batch/batch_kernels.cpp)
+endif()
+add_library(_core_glue OBJECT
+  sim/bind_sim.cpp
   control/bind_jounce.cpp
   models/bind_wind_field.cpp
-  control/bind_lqr.cpp
   sim/bind_scenarios.cpp
-  control/bind_se3.cpp
   batch/bind_batch.cpp
   batch/bind_rollout.cpp
   batch/bind_envs.cpp
-  disturbance/bind_wind.cpp
   models/bind_with_wind.cpp
-  sensors/bind_sensors.cpp
   integrate/bind_integrate.cpp
   bind_params.cpp
   sim/bind_results.cpp
   export/bind_export.cpp
   module.cpp)
-# The bind files sit in the folders of include/quadcopter/ they bind; the shared helpers at the top.
-target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The registration sources (pybind11 glue, light engine code) compiled in two unity groups: each of
-# them alone spends most of its time parsing the same headers (pybind11, Eigen, the engine) and
-# instantiating the same casters and inline functions. The heavy sources (the simulate parts, the
-# Jacobians, the models, the analysis and kernels with their own -O) stay units of their own.
+pybind11_add_module(_core $<TARGET_OBJECTS:_core_hot> $<TARGET_OBJECTS:_core_glue>)
+# What every binding unit is compiled with: pybind11's module flags, and the same definitions
+# everywhere (one ODR).
+foreach(qcb_target _core_hot _core_glue)
+  target_link_libraries(${qcb_target} PRIVATE pybind11::module)
+  set_target_properties(${qcb_target} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
+  # The bind files sit in the folders of include/quadcopter/ they bind; the shared helpers at the top.
+  target_include_directories(${qcb_target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${qcb_target} PRIVATE quadcopter::quadcopter quadcopter_warnings)
+  target_compile_definitions(${qcb_target} PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERSION}")
+  if(NOT qcb_baseline_kernels)
+    target_compile_definitions(${qcb_target} PRIVATE QUADCOPTER_NO_BASELINE_KERNELS=1)
+  endif()
+  if(QUADCOPTER_ISA_LEVELS)
+    target_compile_definitions(${qcb_target} PRIVATE QUADCOPTER_BATCH_DISPATCH=1)
+  endif()
+  # Every unit that reads the model list sees the same one (the wide kernels' tables included).
+  if(QUADCOPTER_REGISTRY_PROBE)
+    target_compile_definitions(${qcb_target} PRIVATE QUADCOPTER_REGISTRY_PROBE=1)
+  endif()
+endforeach()
+# The registration sources compiled as unity units (one per library): alone each spends most of its time
+# parsing the same headers (pybind11, Eigen, the engine) and instantiating the same casters and inline
+# functions. The heavy sources (the simulate parts, the Jacobians, the models, the analysis and kernels
+# with their own -O) stay units of their own.
 if(NOT CMAKE_VERSION VERSION_LESS 3.18)
-  set_target_properties(_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
-  set_source_files_properties(sim/bind_sim.cpp control/bind_control.cpp control/bind_controller.cpp
-                              control/bind_jounce.cpp models/bind_wind_field.cpp control/bind_lqr.cpp
-                              sim/bind_scenarios.cpp PROPERTIES UNITY_GROUP registration_a)
-  set_source_files_properties(control/bind_se3.cpp batch/bind_batch.cpp batch/bind_rollout.cpp batch/bind_envs.cpp
-                              disturbance/bind_wind.cpp models/bind_with_wind.cpp sensors/bind_sensors.cpp
-                              integrate/bind_integrate.cpp bind_params.cpp sim/bind_results.cpp export/bind_export.cpp
-                              module.cpp
-                              PROPERTIES UNITY_GROUP registration_b)
+  set_target_properties(_core_hot PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(control/bind_control.cpp control/bind_controller.cpp control/bind_lqr.cpp
+                              control/bind_se3.cpp sensors/bind_sensors.cpp disturbance/bind_wind.cpp
+                              PROPERTIES UNITY_GROUP registration)
+  set_target_properties(_core_glue PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endif()
-target_link_libraries(_core PRIVATE quadcopter::quadcopter quadcopter_warnings)
-# The headers every binding source parses (pybind11, Eigen, the models, simulate()), precompiled once:
-# about 9 s of each unit's compile. Not for the units compiled with another -O (GCC refuses a
-# precompiled header built with other optimisation options) nor for model_jacobians.cpp, whose
-# QCB_JACOBIANS_DEFINE must come before bound_models.hpp, nor for the sundials4py wheel's hooks
-# (cmake/dependencies.cmake: a few C definitions).
-target_precompile_headers(_core PRIVATE common.hpp bound_models.hpp sim/bind_simulate.hpp)
-set_source_files_properties(models/model_jacobians.cpp batch/batch_kernels.cpp analysis/bind_analysis.cpp
-                            ${PROJECT_SOURCE_DIR}/src/sundials/sundials4py_hooks.cpp
-                            PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# No precompiled header: measured alone on the 2-core machine, precompiling common.hpp, bound_models.hpp
+# and sim/bind_simulate.hpp saved about 3 s of a 70 s unity unit and nothing of a simulate part, and
+# took 17 s to build itself (README "Build and install time").
 # Optimisation by what each source holds, for a fast install: -O2 for the module (the simulate()
 # loops lose nothing measurable to -O3: README "Build and install time"), -O3 kept for the batched
 # kernels, -O1 for the linear analysis (12 x 12 decompositions, run once per design; their Eigen
 # templates are a third of the module's compile time at -O3). Only where the build type optimises.
+# The registration glue at -O1: _core_glue above.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
-  target_compile_options(_core PRIVATE -O2)
+  target_compile_options(_core_hot PRIVATE -O2)
+  target_compile_options(_core_glue PRIVATE -O1)
   set_source_files_properties(batch/batch_kernels.cpp PROPERTIES COMPILE_OPTIONS -O3)
   set_source_files_properties(analysis/bind_analysis.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
-target_link_libraries(_core PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(_core PRIVATE quadcopter::quadcopter ${CMAKE_DL_LIBS})
 foreach(level ${qcb_kernel_levels})
   add_dependencies(_core _batch_${level})
 endforeach()
-if(QUADCOPTER_ISA_LEVELS)
-  target_compile_definitions(_core PRIVATE QUADCOPTER_BATCH_DISPATCH=1)
-endif()
 # SUNDIALS CVODE when the build found it: quadcopter::cvode defines QUADCOPTER_HAS_CVODE for every
 # source of the module, so all of them see the same simulate(). Without it, quadcopter.HAS_CVODE is
 # False and the cvode methods raise ValueError.
 if(TARGET quadcopter::cvode)
   target_link_libraries(_core PRIVATE quadcopter::cvode)
+  # The object libraries compile with its definitions and SUNDIALS' headers, not its source (the
+  # sundials4py wheel's hooks, cmake/dependencies.cmake), which _core compiles and links once.
+  foreach(qcb_target _core_hot _core_glue)
+    target_compile_definitions(${qcb_target} PRIVATE $<TARGET_PROPERTY:quadcopter_cvode,INTERFACE_COMPILE_DEFINITIONS>)
+    target_link_libraries(${qcb_target} PRIVATE ${_qc_sundials_libs})
+  endforeach()
 endif()
-target_compile_definitions(_core PRIVATE QUADCOPTER_VERSION_INFO="${PROJECT_VERSION}")
-# Every unit that reads the model list sees the same one (the wide kernels' tables included).
 if(QUADCOPTER_REGISTRY_PROBE)
-  target_compile_definitions(_core PRIVATE QUADCOPTER_REGISTRY_PROBE=1)
   foreach(level ${qcb_kernel_levels})
     target_compile_definitions(_batch_${level} PRIVATE QUADCOPTER_REGISTRY_PROBE=1)
   endforeach()
@@ -147,3 +173,16 @@ install(TARGETS _core LIBRARY DESTINATION quadcopter)
 # extension was built from into an FMU (python/quadcopter/fmu), on the user's machine. A component of its own
 # so that `cmake --install ... --component python_headers` checks the rule without building anything.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/quadcopter DESTINATION quadcopter/include COMPONENT python_headers)
+# One compile per core: Ninja's default runs cores + 2 at once (3 on a 2-core machine), and these
+# units are long and memory-hungry; one per core built the module about 20 s sooner there (README
+# "Build and install time"). A job pool of the extension's own targets, so it also caps a larger -j.
+if(CMAKE_GENERATOR MATCHES "Ninja")
+  cmake_host_system_information(RESULT qcb_cores QUERY NUMBER_OF_LOGICAL_CORES)
+  if(qcb_cores GREATER 0)
+    set_property(GLOBAL APPEND PROPERTY JOB_POOLS quadcopter_compile=${qcb_cores})
+    set_property(TARGET _core _core_hot _core_glue PROPERTY JOB_POOL_COMPILE quadcopter_compile)
+    foreach(level ${qcb_kernel_levels})
+      set_property(TARGET _batch_${level} PROPERTY JOB_POOL_COMPILE quadcopter_compile)
+    endforeach()
+  endif()
+endif()

@@ -12,6 +12,7 @@
 #include <quadcopter/sensors/sensed_controller.hpp>
 
 #include "model_list.hpp"
+#include "sim/erased_model.hpp"
 
 namespace qcb {
 
@@ -65,7 +66,7 @@ using BoundModels = Concat<QCB_BOUND_MODELS(QCB_BOUND_ENTRY) TypeList<>>;
 
 }  // namespace qcb
 
-// linearize() of every bound model: its AutoDiff instantiation of the model is the heaviest code of
+// linearize() of every bound model (and its derivative, model_rhs): its AutoDiff instantiation of the model is the heaviest code of
 // the module (the model's whole derivative on derivative vectors of N + M entries, which state_jacobian,
 // CVODE's exact Jacobians, the closed loops and the LQR designs all use). Compiled once, in
 // model_jacobians.cpp (QCB_JACOBIANS_DEFINE); every other source that includes this file calls it.
@@ -79,6 +80,11 @@ using BoundModels = Concat<QCB_BOUND_MODELS(QCB_BOUND_ENTRY) TypeList<>>;
       const M&, const M::State&, const M::Input&, double);
 QCB_BOUND_MODELS(QCB_LINEARIZE)
 #undef QCB_LINEARIZE
+// And each model's derivative, out of line (sim/erased_model.hpp: model_rhs), in the same source.
+#define QCB_RHS(Name, M, Steps, LqrClass, Batch)                                                                \
+  QCB_JACOBIANS_INSTANTIATION M::State qcb::model_rhs<M>(const M&, double, const M::State&, const M::Input&) noexcept;
+QCB_BOUND_MODELS(QCB_RHS)
+#undef QCB_RHS
 #undef QCB_JACOBIANS_INSTANTIATION
 
 namespace qcb {

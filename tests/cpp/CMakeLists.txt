@@ -117,7 +117,9 @@ target_link_libraries(quadcopter_recorder_tests PRIVATE quadcopter_test_main qua
 # above stays Eigen-only and checks that the CVODE methods then fail with a clear error).
 if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   add_executable(quadcopter_cvode_tests test_cvode.cpp test_closed_loop.cpp test_concept.cpp test_quaternion_cvode.cpp
-                 test_with_wind.cpp)
+                 test_with_wind.cpp test_erased_model.cpp)
+  # test_erased_model.cpp: the Python bindings' erased model view, a header of their own
+  target_include_directories(quadcopter_cvode_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/bindings)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2 quadcopter_test_sanitize quadcopter_test_opt)
   catch_discover_tests(quadcopter_cvode_tests)

@@ -234,6 +234,14 @@ TEST_CASE("ISA levels: names, the CPU's levels and the QUADCOPTER_BATCH_ISA sele
   w.clear();
   CHECK(qb::select_isa(qb::Isa::baseline, "sse9", &w) == qb::Isa::baseline);
   CHECK(w.find("'sse9' is not one of") != std::string::npos);
+  // Where a level's kernels are missing: the next lower one, else the next higher one.
+  const bool all[3] = {true, true, true}, no_avx2[3] = {true, false, true}, wide_only[3] = {false, true, true},
+             none[3] = {false, false, false};
+  CHECK(qb::nearest_available(qb::Isa::avx2, all) == qb::Isa::avx2);
+  CHECK(qb::nearest_available(qb::Isa::avx2, no_avx2) == qb::Isa::baseline);
+  CHECK(qb::nearest_available(qb::Isa::baseline, wide_only) == qb::Isa::avx2);
+  CHECK(qb::nearest_available(qb::Isa::avx512, wide_only) == qb::Isa::avx512);
+  CHECK(qb::nearest_available(qb::Isa::avx512, none) == qb::Isa::avx512);
 }
 
 TEST_CASE("EulerTrig: one sin_cos per angle gives the sine and cosine of each", "[batch][sincos]") {

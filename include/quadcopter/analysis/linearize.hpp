@@ -2,7 +2,7 @@
 // Exact Jacobians of any model by forward-mode automatic differentiation of its own templated
 // derivative (Dual, dual.hpp: a fixed-size derivative vector, no heap allocation).
 // A model qualifies if it is a model (models/concept.hpp) whose cast<T>() returns the same model
-// in scalar T (is_differentiable_v).
+// in scalar T, or one with its own linearization(t, x, u) (is_differentiable_v).
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -25,19 +25,23 @@ template <class Model, std::enable_if_t<is_differentiable_v<Model>, int> = 0>
 Linearization<Model::kStates, Model::kInputs> linearize(const Model& model, const typename Model::State& x,
                                                         const typename Model::Input& u, double t = 0.0) {
   constexpr int N = Model::kStates, M = Model::kInputs;
-  using AD = Dual<N + M>;
-  const auto ad_model = model.template cast<AD>();
-  Eigen::Matrix<AD, N, 1> xa;
-  Eigen::Matrix<AD, M, 1> ua;
-  for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), i);
-  for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + j);
-  const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
-  Linearization<N, M> lin;
-  for (int i = 0; i < N; ++i) {
-    for (int j = 0; j < N; ++j) lin.A(i, j) = f[i].derivatives()[j];
-    for (int j = 0; j < M; ++j) lin.B(i, j) = f[i].derivatives()[N + j];
+  if constexpr (concept_detail::has_linearization<Model>::value) {
+    return model.linearization(t, x, u);  // the model's own (models/concept.hpp)
+  } else {
+    using AD = Dual<N + M>;
+    const auto ad_model = model.template cast<AD>();
+    Eigen::Matrix<AD, N, 1> xa;
+    Eigen::Matrix<AD, M, 1> ua;
+    for (int i = 0; i < N; ++i) xa[i] = AD(static_cast<double>(x[i]), i);
+    for (int j = 0; j < M; ++j) ua[j] = AD(static_cast<double>(u[j]), N + j);
+    const Eigen::Matrix<AD, N, 1> f = detail::rhs(ad_model, t, xa, ua);
+    Linearization<N, M> lin;
+    for (int i = 0; i < N; ++i) {
+      for (int j = 0; j < N; ++j) lin.A(i, j) = f[i].derivatives()[j];
+      for (int j = 0; j < M; ++j) lin.B(i, j) = f[i].derivatives()[N + j];
+    }
+    return lin;
   }
-  return lin;
 }
 
 /// A = df/dx (N x N) at (x, u) (and time t [s], read by a time-varying model only); used for CVODE's

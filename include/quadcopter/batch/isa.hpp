@@ -99,6 +99,18 @@ inline Isa best_cpu_isa() noexcept {
   return best;
 }
 
+/// The level to run at when only some levels' kernels exist (available[level]): `want` if it is
+/// there, else the next lower one that is, else the next higher one (a build without the baseline
+/// kernels: the bindings' QUADCOPTER_KERNEL_LEVELS=host on a CPU with wider levels); `want` itself
+/// when none is (the caller reports that).
+inline Isa nearest_available(Isa want, const bool (&available)[3]) noexcept {
+  for (int i = static_cast<int>(want); i >= 0; --i)
+    if (available[i]) return static_cast<Isa>(i);
+  for (int i = static_cast<int>(want) + 1; i < 3; ++i)
+    if (available[i]) return static_cast<Isa>(i);
+  return want;
+}
+
 /// The level to use given the best one available and the value of QUADCOPTER_BATCH_ISA (null: not
 /// set). The variable can only lower the level: a wider one than `best` gives `best`, so the engine
 /// never runs instructions the CPU lacks. An unknown value is ignored and explained in `*warning`.

@@ -20,6 +20,8 @@
 // OPTIONAL -- used only where present; a model without them plugs in without faking them:
 //   static double singularity_measure(const State& x) noexcept;
 //   static constexpr const char* kSingularityName;                   (has_singularity_v<M>)
+//       (read through the model, model.singularity_measure(x): members of the instance qualify too,
+//       as they do for kStateNames in simulate(): the bindings' type-erased models)
 //       A signed distance from a singularity of the state's parametrisation (the Euler models:
 //       cos(theta)). simulate() refuses an x0 with |measure| <= kEulerSingularityCos and stops a
 //       run with Status::euler_singularity where that holds or the measure changes sign over a
@@ -124,14 +126,17 @@ template <class M>
 struct has_time_derivative_impl<M, std::void_t<time_derivative_t<M>>>
     : std::is_convertible<time_derivative_t<M>, typename M::State> {};
 
+// Read through an instance, so that static members (the models) and members (a type-erased model
+// whose singularity is a value: src/bindings/sim/erased_model.hpp) both qualify.
+template <class M>
+using singularity_measure_t =
+    decltype(std::declval<const M&>().singularity_measure(std::declval<const typename M::State&>()));
 template <class M, class = void>
 struct has_singularity : std::false_type {};
 template <class M>
-struct has_singularity<M, std::void_t<decltype(M::singularity_measure(std::declval<const typename M::State&>())),
-                                      decltype(M::kSingularityName)>>
-    : std::bool_constant<
-          std::is_convertible_v<decltype(M::singularity_measure(std::declval<const typename M::State&>())), double> &&
-          std::is_convertible_v<decltype(M::kSingularityName), const char*>> {};
+struct has_singularity<M, std::void_t<singularity_measure_t<M>, decltype(std::declval<const M&>().kSingularityName)>>
+    : std::bool_constant<std::is_convertible_v<singularity_measure_t<M>, double> &&
+                         std::is_convertible_v<decltype(std::declval<const M&>().kSingularityName), const char*>> {};
 
 template <class M, class = void>
 struct saturates_input : std::false_type {};
@@ -251,9 +256,18 @@ struct has_cast<M, T, std::void_t<cast_t<M, T>>> : model_on<std::decay_t<cast_t<
 // The forward-mode scalar of linearize (d/dx, d/du; dual.hpp), which state_jacobian (d/dx) reuses.
 template <class M, bool = is_model_v<M>>
 struct differentiable : std::false_type {};
+// Or a model that brings its exact Jacobians itself: linearization(t, x, u) const, returning
+// Linearization<kStates, kInputs> (analysis/linearize.hpp; the bindings' type-erased models, whose
+// Jacobian is the model's own linearize, compiled once elsewhere).
+template <class M, class = void>
+struct has_linearization : std::false_type {};
+template <class M>
+struct has_linearization<M, std::void_t<decltype(std::declval<const M&>().linearization(
+                                0.0, std::declval<const typename M::State&>(), std::declval<const typename M::Input&>()))>>
+    : std::true_type {};
 template <class M>
 struct differentiable<M, true>
-    : std::bool_constant<has_cast<M, Dual<M::kStates + M::kInputs>>::value> {};
+    : std::bool_constant<has_cast<M, Dual<M::kStates + M::kInputs>>::value || has_linearization<M>::value> {};
 }  // namespace concept_detail
 
 /// M has cast<T>() giving the same model (a model) in scalar T.
@@ -261,7 +275,8 @@ template <class M, class T>
 inline constexpr bool has_cast_v = concept_detail::has_cast<M, T>::value;
 
 /// linearize / state_jacobian can differentiate M: a model whose cast<T>() takes it to the
-/// forward-mode scalar they use (Dual, dual.hpp: fixed-size derivative vectors).
+/// forward-mode scalar they use (Dual, dual.hpp: fixed-size derivative vectors), or one with its own
+/// linearization(t, x, u).
 template <class M>
 inline constexpr bool is_differentiable_v = concept_detail::differentiable<M>::value;
 

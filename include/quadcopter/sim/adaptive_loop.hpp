@@ -241,7 +241,7 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       }
       const double t_target = natural ? std::numeric_limits<double>::infinity()
                                       : std::min(io < out.size() ? out[io] : t_final, t_stop);
-      const double measure_before = singularity_measure_of<Model>(x);
+      const double measure_before = singularity_measure_of(model, x);
       // With a stop hook, one CVODE call takes at most kStepsPerCall steps, so that the hook is
       // polled between calls even when the next output is far; running out of them is no failure
       // (CVODE goes on from where it stopped). RK45 takes one step per call anyway.
@@ -259,10 +259,10 @@ TrajectoryOf<Model> run_adaptive(const Model& model, const typename Model::State
       }
       const double t_new = st.t();
       const State& x_new = st.x();
-      if (const Status s = check_state<Model>(x_new, measure_before); s != Status::success) {
+      if (const Status s = check_state(model, x_new, measure_before); s != Status::success) {
         emit_outputs(t_new, false, u);
         record(t_new, x_new, u);
-        return finish(s, state_message<Model>(s, t_new));
+        return finish(s, state_message(model, s, t_new));
       }
       if (continuous) {  // the command on the accepted state: what the closed loop applies there
         Input u_acc = closed(t_new, x_new);

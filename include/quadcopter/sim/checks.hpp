@@ -19,11 +19,12 @@
 namespace quadcopter {
 
 namespace detail {
-/// Name of state component i in messages: the model's kStateNames, else "x[i]".
+/// Name of state component i in messages: the model's kStateNames, else "x[i]". The model's traits
+/// are read through the instance here and below (a static member or a member of it: concept.hpp).
 template <class Model>
-std::string state_name(int i) {
-  if constexpr (has_state_names_v<Model>) return Model::kStateNames[static_cast<std::size_t>(i)];
-  else return "x[" + std::to_string(i) + "]";
+std::string state_name(const Model& model, int i) {
+  if constexpr (has_state_names_v<Model>) return model.kStateNames[static_cast<std::size_t>(i)];
+  else return static_cast<void>(model), "x[" + std::to_string(i) + "]";
 }
 
 /// Projects x onto the model's state manifold (normalize_state) for a model that has one; the
@@ -42,19 +43,17 @@ template <class Model>
 void validate_initial_state(const Model& model, const typename Model::State& x0) {
   for (int i = 0; i < x0.size(); ++i)
     if (!std::isfinite(value_of(x0[i])))
-      throw std::invalid_argument(std::string("simulate: initial state component ") + detail::state_name<Model>(i) +
+      throw std::invalid_argument(std::string("simulate: initial state component ") + detail::state_name(model, i) +
                                   " is not finite");
   if constexpr (has_singularity_v<Model>)
-    if (!(std::abs(Model::singularity_measure(x0)) > kEulerSingularityCos))
-      throw std::invalid_argument(std::string("simulate: initial state is singular: ") + Model::kSingularityName);
+    if (!(std::abs(model.singularity_measure(x0)) > kEulerSingularityCos))
+      throw std::invalid_argument(std::string("simulate: initial state is singular: ") + model.kSingularityName);
   if constexpr (has_validate_state_v<Model>) {
     try {
       model.validate_state(x0);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("simulate: initial state: ") + e.what());
     }
-  } else {
-    static_cast<void>(model);
   }
 }
 
@@ -62,13 +61,13 @@ void validate_initial_state(const Model& model, const typename Model::State& x0)
 /// singularity, so a sign change of the model's singularity measure also counts. A model without
 /// a singularity is only checked for finiteness (measure_before is then unused).
 template <class Model>
-Status check_state(const typename Model::State& x, double measure_before) noexcept {
+Status check_state(const Model& model, const typename Model::State& x, double measure_before) noexcept {
   if (!x.allFinite()) return Status::non_finite_state;
   if constexpr (has_singularity_v<Model>) {
-    const double m = Model::singularity_measure(x);
+    const double m = model.singularity_measure(x);
     if (!(std::abs(m) > kEulerSingularityCos) || m * measure_before < 0.0) return Status::euler_singularity;
   } else {
-    static_cast<void>(measure_before);
+    static_cast<void>(model), static_cast<void>(measure_before);
   }
   return Status::success;
 }
@@ -78,11 +77,11 @@ namespace detail {
 /// The model's singularity measure at x (the argument check_state compares with), or 1 for a
 /// model without a singularity.
 template <class Model>
-double singularity_measure_of(const typename Model::State& x) noexcept {
+double singularity_measure_of(const Model& model, const typename Model::State& x) noexcept {
   if constexpr (has_singularity_v<Model>) {
-    return Model::singularity_measure(x);
+    return model.singularity_measure(x);
   } else {
-    static_cast<void>(x);
+    static_cast<void>(model), static_cast<void>(x);
     return 1.0;
   }
 }
@@ -133,13 +132,13 @@ class InputCheck {
 };
 
 template <class Model>
-std::string state_message(Status s, double t) {
+std::string state_message(const Model& model, Status s, double t) {
   std::ostringstream os;
   os << "simulate: stopped at t = " << t << " s: ";
   if constexpr (has_singularity_v<Model>)
-    os << (s == Status::non_finite_state ? "the state is no longer finite" : Model::kSingularityName);
+    os << (s == Status::non_finite_state ? "the state is no longer finite" : model.kSingularityName);
   else
-    os << (s == Status::non_finite_state ? "the state is no longer finite" : to_string(s));
+    os << (s == Status::non_finite_state ? "the state is no longer finite" : to_string(s)), static_cast<void>(model);
   return os.str();
 }
 

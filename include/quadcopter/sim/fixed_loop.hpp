@@ -71,16 +71,16 @@ TrajectoryOf<Model> simulate_fixed(const Model& model, const typename Model::Sta
       if (k % opt.record_every == 0) rec.push(t, x, u);
       const double t_next = k + 1 == n_steps ? opt.t_final : static_cast<double>(k + 1) * opt.dt;
       const Scalar h = Scalar(t_next - t);
-      const double measure_before = singularity_measure_of<Model>(x);
+      const double measure_before = singularity_measure_of(model, x);
       if (opt.control == ControlMode::continuous && opt.method == Method::rk4)
         x = rk4_step_closed_loop(model, guarded, Scalar(t), x, u, h);  // u is the first stage's input
       else
         x = opt.method == Method::rk4 ? rk4_step(model, t, x, u, h) : euler_step(model, t, x, u, h);
       normalize_if_any(model, x);  // back onto the state manifold after every step (concept.hpp)
       tr.steps = k + 1;
-      if (const Status s = check_state<Model>(x, measure_before); s != Status::success) {
+      if (const Status s = check_state(model, x, measure_before); s != Status::success) {
         rec.push(t_next, x, u);
-        return finish(s, state_message<Model>(s, t_next));
+        return finish(s, state_message(model, s, t_next));
       }
     }
   } catch (const InputThrew&) {  // the samples up to the last state reached

@@ -220,7 +220,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
       const auto& model = c->in.model();  // the engine's Params validation
       quadcopter::validate_initial_state(model, c->in.x);
       if (c->cosim) c->in.validate_solver();
-      c->measure = quadcopter::detail::singularity_measure_of<qcfmu::Model>(c->in.x);
+      c->measure = quadcopter::detail::singularity_measure_of(model, c->in.x);
     } catch (const std::invalid_argument& e) {
       return error(c, std::string("fmi2ExitInitializationMode: ") + e.what());
     }
@@ -328,7 +328,7 @@ fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean, fmi2Bool
       *terminate = fmi2True;
       return error(c, "fmi2CompletedIntegratorStep: " + bad, true);
     }
-    c->measure = quadcopter::detail::singularity_measure_of<qcfmu::Model>(c->in.x);
+    c->measure = quadcopter::detail::singularity_measure_of(c->in.model(), c->in.x);
     return fmi2OK;
   });
 }

@@ -152,9 +152,9 @@ class Instance {
   }
 
   /// The state check after a step (simulate's): empty when x is finite and off the singularity.
-  std::string state_problem(double measure_before, double at) const {
-    const qc::Status s = qc::check_state<Model>(x, measure_before);
-    return s == qc::Status::success ? std::string() : qc::detail::state_message<Model>(s, at);
+  std::string state_problem(double measure_before, double at) {
+    const qc::Status s = qc::check_state(model(), x, measure_before);
+    return s == qc::Status::success ? std::string() : qc::detail::state_message(model(), s, at);
   }
 
   qc::Params<double> p;
@@ -179,7 +179,7 @@ class Instance {
     for (long j = 0; j < n; ++j) {
       const double ta = j == 0 ? t0 : t0 + h * static_cast<double>(j) / static_cast<double>(n);
       const double tb = j + 1 == n ? t1 : t0 + h * static_cast<double>(j + 1) / static_cast<double>(n);
-      const double measure_before = qc::detail::singularity_measure_of<Model>(x);
+      const double measure_before = qc::detail::singularity_measure_of(m, x);
       x = qc::rk4_step(m, ta, x, u, tb - ta);
       qc::detail::normalize_if_any(m, x);
       t = tb;
@@ -212,7 +212,7 @@ class Instance {
       u_held_ = u;
       cvode_->set_stop_time(t1);
       cvode_->set_max_steps(max_steps);
-      const double measure_before = qc::detail::singularity_measure_of<Model>(x);
+      const double measure_before = qc::detail::singularity_measure_of(m, x);
       const int flag = cvode_->advance(t1, false);
       x = cvode_->x();
       t = cvode_->t();

@@ -31,7 +31,13 @@ struct Dispatch {
   const BatchKernels* table[3] = {nullptr, nullptr, nullptr};
   std::string why_not[3];
   qb::Isa current = qb::Isa::baseline;
-  const BatchKernels& kernels() const { return *table[static_cast<int>(current)]; }
+  /// The current level's table; RuntimeError in a build without the baseline kernels whose wide
+  /// objects did not load (nothing to run on).
+  const BatchKernels& kernels() const {
+    const int i = static_cast<int>(current);
+    if (!table[i]) throw std::runtime_error("the batched kernels are not available: " + why_not[i]);
+    return *table[i];
+  }
 };
 
 Dispatch& dispatch() {
@@ -96,7 +102,12 @@ const BatchKernels* load_level(qb::Isa isa, std::string& why) {
 /// At import: every level the CPU runs and whose kernels load, then the choice (QUADCOPTER_BATCH_ISA).
 void init_dispatch() {
   Dispatch& d = dispatch();
+#ifdef QUADCOPTER_NO_BASELINE_KERNELS
+  d.why_not[0] = "this build has no baseline kernels (a source build with QUADCOPTER_KERNEL_LEVELS=host compiles "
+                 "only the wider levels of a CPU that has them; QUADCOPTER_KERNEL_LEVELS=all for every level)";
+#else
   d.table[0] = quadcopter_batch_kernels_baseline();
+#endif
   qb::Isa best = qb::Isa::baseline;
   for (qb::Isa isa : {qb::Isa::avx2, qb::Isa::avx512}) {
     const int i = static_cast<int>(isa);
@@ -114,8 +125,13 @@ void init_dispatch() {
   std::string warning;
   d.current = qb::select_isa(best, std::getenv(qb::kIsaEnvVar), &warning);
   // A requested level below `best` whose object did not load (avx2 missing, avx512 present): the
-  // next lower level that did; the baseline's table is always there.
-  while (!d.table[static_cast<int>(d.current)]) d.current = static_cast<qb::Isa>(static_cast<int>(d.current) - 1);
+  // next lower level that did, else (a build without the baseline's) the next higher one.
+  const qb::Isa requested = d.current;
+  const bool available[3] = {d.table[0] != nullptr, d.table[1] != nullptr, d.table[2] != nullptr};
+  d.current = qb::nearest_available(requested, available);
+  if (d.current != requested && warning.empty())
+    warning = std::string(qb::kIsaEnvVar) + "='" + qb::isa_name(requested) + "': " +
+              d.why_not[static_cast<int>(requested)] + "; using " + qb::isa_name(d.current);
   if (!warning.empty() && PyErr_WarnEx(PyExc_RuntimeWarning, warning.c_str(), 1) != 0) throw py::error_already_set();
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bind_params.hpp"
+#include "bound_models.hpp"
 #include "common.hpp"
 
 namespace qcb {
@@ -36,7 +37,7 @@ void def_derivative_and_linearize(py::class_<Model>& c) {
     c.def(
         "derivative",
         [](const Model& self, double t, const ArrayLike& x, const ArrayLike& omega) {
-          return MState(self.derivative(to_finite(t, "t"), to_state<Model>(x, "x", &self), to_model_input(omega, self)));
+          return MState(model_rhs(self, to_finite(t, "t"), to_state<Model>(x, "x", &self), to_model_input(omega, self)));
         },
         py::arg("t"), py::arg("x"), py::arg("omega"), (R"doc(
 State derivative ``x_dot = f(t, x, omega)`` in the wind of time ``t`` [s].
@@ -54,7 +55,7 @@ omega : array_like, shape (4,)
     c.def(
         "derivative",
         [](const Model& self, const ArrayLike& x, const ArrayLike& omega) {
-          return MState(self.derivative(to_state<Model>(x, "x", &self), to_model_input(omega, self)));
+          return MState(model_rhs(self, 0.0, to_state<Model>(x, "x", &self), to_model_input(omega, self)));
         },
         py::arg("x"), py::arg("omega"), (R"doc(
 State derivative ``x_dot = f(x, omega)``.
@@ -166,11 +167,11 @@ template <class Model>
 void def_model_functions(py::module_& m) {
   using MState = typename Model::State;
   auto rk4 = [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h, double t) {
-    return MState(quadcopter::rk4_step(model, to_finite(t, "t"), to_state<Model>(x, "x", &model),
+    return MState(quadcopter::rk4_step(ErasedModelOf<Model>(model), to_finite(t, "t"), to_state<Model>(x, "x", &model),
                                        to_model_input(omega, model), to_positive(h, "h")));
   };
   auto euler = [](const Model& model, const ArrayLike& x, const ArrayLike& omega, double h, double t) {
-    return MState(quadcopter::euler_step(model, to_finite(t, "t"), to_state<Model>(x, "x", &model),
+    return MState(quadcopter::euler_step(ErasedModelOf<Model>(model), to_finite(t, "t"), to_state<Model>(x, "x", &model),
                                          to_model_input(omega, model), to_positive(h, "h")));
   };
   const char* rk4_doc = R"doc(

@@ -75,20 +75,6 @@ inline constexpr std::size_t kSimulateParts = 2;
 template <std::size_t Part>
 void bind_simulate_part(py::module_& m);
 
-namespace detail {
-template <class MState>
-struct ErasedInput;
-}  // namespace detail
-
-/// simulate() of a bound model, seen as ErasedModel<N, Saturates> (sim/erased_model.hpp) with an
-/// erased input: one instantiation per group, whatever the model and the input kind.
-template <int N, bool Saturates>
-quadcopter::Trajectory<double, N, quadcopter::kInputSize> simulate_erased(
-    const ErasedModel<N, Saturates>& model, const Eigen::Matrix<double, N, 1>& x0,
-    detail::ErasedInput<Eigen::Matrix<double, N, 1>>& input, const quadcopter::SimulateOptions& opt) {
-  return quadcopter::simulate(model, x0, input, opt);
-}
-
 /// The groups of the bound models, X(N, Saturates): a model type M runs simulate_py of
 /// ErasedModelOf<M> (a static_assert in def_simulate names a missing group). Each group's
 /// simulate_py (and so its simulate()) is compiled in one bind_simulate_<k>.cpp (QCB_SIMULATE_DEFINE),
@@ -233,10 +219,10 @@ py::tuple simulate_py(const ErasedModel<N, S>& model, const ControllerFit& fit, 
   auto run = [&](ErasedInput<MState> input, bool python) {
     quadcopter::Trajectory<double, N, quadcopter::kInputSize> tr;
     if (python || python_events) {
-      tr = simulate_erased(model, x0, input, opt);
+      tr = quadcopter::simulate(model, x0, input, opt);
     } else {
       py::gil_scoped_release nogil;
-      tr = simulate_erased(model, x0, input, opt);
+      tr = quadcopter::simulate(model, x0, input, opt);
     }
     return pack(std::move(tr));
   };

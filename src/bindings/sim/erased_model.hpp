@@ -11,10 +11,9 @@
 //                     so CVODE's exact Newton matrices are the same bits
 //   singularity       the model's measure and name; 1 (never singular) for a model without one
 //   normalize_state, validate_state   the model's, or nothing
-//   kStateNames       the model's, or x[i]
+//   kStateNames       the model's (every bound model names its states)
 // so a run gives the bits the model's own simulate() gives (tests/python: every model, every method).
 #include <array>
-#include <string>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -47,9 +46,14 @@ class ErasedModel {
   /// `model` must outlive this view (it is the Python object's C++ model, held for the run).
   template <class M>
   explicit ErasedModel(const M& model) noexcept
-      : model_(&model), params_(&model.params()), f_(&derivative_of<M>), lin_(&linearization_of<M>) {
+      : kStateNames(M::kStateNames),
+        model_(&model),
+        params_(&model.params()),
+        f_(&derivative_of<M>),
+        lin_(&linearization_of<M>) {
     static_assert(M::kStates == N && M::kInputs == 4 && quadcopter::saturates_input_v<M> == Saturates,
                   "ErasedModel: the model's state size and input check are the view's");
+    static_assert(quadcopter::has_state_names_v<M>, "ErasedModel: a model that names its states (kStateNames)");
     static_assert(std::is_same_v<typename M::State, State> && std::is_same_v<typename M::Input, Input>,
                   "ErasedModel: a double-precision model with Eigen column vectors");
     if constexpr (quadcopter::has_singularity_v<M>) {
@@ -60,18 +64,7 @@ class ErasedModel {
       norm_ = [](const void* m, State& x) noexcept { static_cast<const M*>(m)->normalize_state(x); };
     if constexpr (quadcopter::has_validate_state_v<M>)
       valid_ = [](const void* m, const State& x) { static_cast<const M*>(m)->validate_state(x); };
-    for (int i = 0; i < N; ++i) {
-      if constexpr (quadcopter::has_state_names_v<M>) {
-        kStateNames[static_cast<std::size_t>(i)] = M::kStateNames[static_cast<std::size_t>(i)];
-      } else {
-        names_[static_cast<std::size_t>(i)] = "x[" + std::to_string(i) + "]";
-        kStateNames[static_cast<std::size_t>(i)] = names_[static_cast<std::size_t>(i)].c_str();
-      }
-    }
   }
-  // kStateNames may point into names_.
-  ErasedModel(const ErasedModel&) = delete;
-  ErasedModel& operator=(const ErasedModel&) = delete;
 
   State derivative(double t, const State& x, const Input& u) const noexcept { return f_(model_, t, x, u); }
   quadcopter::Linearization<N, 4> linearization(double t, const State& x, const Input& u) const {
@@ -88,7 +81,7 @@ class ErasedModel {
   const quadcopter::Params<double>& params() const noexcept { return *params_; }
 
   // The traits simulate() reads through the model (models/concept.hpp), here values of the view.
-  std::array<const char*, N> kStateNames{};
+  std::array<const char*, N> kStateNames;
   const char* kSingularityName = "";
 
  private:
@@ -112,7 +105,6 @@ class ErasedModel {
   double (*sing_)(const State&) noexcept = nullptr;
   void (*norm_)(const void*, State&) noexcept = nullptr;
   void (*valid_)(const void*, const State&) = nullptr;
-  std::array<std::string, N> names_;
 };
 
 /// The view of bound model type M.

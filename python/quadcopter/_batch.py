@@ -6,9 +6,10 @@ with AVX-512; ``batch_lanes``) and split over threads with a static partition, s
 bit-identical whatever the thread count. The kernels run at the widest x86-64 level the CPU supports
 (``batch_isa``; chosen at import, lowered by the environment variable ``QUADCOPTER_BATCH_ISA`` or by
 ``set_batch_isa``); every level gives the same bits. ``model`` picks the model, one of ``BATCH_MODELS`` (the C++
-registry's batchable models): ``NewtonEuler`` (ZYX Euler angles, the default) or
+registry's batchable models): ``NewtonEuler`` (ZYX Euler angles, the default),
 ``NewtonEulerQuaternion`` (unit quaternion, projected back onto ``|q| = 1`` after every step, as
-``simulate`` does). The GIL is released while it runs; Ctrl-C
+``simulate`` does) or ``NewtonEulerQuaternionWithMotors`` (that model with first-order motors: its
+input is the motors' command, e.g. the normalised commands of an identified vehicle, ``quadcopter.sysid``). The GIL is released while it runs; Ctrl-C
 interrupts it (``KeyboardInterrupt``) within about 20 ms of the end of a block.
 """
 from __future__ import annotations
@@ -57,7 +58,7 @@ class RolloutResult:
     ----------
     final : numpy.ndarray, shape (N, S)
         The states after the last step, in the dtype of x0; S = the model's ``n_states`` (12 for
-        NewtonEuler, 13 for NewtonEulerQuaternion).
+        NewtonEuler, 13 for NewtonEulerQuaternion, 17 with motors).
     recorded : numpy.ndarray, shape (steps // record_every + 1, N, S), or None
         The states at steps 0, k, 2k, ... (``record_every=k``); None without recording.
     status : numpy.ndarray of uint8, shape (N,)
@@ -239,12 +240,16 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *, model=None,
         (``NewtonEulerQuaternion.STATE_NAMES``: x y z vx vy vz qw qx qy qz p q r; each quaternion of
         unit norm within 1e-6, projected back onto ``|q| = 1`` after every step as ``simulate``
         does; no singularity; rotor speeds or ``ctbr``, no ``controller``; convert with
-        ``euler_to_quaternion_state``). float32 and float64 are computed in that precision; float16
+        ``euler_to_quaternion_state``), 17 for ``NewtonEulerQuaternionWithMotors`` (those 13, then the
+        rotor speeds w1..w4 [rad/s], each in [omega_min, omega_max]). float32 and float64 are computed in that precision; float16
         becomes float32 and integers float64; anything else is a ValueError.
     omega : array_like, shape (N, 4), (4,) or (steps, N, 4), optional
         Rotor speeds [rad/s] held over the whole rollout (``(4,)`` is shared by every drone) or one
         set per step. Converted to the dtype of x0. With a ``controller`` it is the feedforward
-        (default: each drone's hover speed).
+        (default: each drone's hover speed). With motors it is the motors' command: commanded speeds
+        [rad/s], or with a command map (``Params.motor_gain > 0``, the same kind for every drone)
+        normalised commands ``u`` (``w_cmd = motor_offset + motor_gain u``); the motors saturate it, so
+        any finite value is valid.
     dt : float
         Step [s], > 0.
     steps : int
@@ -283,7 +288,8 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *, model=None,
         in-loop body-rate controller (``include/quadcopter/control/rate.hpp``) recomputed every step
         with each drone's own parameters: ``tau = I k_w o (w_cmd - w) + w x I w``, then the
         best-feasible allocation (``allocate``; the thrust is clipped to [0, 4 k omega_max^2]).
-        Either model (12 or 13 columns). Excludes omega and controller.
+        Any batch model (with motors, the loop's rotor speeds are the motors' command,
+        ``command_for_speeds``). Excludes omega and controller.
     rate_gains : array_like, shape (3,), optional
         The rate loop's gains k_w [1/s], each finite and > 0 (default 20, 20, 10): without
         saturation or rotor gyroscopic torque each rate error decays as exp(-k_w t).

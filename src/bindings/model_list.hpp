@@ -59,7 +59,7 @@ inline constexpr char kLqrLinear[] = "LqrControllerLinear";
 /// stub's entries): X(PythonName, model, Steps, LqrClass, Batch) per model. Steps: rk4_step /
 /// euler_step overloads; LqrClass: the Python name of LqrController<M> (nullptr: none); Batch: the
 /// batch engine flies it (quadcopter.rollout(model=...), a kernel per scalar at every ISA level; the
-/// model must be a one-parameter template on its scalar, evaluable on batch::Lanes). A root model
+/// model's cast<Lanes>() must be evaluable on batch::Lanes). A root model
 /// without a hand-written class gets a generic one (bind_models.cpp); a variant's (WithMotors,
 /// WithWind) class comes from this line alone, after its inner model's. A macro so that the one
 /// list also gives the names, the batch list and the explicit instantiations.
@@ -72,7 +72,7 @@ inline constexpr char kLqrLinear[] = "LqrControllerLinear";
   X(NewtonEulerQuaternion, quadcopter::NewtonEulerQuaternion<double>, true, nullptr, true)                  \
   X(NewtonEulerWithMotors, quadcopter::WithMotors<quadcopter::NewtonEuler<double>>, true, nullptr, false)   \
   X(NewtonEulerQuaternionWithMotors, quadcopter::WithMotors<quadcopter::NewtonEulerQuaternion<double>>, true, \
-    nullptr, false)                                                                                        \
+    nullptr, true)                                                                                         \
   X(NewtonEulerWithWind, quadcopter::WithWind<quadcopter::NewtonEuler<double>>, true, nullptr, false)       \
   X(NewtonEulerQuaternionWithWind, quadcopter::WithWind<quadcopter::NewtonEulerQuaternion<double>>, true,    \
     nullptr, false)                                                                                        \

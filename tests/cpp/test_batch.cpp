@@ -1299,3 +1299,59 @@ TEST_CASE("batch winds: a shared wind, seeds, the clock t0 and bad arguments", "
     CHECK_THROWS_WITH(qb::rollout<double>(bad, opt, xf.data()), Catch::Contains("t0 must be finite"));
   }
 }
+
+TEST_CASE("rollout_model: the motored quaternion model flies normalised commands as one drone does", "[batch][motors]") {
+  using quadcopter::NewtonEulerQuaternion;
+  using quadcopter::WithMotors;
+  using Motored = WithMotors<NewtonEulerQuaternion<double>>;
+  constexpr int n = 7, steps = 300;  // 7: the last chunk is partly padding
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<Params<double>> params;
+  std::vector<double> x0, u;
+  for (int i = 0; i < n; ++i) {
+    Params<double> p;  // a command map w_cmd = 300 + b u with per-drone gain and lag
+    p.motor_offset = 300.0;
+    p.motor_gain = 2200.0 * (1 + 0.1 * unit(rng));
+    p.tau_m = 0.04 * (1 + 0.3 * unit(rng));
+    p.omega_max = 2600.0;
+    params.push_back(p);
+    const Motored m(p);
+    REQUIRE(m.commands_normalised());
+    const Motored::State x = m.hover_state();
+    for (int j = 0; j < 17; ++j) x0.push_back(x[j]);
+    const RotorSpeeds<double> h = m.hover_input();
+    for (int j = 0; j < 4; ++j) u.push_back(h[j] * (1 + 0.05 * unit(rng)));
+  }
+  qb::RolloutProblem<double> pb;
+  pb.n = n;
+  pb.x0 = x0.data();
+  pb.params = params.data();
+  pb.n_params = n;
+  pb.drive = qb::ConstantSpeeds<double>{u.data()};
+  qb::RolloutOptions opt;
+  opt.dt = 1e-3;
+  opt.steps = steps;
+  opt.threads = 2;
+  std::vector<double> xf(17 * n);
+  REQUIRE(qb::rollout_model<Motored, double>(pb, opt, xf.data()).ok());
+  for (int i = 0; i < n; ++i) {
+    const Motored m(params[i]);
+    Motored::State x = Eigen::Map<const Motored::State>(&x0[17 * i]);
+    const RotorSpeeds<double> ui = Eigen::Map<const RotorSpeeds<double>>(&u[4 * i]);
+    for (int s = 0; s < steps; ++s) {
+      x = quadcopter::rk4_step(m, x, ui, 1e-3);
+      m.normalize_state(x);
+    }
+    const Motored::State xb = Eigen::Map<const Motored::State>(&xf[17 * i]);
+    // the projection sums |q|^2 in another order on lanes (quaternion_against_simulate): rounding only
+    CHECK((xb - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
+    // and the motors settle at w_cmd = a + b u, not at u
+    const double w_cmd = params[i].motor_offset + params[i].motor_gain * ui[0];
+    CHECK(std::abs(xb[13] - w_cmd) < 1e-3 * w_cmd);
+  }
+  // Drones of one rollout take one kind of input.
+  params[3].motor_gain = 0.0;
+  auto run = [&] { return qb::rollout_model<Motored, double>(pb, opt, xf.data()); };
+  CHECK_THROWS_WITH(run(), Catch::Contains("params[3]: every drone's input must be of one kind"));
+}

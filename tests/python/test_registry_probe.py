@@ -99,5 +99,5 @@ def test_sensors_and_the_sensed_controller():
 
 def test_the_batch_engine_names_what_it_flies():
     with pytest.raises(ValueError, match=r"model must be a model class the batch engine flies \(NewtonEuler, "
-                                         r"NewtonEulerQuaternion\), got RegistryProbe"):
+                                         r"NewtonEulerQuaternion, NewtonEulerQuaternionWithMotors\), got RegistryProbe"):
         qc.rollout(np.zeros((2, 13)), np.zeros((2, 4)), 1e-3, 1, model=_core.RegistryProbe)

@@ -317,3 +317,54 @@ def test_crazyflie_replay_through_the_engine_matches_the_held_out_fit(crazyflie)
     np.testing.assert_allclose(rms, (15.25, 20.33, 1.56), rtol=0.05)  # RMS p', q', r' [rad/s^2]
     assert (r2[:2] > 0.75).all(), r2  # measured 0.84, 0.79 (0.11 in yaw)
     assert dthrust < 0.06  # the square vs the free curve on these commands: measured 4.5 %
+
+
+def fleet_replay(fit, window, n=6, seed=0):
+    """The window's commands flown by the batch engine (quadcopter.rollout, the motored quaternion model)
+    for the identified vehicle and n - 1 others with its lag and command gain varied by up to 25 %
+    (domain randomisation around the fit). Drone 0's rotor speeds must be sysid.replay's (simulate's)."""
+    raw = sysid.replay(fit.params, window, trim=0.0)
+    dt = float(np.median(np.diff(raw.t)))
+    model = qc.NewtonEulerQuaternion(fit.params, motors=True)
+    x0 = np.asarray(model.hover_state(position=(0.0, 0.0, 1.0)), dtype=float)
+    x0[10:13] = raw.rates[0]
+    x0[13:17] = raw.speeds[0]
+    rng = np.random.default_rng(seed)
+    q = fit.params
+    params = [q] + [q.replace(tau_m=q.tau_m * rng.uniform(0.75, 1.25), motor_gain=q.motor_gain * rng.uniform(0.9, 1.1))
+                    for _ in range(n - 1)]
+    u = np.repeat(raw.commands[:-1, None, :], n, axis=1)  # step k holds sample k's command, as replay's Schedule
+    res = qc.rollout(np.tile(x0, (n, 1)), u, dt, len(raw.t) - 1, model=model, params=params, record_every=1)
+    assert res.ok
+    np.testing.assert_allclose(res.recorded[:, 0, 13:17], raw.speeds, rtol=1e-12)
+    return raw, res.recorded[:, :, 13:17], params
+
+
+def test_synthetic_identified_vehicle_flies_in_the_batch_engine(synthetic):
+    p, log, fit = synthetic
+    raw, speeds, params = fleet_replay(fit, log.window(8, 10))
+    # each randomised drone is the lag of its own parameters: a slower motor lags more
+    spread = np.abs(speeds - speeds[:, :1]).max(axis=(0, 2))
+    assert spread[0] == 0 and (spread[1:] > 1.0).all()
+
+
+@needs_data
+def test_crazyflie_identified_vehicle_flies_in_the_batch_engine(crazyflie):
+    p, l10, l15, fit = crazyflie
+    fleet_replay(fit, l15.window(75, 80))
+
+
+@needs_data
+def test_crazyflie_hub_offset_46_mm_not_the_data_readme_s_28_mm_along_the_axes(crazyflie):
+    """Erratum ES2 (docs/errata.md): the logs give l / Ixx only, so the hub offset is decided by the vehicle:
+    the Crazyflie 2.x frame is 92 mm motor to motor on the diagonal (firmware armLength 0.046 m, Förster's
+    L = 46 mm), not 28 mm along x and y (39.6 mm). The independent check is Förster's measured inertia of
+    that frame (16.57, 16.66) e-6 kg m^2: 46 mm lands within 10 % of it on both axes, 28 mm does not."""
+    p, l10, l15, fit = crazyflie
+    short = sysid.identify(p.replace(l=0.028 * math.sqrt(2.0)), thrust=[l10.window(35, 65)],
+                           roll_pitch=[l15.window(55, 75)], bootstrap=0)
+    foerster = np.asarray(sysid.FOERSTER_2015["inertia"][:2])
+    ours, theirs = np.asarray(fit.inertia[:2]), np.asarray(short.inertia[:2])
+    np.testing.assert_allclose(theirs / ours, 0.028 * math.sqrt(2.0) / 0.046, rtol=1e-6)  # Ixx, Iyy scale with l
+    assert (np.abs(ours / foerster - 1) < 0.10).all(), ours          # measured -8.9 %, +1.5 %
+    assert (np.abs(theirs / foerster - 1) > 0.12).all(), theirs      # measured -21.6 %, -12.6 %

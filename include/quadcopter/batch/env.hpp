@@ -2,8 +2,9 @@
 // One action of N reinforcement-learning environments in one call: quadcopter::batch::env_step,
 // the stepping of quadcopter.envs (python/quadcopter/envs/_core.py; docs/envs.md).
 //
-// Per action and environment: the action mapped to rotor speeds or to a CTBR command, then
-// `physics_per_action` RK4 steps of NewtonEulerQuaternion on SIMD lanes (the batch engine's layout,
+// Per action and environment: the action mapped to rotor speeds (with motors: the motors' command)
+// or to a CTBR command, then `physics_per_action` RK4 steps of NewtonEulerQuaternion (EnvSpec::motors:
+// WithMotors of it, models/motors.hpp) on SIMD lanes (the batch engine's layout,
 // batch/rollout.hpp: the single-drone model on Lanes<T, W>, the quaternion projected back after
 // every step, the rate loop of control/rate.hpp at every step), then the episode logic per drone in
 // double: the step counter, the reference (a sum of sinusoids per axis), the observation, the
@@ -33,6 +34,7 @@
 
 #include "../control/rate.hpp"
 #include "../integrate/fixed_step.hpp"
+#include "../models/motors.hpp"
 #include "../models/newton_euler_quaternion.hpp"
 #include "../params.hpp"
 #include "../quaternion.hpp"
@@ -70,6 +72,11 @@ inline std::array<ObsSegment, 6> env_observation_layout(bool matrix) noexcept {
 /// defaults from a default-constructed EnvSpec).
 struct EnvSpec {
   bool ctbr = false;            ///< actions: false, normalised rotor speeds; true, collective thrust and body rates
+  /// Physics: false, NewtonEulerQuaternion (13 states); true, WithMotors of it (17: the rotor speeds
+  /// w1..w4 follow). With motors the rotor action is the motors' command: a normalised command
+  /// u = (a + 1) / 2 when the drones have a command map (Params::motor_gain > 0: every row or none),
+  /// else the commanded speed (a + 1) / 2 omega_max; the rate loop's speeds become their command.
+  bool motors = false;
   bool matrix = false;          ///< observed attitude: false, qw qx qy qz; true, the 9 entries of R_WB by rows
   double dt = 1e-3;             ///< physics step [s]
   std::int64_t physics_per_action = 10;
@@ -83,6 +90,7 @@ struct EnvSpec {
   int terms = 2;                ///< sinusoids per axis of the reference
   int threads = 0;              ///< <= 0: every hardware thread
 
+  int state_size() const noexcept { return motors ? 17 : 13; }
   int obs_size() const noexcept {
     int n = 0;
     for (const ObsSegment& g : env_observation_layout(matrix)) n += g.size;
@@ -94,7 +102,7 @@ struct EnvSpec {
 template <class T>
 struct EnvArrays {
   std::int64_t n = 0;
-  T* x = nullptr;                  ///< n x 13 NewtonEulerQuaternion states, updated in place
+  T* x = nullptr;                  ///< n x EnvSpec::state_size() states, updated in place
   const double* params = nullptr;  ///< n_params x kParamCount, the columns in for_each_param order
   std::int64_t n_params = 1;       ///< 1 (every env the same drone) or n
   std::int64_t* steps = nullptr;   ///< n: actions taken in the episode, updated in place
@@ -149,8 +157,8 @@ void env_outcome(const EnvSpec& spec, const EnvArrays<T>& env, std::int64_t i, b
                  const EnvOutputs& out) noexcept {
   using std::sqrt;
   if (!held) ++env.steps[i];
-  double s[13];
-  for (int j = 0; j < 13; ++j) s[j] = static_cast<double>(env.x[13 * i + j]);
+  double s[13];  // the rigid body's 13 states (with motors the rotor speeds follow them)
+  for (int j = 0; j < 13; ++j) s[j] = static_cast<double>(env.x[spec.state_size() * i + j]);
   const std::int64_t c = 3 * spec.terms * i;
   double p_ref[3], v_ref[3];
   env_reference(env.center + 3 * i, env.amp + c, env.freq + c, env.phase + c, spec.terms,
@@ -223,15 +231,15 @@ inline void validate_env_params(const double* table, std::int64_t rows, bool flo
   }
 }
 
-/// One action of every environment (see the file comment): actions n x 4 in [-1, 1], hold n flags
-/// (null: none held). Throws std::invalid_argument only for missing arrays or a bad spec.
-template <class T, int W = kDefaultWidth<T>>
-void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* actions, const std::uint8_t* hold,
-              const EnvOutputs& out) {
+namespace detail {
+/// env_step on the lanes model M (NewtonEulerQuaternion<L> or WithMotors of it).
+template <class M, class T, int W>
+void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* actions, const std::uint8_t* hold,
+                 const EnvOutputs& out) {
   using L = Lanes<T, W>;
-  using M = NewtonEulerQuaternion<L>;
   constexpr int kN = M::kStates;
-  static_assert(kN == 13, "env_step flies the 13-state quaternion model");
+  constexpr bool kMotors = saturates_input_v<M>;  // WithMotors: its input is the motors' command
+  static_assert(kN == 13 + (kMotors ? 4 : 0), "env_step flies the 13-state quaternion model, with motors or not");
   auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::env_step: " + s); };
   if (env.n <= 0) fail("needs at least one environment");
   if (!env.x || !env.params || !env.steps || !env.center || !env.amp || !env.freq || !env.phase || !actions ||
@@ -244,16 +252,24 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
     fail("dt and control_hz must be finite and > 0, physics_per_action and terms >= 0");
   spec.rate_gains.validate();
 
-  const std::int64_t n = env.n, n_chunks = detail::chunk_count<W>(n);
+  const std::int64_t n = env.n, n_chunks = chunk_count<W>(n);
   const L h(static_cast<T>(spec.dt));
-  constexpr std::size_t kColK = detail::param_column("k"), kColOmegaMax = detail::param_column("omega_max");
-  static_assert(kColK < kParamCount && kColOmegaMax < kParamCount, "Params has fields k and omega_max");
+  constexpr std::size_t kColK = param_column("k"), kColOmegaMax = param_column("omega_max"),
+                        kColGain = param_column("motor_gain");
+  static_assert(kColK < kParamCount && kColOmegaMax < kParamCount && kColGain < kParamCount,
+                "Params has fields k, omega_max and motor_gain");
   const bool shared = env.n_params == 1;
-  auto params_of = [&](std::int64_t i) { return detail::params_row(env.params, shared ? 0 : i); };
+  // With motors: whether the command is normalised, one kind for every row (the lanes' model reads it once).
+  const bool normalised = kMotors && env.params[kColGain] > 0.0;
+  for (std::int64_t i = 1; kMotors && i < env.n_params; ++i)
+    if ((env.params[static_cast<std::int64_t>(kParamCount) * i + kColGain] > 0.0) != normalised)
+      fail("environment " + std::to_string(i) + ": every environment's motors must take one kind of command "
+           "(motor_gain > 0 for all or for none)");
+  auto params_of = [&](std::int64_t i) { return params_row(env.params, shared ? 0 : i); };
   // A shared drone (n_params = 1, no randomisation): its lanes and model once per call, not per chunk.
   std::optional<M> shared_model;
-  if (shared) shared_model.emplace(detail::lane_params<T, W>(detail::ChunkSpan{0, 1}, params_of));
-  constexpr int kRates = detail::body_rates_index_v<M>;
+  if (shared) shared_model.emplace(lane_params<T, W>(ChunkSpan{0, 1}, params_of));
+  constexpr int kRates = body_rates_index_v<M>;
 
   // The physics steps of one action for one chunk: the hot loop.
   auto fly = [&](const M& model, typename M::State& x, const RotorSpeeds<L>& u, const L& thrust,
@@ -262,7 +278,7 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
       RotorSpeeds<L> cmd = u;
       if (spec.ctbr) {  // the rate loop at every physics step, from the current body rates
         const Vector3<L> w_B = x.template segment<3>(kRates);
-        cmd = rate_rotor_speeds(model.params(), spec.rate_gains, thrust, w_cmd, w_B);
+        cmd = input_for_speeds(model, rate_rotor_speeds(model.params(), spec.rate_gains, thrust, w_cmd, w_B));
       }
       x = rk4_step(model, x, cmd, h);
       model.normalize_state(x);  // back onto |q| = 1, as simulate()'s fixed-step loop does
@@ -270,7 +286,7 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
   };
   std::atomic<std::int64_t> bad_row{-1};  // a chunk whose lanes' model refused its rows
   auto run_chunk = [&](std::int64_t c) noexcept {
-    const detail::ChunkSpan span = detail::chunk_span<W>(c, n);
+    const ChunkSpan span = chunk_span<W>(c, n);
     const std::int64_t first = span.first;
     const int count = span.count;
     auto held = [&](std::int64_t i) { return hold != nullptr && hold[i] != 0; };
@@ -289,16 +305,18 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
         const double* row = env.params + static_cast<std::int64_t>(kParamCount) * (shared ? 0 : i);
         const double k = row[kColK], w_max = row[kColOmegaMax];
         // CTBR: thrust (a0 + 1) / 2 of the most the rotors give, 4 k omega_max^2 [N], and body rates;
-        // rotor speeds: omega_j = (a_j + 1) / 2 omega_max. The other command's lanes stay 0.
+        // rotor speeds: omega_j = (a_j + 1) / 2 omega_max (a command map's motors: u_j = (a_j + 1) / 2).
+        // The other command's lanes stay 0.
         thrust[l] = static_cast<T>(spec.ctbr ? 0.5 * (a[0] + 1.0) * 4.0 * k * w_max * w_max : 0.0);
         for (int j = 0; j < 3; ++j) w_cmd[j][l] = static_cast<T>(spec.ctbr ? a[1 + j] * spec.max_rates[j] : 0.0);
-        for (int j = 0; j < 4; ++j) u[j][l] = static_cast<T>(spec.ctbr ? 0.0 : 0.5 * (a[j] + 1.0) * w_max);
+        const double scale = normalised ? 1.0 : w_max;
+        for (int j = 0; j < 4; ++j) u[j][l] = static_cast<T>(spec.ctbr ? 0.0 : 0.5 * (a[j] + 1.0) * scale);
       }
       // One drone for the whole batch: its lanes were filled once per call; else each lane its row.
       std::optional<M> own;
       if (!shared) {
         try {  // rows validated at the episode's start cannot fail here; a caller that skipped it can
-          own.emplace(detail::lane_params<T, W>(span, params_of));
+          own.emplace(lane_params<T, W>(span, params_of));
         } catch (const std::invalid_argument&) {
           bad_row.store(first, std::memory_order_relaxed);
           return;
@@ -308,17 +326,17 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
       for (int l = 0; l < count; ++l) {
         const std::int64_t i = first + l;
         if (held(i)) continue;
-        if (!detail::lane_finite(x, l)) {
+        if (!lane_finite(x, l)) {
           diverged[l] = true;  // the state keeps its pre-action value
           continue;
         }
         for (int j = 0; j < kN; ++j) env.x[kN * i + j] = x[j][l];
       }
     }
-    for (int l = 0; l < count; ++l) detail::env_outcome(spec, env, first + l, held(first + l), diverged[l], out);
+    for (int l = 0; l < count; ++l) env_outcome(spec, env, first + l, held(first + l), diverged[l], out);
   };
 
-  const detail::ThreadPlan plan(n_chunks, spec.threads);
+  const ThreadPlan plan(n_chunks, spec.threads);
   run_shares(
       plan.threads,
       [&](int tid, bool) {
@@ -329,6 +347,20 @@ void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* action
   if (bad >= 0)
     fail("the parameters of environments " + std::to_string(bad) + ".." + std::to_string(std::min(n, bad + W) - 1) +
          " are not valid in this precision (validate_env_params at the episode's start); those were not stepped");
+}
+}  // namespace detail
+
+/// One action of every environment (see the file comment): actions n x 4 in [-1, 1], hold n flags
+/// (null: none held); env.x holds spec.state_size() values per environment. Throws
+/// std::invalid_argument only for missing arrays, a bad spec or (with motors) rows that mix kinds of command.
+template <class T, int W = kDefaultWidth<T>>
+void env_step(const EnvSpec& spec, const EnvArrays<T>& env, const double* actions, const std::uint8_t* hold,
+              const EnvOutputs& out) {
+  using Q = NewtonEulerQuaternion<Lanes<T, W>>;
+  if (spec.motors)
+    detail::env_step_on<WithMotors<Q>, T, W>(spec, env, actions, hold, out);
+  else
+    detail::env_step_on<Q, T, W>(spec, env, actions, hold, out);
 }
 
 }  // namespace QUADCOPTER_BATCH_ISA_NS

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -191,18 +192,39 @@ Overloaded(F...) -> Overloaded<F...>;
 template <class M>
 inline constexpr bool takes_euler_laws_v = std::is_same_v<typename M::State, StateVector<typename M::Scalar>>;
 
-/// Where the body rates p q r start in M's state: both rotor-speed models of the batch end their
-/// state with them (NewtonEuler idx::body_rates = 9, NewtonEulerQuaternion qidx::body_rates = 10).
+/// Where state `name` sits in M's kStateNames (-1: nowhere).
 template <class M>
-inline constexpr int body_rates_index_v = M::kStates - 3;
+constexpr int state_index_v(std::string_view name) noexcept {
+  for (std::size_t i = 0; i < M::kStateNames.size(); ++i)
+    if (name == M::kStateNames[i]) return static_cast<int>(i);
+  return -1;
+}
+
+/// Where the body rates p q r start in M's state, read from its state names (NewtonEuler 9,
+/// NewtonEulerQuaternion 10, either with motors too: the rotor speeds follow the rates).
+template <class M>
+inline constexpr int body_rates_index_v = state_index_v<M>("p");
+template <class M>
+inline constexpr bool has_body_rates_v = body_rates_index_v<M> >= 0 && state_index_v<M>("q") == body_rates_index_v<M> + 1 &&
+                                         state_index_v<M>("r") == body_rates_index_v<M> + 2;
+
+/// The model input that commands rotor speeds w: w itself, or a motored model's command for them
+/// (WithMotors::command_for_speeds: the normalised command of its command map), as simulate() gives
+/// a speed-output controller's command to a motored model.
+template <class M, class U>
+QUADCOPTER_ALWAYS_INLINE U input_for_speeds(const M& model, const U& w) noexcept {
+  if constexpr (has_command_map_v<M>)
+    return model.command_for_speeds(w);
+  else
+    return w;
+}
 
 /// The per-lane singularity check reads theta at idx::theta: the ZYX Euler models (has_singularity_v).
 template <class M>
 inline constexpr bool checks_euler_singularity_v = has_singularity_v<M>;
 
-template <template <class> class Model, class T>
+template <class S, class T>  // S: the single-drone model type, e.g. NewtonEuler<double> (its own state checks)
 void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
-  using S = Model<double>;  // the single-drone model: its own state checks
   constexpr int kN = S::kStates;
   auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::rollout: " + s); };
   if (pb.n <= 0) fail("the batch needs at least one drone (n = " + std::to_string(pb.n) + ")");
@@ -254,6 +276,13 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       fail("params[" + std::to_string(i) + "]: " + e.what());
     }
   }
+  if constexpr (has_command_map_v<S>) {  // the lanes' model reads whether its input is normalised once
+    for (std::int64_t i = 1; i < np; ++i)
+      if ((pb.params[i].motor_gain > 0.0) != (pb.params[0].motor_gain > 0.0))
+        fail("params[" + std::to_string(i) + "]: every drone's input must be of one kind: motor_gain > 0 "
+             "(normalised commands) for all drones or for none (params[0].motor_gain = " +
+             std::to_string(pb.params[0].motor_gain) + ")");
+  }
   auto check_state = [&](const S* model, std::int64_t i) {  // model: only with has_validate_state_v
     const T* x = pb.x0 + kN * i;
     for (int j = 0; j < kN; ++j)
@@ -297,6 +326,16 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       const double wmax = pb.params_of(drone).omega_max;
       for (int j = 0; j < 4; ++j) {
         const double w = static_cast<double>(omega[4 * r + j]);
+        if constexpr (saturates_input_v<S>) {  // a motored model's command: the motors saturate it
+          if (!std::isfinite(w)) {
+            std::ostringstream os;
+            os << "omega: command " << (j + 1) << " of drone " << drone;
+            if (per_step) os << " at step " << r / pb.n;
+            os << " is " << w << ", it must be finite";
+            fail(os.str());
+          }
+          continue;
+        }
         // finite too: with the default omega_max = inf, w = inf would pass the range check
         if (!(std::isfinite(w) && w >= 0.0 && w <= wmax)) {
           std::ostringstream os;

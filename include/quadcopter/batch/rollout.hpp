@@ -217,7 +217,7 @@ struct LaneDrive<M, RateLoop<T>> {
   }
   RotorSpeeds<L> command(const Chunk<M>& ch, std::int64_t, const typename M::State& x) const noexcept {
     const Vector3<L> w_B = x.template segment<3>(body_rates_index_v<M>);  // any model: the rates only
-    return rate_rotor_speeds(ch.model.params(), loop.gains, ch.rate_thrust, ch.rate_w, w_B);
+    return input_for_speeds(ch.model, rate_rotor_speeds(ch.model.params(), loop.gains, ch.rate_thrust, ch.rate_w, w_B));
   }
 };
 
@@ -248,25 +248,30 @@ struct LaneDrives<M, std::variant<D...>> {
 
 }  // namespace detail
 
-/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of Model (NewtonEuler or
-/// NewtonEulerQuaternion), each step followed by the model's normalize_state where it has one.
+/// Runs `opt.steps` fixed steps of `opt.method` for pb.n drones of the single-drone model type S
+/// (NewtonEuler<double>, NewtonEulerQuaternion<double> or WithMotors of the latter: its lanes model
+/// is S's own cast to Lanes), each step followed by the model's normalize_state where it has one.
 /// Writes the final states to x_final (n x kStates) and, when opt.record_every > 0, the states
-/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = Model<T>::kStates.
-/// Throws std::invalid_argument on bad input. Usage: rollout<NewtonEulerQuaternion>(pb, opt, xf).
+/// 0, k, 2k, ... to `recorded` (recorded_count(steps, k) x n x kStates), kStates = S::kStates.
+/// A motored model's input (ConstantSpeeds, PerStepSpeeds) is its command: commanded speeds, or
+/// normalised commands when the drones' motor_gain > 0; the rate loop's speeds are converted.
+/// Throws std::invalid_argument on bad input. Usage: rollout_model<WithMotors<NewtonEulerQuaternion<double>>>(pb, opt, xf).
 ///
 /// Lane width W: by default kDefaultWidth<T>, one register of the compiled level. A chunk costs the
 /// instructions of one drone whatever number of its lanes are real, so a batch of 1 costs about one
 /// single-drone step (benchmarks/README.md: small batches).
-template <template <class> class Model, class T, int W = kDefaultWidth<T>>
-RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+template <class S, class T, int W = kDefaultWidth<T>>
+RolloutReport rollout_model(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
   using L = Lanes<T, W>;
-  using M = WithWind<Model<L>, detail::LaneWinds<T, W>>;  // each lane in its drone's wind (none: zeros)
+  using ModelL = std::decay_t<decltype(std::declval<const S&>().template cast<L>())>;
+  using M = WithWind<ModelL, detail::LaneWinds<T, W>>;  // each lane in its drone's wind (none: zeros)
   using ChunkT = detail::Chunk<M>;
   constexpr int kN = M::kStates;
   constexpr bool kSingular = detail::checks_euler_singularity_v<M>;
   static_assert(is_model_v<M> && M::kInputs == kInputSize, "batch::rollout: Model<Lanes> must be a rotor-speed model");
   static_assert(!kSingular || kN == kStateSize, "batch::rollout: the singularity check is the 12-state ZYX one");
-  detail::validate_problem<Model>(pb, opt);
+  static_assert(detail::has_body_rates_v<M>, "batch::rollout: the rate loop reads the state's p q r");
+  detail::validate_problem<S>(pb, opt);
   if (!x_final) throw std::invalid_argument("quadcopter::batch::rollout: x_final is null");
   if (opt.record_every > 0 && !recorded)
     throw std::invalid_argument("quadcopter::batch::rollout: record_every > 0 needs a `recorded` buffer");
@@ -288,7 +293,7 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
       winds.lane[l] = &pb.wind[pb.n_wind == 1 ? 0 : span.drone(l)];
       winds.any = true;
     }
-    ChunkT ch(Model<L>(detail::lane_params<T, W>(span, [&](std::int64_t i) { return pb.params_of(i); })), winds, span);
+    ChunkT ch(ModelL(detail::lane_params<T, W>(span, [&](std::int64_t i) { return pb.params_of(i); })), winds, span);
     for (int l = 0; l < W; ++l) {
       const std::int64_t i = span.drone(l);
       for (int j = 0; j < kN; ++j) ch.x[j][l] = pb.x0[kN * i + j];
@@ -396,6 +401,12 @@ RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T*
   if (opt.progress && !report.cancelled) opt.progress(done.load(), total);
   for (const ChunkT& ch : chunks) write_state(ch, x_final);
   return report;
+}
+
+/// rollout_model of Model<double>: rollout<NewtonEulerQuaternion>(pb, opt, xf).
+template <template <class> class Model, class T, int W = kDefaultWidth<T>>
+RolloutReport rollout(const RolloutProblem<T>& pb, const RolloutOptions& opt, T* x_final, T* recorded = nullptr) {
+  return rollout_model<Model<double>, T, W>(pb, opt, x_final, recorded);
 }
 
 /// NewtonEuler (12 states): rollout<T>(pb, opt, x_final, recorded), as before the model parameter.

@@ -214,6 +214,14 @@ inline constexpr bool has_singularity_v =
 template <class M>
 inline constexpr bool saturates_input_v = concept_detail::saturates_input<M>::value;
 
+/// M has a command map (WithMotors, models/motors.hpp, and WithWind of it): commands_normalised(),
+/// whether its input is a normalised command, and command_for_speeds(w), the input that commands
+/// the rotor speeds w.
+template <class M, class = void>
+inline constexpr bool has_command_map_v = false;
+template <class M>
+inline constexpr bool has_command_map_v<M, std::void_t<decltype(std::declval<const M&>().commands_normalised())>> = true;
+
 /// M reads its attitude through an attitude policy (typename M::AttitudePolicy: the models deriving
 /// from RigidBodyModel; WithMotors and WithWind do not forward it, their base model has it): the
 /// sensors' truth and the bindings' rigid-body API ask it, never the model's name.

@@ -17,21 +17,20 @@ import numpy as np
 
 from .._batch import PARAM_FIELDS
 from .._checks import finite as _finite, finite_vector as _finite_vector
-from .._core import (_ENV_DEFAULTS, FrozenParams, Params, _env_observation_layout, _env_reference,
+from .._core import (_ENV_DEFAULTS, FrozenParams, NewtonEulerQuaternion, Params, _env_observation_layout, _env_reference,
                      _env_validate_params, _EnvStepper, euler_to_quaternion_state, hover_speed)
+from ._task import TERMS, REFERENCES, Reward, Task
 from .turbulence import Gusts, Turbulence
 
 ACTIONS = ("rotor_speeds", "ctbr")
 ROTATIONS = ("quaternion", "matrix")
-REFERENCES = ("hover", "waypoint", "figure-eight", "random")
 # The task's defaults (reward weights, arena, rates) and the observation's layout are C++'s
 # (include/quadcopter/batch/env.hpp: EnvSpec, env_observation_layout), which steps the environments.
 _D = _ENV_DEFAULTS
-#: Sinusoids per axis of a reference: pos = c + sum_k A_k sin(w_k t + phi_k).
-_TERMS = _D["terms"]
 _COL = {name: j for j, name in enumerate(PARAM_FIELDS)}
 _WIND_COLS = [_COL[f] for f in ("wind_x", "wind_y", "wind_z")]
-#: Uniforms drawn per episode: parameters 0-8, goal 9-11, random curve 12-29, start state 30-41.
+#: Uniforms drawn per episode: parameters 0-8, goal 9-11, random curve 12-29, start state 30-41 (with
+#: motors one more, 42: the lag).
 _DRAWS = 42
 
 
@@ -62,6 +61,9 @@ class Randomization:
     motor : float
         Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
         in [0, 1).
+    lag : float
+        Spread of the motor time constant ``tau_m``, in [0, 1); environments with ``motors=True`` only
+        (an identified vehicle's lag, ``quadcopter.sysid``).
     wind : float
         Each component of the constant wind ``wind_x, wind_y, wind_z`` is ``U(-wind, wind)`` [m/s];
         it acts through the linear drag ``Ax, Ay, Az``.
@@ -73,113 +75,18 @@ class Randomization:
     mass: float = 0.0
     inertia: float = 0.0
     motor: float = 0.0
+    lag: float = 0.0
     wind: float = 0.0
     turbulence: Optional[Turbulence] = None
 
     def __post_init__(self):
         object.__setattr__(self, "turbulence", Turbulence.of(self.turbulence, "Randomization.turbulence"))
-        for name in ("mass", "inertia", "motor"):
+        for name in ("mass", "inertia", "motor", "lag"):
             v = _finite(f"Randomization.{name}", getattr(self, name))
             if not 0.0 <= v < 1.0:
                 raise ValueError(f"Randomization.{name} = {v!r} must be in [0, 1)")
         if not _finite("Randomization.wind", self.wind) >= 0.0:
             raise ValueError(f"Randomization.wind = {self.wind!r} must be finite and >= 0 [m/s]")
-
-
-@dataclass(frozen=True)
-class Task:
-    """What an environment asks of the drone; the registered ids differ only in this.
-
-    Attributes
-    ----------
-    reference : {'hover', 'waypoint', 'figure-eight', 'random'}
-        Hover holds ``home``; waypoint flies to a goal drawn uniformly in ``goal_low``..``goal_high``;
-        figure-eight tracks ``LemniscateReference(home, a, b, period)``'s curve; random tracks a
-        smooth random curve (per axis two sinusoids, any smooth curve being differentially flat).
-    episode_seconds : float
-        Time limit: the episode is truncated after ``episode_seconds * control_hz`` actions.
-    home : tuple of 3 floats
-        Hover point, centre of the figure-eight and of the random curves [m].
-    start_noise : tuple of 4 floats
-        Half-widths of the uniform start perturbation: position [m], velocity [m/s], roll, pitch
-        and yaw [rad], body rates [rad/s]. Hover and waypoint start at rest at ``home``, the
-        tracking tasks on the reference at t = 0 with its velocity.
-    arena_low, arena_high : tuple of 3 floats
-        The flight box [m]; leaving it terminates the episode (below ``arena_low[2]``: a crash).
-    """
-
-    reference: str = "hover"
-    episode_seconds: float = 5.0
-    home: tuple = (0.0, 0.0, 1.0)
-    start_noise: tuple = (0.3, 0.2, 0.2, 0.2)
-    arena_low: tuple = _D["arena_low"]
-    arena_high: tuple = _D["arena_high"]
-    goal_low: tuple = (-2.0, -2.0, 0.5)
-    goal_high: tuple = (2.0, 2.0, 3.0)
-    figure_eight: tuple = (1.5, 1.0, 8.0)  # a [m], b [m], period [s] of LemniscateReference
-    random_amplitude: tuple = (1.0, 1.0, 0.3)  # per-axis bound of each sinusoid's amplitude [m]
-    random_frequency: tuple = (0.05, 0.2)  # [Hz]
-
-    def __post_init__(self):
-        if self.reference not in REFERENCES:
-            raise ValueError(f"reference must be one of {REFERENCES}, got {self.reference!r}")
-        if not _finite("Task.episode_seconds", self.episode_seconds) > 0:
-            raise ValueError(f"episode_seconds = {self.episode_seconds!r} must be finite and > 0")
-        sizes = {"home": 3, "start_noise": 4, "arena_low": 3, "arena_high": 3, "goal_low": 3, "goal_high": 3,
-                 "figure_eight": 3, "random_amplitude": 3, "random_frequency": 2}
-        v = {name: _finite_vector(f"Task.{name}", getattr(self, name), n) for name, n in sizes.items()}
-        for name, vec in v.items():
-            object.__setattr__(self, name, vec)  # tuples of floats, whatever sequence was given
-        lo, hi = np.array(v["arena_low"]), np.array(v["arena_high"])
-        if not (lo < hi).all():
-            raise ValueError(f"Task.arena_low {v['arena_low']} must be below arena_high {v['arena_high']} on "
-                             f"every axis (an empty arena ends every episode at its first step)")
-        home = np.array(v["home"])
-        if not ((lo < home) & (home < hi)).all():
-            raise ValueError(f"Task.home {v['home']} must be inside the arena {v['arena_low']}..{v['arena_high']}")
-        if min(v["start_noise"]) < 0:
-            raise ValueError(f"Task.start_noise must be >= 0, got {v['start_noise']}")
-        glo, ghi = np.array(v["goal_low"]), np.array(v["goal_high"])
-        if not ((lo < glo) & (glo <= ghi) & (ghi < hi)).all():
-            raise ValueError(f"Task.goal_low..goal_high {v['goal_low']}..{v['goal_high']} must be a box "
-                             f"(low <= high) inside the arena {v['arena_low']}..{v['arena_high']}")
-        a, b, period = v["figure_eight"]
-        if not (a >= 0 and b >= 0 and period > 0):
-            raise ValueError(f"Task.figure_eight (a, b, period) must have a, b >= 0 [m] and period > 0 [s], "
-                             f"got {v['figure_eight']}")
-        f_lo, f_hi = v["random_frequency"]
-        if not 0 < f_lo <= f_hi:
-            raise ValueError(f"Task.random_frequency (low, high) must have 0 < low <= high [Hz], got "
-                             f"{v['random_frequency']}")
-        if min(v["random_amplitude"]) < 0:
-            raise ValueError(f"Task.random_amplitude must be >= 0, got {v['random_amplitude']}")
-        reach = {"figure-eight": np.array([a, b, 0.0]), "random": _TERMS * np.array(v["random_amplitude"])}
-        if self.reference in reach and not ((lo < home - reach[self.reference]) &
-                                            (home + reach[self.reference] < hi)).all():
-            raise ValueError(f"Task: the {self.reference} reference around home {v['home']} (up to "
-                             f"{tuple(reach[self.reference])} away) leaves the arena {v['arena_low']}..{v['arena_high']}")
-
-
-@dataclass(frozen=True)
-class Reward:
-    """Reward per action: ``exp(-|e_p| / position_scale) - velocity_weight |e_v| - rate_weight |w_B|``,
-    and ``-crash_penalty`` instead on a terminating step (crash, out of bounds, diverged).
-
-    ``e_p``, ``e_v`` are the reference's position and velocity minus the drone's, ``w_B`` the body
-    rates. The first term is in (0, 1], so staying alive pays and ending an episode early never does.
-    """
-
-    position_scale: float = _D["position_scale"]
-    velocity_weight: float = _D["velocity_weight"]
-    rate_weight: float = _D["rate_weight"]
-    crash_penalty: float = _D["crash_penalty"]
-
-    def __post_init__(self):
-        if not _finite("Reward.position_scale", self.position_scale) > 0:
-            raise ValueError(f"Reward.position_scale must be > 0 [m], got {self.position_scale!r}")
-        for name in ("velocity_weight", "rate_weight", "crash_penalty"):
-            if not _finite(f"Reward.{name}", getattr(self, name)) >= 0:
-                raise ValueError(f"Reward.{name} must be >= 0, got {getattr(self, name)!r}")
 
 
 @dataclass(frozen=True)
@@ -198,6 +105,7 @@ class EnvConfig:
     randomization: Randomization = field(default_factory=Randomization)
     reward: Reward = field(default_factory=Reward)
     physics_dtype: str = "float64"
+    motors: bool = False
 
     def __post_init__(self):
         for name, cls in (("task", Task), ("randomization", Randomization), ("reward", Reward)):
@@ -217,6 +125,10 @@ class EnvConfig:
             raise TypeError(f"params must be a Params or a mapping of its fields, got {type(self.params).__name__}")
         if self.physics_dtype not in ("float64", "float32"):
             raise ValueError(f"physics_dtype must be 'float64' or 'float32', got {self.physics_dtype!r}")
+        if not isinstance(self.motors, (bool, np.bool_)):
+            raise TypeError(f"motors must be True or False, got {self.motors!r}")
+        if self.randomization.lag > 0 and not self.motors:
+            raise ValueError("randomization.lag spreads the motors' time constant: it needs motors=True")
         if self.action not in ACTIONS:
             raise ValueError(f"action must be one of {ACTIONS}, got {self.action!r}")
         if self.rotation not in ROTATIONS:
@@ -295,11 +207,15 @@ class EnvCore:
         self._float32 = config.physics_dtype == "float32"
         _env_validate_params(self.params, self._float32)
         # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
-        self.x = np.zeros((self.n, 13), dtype=np.dtype(config.physics_dtype))
+        # With motors the rotor speeds w1..w4 follow the 13 (at the drone's hover speeds at each reset).
+        self.motors = bool(config.motors)
+        self.x = np.zeros((self.n, 17 if self.motors else 13), dtype=np.dtype(config.physics_dtype))
         self.x[:, 6] = 1.0
+        if self.motors:
+            self.x[:, 13:17] = self._hover_speeds(np.arange(self.n))
         # Only the tracking tasks have a moving reference; the fixed ones keep no sinusoids (terms = 0).
         self.moving = config.task.reference in ("figure-eight", "random")
-        terms = _TERMS if self.moving else 0
+        terms = TERMS if self.moving else 0
         self.center = np.zeros((self.n, 3))
         self.amp = np.zeros((self.n, 3, terms))
         self.freq = np.zeros((self.n, 3, terms))
@@ -313,7 +229,7 @@ class EnvCore:
             max_steps=self.max_steps, max_rates=config.max_rates, rate_gains=config.rate_gains,
             arena_low=task.arena_low, arena_high=task.arena_high, position_scale=w.position_scale,
             velocity_weight=w.velocity_weight, rate_weight=w.rate_weight, crash_penalty=w.crash_penalty,
-            obs_high=self.obs_high, terms=terms)
+            obs_high=self.obs_high, terms=terms, motors=self.motors)
         self._no_action = np.zeros((self.n, 4))
         self._all = np.ones(self.n, dtype=bool)
         turbulence = config.randomization.turbulence  # each env's realisation, added to its constant wind
@@ -327,7 +243,8 @@ class EnvCore:
         rows = np.asarray(rows, dtype=np.int64)
         if rows.size == 0:
             return
-        u = np.stack([rng.random(_DRAWS) for rng in rngs])  # (R, _DRAWS) in [0, 1)
+        # with motors one more: the lag's spread (the other draws keep their places)
+        u = np.stack([rng.random(_DRAWS + self.motors) for rng in rngs])  # (R, _DRAWS [+ 1]) in [0, 1)
         task, rnd = self.config.task, self.config.randomization
 
         def spread(cols, s):  # U(1 - s, 1 + s)
@@ -348,6 +265,8 @@ class EnvCore:
                 p[:, _COL[f]] *= spread(4 + j, rnd.motor)
             for j, f in enumerate(("wind_x", "wind_y", "wind_z")):
                 p[:, _COL[f]] = rnd.wind * (2.0 * u[:, 6 + j] - 1.0)
+            if self.motors:
+                p[:, _COL["tau_m"]] *= spread(_DRAWS, rnd.lag)
             _env_validate_params(p, self._float32)  # once per episode, in the physics precision
             self.params[rows] = p
         if self.gusts is not None:  # its seed after the _DRAWS uniforms: other episodes' draws unchanged
@@ -366,9 +285,9 @@ class EnvCore:
             self.amp[rows, 1, 0], self.freq[rows, 1, 0] = 0.5 * b, 2 * w
         elif task.reference == "random":
             f_lo, f_hi = task.random_frequency
-            self.amp[rows] = u[:, 12:18].reshape(-1, 3, _TERMS) * np.asarray(task.random_amplitude)[:, None]
-            self.freq[rows] = 2 * np.pi * (f_lo + (f_hi - f_lo) * u[:, 18:24].reshape(-1, 3, _TERMS))
-            self.phase[rows] = 2 * np.pi * u[:, 24:30].reshape(-1, 3, _TERMS)
+            self.amp[rows] = u[:, 12:18].reshape(-1, 3, TERMS) * np.asarray(task.random_amplitude)[:, None]
+            self.freq[rows] = 2 * np.pi * (f_lo + (f_hi - f_lo) * u[:, 18:24].reshape(-1, 3, TERMS))
+            self.phase[rows] = 2 * np.pi * u[:, 24:30].reshape(-1, 3, TERMS)
 
         self.steps[rows] = 0
         dp, dv, da, dw = task.start_noise
@@ -380,6 +299,16 @@ class EnvCore:
         x12[:, 6:9] = da * noise[:, 6:9]  # roll, pitch, yaw -> the engine's own quaternion
         self.x[rows, 6:10] = euler_to_quaternion_state(x12)[:, 6:10]
         self.x[rows, 10:13] = dw * noise[:, 9:12]
+        if self.motors:
+            self.x[rows, 13:17] = self._hover_speeds(rows)
+
+    def _hover_speeds(self, rows: np.ndarray) -> np.ndarray:
+        """The rotor speeds (len(rows), 4) [rad/s] that hold each env's (randomised) drone in hover."""
+        def hover(row):
+            return np.asarray(NewtonEulerQuaternion(params_from_row(row)).hover_input())
+        if not self.randomized:
+            return np.tile(hover(self.params[0]), (len(rows), 1))
+        return np.array([hover(self.params[i]) for i in rows])
 
     def reference(self, rows: Optional[np.ndarray] = None, t: Optional[np.ndarray] = None):
         """Reference position and velocity (len(rows), 3) of the given envs (default all) at times t

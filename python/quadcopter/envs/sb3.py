@@ -134,5 +134,5 @@ class VecEnv(_SB3VecEnv):
 
     @property
     def states(self) -> np.ndarray:
-        """Every drone's 13-state, (num_envs, 13), a copy."""
+        """Every drone's state, (num_envs, 13) (17 with motors: w1..w4 last), a copy."""
         return self._core.x.copy()

@@ -17,7 +17,7 @@ def make_config(task: Task, *, randomization: Optional[Randomization] = None, re
                 **settings: Any) -> EnvConfig:
     """The EnvConfig of the environments' keywords (shared by the single and the vector env): the
     task's episode_seconds and reference, and any EnvConfig field (action, rotation, control_hz,
-    physics_hz, params, thrust_to_weight, max_rates, rate_gains, physics_dtype)."""
+    physics_hz, params, thrust_to_weight, max_rates, rate_gains, physics_dtype, motors)."""
     if isinstance(task, Mapping):
         task = Task(**task)
     elif not isinstance(task, Task):
@@ -59,7 +59,9 @@ class QuadcopterEnv(gym.Env):
         ``rotor_speeds``: a in [-1, 1]^4 -> omega_i = (a_i + 1) / 2 * omega_max. ``ctbr``: collective
         thrust (a_0 + 1) / 2 * 4 k omega_max^2 [N] and body rates a_1..3 * max_rates [rad/s], flown by
         the C++ rate loop at the physics rate (``qc.rollout(ctbr=...)``). Actions outside [-1, 1] are
-        clipped; a wrong shape or a non-finite entry is a ValueError.
+        clipped; a wrong shape or a non-finite entry is a ValueError. With ``motors``, ``rotor_speeds``
+        is the motors' command: u_i = (a_i + 1) / 2 for a drone with a command map (``Params.motor_gain
+        > 0``, e.g. ``quadcopter.sysid``'s identified vehicle), else the commanded speed as above.
     rotation : {'quaternion', 'matrix'}
         Attitude in the observation: qw qx qy qz, or the 9 entries of R_WB row by row.
     control_hz, physics_hz : float
@@ -72,7 +74,8 @@ class QuadcopterEnv(gym.Env):
         CTBR only: the body rates [rad/s] at |a| = 1 (default 10, 10, 5) and the rate loop's gains
         k_w [1/s] (default: the C++ rate law's, 20, 20, 10).
     randomization : Randomization, optional
-        Per-episode spreads of mass, inertia, motor constants and wind (default none).
+        Per-episode spreads of mass, inertia, motor constants, motor lag (``motors`` only) and wind
+        (default none).
     reward : Reward, optional
         Reward weights.
     episode_seconds : float, optional
@@ -82,6 +85,10 @@ class QuadcopterEnv(gym.Env):
     physics_dtype : {'float64', 'float32'}
         Precision of the state and the RK4 steps (float32: 8 drones per SIMD lane vector instead of
         4, about 1.7x faster physics; the observation is float32 either way).
+    motors : bool
+        First-order motors (``NewtonEulerQuaternion(params, motors=True)``: the lag ``tau_m`` and the
+        command map of ``params``; the state gains the rotor speeds w1..w4, at hover at every reset).
+        The observation is unchanged. Default False.
     render_mode : {'rgb_array'}, optional
         ``render()`` returns an (H, W, 3) uint8 frame: a matplotlib 3-D view of the drone and its path.
     """
@@ -124,7 +131,7 @@ class QuadcopterEnv(gym.Env):
 
     @property
     def state(self) -> np.ndarray:
-        """The drone's 13-state (x y z vx vy vz qw qx qy qz p q r), a copy."""
+        """The drone's state (x y z vx vy vz qw qx qy qz p q r, then w1..w4 with motors), a copy."""
         return self._core.x[0].copy()
 
     @property

@@ -81,7 +81,7 @@ class QuadcopterVectorEnv(gym.vector.VectorEnv):
 
     @property
     def states(self) -> np.ndarray:
-        """Every drone's 13-state, (num_envs, 13), a copy."""
+        """Every drone's state, (num_envs, 13) (17 with motors: w1..w4 last), a copy."""
         return self._core.x.copy()
 
 

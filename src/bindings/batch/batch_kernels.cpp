@@ -18,16 +18,11 @@ namespace {
 
 namespace qb = quadcopter::batch;
 
-// qb::rollout<Model, T> of the model template of M (M = Model<double>, a BatchModelTypes entry).
-template <class T, template <class> class Model, class S>
-qb::RolloutReport rollout_of(const Model<S>*, const qb::RolloutProblem<T>& pb, const qb::RolloutOptions& opt,
-                             T* x_final, T* recorded) {
-  return qb::rollout<Model, T>(pb, opt, x_final, recorded);
-}
+// qb::rollout_model of the single-drone model type M (a BatchModelTypes entry).
 template <class M, class T>
 qb::RolloutReport rollout_kernel(const qb::RolloutProblem<T>& pb, const qb::RolloutOptions& opt, T* x_final,
                                  T* recorded) {
-  return rollout_of<T>(static_cast<const M*>(nullptr), pb, opt, x_final, recorded);
+  return qb::rollout_model<M, T>(pb, opt, x_final, recorded);
 }
 
 template <class... M>

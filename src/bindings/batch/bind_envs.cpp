@@ -42,8 +42,9 @@ class EnvStepper {
              std::int64_t max_steps, const py::handle& max_rates, const py::handle& rate_gains,
              const py::handle& arena_low, const py::handle& arena_high, double position_scale,
              double velocity_weight, double rate_weight, double crash_penalty, const py::handle& obs_high,
-             int terms, int threads) {
+             int terms, bool motors, int threads) {
     spec_.ctbr = ctbr;
+    spec_.motors = motors;
     spec_.matrix = matrix;
     spec_.dt = to_positive(dt, "dt");
     if (physics_per_action < 1) throw py::value_error("physics_per_action must be >= 1");
@@ -85,7 +86,8 @@ class EnvStepper {
   py::tuple step(const ArrayLike& x, const ArrayLike& params, const ArrayLike& steps, const ArrayLike& center,
                  const ArrayLike& amp, const ArrayLike& freq, const ArrayLike& phase, const ArrayLike& actions,
                  const py::object& hold) const {
-    if (!py::isinstance<py::array>(x)) throw py::value_error("x must be a numpy array (N, 13) of float32 or float64");
+    if (!py::isinstance<py::array>(x))
+      throw py::value_error("x must be a numpy array (N, " + std::to_string(spec_.state_size()) + ") of float32 or float64");
     if (py::reinterpret_borrow<py::array>(x).dtype().is(py::dtype::of<float>()))
       return run<float>(x, params, steps, center, amp, freq, phase, actions, hold);
     return run<double>(x, params, steps, center, amp, freq, phase, actions, hold);
@@ -98,7 +100,7 @@ class EnvStepper {
   py::tuple run(const py::handle& x_obj, const py::handle& params_obj, const py::handle& steps_obj,
                 const py::handle& center_obj, const py::handle& amp_obj, const py::handle& freq_obj,
                 const py::handle& phase_obj, const py::handle& actions_obj, const py::handle& hold_obj) const {
-    auto x = exact<T>(x_obj, "x", {-1, 13}, true);
+    auto x = exact<T>(x_obj, "x", {-1, spec_.state_size()}, true);
     const py::ssize_t n = x.shape(0), terms = spec_.terms;
     if (n < 1) throw py::value_error("x must hold at least one environment");
     const auto params = exact<double>(params_obj, "params", {-1, static_cast<py::ssize_t>(quadcopter::kParamCount)});
@@ -149,26 +151,27 @@ void bind_envs(py::module_& m) {
   py::class_<EnvStepper>(m, "_EnvStepper", R"doc(
 The stepping of ``quadcopter.envs`` in C++ (include/quadcopter/batch/env.hpp); used by its core.
 
-One ``step`` is one action of N environments: the physics (RK4 of NewtonEulerQuaternion on SIMD
-lanes, the CTBR rate loop at every physics step), then per environment the step counter, the
+One ``step`` is one action of N environments: the physics (RK4 of NewtonEulerQuaternion, with
+``motors`` of WithMotors of it, on SIMD lanes; the CTBR rate loop at every physics step), then per environment the step counter, the
 reference, the observation, the reward and the episode's end.
 )doc")
       .def(py::init<bool, bool, double, std::int64_t, double, std::int64_t, const py::handle&, const py::handle&,
                     const py::handle&, const py::handle&, double, double, double, double, const py::handle&, int,
-                    int>(),
+                    bool, int>(),
            py::arg("ctbr"), py::arg("matrix"), py::arg("dt"), py::arg("physics_per_action"), py::arg("control_hz"),
            py::arg("max_steps"), py::arg("max_rates"), py::arg("rate_gains"), py::arg("arena_low"),
            py::arg("arena_high"), py::arg("position_scale"), py::arg("velocity_weight"), py::arg("rate_weight"),
-           py::arg("crash_penalty"), py::arg("obs_high"), py::arg("terms"), py::arg("threads") = 0)
+           py::arg("crash_penalty"), py::arg("obs_high"), py::arg("terms"), py::arg("motors") = false,
+           py::arg("threads") = 0)
       .def_property_readonly("obs_size", &EnvStepper::obs_size, "Entries of one observation (19 or 24).")
       .def("step", &EnvStepper::step, py::arg("x"), py::arg("params"), py::arg("steps"), py::arg("center"),
            py::arg("amp"), py::arg("freq"), py::arg("phase"), py::arg("actions"), py::arg("hold") = py::none(),
            R"doc(
-One action of every environment; x (N, 13) float32/float64 and steps (N,) int64 are updated in place.
+One action of every environment; x (N, S) float32/float64 and steps (N,) int64 are updated in place.
 
 Parameters
 ----------
-x : numpy.ndarray (N, 13), float32 or float64, C-contiguous
+x : numpy.ndarray (N, S), float32 or float64, C-contiguous; S = 13, or 17 with motors (w1..w4 last)
 params : numpy.ndarray (1, F) or (N, F) float64, F = len(Params.FIELDS), rows validated by ``_env_validate_params``
 steps : numpy.ndarray (N,) int64, actions taken in each episode
 center : numpy.ndarray (N, 3) float64

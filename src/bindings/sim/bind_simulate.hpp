@@ -172,11 +172,6 @@ void resolve_crossings(const M& model, quadcopter::SimulateOptions& opt,
   }
 }
 
-/// Whether M's input may be a normalised motor command (WithMotors, or WithWind of it: motors.hpp).
-template <class M, class = void>
-inline constexpr bool has_command_map_v = false;
-template <class M>
-inline constexpr bool has_command_map_v<M, std::void_t<decltype(std::declval<const M&>().commands_normalised())>> = true;
 
 /// The state a Controller sees on model M: 12 (the Euler-angle layout), 13 (quaternion attitude,
 /// for controllers that accept it), the base model's for WithMotors, or 0 (none).
@@ -349,7 +344,7 @@ void def_simulate(py::module_& m) {
         fit.constant_input = [](const void* mm, const py::object& w) -> Input {
           return to_model_input(w, *static_cast<const M*>(mm));
         };
-        if constexpr (has_command_map_v<M>) {
+        if constexpr (quadcopter::has_command_map_v<M>) {
           if (model.commands_normalised()) {
             fit.command_for_speeds = [](const void* mm, const Input& w) -> Input {
               return static_cast<const M*>(mm)->command_for_speeds(w);

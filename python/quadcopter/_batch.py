@@ -24,7 +24,7 @@ import numpy as np
 
 from ._checks import number as _number
 from ._core import Params, PdController, PdGains, _rollout, batch_isa, batch_isa_levels, batch_lanes
-from ._core import MODEL_REGISTRY, NewtonEuler, _DRONE_STATUS_NAMES, set_batch_isa
+from ._core import MODEL_REGISTRY, NewtonEuler, NewtonEulerQuaternion, _DRONE_STATUS_NAMES, set_batch_isa
 
 __all__ = ["BATCH_ISA", "BATCH_MODELS", "PARAM_FIELDS", "PD_FIELDS", "STATUS_NAMES", "RolloutError", "RolloutResult", "batch_isa",
            "batch_isa_levels", "batch_lanes", "rollout", "set_batch_isa"]
@@ -212,7 +212,8 @@ def _batch_model(model, params, x0):
         width = x0.shape[1] if x0.ndim == 2 else None
         if width is None or width == NewtonEuler.n_states:
             return NewtonEuler, params
-        fits = [cls for cls in BATCH_MODELS if cls.n_states == width]
+        # only the quaternion model's 13 columns, as before the motored model: any other width is named
+        fits = [cls for cls in BATCH_MODELS if cls.n_states == width == NewtonEulerQuaternion.n_states]
         if len(fits) != 1:
             return NewtonEuler, params  # the decoder reports x0's shape against NewtonEuler's
         warnings.warn(f"rollout: x0 of {width} columns without model= is deprecated; pass "
@@ -321,7 +322,9 @@ def rollout(x0, omega=None, dt: float = 1e-3, steps: int = 1, *, model=None,
     Raises
     ------
     ValueError
-        Wrong shapes or dtypes, non-finite values, rotor speeds outside [0, omega_max], a
+        Wrong shapes or dtypes, non-finite values, rotor speeds outside [0, omega_max] (a motored
+        model's commands need only be finite; its x0's rotor speeds in [omega_min, omega_max]), drones
+        of one motored call with both kinds of command (motor_gain > 0 and = 0), a
         non-positive dt, non-physical parameters, x0 at the Euler singularity (12 columns), a
         quaternion whose norm is not 1 within 1e-6 (13 columns), a controller with 13 columns, a
         wind list whose length is not N, a non-finite t0.

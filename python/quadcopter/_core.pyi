@@ -3118,7 +3118,7 @@ class _EnvStepper:
     ``motors`` of WithMotors of it, on SIMD lanes; the CTBR rate loop at every physics step), then per environment the step counter, the
     reference, the observation, the reward and the episode's end.
     """
-    def __init__(self, ctbr: bool, matrix: bool, dt: typing.SupportsFloat | typing.SupportsIndex, physics_per_action: typing.SupportsInt | typing.SupportsIndex, control_hz: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, max_rates: typing.Any, rate_gains: typing.Any, arena_low: typing.Any, arena_high: typing.Any, position_scale: typing.SupportsFloat | typing.SupportsIndex, velocity_weight: typing.SupportsFloat | typing.SupportsIndex, rate_weight: typing.SupportsFloat | typing.SupportsIndex, crash_penalty: typing.SupportsFloat | typing.SupportsIndex, obs_high: typing.Any, terms: typing.SupportsInt | typing.SupportsIndex, motors: bool = False, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(self, ctbr: bool, matrix: bool, dt: typing.SupportsFloat | typing.SupportsIndex, physics_per_action: typing.SupportsInt | typing.SupportsIndex, control_hz: typing.SupportsFloat | typing.SupportsIndex, max_steps: typing.SupportsInt | typing.SupportsIndex, max_rates: typing.Any, rate_gains: typing.Any, arena_low: typing.Any, arena_high: typing.Any, position_scale: typing.SupportsFloat | typing.SupportsIndex, velocity_weight: typing.SupportsFloat | typing.SupportsIndex, rate_weight: typing.SupportsFloat | typing.SupportsIndex, crash_penalty: typing.SupportsFloat | typing.SupportsIndex, obs_high: typing.Any, terms: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0, motors: bool = False) -> None:
         ...
     def step(self, x: numpy.typing.ArrayLike, params: numpy.typing.ArrayLike, steps: numpy.typing.ArrayLike, center: numpy.typing.ArrayLike, amp: numpy.typing.ArrayLike, freq: numpy.typing.ArrayLike, phase: numpy.typing.ArrayLike, actions: numpy.typing.ArrayLike, hold: typing.Any = None) -> tuple:
         """
@@ -3144,6 +3144,11 @@ class _EnvStepper:
     def obs_size(self) -> int:
         """
         Entries of one observation (19 or 24).
+        """
+    @property
+    def state_size(self) -> int:
+        """
+        Entries of one environment's state (13, or 17 with motors: w1..w4 last).
         """
 class Imu:
     """

@@ -1347,11 +1347,13 @@ TEST_CASE("rollout_model: the motored quaternion model flies normalised commands
     // the projection sums |q|^2 in another order on lanes (quaternion_against_simulate): rounding only
     CHECK((xb - x).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
     // and the motors settle at w_cmd = a + b u, not at u
-    const double w_cmd = params[i].motor_offset + params[i].motor_gain * ui[0];
-    CHECK(std::abs(xb[13] - w_cmd) < 1e-3 * w_cmd);
+    for (int j = 0; j < 4; ++j) {
+      const double w_cmd = params[i].motor_offset + params[i].motor_gain * ui[j];
+      CHECK(std::abs(xb[13 + j] - w_cmd) < 1e-3 * w_cmd);
+    }
   }
   // Drones of one rollout take one kind of input.
   params[3].motor_gain = 0.0;
   auto run = [&] { return qb::rollout_model<Motored, double>(pb, opt, xf.data()); };
-  CHECK_THROWS_WITH(run(), Catch::Contains("params[3]: every drone's input must be of one kind"));
+  CHECK_THROWS_WITH(run(), Catch::Contains("params: drone 3: every drone's motors must take one kind of command"));
 }

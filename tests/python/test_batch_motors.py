@@ -110,7 +110,7 @@ def test_motored_batch_errors():
     with pytest.raises(ValueError, match=r"x0 must have shape \(N, 17\) for NewtonEulerQuaternionWithMotors"):
         qc.rollout(x0[:, :13], u, model=MOTORED, params=params)
     mixed = [params[0], params[1].replace(motor_gain=0.0, motor_offset=0.0), params[2]]
-    with pytest.raises(ValueError, match=r"params\[1\]: every drone's input must be of one kind: motor_gain > 0"):
+    with pytest.raises(ValueError, match=r"params: drone 1: every drone's motors must take one kind of command, motor_gain > 0"):
         qc.rollout(x0, u, model=MOTORED, params=mixed)
     bad = u.copy()
     bad[2, 1] = np.nan

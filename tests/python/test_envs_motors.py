@@ -67,7 +67,8 @@ def test_lqr_policy_hovers_the_motored_vehicle_through_its_command_map():
     policy2 = LqrPolicy(env2)
     for _ in range(300):
         obs, _, terminated, truncated, info = env2.step(policy2(obs))
-    assert not terminated and info["position_error"] < 0.02
+        assert not terminated
+    assert info["position_error"] < 0.02
 
 
 def test_lag_randomisation_draws_within_its_spread_and_keeps_the_other_draws():
@@ -95,7 +96,7 @@ def test_motored_env_bad_settings():
     core = env._core
     mixed = np.repeat(core.params, 2, axis=0)
     mixed[1, COL["motor_gain"]] = 0.0
-    with pytest.raises(ValueError, match="environment 1: every environment's motors must take one kind of command"):
+    with pytest.raises(ValueError, match="params: drone 1: every drone's motors must take one kind of command"):
         core._stepper.step(core.x, mixed, core.steps, core.center, core.amp, core.freq, core.phase, np.zeros((2, 4)))
     with pytest.raises(ValueError, match=r"x must be a C-contiguous float64 array of shape \(\*, 17\)"):
         core._stepper.step(core.x[:, :13].copy(), core.params, core.steps, core.center, core.amp, core.freq,

@@ -321,7 +321,7 @@ def test_crazyflie_replay_through_the_engine_matches_the_held_out_fit(crazyflie)
 
 def fleet_replay(fit, window, n=6, seed=0):
     """The window's commands flown by the batch engine (quadcopter.rollout, the motored quaternion model)
-    for the identified vehicle and n - 1 others with its lag and command gain varied by up to 25 %
+    for the identified vehicle and n - 1 others with its lag varied by up to 25 % and its command gain by 10 %
     (domain randomisation around the fit). Drone 0's rotor speeds must be sysid.replay's (simulate's)."""
     raw = sysid.replay(fit.params, window, trim=0.0)
     dt = float(np.median(np.diff(raw.t)))
@@ -343,9 +343,9 @@ def fleet_replay(fit, window, n=6, seed=0):
 def test_synthetic_identified_vehicle_flies_in_the_batch_engine(synthetic):
     p, log, fit = synthetic
     raw, speeds, params = fleet_replay(fit, log.window(8, 10))
-    # each randomised drone is the lag of its own parameters: a slower motor lags more
-    spread = np.abs(speeds - speeds[:, :1]).max(axis=(0, 2))
-    assert spread[0] == 0 and (spread[1:] > 1.0).all()
+    # each randomised drone flies its own lag and gain: every one's rotor speeds depart from drone 0's
+    spread = np.abs(speeds[:, 1:] - speeds[:, :1]).max(axis=(0, 2))
+    assert (spread > 1.0).all(), spread
 
 
 @needs_data

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <thread>
 
 #include "../params.hpp"
@@ -16,6 +17,19 @@
 namespace quadcopter::batch {
 inline namespace QUADCOPTER_BATCH_ISA_NS {  // per-level symbols (batch/isa.hpp)
 namespace detail {
+
+/// A motored model's lanes read once, through value_of (lane 0), whether their input is a normalised
+/// command (WithMotors: Params::motor_gain > 0), so the drones of one call must agree. Given the n
+/// drones' motor_gain(i), the message naming the first drone of another kind ("" when they agree).
+template <class Gain>
+std::string mixed_command_kinds(std::int64_t n, const Gain& motor_gain) {
+  for (std::int64_t i = 1; i < n; ++i)
+    if ((motor_gain(i) > 0.0) != (motor_gain(0) > 0.0))
+      return "drone " + std::to_string(i) + ": every drone's motors must take one kind of command, motor_gain > 0 "
+             "(normalised commands) for all or for none (drone 0: motor_gain = " + std::to_string(motor_gain(0)) +
+             ", drone " + std::to_string(i) + ": " + std::to_string(motor_gain(i)) + ")";
+  return "";
+}
 
 /// Chunks of W lanes for n drones.
 template <int W>

@@ -238,7 +238,7 @@ void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* act
                  const EnvOutputs& out) {
   using L = Lanes<T, W>;
   constexpr int kN = M::kStates;
-  constexpr bool kMotors = saturates_input_v<M>;  // WithMotors: its input is the motors' command
+  constexpr bool kMotors = has_command_map_v<M>;  // WithMotors: its input is the motors' command
   static_assert(kN == 13 + (kMotors ? 4 : 0), "env_step flies the 13-state quaternion model, with motors or not");
   auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::env_step: " + s); };
   if (env.n <= 0) fail("needs at least one environment");
@@ -259,12 +259,13 @@ void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* act
   static_assert(kColK < kParamCount && kColOmegaMax < kParamCount && kColGain < kParamCount,
                 "Params has fields k, omega_max and motor_gain");
   const bool shared = env.n_params == 1;
-  // With motors: whether the command is normalised, one kind for every row (the lanes' model reads it once).
+  // With motors: whether the command is normalised, one kind for every row (mixed_command_kinds).
   const bool normalised = kMotors && env.params[kColGain] > 0.0;
-  for (std::int64_t i = 1; kMotors && i < env.n_params; ++i)
-    if ((env.params[static_cast<std::int64_t>(kParamCount) * i + kColGain] > 0.0) != normalised)
-      fail("environment " + std::to_string(i) + ": every environment's motors must take one kind of command "
-           "(motor_gain > 0 for all or for none)");
+  if constexpr (kMotors) {
+    const std::string mixed = mixed_command_kinds(
+        env.n_params, [&](std::int64_t i) { return env.params[static_cast<std::int64_t>(kParamCount) * i + kColGain]; });
+    if (!mixed.empty()) fail("params: " + mixed);
+  }
   auto params_of = [&](std::int64_t i) { return params_row(env.params, shared ? 0 : i); };
   // A shared drone (n_params = 1, no randomisation): its lanes and model once per call, not per chunk.
   std::optional<M> shared_model;

@@ -22,6 +22,7 @@
 #include "../params.hpp"
 #include "../rotation.hpp"
 #include "../state.hpp"
+#include "chunks.hpp"
 #include "isa.hpp"
 #include "parallel.hpp"
 
@@ -276,12 +277,9 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
       fail("params[" + std::to_string(i) + "]: " + e.what());
     }
   }
-  if constexpr (has_command_map_v<S>) {  // the lanes' model reads whether its input is normalised once
-    for (std::int64_t i = 1; i < np; ++i)
-      if ((pb.params[i].motor_gain > 0.0) != (pb.params[0].motor_gain > 0.0))
-        fail("params[" + std::to_string(i) + "]: every drone's input must be of one kind: motor_gain > 0 "
-             "(normalised commands) for all drones or for none (params[0].motor_gain = " +
-             std::to_string(pb.params[0].motor_gain) + ")");
+  if constexpr (has_command_map_v<S>) {
+    const std::string mixed = mixed_command_kinds(np, [&](std::int64_t i) { return pb.params[i].motor_gain; });
+    if (!mixed.empty()) fail("params: " + mixed);
   }
   auto check_state = [&](const S* model, std::int64_t i) {  // model: only with has_validate_state_v
     const T* x = pb.x0 + kN * i;

@@ -61,23 +61,23 @@ class Randomization:
     motor : float
         Spread of the motor constants ``k`` (thrust) and ``b`` (drag torque), drawn independently,
         in [0, 1).
-    lag : float
-        Spread of the motor time constant ``tau_m``, in [0, 1); environments with ``motors=True`` only
-        (an identified vehicle's lag, ``quadcopter.sysid``).
     wind : float
         Each component of the constant wind ``wind_x, wind_y, wind_z`` is ``U(-wind, wind)`` [m/s];
         it acts through the linear drag ``Ax, Ay, Az``.
     turbulence : Turbulence, mapping or None
         Dryden turbulence on top of that wind, one seeded realisation per episode (a mapping: the
         fields of :class:`Turbulence`); None: none.
+    lag : float
+        Spread of the motor time constant ``tau_m``, in [0, 1); environments with ``motors=True`` only
+        (an identified vehicle's lag, ``quadcopter.sysid``).
     """
 
     mass: float = 0.0
     inertia: float = 0.0
     motor: float = 0.0
-    lag: float = 0.0
     wind: float = 0.0
     turbulence: Optional[Turbulence] = None
+    lag: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "turbulence", Turbulence.of(self.turbulence, "Randomization.turbulence"))
@@ -206,13 +206,7 @@ class EnvCore:
         self.params = np.tile(row, (self.n, 1)) if self.randomized else row[None, :].copy()
         self._float32 = config.physics_dtype == "float32"
         _env_validate_params(self.params, self._float32)
-        # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
-        # With motors the rotor speeds w1..w4 follow the 13 (at the drone's hover speeds at each reset).
         self.motors = bool(config.motors)
-        self.x = np.zeros((self.n, 17 if self.motors else 13), dtype=np.dtype(config.physics_dtype))
-        self.x[:, 6] = 1.0
-        if self.motors:
-            self.x[:, 13:17] = self._hover_speeds(np.arange(self.n))
         # Only the tracking tasks have a moving reference; the fixed ones keep no sinusoids (terms = 0).
         self.moving = config.task.reference in ("figure-eight", "random")
         terms = TERMS if self.moving else 0
@@ -230,6 +224,12 @@ class EnvCore:
             arena_low=task.arena_low, arena_high=task.arena_high, position_scale=w.position_scale,
             velocity_weight=w.velocity_weight, rate_weight=w.rate_weight, crash_penalty=w.crash_penalty,
             obs_high=self.obs_high, terms=terms, motors=self.motors)
+        # The state in the physics precision: float32 flies twice as many drones per SIMD lane vector.
+        # With motors the rotor speeds w1..w4 follow the 13 (at the drone's hover speeds at each reset).
+        self.x = np.zeros((self.n, self._stepper.state_size), dtype=np.dtype(config.physics_dtype))
+        self.x[:, 6] = 1.0
+        if self.motors:
+            self.x[:, 13:17] = self._hover_speeds(np.arange(self.n))
         self._no_action = np.zeros((self.n, 4))
         self._all = np.ones(self.n, dtype=bool)
         turbulence = config.randomization.turbulence  # each env's realisation, added to its constant wind
@@ -243,7 +243,7 @@ class EnvCore:
         rows = np.asarray(rows, dtype=np.int64)
         if rows.size == 0:
             return
-        # with motors one more: the lag's spread (the other draws keep their places)
+        # with motors one more, the lag's spread, last: the other 42 keep their places in this draw
         u = np.stack([rng.random(_DRAWS + self.motors) for rng in rngs])  # (R, _DRAWS [+ 1]) in [0, 1)
         task, rnd = self.config.task, self.config.randomization
 
@@ -269,7 +269,7 @@ class EnvCore:
                 p[:, _COL["tau_m"]] *= spread(_DRAWS, rnd.lag)
             _env_validate_params(p, self._float32)  # once per episode, in the physics precision
             self.params[rows] = p
-        if self.gusts is not None:  # its seed after the _DRAWS uniforms: other episodes' draws unchanged
+        if self.gusts is not None:  # its seed after the episode's uniforms: those are as without turbulence
             self.gusts.reset(rows, rngs, self.params[np.ix_(rows, _WIND_COLS)])
 
         home = np.asarray(task.home, dtype=np.float64)
@@ -304,8 +304,9 @@ class EnvCore:
 
     def _hover_speeds(self, rows: np.ndarray) -> np.ndarray:
         """The rotor speeds (len(rows), 4) [rad/s] that hold each env's (randomised) drone in hover."""
-        def hover(row):
-            return np.asarray(NewtonEulerQuaternion(params_from_row(row)).hover_input())
+        def hover(row):  # within the motors' range: a randomised drone's hover may need more than omega_max
+            p = params_from_row(row)
+            return np.clip(np.asarray(NewtonEulerQuaternion(p).hover_input()), p.omega_min, p.omega_max)
         if not self.randomized:
             return np.tile(hover(self.params[0]), (len(rows), 1))
         return np.array([hover(self.params[i]) for i in rows])

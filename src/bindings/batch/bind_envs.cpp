@@ -42,7 +42,7 @@ class EnvStepper {
              std::int64_t max_steps, const py::handle& max_rates, const py::handle& rate_gains,
              const py::handle& arena_low, const py::handle& arena_high, double position_scale,
              double velocity_weight, double rate_weight, double crash_penalty, const py::handle& obs_high,
-             int terms, bool motors, int threads) {
+             int terms, int threads, bool motors) {
     spec_.ctbr = ctbr;
     spec_.motors = motors;
     spec_.matrix = matrix;
@@ -94,6 +94,7 @@ class EnvStepper {
   }
 
   int obs_size() const { return spec_.obs_size(); }
+  int state_size() const { return spec_.state_size(); }
 
  private:
   template <class T>
@@ -157,13 +158,15 @@ reference, the observation, the reward and the episode's end.
 )doc")
       .def(py::init<bool, bool, double, std::int64_t, double, std::int64_t, const py::handle&, const py::handle&,
                     const py::handle&, const py::handle&, double, double, double, double, const py::handle&, int,
-                    bool, int>(),
+                    int, bool>(),
            py::arg("ctbr"), py::arg("matrix"), py::arg("dt"), py::arg("physics_per_action"), py::arg("control_hz"),
            py::arg("max_steps"), py::arg("max_rates"), py::arg("rate_gains"), py::arg("arena_low"),
            py::arg("arena_high"), py::arg("position_scale"), py::arg("velocity_weight"), py::arg("rate_weight"),
-           py::arg("crash_penalty"), py::arg("obs_high"), py::arg("terms"), py::arg("motors") = false,
-           py::arg("threads") = 0)
+           py::arg("crash_penalty"), py::arg("obs_high"), py::arg("terms"), py::arg("threads") = 0,
+           py::arg("motors") = false)
       .def_property_readonly("obs_size", &EnvStepper::obs_size, "Entries of one observation (19 or 24).")
+      .def_property_readonly("state_size", &EnvStepper::state_size,
+                             "Entries of one environment's state (13, or 17 with motors: w1..w4 last).")
       .def("step", &EnvStepper::step, py::arg("x"), py::arg("params"), py::arg("steps"), py::arg("center"),
            py::arg("amp"), py::arg("freq"), py::arg("phase"), py::arg("actions"), py::arg("hold") = py::none(),
            R"doc(

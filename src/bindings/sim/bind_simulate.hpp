@@ -172,7 +172,6 @@ void resolve_crossings(const M& model, quadcopter::SimulateOptions& opt,
   }
 }
 
-
 /// The state a Controller sees on model M: 12 (the Euler-angle layout), 13 (quaternion attitude,
 /// for controllers that accept it), the base model's for WithMotors, or 0 (none).
 template <class M>

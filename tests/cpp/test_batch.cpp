@@ -479,6 +479,31 @@ TEST_CASE("run_shares: threads that cannot start leave their shares to the calle
   }
 }
 
+TEST_CASE("run_shares_pooled: every share once per call, from one caller or several at once", "[batch]") {
+  // The pool's workers persist between calls; a caller that finds the pool busy runs on threads of
+  // its own. Each share runs exactly once either way, and a share's exception reaches its caller.
+  auto calls = [](int n_calls, int shares, std::vector<std::atomic<int>>& ran) {
+    for (int c = 0; c < n_calls; ++c)
+      qb::run_shares_pooled(shares, [&](int s) { ran[static_cast<std::size_t>(s)].fetch_add(1); });
+  };
+  std::vector<std::atomic<int>> a(7), b(7);
+  for (auto& r : a) r.store(0);
+  for (auto& r : b) r.store(0);
+  std::thread other([&] { calls(300, 7, b); });
+  calls(300, 7, a);
+  other.join();
+  for (const auto& r : a) CHECK(r.load() == 300);
+  for (const auto& r : b) CHECK(r.load() == 300);
+  std::atomic<int> after{0};
+  CHECK_THROWS_WITH(qb::run_shares_pooled(3,
+                                          [&](int s) {
+                                            if (s == 1) throw std::runtime_error("share 1 failed");
+                                          }),
+                    "share 1 failed");
+  qb::run_shares_pooled(3, [&](int) { after.fetch_add(1); });  // the pool serves on after a failed share
+  CHECK(after.load() == 3);
+}
+
 TEST_CASE("rollout caps threads at 4 per hardware thread and at the chunk count", "[batch]") {
   const Batch<double> b(4096, 3);
   qb::RolloutProblem<double> pb = b.problem();

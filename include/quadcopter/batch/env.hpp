@@ -232,6 +232,11 @@ inline void validate_env_params(const double* table, std::int64_t rows, bool flo
 }
 
 namespace detail {
+/// Chunk-steps (one RK4 step of one chunk of lanes, about 0.2 us) below which env_step runs on the
+/// calling thread: measured on the 2-core development machine, 16 environments x 10 steps took 19 us
+/// on one thread and 36-50 us on two, 256 x 10 118 us and 85-89 us.
+inline constexpr std::int64_t kMinSharedWork = 256;
+
 /// env_step on the lanes model M (NewtonEulerQuaternion<L> or WithMotors of it).
 template <class M, class T, int W>
 void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* actions, const std::uint8_t* hold,
@@ -337,13 +342,14 @@ void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* act
     for (int l = 0; l < count; ++l) env_outcome(spec, env, first + l, held(first + l), diverged[l], out);
   };
 
-  const ThreadPlan plan(n_chunks, spec.threads);
-  run_shares(
-      plan.threads,
-      [&](int tid, bool) {
-        for (std::int64_t c = plan.begin(tid); c < plan.end(tid); ++c) run_chunk(c);
-      },
-      [] {}, [] {});
+  // The threads: a call is a few hundred microseconds, so they are the process's pool (parallel.hpp),
+  // not started per call; and one thread for a call whose work is below kMinSharedWork chunk-steps
+  // (about 50 us), which a second thread's wake-up and hand-over would not repay.
+  const bool small = n_chunks * std::max<std::int64_t>(1, spec.physics_per_action) < kMinSharedWork;
+  const ThreadPlan plan(n_chunks, small ? 1 : spec.threads);
+  run_shares_pooled(plan.threads, [&](int share) noexcept {
+    for (std::int64_t c = plan.begin(share); c < plan.end(share); ++c) run_chunk(c);
+  });
   const std::int64_t bad = bad_row.load();
   if (bad >= 0)
     fail("the parameters of environments " + std::to_string(bad) + ".." + std::to_string(std::min(n, bad + W) - 1) +

@@ -90,7 +90,11 @@ struct EnvSpec {
   int terms = 2;                ///< sinusoids per axis of the reference
   int threads = 0;              ///< <= 0: every hardware thread
 
-  int state_size() const noexcept { return motors ? 17 : 13; }
+  /// The state's entries per environment: the physics model's kStates (13, or 17 with motors).
+  int state_size() const noexcept {
+    using Q = NewtonEulerQuaternion<double>;
+    return motors ? WithMotors<Q>::kStates : Q::kStates;
+  }
   int obs_size() const noexcept {
     int n = 0;
     for (const ObsSegment& g : env_observation_layout(matrix)) n += g.size;
@@ -244,7 +248,6 @@ void env_step_on(const EnvSpec& spec, const EnvArrays<T>& env, const double* act
   using L = Lanes<T, W>;
   constexpr int kN = M::kStates;
   constexpr bool kMotors = has_command_map_v<M>;  // WithMotors: its input is the motors' command
-  static_assert(kN == 13 + (kMotors ? 4 : 0), "env_step flies the 13-state quaternion model, with motors or not");
   auto fail = [](const std::string& s) { throw std::invalid_argument("quadcopter::batch::env_step: " + s); };
   if (env.n <= 0) fail("needs at least one environment");
   if (!env.x || !env.params || !env.steps || !env.center || !env.amp || !env.freq || !env.phase || !actions ||

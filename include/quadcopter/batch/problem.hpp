@@ -317,29 +317,25 @@ void validate_problem(const RolloutProblem<T>& pb, const RolloutOptions& opt) {
   } else {
     for (std::int64_t i = 0; i < pb.n; ++i) check_state(nullptr, i);
   }
+  // A motored model's input is a command its motors saturate: finite is all it must be.
+  constexpr bool kCommand = saturates_input_v<S>;
   auto check_speeds = [&](const T* omega, bool per_step) {
     const std::int64_t rows = per_step ? opt.steps * pb.n : pb.n;
     for (std::int64_t r = 0; r < rows; ++r) {
       const std::int64_t drone = r % pb.n;
-      const double wmax = pb.params_of(drone).omega_max;
+      const double wmax = kCommand ? 0.0 : pb.params_of(drone).omega_max;
       for (int j = 0; j < 4; ++j) {
         const double w = static_cast<double>(omega[4 * r + j]);
-        if constexpr (saturates_input_v<S>) {  // a motored model's command: the motors saturate it
-          if (!std::isfinite(w)) {
-            std::ostringstream os;
-            os << "omega: command " << (j + 1) << " of drone " << drone;
-            if (per_step) os << " at step " << r / pb.n;
-            os << " is " << w << ", it must be finite";
-            fail(os.str());
-          }
-          continue;
-        }
         // finite too: with the default omega_max = inf, w = inf would pass the range check
-        if (!(std::isfinite(w) && w >= 0.0 && w <= wmax)) {
+        if (!(std::isfinite(w) && (kCommand || (w >= 0.0 && w <= wmax)))) {
           std::ostringstream os;
-          os << "omega: rotor " << (j + 1) << " of drone " << drone;
+          os << "omega: " << (kCommand ? "command " : "rotor ") << (j + 1) << " of drone " << drone;
           if (per_step) os << " at step " << r / pb.n;
-          os << " is " << w << " rad/s, it must be finite and in [0, " << wmax << "] (Params.omega_max)";
+          os << " is " << w;
+          if (kCommand)
+            os << ", it must be finite";
+          else
+            os << " rad/s, it must be finite and in [0, " << wmax << "] (Params.omega_max)";
           fail(os.str());
         }
       }

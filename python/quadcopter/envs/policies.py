@@ -9,7 +9,7 @@ from typing import Optional
 
 import numpy as np
 
-from .._core import (FlatReference, NewtonEuler, Se3Controller, design_hover_lqr,
+from .._core import (FlatReference, NewtonEuler, NewtonEulerQuaternion, Se3Controller, design_hover_lqr,
                      quaternion_to_euler_state)
 from ._common import nominal_params
 
@@ -24,11 +24,12 @@ class _ObservationPolicy:
                              f"action={config.action!r}, rotation={config.rotation!r}")
         self.params = nominal_params(config)
         self.omega_max = self.params.omega_max
-        # The action that commands rotor speeds omega: omega / omega_max, or with motors and a command
-        # map (Params.motor_gain > 0) the normalised command (omega - motor_offset) / motor_gain.
-        mapped = config.motors and self.params.motor_gain > 0
-        self._offset = self.params.motor_offset if mapped else 0.0
-        self._scale = self.params.motor_gain if mapped else self.omega_max
+        # The action that commands rotor speeds omega: omega / omega_max, or with motors the motors'
+        # command of those speeds (the C++ command map, WithMotors::command_for_speeds), which is a
+        # normalised command in [0, 1] when the drone has a command map.
+        motored = NewtonEulerQuaternion(self.params, motors=True) if config.motors else None
+        self._command = None if motored is None else motored.command_for_speeds
+        self._scale = 1.0 if motored is not None and motored.commands_normalised else self.omega_max
 
     def _rotor_speeds(self, x13: np.ndarray, ref_pos: np.ndarray, ref_vel: np.ndarray) -> np.ndarray:
         raise NotImplementedError
@@ -42,7 +43,8 @@ class _ObservationPolicy:
             x13 = o[0:13].copy()  # x y z vx vy vz qw qx qy qz p q r, as the observation's first entries
             x13[6:10] /= np.linalg.norm(x13[6:10])  # float32 rounding of the observed quaternion
             omega = self._rotor_speeds(x13, o[0:3] + o[13:16], o[3:6] + o[16:19])
-            out[i] = 2.0 * (np.asarray(omega) - self._offset) / self._scale - 1.0
+            command = np.asarray(omega if self._command is None else self._command(omega))
+            out[i] = 2.0 * command / self._scale - 1.0
         return out.reshape(obs.shape[:-1] + (4,))
 
 

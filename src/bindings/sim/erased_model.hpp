@@ -2,7 +2,7 @@
 // A bound model behind function pointers, for simulate(): every bound model with N states and the
 // same input check (Saturates: a command the model clamps itself, or rotor speeds range-checked
 // against omega_max) runs the one simulate() instantiation of ErasedModel<N, Saturates>, compiled
-// once (sim/simulate_groups.hpp), where a template per model type compiled simulate() with every
+// once (QCB_SIMULATE_GROUPS, sim/bind_simulate.hpp), where a template per model type compiled simulate() with every
 // method (euler, rk4, rk45, CVODE, their closed loops and events) eleven times: most of the module's
 // compile time. It is the model concept (models/concept.hpp) with its optional parts as values:
 //   derivative        the model's own (model_rhs, compiled once per model type); the integrators

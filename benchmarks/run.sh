@@ -99,6 +99,16 @@ if len(sys.argv) > 2:
         print(f"  {name:40s} {100 * (max(ms) / min(ms) - 1):5.1f} %")
 PY
 
+# The same rk4_step in a consumer of the *installed* package, with its own Release flags
+# (consumer/: find_package(quadcopter) and the exported target, as a user builds it; issue 31).
+echo
+echo "== rk4_step against the hand-written loop, from a consumer of the installed package"
+cmake --install "$build" --prefix "$build/install" >/dev/null
+cmake -S benchmarks/consumer -B "$build/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_PREFIX_PATH="$repo/$build/install" >/dev/null
+cmake --build "$build/consumer" -j "$jobs"
+"$build/consumer/rk4_consumer" || status=$?
+
 # Variable-step integrators: whole section-3 runs of simulate() per method and tolerance
 # (bench_integrators.cpp), then the same from Python against SciPy's solve_ivp (compare_ivp.py).
 echo

@@ -98,20 +98,20 @@ Eigen::Matrix<Scalar, 4, 4> mixer_matrix(const Params<Scalar>& p) {
 /// i) and its drag torque from q_i (b q_i): rotor_wrench passes w_i^2 for both; ground effect
 /// (models/ground.hpp) passes gain_i w_i^2 for the thrust.
 template <class Scalar>
-Wrench<Scalar> rotor_wrench_of_squares(const Params<Scalar>& p, const Scalar (&t)[4], const Scalar (&q)[4]) noexcept {
+QUADCOPTER_ALWAYS_INLINE Wrench<Scalar> rotor_wrench_of_squares(const Params<Scalar>& p, const Scalar (&t)[4], const Scalar (&q)[4]) noexcept {
   const auto& rx = p.rx;
   const auto& ry = p.ry;
   const auto& s = p.spin;
   Wrench<Scalar> out;
   out.thrust = p.k * (t[0] + t[1] + t[2] + t[3]);
   const Scalar lk = p.l * p.k;
-  out.tau_B << lk * (ry[0] * t[0] + ry[1] * t[1] + ry[2] * t[2] + ry[3] * t[3]),
-      -lk * (rx[0] * t[0] + rx[1] * t[1] + rx[2] * t[2] + rx[3] * t[3]),
-      -p.b * (s[0] * q[0] + s[1] * q[1] + s[2] * q[2] + s[3] * q[3]);
+  out.tau_B = Vector3<Scalar>(lk * (ry[0] * t[0] + ry[1] * t[1] + ry[2] * t[2] + ry[3] * t[3]),
+                              -lk * (rx[0] * t[0] + rx[1] * t[1] + rx[2] * t[2] + rx[3] * t[3]),
+                              -p.b * (s[0] * q[0] + s[1] * q[1] + s[2] * q[2] + s[3] * q[3]));
   return out;
 }
 template <class Scalar, class Derived>
-Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
+QUADCOPTER_ALWAYS_INLINE Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
   const Scalar w2[4] = {omega[0] * omega[0], omega[1] * omega[1], omega[2] * omega[2], omega[3] * omega[3]};
   return rotor_wrench_of_squares(p, w2, w2);
 }
@@ -119,7 +119,7 @@ Wrench<Scalar> rotor_wrench(const Params<Scalar>& p, const Eigen::MatrixBase<Der
 /// Net rotor angular momentum about +z_B divided by I_M: sum_i s_i w_i (= -(w1 - w2 + w3 - w4) for
 /// the default spins; Luukkonen's w_Gamma = w1 - w2 + w3 - w4 of eq. 11 is its negative).
 template <class Scalar, class Derived>
-Scalar rotor_spin_sum(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
+QUADCOPTER_ALWAYS_INLINE Scalar rotor_spin_sum(const Params<Scalar>& p, const Eigen::MatrixBase<Derived>& omega) noexcept {
   return p.spin[0] * omega[0] + p.spin[1] * omega[1] + p.spin[2] * omega[2] + p.spin[3] * omega[3];
 }
 

@@ -6,6 +6,19 @@
 #include <cmath>
 #include <type_traits>
 
+// Forces inlining of the thin forwarders around a model's derivative (detail::rhs, WithWind) and of
+// the small laws on its hot path, which GCC's size heuristics otherwise keep as calls in the hot
+// loops once a large derivative has used up the caller's inlining budget.
+#ifndef QUADCOPTER_ALWAYS_INLINE
+#if defined(__GNUC__) || defined(__clang__)
+#define QUADCOPTER_ALWAYS_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define QUADCOPTER_ALWAYS_INLINE __forceinline
+#else
+#define QUADCOPTER_ALWAYS_INLINE inline
+#endif
+#endif
+
 namespace quadcopter {
 
 /// Value of an arithmetic scalar, as double.

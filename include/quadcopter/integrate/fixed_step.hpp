@@ -3,44 +3,72 @@
 // Scalar and a const derivative(x, u), or derivative(t, x, u) for a time-varying one, which needs
 // the overloads that take the time). The input is held constant over the step (zero-order
 // hold). Stages are fixed-size Eigen vectors on the stack: no allocation, no type erasure.
+// Each step runs on the model's plain view when it has one and plain() holds (concept.hpp), and is
+// forced inline, as a hand-written loop would be: the stages then stay in registers.
 #include <type_traits>
 
 #include "../models/concept.hpp"
 
 namespace quadcopter {
 
+namespace detail {
+// One step of each method on `model` (the model itself or its plain view).
+template <class M>
+QUADCOPTER_ALWAYS_INLINE typename M::State euler(const M& model, double t, const typename M::State& x,
+                                                 const typename M::Input& u, const typename M::Scalar& h) noexcept {
+  return x + h * rhs(model, t, x, u);
+}
+template <class M>
+QUADCOPTER_ALWAYS_INLINE typename M::State rk4(const M& model, double t, const typename M::State& x,
+                                               const typename M::Input& u, const typename M::Scalar& h) noexcept {
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  const Scalar half = h / Scalar(2);
+  const double hd = static_cast<double>(value_of(h));
+  const State k1 = rhs(model, t, x, u);
+  const State k2 = rhs(model, t + 0.5 * hd, State(x + half * k1), u);
+  const State k3 = rhs(model, t + 0.5 * hd, State(x + half * k2), u);
+  const State k4 = rhs(model, t + hd, State(x + h * k3), u);
+  return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+}
+}  // namespace detail
+
 /// Forward Euler from time t [s]: x + h f(t, x, u). First order.
 template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
-typename Model::State euler_step(const Model& model, double t, const typename Model::State& x,
-                                 const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
-  return x + h * detail::rhs(model, t, x, u);
+QUADCOPTER_ALWAYS_INLINE typename Model::State euler_step(const Model& model, double t,
+                                                          const typename Model::State& x,
+                                                          const typename Model::Input& u,
+                                                          const typename Model::Scalar& h) noexcept {
+  if constexpr (has_plain_view_v<Model>) {
+    if (model.plain()) return detail::euler(model.plain_view(), t, x, u, h);
+  }
+  return detail::euler(model, t, x, u, h);
 }
 
 /// Classical fourth-order Runge-Kutta from time t [s] (a time-varying model is evaluated at t,
 /// t + h/2 and t + h; value_of(h) is the step in time).
 template <class Model, std::enable_if_t<is_model_v<Model>, int> = 0>
-typename Model::State rk4_step(const Model& model, double t, const typename Model::State& x,
-                               const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
-  using Scalar = typename Model::Scalar;
-  using State = typename Model::State;
-  const Scalar half = h / Scalar(2);
-  const double hd = static_cast<double>(value_of(h));
-  const State k1 = detail::rhs(model, t, x, u);
-  const State k2 = detail::rhs(model, t + 0.5 * hd, State(x + half * k1), u);
-  const State k3 = detail::rhs(model, t + 0.5 * hd, State(x + half * k2), u);
-  const State k4 = detail::rhs(model, t + hd, State(x + h * k3), u);
-  return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
+QUADCOPTER_ALWAYS_INLINE typename Model::State rk4_step(const Model& model, double t,
+                                                        const typename Model::State& x,
+                                                        const typename Model::Input& u,
+                                                        const typename Model::Scalar& h) noexcept {
+  if constexpr (has_plain_view_v<Model>) {
+    if (model.plain()) return detail::rk4(model.plain_view(), t, x, u, h);
+  }
+  return detail::rk4(model, t, x, u, h);
 }
 
 /// The same steps of a time-invariant model, derivative(x, u) (t does not matter).
 template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
-typename Model::State euler_step(const Model& model, const typename Model::State& x,
-                                 const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
+QUADCOPTER_ALWAYS_INLINE typename Model::State euler_step(const Model& model, const typename Model::State& x,
+                                                          const typename Model::Input& u,
+                                                          const typename Model::Scalar& h) noexcept {
   return euler_step(model, 0.0, x, u, h);
 }
 template <class Model, std::enable_if_t<is_model_v<Model> && !is_time_varying_v<Model>, int> = 0>
-typename Model::State rk4_step(const Model& model, const typename Model::State& x,
-                               const typename Model::Input& u, const typename Model::Scalar& h) noexcept {
+QUADCOPTER_ALWAYS_INLINE typename Model::State rk4_step(const Model& model, const typename Model::State& x,
+                                                        const typename Model::Input& u,
+                                                        const typename Model::Scalar& h) noexcept {
   return rk4_step(model, 0.0, x, u, h);
 }
 

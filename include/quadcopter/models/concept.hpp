@@ -63,6 +63,14 @@
 //   static constexpr bool kSaturatesInput = true;                    (saturates_input_v<M>)
 //       The input is a command the model saturates itself (WithMotors, models/motors.hpp): any
 //       finite input is valid, so simulate() does not range-check it (see params() above).
+//   bool plain() const noexcept;  View plain_view() const noexcept;   (has_plain_view_v<M>)
+//       A compile-time fast path. plain() is true when every term the parameters may switch on
+//       is off (RigidBodyModel: aerodynamics, inertia products, ground effect and contact), and
+//       plain_view() is then a model of the same State and Input whose derivative leaves those
+//       terms out at compile time: the same law, the same bits. rk4_step / euler_step test plain()
+//       once per step and run the whole step on the view (integrate/fixed_step.hpp), so the optimiser
+//       sees one straight-line derivative per stage instead of four run-time branches in each
+//       (benchmarks/README.md, "One drone at hand-written speed"). The view refers to the model.
 //
 #include <array>
 #include <type_traits>
@@ -73,17 +81,6 @@
 #include "../dual.hpp"
 #include "../scalar.hpp"
 
-// Forces inlining of the thin forwarders around a model's derivative (detail::rhs, WithWind), which
-// GCC's size heuristics otherwise keep as calls in the hot loops.
-#ifndef QUADCOPTER_ALWAYS_INLINE
-#if defined(__GNUC__) || defined(__clang__)
-#define QUADCOPTER_ALWAYS_INLINE inline __attribute__((always_inline))
-#elif defined(_MSC_VER)
-#define QUADCOPTER_ALWAYS_INLINE __forceinline
-#else
-#define QUADCOPTER_ALWAYS_INLINE inline
-#endif
-#endif
 
 namespace quadcopter {
 
@@ -137,6 +134,12 @@ template <class M>
 struct has_singularity<M, std::void_t<singularity_measure_t<M>, decltype(std::declval<const M&>().kSingularityName)>>
     : std::bool_constant<std::is_convertible_v<singularity_measure_t<M>, double> &&
                          std::is_convertible_v<decltype(std::declval<const M&>().kSingularityName), const char*>> {};
+
+template <class M, class = void>
+struct has_plain_view : std::false_type {};
+template <class M>
+struct has_plain_view<M, std::void_t<decltype(std::declval<const M&>().plain_view()),
+                                     decltype(bool(std::declval<const M&>().plain()))>> : std::true_type {};
 
 template <class M, class = void>
 struct saturates_input : std::false_type {};
@@ -204,6 +207,10 @@ QUADCOPTER_ALWAYS_INLINE typename M::State rhs(const M& model, double t, const X
   else return model.derivative(x, u);
 }
 }  // namespace detail
+
+/// M offers a compile-time fast path: plain() and plain_view() (see above).
+template <class M>
+inline constexpr bool has_plain_view_v = concept_detail::has_plain_view<M>::value;
 
 /// M has an attitude (parametrisation) singularity: static singularity_measure(x) and kSingularityName.
 template <class M>

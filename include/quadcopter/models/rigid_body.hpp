@@ -36,7 +36,7 @@ struct Triple {
 /// one definition of the law: the models' translational_acceleration, the SE(3) law and the
 /// trajectory inversions (which compensate it) all call it or linear_drag_W.
 template <class Scalar>
-Scalar linear_drag(const Scalar& A, const ScalarArg<Scalar>& v, const ScalarArg<Scalar>& wind) noexcept {
+QUADCOPTER_ALWAYS_INLINE Scalar linear_drag(const Scalar& A, const ScalarArg<Scalar>& v, const ScalarArg<Scalar>& wind) noexcept {
   return A * (v - wind);
 }
 /// The linear drag force [N] at world-frame velocity v_W (world frame; it acts as -linear_drag_W).
@@ -52,7 +52,7 @@ Vector3<Scalar> linear_drag_W(const Params<Scalar>& p, const Vector3<Scalar>& v_
 /// `wind_W` is the wind velocity [m/s], world frame: the constant one of Params, or what a
 /// time-varying wind gives at this instant (WithWind, models/with_wind.hpp).
 template <class Scalar>
-Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
+QUADCOPTER_ALWAYS_INLINE Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
                                            const ScalarArg<Scalar>& zBx_W, const ScalarArg<Scalar>& zBy_W,
                                            const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
                                            const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W,
@@ -63,7 +63,7 @@ Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarA
 }
 /// The same in the constant wind of the parameters (wind_x, wind_y, wind_z).
 template <class Scalar>
-Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
+QUADCOPTER_ALWAYS_INLINE Triple<Scalar> translational_acceleration(const Params<Scalar>& p, const ScalarArg<Scalar>& thrust,
                                            const ScalarArg<Scalar>& zBx_W, const ScalarArg<Scalar>& zBy_W,
                                            const ScalarArg<Scalar>& zBz_W, const ScalarArg<Scalar>& vx_W,
                                            const ScalarArg<Scalar>& vy_W, const ScalarArg<Scalar>& vz_W) noexcept {
@@ -83,7 +83,7 @@ bool has_inertia_products(const Params<Scalar>& p) noexcept {
 /// tensor (has_inertia_products, decided once by the model); else the diagonal form, in the
 /// papers' operation order.
 template <class Scalar>
-Triple<Scalar> body_rate_derivative(const Params<Scalar>& p, const ScalarArg<Scalar>& p_B,
+QUADCOPTER_ALWAYS_INLINE Triple<Scalar> body_rate_derivative(const Params<Scalar>& p, const ScalarArg<Scalar>& p_B,
                                      const ScalarArg<Scalar>& q_B, const ScalarArg<Scalar>& r_B,
                                      const Vector3<Scalar>& tau_B, const ScalarArg<Scalar>& spin_sum,
                                      bool full = false) noexcept {

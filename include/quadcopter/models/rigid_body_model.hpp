@@ -24,6 +24,7 @@
 #include <array>
 #include <cstddef>
 #include <tuple>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -99,7 +100,7 @@ class RigidBodyModel {
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega,
                    const Vector3<Scalar>& wind_W) const noexcept {
     const Wrench<Scalar> u = wrench_of(x, omega);
-    return rhs(x, u, rotor_spin_sum(p_, omega), &omega, wind_W);
+    return rhs<true>(x, u, rotor_spin_sum(p_, omega), &omega, wind_W);
   }
 
   /// The same right-hand side driven directly by thrust and body torques; `spin_sum` is
@@ -108,7 +109,40 @@ class RigidBodyModel {
   template <class DX>
   State derivative_from_wrench(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u,
                                const Scalar& spin_sum) const noexcept {
-    return rhs(x, u, spin_sum, static_cast<const Input*>(nullptr), wind_W(p_));
+    return rhs<true>(x, u, spin_sum, static_cast<const Input*>(nullptr), wind_W(p_));
+  }
+
+  /// The same model with the optional terms (aerodynamics, inertia products, ground effect and
+  /// contact) left out at compile time: what rk4_step and euler_step run when plain() holds
+  /// (models/concept.hpp, plain_view). It refers to this model. Offered for float and double only:
+  /// the batch lanes gained nothing from it (measured at AVX2) and their kernels would compile
+  /// every step twice; AutoDiff evaluations are not latency-bound.
+  class PlainView {
+   public:
+    using Scalar = RigidBodyModel::Scalar;
+    using State = RigidBodyModel::State;
+    using Input = RigidBodyModel::Input;
+    static constexpr int kStates = RigidBodyModel::kStates;
+    static constexpr int kInputs = RigidBodyModel::kInputs;
+    explicit PlainView(const RigidBodyModel& model) noexcept : m_(model) {}
+    template <class DX, class DU>
+    QUADCOPTER_ALWAYS_INLINE State derivative(const Eigen::MatrixBase<DX>& x,
+                                              const Eigen::MatrixBase<DU>& omega) const noexcept {
+      return m_.template rhs<false>(x, rotor_wrench(m_.p_, omega), rotor_spin_sum(m_.p_, omega), &omega,
+                                    wind_W(m_.p_));
+    }
+
+   private:
+    const RigidBodyModel& m_;
+  };
+  /// Every optional term is off (the model's derivative is PlainView's).
+  template <class S = Scalar, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
+  bool plain() const noexcept {
+    return !(aero_ || full_inertia_ || ground_effect_ || ground_contact_);
+  }
+  template <class S = Scalar, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
+  PlainView plain_view() const noexcept {
+    return PlainView(*this);
   }
 
   /// Hover equilibrium at position xi: every rate zero, attitude level, yaw psi (a rotation about z_W).
@@ -145,9 +179,10 @@ class RigidBodyModel {
     return rotor_wrench_in_ground_effect(p_, omega, Scalar(x[kPosition + 2]), z_W_B.x, z_W_B.y, z_W_B.z);
   }
 
-  template <class DX, class OM>
-  State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum, const OM* omega,
-            const Vector3<Scalar>& wind) const noexcept {
+  // Extras = false leaves the optional terms out at compile time (PlainView); true tests their flags.
+  template <bool Extras, class DX, class OM>
+  QUADCOPTER_ALWAYS_INLINE State rhs(const Eigen::MatrixBase<DX>& x, const Wrench<Scalar>& u, const Scalar& spin_sum,
+                                     const OM* omega, const Vector3<Scalar>& wind) const noexcept {
     const Attitude attitude(x);
     const Scalar vx = x[kVelocity], vy = x[kVelocity + 1], vz = x[kVelocity + 2];
     const Scalar p = x[kBodyRates], q = x[kBodyRates + 1], r = x[kBodyRates + 2];
@@ -155,7 +190,7 @@ class RigidBodyModel {
     const Triple<Scalar> z_B_W = attitude.z_B_W();
     auto a_W = translational_acceleration(p_, u.thrust, z_B_W.x, z_B_W.y, z_B_W.z, vx, vy, vz, wind);
     Vector3<Scalar> tau_B = u.tau_B;
-    if (aero_) {
+    if (Extras && aero_) {
       const AeroLoads<Scalar> a = aerodynamic_loads(p_, attitude.R_WB(), Vector3<Scalar>(vx, vy, vz),
                                                     Vector3<Scalar>(p, q, r), omega, wind);
       a_W.x += a.a_W[0];
@@ -163,7 +198,7 @@ class RigidBodyModel {
       a_W.z += a.a_W[2];
       tau_B += a.tau_B;
     }
-    if (ground_contact_) {
+    if (Extras && ground_contact_) {
       const auto g = ground_contact_acceleration(p_, Scalar(x[kPosition + 2]), vx, vy, vz);
       a_W.x += g.x;
       a_W.y += g.y;
@@ -172,7 +207,7 @@ class RigidBodyModel {
     // The attitude's kinematics (eq. 4, or the quaternion's), then eq. (11), body frame
     // (rigid_body.hpp): Euler's equation with the gyroscopic term.
     const std::array<Scalar, Attitude::kSize> attitude_d = attitude.rates(p, q, r);
-    const auto wd_B = body_rate_derivative(p_, p, q, r, tau_B, spin_sum, full_inertia_);
+    const auto wd_B = body_rate_derivative(p_, p, q, r, tau_B, spin_sum, Extras && full_inertia_);
     State xd;
     std::apply(
         [&](const auto&... ad) {

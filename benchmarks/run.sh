@@ -103,11 +103,14 @@ PY
 # (consumer/: find_package(quadcopter) and the exported target, as a user builds it; issue 31).
 echo
 echo "== rk4_step against the hand-written loop, from a consumer of the installed package"
-cmake --install "$build" --prefix "$build/install" >/dev/null
-cmake -S benchmarks/consumer -B "$build/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DCMAKE_PREFIX_PATH="$repo/$build/install" >/dev/null
-cmake --build "$build/consumer" -j "$jobs"
-"$build/consumer/rk4_consumer" || status=$?
+# The build tree's compiler, so that the two figures compare one compiler; a failure here is
+# reported in the exit status without stopping the benchmarks that follow.
+cxx="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")"
+{ cmake --install "$build" --prefix "$build/install" >/dev/null &&
+  cmake -S benchmarks/consumer -B "$build/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_PREFIX_PATH="$repo/$build/install" >/dev/null &&
+  cmake --build "$build/consumer" -j "$jobs" &&
+  "$build/consumer/rk4_consumer"; } || status=$?
 
 # Variable-step integrators: whole section-3 runs of simulate() per method and tolerance
 # (bench_integrators.cpp), then the same from Python against SciPy's solve_ivp (compare_ivp.py).

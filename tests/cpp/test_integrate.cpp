@@ -47,6 +47,14 @@ TEST_CASE("Forward Euler converges with order 1 on the same manoeuvre", "[integr
 }
 
 namespace {
+// A class deriving from a model may change its law: it does not inherit the integrators' fast path.
+struct HeavierThrust : NewtonEuler<double> {
+  template <class DX, class DU>
+  State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
+    return NewtonEuler<double>::derivative(x, Input(1.1 * omega));
+  }
+};
+
 // rk4_step / euler_step on a model with a plain view (its fast path when plain() holds) against the
 // same step through the model's own derivative, which tests the parameters' flags at every stage.
 template <class Model>
@@ -54,14 +62,17 @@ void check_plain_view(const Model& model, const typename Model::State& x, const 
                       bool plain) {
   using S = typename Model::Scalar;
   CHECK(model.plain() == plain);
-  const S h(1e-3);
+  const S h = S(1e-3);
   const auto rk4 = quadcopter::rk4_step(model, x, u, h);
   const auto euler = quadcopter::euler_step(model, x, u, h);
   CHECK(rk4 == quadcopter::detail::rk4(model, 0.0, x, u, h));  // bit for bit
   CHECK(euler == quadcopter::detail::euler(model, 0.0, x, u, h));
   const auto plain_rk4 = quadcopter::detail::rk4(model.plain_view(), 0.0, x, u, h);
   if (plain) {
-    CHECK(model.plain_view().derivative(x, u) == model.derivative(x, u));
+    // The general law: derivative with the wind given tests every switch.
+    const auto general = model.derivative(x, u, quadcopter::wind_W(model.params()));
+    CHECK(model.plain_view().derivative(x, u) == general);
+    CHECK(model.derivative(x, u) == general);
     CHECK(plain_rk4 == rk4);
   } else {
     CHECK((plain_rk4 - rk4).cwiseAbs().maxCoeff() > S(1e-9));  // the optional terms act
@@ -77,6 +88,13 @@ TEST_CASE("rk4_step and euler_step run a plain model on its compile-time view, w
   static_assert(quadcopter::has_plain_view_v<NewtonEulerQuaternion<float>>);
   static_assert(quadcopter::is_model_v<NewtonEuler<double>::PlainView>);
   static_assert(!quadcopter::has_plain_view_v<WithWind<NewtonEuler<double>>>);  // the wind is the model's
+  static_assert(!quadcopter::has_plain_view_v<HeavierThrust>);
+  {
+    const HeavierThrust heavier;
+    const State x = generic_state();
+    const Input w(630, 605, 612, 640);
+    CHECK(quadcopter::rk4_step(heavier, x, w, 1e-3) == quadcopter::rk4_step(NewtonEuler<double>(), x, Input(1.1 * w), 1e-3));
+  }
   const Input u(630, 605, 612, 640);
   const Params<double> every = every_term_params();
   // One optional term at a time makes the model not plain (the constant wind and the rotor limits
@@ -97,6 +115,11 @@ TEST_CASE("rk4_step and euler_step run a plain model on its compile-time view, w
     check_plain_view(NewtonEuler<double>(inertia), x, u, false);
     check_plain_view(NewtonEulerQuaternion<double>(), quadcopter::euler_to_quaternion_state(x), u, true);
     check_plain_view(NewtonEulerQuaternion<double>(every), quadcopter::euler_to_quaternion_state(x), u, false);
+    check_plain_view(NewtonEulerQuaternion<double>(aero), quadcopter::euler_to_quaternion_state(x), u, false);
+    check_plain_view(NewtonEulerQuaternion<double>(inertia), quadcopter::euler_to_quaternion_state(x), u, false);
+    check_plain_view(NewtonEulerQuaternion<float>(), quadcopter::QuaternionStateVector<float>(
+                         quadcopter::euler_to_quaternion_state(x).cast<float>()),
+                     quadcopter::RotorSpeeds<float>(u.cast<float>()), true);
     check_plain_view(NewtonEuler<float>(), quadcopter::StateVector<float>(x.cast<float>()),
                      quadcopter::RotorSpeeds<float>(u.cast<float>()), true);
   }

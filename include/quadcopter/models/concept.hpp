@@ -64,13 +64,18 @@
 //       The input is a command the model saturates itself (WithMotors, models/motors.hpp): any
 //       finite input is valid, so simulate() does not range-check it (see params() above).
 //   bool plain() const noexcept;  View plain_view() const noexcept;   (has_plain_view_v<M>)
+//   using PlainViewOwner = M;
 //       A compile-time fast path. plain() is true when every term the parameters may switch on
 //       is off (RigidBodyModel: aerodynamics, inertia products, ground effect and contact), and
 //       plain_view() is then a model of the same State and Input whose derivative leaves those
-//       terms out at compile time: the same law, the same bits. rk4_step / euler_step test plain()
-//       once per step and run the whole step on the view (integrate/fixed_step.hpp), so the optimiser
-//       sees one straight-line derivative per stage instead of four run-time branches in each
-//       (benchmarks/README.md, "One drone at hand-written speed"). The view refers to the model.
+//       terms out at compile time: the same law, the same bits (both paths are the same source
+//       expressions; a build that contracts to FMA might fuse them differently). The view
+//       refers to the model and is valid only when plain(). It belongs to the class naming itself
+//       PlainViewOwner, not to classes deriving from it (they may change the law). rk4_step /
+//       euler_step test plain() once per step and run the whole step on the view
+//       (integrate/fixed_step.hpp), so the optimiser sees one straight-line derivative per stage
+//       instead of four run-time branches in each (benchmarks/README.md, "One drone at
+//       hand-written speed").
 //
 #include <array>
 #include <type_traits>
@@ -137,9 +142,12 @@ struct has_singularity<M, std::void_t<singularity_measure_t<M>, decltype(std::de
 
 template <class M, class = void>
 struct has_plain_view : std::false_type {};
+// Only the class that defines the view (PlainViewOwner): a class deriving from it may have changed
+// the law, and its own derivative then stands.
 template <class M>
 struct has_plain_view<M, std::void_t<decltype(std::declval<const M&>().plain_view()),
-                                     decltype(bool(std::declval<const M&>().plain()))>> : std::true_type {};
+                                     decltype(bool(std::declval<const M&>().plain())), typename M::PlainViewOwner>>
+    : std::is_same<typename M::PlainViewOwner, M> {};
 
 template <class M, class = void>
 struct saturates_input : std::false_type {};

@@ -86,10 +86,14 @@ class RigidBodyModel {
   }
 
   /// State derivative x_dot = f(x, omega). Allocation-free; branch-free but for the terms the
-  /// parameters switch off (decided at construction). Where the attitude is singular (NewtonEuler:
+  /// parameters switch off (decided at construction; in float and double one test, then the plain
+  /// view's straight-line law when they are all off). Where the attitude is singular (NewtonEuler:
   /// cos(theta) = 0) callers check at the API boundary (the model's singularity_measure).
   template <class DX, class DU>
   State derivative(const Eigen::MatrixBase<DX>& x, const Eigen::MatrixBase<DU>& omega) const noexcept {
+    if constexpr (std::is_floating_point_v<Scalar>) {
+      if (plain()) return plain_view().derivative(x, omega);
+    }
     return derivative(x, omega, wind_W(p_));
   }
 
@@ -113,10 +117,11 @@ class RigidBodyModel {
   }
 
   /// The same model with the optional terms (aerodynamics, inertia products, ground effect and
-  /// contact) left out at compile time: what rk4_step and euler_step run when plain() holds
-  /// (models/concept.hpp, plain_view). It refers to this model. Offered for float and double only:
-  /// the batch lanes gained nothing from it (measured at AVX2) and their kernels would compile
-  /// every step twice; AutoDiff evaluations are not latency-bound.
+  /// contact) left out at compile time: what derivative, rk4_step and euler_step run when plain()
+  /// holds (models/concept.hpp, plain_view). It refers to this model, and leaves those terms out
+  /// whatever the parameters say: only valid when plain(). Offered for float and double only: the
+  /// batch lanes gained nothing from it (measured at AVX2) and their kernels would compile every
+  /// step twice; AutoDiff evaluations are not latency-bound.
   class PlainView {
    public:
     using Scalar = RigidBodyModel::Scalar;
@@ -135,6 +140,9 @@ class RigidBodyModel {
    private:
     const RigidBodyModel& m_;
   };
+  /// The model whose plain view this is: a class deriving from Model (which might change the law)
+  /// does not get the integrators' fast path (concept.hpp, has_plain_view_v).
+  using PlainViewOwner = Model;
   /// Every optional term is off (the model's derivative is PlainView's).
   template <class S = Scalar, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
   bool plain() const noexcept {

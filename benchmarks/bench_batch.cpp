@@ -148,23 +148,28 @@ void bench_models(const char* type) {
 }
 
 // The cost of per-drone wind (RolloutProblem::wind): N = 4096 drones, each in its own Dryden
-// realisation (16 s period at 5 ms), against the same drones calm; 1 thread and every core.
+// realisation (16 s period at 5 ms), and the same drones in one fleet (Dryden::fleet: one realisation
+// of the default 1024 s period at 10 ms, drone i at i period / N), against the same drones calm;
+// 1 thread and every core.
 template <class T>
 void bench_wind(const char* type) {
   constexpr std::int64_t n = 4096;
   const int all = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  Problem<T> calm(n), windy(n);
+  Problem<T> calm(n), windy(n), fleet(n);
   for (std::int64_t i = 0; i < n; ++i) {
     quadcopter::wind::Dryden::Spec spec;
     spec.seed = static_cast<std::uint64_t>(i), spec.period = 16.0, spec.dt = 0.005;
     windy.winds.emplace_back(std::vector<quadcopter::wind::Sum::Part>{quadcopter::wind::Dryden(spec)});
   }
+  for (const quadcopter::wind::Dryden& d : quadcopter::wind::Dryden(quadcopter::wind::Dryden::Spec{}).fleet(n))
+    fleet.winds.emplace_back(std::vector<quadcopter::wind::Sum::Part>{d});
   for (int threads : {1, all}) {
     if (threads == all && all == 1) continue;
     const std::string tail = std::string("<") + type + "> N=4096 steps=" + std::to_string(steps_for(n)) +
                              " threads=" + std::to_string(threads);
     BENCHMARK(("batch rk4 calm" + tail).c_str()) { return calm.run(threads); };
     BENCHMARK(("batch rk4 dryden" + tail).c_str()) { return windy.run(threads); };
+    BENCHMARK(("batch rk4 fleet" + tail).c_str()) { return fleet.run(threads); };
   }
 }
 

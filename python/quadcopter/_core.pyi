@@ -1826,18 +1826,42 @@ class WindDryden:
         Length of the realisation [s] (default 1024); choose it longer than the flight.
     dt : float
         Grid step [s] (default 0.01); period / dt must be an even whole number.
+    offset : float
+        Read the realisation this much later [s] (default 0): velocity(t) is the realisation at
+        t + offset. ``shifted`` and ``fleet`` give such copies without building the grid again.
     """
     def __add__(self, arg0: typing.Any) -> WindSum:
         ...
-    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float, int, float, float]:
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float, int, float, float, float]:
         ...
-    def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01) -> None:
+    def __init__(self, sigma: typing.Any, scale: typing.Any, airspeed: typing.SupportsFloat | typing.SupportsIndex, seed: typing.SupportsInt | typing.SupportsIndex = 0, period: typing.SupportsFloat | typing.SupportsIndex = 1024.0, dt: typing.SupportsFloat | typing.SupportsIndex = 0.01, offset: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
         ...
     def __setstate__(self, arg0: tuple) -> None:
         ...
+    def fleet(self, n: typing.SupportsInt | typing.SupportsIndex) -> list[WindDryden]:
+        """
+        n drones in this realisation, drone i read at ``offset + i * period / n``: one shared grid for all.
+        
+        Pass the list as ``rollout(..., wind=...)``: the batch then reads the grid directly on its lanes.
+        Two drones never read the same stretch while a flight is shorter than ``period / n``; at equal times
+        their winds correlate as the spectrum's autocorrelation at that lag (docs/wind.md, "Fleets").
+        
+        Returns
+        -------
+        list of Dryden
+        """
     def psd(self, omega: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
         """
         The analytic one-sided Dryden PSD (n, 3) [(m/s)^2/(rad/s)] of u, v, w at omega (n,) [rad/s].
+        """
+    def shares_realisation(self, other: WindDryden) -> bool:
+        """
+        True when ``other`` reads the same grid (a copy, ``shifted`` or ``fleet``).
+        """
+    def shifted(self, offset: typing.SupportsFloat | typing.SupportsIndex) -> WindDryden:
+        """
+        The same realisation read ``offset`` [s] later than its start: a copy that shares this one's grid
+        (no FFT, no memory of its own).
         """
     def velocity(self, t: typing.Any) -> typing.Any:
         """
@@ -1848,6 +1872,9 @@ class WindDryden:
         ...
     @property
     def dt(self) -> float:
+        ...
+    @property
+    def offset(self) -> float:
         ...
     @property
     def period(self) -> float:

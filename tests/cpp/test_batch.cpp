@@ -1325,6 +1325,75 @@ TEST_CASE("batch winds: a shared wind, seeds, the clock t0 and bad arguments", "
   }
 }
 
+TEST_CASE("batch winds: a Dryden fleet reads one grid on the lanes, with the bits of the winds flown one by one",
+          "[batch][wind][fleet]") {
+  namespace qw = quadcopter::wind;
+  const int n = 37, steps = 400;
+  const double dt = 1.0 / 1024;
+  qw::Dryden::Spec spec;
+  spec.sigma = Eigen::Vector3d(2.0, 1.5, 0.8);
+  spec.airspeed = 3.0;
+  spec.seed = 100;
+  spec.period = 16.0;
+  spec.dt = 0.005;
+  spec.offset = 0.3;
+  const std::vector<qw::Dryden> fleet = qw::Dryden(spec).fleet(n);
+  std::vector<qw::Sum> shared, own;  // the fleet; the same offsets, each Dryden built with a grid of its own
+  for (int i = 0; i < n; ++i) {
+    shared.emplace_back(std::vector<qw::Sum::Part>{fleet[static_cast<std::size_t>(i)]});
+    qw::Dryden::Spec si = spec;
+    si.offset = fleet[static_cast<std::size_t>(i)].spec().offset;
+    own.emplace_back(std::vector<qw::Sum::Part>{qw::Dryden(si)});
+  }
+  CHECK(fleet[5].spec().offset == spec.offset + spec.period * 5.0 / n);
+  CHECK(fleet[5].grid() == fleet[0].grid());
+  SECTION("the lanes take the shared path only when every lane reads one grid") {
+    qb::detail::LaneWinds<double, 4> lw;
+    for (int l = 0; l < 4; ++l) lw.lane[static_cast<std::size_t>(l)] = &shared[static_cast<std::size_t>(l)];
+    lw.share();
+    CHECK(lw.grid == fleet[0].grid());
+    for (int l = 0; l < 4; ++l) {
+      for (const double t : {0.0, 0.37, 15.99, 16.2, 40.1, -3.3}) {  // the second period and beyond, and t < 0
+        const Eigen::Vector3d v = shared[static_cast<std::size_t>(l)].velocity(t);
+        const auto lanes = lw.velocity(t);
+        for (int j = 0; j < 3; ++j) CHECK(lanes[j][l] == v[j]);
+      }
+    }
+    qb::detail::LaneWinds<double, 4> mixed = lw;
+    mixed.grid = nullptr;
+    mixed.lane[2] = &own[2];  // another grid
+    mixed.share();
+    CHECK(mixed.grid == nullptr);
+    const qw::Sum with_constant({fleet[3], qw::Constant(Eigen::Vector3d(1.0, 0.0, 0.0))});
+    mixed.lane[2] = &with_constant;
+    mixed.share();
+    CHECK(mixed.grid == nullptr);
+  }
+  SECTION("NewtonEuler, double and float; the quaternion model") {
+    const Batch<double> b(n, 3);
+    const qb::RolloutProblem<double> pb = b.problem();
+    const std::vector<double> xf = windy_rollout<NewtonEuler, double>(pb, shared, steps, dt);
+    CHECK(windy_rollout<NewtonEuler, double>(pb, own, steps, dt) == xf);  // the generic path: the same bits
+    CHECK(windy_rollout<NewtonEuler, double>(pb, shared, steps, dt, 1) == xf);
+    const Batch<float> bf(n, 3);
+    CHECK(windy_rollout<NewtonEuler, float>(bf.problem(), shared, steps, dt) ==
+          windy_rollout<NewtonEuler, float>(bf.problem(), own, steps, dt));
+    qb::RolloutProblem<double> pq = pb;
+    const std::vector<double> xq0 = quaternion_x0(b);
+    pq.x0 = xq0.data();
+    CHECK(windy_rollout<NewtonEulerQuaternion, double>(pq, shared, steps, dt) ==
+          windy_rollout<NewtonEulerQuaternion, double>(pq, own, steps, dt));
+    // Each drone as it flies alone in its wind; and the drones' winds differ.
+    for (int i : {0, 17, 36}) {
+      const WithWind<NewtonEuler<double>> model(NewtonEuler<double>(b.params[i]), shared[static_cast<std::size_t>(i)]);
+      StateVector<double> x = Eigen::Map<const StateVector<double>>(&b.x0[12 * i]);
+      for (int s = 0; s < steps; ++s) x = quadcopter::rk4_step(model, static_cast<double>(s) * dt, x, b.input(i), dt);
+      CHECK((Eigen::Map<const StateVector<double>>(&xf[12 * i]) - x).lpNorm<Eigen::Infinity>() <= 1e-12);
+    }
+    CHECK((shared[0].velocity(1.0) - shared[1].velocity(1.0)).norm() > 1e-3);
+  }
+}
+
 TEST_CASE("rollout_model: the motored quaternion model flies normalised commands as one drone does", "[batch][motors]") {
   using quadcopter::NewtonEulerQuaternion;
   using quadcopter::WithMotors;

@@ -89,6 +89,57 @@ TEST_CASE("wind: bad parameters throw std::invalid_argument", "[wind]") {
     change(s);
     CHECK_THROWS_WITH(qw::Dryden(s), Catch::Contains("the realisation is not finite"));
   }
+  CHECK_THROWS_WITH(qw::Dryden(bad([](auto& s) { s.offset = std::nan(""); })), Catch::Contains("offset must be finite"));
+  CHECK_THROWS_WITH(qw::Dryden(spec(0)).shifted(INFINITY), Catch::Contains("offset must be finite"));
+  CHECK_THROWS_WITH(qw::Dryden(spec(0)).fleet(0), Catch::Contains("n >= 1"));
   CHECK_THROWS_AS(qw::Gust(Eigen::Vector3d::Ones(), 0.0, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(qw::Constant(Eigen::Vector3d(1.0, std::nan(""), 0.0)), std::invalid_argument);
+}
+
+TEST_CASE("Dryden fleets: offsets read one realisation later, on one shared grid, apart from each other",
+          "[wind][fleet]") {
+  qw::Dryden::Spec s = spec(6);
+  s.period = 256.0;
+  const qw::Dryden d(s);
+  // The wrap: Dryden::at equals the fmod form it replaces, bit for bit, on every side of the period.
+  const std::int64_t n = d.grid_size();
+  for (double q : {0.0, 0.5, 17.25, 25599.75, 25600.0, 25600.5, 51199.9, 51200.0, 51200.1, -0.25, -25600.0, -1e6,
+                   3.7e7}) {
+    double r = std::fmod(q, static_cast<double>(n));
+    if (r < 0.0) r += static_cast<double>(n);
+    if (!(r < static_cast<double>(n))) r = 0.0;
+    CHECK(qw::Dryden::at(d.grid(), n, q) == qw::Dryden::at(d.grid(), n, r));
+  }
+  // An offset reads the realisation later: a shifted copy shares the grid, a Dryden built with the
+  // offset has its own grid with the same values, and both give the same bits.
+  s.offset = 12.5;
+  const qw::Dryden built(s), copy = d.shifted(12.5);
+  CHECK(copy.grid() == d.grid());
+  CHECK(built.grid() != d.grid());
+  CHECK(copy.spec().offset == 12.5);
+  for (double t : {0.0, 0.37, 100.0, 243.4, 300.0}) {
+    CHECK(copy.velocity(t) == built.velocity(t));
+    CHECK((copy.velocity(t) - d.velocity(t + 12.5)).norm() < 1e-9);  // rounding of t / dt + offset / dt
+  }
+  // fleet(n): drone i at i period / n, one grid; their winds are apart by the lag period / n. With
+  // a lag of 64 s >> L_w / V = 0.6 s their vertical winds are uncorrelated over the period, while
+  // a lag of 0.02 s (a 12800-drone fleet's neighbours) leaves them almost equal.
+  const std::vector<qw::Dryden> f = d.fleet(4);
+  REQUIRE(f.size() == 4);
+  auto correlation = [](const qw::Dryden& a, const qw::Dryden& b, int axis) {
+    double ab = 0, aa = 0, bb = 0;
+    for (int k = 0; k < 25600; ++k) {  // one period: the realisation's own correlation at the lag
+      const double t = 0.01 * k, x = a.velocity(t)[axis], y = b.velocity(t)[axis];
+      ab += x * y, aa += x * x, bb += y * y;
+    }
+    return ab / std::sqrt(aa * bb);
+  };
+  for (int i = 0; i < 4; ++i) {
+    CHECK(f[static_cast<std::size_t>(i)].grid() == d.grid());
+    CHECK(f[static_cast<std::size_t>(i)].spec().offset == 64.0 * i);
+  }
+  CHECK(f[0].velocity(1.0) == d.velocity(1.0));
+  CHECK(std::abs(correlation(f[0], f[1], 2)) < 0.25);  // about 3.5 standard errors (sqrt(2 L / (V T)) = 0.07)
+  CHECK(std::abs(correlation(f[1], f[3], 2)) < 0.25);
+  CHECK(correlation(d, d.shifted(0.02), 2) > 0.9);
 }

@@ -117,3 +117,43 @@ def test_bad_input_is_a_clear_error(make, match):
         make()
     with pytest.raises(TypeError, match="wind sum holds"):
         qc.wind.Constant((1, 0, 0)) + 3.0
+
+
+def test_dryden_fleet_reads_one_realisation_at_offsets():
+    d = qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, seed=7, period=256.0)
+    fleet = d.fleet(4)
+    assert [f.offset for f in fleet] == [0.0, 64.0, 128.0, 192.0]
+    assert all(f.shares_realisation(d) for f in fleet)
+    t = np.arange(0.0, 300.0, 0.37)
+    # drone i reads the realisation i period / n later (to the rounding of t / dt + offset / dt)
+    np.testing.assert_allclose(fleet[1].velocity(t), d.velocity(t + 64.0), rtol=0, atol=1e-9)
+    # a Dryden built with the offset: its own grid, the same bits
+    built = qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, seed=7, period=256.0, offset=64.0)
+    assert not built.shares_realisation(d)
+    np.testing.assert_array_equal(built.velocity(t), fleet[1].velocity(t))
+    np.testing.assert_array_equal(d.shifted(64.0).velocity(t), built.velocity(t))
+    # every member is the same stationary process: its spectrum is MIL-F-8785C's (the Welch test above)
+    g = fleet[2].velocity(np.arange(0.0, 256.0, 0.05))
+    f, S = signal.welch(g, fs=20.0, nperseg=1024, axis=0)
+    omega, Phi = 2 * np.pi * f, S / (2 * np.pi)
+    for axis in range(3):
+        sel = (omega > 0.5 * V / SCALE[axis]) & (omega < 20.0)
+        ratio = Phi[sel, axis].mean() / dryden_psd(axis, omega[sel], SIGMA[axis], SCALE[axis], V).mean()
+        assert abs(ratio - 1) < 0.25, (axis, ratio)
+    # two members a quarter period apart: uncorrelated vertical winds over the period
+    w0, w1 = fleet[0].velocity(np.arange(0.0, 256.0, 0.01))[:, 2], fleet[1].velocity(np.arange(0.0, 256.0, 0.01))[:, 2]
+    assert abs(np.corrcoef(w0, w1)[0, 1]) < 0.25
+    # pickles with its offset (and a pickle from before offsets, six entries, still loads)
+    import pickle
+    back = pickle.loads(pickle.dumps(fleet[3]))
+    assert back.offset == 192.0
+    np.testing.assert_array_equal(back.velocity(t), fleet[3].velocity(t))
+    old = qc.wind.Dryden.__new__(qc.wind.Dryden)
+    old.__setstate__(d.__getstate__()[:6])
+    np.testing.assert_array_equal(old.velocity(t), d.velocity(t))
+    with pytest.raises(ValueError, match="offset must be finite"):
+        qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, offset=float("nan"))
+    with pytest.raises(ValueError, match="offset must be finite"):
+        d.shifted(float("inf"))
+    with pytest.raises(ValueError, match="n >= 1"):
+        d.fleet(0)

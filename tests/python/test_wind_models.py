@@ -168,6 +168,32 @@ def test_batch_wind_seeds_sharing_and_clock():
     np.testing.assert_allclose(r[1], tr.x[-1], rtol=0, atol=1e-11)
 
 
+def test_batch_flies_a_dryden_fleet_on_one_grid_with_the_bits_of_separate_winds():
+    # Dryden.fleet(n): drone i at offset + i period / n, one shared grid. The batch reads it on its
+    # lanes; the same offsets given as Drydens with grids of their own (the generic path) fly the same bits.
+    n, steps, dt = 9, 300, 1.0 / 1024
+    x0, omega, masses = windy_batch(n, seed=6)
+    base = W.Dryden(sigma=(2.0, 1.5, 0.8), scale=(40.0, 20.0, 5.0), airspeed=3.0, seed=21, period=16.0, dt=0.005,
+                    offset=0.25)
+    fleet = base.fleet(n)
+    assert [f.offset for f in fleet] == [0.25 + 16.0 * i / n for i in range(n)]
+    assert all(f.shares_realisation(base) for f in fleet)
+    own = [W.Dryden(sigma=f.sigma, scale=f.scale, airspeed=f.airspeed, seed=f.seed, period=f.period, dt=f.dt,
+                    offset=f.offset) for f in fleet]
+    assert not own[3].shares_realisation(fleet[3])
+    for dtype in (np.float64, np.float32):
+        a = qc.rollout(x0.astype(dtype), omega.astype(dtype), dt, steps, params={"m": masses}, wind=fleet, threads=2)
+        b = qc.rollout(x0.astype(dtype), omega.astype(dtype), dt, steps, params={"m": masses}, wind=own, threads=1)
+        np.testing.assert_array_equal(a.final, b.final)
+    # each drone as it flies alone in its wind; the drones' winds differ
+    res = qc.rollout(x0, omega, dt, steps, params={"m": masses}, wind=fleet).final
+    for i in (0, n - 1):
+        tr = qc.simulate(qc.NewtonEuler(qc.Params(m=masses[i]), wind=fleet[i]), x0[i], omega[i], t_final=steps * dt,
+                         dt=dt, method="rk4")
+        np.testing.assert_allclose(res[i], tr.x[-1], rtol=0, atol=1e-12 * max(1.0, np.abs(tr.x[-1]).max()))
+    assert np.abs(fleet[0].velocity(1.0) - fleet[1].velocity(1.0)).max() > 1e-3
+
+
 def test_batch_wind_bad_input():
     x0, omega, _ = windy_batch(3)
     winds = per_drone_turbulence(3, 0)

@@ -17,6 +17,13 @@
 // platform), summed once by an inverse FFT onto the grid; velocity(t) interpolates it linearly and
 // repeats with period P. Its variance is sum Phi d_omega (Dryden::realised_variance): sigma^2 less
 // about Phi(0) d_omega / 2 at the low end (the sum starts at k = 1) and the spectrum above pi / dt.
+//
+// Many drones, one realisation (issue 31): Spec::offset [s] reads the realisation that much later,
+// velocity(t) = u(t + offset) (on the grid: t / dt + offset / dt). shifted(offset) and fleet(n) are
+// copies that share the grid (immutable, held by a shared_ptr), so a fleet costs one grid and no
+// FFT per drone. fleet(n) spaces the drones' offsets period / n apart: two drones never read the same
+// stretch while a flight is shorter than period / n, and at equal times their winds correlate as
+// the spectrum's autocorrelation at that lag, exp(-V tau / L_u) for u (docs/wind.md, "Fleets").
 #include <cmath>
 #include <algorithm>
 #include <complex>
@@ -96,6 +103,7 @@ class Dryden {
     std::uint64_t seed = 0;
     double period = 1024.0;  ///< [s], > 0: the realisation repeats after it
     double dt = 0.01;        ///< grid step [s], > 0; period / dt: an even whole number >= 4, no prime factor above 5
+    double offset = 0.0;     ///< [s], finite: velocity(t) reads the realisation at t + offset
   };
 
   explicit Dryden(const Spec& spec) : spec_(spec) {
@@ -107,6 +115,7 @@ class Dryden {
     require(std::isfinite(spec.airspeed) && spec.airspeed > 0.0, "wind::Dryden: airspeed must be finite and > 0 [m/s]");
     require(std::isfinite(spec.period) && spec.period > 0.0 && std::isfinite(spec.dt) && spec.dt > 0.0,
             "wind::Dryden: period and dt must be finite and > 0 [s]");
+    require(std::isfinite(spec.offset), "wind::Dryden: offset must be finite [s]");
     const double m = spec.period / spec.dt;
     require(std::abs(m - std::round(m)) <= 1e-9 * m && m >= 4.0 && std::fmod(std::round(m), 2.0) == 0.0 && m <= 1e8,
             "wind::Dryden: period / dt must be an even whole number in [4, 1e8]");
@@ -156,6 +165,27 @@ class Dryden {
       throw std::invalid_argument(os.str());
     }
     grid_ = std::move(grid);
+    origin_ = spec.offset / spec.dt;
+  }
+
+  /// The same realisation read `offset` [s] later than its start (Spec::offset): a copy that shares
+  /// this one's grid, no FFT.
+  Dryden shifted(double offset) const {
+    detail::require(std::isfinite(offset), "wind::Dryden: offset must be finite [s]");
+    Dryden d = *this;
+    d.spec_.offset = offset;
+    d.origin_ = offset / spec_.dt;
+    return d;
+  }
+  /// n drones in this realisation: drone i reads it at offset + i period / n (shifted). They share
+  /// one grid; see the file comment for what separates them.
+  std::vector<Dryden> fleet(std::int64_t n) const {
+    detail::require(n >= 1, "wind::Dryden: a fleet needs n >= 1 drones");
+    std::vector<Dryden> out;
+    out.reserve(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i)
+      out.push_back(shifted(spec_.offset + spec_.period * static_cast<double>(i) / static_cast<double>(n)));
+    return out;
   }
 
   /// True when n has no prime factor above 5.
@@ -177,28 +207,45 @@ class Dryden {
   }
 
   /// The wind [m/s] at time t [s] (any real t: the realisation repeats with the period).
-  Vector3d velocity(double t) const noexcept {
-    double s = std::fmod(t / spec_.dt, static_cast<double>(n_));
-    if (s < 0.0) s += static_cast<double>(n_);
-    if (!(s < static_cast<double>(n_))) s = 0.0;  // rounding up to n_, or a non-finite t
+  Vector3d velocity(double t) const noexcept { return at(grid_->data(), n_, t / spec_.dt + origin_); }
+
+  /// The realisation on grid `g` (n x 3) at grid position s (steps of dt from its start, any real
+  /// s: it repeats every n), linearly interpolated. What velocity and the batch lanes' shared
+  /// Dryden (batch/rollout.hpp, LaneWinds) both evaluate: the same bits.
+  static Vector3d at(const double* g, std::int64_t n, double s) noexcept {
+    s = wrap(s, n);
     const auto j = static_cast<std::int64_t>(s);
     const double f = s - static_cast<double>(j);
-    const std::int64_t j1 = j + 1 == n_ ? 0 : j + 1;
-    const double* g = grid_->data();
+    const std::int64_t j1 = j + 1 == n ? 0 : j + 1;
     Vector3d v;
     for (int a = 0; a < 3; ++a) v[a] = (1.0 - f) * g[3 * j + a] + f * g[3 * j1 + a];
     return v;
+  }
+  /// s taken into [0, n): fmod's result, with no libm call in the first two periods.
+  static double wrap(double s, std::int64_t n) noexcept {
+    const double nd = static_cast<double>(n);
+    if (s >= 0.0 && s < nd) return s;
+    if (s >= nd && s < 2.0 * nd) return s - nd;  // exact (Sterbenz), as fmod is
+    s = std::fmod(s, nd);
+    if (s < 0.0) s += nd;
+    if (!(s < nd)) s = 0.0;  // rounding up to n, or a non-finite t
+    return s;
   }
 
   /// The variance of each axis of this realisation's spectrum, sum Phi d_omega [(m/s)^2].
   const Vector3d& realised_variance() const noexcept { return variance_; }
   const Spec& spec() const noexcept { return spec_; }
   std::int64_t grid_size() const noexcept { return n_; }
+  /// The grid (grid_size() x 3, row-major): shared by copies, shifted() and fleet().
+  const double* grid() const noexcept { return grid_->data(); }
+  /// offset / dt: where velocity(0) reads the grid.
+  double origin() const noexcept { return origin_; }
 
  private:
   Spec spec_;
   std::int64_t n_ = 0;
   Vector3d variance_ = Vector3d::Zero();
+  double origin_ = 0.0;                              // offset / dt
   std::shared_ptr<const std::vector<double>> grid_;  // n x 3, immutable: copies share it
 };
 

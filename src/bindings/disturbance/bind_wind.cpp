@@ -164,27 +164,52 @@ period : float
     Length of the realisation [s] (default 1024); choose it longer than the flight.
 dt : float
     Grid step [s] (default 0.01); period / dt must be an even whole number.
+offset : float
+    Read the realisation this much later [s] (default 0): velocity(t) is the realisation at
+    t + offset. ``shifted`` and ``fleet`` give such copies without building the grid again.
 )doc");
   dryden
       .def(py::init([](const py::object& sigma, const py::object& scale, double airspeed, std::uint64_t seed,
-                       double period, double dt) {
+                       double period, double dt, double offset) {
              qw::Dryden::Spec s;
              s.sigma = to_vector<3>(sigma, "sigma");
              s.scale = to_vector<3>(scale, "scale");
-             s.airspeed = airspeed, s.seed = seed, s.period = period, s.dt = dt;
+             s.airspeed = airspeed, s.seed = seed, s.period = period, s.dt = dt, s.offset = offset;
              return checked([&] {
                py::gil_scoped_release release;
                return qw::Dryden(s);
              });
            }),
            py::arg("sigma"), py::arg("scale"), py::arg("airspeed"), py::arg("seed") = 0, py::arg("period") = 1024.0,
-           py::arg("dt") = 0.01)
+           py::arg("dt") = 0.01, py::arg("offset") = 0.0)
       .def_property_readonly("sigma", [](const qw::Dryden& d) { return Eigen::Vector3d(d.spec().sigma); })
       .def_property_readonly("scale", [](const qw::Dryden& d) { return Eigen::Vector3d(d.spec().scale); })
       .def_property_readonly("airspeed", [](const qw::Dryden& d) { return d.spec().airspeed; })
       .def_property_readonly("seed", [](const qw::Dryden& d) { return d.spec().seed; })
       .def_property_readonly("period", [](const qw::Dryden& d) { return d.spec().period; })
       .def_property_readonly("dt", [](const qw::Dryden& d) { return d.spec().dt; })
+      .def_property_readonly("offset", [](const qw::Dryden& d) { return d.spec().offset; })
+      .def(
+          "shifted", [](const qw::Dryden& d, double offset) { return checked([&] { return d.shifted(offset); }); },
+          py::arg("offset"), R"doc(
+The same realisation read ``offset`` [s] later than its start: a copy that shares this one's grid
+(no FFT, no memory of its own).
+)doc")
+      .def(
+          "fleet", [](const qw::Dryden& d, std::int64_t n) { return checked([&] { return d.fleet(n); }); },
+          py::arg("n"), R"doc(
+n drones in this realisation, drone i read at ``offset + i * period / n``: one shared grid for all.
+
+Pass the list as ``rollout(..., wind=...)``: the batch then reads the grid directly on its lanes.
+Two drones never read the same stretch while a flight is shorter than ``period / n``; at equal times
+their winds correlate as the spectrum's autocorrelation at that lag (docs/wind.md, "Fleets").
+
+Returns
+-------
+list of Dryden
+)doc")
+      .def("shares_realisation", [](const qw::Dryden& a, const qw::Dryden& b) { return a.grid() == b.grid(); },
+           py::arg("other"), "True when ``other`` reads the same grid (a copy, ``shifted`` or ``fleet``).")
       .def_property_readonly("realised_variance", [](const qw::Dryden& d) { return Eigen::Vector3d(d.realised_variance()); },
                              "sum Phi(omega_k) d_omega per axis [(m/s)^2]: sigma^2 less the spectrum off the grid.")
       .def(
@@ -203,14 +228,15 @@ dt : float
           [](const qw::Dryden& d) {
             const auto& s = d.spec();
             return py::make_tuple(Eigen::Vector3d(s.sigma), Eigen::Vector3d(s.scale), s.airspeed, s.seed, s.period,
-                                  s.dt);
+                                  s.dt, s.offset);
           },
           [](const py::tuple& t) {
-            pickle_state(t, 6, "wind.Dryden");
+            if (t.size() != 6) pickle_state(t, 7, "wind.Dryden");  // 6: pickled before offsets existed
             qw::Dryden::Spec s;
             s.sigma = t[0].cast<Eigen::Vector3d>(), s.scale = t[1].cast<Eigen::Vector3d>();
             s.airspeed = t[2].cast<double>(), s.seed = t[3].cast<std::uint64_t>();
             s.period = t[4].cast<double>(), s.dt = t[5].cast<double>();
+            if (t.size() == 7) s.offset = t[6].cast<double>();
             return checked([&] {
               py::gil_scoped_release release;
               return qw::Dryden(s);

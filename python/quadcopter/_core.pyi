@@ -1845,6 +1845,7 @@ class WindDryden:
         Pass the list as ``rollout(..., wind=...)``: the batch then reads the grid directly on its lanes.
         Two drones never read the same stretch while a flight is shorter than ``period / n``; at equal times
         their winds correlate as the spectrum's autocorrelation at that lag (docs/wind.md, "Fleets").
+        1 <= n <= period / dt.
         
         Returns
         -------

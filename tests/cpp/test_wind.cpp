@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 
 #include <quadcopter/disturbance/wind.hpp>
 
@@ -91,7 +92,10 @@ TEST_CASE("wind: bad parameters throw std::invalid_argument", "[wind]") {
   }
   CHECK_THROWS_WITH(qw::Dryden(bad([](auto& s) { s.offset = std::nan(""); })), Catch::Contains("offset must be finite"));
   CHECK_THROWS_WITH(qw::Dryden(spec(0)).shifted(INFINITY), Catch::Contains("offset must be finite"));
-  CHECK_THROWS_WITH(qw::Dryden(spec(0)).fleet(0), Catch::Contains("n >= 1"));
+  CHECK_THROWS_WITH(qw::Dryden(spec(0)).fleet(0), Catch::Contains("1 <= n <= grid_size()"));
+  CHECK_THROWS_WITH(qw::Dryden(spec(0)).fleet(102401), Catch::Contains("1 <= n <= grid_size()"));
+  CHECK_THROWS_WITH(qw::Dryden(bad([](auto& s) { s.dt = 0.01, s.period = 1.0, s.offset = 1e307; })),
+                    Catch::Contains("offset / dt must be finite"));
   CHECK_THROWS_AS(qw::Gust(Eigen::Vector3d::Ones(), 0.0, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(qw::Constant(Eigen::Vector3d(1.0, std::nan(""), 0.0)), std::invalid_argument);
 }
@@ -101,15 +105,20 @@ TEST_CASE("Dryden fleets: offsets read one realisation later, on one shared grid
   qw::Dryden::Spec s = spec(6);
   s.period = 256.0;
   const qw::Dryden d(s);
-  // The wrap: Dryden::at equals the fmod form it replaces, bit for bit, on every side of the period.
+  // The wrap equals the fmod form it replaces, bit for bit, on every side of the period, and at()
+  // reads the grid where it says.
   const std::int64_t n = d.grid_size();
-  for (double q : {0.0, 0.5, 17.25, 25599.75, 25600.0, 25600.5, 51199.9, 51200.0, 51200.1, -0.25, -25600.0, -1e6,
-                   3.7e7}) {
-    double r = std::fmod(q, static_cast<double>(n));
-    if (r < 0.0) r += static_cast<double>(n);
-    if (!(r < static_cast<double>(n))) r = 0.0;
+  const double nd = static_cast<double>(n);
+  for (double q : {0.0, -0.0, 0.5, 17.25, nd - 0.25, nd, nd + 0.5, std::nextafter(2.0 * nd, 0.0), 2.0 * nd, 2.0 * nd + 0.1,
+                   -0.25, -1e-300, -nd, -1e6, 3.7e7, 1e300, double(INFINITY), -double(INFINITY), std::nan("")}) {
+    double r = std::fmod(q, nd);
+    if (r < 0.0) r += nd;
+    if (!(r < nd)) r = 0.0;
+    const double w = qw::Dryden::wrap(q, n);
+    CHECK(std::memcmp(&w, &r, sizeof w) == 0);  // the same bits, the sign of a zero included
     CHECK(qw::Dryden::at(d.grid(), n, q) == qw::Dryden::at(d.grid(), n, r));
   }
+  CHECK(qw::Dryden::at(d.grid(), n, 7.0) == Eigen::Vector3d(d.grid()[21], d.grid()[22], d.grid()[23]));
   // An offset reads the realisation later: a shifted copy shares the grid, a Dryden built with the
   // offset has its own grid with the same values, and both give the same bits.
   s.offset = 12.5;
@@ -121,25 +130,40 @@ TEST_CASE("Dryden fleets: offsets read one realisation later, on one shared grid
     CHECK(copy.velocity(t) == built.velocity(t));
     CHECK((copy.velocity(t) - d.velocity(t + 12.5)).norm() < 1e-9);  // rounding of t / dt + offset / dt
   }
-  // fleet(n): drone i at i period / n, one grid; their winds are apart by the lag period / n. With
-  // a lag of 64 s >> L_w / V = 0.6 s their vertical winds are uncorrelated over the period, while
-  // a lag of 0.02 s (a 12800-drone fleet's neighbours) leaves them almost equal.
+  // fleet(n): drone i at i period / n, one grid. Over one period on the grid points, two members'
+  // correlation is the realisation's circular autocorrelation at their lag: sum_k Phi_k cos(omega_k
+  // tau) / sum_k Phi_k over its spectrum, whatever the phases. Checked to rounding, and that sum
+  // against the Dryden forms' autocorrelation (1 - V tau / 2 L) exp(-V tau / L) at tau = L_w / V.
   const std::vector<qw::Dryden> f = d.fleet(4);
   REQUIRE(f.size() == 4);
-  auto correlation = [](const qw::Dryden& a, const qw::Dryden& b, int axis) {
-    double ab = 0, aa = 0, bb = 0;
-    for (int k = 0; k < 25600; ++k) {  // one period: the realisation's own correlation at the lag
-      const double t = 0.01 * k, x = a.velocity(t)[axis], y = b.velocity(t)[axis];
-      ab += x * y, aa += x * x, bb += y * y;
-    }
-    return ab / std::sqrt(aa * bb);
-  };
   for (int i = 0; i < 4; ++i) {
     CHECK(f[static_cast<std::size_t>(i)].grid() == d.grid());
     CHECK(f[static_cast<std::size_t>(i)].spec().offset == 64.0 * i);
   }
   CHECK(f[0].velocity(1.0) == d.velocity(1.0));
-  CHECK(std::abs(correlation(f[0], f[1], 2)) < 0.25);  // about 3.5 standard errors (sqrt(2 L / (V T)) = 0.07)
-  CHECK(std::abs(correlation(f[1], f[3], 2)) < 0.25);
-  CHECK(correlation(d, d.shifted(0.02), 2) > 0.9);
+  auto correlation = [&](const qw::Dryden& a, const qw::Dryden& b, int axis) {
+    double ab = 0, aa = 0, bb = 0;
+    for (std::int64_t k = 0; k < n; ++k) {
+      const double tk = static_cast<double>(k) * d.spec().dt, x = a.velocity(tk)[axis], y = b.velocity(tk)[axis];
+      ab += x * y, aa += x * x, bb += y * y;
+    }
+    return ab / std::sqrt(aa * bb);
+  };
+  auto realised = [&](double tau, int axis) {
+    const double d_omega = 2.0 * 3.14159265358979323846 / d.spec().period;
+    double num = 0, den = 0;
+    for (std::int64_t k = 1; k < n / 2; ++k) {
+      const double omega = static_cast<double>(k) * d_omega, p = d.psd(axis, omega);
+      num += p * std::cos(omega * tau), den += p;
+    }
+    return num / den;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    CHECK(correlation(f[0], f[1], axis) == Approx(realised(64.0, axis)).margin(1e-9));
+    CHECK(correlation(f[1], f[3], axis) == Approx(realised(128.0, axis)).margin(1e-9));
+    CHECK(std::abs(realised(64.0, axis)) < 0.05);  // a lag of 64 s >> L / V (5, 2.5 and 0.6 s)
+  }
+  const double tau = 0.63, x = s.airspeed * tau / s.scale[2];  // a whole number of grid steps, about L_w / V
+  CHECK(correlation(d, d.shifted(tau), 2) == Approx(realised(tau, 2)).margin(1e-6));
+  CHECK(realised(tau, 2) == Approx((1.0 - x / 2.0) * std::exp(-x)).margin(0.02));
 }

@@ -140,9 +140,16 @@ def test_dryden_fleet_reads_one_realisation_at_offsets():
         sel = (omega > 0.5 * V / SCALE[axis]) & (omega < 20.0)
         ratio = Phi[sel, axis].mean() / dryden_psd(axis, omega[sel], SIGMA[axis], SCALE[axis], V).mean()
         assert abs(ratio - 1) < 0.25, (axis, ratio)
-    # two members a quarter period apart: uncorrelated vertical winds over the period
-    w0, w1 = fleet[0].velocity(np.arange(0.0, 256.0, 0.01))[:, 2], fleet[1].velocity(np.arange(0.0, 256.0, 0.01))[:, 2]
-    assert abs(np.corrcoef(w0, w1)[0, 1]) < 0.25
+    # two members a quarter period apart: over the period their correlation is the realisation's
+    # circular autocorrelation at 64 s, sum_k Phi_k cos(omega_k tau) / sum_k Phi_k, near 0 (64 s >> L / V)
+    grid_t = np.arange(25600) * d.dt
+    w0, w1 = fleet[0].velocity(grid_t), fleet[1].velocity(grid_t)
+    omega_k = 2 * np.pi / d.period * np.arange(1, 12800)
+    phi = d.psd(omega_k)
+    realised = (phi * np.cos(omega_k * 64.0)[:, None]).sum(axis=0) / phi.sum(axis=0)
+    measured = (w0 * w1).sum(axis=0) / np.sqrt((w0 * w0).sum(axis=0) * (w1 * w1).sum(axis=0))
+    np.testing.assert_allclose(measured, realised, rtol=0, atol=1e-9)
+    assert np.abs(realised).max() < 0.05
     # pickles with its offset (and a pickle from before offsets, six entries, still loads)
     import pickle
     back = pickle.loads(pickle.dumps(fleet[3]))
@@ -155,5 +162,6 @@ def test_dryden_fleet_reads_one_realisation_at_offsets():
         qc.wind.Dryden(sigma=SIGMA, scale=SCALE, airspeed=V, offset=float("nan"))
     with pytest.raises(ValueError, match="offset must be finite"):
         d.shifted(float("inf"))
-    with pytest.raises(ValueError, match="n >= 1"):
-        d.fleet(0)
+    for bad_n in (0, 25601):
+        with pytest.raises(ValueError, match="1 <= n <= grid_size"):
+            d.fleet(bad_n)

@@ -107,6 +107,7 @@ struct LaneWinds {
 
   /// Takes the shared-grid path when every lane has it (call once the lanes are set).
   void share() noexcept {
+    grid = nullptr;
     const wind::Dryden* first = nullptr;
     for (int l = 0; l < W; ++l) {
       const wind::Dryden* d = lane[l] && lane[l]->parts().size() == 1 ? std::get_if<wind::Dryden>(&lane[l]->parts()[0])

@@ -23,7 +23,8 @@
 // copies that share the grid (immutable, held by a shared_ptr), so a fleet costs one grid and no
 // FFT per drone. fleet(n) spaces the drones' offsets period / n apart: two drones never read the same
 // stretch while a flight is shorter than period / n, and at equal times their winds correlate as
-// the spectrum's autocorrelation at that lag, exp(-V tau / L_u) for u (docs/wind.md, "Fleets").
+// the spectrum's autocorrelation at that lag: exp(-V tau / L_u) for u, (1 - V tau / 2 L)
+// exp(-V tau / L) for v and w (docs/wind.md, "Fleets").
 #include <cmath>
 #include <algorithm>
 #include <complex>
@@ -165,7 +166,7 @@ class Dryden {
       throw std::invalid_argument(os.str());
     }
     grid_ = std::move(grid);
-    origin_ = spec.offset / spec.dt;
+    origin_ = origin_of(spec.offset);
   }
 
   /// The same realisation read `offset` [s] later than its start (Spec::offset): a copy that shares
@@ -174,13 +175,13 @@ class Dryden {
     detail::require(std::isfinite(offset), "wind::Dryden: offset must be finite [s]");
     Dryden d = *this;
     d.spec_.offset = offset;
-    d.origin_ = offset / spec_.dt;
+    d.origin_ = origin_of(offset);
     return d;
   }
   /// n drones in this realisation: drone i reads it at offset + i period / n (shifted). They share
   /// one grid; see the file comment for what separates them.
   std::vector<Dryden> fleet(std::int64_t n) const {
-    detail::require(n >= 1, "wind::Dryden: a fleet needs n >= 1 drones");
+    detail::require(n >= 1 && n <= n_, "wind::Dryden: a fleet needs 1 <= n <= grid_size() drones (period / dt)");
     std::vector<Dryden> out;
     out.reserve(static_cast<std::size_t>(n));
     for (std::int64_t i = 0; i < n; ++i)
@@ -238,14 +239,22 @@ class Dryden {
   std::int64_t grid_size() const noexcept { return n_; }
   /// The grid (grid_size() x 3, row-major): shared by copies, shifted() and fleet().
   const double* grid() const noexcept { return grid_->data(); }
-  /// offset / dt: where velocity(0) reads the grid.
+  /// Where velocity(0) reads the grid: offset / dt taken into [0, grid_size()).
   double origin() const noexcept { return origin_; }
 
  private:
   Spec spec_;
   std::int64_t n_ = 0;
   Vector3d variance_ = Vector3d::Zero();
-  double origin_ = 0.0;                              // offset / dt
+  double origin_ = 0.0;                              // offset / dt in [0, n_): origin_of
+
+  // offset / dt in [0, n): t / dt + origin stays in the first two periods, where the wrap is a
+  // subtraction, while t < period (and keeps its resolution for a large offset).
+  double origin_of(double offset) const {
+    const double o = offset / spec_.dt;
+    detail::require(std::isfinite(o), "wind::Dryden: offset / dt must be finite");
+    return wrap(o, n_);
+  }
   std::shared_ptr<const std::vector<double>> grid_;  // n x 3, immutable: copies share it
 };
 

@@ -203,6 +203,7 @@ n drones in this realisation, drone i read at ``offset + i * period / n``: one s
 Pass the list as ``rollout(..., wind=...)``: the batch then reads the grid directly on its lanes.
 Two drones never read the same stretch while a flight is shorter than ``period / n``; at equal times
 their winds correlate as the spectrum's autocorrelation at that lag (docs/wind.md, "Fleets").
+1 <= n <= period / dt.
 
 Returns
 -------

@@ -212,7 +212,7 @@ class Dryden {
 
   /// The realisation on grid `g` (n x 3) at grid position s (steps of dt from its start, any real
   /// s: it repeats every n), linearly interpolated. What velocity and the batch lanes' shared
-  /// Dryden (batch/rollout.hpp, LaneWinds) both evaluate: the same bits.
+  /// Dryden (batch/lane_winds.hpp, LaneWinds) both evaluate: the same bits.
   static Vector3d at(const double* g, std::int64_t n, double s) noexcept {
     s = wrap(s, n);
     const auto j = static_cast<std::int64_t>(s);

@@ -1,0 +1,77 @@
+#pragma once
+// The batch engine's per-lane wind (RolloutProblem::wind, issue 14; shared Dryden grids, issue 31):
+// the wind model of a chunk's WithWind<Model<Lanes>, LaneWinds> (rollout.hpp).
+#include <array>
+#include <cstdint>
+#include <variant>
+
+#include <Eigen/Core>
+
+#include "../disturbance/wind.hpp"
+#include "../state.hpp"
+#include "isa.hpp"
+#include "lanes.hpp"
+
+namespace quadcopter::batch {
+inline namespace QUADCOPTER_BATCH_ISA_NS {  // per-level symbols (batch/isa.hpp)
+namespace detail {
+
+/// The time-varying wind of each lane (RolloutProblem::wind): lane l reads its drone's wind::Sum,
+/// none where the pointer is null. The chunk's model is WithWind<Model<Lanes>, LaneWinds>, the
+/// single drone's WithWind (models/with_wind.hpp) on lanes: each lane sees its Params' constant wind
+/// plus its own wind(t), as one drone does. Without any time-varying wind it is calm(): WithWind
+/// then flies the base's own wind (its bits; 2 % more instructions per drone-step than before winds,
+/// benchmarks/README.md).
+/// When every lane's wind is one Dryden and all of them read one grid (a fleet, Dryden::fleet or
+/// shifted), the lanes read it directly at their own origins: no variant visit, no call per lane and
+/// stage, and one grid in the cache for the whole batch (issue 31). Bit for bit what Sum::velocity
+/// gives: the Sum's zero plus wind::Dryden::at.
+template <class T, int W>
+struct LaneWinds {
+  std::array<const wind::Sum*, W> lane{};  ///< not owned: the caller's winds outlive the rollout
+  bool any = false;                        ///< some lane has one
+  // The shared Dryden (share()): its grid, size and step, and each lane's origin (offset / dt).
+  const double* grid = nullptr;
+  std::int64_t grid_size = 0;
+  double dt = 0.0;
+  std::array<double, W> origin{};
+
+  /// Takes the shared-grid path when every lane has it (call once the lanes are set).
+  void share() noexcept {
+    grid = nullptr;
+    const wind::Dryden* first = nullptr;
+    for (int l = 0; l < W; ++l) {
+      const wind::Dryden* d = lane[l] && lane[l]->parts().size() == 1 ? std::get_if<wind::Dryden>(&lane[l]->parts()[0])
+                                                                      : nullptr;
+      if (!d || (first && (d->grid() != first->grid() || d->spec().dt != first->spec().dt))) return;
+      if (!first) first = d;
+      origin[static_cast<std::size_t>(l)] = d->origin();
+    }
+    grid = first->grid(), grid_size = first->grid_size(), dt = first->spec().dt;
+  }
+
+  bool calm() const noexcept { return !any; }
+  Vector3<Lanes<T, W>> velocity(double t) const noexcept {
+    Vector3<Lanes<T, W>> v = Vector3<Lanes<T, W>>::Constant(Lanes<T, W>(T(0)));
+    if (grid) {
+      // wind::Dryden::at for each lane: the same bits as Sum::velocity (zero plus its one part). Lane
+      // arrays stored whole and loaded as vectors, or built from registers, measured slower (AVX2).
+      const double q = t / dt;  // as Dryden::velocity: t / dt + origin
+      for (int l = 0; l < W; ++l) {
+        const Eigen::Vector3d wl = wind::Dryden::at(grid, grid_size, q + origin[static_cast<std::size_t>(l)]);
+        for (int a = 0; a < 3; ++a) v[a][l] = T(0.0 + wl[a]);
+      }
+      return v;
+    }
+    for (int l = 0; l < W; ++l) {
+      if (!lane[l]) continue;
+      const Eigen::Vector3d w = lane[l]->velocity(t);
+      for (int j = 0; j < 3; ++j) v[j][l] = T(w[j]);
+    }
+    return v;
+  }
+};
+
+}  // namespace detail
+}  // namespace QUADCOPTER_BATCH_ISA_NS
+}  // namespace quadcopter::batch

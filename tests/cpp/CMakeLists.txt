@@ -2,8 +2,9 @@ find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
 # Build time (see "Build and install time" in the README): the engine's umbrella header is
-# precompiled once for the whole executable (test_support.hpp); lqr() and the seven simulations of
-# the scenario registry are compiled once, in compiled_once.cpp (compiled_once.hpp).
+# precompiled once for the whole executable (test_support.hpp); lqr() and the simulations of the
+# scenario registry are compiled once, in compiled_once.cpp and compiled_once_more.cpp (compiled_once.hpp);
+# the other sources in unity groups (below).
 # Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
 # ninja starts them first.
 
@@ -70,8 +71,32 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(quadcopter_test_main PRIVATE -O0 -g0)
 endif()
 
+# Unity groups (QUADCOPTER_TEST_UNITY): the sources of a group are compiled as one unit, so each template
+# they share (a model's derivative in double and in its autodiff scalar, Params' validation, Eigen's small
+# solvers) is instantiated and compiled once per group instead of once per source: about half of the test
+# objects' code was such copies. test_concept.cpp is in both executables (a source's group is a property
+# of the file), so it stays a unit of its own. qct_unity_groups(target name source... name source...): a name is a word
+# without ".cpp". The sources of a group must not define the same names in their anonymous namespaces.
+option(QUADCOPTER_TEST_UNITY "Compile the C++ tests in unity groups (fewer, larger units: less total work)" ON)
+function(qct_unity_groups target)
+  if(NOT QUADCOPTER_TEST_UNITY)
+    return()
+  endif()
+  get_target_property(sources ${target} SOURCES)
+  set(group "")
+  foreach(arg IN LISTS ARGN)
+    if(NOT arg MATCHES "\\.cpp$")
+      set(group ${arg})
+    elseif(arg IN_LIST sources)
+      set_source_files_properties(${arg} TARGET_DIRECTORY ${target} PROPERTIES UNITY_GROUP ${group})
+    endif()
+  endforeach()
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+endfunction()
+
 set(QCT_SOURCES
   compiled_once.cpp
+  compiled_once_more.cpp
   test_quaternion.cpp
   test_aerodynamics.cpp
   test_control.cpp
@@ -99,11 +124,21 @@ set(QCT_SOURCES
   test_recorder.cpp)
 if(QUADCOPTER_SANITIZE MATCHES "thread")
   set(QCT_SOURCES compiled_once.cpp test_batch.cpp test_alloc.cpp)  # the threads; what test_batch links to
+  # (compiled_once.cpp: the first group of compiled_once.hpp, what test_batch.cpp runs)
 endif()
 add_executable(quadcopter_tests ${QCT_SOURCES})
 target_link_libraries(quadcopter_tests PRIVATE quadcopter_test_main quadcopter::quadcopter quadcopter_warnings
                       Catch2::Catch2 quadcopter_test_sanitize quadcopter_test_opt)
 target_precompile_headers(quadcopter_tests PRIVATE test_support.hpp)
+qct_unity_groups(quadcopter_tests
+  autodiff test_dual.cpp test_instantiation.cpp
+  control test_control.cpp test_lqr.cpp test_scenarios.cpp test_se3.cpp test_sensors.cpp
+  models test_models.cpp test_motors.cpp test_aerodynamics.cpp test_ground.cpp test_linearize.cpp test_recorder.cpp
+  integrate test_rk45.cpp test_simulate.cpp test_quaternion.cpp test_integrate.cpp test_newton_euler.cpp test_wind.cpp
+            test_params.cpp test_rotation.cpp test_rotors.cpp)
+# Every group sees compiled_once.hpp's extern declarations first, whichever of its sources includes it.
+set_target_properties(quadcopter_tests PROPERTIES
+                      UNITY_BUILD_CODE_BEFORE_INCLUDE "#include \"${CMAKE_CURRENT_SOURCE_DIR}/compiled_once.hpp\"")
 catch_discover_tests(quadcopter_tests)
 
 # The recorder's test alone, for quick iteration on include/quadcopter/export/ (cmake --build B --target
@@ -122,6 +157,9 @@ if(TARGET quadcopter::cvode AND NOT QUADCOPTER_SANITIZE MATCHES "thread")
   target_include_directories(quadcopter_cvode_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/bindings)
   target_link_libraries(quadcopter_cvode_tests PRIVATE quadcopter_test_main quadcopter::cvode quadcopter_warnings
                         Catch2::Catch2 quadcopter_test_sanitize quadcopter_test_opt)
+  qct_unity_groups(quadcopter_cvode_tests
+    closed_loop test_closed_loop.cpp test_erased_model.cpp
+    cvode test_cvode.cpp test_with_wind.cpp test_quaternion_cvode.cpp)
   catch_discover_tests(quadcopter_cvode_tests)
 endif()
 

@@ -1,3 +1,4 @@
-// The one definition of the templates compiled_once.hpp declares extern, for quadcopter_tests.
-#define QCT_COMPILED_ONCE_DEFINE
+// The one definition of the first group of templates compiled_once.hpp declares extern (what test_batch.cpp
+// runs), for quadcopter_tests; compiled_once_more.cpp defines the second.
+#define QCT_COMPILED_ONCE_DEFINE 1
 #include "compiled_once.hpp"

@@ -3,9 +3,7 @@
 #include "test_support.hpp"
 
 using namespace qct;
-using quadcopter::idx::phi;
-using quadcopter::idx::psi;
-using quadcopter::idx::theta;
+namespace idx = quadcopter::idx;  // not using-declarations: a unity group would see them in its later sources
 
 TEST_CASE("Hover at omega_h = sqrt(m g / 4 k) is an equilibrium", "[newton_euler]") {
   const NewtonEuler<double> model;
@@ -46,26 +44,26 @@ TEST_CASE("Single-rotor changes move the vehicle as Luukkonen section 3 describe
   SECTION("all rotors up: climb") {
     const State x = fly(Input::Constant(wh + d), 0.3);
     CHECK(x[quadcopter::idx::z] > 0.01);
-    CHECK(x.segment<3>(phi).norm() < 1e-12);
+    CHECK(x.segment<3>(idx::phi).norm() < 1e-12);
   }
   SECTION("rotor 4 up, rotor 2 down: positive roll, accelerating towards -y") {
     const State x = fly(Input(wh, wh - d, wh, wh + d), 0.3);
-    CHECK(x[phi] > 0.05);
+    CHECK(x[idx::phi] > 0.05);
     CHECK(x[quadcopter::idx::vy] < 0);
     // Only a faint pitch: (w_h +- d)^2 leaves a small yaw torque 2 b d^2 whose r couples through p r.
-    CHECK(std::abs(x[theta]) < 1e-2 * x[phi]);
+    CHECK(std::abs(x[idx::theta]) < 1e-2 * x[idx::phi]);
     CHECK(std::abs(x[quadcopter::idx::vx]) < 1e-2 * std::abs(x[quadcopter::idx::vy]));
   }
   SECTION("rotor 3 up, rotor 1 down: positive pitch, accelerating towards +x") {
     const State x = fly(Input(wh - d, wh, wh + d, wh), 0.3);
-    CHECK(x[theta] > 0.05);
+    CHECK(x[idx::theta] > 0.05);
     CHECK(x[quadcopter::idx::vx] > 0);
-    CHECK(std::abs(x[phi]) < 1e-2 * x[theta]);
+    CHECK(std::abs(x[idx::phi]) < 1e-2 * x[idx::theta]);
   }
   SECTION("rotors 1 and 3 up, 2 and 4 down: positive yaw, no tilt") {
     const State x = fly(Input(wh + d, wh - d, wh + d, wh - d), 0.3);
-    CHECK(x[psi] > 0.01);
-    CHECK(x.segment<2>(phi).norm() < 1e-12);
+    CHECK(x[idx::psi] > 0.01);
+    CHECK(x.segment<2>(idx::phi).norm() < 1e-12);
   }
 }
 
@@ -145,14 +143,14 @@ TEST_CASE("derivative_from_wrench equals the Newton-Euler laws written as vector
   for (int trial = 0; trial < 20; ++trial) {
     State x;
     for (int i = 0; i < 12; ++i) x[i] = 2.0 * u(gen);
-    x[theta] = 1.2 * u(gen);  // away from the singularity
+    x[idx::theta] = 1.2 * u(gen);  // away from the singularity
     quadcopter::Wrench<double> wr;
     wr.thrust = 6.0 * (1.0 + u(gen));
     wr.tau_B = Eigen::Vector3d(0.1 * u(gen), 0.1 * u(gen), 0.02 * u(gen));
     const double spin = 300.0 * u(gen);
     const State xd = model.derivative_from_wrench(x, wr, spin);
 
-    const double ph = x[phi], th = x[theta], ps = x[psi];
+    const double ph = x[idx::phi], th = x[idx::theta], ps = x[idx::psi];
     const Eigen::Matrix3d R = (Eigen::AngleAxisd(ps, Eigen::Vector3d::UnitZ()) *
                                Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(ph, Eigen::Vector3d::UnitX())).toRotationMatrix();
@@ -166,7 +164,7 @@ TEST_CASE("derivative_from_wrench equals the Newton-Euler laws written as vector
     INFO("trial " << trial);
     CHECK(rel_err(Eigen::Vector3d(xd.head<3>()), v) == 0.0);
     CHECK(rel_err(Eigen::Vector3d(xd.segment<3>(3)), a) < 1e-14);
-    CHECK(rel_err(Eigen::Vector3d(xd.segment<3>(phi)), eta_dot) < 1e-13);
+    CHECK(rel_err(Eigen::Vector3d(xd.segment<3>(idx::phi)), eta_dot) < 1e-13);
     CHECK(rel_err(Eigen::Vector3d(xd.tail<3>()), wdot) < 1e-14);
   }
   // derivative() is this law with the rotor-speed wrench of eq. (6)-(8) (tested in test_rotors.cpp).

@@ -168,6 +168,21 @@ QuaternionVsSimulate quaternion_against_simulate(qb::Step method) {
   }
   return r;
 }
+
+/// Four drones of `b` (its first four) in the lanes of one chunk: their Params, states and rotor speeds.
+struct LaneCase {
+  quadcopter::Params<LD> p;
+  StateVector<LD> x;
+  RotorSpeeds<LD> u;
+  explicit LaneCase(const Batch<double>& b) {
+    for (int l = 0; l < 4; ++l) {
+      p.m[l] = b.params[l].m, p.Ixx[l] = b.params[l].Ixx, p.Iyy[l] = b.params[l].Iyy;
+      p.Ax[l] = b.params[l].Ax, p.k[l] = b.params[l].k, p.b[l] = b.params[l].b;
+      for (int j = 0; j < 12; ++j) x[j][l] = b.x0[12 * l + j];
+      for (int j = 0; j < 4; ++j) u[j][l] = b.omega[4 * l + j];
+    }
+  }
+};
 }  // namespace
 
 TEST_CASE("Lanes: arithmetic is lane-wise and broadcasts scalars", "[batch]") {
@@ -182,16 +197,10 @@ TEST_CASE("Lanes: arithmetic is lane-wise and broadcasts scalars", "[batch]") {
 
 TEST_CASE("NewtonEuler<Lanes> equals NewtonEuler<double> lane by lane", "[batch]") {
   const Batch<double> b(4, 3);
-  quadcopter::Params<LD> pl;
-  StateVector<LD> x;
-  RotorSpeeds<LD> u;
-  for (int l = 0; l < 4; ++l) {
-    pl.m[l] = b.params[l].m, pl.Ixx[l] = b.params[l].Ixx, pl.Iyy[l] = b.params[l].Iyy;
-    pl.Ax[l] = b.params[l].Ax, pl.k[l] = b.params[l].k, pl.b[l] = b.params[l].b;
-    for (int j = 0; j < 12; ++j) x[j][l] = b.x0[12 * l + j];
-    for (int j = 0; j < 4; ++j) u[j][l] = b.omega[4 * l + j];
-  }
-  const NewtonEuler<LD> ml(pl);
+  const LaneCase c(b);
+  const StateVector<LD>& x = c.x;
+  const RotorSpeeds<LD>& u = c.u;
+  const NewtonEuler<LD> ml(c.p);
   const StateVector<LD> xd = ml.derivative(x, u);
   const StateVector<LD> x1 = quadcopter::rk4_step(ml, x, u, LD(1e-3));
   for (int l = 0; l < 4; ++l) {
@@ -1391,6 +1400,25 @@ TEST_CASE("batch winds: a Dryden fleet reads one grid on the lanes, with the bit
       CHECK((Eigen::Map<const StateVector<double>>(&xf[12 * i]) - x).lpNorm<Eigen::Infinity>() <= 1e-12);
     }
     CHECK((shared[0].velocity(1.0) - shared[1].velocity(1.0)).norm() > 1e-3);
+  }
+  SECTION("a chunk's RK4 step, three wind lookups (StepWinds), gives rk4_step's bits on the chunk model") {
+    const LaneCase c(Batch<double>(4, 3));
+    for (const std::vector<qw::Sum>* winds : {&shared, &own}) {  // the shared-grid path and the generic one
+      qb::detail::LaneWinds<double, 4> lw;
+      for (int l = 0; l < 4; ++l) lw.lane[static_cast<std::size_t>(l)] = &(*winds)[static_cast<std::size_t>(8 * l)];
+      lw.any = true;
+      lw.share();
+      CHECK((lw.grid != nullptr) == (winds == &shared));
+      const WithWind<NewtonEuler<LD>, qb::detail::LaneWinds<double, 4>> m(NewtonEuler<LD>(c.p), lw);
+      for (const double t : {0.0, 0.37, 15.9995, 16.2, -3.3}) {  // a step across the period's end, t < 0
+        for (const double h : {1.0 / 1024, 0.004}) {
+          const StateVector<LD> a = qb::detail::lane_rk4_step(m, t, c.x, c.u, LD(h));
+          const StateVector<LD> r = quadcopter::rk4_step(m, t, c.x, c.u, LD(h));
+          for (int j = 0; j < 12; ++j)
+            for (int l = 0; l < 4; ++l) CHECK(a[j][l] == r[j][l]);
+        }
+      }
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The batch engine's per-lane wind (RolloutProblem::wind, issue 14; shared Dryden grids, issue 31):
-// the wind model of a chunk's WithWind<Model<Lanes>, LaneWinds> (rollout.hpp).
+// the wind model of a chunk's WithWind<Model<Lanes>, LaneWinds> (rollout.hpp), and StepWinds, a chunk's RK4
+// step with one lookup per distinct stage time.
 #include <array>
 #include <cstdint>
 #include <variant>
@@ -8,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "../disturbance/wind.hpp"
+#include "../scalar.hpp"
 #include "../state.hpp"
 #include "isa.hpp"
 #include "lanes.hpp"
@@ -69,6 +71,30 @@ struct LaneWinds {
       for (int j = 0; j < 3; ++j) v[j][l] = T(w[j]);
     }
     return v;
+  }
+};
+
+/// The chunk model over one RK4 step from t, with its lanes' winds read once per distinct stage time:
+/// at t, t + h/2 (the two midpoint stages share one lookup) and t + h, three lookups instead of four
+/// (issue 31). Each stage gets the wind the chunk model would read itself at its time, so a step is
+/// rk4_step's on the chunk model, bit for bit (test_batch.cpp); the times are computed as detail::rk4
+/// computes them. A wind that is calm() costs nothing here either (WithWind::wind_at).
+template <class M>
+struct StepWinds {
+  using Scalar = typename M::Scalar;
+  using State = typename M::State;
+  using Input = typename M::Input;
+  static constexpr int kStates = M::kStates;
+  static constexpr int kInputs = M::kInputs;
+  const M& model;
+  double t0, tm;
+  Vector3<Scalar> w0, wm, w1;
+  QUADCOPTER_ALWAYS_INLINE StepWinds(const M& m, double t, double hd) noexcept
+      : model(m), t0(t), tm(t + 0.5 * hd), w0(m.wind_at(t)), wm(m.wind_at(t + 0.5 * hd)), w1(m.wind_at(t + hd)) {}
+  template <class DX, class DU>
+  QUADCOPTER_ALWAYS_INLINE State derivative(double t, const Eigen::MatrixBase<DX>& x,
+                                            const Eigen::MatrixBase<DU>& u) const noexcept {
+    return model.base().derivative(x, u, t == t0 ? w0 : t == tm ? wm : w1);
   }
 };
 

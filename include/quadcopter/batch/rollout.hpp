@@ -200,10 +200,10 @@ struct LaneDrive<M, RateLoop<T>> {
 };
 
 /// One step of a chunk: rk4_step / euler_step (integrate/fixed_step.hpp) as the rollout's hot
-/// functions (QUADCOPTER_BATCH_HOT, batch/isa.hpp).
+/// functions (QUADCOPTER_BATCH_HOT, batch/isa.hpp); RK4 with three wind lookups (StepWinds, lane_winds.hpp).
 template <class M, class X, class U, class H>
 QUADCOPTER_BATCH_HOT X lane_rk4_step(const M& model, double t, const X& x, const U& u, const H& h) noexcept {
-  return rk4_step(model, t, x, u, h);
+  return rk4_step(StepWinds<M>(model, t, static_cast<double>(value_of(h))), t, x, u, h);
 }
 template <class M, class X, class U, class H>
 QUADCOPTER_BATCH_HOT X lane_euler_step(const M& model, double t, const X& x, const U& u, const H& h) noexcept {

@@ -5,8 +5,8 @@ include(Catch)
 # precompiled once for the whole executable (test_support.hpp); lqr() and the simulations of the
 # scenario registry are compiled once, in compiled_once.cpp and compiled_once_more.cpp (compiled_once.hpp);
 # the other sources in unity groups (below).
-# Catch2's main is compiled once for both executables. Sources are listed slowest first, so that
-# ninja starts them first.
+# Catch2's main is compiled once for both executables. The sources compiled alone are listed slowest first,
+# so that ninja starts them first.
 
 # Sanitizer builds: the tests, never the library target, every finding fatal. `make test` builds its
 # tests once, under ASan+UBSan at -O1 with UBSan trapping (QUADCOPTER_SANITIZE_TRAP: a trap instruction
@@ -78,8 +78,13 @@ endif()
 # of the file), so it stays a unit of its own. qct_unity_groups(target name source... name source...): a name is a word
 # without ".cpp". The sources of a group must not define the same names in their anonymous namespaces.
 option(QUADCOPTER_TEST_UNITY "Compile the C++ tests in unity groups (fewer, larger units: less total work)" ON)
+# GROUP mode and TARGET_DIRECTORY need CMake 3.18 (older: each source alone).
+set(qct_unity OFF)
+if(QUADCOPTER_TEST_UNITY AND NOT CMAKE_VERSION VERSION_LESS 3.18)
+  set(qct_unity ON)
+endif()
 function(qct_unity_groups target)
-  if(NOT QUADCOPTER_TEST_UNITY)
+  if(NOT qct_unity)
     return()
   endif()
   get_target_property(sources ${target} SOURCES)
@@ -136,9 +141,14 @@ qct_unity_groups(quadcopter_tests
   models test_models.cpp test_motors.cpp test_aerodynamics.cpp test_ground.cpp test_linearize.cpp test_recorder.cpp
   integrate test_rk45.cpp test_simulate.cpp test_quaternion.cpp test_integrate.cpp test_newton_euler.cpp test_wind.cpp
             test_params.cpp test_rotation.cpp test_rotors.cpp)
-# Every group sees compiled_once.hpp's extern declarations first, whichever of its sources includes it.
-set_target_properties(quadcopter_tests PROPERTIES
-                      UNITY_BUILD_CODE_BEFORE_INCLUDE "#include \"${CMAKE_CURRENT_SOURCE_DIR}/compiled_once.hpp\"")
+# Alone: compiled_once*.cpp (each defines its group before including compiled_once.hpp), test_batch.cpp and
+# test_alloc.cpp (the ThreadSanitizer build's), test_concept.cpp (in both executables). Never in a unity unit,
+# even under a global CMAKE_UNITY_BUILD.
+set_source_files_properties(compiled_once.cpp compiled_once_more.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+if(qct_unity)  # every group sees compiled_once.hpp's extern declarations first, whichever of its sources includes it
+  set_target_properties(quadcopter_tests PROPERTIES
+                        UNITY_BUILD_CODE_BEFORE_INCLUDE "#include \"${CMAKE_CURRENT_SOURCE_DIR}/compiled_once.hpp\"")
+endif()
 catch_discover_tests(quadcopter_tests)
 
 # The recorder's test alone, for quick iteration on include/quadcopter/export/ (cmake --build B --target

@@ -1410,7 +1410,10 @@ TEST_CASE("batch winds: a Dryden fleet reads one grid on the lanes, with the bit
       lw.share();
       CHECK((lw.grid != nullptr) == (winds == &shared));
       const WithWind<NewtonEuler<LD>, qb::detail::LaneWinds<double, 4>> m(NewtonEuler<LD>(c.p), lw);
-      for (const double t : {0.0, 0.37, 15.9995, 16.2, -3.3}) {  // a step across the period's end, t < 0
+      std::vector<double> times = {0.0, 0.37, 15.9995, 16.2, -3.3};  // the second period, t < 0
+      for (int l = 0; l < 4; ++l)  // a step across lane l's period end (and through the grid's last cell)
+        times.push_back(spec.period - fleet[static_cast<std::size_t>(8 * l)].spec().offset - 0.5 / 1024);
+      for (const double t : times) {
         for (const double h : {1.0 / 1024, 0.004}) {
           const StateVector<LD> a = qb::detail::lane_rk4_step(m, t, c.x, c.u, LD(h));
           const StateVector<LD> r = quadcopter::rk4_step(m, t, c.x, c.u, LD(h));

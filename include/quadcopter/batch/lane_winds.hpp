@@ -86,11 +86,13 @@ struct StepWinds {
   using Input = typename M::Input;
   static constexpr int kStates = M::kStates;
   static constexpr int kInputs = M::kInputs;
-  const M& model;
+  const M& model;  ///< a WithWind (wind_at, base): the chunk model
   double t0, tm;
   Vector3<Scalar> w0, wm, w1;
   QUADCOPTER_ALWAYS_INLINE StepWinds(const M& m, double t, double hd) noexcept
       : model(m), t0(t), tm(t + 0.5 * hd), w0(m.wind_at(t)), wm(m.wind_at(t + 0.5 * hd)), w1(m.wind_at(t + hd)) {}
+  // Only for detail::rk4's stages (lane_rk4_step): any time but t0 and tm gets the end's wind. One derivative
+  // inlined per stage: a fallback reading the model's own wind would inline the lanes' lookups again.
   template <class DX, class DU>
   QUADCOPTER_ALWAYS_INLINE State derivative(double t, const Eigen::MatrixBase<DX>& x,
                                             const Eigen::MatrixBase<DU>& u) const noexcept {

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "../disturbance/wind.hpp"
+#include "../integrate/fixed_step.hpp"
 #include "../scalar.hpp"
 #include "../state.hpp"
 #include "isa.hpp"
@@ -77,8 +78,8 @@ struct LaneWinds {
 /// The chunk model over one RK4 step from t, with its lanes' winds read once per distinct stage time:
 /// at t, t + h/2 (the two midpoint stages share one lookup) and t + h, three lookups instead of four
 /// (issue 31). Each stage gets the wind the chunk model would read itself at its time, so a step is
-/// rk4_step's on the chunk model, bit for bit (test_batch.cpp); the times are computed as detail::rk4
-/// computes them. A wind that is calm() costs nothing here either (WithWind::wind_at).
+/// rk4_step's on the chunk model, bit for bit (test_batch.cpp); the times are detail::rk4's own
+/// (rk4_mid_time, rk4_end_time). A wind that is calm() costs nothing here either (WithWind::wind_at).
 template <class M>
 struct StepWinds {
   using Scalar = typename M::Scalar;
@@ -90,7 +91,8 @@ struct StepWinds {
   double t0, tm;
   Vector3<Scalar> w0, wm, w1;
   QUADCOPTER_ALWAYS_INLINE StepWinds(const M& m, double t, double hd) noexcept
-      : model(m), t0(t), tm(t + 0.5 * hd), w0(m.wind_at(t)), wm(m.wind_at(t + 0.5 * hd)), w1(m.wind_at(t + hd)) {}
+      : model(m), t0(t), tm(quadcopter::detail::rk4_mid_time(t, hd)), w0(m.wind_at(t)), wm(m.wind_at(tm)),
+        w1(m.wind_at(quadcopter::detail::rk4_end_time(t, hd))) {}
   // Only for detail::rk4's stages (lane_rk4_step): any time but t0 and tm gets the end's wind. One derivative
   // inlined per stage: a fallback reading the model's own wind would inline the lanes' lookups again.
   template <class DX, class DU>

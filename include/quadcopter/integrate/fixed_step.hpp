@@ -12,6 +12,11 @@
 namespace quadcopter {
 
 namespace detail {
+/// The times of rk4's stages from t (hd: the step in time): the midpoint (stages 2 and 3) and the end.
+/// One definition: the batch's StepWinds (batch/lane_winds.hpp) reads its winds at the same times.
+QUADCOPTER_ALWAYS_INLINE double rk4_mid_time(double t, double hd) noexcept { return t + 0.5 * hd; }
+QUADCOPTER_ALWAYS_INLINE double rk4_end_time(double t, double hd) noexcept { return t + hd; }
+
 // One step of each method on `model` (the model itself or its plain view).
 template <class M>
 QUADCOPTER_ALWAYS_INLINE typename M::State euler(const M& model, double t, const typename M::State& x,
@@ -26,9 +31,9 @@ QUADCOPTER_ALWAYS_INLINE typename M::State rk4(const M& model, double t, const t
   const Scalar half = h / Scalar(2);
   const double hd = static_cast<double>(value_of(h));
   const State k1 = rhs(model, t, x, u);
-  const State k2 = rhs(model, t + 0.5 * hd, State(x + half * k1), u);
-  const State k3 = rhs(model, t + 0.5 * hd, State(x + half * k2), u);
-  const State k4 = rhs(model, t + hd, State(x + h * k3), u);
+  const State k2 = rhs(model, rk4_mid_time(t, hd), State(x + half * k1), u);
+  const State k3 = rhs(model, rk4_mid_time(t, hd), State(x + half * k2), u);
+  const State k4 = rhs(model, rk4_end_time(t, hd), State(x + h * k3), u);
   return x + (h / Scalar(6)) * (k1 + Scalar(2) * (k2 + k3) + k4);
 }
 }  // namespace detail
